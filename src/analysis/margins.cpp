@@ -1,0 +1,178 @@
+// jointdyn/analysis/margins.cpp
+#include "analysis/margins.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "analysis/frequency_response.hpp"
+#include "core/units.hpp"
+
+namespace jointdyn::analysis {
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+bool in_band(double w, const MarginOptions& o) { return w >= o.band_lo_rad_s && w <= o.band_hi_rad_s; }
+
+// Characteristic frequencies: moduli of the nonzero poles and zeros, and 1/T.
+void char_freqs(const model::TransferFunction& g, double* lo, double* hi) {
+  *lo = kInf;
+  *hi = 0.0;
+  auto visit = [&](const std::vector<std::complex<double>>& r) {
+    for (const auto& z : r) {
+      const double m = std::abs(z);
+      if (m > 0.0) {
+        *lo = std::min(*lo, m);
+        *hi = std::max(*hi, m);
+      }
+    }
+  };
+  visit(roots(g.num));
+  visit(roots(g.den));
+  if (g.delay_s > 0.0) {
+    *lo = std::min(*lo, 1.0 / g.delay_s);
+    *hi = std::max(*hi, 1.0 / g.delay_s);
+  }
+  if (!(*hi > 0.0)) {
+    *lo = 1.0;
+    *hi = 1.0;
+  }
+}
+
+// Phase crossings with a delay: zeros of Im G(jw) e^(-jwT) with Re < 0, bracketed on a grid
+// fine enough that the phase moves by at most ~20 deg between samples.
+void delay_phase_crossings(const model::TransferFunction& g, const MarginOptions& o, double extra_hi,
+                           std::vector<GainMarginCrossing>* out) {
+  double clo, chi;
+  char_freqs(g, &clo, &chi);
+  const double w_start = std::max(o.band_lo_rad_s, 1e-4 * clo);
+  const double w_end = std::min(o.band_hi_rad_s, 1e3 * std::max(chi, extra_hi));
+  if (!(w_end > w_start)) return;
+  auto f = [&](double w) { return evaluate_at(g, w).imag(); };
+  double w0 = w_start, f0 = f(w0);
+  while (w0 < w_end && static_cast<int>(out->size()) < o.max_delay_crossings) {
+    const double step = std::min(0.02 * w0, 0.35 / g.delay_s);
+    const double w1 = std::min(w0 + step, w_end);
+    const double f1 = f(w1);
+    if (f0 != 0.0 && f1 != 0.0 && (f0 < 0.0) != (f1 < 0.0)) {
+      double a = w0, b = w1, fa = f0;
+      for (int it = 0; it < 200 && b - a > 1e-15 * b; ++it) {
+        const double m = 0.5 * (a + b);
+        const double fm = f(m);
+        if ((fm < 0.0) == (fa < 0.0)) {
+          a = m;
+          fa = fm;
+        } else {
+          b = m;
+        }
+      }
+      const double w = 0.5 * (a + b);
+      const std::complex<double> G = evaluate_at(g, w);
+      // Re < 0 is a -180 deg crossing; an infinite |G| (a pole on the axis) is not a crossing.
+      if (G.real() < 0.0 && std::isfinite(std::abs(G)) && std::abs(G.imag()) <= 1e-6 * std::abs(G)) {
+        const double gm = 1.0 / std::abs(G);
+        out->push_back({w, gm, units::to_dB(gm)});
+      }
+    }
+    w0 = w1;
+    f0 = f1;
+  }
+}
+}  // namespace
+
+bool MarginOptions::IsValid(std::string* error) const {
+  if (!(band_lo_rad_s >= 0.0) || !(band_hi_rad_s > band_lo_rad_s)) {
+    if (error) *error = "band must satisfy 0 <= lo < hi";
+    return false;
+  }
+  if (pade_order < 1 || pade_order > 20) {
+    if (error) *error = "pade_order must be in [1, 20]";
+    return false;
+  }
+  return true;
+}
+
+std::pair<Poly, Poly> pade(double T, int n) {
+  // e^(-sT) ~ sum_k c_k (-sT)^k / sum_k c_k (sT)^k, c_k = (2n-k)! n! / ((2n)! k! (n-k)!)
+  Poly num(static_cast<size_t>(n + 1)), den(static_cast<size_t>(n + 1));
+  double c = 1.0;
+  for (int k = 0; k <= n; ++k) {
+    if (k > 0) c *= static_cast<double>(n - k + 1) / static_cast<double>(k * (2 * n - k + 1));
+    const double tk = std::pow(T, k);
+    num[static_cast<size_t>(n - k)] = c * tk * ((k % 2) ? -1.0 : 1.0);
+    den[static_cast<size_t>(n - k)] = c * tk;
+  }
+  return {num, den};
+}
+
+bool closed_loop_stable(const model::TransferFunction& g, int pade_order, std::string* method) {
+  if (g.delay_s == 0.0) {
+    if (method) *method = "routh(D+N)";
+    return is_hurwitz(add(g.den, g.num));
+  }
+  const auto [pn, pd] = pade(g.delay_s, pade_order);
+  if (method) *method = "routh(D q + N p), pade(" + std::to_string(pade_order) + ") for the delay";
+  return is_hurwitz(add(multiply(g.den, pd), multiply(g.num, pn)));
+}
+
+Margins stability_margins(const model::TransferFunction& g, const MarginOptions& o) {
+  Margins m;
+  const ImagAxisParts N = imag_axis_parts(g.num), D = imag_axis_parts(g.den);
+  const Poly x{1.0, 0.0};
+
+  // Gain crossings: |N|^2 - |D|^2 = En^2 + x On^2 - Ed^2 - x Od^2 = 0.
+  const Poly n2 = add(multiply(N.even, N.even), multiply(x, multiply(N.odd, N.odd)));
+  const Poly d2 = add(multiply(D.even, D.even), multiply(x, multiply(D.odd, D.odd)));
+  const Poly gain_poly = add(n2, scale(d2, -1.0));
+  auto add_gain_crossing = [&](double w) {
+    if (!in_band(w, o)) return;
+    const std::complex<double> G = evaluate_at(g, w);
+    const double pm = units::wrap180(180.0 + std::arg(G) * units::kDegPerRad);
+    m.gain_crossings.push_back({w, pm});
+  };
+  const double d0 = evaluate(g.den, 0.0);
+  if (d0 != 0.0 && degree(gain_poly) >= 0 &&
+      std::abs(std::abs(evaluate(g.num, 0.0) / d0) - 1.0) <= 1e-12)
+    add_gain_crossing(0.0);
+  if (degree(gain_poly) > 0)
+    for (double r : real_roots(gain_poly, 0.0, kInf)) add_gain_crossing(std::sqrt(r));
+
+  // Phase crossings.
+  auto add_phase_crossing = [&](double w, std::complex<double> G) {
+    if (!in_band(w, o) || !(G.real() < 0.0)) return;
+    const double gm = 1.0 / std::abs(G);
+    m.phase_crossings.push_back({w, gm, units::to_dB(gm)});
+  };
+  if (d0 != 0.0) add_phase_crossing(0.0, {evaluate(g.num, 0.0) / d0, 0.0});
+  if (g.delay_s == 0.0) {
+    // Im N conj D = w (On Ed - En Od) = 0.
+    const Poly phase_poly = add(multiply(N.odd, D.even), scale(multiply(N.even, D.odd), -1.0));
+    if (degree(phase_poly) > 0)
+      for (double r : real_roots(phase_poly, 0.0, kInf)) {
+        const double w = std::sqrt(r);
+        add_phase_crossing(w, evaluate_at(g, w));
+      }
+  } else {
+    double extra = 0.0;
+    for (const auto& c : m.gain_crossings) extra = std::max(extra, c.w_rad_s);
+    std::vector<GainMarginCrossing> found;
+    delay_phase_crossings(g, o, extra, &found);
+    for (const auto& c : found)
+      if (c.w_rad_s > 0.0) m.phase_crossings.push_back(c);
+  }
+
+  for (const auto& c : m.phase_crossings)
+    if (std::abs(c.gm_dB) < std::abs(m.gm_dB)) {
+      m.gm = c.gm;
+      m.gm_dB = c.gm_dB;
+      m.wg_rad_s = c.w_rad_s;
+    }
+  for (const auto& c : m.gain_crossings)
+    if (std::abs(c.pm_deg) < std::abs(m.pm_deg)) {
+      m.pm_deg = c.pm_deg;
+      m.wp_rad_s = c.w_rad_s;
+    }
+  m.closed_loop_stable = closed_loop_stable(g, o.pade_order, &m.stability_method);
+  return m;
+}
+
+}  // namespace jointdyn::analysis

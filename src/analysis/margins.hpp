@@ -1,0 +1,64 @@
+// jointdyn/analysis/margins.hpp: exact gain and phase margins from polynomial roots.
+//
+// Conventions (python-control's stability_margins, MATLAB's margin/allmargin):
+//  - Phase crossover wg: G(jw) real and negative (phase = -180 deg mod 360). There the gain
+//    margin is GM = 1/|G(jwg)| (a ratio; gm_dB = 20 log10 GM).
+//  - Gain crossover wp: |G(jwp)| = 1. There PM = 180 deg + arg G(jwp), wrapped into [-180, 180).
+//  - Every crossing is listed; the reported GM is the one closest to 0 dB, the reported PM the
+//    one with the smallest |PM|. No crossing: margin = +inf and frequency = NaN.
+//  - A crossing at w = 0 counts only where G(0) is finite.
+//  - Without a delay the crossings are the positive real roots x = w^2 of
+//      |N(jw)|^2 - |D(jw)|^2 = 0        (gain)
+//      Im N(jw) conj D(jw) / w = 0       (phase)
+//    never read from a grid. With a delay e^(-sT) the gain crossings are unchanged and the
+//    phase condition is bracketed on an adaptive grid and refined by bisection to 1e-15 relative.
+//  - Closed-loop (unity negative feedback) stability: Routh-Hurwitz on D + N; with a delay, on
+//    D q + N p with a Pade approximant p/q of e^(-sT) (order given in stability_method).
+#pragma once
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "model/transfer_function.hpp"
+
+namespace jointdyn::analysis {
+
+struct MarginOptions {
+  double band_lo_rad_s = 0.0;  //!< only crossings with w >= band_lo are reported
+  double band_hi_rad_s = std::numeric_limits<double>::infinity();  //!< ... and w <= band_hi
+  int pade_order = 6;          //!< Pade order for closed-loop stability with a delay
+  int max_delay_crossings = 2000;  //!< cap on listed phase crossings with a delay
+  bool IsValid(std::string* error) const;
+};
+
+struct GainMarginCrossing {
+  double w_rad_s;  //!< phase-crossover frequency
+  double gm;       //!< 1/|G(jw)|
+  double gm_dB;
+};
+struct PhaseMarginCrossing {
+  double w_rad_s;  //!< gain-crossover frequency
+  double pm_deg;   //!< in [-180, 180)
+};
+
+struct Margins {
+  double gm = std::numeric_limits<double>::infinity();       //!< gain margin, ratio
+  double gm_dB = std::numeric_limits<double>::infinity();
+  double wg_rad_s = std::numeric_limits<double>::quiet_NaN();  //!< where GM is read (phase crossover)
+  double pm_deg = std::numeric_limits<double>::infinity();
+  double wp_rad_s = std::numeric_limits<double>::quiet_NaN();  //!< where PM is read (gain crossover)
+  std::vector<GainMarginCrossing> phase_crossings;  //!< all, ascending in w
+  std::vector<PhaseMarginCrossing> gain_crossings;  //!< all, ascending in w
+  bool closed_loop_stable = false;
+  std::string stability_method;  //!< "routh(D+N)" or "routh(D+N), pade(6) for the delay"
+};
+
+Margins stability_margins(const model::TransferFunction& g, const MarginOptions& options = {});
+
+//! Closed loop T = G / (1 + G) is stable (see header comment for the method).
+bool closed_loop_stable(const model::TransferFunction& g, int pade_order = 6, std::string* method = nullptr);
+
+//! Pade approximant of e^(-sT): {numerator, denominator}, descending powers.
+std::pair<Poly, Poly> pade(double delay_s, int order);
+
+}  // namespace jointdyn::analysis

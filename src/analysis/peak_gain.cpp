@@ -1,0 +1,98 @@
+// jointdyn/analysis/peak_gain.cpp
+#include "analysis/peak_gain.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "analysis/frequency_response.hpp"
+#include "core/units.hpp"
+
+namespace jointdyn::analysis {
+
+const char* to_string(PeakDefinition d) {
+  switch (d) {
+    case PeakDefinition::Paper: return "paper";
+    case PeakDefinition::Kv: return "kv";
+    case PeakDefinition::Band: return "band";
+  }
+  return "?";
+}
+
+bool parse_peak_definition(const std::string& s, PeakDefinition* out) {
+  if (s == "paper") *out = PeakDefinition::Paper;
+  else if (s == "kv") *out = PeakDefinition::Kv;
+  else if (s == "band") *out = PeakDefinition::Band;
+  else return false;
+  return true;
+}
+
+bool PeakOptions::IsValid(std::string* error) const {
+  if (!(w_lo_rad_s > 0.0) || !std::isfinite(w_lo_rad_s)) {
+    if (error) *error = "peak w_lo must be a finite frequency > 0";
+    return false;
+  }
+  if (definition == PeakDefinition::Band && !(w_hi_rad_s > w_lo_rad_s && std::isfinite(w_hi_rad_s))) {
+    if (error) *error = "peak band needs w_lo < w_hi < inf";
+    return false;
+  }
+  return true;
+}
+
+double velocity_constant(const model::TransferFunction& g) {
+  const int type = model::system_type(g);
+  if (type <= 0) return 0.0;
+  if (type >= 2) return std::numeric_limits<double>::infinity();
+  // s G(s) at 0: strip one integrator from D (and the common zero factors).
+  Poly n = trim(g.num), d = trim(g.den);
+  while (n.size() > 1 && n.back() == 0.0 && d.back() == 0.0) {
+    n.pop_back();
+    d.pop_back();
+  }
+  d.pop_back();  // divide D by s
+  return std::abs(evaluate(n, 0.0) / evaluate(d, 0.0));
+}
+
+PeakGain peak_gain(const model::TransferFunction& g, const PeakOptions& o) {
+  PeakGain p;
+  p.definition = to_string(o.definition);
+  char buf[160];
+  switch (o.definition) {
+    case PeakDefinition::Paper: {
+      p.w_rad_s = o.w_lo_rad_s;
+      p.value_dB = units::to_dB(std::abs(evaluate_at(g, o.w_lo_rad_s)));
+      std::snprintf(buf, sizeof buf, "20 log10 |G(jw)| at w = %g rad/s (the paper's peak gain)", o.w_lo_rad_s);
+      p.description = buf;
+      break;
+    }
+    case PeakDefinition::Kv: {
+      p.value_dB = units::to_dB(velocity_constant(g));
+      p.description = "20 log10 Kv, Kv = lim s G(s) as s -> 0 (velocity constant, 1/s)";
+      break;
+    }
+    case PeakDefinition::Band: {
+      // Stationary points of |N|^2/|D|^2 in x = w^2: (|N|^2)' |D|^2 - |N|^2 (|D|^2)' = 0.
+      const ImagAxisParts N = imag_axis_parts(g.num), D = imag_axis_parts(g.den);
+      const Poly x{1.0, 0.0};
+      const Poly n2 = add(multiply(N.even, N.even), multiply(x, multiply(N.odd, N.odd)));
+      const Poly d2 = add(multiply(D.even, D.even), multiply(x, multiply(D.odd, D.odd)));
+      const Poly stat = add(multiply(derivative(n2), d2), scale(multiply(n2, derivative(d2)), -1.0));
+      std::vector<double> cand{o.w_lo_rad_s, o.w_hi_rad_s};
+      for (double r : real_roots(stat, o.w_lo_rad_s * o.w_lo_rad_s, o.w_hi_rad_s * o.w_hi_rad_s))
+        cand.push_back(std::sqrt(r));
+      p.value_dB = -std::numeric_limits<double>::infinity();
+      for (double w : cand) {
+        const double v = units::to_dB(std::abs(evaluate_at(g, w)));
+        if (v > p.value_dB) {
+          p.value_dB = v;
+          p.w_rad_s = w;
+        }
+      }
+      std::snprintf(buf, sizeof buf, "max 20 log10 |G(jw)| over w in [%g, %g] rad/s", o.w_lo_rad_s, o.w_hi_rad_s);
+      p.description = buf;
+      break;
+    }
+  }
+  return p;
+}
+
+}  // namespace jointdyn::analysis

@@ -1,0 +1,147 @@
+// jointdyn/cli/bode_command.cpp: `jointdyn bode` - frequency-response data (and an SVG plot).
+#include <cmath>
+#include <iostream>
+#include <memory>
+
+#include "analysis/frequency_response.hpp"
+#include "analysis/margins.hpp"
+#include "cli/command_registry.hpp"
+#include "cli/common.hpp"
+#include "core/error.hpp"
+#include "io/output.hpp"
+#include "io/text.hpp"
+
+namespace jointdyn::cli {
+namespace {
+
+struct BodeArgs {
+  CommonArgs common;
+  CoefficientArgs coeffs;
+  std::string joint;
+  double w_min = -1, w_max = -1;
+  int points = 500;
+  std::string frequencies;
+  std::string plot;
+};
+
+// Default range: two decades beyond the outermost pole/zero moduli (and crossovers).
+void default_range(const model::TransferFunction& g, double* lo, double* hi) {
+  double a = INFINITY, b = 0;
+  auto visit = [&](const Poly& p) {
+    for (const auto& z : roots(p))
+      if (std::abs(z) > 0) {
+        a = std::min(a, std::abs(z));
+        b = std::max(b, std::abs(z));
+      }
+  };
+  visit(g.num);
+  visit(g.den);
+  const auto m = analysis::stability_margins(g);
+  for (double w : {m.wg_rad_s, m.wp_rad_s})
+    if (std::isfinite(w) && w > 0) {
+      a = std::min(a, w);
+      b = std::max(b, w);
+    }
+  if (!(b > 0)) a = b = 1.0;
+  *lo = std::pow(10.0, std::floor(std::log10(a / 100.0)));
+  *hi = std::pow(10.0, std::ceil(std::log10(b * 100.0)));
+}
+
+int run_bode(const BodeArgs& a) {
+  io::ModelConfig cfg;
+  auto systems = systems_from(a.common, a.coeffs, a.joint, &cfg);
+  if (a.common.print_config) {
+    std::cout << cfg.sources.to_text();
+    return 0;
+  }
+  if (a.common.out.empty() && a.common.format == Format::Table && a.plot.empty())
+    std::cerr << "note: no --out given; printing the data to stdout\n";
+  std::vector<std::vector<std::string>> rows{{"joint", "w_rad_s", "magnitude_dB", "phase_deg", "re", "im"}};
+  io::Json jj = io::Json::array();
+  for (const auto& s : systems) {
+    std::vector<double> w;
+    if (!a.frequencies.empty()) {
+      w = io::parse_coefficients(a.frequencies, "--frequencies");
+      for (double x : w)
+        if (!(x > 0)) throw InputError("--frequencies", "frequencies must be > 0 rad/s, got " + io::format_double(x));
+    } else {
+      double lo, hi;
+      default_range(s.tf, &lo, &hi);
+      if (a.w_min > 0) lo = a.w_min;
+      if (a.w_max > 0) hi = a.w_max;
+      if (!(hi > lo)) throw InputError("--w-min/--w-max", "need w_min < w_max");
+      w = analysis::log_grid(lo, hi, a.points);
+    }
+    const auto fr = analysis::frequency_response(s.tf, w);
+    io::Json pts = io::Json::array();
+    for (const auto& p : fr) {
+      rows.push_back({s.name, io::format_double(p.w_rad_s), io::format_double(p.magnitude_dB),
+                      io::format_double(p.phase_deg), io::format_double(p.G.real()), io::format_double(p.G.imag())});
+      pts.push_back({{"w_rad_s", p.w_rad_s}, {"magnitude_db", io::json_number(p.magnitude_dB)},
+                     {"phase_deg", p.phase_deg}});
+    }
+    jj.push_back({{"name", s.name}, {"points", pts}});
+  }
+  const std::string csv = io::format_csv(rows);
+  if (a.common.format == Format::Json) {
+    const std::string text = io::Json{{"source", a.common.config}, {"joints", jj}}.dump(2) + "\n";
+    if (!a.common.out.empty()) io::write_file_atomic(a.common.out, text);
+    else std::cout << text;
+  } else {
+    if (!a.common.out.empty()) {
+      io::write_file_atomic(a.common.out, csv);
+      std::cout << "wrote " << a.common.out << " (" << rows.size() - 1 << " points: w_rad_s, magnitude_dB, phase_deg, re, im)\n";
+    } else {
+      std::cout << (a.common.format == Format::Csv ? csv : io::format_table(rows));
+    }
+  }
+  if (!a.plot.empty()) {
+    // gnuplot reads the data from a temporary CSV next to the plot.
+    const std::string data = a.plot + ".data.csv";
+    io::write_file_atomic(data, csv);
+    std::string body = "set datafile separator ','\nset multiplot layout 2,1 title 'Bode: " +
+                       (a.common.config.empty() ? std::string("G(s)") : a.common.config) +
+                       "'\nset logscale x\nset grid\nset ylabel 'magnitude [dB]'\nplot ";
+    for (size_t i = 0; i < systems.size(); ++i)
+      body += (i ? ", " : "") + std::string("'") + data + "' using (strcol(1) eq '" + systems[i].name +
+              "' ? $2 : NaN):3 with lines lw 2 title '" + systems[i].name + "'";
+    body += "\nset ylabel 'phase [deg]'\nset xlabel 'w [rad/s]'\nplot ";
+    for (size_t i = 0; i < systems.size(); ++i)
+      body += (i ? ", " : "") + std::string("'") + data + "' using (strcol(1) eq '" + systems[i].name +
+              "' ? $2 : NaN):4 with lines lw 2 title '" + systems[i].name + "'";
+    body += "\nunset multiplot\n";
+    std::string err;
+    const bool ok = run_gnuplot(body, a.plot, &err);
+    std::remove(data.c_str());
+    if (!ok) {
+      std::cerr << "error: " << err << "\n";
+      return 1;
+    }
+    std::cout << "wrote " << a.plot << "\n";
+  }
+  return 0;
+}
+
+void add_bode_command(CLI::App& app, int* exit_code) {
+  auto args = std::make_shared<BodeArgs>();
+  CLI::App* sub = app.add_subcommand("bode", "Frequency-response data (CSV/JSON) and an optional SVG Bode plot");
+  sub->description(
+      "Frequency response G(jw): magnitude [dB], continuous phase [deg], real and imaginary parts.\n"
+      "Default grid: 500 log-spaced points, two decades beyond the outermost pole/zero and crossovers.\n"
+      "Examples:\n"
+      "  jointdyn bode configs/paper_joint1.yaml --out bode.csv --plot bode.svg\n"
+      "  jointdyn bode --num 1 --den \"1 3 2 0\" --frequencies 0.1,1,10 --format json");
+  add_common_options(sub, &args->common, "Write the data here (CSV, or JSON with --format json)");
+  add_coefficient_options(sub, &args->coeffs);
+  sub->add_option("--joint", args->joint, "Only this joint of an arm config");
+  sub->add_option("--w-min", args->w_min, "Lowest frequency [rad/s]")->check(CLI::PositiveNumber);
+  sub->add_option("--w-max", args->w_max, "Highest frequency [rad/s]")->check(CLI::PositiveNumber);
+  sub->add_option("--points", args->points, "Grid points (log-spaced)")->check(CLI::Range(2, 1000000));
+  sub->add_option("--frequencies", args->frequencies, "Exact frequencies instead of a grid, e.g. 0.1,1,10 [rad/s]");
+  sub->add_option("--plot", args->plot, "Draw magnitude and phase into this SVG (needs gnuplot)");
+  sub->callback([args, exit_code]() { *exit_code = run_bode(*args); });
+}
+
+}  // namespace
+JOINTDYN_REGISTER_COMMAND(20, add_bode_command);
+}  // namespace jointdyn::cli

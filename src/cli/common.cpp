@@ -1,0 +1,228 @@
+// jointdyn/cli/common.cpp
+#include "cli/common.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <map>
+
+#include "core/error.hpp"
+#include "io/output.hpp"
+#include "io/text.hpp"
+
+namespace jointdyn::cli {
+
+void add_common_options(CLI::App* sub, CommonArgs* a, const std::string& out_help) {
+  sub->add_option("config,--config", a->config, "Joint or arm config (YAML), or a fit result from `jointdyn fit --out`")
+      ->check(CLI::ExistingFile);
+  const std::map<std::string, Format> fmts{{"table", Format::Table}, {"json", Format::Json}, {"csv", Format::Csv}};
+  sub->add_option("--format", a->format, "Output format: table (default), json or csv")
+      ->transform(CLI::CheckedTransformer(fmts, CLI::ignore_case));
+  sub->add_option("--out", a->out, out_help);
+  sub->add_flag("--print-config", a->print_config,
+                "Print the effective settings with where each came from (default, file:line, cli) and exit");
+  sub->add_option("--set", a->set,
+                  "Override a joint parameter, KEY=VALUE (repeatable): B, J, R, L, Kt, Ke, n, Jm, Bm, Jl, Bl "
+                  "or a YAML key such as resistance_ohm");
+}
+
+void emit(const CommonArgs& a, const std::string& text) {
+  if (!a.out.empty()) io::write_file_atomic(a.out, text);
+  std::cout << text;
+  std::cout.flush();
+}
+
+void add_coefficient_options(CLI::App* sub, CoefficientArgs* c) {
+  sub->add_option("--num", c->num, "Numerator coefficients, descending powers of s (e.g. \"0.1\")");
+  sub->add_option("--den", c->den, "Denominator coefficients, descending powers of s (e.g. \"4e-6 0.002504 0.0125 0\")");
+  sub->add_option("--delay", c->delay_s, "Dead time T in seconds: G(s) e^(-sT)")->check(CLI::NonNegativeNumber);
+}
+
+io::ModelConfig load_with_overrides(const CommonArgs& a) {
+  io::ModelConfig cfg = io::load_model_config(a.config);
+  for (const auto& kv : a.set) {
+    const auto eq = kv.find('=');
+    double v;
+    if (eq == std::string::npos || !io::parse_double(kv.substr(eq + 1), &v))
+      throw InputError("--set " + kv, "expected KEY=NUMBER, e.g. --set B=0.001");
+    const std::string key = io::trim(kv.substr(0, eq));
+    for (size_t j = 0; j < cfg.joints.size(); ++j) {
+      if (!io::set_joint_param(&cfg.joints[j], key, v)) {
+        const std::string hint = io::closest_match(key, io::joint_param_names());
+        throw InputError("--set " + kv, "unknown joint parameter '" + key + "'" +
+                                            (hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
+      }
+      const std::string prefix = cfg.arm ? "arm.joints." + cfg.joints[j].name : std::string("joint");
+      cfg.sources.set(prefix + "." + key, io::format_double(v), "cli (--set)");
+      const auto issues = model::validate(cfg.joints[j]);
+      if (!issues.empty())
+        throw InputError("--set " + kv, "'" + issues.front().field + "' = " + io::format_double(issues.front().value) +
+                                            " should be " + issues.front().expected);
+    }
+  }
+  return cfg;
+}
+
+std::vector<System> systems_from(const CommonArgs& a, const CoefficientArgs& c, const std::string& joint,
+                                 io::ModelConfig* cfg_out) {
+  if (c.given() && !a.config.empty()) throw InputError("", "give either CONFIG or --num/--den, not both");
+  std::vector<System> out;
+  if (c.given()) {
+    if (c.num.empty() || c.den.empty()) throw InputError("", "--num and --den go together (descending powers of s)");
+    System s;
+    s.name = "G";
+    s.tf.num = io::parse_coefficients(c.num, "--num");
+    s.tf.den = io::parse_coefficients(c.den, "--den");
+    s.tf.delay_s = c.delay_s;
+    if (degree(s.tf.den) < 0) throw InputError("--den", "the denominator is zero");
+    if (degree(s.tf.num) < 0) throw InputError("--num", "the numerator is zero");
+    if (degree(s.tf.num) > degree(s.tf.den))
+      throw InputError("--num", "improper transfer function: numerator degree " + std::to_string(degree(s.tf.num)) +
+                                    " > denominator degree " + std::to_string(degree(s.tf.den)));
+    out.push_back(s);
+    if (cfg_out) {
+      cfg_out->sources.set("num", c.num, "cli (--num)");
+      cfg_out->sources.set("den", c.den, "cli (--den)");
+      cfg_out->sources.set("delay_s", io::format_double(c.delay_s), c.delay_s ? "cli (--delay)" : "default");
+    }
+    return out;
+  }
+  if (a.config.empty())
+    throw InputError("", "no system given: pass a CONFIG file (e.g. configs/paper_joint1.yaml) or --num/--den");
+  io::ModelConfig cfg = load_with_overrides(a);
+  if (c.delay_s > 0.0) {
+    cfg.analysis.delay_s = c.delay_s;
+    cfg.sources.set("analysis.delay_s", io::format_double(c.delay_s), "cli (--delay)");
+  }
+  std::vector<size_t> idx;
+  if (!joint.empty()) idx.push_back(cfg.joint_index(joint));
+  else
+    for (size_t j = 0; j < cfg.joints.size(); ++j) idx.push_back(j);
+  for (size_t j : idx) {
+    System s;
+    s.name = cfg.joints[j].name;
+    s.joint = cfg.joints[j];
+    s.tf = io::plant(cfg.joints[j], cfg.analysis);
+    out.push_back(s);
+  }
+  if (cfg_out) *cfg_out = std::move(cfg);
+  return out;
+}
+
+void parse_band(const std::string& text, const std::string& flag, analysis::MarginOptions* m) {
+  const auto parts = io::split(text, ':');
+  double lo, hi;
+  if (parts.size() != 2 || !io::parse_double(parts[0], &lo) || !io::parse_double(parts[1], &hi) || !(lo >= 0.0) ||
+      !(hi > lo))
+    throw InputError(flag + " " + text, "expected LO:HI in rad/s with 0 <= LO < HI, e.g. 1e-2:1e5");
+  m->band_lo_rad_s = lo;
+  m->band_hi_rad_s = hi;
+}
+
+namespace {
+std::string poly_text(const Poly& p) {
+  const Poly q = trim(p);
+  const int n = static_cast<int>(q.size()) - 1;
+  std::string s;
+  for (int i = 0; i <= n; ++i) {
+    const double c = q[static_cast<size_t>(i)];
+    if (c == 0.0 && n > 0) continue;
+    const int pw = n - i;
+    std::string term = io::format_number(std::abs(c), 6);
+    if (pw >= 1) term += pw == 1 ? " s" : " s^" + std::to_string(pw);
+    if (s.empty()) s = (c < 0 ? "-" : "") + term;
+    else s += (c < 0 ? " - " : " + ") + term;
+  }
+  return s.empty() ? "0" : s;
+}
+}  // namespace
+
+std::string format_tf(const model::TransferFunction& g) {
+  std::string s = "(" + poly_text(g.num) + ") / (" + poly_text(g.den) + ")";
+  if (g.delay_s != 0.0) s += " e^(-" + io::format_number(g.delay_s, 6) + " s)";
+  return s;
+}
+
+io::Json poly_json(const Poly& p) {
+  io::Json a = io::Json::array();
+  for (double c : p) a.push_back(c);
+  return a;
+}
+
+bool run_gnuplot(const std::string& body, const std::string& svg_path, std::string* error) {
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
+    *error = "gnuplot is not installed, so " + svg_path +
+             " was not drawn. Install it with `apt-get install gnuplot-nox` (scripts/setup does this); "
+             "the data files were written.";
+    return false;
+  }
+  const std::string tmp_svg = svg_path + ".tmp.svg";
+  char script_path[] = "/tmp/jointdyn_gnuplot_XXXXXX";
+  const int fd = mkstemp(script_path);
+  if (fd < 0) {
+    *error = "cannot create a temporary gnuplot script";
+    return false;
+  }
+  const std::string script = "set terminal svg size 900,640 dynamic enhanced font 'Helvetica,12'\nset output '" +
+                             tmp_svg + "'\n" + body + "\nunset output\n";
+  FILE* f = fdopen(fd, "w");
+  std::fwrite(script.data(), 1, script.size(), f);
+  std::fclose(f);
+  const std::string cmd = std::string("gnuplot ") + script_path + " 2>/tmp/jointdyn_gnuplot_err.txt";
+  const int rc = std::system(cmd.c_str());
+  std::remove(script_path);
+  if (rc != 0 || std::rename(tmp_svg.c_str(), svg_path.c_str()) != 0) {
+    std::remove(tmp_svg.c_str());
+    *error = "gnuplot failed drawing " + svg_path + " (see /tmp/jointdyn_gnuplot_err.txt)";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace jointdyn::cli
+
+namespace jointdyn::cli {
+void add_analysis_options(CLI::App* sub, AnalysisArgs* a) {
+  sub->add_option("--band", a->band,
+                  "Report only crossings with LO <= w <= HI rad/s, e.g. 1e-2:1e5 (what a Bode plot from 0.01 "
+                  "rad/s shows; gives the paper's '-' for B = 10)");
+  sub->add_option("--peak", a->peak,
+                  "Peak-gain definition: paper (|G| at w_lo = 1e-20 rad/s, the paper's number), kv (velocity "
+                  "constant lim s G), band (max |G| over [w_lo, w_hi])")
+      ->check(CLI::IsMember({"paper", "kv", "band"}));
+  sub->add_option("--peak-w-lo", a->peak_w_lo, "w_lo for --peak paper/band [rad/s]")->check(CLI::PositiveNumber);
+  sub->add_option("--peak-w-hi", a->peak_w_hi, "w_hi for --peak band [rad/s]")->check(CLI::PositiveNumber);
+  sub->add_option("--min-gm", a->min_gm_dB, "Engineering verdict: required gain margin [dB] (default 6)");
+  sub->add_option("--min-pm", a->min_pm_deg, "Engineering verdict: required phase margin [deg] (default 45)");
+}
+
+void apply_analysis_args(const AnalysisArgs& a, io::ModelConfig* cfg) {
+  auto& an = cfg->analysis;
+  if (!a.band.empty()) {
+    parse_band(a.band, "--band", &an.margins);
+    cfg->sources.set("analysis.band_rad_s", "[" + a.band + "]", "cli (--band)");
+  }
+  if (!a.peak.empty()) {
+    analysis::parse_peak_definition(a.peak, &an.peak.definition);
+    cfg->sources.set("analysis.peak_definition", a.peak, "cli (--peak)");
+  }
+  if (a.peak_w_lo > 0) {
+    an.peak.w_lo_rad_s = a.peak_w_lo;
+    cfg->sources.set("analysis.peak_w_lo_rad_s", io::format_double(a.peak_w_lo), "cli (--peak-w-lo)");
+  }
+  if (a.peak_w_hi > 0) {
+    an.peak.w_hi_rad_s = a.peak_w_hi;
+    cfg->sources.set("analysis.peak_w_hi_rad_s", io::format_double(a.peak_w_hi), "cli (--peak-w-hi)");
+  }
+  if (a.min_gm_dB > -1e299) {
+    an.min_gm_dB = a.min_gm_dB;
+    cfg->sources.set("analysis.min_gm_dB", io::format_double(a.min_gm_dB), "cli (--min-gm)");
+  }
+  if (a.min_pm_deg > -1e299) {
+    an.min_pm_deg = a.min_pm_deg;
+    cfg->sources.set("analysis.min_pm_deg", io::format_double(a.min_pm_deg), "cli (--min-pm)");
+  }
+  std::string err;
+  if (!an.peak.IsValid(&err)) throw InputError("--peak-w-lo/--peak-w-hi", err);
+}
+}  // namespace jointdyn::cli

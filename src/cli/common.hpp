@@ -1,0 +1,80 @@
+// jointdyn/cli/common.hpp: options every subcommand shares and the helpers that print/write.
+#pragma once
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "io/model_config.hpp"
+#include "io/output.hpp"
+
+namespace jointdyn::cli {
+
+enum class Format { Table, Json, Csv };
+
+struct CommonArgs {
+  std::string config;          //!< CONFIG (positional) or --config
+  Format format = Format::Table;
+  std::string out;             //!< --out FILE: also write the report there (atomically)
+  bool print_config = false;   //!< --print-config: show effective settings with origins, exit 0
+  std::vector<std::string> set;  //!< --set KEY=VALUE joint overrides (e.g. B=0.001, n=20)
+};
+
+//! Adds CONFIG/--config, --format, --out, --print-config and --set to a subcommand.
+void add_common_options(CLI::App* sub, CommonArgs* a, const std::string& out_help);
+
+//! Emit a report: to stdout, and to --out when given (written whole or not at all).
+void emit(const CommonArgs& a, const std::string& text);
+
+//! A system to analyse: one or more named joints with their transfer functions.
+struct System {
+  std::string name;
+  model::TransferFunction tf;
+  std::optional<model::JointParams> joint;  //!< when it came from a joint config
+};
+
+struct CoefficientArgs {
+  std::string num, den;  //!< --num, --den (descending powers of s)
+  double delay_s = 0.0;  //!< --delay
+  bool given() const { return !num.empty() || !den.empty(); }
+};
+void add_coefficient_options(CLI::App* sub, CoefficientArgs* c);
+
+//! Load the config (if any), apply --set and CLI analysis overrides; returns the config.
+//! Exactly one of CONFIG or --num/--den must be given (InputError otherwise).
+io::ModelConfig load_with_overrides(const CommonArgs& a);
+
+//! Systems from a config (all joints or the one named) or from --num/--den.
+std::vector<System> systems_from(const CommonArgs& a, const CoefficientArgs& c, const std::string& joint,
+                                 io::ModelConfig* cfg_out);
+
+//! Parse "LO:HI" (rad/s) into the margins band; InputError naming the flag on failure.
+void parse_band(const std::string& text, const std::string& flag, analysis::MarginOptions* m);
+
+//! "0.1 / (4e-06 s^3 + 0.002504 s^2 + 0.0125 s)"
+std::string format_tf(const model::TransferFunction& g);
+//! Coefficients as a JSON array.
+io::Json poly_json(const Poly& p);
+
+//! Run gnuplot on a script that writes `svg_path`; false with a how-to-install message if it
+//! is not installed or fails. The SVG is produced under a temporary name, then renamed.
+bool run_gnuplot(const std::string& script_body, const std::string& svg_path, std::string* error);
+
+}  // namespace jointdyn::cli
+
+namespace jointdyn::cli {
+//! CLI overrides of the config's analysis: section (CLI > YAML > defaults).
+struct AnalysisArgs {
+  std::string band;        //!< --band LO:HI
+  std::string peak;        //!< --peak paper|kv|band
+  double peak_w_lo = -1;   //!< --peak-w-lo
+  double peak_w_hi = -1;   //!< --peak-w-hi
+  double min_gm_dB = -1e300;   //!< --min-gm
+  double min_pm_deg = -1e300;  //!< --min-pm
+};
+void add_analysis_options(CLI::App* sub, AnalysisArgs* a);
+//! Apply the flags that were given to cfg->analysis, recording "cli (--flag)" as origin.
+void apply_analysis_args(const AnalysisArgs& a, io::ModelConfig* cfg);
+}  // namespace jointdyn::cli

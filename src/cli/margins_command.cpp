@@ -1,0 +1,87 @@
+// jointdyn/cli/margins_command.cpp: `jointdyn margins` - exact GM, PM, crossovers, peak gain.
+#include <iostream>
+#include <memory>
+
+#include "cli/command_registry.hpp"
+#include "cli/common.hpp"
+#include "cli/report.hpp"
+#include "io/output.hpp"
+#include "io/text.hpp"
+
+namespace jointdyn::cli {
+namespace {
+
+struct MarginsArgs {
+  CommonArgs common;
+  CoefficientArgs coeffs;
+  AnalysisArgs analysis;
+  std::string joint;
+  bool check = false;
+};
+
+int run_margins(const MarginsArgs& a) {
+  io::ModelConfig cfg;
+  auto systems = systems_from(a.common, a.coeffs, a.joint, &cfg);
+  apply_analysis_args(a.analysis, &cfg);
+  if (a.coeffs.given()) cfg.analysis.delay_s = a.coeffs.delay_s;
+  if (a.common.print_config) {
+    std::cout << cfg.sources.to_text();
+    return 0;
+  }
+  bool all_pass = true;
+  io::Json arr = io::Json::array();
+  std::string text;
+  std::vector<std::vector<std::string>> rows{
+      {"joint", "gm", "gm_db", "wg_rad_s", "pm_deg", "wp_rad_s", "stable", "peak_db", "peak_definition"}};
+  for (const auto& s : systems) {
+    const auto r = analysis::analyze(s.tf, cfg.analysis.margins, cfg.analysis.peak);
+    all_pass = all_pass && analysis::engineering_rule(r, cfg.analysis.min_gm_dB, cfg.analysis.min_pm_deg);
+    arr.push_back(loop_json(s, r, cfg.analysis));
+    text += loop_text(s, r, cfg.analysis);
+    const auto& m = r.margins;
+    rows.push_back({s.name, io::format_double(m.gm), io::format_double(m.gm_dB), io::format_double(m.wg_rad_s),
+                    io::format_double(m.pm_deg), io::format_double(m.wp_rad_s), m.closed_loop_stable ? "true" : "false",
+                    io::format_double(r.peak.value_dB), r.peak.definition});
+  }
+  std::string out;
+  switch (a.common.format) {
+    case Format::Json: {
+      io::Json j = arr.size() == 1 ? arr[0] : io::Json{{"joints", arr}};
+      j["source"] = a.common.config.empty() ? "--num/--den" : a.common.config;
+      out = j.dump(2) + "\n";
+      break;
+    }
+    case Format::Csv: out = io::format_csv(rows); break;
+    case Format::Table:
+      out = "jointdyn margins: " + (a.common.config.empty() ? std::string("--num/--den") : a.common.config) + "\n" + text;
+      break;
+  }
+  emit(a.common, out);
+  return (a.check && !all_pass) ? 1 : 0;
+}
+
+void add_margins_command(CLI::App& app, int* exit_code) {
+  auto args = std::make_shared<MarginsArgs>();
+  CLI::App* sub = app.add_subcommand("margins", "Exact gain/phase margins, crossovers and peak gain of a joint");
+  sub->description(
+      "Exact gain/phase margins, crossover frequencies and peak gain of a joint (or any G(s)).\n"
+      "Crossings come from polynomial roots, never a grid: |N(jw)|^2 = |D(jw)|^2 (gain), Im N conj D = 0 (phase).\n"
+      "GM is reported as a ratio and in dB at the phase crossover wg; PM in [-180, 180) deg at the gain\n"
+      "crossover wp; the GM closest to 0 dB and the PM with the smallest |PM| are reported, all are listed.\n"
+      "No crossing: margin inf, frequency null (JSON) or '-' (table).\n"
+      "Examples:\n"
+      "  jointdyn margins configs/paper_joint1.yaml\n"
+      "  jointdyn margins configs/paper_arm.yaml --joint shoulder --format json\n"
+      "  jointdyn margins --num \"0.1\" --den \"4e-6 0.002504 0.0125 0\" --delay 0.01");
+  add_common_options(sub, &args->common, "Also write the report to this file");
+  add_coefficient_options(sub, &args->coeffs);
+  add_analysis_options(sub, &args->analysis);
+  sub->add_option("--joint", args->joint, "Only this joint of an arm config (base, shoulder, elbow)");
+  sub->add_flag("--check", args->check,
+                "Exit 1 unless every joint passes the engineering verdict (stable, GM >= --min-gm, PM >= --min-pm)");
+  sub->callback([args, exit_code]() { *exit_code = run_margins(*args); });
+}
+
+}  // namespace
+JOINTDYN_REGISTER_COMMAND(10, add_margins_command);
+}  // namespace jointdyn::cli

@@ -1,0 +1,78 @@
+// jointdyn/cli/report.cpp
+#include "cli/report.hpp"
+
+#include "io/output.hpp"
+
+namespace jointdyn::cli {
+using io::format_number;
+using io::json_number;
+
+io::Json loop_json(const System& s, const analysis::LoopReport& r, const io::AnalysisSettings& a) {
+  const auto& m = r.margins;
+  io::Json j;
+  j["name"] = s.name;
+  j["transfer_function"] = {{"num", poly_json(s.tf.num)}, {"den", poly_json(s.tf.den)}, {"delay_s", s.tf.delay_s},
+                            {"output", s.joint ? io::to_string(a.output) : "given"}};
+  j["gm"] = json_number(m.gm);
+  j["gm_db"] = json_number(m.gm_dB);
+  j["wg_rad_s"] = json_number(m.wg_rad_s);
+  j["pm_deg"] = json_number(m.pm_deg);
+  j["wp_rad_s"] = json_number(m.wp_rad_s);
+  j["stable"] = m.closed_loop_stable;
+  j["stability_method"] = m.stability_method;
+  io::Json cr = io::Json::array();
+  for (const auto& c : m.phase_crossings)
+    cr.push_back({{"type", "phase"}, {"w_rad_s", json_number(c.w_rad_s)}, {"gm", json_number(c.gm)},
+                  {"gm_db", json_number(c.gm_dB)}});
+  for (const auto& c : m.gain_crossings)
+    cr.push_back({{"type", "gain"}, {"w_rad_s", json_number(c.w_rad_s)}, {"pm_deg", json_number(c.pm_deg)}});
+  j["crossings"] = cr;
+  j["band_rad_s"] = {json_number(a.margins.band_lo_rad_s), json_number(a.margins.band_hi_rad_s)};
+  j["peak_db"] = json_number(r.peak.value_dB);
+  j["peak_w_rad_s"] = json_number(r.peak.w_rad_s);
+  j["peak_definition"] = r.peak.definition;
+  j["peak_description"] = r.peak.description;
+  j["closed_loop"] = {{"stable", r.closed_loop.stable},
+                      {"dc_gain", json_number(r.closed_loop.dc_gain)},
+                      {"resonant_peak_db", json_number(r.closed_loop.resonant_peak_dB)},
+                      {"resonant_w_rad_s", json_number(r.closed_loop.resonant_w_rad_s)},
+                      {"bandwidth_rad_s", json_number(r.closed_loop.bandwidth_rad_s)},
+                      {"method", r.closed_loop.method}};
+  j["verdict"] = {{"paper_rule", analysis::paper_rule(r)},
+                  {"engineering", analysis::engineering_rule(r, a.min_gm_dB, a.min_pm_deg)},
+                  {"min_gm_db", a.min_gm_dB},
+                  {"min_pm_deg", a.min_pm_deg}};
+  return j;
+}
+
+std::string loop_text(const System& s, const analysis::LoopReport& r, const io::AnalysisSettings& a) {
+  const auto& m = r.margins;
+  std::string t;
+  t += "joint " + s.name + (s.joint ? std::string(", V -> ") + io::to_string(a.output) : std::string()) + "\n";
+  t += "  G(s)          = " + format_tf(s.tf) + "\n";
+  t += "  gain margin   GM = " + format_number(m.gm_dB, 5) + " dB (ratio " + format_number(m.gm, 5) +
+       ") at phase crossover wg = " + format_number(m.wg_rad_s, 5) + " rad/s\n";
+  t += "  phase margin  PM = " + format_number(m.pm_deg, 5) + " deg at gain crossover wp = " +
+       format_number(m.wp_rad_s, 5) + " rad/s\n";
+  if (m.phase_crossings.size() + m.gain_crossings.size() > 2) {
+    t += "  all crossings:";
+    for (const auto& c : m.phase_crossings)
+      t += " phase@" + format_number(c.w_rad_s, 4) + " (GM " + format_number(c.gm_dB, 4) + " dB)";
+    for (const auto& c : m.gain_crossings)
+      t += " gain@" + format_number(c.w_rad_s, 4) + " (PM " + format_number(c.pm_deg, 4) + " deg)";
+    t += "\n";
+  }
+  t += "  closed loop   " + std::string(m.closed_loop_stable ? "stable" : "UNSTABLE") + " [" + m.stability_method +
+       "]; resonant peak " + format_number(r.closed_loop.resonant_peak_dB, 4) + " dB at " +
+       format_number(r.closed_loop.resonant_w_rad_s, 4) + " rad/s, -3 dB bandwidth " +
+       format_number(r.closed_loop.bandwidth_rad_s, 4) + " rad/s\n";
+  t += "  peak gain     " + format_number(r.peak.value_dB, 5) + " dB [" + r.peak.definition + ": " +
+       r.peak.description + "]\n";
+  t += "  verdict       paper rule (peak >> 0, both margins exist, PM deg > GM dB): " +
+       std::string(analysis::paper_rule(r) ? "pass" : "fail") + "; engineering (GM >= " +
+       format_number(a.min_gm_dB, 3) + " dB, PM >= " + format_number(a.min_pm_deg, 3) +
+       " deg, stable): " + (analysis::engineering_rule(r, a.min_gm_dB, a.min_pm_deg) ? "pass" : "fail") + "\n";
+  return t;
+}
+
+}  // namespace jointdyn::cli

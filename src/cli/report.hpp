@@ -1,0 +1,16 @@
+// jointdyn/cli/report.hpp: how a LoopReport is printed (table) and serialised (JSON keys are
+// documented in README.md, "JSON output").
+#pragma once
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "analysis/loop_report.hpp"
+#include "cli/common.hpp"
+#include "io/output.hpp"
+
+namespace jointdyn::cli {
+
+io::Json loop_json(const System& s, const analysis::LoopReport& r, const io::AnalysisSettings& a);
+std::string loop_text(const System& s, const analysis::LoopReport& r, const io::AnalysisSettings& a);
+
+}  // namespace jointdyn::cli

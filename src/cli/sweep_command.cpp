@@ -1,0 +1,147 @@
+// jointdyn/cli/sweep_command.cpp: `jointdyn sweep` - the paper's Tables 3 and 4, exactly.
+#include <cmath>
+#include <iostream>
+#include <memory>
+
+#include "cli/command_registry.hpp"
+#include "cli/common.hpp"
+#include "cli/report.hpp"
+#include "core/error.hpp"
+#include "io/output.hpp"
+#include "io/text.hpp"
+
+namespace jointdyn::cli {
+namespace {
+
+struct SweepArgs {
+  CommonArgs common;
+  AnalysisArgs analysis;
+  std::string joint;
+  std::string param;
+  std::string values;
+};
+
+int run_sweep(const SweepArgs& a) {
+  if (a.common.config.empty()) throw InputError("", "sweep needs a CONFIG (e.g. configs/paper_joint1.yaml)");
+  io::ModelConfig cfg = load_with_overrides(a.common);
+  apply_analysis_args(a.analysis, &cfg);
+  std::string param = cfg.sweep ? cfg.sweep->param : "B";
+  std::vector<double> values = cfg.sweep ? cfg.sweep->values : std::vector<double>{};
+  if (!a.param.empty()) {
+    param = a.param;
+    cfg.sources.set("sweep.param", param, "cli (--param)");
+  }
+  if (!a.values.empty()) {
+    values = io::parse_coefficients(a.values, "--values");
+    cfg.sources.set("sweep.values", "[" + a.values + "]", "cli (--values)");
+  }
+  if (values.empty())
+    throw InputError(a.common.config, "nothing to sweep: give --values (e.g. --values 10,0.1,0.01) or a "
+                                      "'sweep:' section with 'values:'");
+  {
+    model::JointParams probe;
+    if (!io::set_joint_param(&probe, param, 1.0)) {
+      const std::string hint = io::closest_match(param, io::joint_param_names());
+      throw InputError("--param " + param, "not a joint parameter" +
+                                               (hint.empty() ? std::string() : " (did you mean '" + hint + "'?)") +
+                                               "; use one of B, J, R, L, Kt, Ke, n, Jm, Bm, Jl, Bl");
+    }
+  }
+  if (a.common.print_config) {
+    std::cout << cfg.sources.to_text();
+    return 0;
+  }
+  std::vector<size_t> idx;
+  if (!a.joint.empty()) idx.push_back(cfg.joint_index(a.joint));
+  else
+    for (size_t j = 0; j < cfg.joints.size(); ++j) idx.push_back(j);
+
+  io::Json jout = {{"source", a.common.config}, {"param", param}, {"peak_definition",
+                          analysis::to_string(cfg.analysis.peak.definition)}};
+  io::Json joints = io::Json::array();
+  std::string text, csv;
+  std::vector<std::vector<std::string>> csv_rows{{"joint", param, "gm", "gm_db", "pm_deg", "peak_db", "wg_rad_s",
+                                                  "wp_rad_s", "stable", "paper_rule", "engineering"}};
+  for (size_t j : idx) {
+    std::vector<std::vector<std::string>> rows{{param, "GM dB", "PM deg", "peak dB", "wg rad/s", "wp rad/s",
+                                                "stable", "paper rule", "engineering"}};
+    io::Json jrows = io::Json::array();
+    std::string peak_desc;
+    for (double v : values) {
+      model::JointParams p = cfg.joints[j];
+      io::set_joint_param(&p, param, v);
+      const auto issues = model::validate(p);
+      if (!issues.empty())
+        throw InputError("--values", param + " = " + io::format_double(v) + " makes '" + issues.front().field +
+                                         "' = " + io::format_double(issues.front().value) + ", which should be " +
+                                         issues.front().expected);
+      System s{p.name, io::plant(p, cfg.analysis), p};
+      const auto r = analysis::analyze(s.tf, cfg.analysis.margins, cfg.analysis.peak);
+      peak_desc = r.peak.description;
+      const bool paper = analysis::paper_rule(r);
+      const bool eng = analysis::engineering_rule(r, cfg.analysis.min_gm_dB, cfg.analysis.min_pm_deg);
+      const auto& m = r.margins;
+      auto margin = [](double x) { return std::isinf(x) ? std::string("-") : io::format_number(x, 4); };
+      rows.push_back({io::format_number(v, 4), margin(m.gm_dB), margin(m.pm_deg),
+                      io::format_number(r.peak.value_dB, 4), io::format_number(m.wg_rad_s, 4),
+                      io::format_number(m.wp_rad_s, 4), m.closed_loop_stable ? "yes" : "NO", paper ? "pass" : "fail",
+                      eng ? "pass" : "fail"});
+      csv_rows.push_back({p.name, io::format_double(v), io::format_double(m.gm), io::format_double(m.gm_dB),
+                          io::format_double(m.pm_deg), io::format_double(r.peak.value_dB),
+                          io::format_double(m.wg_rad_s), io::format_double(m.wp_rad_s),
+                          m.closed_loop_stable ? "true" : "false", paper ? "true" : "false", eng ? "true" : "false"});
+      io::Json row = loop_json(s, r, cfg.analysis);
+      row[param] = v;
+      row["paper_rule"] = paper;
+      row["engineering"] = eng;
+      jrows.push_back(row);
+    }
+    text += "joint " + cfg.joints[j].name + ": sweep of " + param + " (" + a.common.config + ")\n" +
+            io::format_table(rows) + "peak gain: " + peak_desc + "\n" +
+            "paper rule: peak gain >> 0 (> 20 dB), GM and PM both exist, PM [deg] > GM [dB]  (the paper's rule; "
+            "it compares degrees with decibels)\n"
+            "'-': no crossing (infinite margin)\n"
+            "engineering: closed loop stable, GM >= " + io::format_number(cfg.analysis.min_gm_dB, 3) +
+            " dB, PM >= " + io::format_number(cfg.analysis.min_pm_deg, 3) + " deg\n";
+    if (cfg.analysis.margins.band_lo_rad_s > 0 || std::isfinite(cfg.analysis.margins.band_hi_rad_s))
+      text += "band: crossings outside [" + io::format_number(cfg.analysis.margins.band_lo_rad_s, 3) + ", " +
+              io::format_number(cfg.analysis.margins.band_hi_rad_s, 3) + "] rad/s are not reported ('-')\n";
+    text += "\n";
+    joints.push_back({{"name", cfg.joints[j].name}, {"rows", jrows}});
+  }
+  std::string out;
+  switch (a.common.format) {
+    case Format::Json:
+      if (joints.size() == 1) jout["rows"] = joints[0]["rows"];
+      jout["joints"] = joints;
+      out = jout.dump(2) + "\n";
+      break;
+    case Format::Csv: out = io::format_csv(csv_rows); break;
+    case Format::Table: out = text; break;
+  }
+  emit(a.common, out);
+  return 0;
+}
+
+void add_sweep_command(CLI::App& app, int* exit_code) {
+  auto args = std::make_shared<SweepArgs>();
+  CLI::App* sub = app.add_subcommand("sweep", "Sweep one joint parameter; prints the paper's Tables 3 and 4");
+  sub->description(
+      "Sweep one joint parameter and tabulate GM, PM, peak gain, crossovers and two verdicts:\n"
+      "the paper's rule (peak gain >> 0, both margins exist, PM deg > GM dB) and an engineering one\n"
+      "(stable, GM >= 6 dB, PM >= 45 deg by default).\n"
+      "Examples:\n"
+      "  jointdyn sweep configs/paper_joint1.yaml                      # Table 3 (values from the config)\n"
+      "  jointdyn sweep configs/paper_joint2.yaml --param B --values 10,0.1,0.01,0.001,1e-5   # Table 4\n"
+      "  jointdyn sweep configs/paper_joint1.yaml --band 1e-2:1e5      # as read off the paper's plots");
+  add_common_options(sub, &args->common, "Also write the table to this file");
+  add_analysis_options(sub, &args->analysis);
+  sub->add_option("--param", args->param, "Parameter to sweep: B (default), J, R, L, Kt, Ke, n, Jm, Bm, Jl, Bl");
+  sub->add_option("--values", args->values, "Comma-separated values, e.g. 10,0.1,0.01,0.001,1e-5");
+  sub->add_option("--joint", args->joint, "Only this joint of an arm config");
+  sub->callback([args, exit_code]() { *exit_code = run_sweep(*args); });
+}
+
+}  // namespace
+JOINTDYN_REGISTER_COMMAND(30, add_sweep_command);
+}  // namespace jointdyn::cli

@@ -1,0 +1,276 @@
+// jointdyn/io/model_config.cpp: YAML -> ModelConfig, keys documented in configs/README.md.
+#include "io/model_config.hpp"
+
+#include <cmath>
+
+#include "core/error.hpp"
+#include "io/text.hpp"
+#include "io/yaml_reader.hpp"
+
+namespace jointdyn::io {
+namespace {
+
+const std::vector<std::string> kJointKeys = {
+    "name", "inertia_kg_m2", "damping_Nms_per_rad", "motor_inertia_kg_m2", "motor_damping_Nms_per_rad",
+    "link_inertia_kg_m2", "link_damping_Nms_per_rad", "resistance_ohm", "inductance_H",
+    "torque_constant_Nm_per_A", "back_emf_V_s_per_rad", "gear_ratio", "back_emf_convention"};
+
+// Reads the joint keys of one map. In an arm, link inertia comes from the geometry unless given.
+model::JointParams read_joint(MapReader& r, const std::string& default_name, bool in_arm, bool* link_inertia_given,
+                              std::map<std::string, std::string>* where) {
+  model::JointParams p;
+  p.name = r.string_or("name", default_name);
+  const bool total_J = r.has("inertia_kg_m2");
+  const bool comp_J = r.has("motor_inertia_kg_m2") || r.has("link_inertia_kg_m2");
+  if (total_J && comp_J)
+    throw InputError(r.where("inertia_kg_m2"),
+                     "give either '" + r.prefix() + ".inertia_kg_m2' (link-side total J) or motor_inertia_kg_m2 / "
+                     "link_inertia_kg_m2 (components, reflected as J = n Jm + Jl/n), not both");
+  if (!total_J && !comp_J && !in_arm)
+    throw InputError(r.where(), "missing key '" + r.prefix() +
+                                    ".inertia_kg_m2' (link-side inertia J, kg m^2), or give motor_inertia_kg_m2 "
+                                    "and link_inertia_kg_m2");
+  if (in_arm && total_J)
+    throw InputError(r.where("inertia_kg_m2"), "in an arm, give motor_inertia_kg_m2; the link inertia comes "
+                                               "from the arm geometry (or link_inertia_kg_m2)");
+  if (in_arm && !r.has("motor_inertia_kg_m2"))
+    throw InputError(r.where(), "missing key '" + r.prefix() + ".motor_inertia_kg_m2' (rotor inertia Jm, kg m^2)");
+  const bool total_B = r.has("damping_Nms_per_rad");
+  const bool comp_B = r.has("motor_damping_Nms_per_rad") || r.has("link_damping_Nms_per_rad");
+  if (total_B && comp_B)
+    throw InputError(r.where("damping_Nms_per_rad"),
+                     "give either '" + r.prefix() + ".damping_Nms_per_rad' (link-side total B) or "
+                     "motor_damping_Nms_per_rad / link_damping_Nms_per_rad, not both");
+  if (total_J) p.total_inertia_kg_m2 = r.number("inertia_kg_m2", "link-side inertia J, kg m^2");
+  p.motor_inertia_kg_m2 = r.number_or("motor_inertia_kg_m2", 0.0);
+  p.link_inertia_kg_m2 = r.number_or("link_inertia_kg_m2", 0.0);
+  if (link_inertia_given) *link_inertia_given = r.has("link_inertia_kg_m2");
+  if (total_B) p.total_damping_Nms_per_rad = r.number("damping_Nms_per_rad", "link-side damping B, N m s/rad");
+  p.motor_damping_Nms_per_rad = r.number_or("motor_damping_Nms_per_rad", 0.0);
+  p.link_damping_Nms_per_rad = r.number_or("link_damping_Nms_per_rad", 0.0);
+  p.resistance_ohm = r.number("resistance_ohm", "armature resistance R, ohm");
+  p.inductance_H = r.number("inductance_H", "armature inductance L, H");
+  p.torque_constant_Nm_per_A = r.number("torque_constant_Nm_per_A", "torque constant Kt, N m/A");
+  p.back_emf_V_s_per_rad = r.number("back_emf_V_s_per_rad", "back-EMF constant Ke, V s/rad");
+  p.gear_ratio = r.number_or("gear_ratio", 1.0);
+  const std::string conv = r.choice_or("back_emf_convention", "physical", {"physical", "paper_eq21"});
+  p.back_emf_convention =
+      conv == "physical" ? model::BackEmfConvention::Physical : model::BackEmfConvention::PaperEq21;
+  for (const auto& k : kJointKeys) (*where)[r.prefix() + "." + k] = r.where(k);
+  return p;
+}
+
+model::ArmLink read_link(MapReader& r, const std::string& name) {
+  model::ArmLink l;
+  l.name = name;
+  l.mass_kg = r.number("mass_kg", "link mass, kg");
+  l.length_m = r.number("length_m", "link length joint to joint, m");
+  l.com_m = r.number_or("com_m", 0.5 * l.length_m);
+  l.inertia_com_kg_m2 = r.number_or("inertia_com_kg_m2", l.mass_kg * l.length_m * l.length_m / 12.0);
+  r.finish();
+  auto check = [&](const char* key, double v, bool allow_zero) {
+    if (!std::isfinite(v) || v < 0.0 || (!allow_zero && v == 0.0))
+      throw InputError(r.where(key), "'" + r.prefix() + "." + key + "' = " + format_double(v) + " should be " +
+                                         (allow_zero ? ">= 0" : "> 0"));
+  };
+  check("mass_kg", l.mass_kg, true);
+  check("length_m", l.length_m, false);
+  check("com_m", l.com_m, true);
+  check("inertia_com_kg_m2", l.inertia_com_kg_m2, true);
+  return l;
+}
+
+AnalysisSettings read_analysis(const YAML::Node& root, const std::string& file, ConfigSources* src) {
+  AnalysisSettings a;
+  const YAML::Node given = root["analysis"];
+  const YAML::Node n = (!given.IsDefined() || given.IsNull()) ? YAML::Node(YAML::NodeType::Map) : given;
+  MapReader r(n, file, "analysis", src);
+  const std::string def = r.choice_or("peak_definition", "paper", {"paper", "kv", "band"});
+  analysis::parse_peak_definition(def, &a.peak.definition);
+  a.peak.w_lo_rad_s = r.number_or("peak_w_lo_rad_s", a.peak.w_lo_rad_s);
+  a.peak.w_hi_rad_s = r.number_or("peak_w_hi_rad_s", a.peak.w_hi_rad_s);
+  std::string err;
+  if (!a.peak.IsValid(&err)) throw InputError(r.where("peak_w_lo_rad_s"), err);
+  if (r.has("band_rad_s")) {
+    const auto b = r.numbers("band_rad_s", 2);
+    if (b.size() != 2 || !(b[0] >= 0.0) || !(b[1] > b[0]))
+      throw InputError(r.where("band_rad_s"), "'analysis.band_rad_s' should be [lo, hi] with 0 <= lo < hi");
+    a.margins.band_lo_rad_s = b[0];
+    a.margins.band_hi_rad_s = b[1];
+  } else {
+    r.accept("band_rad_s");
+    src->set("analysis.band_rad_s", "[0, inf]", "default");
+  }
+  a.min_gm_dB = r.number_or("min_gm_dB", a.min_gm_dB);
+  a.min_pm_deg = r.number_or("min_pm_deg", a.min_pm_deg);
+  a.delay_s = r.number_or("delay_s", 0.0);
+  if (!(a.delay_s >= 0.0) || !std::isfinite(a.delay_s))
+    throw InputError(r.where("delay_s"), "'analysis.delay_s' = " + format_double(a.delay_s) + " should be >= 0");
+  const std::string out = r.choice_or("output", "position", {"position", "velocity", "current", "actuator"});
+  a.output = out == "position"   ? PlantOutput::Position
+             : out == "velocity" ? PlantOutput::Velocity
+             : out == "current"  ? PlantOutput::Current
+                                 : PlantOutput::Actuator;
+  r.finish();
+  return a;
+}
+
+}  // namespace
+
+const char* to_string(PlantOutput o) {
+  switch (o) {
+    case PlantOutput::Position: return "position";
+    case PlantOutput::Velocity: return "velocity";
+    case PlantOutput::Current: return "current";
+    case PlantOutput::Actuator: return "actuator";
+  }
+  return "?";
+}
+
+const std::vector<std::string>& known_sections() {
+  // Sections read by other parts of jointdyn are accepted here and parsed where they are used.
+  static const std::vector<std::string> k = {"joint", "arm",  "analysis", "sweep", "fit",
+                                             "data",  "identify", "design", "experiment", "bench", "meta"};
+  return k;
+}
+
+size_t ModelConfig::joint_index(const std::string& name) const {
+  std::string names;
+  for (size_t i = 0; i < joints.size(); ++i) {
+    if (joints[i].name == name) return i;
+    names += (names.empty() ? "" : ", ") + joints[i].name;
+  }
+  throw InputError(path, "no joint named '" + name + "'; joints here: " + names);
+}
+
+std::string ModelConfig::where_field(size_t joint, const std::string& field) const {
+  const std::string prefix = arm ? "arm.joints." + std::string(joint == 0 ? "base" : joint == 1 ? "shoulder" : "elbow")
+                                 : std::string("joint");
+  auto it = where.find(prefix + "." + field);
+  return it == where.end() ? path : it->second;
+}
+
+void validate_joint(const ModelConfig& cfg, size_t j) {
+  const auto issues = model::validate(cfg.joints[j]);
+  if (issues.empty()) return;
+  const auto& f = issues.front();
+  throw InputError(cfg.where_field(j, f.field),
+                   "'" + f.field + "' = " + format_double(f.value) + " should be " + f.expected +
+                       (cfg.joints.size() > 1 ? " (joint '" + cfg.joints[j].name + "')" : ""));
+}
+
+ModelConfig load_model_config(const std::string& path) {
+  ModelConfig cfg;
+  cfg.path = path;
+  const YAML::Node root = load_yaml_file(path);
+  MapReader top(root, path, "", &cfg.sources);
+  for (const auto& s : known_sections()) top.accept(s);
+  top.finish();
+  const bool has_joint = top.has("joint"), has_arm = top.has("arm");
+  if (!has_joint && !has_arm)
+    throw InputError(top.where(), "config has neither a 'joint:' nor an 'arm:' section (see configs/README.md)");
+  if (has_joint && has_arm) throw InputError(top.where("arm"), "give either 'joint:' or 'arm:', not both");
+
+  if (has_joint) {
+    MapReader r(top.map("joint"), path, "joint", &cfg.sources);
+    cfg.joints.push_back(read_joint(r, "joint", false, nullptr, &cfg.where));
+    r.finish();
+  } else {
+    MapReader ar(top.map("arm"), path, "arm", &cfg.sources);
+    model::Arm arm;
+    const std::string pose = ar.choice_or("pose", "nominal", {"nominal", "worst_case"});
+    arm.pose = pose == "nominal" ? model::ArmPose::Nominal : model::ArmPose::WorstCase;
+    arm.payload_kg = ar.number_or("payload_kg", 0.0);
+    if (!(arm.payload_kg >= 0.0) || !std::isfinite(arm.payload_kg))
+      throw InputError(ar.where("payload_kg"), "'arm.payload_kg' should be >= 0");
+    MapReader lr(ar.map("links"), path, "arm.links", &cfg.sources);
+    {
+      MapReader u(lr.map("upper"), path, "arm.links.upper", &cfg.sources);
+      arm.upper = read_link(u, "upper");
+      MapReader f(lr.map("fore"), path, "arm.links.fore", &cfg.sources);
+      arm.fore = read_link(f, "fore");
+    }
+    lr.finish();
+    MapReader jr(ar.map("joints"), path, "arm.joints", &cfg.sources);
+    const char* names[3] = {"base", "shoulder", "elbow"};
+    for (int k = 0; k < 3; ++k) {
+      if (!jr.has(names[k]))
+        throw InputError(jr.where(), std::string("missing key 'arm.joints.") + names[k] +
+                                         "' (an arm has joints base, shoulder and elbow)");
+      MapReader r(jr.map(names[k]), path, std::string("arm.joints.") + names[k], &cfg.sources);
+      model::ArmJoint& aj = arm.joints[static_cast<size_t>(k)];
+      aj.motor = read_joint(r, names[k], true, &aj.link_inertia_given, &cfg.where);
+      aj.nominal_rad = r.number_or("nominal_rad", 0.0);
+      if (r.has("range_rad")) {
+        const auto rg = r.numbers("range_rad", 2);
+        if (rg.size() != 2 || !(rg[0] <= rg[1]) || !(aj.nominal_rad >= rg[0] && aj.nominal_rad <= rg[1]))
+          throw InputError(r.where("range_rad"), "'" + r.prefix() +
+                                                     ".range_rad' should be [lo, hi] with lo <= nominal_rad <= hi");
+        aj.min_rad = rg[0];
+        aj.max_rad = rg[1];
+      } else {
+        r.accept("range_rad");
+      }
+      r.finish();
+    }
+    jr.finish();
+    ar.finish();
+    const auto joints = model::arm_joints(arm);
+    cfg.joints.assign(joints.begin(), joints.end());
+    cfg.arm = arm;
+  }
+
+  cfg.analysis = read_analysis(root, path, &cfg.sources);
+  if (top.has("sweep")) {
+    MapReader s(top.map("sweep"), path, "sweep", &cfg.sources);
+    SweepSettings sw;
+    sw.where = s.where();
+    sw.param = s.string_or("param", "B");
+    sw.values = s.numbers("values", 1);
+    s.finish();
+    model::JointParams probe;
+    if (!set_joint_param(&probe, sw.param, 1.0)) {
+      const std::string hint = closest_match(sw.param, joint_param_names());
+      throw InputError(s.where("param"), "'sweep.param' = \"" + sw.param + "\" is not a joint parameter" +
+                                             (hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
+    }
+    cfg.sweep = sw;
+  }
+  for (size_t j = 0; j < cfg.joints.size(); ++j) validate_joint(cfg, j);
+  return cfg;
+}
+
+model::TransferFunction plant(const model::JointParams& p, const AnalysisSettings& a) {
+  model::TransferFunction g;
+  switch (a.output) {
+    case PlantOutput::Position: g = model::voltage_to_position(model::lump(p)); break;
+    case PlantOutput::Velocity: g = model::voltage_to_velocity(model::lump(p)); break;
+    case PlantOutput::Current: g = model::voltage_to_current(model::lump(p)); break;
+    case PlantOutput::Actuator: g = model::actuator_only(p); break;
+  }
+  g.delay_s = a.delay_s;
+  return g;
+}
+
+const std::vector<std::string>& joint_param_names() {
+  static const std::vector<std::string> k = {"B", "J", "R", "L", "Kt", "Ke", "n", "Jm", "Bm", "Jl", "Bl"};
+  return k;
+}
+
+bool set_joint_param(model::JointParams* p, const std::string& name, double v) {
+  if (name == "B" || name == "damping_Nms_per_rad") p->total_damping_Nms_per_rad = v;
+  else if (name == "J" || name == "inertia_kg_m2") p->total_inertia_kg_m2 = v;
+  else if (name == "R" || name == "resistance_ohm") p->resistance_ohm = v;
+  else if (name == "L" || name == "inductance_H") p->inductance_H = v;
+  else if (name == "Kt" || name == "torque_constant_Nm_per_A") p->torque_constant_Nm_per_A = v;
+  else if (name == "Ke" || name == "back_emf_V_s_per_rad") p->back_emf_V_s_per_rad = v;
+  else if (name == "n" || name == "gear_ratio") p->gear_ratio = v;
+  else if (name == "Jm" || name == "motor_inertia_kg_m2") p->motor_inertia_kg_m2 = v;
+  else if (name == "Bm" || name == "motor_damping_Nms_per_rad") p->motor_damping_Nms_per_rad = v;
+  else if (name == "Jl" || name == "link_inertia_kg_m2") p->link_inertia_kg_m2 = v;
+  else if (name == "Bl" || name == "link_damping_Nms_per_rad") p->link_damping_Nms_per_rad = v;
+  else return false;
+  return true;
+}
+
+}  // namespace jointdyn::io

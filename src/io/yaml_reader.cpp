@@ -1,0 +1,158 @@
+// jointdyn/io/yaml_reader.cpp
+#include "io/yaml_reader.hpp"
+
+#include <fstream>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "io/text.hpp"
+
+namespace jointdyn::io {
+
+std::string where_of(const std::string& file, const YAML::Node& node) {
+  const YAML::Mark m = node.Mark();
+  if (m.line < 0) return file;
+  return location(file, m.line + 1, m.column + 1);
+}
+
+MapReader::MapReader(const YAML::Node& map, std::string file, std::string prefix, ConfigSources* sources)
+    : map_(map), file_(std::move(file)), prefix_(std::move(prefix)), sources_(sources) {
+  if (!map_.IsMap())
+    throw InputError(where_of(file_, map_), "'" + (prefix_.empty() ? std::string("document") : prefix_) +
+                                                "' should be a map of key: value lines");
+  for (const auto& kv : map_) known_.push_back(kv.first.Scalar());
+}
+
+bool MapReader::has(const std::string& key) const { return cmap()[key].IsDefined() && !cmap()[key].IsNull(); }
+
+std::string MapReader::where(const std::string& key) const {
+  if (cmap()[key].IsDefined()) return where_of(file_, cmap()[key]);
+  return where_of(file_, map_);
+}
+
+void MapReader::note(const std::string& key) const { used_.insert(key); }
+
+void MapReader::accept(const std::string& key) { note(key); }
+
+YAML::Node MapReader::node(const std::string& key) const {
+  note(key);
+  return cmap()[key];
+}
+
+YAML::Node MapReader::map(const std::string& key) const {
+  note(key);
+  const YAML::Node n = cmap()[key];
+  if (!n.IsMap()) throw InputError(where(key), "'" + path(key) + "' should be a map of key: value lines");
+  return n;
+}
+
+static double scalar_number(const YAML::Node& n, const std::string& file, const std::string& path) {
+  if (!n.IsScalar())
+    throw InputError(where_of(file, n), "'" + path + "' should be a number, not a " +
+                                            (n.IsMap() ? "map" : n.IsSequence() ? "list" : "null"));
+  double v;
+  if (!parse_double(n.Scalar(), &v))
+    throw InputError(where_of(file, n), "'" + path + "': cannot parse \"" + n.Scalar() + "\" as a number");
+  return v;
+}
+
+double MapReader::number(const std::string& key, const std::string& what) {
+  note(key);
+  if (!has(key)) throw InputError(where(), "missing key '" + path(key) + "' (" + what + ")");
+  const double v = scalar_number(cmap()[key], file_, path(key));
+  if (sources_) sources_->set(path(key), cmap()[key].Scalar(), where(key));
+  return v;
+}
+
+double MapReader::number_or(const std::string& key, double fallback) {
+  note(key);
+  if (!has(key)) {
+    if (sources_) sources_->set(path(key), format_double(fallback), "default");
+    return fallback;
+  }
+  const double v = scalar_number(cmap()[key], file_, path(key));
+  if (sources_) sources_->set(path(key), cmap()[key].Scalar(), where(key));
+  return v;
+}
+
+std::string MapReader::string_or(const std::string& key, const std::string& fallback) {
+  note(key);
+  if (!has(key)) {
+    if (sources_) sources_->set(path(key), fallback, "default");
+    return fallback;
+  }
+  const YAML::Node n = cmap()[key];
+  if (!n.IsScalar()) throw InputError(where(key), "'" + path(key) + "' should be a single word or string");
+  if (sources_) sources_->set(path(key), n.Scalar(), where(key));
+  return n.Scalar();
+}
+
+std::string MapReader::choice_or(const std::string& key, const std::string& fallback,
+                                 const std::vector<std::string>& allowed) {
+  const std::string v = string_or(key, fallback);
+  for (const auto& a : allowed)
+    if (a == v) return v;
+  std::string list;
+  for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+  std::string hint = closest_match(v, allowed);
+  throw InputError(where(key), "'" + path(key) + "' = \"" + v + "\" should be one of: " + list +
+                                   (hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
+}
+
+std::vector<double> MapReader::numbers(const std::string& key, size_t min_count) {
+  note(key);
+  const YAML::Node n = cmap()[key];
+  if (!n.IsDefined() || n.IsNull()) throw InputError(where(), "missing key '" + path(key) + "' (a list of numbers)");
+  std::vector<double> out;
+  if (n.IsScalar()) {
+    out = parse_coefficients(n.Scalar(), where(key));
+  } else if (n.IsSequence()) {
+    for (size_t i = 0; i < n.size(); ++i)
+      out.push_back(scalar_number(n[i], file_, path(key) + "[" + std::to_string(i) + "]"));
+  } else {
+    throw InputError(where(key), "'" + path(key) + "' should be a list of numbers, like [1, 2]");
+  }
+  if (out.size() < min_count)
+    throw InputError(where(key), "'" + path(key) + "' has " + std::to_string(out.size()) +
+                                     " numbers; expected at least " + std::to_string(min_count));
+  std::string text;
+  for (double v : out) text += (text.empty() ? "" : ", ") + format_double(v);
+  if (sources_) sources_->set(path(key), "[" + text + "]", where(key));
+  return out;
+}
+
+void MapReader::finish() const {
+  std::vector<std::string> used(used_.begin(), used_.end());
+  for (const auto& kv : map_) {
+    const std::string k = kv.first.Scalar();
+    if (used_.count(k)) continue;
+    const std::string hint = closest_match(k, used);
+    std::string list;
+    for (const auto& u : used) list += (list.empty() ? "" : ", ") + u;
+    throw InputError(where_of(file_, kv.first),
+                     "unknown key '" + path(k) + "'" +
+                         (hint.empty() ? "" : " (did you mean '" + hint + "'?)") + "; known keys here: " + list);
+  }
+}
+
+YAML::Node load_yaml_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "cannot open config file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  if (text.find('\0') != std::string::npos) throw InputError(path, "not a text file (contains NUL bytes)");
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    const int line = e.mark.line >= 0 ? e.mark.line + 1 : 0;
+    const int col = e.mark.column >= 0 ? e.mark.column + 1 : 0;
+    throw InputError(location(path, line, col), "YAML syntax error: " + e.msg);
+  }
+  if (!root.IsDefined() || root.IsNull()) throw InputError(location(path, 1), "config file is empty");
+  if (!root.IsMap()) throw InputError(where_of(path, root), "config should be a YAML map of sections (joint:, arm:, ...)");
+  return root;
+}
+
+}  // namespace jointdyn::io

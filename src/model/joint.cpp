@@ -1,0 +1,51 @@
+// jointdyn/model/joint.cpp: eq. 19 reflection and parameter checks.
+#include "model/joint.hpp"
+
+#include <cmath>
+
+namespace jointdyn::model {
+
+Lumped<double> lump(const JointParams& p) {
+  const double n = p.gear_ratio;
+  Lumped<double> m{};
+  m.J = std::isnan(p.total_inertia_kg_m2) ? n * p.motor_inertia_kg_m2 + p.link_inertia_kg_m2 / n
+                                          : p.total_inertia_kg_m2;
+  m.B = std::isnan(p.total_damping_Nms_per_rad)
+            ? n * p.motor_damping_Nms_per_rad + p.link_damping_Nms_per_rad / n
+            : p.total_damping_Nms_per_rad;
+  m.R = p.resistance_ohm;
+  m.L = p.inductance_H;
+  m.Kt = p.torque_constant_Nm_per_A;
+  m.Kb = (p.back_emf_convention == BackEmfConvention::Physical ? n : 1.0) * p.back_emf_V_s_per_rad;
+  return m;
+}
+
+std::vector<FieldIssue> validate(const JointParams& p) {
+  std::vector<FieldIssue> out;
+  auto positive = [&](const char* f, double v) {
+    if (!(std::isfinite(v) && v > 0.0)) out.push_back({f, v, "a finite value > 0"});
+  };
+  auto nonneg = [&](const char* f, double v) {
+    if (!(std::isfinite(v) && v >= 0.0)) out.push_back({f, v, "a finite value >= 0"});
+  };
+  positive("resistance_ohm", p.resistance_ohm);
+  positive("inductance_H", p.inductance_H);
+  positive("torque_constant_Nm_per_A", p.torque_constant_Nm_per_A);
+  positive("back_emf_V_s_per_rad", p.back_emf_V_s_per_rad);
+  positive("gear_ratio", p.gear_ratio);
+  nonneg("motor_inertia_kg_m2", p.motor_inertia_kg_m2);
+  nonneg("motor_damping_Nms_per_rad", p.motor_damping_Nms_per_rad);
+  nonneg("link_inertia_kg_m2", p.link_inertia_kg_m2);
+  nonneg("link_damping_Nms_per_rad", p.link_damping_Nms_per_rad);
+  if (!std::isnan(p.total_inertia_kg_m2)) positive("inertia_kg_m2", p.total_inertia_kg_m2);
+  if (!std::isnan(p.total_damping_Nms_per_rad)) nonneg("damping_Nms_per_rad", p.total_damping_Nms_per_rad);
+  if (out.empty()) {
+    const Lumped<double> m = lump(p);
+    if (!(m.J > 0.0))
+      out.push_back({"motor_inertia_kg_m2", p.motor_inertia_kg_m2,
+                     "motor or link inertia > 0 (the reflected inertia n Jm + Jl/n is 0)"});
+  }
+  return out;
+}
+
+}  // namespace jointdyn::model

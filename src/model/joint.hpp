@@ -1,0 +1,59 @@
+// jointdyn/model/joint.hpp: one robot joint = armature circuit + DC motor + gear + link.
+// Paper eqs. 19-22: J = n Jm + Jl/n, B = n Bm + Bl/n (link side, in motor-torque units),
+// back-EMF term n Ke (eq. 20; eq. 21 drops the n, offered as BackEmfConvention::PaperEq21).
+#pragma once
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace jointdyn::model {
+
+enum class BackEmfConvention {
+  Physical,   //!< V = R i + L di/dt + n Ke q'  (eq. 20; the default)
+  PaperEq21,  //!< V = R i + L di/dt + Ke q'    (eq. 21 as printed; equal to Physical at n = 1)
+};
+
+//! A joint as the user describes it. Either give the components (motor and link inertia and
+//! damping plus the gear ratio) or the link-side totals J and B directly, as the paper's
+//! Table 2 does. A total, when given (not NaN), replaces the reflected components.
+struct JointParams {
+  std::string name = "joint";
+  double motor_inertia_kg_m2 = 0.0;        //!< Jm [kg m^2], rotor (+ gear) inertia
+  double motor_damping_Nms_per_rad = 0.0;  //!< Bm [N m s/rad], motor viscous friction
+  double link_inertia_kg_m2 = 0.0;         //!< Jl [kg m^2], link inertia about the joint axis
+  double link_damping_Nms_per_rad = 0.0;   //!< Bl [N m s/rad], link-side viscous friction
+  double total_inertia_kg_m2 = std::numeric_limits<double>::quiet_NaN();      //!< J [kg m^2]; NaN = n Jm + Jl/n
+  double total_damping_Nms_per_rad = std::numeric_limits<double>::quiet_NaN();  //!< B [N m s/rad]; NaN = n Bm + Bl/n
+  double resistance_ohm = 1.0;             //!< R [ohm], armature resistance
+  double inductance_H = 1e-3;              //!< L [H], armature inductance
+  double torque_constant_Nm_per_A = 0.1;   //!< Kt [N m/A]
+  double back_emf_V_s_per_rad = 0.1;       //!< Ke [V s/rad]
+  double gear_ratio = 1.0;                 //!< n = r_l / r_m, so theta_m = n q
+  BackEmfConvention back_emf_convention = BackEmfConvention::Physical;
+};
+
+//! The lumped third-order plant seen from the link: (J s + B)(L s + R) + Kb Kt.
+//! Templated so the same struct carries doubles (analysis) and Ceres Jets (identify).
+template <typename T>
+struct Lumped {
+  T J;   //!< [kg m^2] link-side inertia (motor-torque units, eq. 19)
+  T B;   //!< [N m s/rad] link-side viscous damping
+  T R;   //!< [ohm]
+  T L;   //!< [H]
+  T Kt;  //!< [N m/A]
+  T Kb;  //!< [V s/rad] back-EMF coefficient on link speed: n Ke (or Ke under PaperEq21)
+};
+
+//! Reflect the components to the link (eq. 19) and pick the back-EMF term (eq. 20/21).
+Lumped<double> lump(const JointParams& p);
+
+//! One problem found by validate(): the field, its value and what was expected.
+struct FieldIssue {
+  std::string field;
+  double value;
+  std::string expected;  //!< e.g. "> 0"
+};
+//! Physical checks: R, L, Kt, Ke, n > 0; inertias and damping >= 0; total J > 0; all finite.
+std::vector<FieldIssue> validate(const JointParams& p);
+
+}  // namespace jointdyn::model

@@ -1,0 +1,33 @@
+# One GoogleTest executable per module (tests/<module>_*_test.cpp), discovered test by test so
+# `ctest -j` runs them in parallel. Adding a test file needs no edit here.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(JOINTDYN_REAL_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data/real" CACHE PATH
+    "Folder with the real recordings (emps/, undcmotor/); tests skip when it is absent")
+
+foreach(module core model analysis io identify design cli)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}_*_test.cpp)
+  if(NOT srcs)
+    continue()
+  endif()
+  add_executable(test_${module} ${srcs})
+  target_include_directories(test_${module} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  if(module STREQUAL "cli" OR module STREQUAL "core")
+    target_link_libraries(test_${module} PRIVATE jointdyn::io GTest::gtest GTest::gtest_main)
+  else()
+    target_link_libraries(test_${module} PRIVATE jointdyn::${module} GTest::gtest GTest::gtest_main)
+  endif()
+  if(module STREQUAL "io" OR module STREQUAL "cli")
+    target_link_libraries(test_${module} PRIVATE jointdyn::io)
+  endif()
+  target_compile_definitions(test_${module} PRIVATE
+    JOINTDYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    JOINTDYN_BIN="$<TARGET_FILE:jointdyn>"
+    JOINTDYN_REAL_DATA_DIR="${JOINTDYN_REAL_DATA_DIR}")
+  if(module STREQUAL "cli")
+    add_dependencies(test_cli jointdyn)
+  endif()
+  gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                       PROPERTIES TIMEOUT 600)
+endforeach()
