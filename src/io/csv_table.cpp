@@ -1,0 +1,124 @@
+// jointdyn/io/csv_table.cpp
+#include "io/csv_table.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "io/text.hpp"
+
+namespace jointdyn::io {
+
+int CsvTable::find(const std::string& name) const {
+  for (size_t i = 0; i < header.size(); ++i)
+    if (header[i] == name) return static_cast<int>(i);
+  return -1;
+}
+
+std::string CsvTable::where(size_t row) const {
+  return location(path, row < line_of_row.size() ? line_of_row[row] : 0);
+}
+
+namespace {
+std::string printable(const std::string& s) {
+  std::string o;
+  for (unsigned char c : s) {
+    if (o.size() > 40) {
+      o += "...";
+      break;
+    }
+    if (c >= 32 && c < 127) o += static_cast<char>(c);
+    else {
+      char b[8];
+      std::snprintf(b, sizeof b, "\\x%02x", c);
+      o += b;
+    }
+  }
+  return o;
+}
+}  // namespace
+
+CsvTable parse_csv(const std::string& text_in, const std::string& path, const CsvOptions& o) {
+  CsvTable t;
+  t.path = path;
+  std::string text = text_in;
+  if (text.size() >= 3 && static_cast<unsigned char>(text[0]) == 0xEF && static_cast<unsigned char>(text[1]) == 0xBB &&
+      static_cast<unsigned char>(text[2]) == 0xBF)
+    text = text.substr(3);
+  if (text.find('\0') != std::string::npos) throw InputError(path, "not a text CSV file (contains NUL bytes)");
+  size_t pos = 0;
+  int line = 0;
+  bool have_header = false;
+  char delim = o.delimiter;
+  while (pos < text.size()) {
+    size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    std::string ln = text.substr(pos, end - pos);
+    pos = end + 1;
+    ++line;
+    if (!ln.empty() && ln.back() == '\r') ln.pop_back();
+    const std::string tl = trim(ln);
+    if (tl.empty() || tl[0] == '#') continue;
+    if (!have_header) {
+      if (!delim) delim = tl.find(',') != std::string::npos ? ',' : tl.find(';') != std::string::npos ? ';'
+                          : tl.find('\t') != std::string::npos ? '\t' : ',';
+      for (std::string h : split(tl, delim)) {
+        if (h.size() >= 2 && h.front() == '"' && h.back() == '"') h = h.substr(1, h.size() - 2);
+        for (unsigned char c : h)
+          if (c < 32 || c == 127)
+            throw InputError(location(path, line), "header has a control character; expected column names like "
+                                                   "time_s,voltage_V,position_rad");
+        if (h.empty()) throw InputError(location(path, line), "header has an empty column name");
+        double dummy;
+        if (parse_double(h, &dummy))
+          throw InputError(location(path, line), "the first line \"" + printable(tl) +
+                                                     "\" looks like data; expected a header row of column names "
+                                                     "(e.g. time_s,voltage_V,position_rad)");
+        for (const auto& prev : t.header)
+          if (prev == h) throw InputError(location(path, line), "column '" + h + "' appears twice in the header");
+        t.header.push_back(h);
+      }
+      t.columns.assign(t.header.size(), {});
+      have_header = true;
+      continue;
+    }
+    const auto cells = split(tl, delim);
+    if (cells.size() != t.header.size())
+      throw InputError(location(path, line), "row has " + std::to_string(cells.size()) + " fields; the header has " +
+                                                 std::to_string(t.header.size()) + " (" +
+                                                 [&] {
+                                                   std::string s;
+                                                   for (const auto& h : t.header) s += (s.empty() ? "" : ",") + h;
+                                                   return s;
+                                                 }() + ")");
+    if (t.rows() >= o.max_rows)
+      throw InputError(location(path, line), "more than " + std::to_string(o.max_rows) + " rows; refusing to read");
+    for (size_t c = 0; c < cells.size(); ++c) {
+      double v;
+      if (!parse_double(cells[c], &v))
+        throw InputError(location(path, line), "column '" + t.header[c] + "': cannot parse \"" + printable(cells[c]) +
+                                                   "\" as a number");
+      if (!o.allow_nan && !std::isfinite(v))
+        throw InputError(location(path, line), "column '" + t.header[c] + "': " + printable(cells[c]) +
+                                                   " is not a finite number");
+      t.columns[c].push_back(v);
+    }
+    t.line_of_row.push_back(line);
+  }
+  if (!have_header) throw InputError(location(path, 1), "empty CSV file; expected a header row and data rows");
+  if (t.rows() < o.min_rows)
+    throw InputError(location(path, line), "only " + std::to_string(t.rows()) + " data rows; expected at least " +
+                                               std::to_string(o.min_rows));
+  return t;
+}
+
+CsvTable read_csv(const std::string& path, const CsvOptions& o) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "cannot open data file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_csv(ss.str(), path, o);
+}
+
+}  // namespace jointdyn::io

@@ -1,0 +1,36 @@
+// jointdyn/io/csv_table.hpp: a strict numeric CSV reader. One header row, then rows of numbers.
+// Every problem is an InputError naming file:line and the column:
+//   datasets/step_12V.csv:214: column 'omega_rad_s': cannot parse "1.2.3" as a number
+#pragma once
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace jointdyn::io {
+
+struct CsvTable {
+  std::string path;
+  std::vector<std::string> header;          //!< column names as written (trimmed)
+  std::vector<std::vector<double>> columns; //!< columns[c][r]
+  std::vector<int> line_of_row;             //!< 1-based file line of each data row
+  size_t rows() const { return columns.empty() ? 0 : columns[0].size(); }
+  //! Index of a column by exact name, or -1.
+  int find(const std::string& name) const;
+  //! "file:line" of data row r.
+  std::string where(size_t row) const;
+};
+
+struct CsvOptions {
+  char delimiter = 0;            //!< 0: detect from the header (',', ';' or tab)
+  bool allow_nan = false;        //!< NaN/inf cells are errors unless allowed
+  size_t max_rows = 50'000'000;  //!< refuse larger files
+  size_t min_rows = 1;
+};
+
+//! Parse CSV text (path is used in messages only). Blank lines and lines starting with '#' are
+//! skipped. Quoted header names ("time_s") are unquoted. A UTF-8 BOM is ignored.
+CsvTable parse_csv(const std::string& text, const std::string& path, const CsvOptions& options = {});
+//! Read and parse a file.
+CsvTable read_csv(const std::string& path, const CsvOptions& options = {});
+
+}  // namespace jointdyn::io
