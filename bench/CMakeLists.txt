@@ -1,0 +1,10 @@
+# Google Benchmark programs, one per bench/bm_<topic>.cpp (globbed). Built with
+# -DJOINTDYN_BUILD_BENCH=ON; run them all with scripts/bench.
+find_package(benchmark REQUIRED)
+file(GLOB bms CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bm_*.cpp)
+foreach(src ${bms})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE jointdyn::io benchmark::benchmark)
+  target_compile_definitions(${name} PRIVATE JOINTDYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endforeach()
