@@ -13,14 +13,8 @@ foreach(module core model analysis io identify design cli)
   endif()
   add_executable(test_${module} ${srcs})
   target_include_directories(test_${module} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  if(module STREQUAL "cli" OR module STREQUAL "core")
-    target_link_libraries(test_${module} PRIVATE jointdyn::io GTest::gtest GTest::gtest_main)
-  else()
-    target_link_libraries(test_${module} PRIVATE jointdyn::${module} GTest::gtest GTest::gtest_main)
-  endif()
-  if(module STREQUAL "io" OR module STREQUAL "cli")
-    target_link_libraries(test_${module} PRIVATE jointdyn::io)
-  endif()
+  # Tests may use any module (the library targets enforce the direction among themselves).
+  target_link_libraries(test_${module} PRIVATE jointdyn::io GTest::gtest GTest::gtest_main)
   target_compile_definitions(test_${module} PRIVATE
     JOINTDYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     JOINTDYN_BIN="$<TARGET_FILE:jointdyn>"

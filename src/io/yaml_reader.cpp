@@ -42,6 +42,9 @@ YAML::Node MapReader::node(const std::string& key) const {
 YAML::Node MapReader::map(const std::string& key) const {
   note(key);
   const YAML::Node n = cmap()[key];
+  // A const lookup of a missing key gives an invalid node whose IsMap() throws YAML::InvalidNode
+  // (found by fuzz_yaml_config): report it as a missing key at this map's line instead.
+  if (!n.IsDefined()) throw InputError(where(), "missing key '" + path(key) + "' (a map of key: value lines)");
   if (!n.IsMap()) throw InputError(where(key), "'" + path(key) + "' should be a map of key: value lines");
   return n;
 }
@@ -58,7 +61,16 @@ static double scalar_number(const YAML::Node& n, const std::string& file, const 
 
 double MapReader::number(const std::string& key, const std::string& what) {
   note(key);
-  if (!has(key)) throw InputError(where(), "missing key '" + path(key) + "' (" + what + ")");
+  if (!has(key)) {
+    // A misspelling of the missing key is the likelier mistake: report it where it stands.
+    for (const auto& kv : map_) {
+      const std::string k = kv.first.Scalar();
+      if (k != key && closest_match(k, {key}) == key)
+        throw InputError(where_of(file_, kv.first),
+                         "unknown key '" + path(k) + "' (did you mean '" + key + "'?)");
+    }
+    throw InputError(where(), "missing key '" + path(key) + "' (" + what + ")");
+  }
   const double v = scalar_number(cmap()[key], file_, path(key));
   if (sources_) sources_->set(path(key), cmap()[key].Scalar(), where(key));
   return v;
