@@ -1,0 +1,45 @@
+// fuzz/fuzz_csv.cpp: libFuzzer target for the measurement CSV reader (io::parse_csv).
+// Any input may be rejected with InputError; any other exception, crash or sanitizer report is a bug.
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <string>
+
+#include "core/error.hpp"
+#include "io/csv_table.hpp"
+
+namespace {
+void check_table(const jointdyn::io::CsvTable& t, bool allow_nan) {
+  // Invariants of an accepted table: rectangular, one line number per row, finite unless allowed.
+  if (t.header.empty() || t.columns.size() != t.header.size()) std::abort();
+  for (const auto& c : t.columns) {
+    if (c.size() != t.rows()) std::abort();
+    if (!allow_nan)
+      for (double v : c)
+        if (!std::isfinite(v)) std::abort();
+  }
+  if (t.line_of_row.size() != t.rows()) std::abort();
+  for (size_t r = 1; r < t.line_of_row.size(); ++r)
+    if (t.line_of_row[r] <= t.line_of_row[r - 1]) std::abort();
+  for (const auto& h : t.header)
+    if (t.find(h) < 0) std::abort();
+  if (t.rows() > 0) (void)t.where(t.rows() - 1);
+}
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  for (int variant = 0; variant < 2; ++variant) {
+    jointdyn::io::CsvOptions o;
+    o.allow_nan = variant == 1;
+    o.max_rows = 10000;
+    try {
+      check_table(jointdyn::io::parse_csv(text, "fuzz.csv", o), o.allow_nan);
+    } catch (const jointdyn::InputError& e) {
+      // Expected for bad input; the message must name the file.
+      if (std::string(e.what()).rfind("fuzz.csv", 0) != 0) std::abort();
+    }
+  }
+  return 0;
+}
