@@ -45,7 +45,7 @@ void delay_phase_crossings(const model::TransferFunction& g, const MarginOptions
   double clo, chi;
   char_freqs(g, &clo, &chi);
   const double w_start = std::max(o.band_lo_rad_s, 1e-4 * clo);
-  const double w_end = std::min(o.band_hi_rad_s, 1e3 * std::max(chi, extra_hi));
+  const double w_end = std::min(o.band_hi_rad_s, 100.0 * std::max(chi, extra_hi));
   if (!(w_end > w_start)) return;
   auto f = [&](double w) { return evaluate_at(g, w).imag(); };
   double w0 = w_start, f0 = f(w0);

@@ -11,7 +11,10 @@
 //      |N(jw)|^2 - |D(jw)|^2 = 0        (gain)
 //      Im N(jw) conj D(jw) / w = 0       (phase)
 //    never read from a grid. With a delay e^(-sT) the gain crossings are unchanged and the
-//    phase condition is bracketed on an adaptive grid and refined by bisection to 1e-15 relative.
+//    phase condition is bracketed on an adaptive grid (steps of 2 % in w and at most 0.35/T) and
+//    refined by bisection to 1e-15 relative; a delay has infinitely many phase crossings, so they
+//    are searched from 1e-4 x the lowest to 100 x the highest characteristic frequency (pole and
+//    zero moduli, 1/T, gain crossovers), inside the band.
 //  - Closed-loop (unity negative feedback) stability: Routh-Hurwitz on D + N; with a delay, on
 //    D q + N p with a Pade approximant p/q of e^(-sT) (order given in stability_method).
 #pragma once
