@@ -1,0 +1,231 @@
+// jointdyn/identify/mechanical.cpp: IDIM-LS for gain*u = J q'' + B q' + Fc sign(q') + offset.
+#include "identify/mechanical.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+namespace jointdyn::identify {
+namespace {
+
+double sgn(double v) { return v > 0.0 ? 1.0 : v < 0.0 ? -1.0 : 0.0; }
+
+std::string fmt(double v, int sig = 6) {
+  char b[48];
+  std::snprintf(b, sizeof b, "%.*g", sig, v);
+  return b;
+}
+
+// Regressor columns for one sample, in mechanical_param_names order.
+void regressor_row(const MechanicalTerms& t, double qd, double qdd, std::vector<double>* row) {
+  row->clear();
+  row->push_back(qdd);
+  if (!t.asymmetric) {
+    if (t.viscous) row->push_back(qd);
+    if (t.coulomb) row->push_back(sgn(qd));
+    if (t.offset) row->push_back(1.0);
+  } else {
+    const double pos = qd > 0.0 ? 1.0 : 0.0, neg = qd < 0.0 ? 1.0 : 0.0;
+    if (t.viscous) row->push_back(qd * pos);
+    if (t.coulomb) row->push_back(pos);
+    if (t.viscous) row->push_back(qd * neg);
+    if (t.coulomb) row->push_back(-neg);
+    if (t.offset) row->push_back(1.0);
+  }
+}
+
+}  // namespace
+
+const char* to_string(IdimStatus s) {
+  switch (s) {
+    case IdimStatus::NotRun: return "not_run";
+    case IdimStatus::Solved: return "solved";
+    case IdimStatus::RankDeficient: return "rank_deficient";
+    case IdimStatus::BadRecord: return "bad_record";
+  }
+  return "?";
+}
+
+bool IdimOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& m) {
+    if (error) *error = m;
+    return false;
+  };
+  if (!std::isfinite(input_gain) || input_gain == 0.0) return fail("input_gain should be finite and nonzero");
+  if (filter_order < 1 || filter_order > 16) return fail("filter_order should be 1..16");
+  if (!(cutoff_Hz > 0.0) || !std::isfinite(cutoff_Hz)) return fail("cutoff_Hz should be > 0");
+  if (decimation < 1 || decimation > 1000) return fail("decimation should be 1..1000");
+  if (edge_samples < 0) return fail("edge_samples should be >= 0");
+  if (terms.asymmetric && terms.coulomb && terms.offset)
+    return fail("offset with asymmetric Coulomb friction is collinear (Fc_pos [q'>0] - Fc_neg [q'<0] already "
+                "holds a constant while moving); drop the offset or the asymmetry");
+  if (!(max_dt_deviation > 0.0)) return fail("max_dt_deviation should be > 0");
+  return least_squares.IsValid(error);
+}
+
+std::vector<std::string> mechanical_param_names(const MechanicalTerms& t) {
+  std::vector<std::string> n{"J"};
+  if (!t.asymmetric) {
+    if (t.viscous) n.push_back("B");
+    if (t.coulomb) n.push_back("Fc");
+  } else {
+    if (t.viscous) n.push_back("B_pos");
+    if (t.coulomb) n.push_back("Fc_pos");
+    if (t.viscous) n.push_back("B_neg");
+    if (t.coulomb) n.push_back("Fc_neg");
+  }
+  if (t.offset) n.push_back("offset");
+  return n;
+}
+
+std::string mechanical_param_unit(const std::string& name, bool prismatic) {
+  if (name == "J") return prismatic ? "kg" : "kg m^2";
+  if (name.rfind("B", 0) == 0) return prismatic ? "N s/m" : "N m s/rad";
+  return prismatic ? "N" : "N m";
+}
+
+IdimSignals idim_signals(const MechanicalRecord& rec, const IdimOptions& o, IdimStatus* status, std::string* message) {
+  IdimSignals s;
+  *status = IdimStatus::Solved;
+  const size_t n = rec.t_s.size();
+  s.raw_rows = n;
+  auto bad = [&](const std::string& m) {
+    *status = IdimStatus::BadRecord;
+    *message = m;
+    return s;
+  };
+  if (rec.position.size() != n || rec.input.size() != n) return bad("time, position and input differ in length");
+  const size_t need = 2 * static_cast<size_t>(o.edge_samples) + 10 * static_cast<size_t>(o.decimation) +
+                      6 * static_cast<size_t>(o.filter_order) + 8;
+  if (n < need)
+    return bad(std::to_string(n) + " samples; the filter, the " + std::to_string(o.edge_samples) +
+               " edge samples and decimation by " + std::to_string(o.decimation) + " need at least " +
+               std::to_string(need));
+  const double dt = (rec.t_s[n - 1] - rec.t_s[0]) / static_cast<double>(n - 1);
+  if (!(dt > 0.0)) return bad("time does not increase");
+  for (size_t k = 0; k + 1 < n; ++k) {
+    const double d = rec.t_s[k + 1] - rec.t_s[k];
+    if (!(std::abs(d - dt) <= o.max_dt_deviation * dt))
+      return bad("not uniformly sampled: interval " + fmt(d) + " s after sample " + std::to_string(k) +
+                 " differs from the mean " + fmt(dt) + " s by more than " + fmt(100 * o.max_dt_deviation, 3) +
+                 " %; IDIM-LS needs a uniform rate (resample first)");
+  }
+  s.sample_rate_Hz = 1.0 / dt;
+  if (!(o.cutoff_Hz < 0.5 * s.sample_rate_Hz))
+    return bad("filter cutoff " + fmt(o.cutoff_Hz) + " Hz is not below the Nyquist frequency " +
+               fmt(0.5 * s.sample_rate_Hz) + " Hz of this record");
+  const Sos bw = butterworth_lowpass(o.filter_order, o.cutoff_Hz, s.sample_rate_Hz);
+  const std::vector<double> qf = filtfilt(bw, rec.position);
+  const std::vector<double> qd = central_difference(qf, dt);
+  const std::vector<double> qdd = central_difference(qd, dt);
+  const size_t lo = static_cast<size_t>(o.edge_samples), hi = n - static_cast<size_t>(o.edge_samples);
+  const size_t m = hi - lo;
+  const std::vector<std::string> names = mechanical_param_names(o.terms);
+  const size_t p = names.size();
+  std::vector<std::vector<double>> cols(p, std::vector<double>(m));
+  std::vector<double> force(m), t(m), q(m), v(m), a(m), row;
+  for (size_t k = 0; k < m; ++k) {
+    regressor_row(o.terms, qd[lo + k], qdd[lo + k], &row);
+    for (size_t c = 0; c < p; ++c) cols[c][k] = row[c];
+    force[k] = o.input_gain * rec.input[lo + k];
+    t[k] = rec.t_s[lo + k];
+    q[k] = qf[lo + k];
+    v[k] = qd[lo + k];
+    a[k] = qdd[lo + k];
+  }
+  const std::vector<size_t> keep = decimation_indices(m, o.decimation);
+  for (size_t k : keep) {
+    s.t_s.push_back(t[k]);
+    s.position.push_back(q[k]);
+  }
+  s.velocity = decimate(v, o.decimation);
+  s.acceleration = decimate(a, o.decimation);
+  s.force = decimate(force, o.decimation);
+  s.X.resize(static_cast<Eigen::Index>(keep.size()), static_cast<Eigen::Index>(p));
+  for (size_t c = 0; c < p; ++c) {
+    const std::vector<double> d = decimate(cols[c], o.decimation);
+    for (size_t k = 0; k < d.size(); ++k) s.X(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(c)) = d[k];
+  }
+  return s;
+}
+
+IdimSummary fit_idim(const MechanicalRecord& record, const IdimOptions& o) {
+  IdimSummary r;
+  r.names = mechanical_param_names(o.terms);
+  std::string err;
+  if (!o.IsValid(&err)) {
+    r.status = IdimStatus::BadRecord;
+    r.message = "invalid options: " + err;
+    return r;
+  }
+  IdimStatus st;
+  r.signals = idim_signals(record, o, &st, &r.message);
+  if (st != IdimStatus::Solved) {
+    r.status = st;
+    return r;
+  }
+  const Eigen::Map<const Eigen::VectorXd> y(r.signals.force.data(), static_cast<Eigen::Index>(r.signals.force.size()));
+  const LeastSquaresResult ls = ordinary_least_squares(r.signals.X, y, o.least_squares);
+  r.rows_used = r.signals.force.size();
+  r.condition_number = ls.condition_number;
+  if (ls.status != LeastSquaresStatus::Solved) {
+    r.status = ls.status == LeastSquaresStatus::RankDeficient ? IdimStatus::RankDeficient : IdimStatus::BadRecord;
+    for (int c : ls.weak_columns) r.weak.push_back(r.names[static_cast<size_t>(c)]);
+    std::string w;
+    for (const auto& n : r.weak) w += (w.empty() ? "" : ", ") + n;
+    r.message = ls.message + (w.empty() ? "" : "; not identifiable together: " + w) +
+                " (does the record move in both directions, with varying speed and acceleration?)";
+    return r;
+  }
+  r.theta = ls.theta;
+  r.stddev = ls.stddev;
+  r.sigma = ls.sigma;
+  r.relative_error_pct = ls.relative_error_pct;
+  r.predicted.resize(r.rows_used);
+  const Eigen::VectorXd yhat = r.signals.X * r.theta;
+  for (size_t k = 0; k < r.rows_used; ++k) r.predicted[k] = yhat(static_cast<Eigen::Index>(k));
+  r.fit_pct = fit_percent(r.signals.force, r.predicted);
+  r.status = IdimStatus::Solved;
+  r.message = "IDIM-LS solved: " + std::to_string(r.rows_used) + " rows after decimation by " +
+              std::to_string(o.decimation) + ", condition number " + fmt(r.condition_number, 4);
+  return r;
+}
+
+std::string IdimSummary::BriefReport() const {
+  std::string s = method + " " + to_string(status) + ": ";
+  if (status != IdimStatus::Solved) return s + message;
+  for (size_t i = 0; i < names.size(); ++i)
+    s += (i ? ", " : "") + names[i] + " = " + fmt(theta(static_cast<Eigen::Index>(i))) + " +- " +
+         fmt(stddev(static_cast<Eigen::Index>(i)), 3);
+  return s + "; relative error " + fmt(relative_error_pct, 4) + " %, cond " + fmt(condition_number, 4);
+}
+
+IdimPrediction predict_idim(const MechanicalRecord& record, const IdimOptions& o, const Eigen::VectorXd& theta) {
+  IdimPrediction r;
+  std::string err;
+  if (!o.IsValid(&err)) {
+    r.status = IdimStatus::BadRecord;
+    r.message = "invalid options: " + err;
+    return r;
+  }
+  IdimStatus st;
+  r.signals = idim_signals(record, o, &st, &r.message);
+  if (st != IdimStatus::Solved) {
+    r.status = st;
+    return r;
+  }
+  if (theta.size() != r.signals.X.cols()) {
+    r.status = IdimStatus::BadRecord;
+    r.message = "the model has " + std::to_string(theta.size()) + " parameters; the terms need " +
+                std::to_string(r.signals.X.cols());
+    return r;
+  }
+  const Eigen::VectorXd yhat = r.signals.X * theta;
+  r.predicted.assign(yhat.data(), yhat.data() + yhat.size());
+  r.relative_error_pct = relative_error_pct(r.signals.force, r.predicted);
+  r.fit_pct = fit_percent(r.signals.force, r.predicted);
+  r.status = IdimStatus::Solved;
+  r.message = "predicted " + std::to_string(r.predicted.size()) + " decimated samples";
+  return r;
+}
+
+}  // namespace jointdyn::identify

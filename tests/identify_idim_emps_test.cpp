@@ -1,0 +1,106 @@
+// tests/identify_idim_emps_test.cpp: IDIM-LS on the real EMPS recordings (Janot, Gautier, Brunot
+// 2019) against the published reference values (../shared/data/real/emps/README.md). Skipped,
+// with a message, when the recordings are absent.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "identify/mechanical.hpp"
+
+namespace jointdyn::identify {
+namespace {
+
+constexpr double kGtau = 35.15065188248547;  // N/V, drive gain stored in the MAT files
+
+std::string emps_path(const std::string& file) { return std::string(JOINTDYN_REAL_DATA_DIR) + "/emps/" + file; }
+
+// Columns t_s, qm_m, qg_m, vir_V[, pulses_N]; a minimal reader (the io reader is tested elsewhere).
+bool read_emps(const std::string& path, MechanicalRecord* r) {
+  std::ifstream in(path);
+  if (!in) return false;
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::string c[4];
+    for (auto& f : c) std::getline(ss, f, ',');
+    r->t_s.push_back(std::strtod(c[0].c_str(), nullptr));
+    r->position.push_back(std::strtod(c[1].c_str(), nullptr));
+    r->input.push_back(std::strtod(c[3].c_str(), nullptr));
+  }
+  return !r->t_s.empty();
+}
+
+// The published procedure: Butterworth order 4 at 100 Hz, filtfilt, central differences,
+// decimation by 10.
+IdimOptions published_options() {
+  IdimOptions o;
+  o.input_gain = kGtau;
+  o.filter_order = 4;
+  o.cutoff_Hz = 100.0;
+  o.decimation = 10;
+  return o;
+}
+
+class EmpsData : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!read_emps(emps_path("emps_train.csv"), &train_))
+      GTEST_SKIP() << "EMPS recordings not found at " << emps_path("emps_train.csv")
+                   << " (JOINTDYN_REAL_DATA_DIR); this test needs ../shared/data/real/emps/";
+  }
+  MechanicalRecord train_;
+};
+
+TEST_F(EmpsData, IdimLsReproducesThePublishedEstimates) {
+  const IdimSummary s = fit_idim(train_, published_options());
+  ASSERT_EQ(s.status, IdimStatus::Solved) << s.message;
+  ASSERT_EQ(s.names, (std::vector<std::string>{"J", "B", "Fc", "offset"}));
+  // Published: M 95.1089 (0.1085), Fv 203.5034 (1.1460), Fc 20.3935 (0.1012), OF -3.1648 (0.0444).
+  EXPECT_NEAR(s.theta(0), 95.1089, 0.01 * 95.1089);
+  EXPECT_NEAR(s.theta(1), 203.50, 0.02 * 203.50);
+  EXPECT_NEAR(s.theta(2), 20.39, 0.02 * 20.39);
+  EXPECT_NEAR(s.theta(3), -3.165, 0.05 * 3.165);
+  // Standard deviations of the same order as published (sigma (X'X)^-1/2).
+  const double ref_std[4] = {0.1085, 1.1460, 0.1012, 0.0444};
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_GT(s.stddev(i), 0.5 * ref_std[i]) << s.names[static_cast<size_t>(i)];
+    EXPECT_LT(s.stddev(i), 2.0 * ref_std[i]) << s.names[static_cast<size_t>(i)];
+  }
+  EXPECT_NEAR(s.relative_error_pct, 4.08, 0.5);   // published 4.08 %
+  EXPECT_NEAR(s.condition_number, 25.99, 2.0);    // published 25.99
+  std::cout << "EMPS IDIM-LS: " << s.BriefReport() << "\n";
+}
+
+TEST_F(EmpsData, CrossValidationOnThePulsesRecord) {
+  MechanicalRecord pulses;
+  ASSERT_TRUE(read_emps(emps_path("emps_test_pulses.csv"), &pulses)) << emps_path("emps_test_pulses.csv");
+  const IdimSummary s = fit_idim(train_, published_options());
+  ASSERT_EQ(s.status, IdimStatus::Solved) << s.message;
+  const IdimPrediction p = predict_idim(pulses, published_options(), s.theta);
+  ASSERT_EQ(p.status, IdimStatus::Solved) << p.message;
+  EXPECT_LE(p.relative_error_pct, 6.5);  // acceptance; published 5.98 %
+  EXPECT_GT(p.relative_error_pct, 4.0);  // the pulses are not in the model: worse than on train
+  std::cout << "EMPS pulses: relative error " << p.relative_error_pct << " %, fit " << p.fit_pct << " %\n";
+}
+
+TEST_F(EmpsData, AsymmetricFrictionVariant) {
+  IdimOptions o = published_options();
+  o.terms.asymmetric = true;
+  o.terms.offset = false;
+  const IdimSummary s = fit_idim(train_, o);
+  ASSERT_EQ(s.status, IdimStatus::Solved) << s.message;
+  // Published: M 95.1540, Fv+ 166.7061, Fc+ 20.1440, Fv- 240.4236, Fc- 20.6277, rel. err. 3.11 %.
+  const double ref[5] = {95.1540, 166.7061, 20.1440, 240.4236, 20.6277};
+  for (int i = 0; i < 5; ++i)
+    EXPECT_NEAR(s.theta(i), ref[i], 0.03 * ref[i]) << s.names[static_cast<size_t>(i)];
+  EXPECT_NEAR(s.relative_error_pct, 3.11, 0.5);
+  std::cout << "EMPS asymmetric: " << s.BriefReport() << "\n";
+}
+
+}  // namespace
+}  // namespace jointdyn::identify
