@@ -1,0 +1,506 @@
+// jointdyn/cli/design_command.cpp: `jointdyn design` - NLopt search for the damping and gear
+// ratio that maximise an objective (peak gain, crossover, bandwidth) under margin constraints.
+#include <cmath>
+#include <iostream>
+#include <memory>
+
+#include "cli/command_registry.hpp"
+#include "cli/common.hpp"
+#include "core/error.hpp"
+#include "design/optimize.hpp"
+#include "io/design_config.hpp"
+#include "io/output.hpp"
+#include "io/text.hpp"
+
+namespace jointdyn::cli {
+namespace {
+using io::format_number;
+using io::json_number;
+
+struct DesignArgs {
+  CommonArgs common;
+  AnalysisArgs analysis;
+  std::string model;        //!< --model FIT.yaml
+  std::string joint;        //!< --joint NAME
+  std::string preset;       //!< --preset paper|classic
+  std::vector<std::string> vary;
+  std::string objective;
+  double min_peak_dB = std::numeric_limits<double>::quiet_NaN();
+  std::string crossover_band;
+  std::string global, local;
+  long seed = -1;
+  int global_evals = -1, local_evals = -1;
+  int verify_grid = -1;
+  std::string plot;
+};
+
+std::string unit_of(const std::string& var) {
+  if (var == "B" || var == "Bm" || var == "Bl") return "N m s/rad";
+  if (var == "J" || var == "Jm" || var == "Jl") return "kg m^2";
+  if (var == "R") return "ohm";
+  if (var == "L") return "H";
+  if (var == "Kt") return "N m/A";
+  if (var == "Ke") return "V s/rad";
+  return "";
+}
+
+std::string objective_unit(const std::string& name) { return name.rfind("peak:", 0) == 0 ? "dB" : "rad/s"; }
+
+std::string constraint_text(const std::string& name) {
+  if (name == "paper_rule") return "PM [deg] - GM [dB] (the paper's rule, not sound practice)";
+  if (name == "gm_min_dB") return "gain margin [dB]";
+  if (name == "pm_min_deg") return "phase margin [deg]";
+  if (name == "closed_loop_stable") return "max Re(closed-loop pole) [rad/s]";
+  if (name == "peak_min_dB") return "peak gain [dB]";
+  if (name == "crossover_min_rad_s" || name == "crossover_max_rad_s") return "gain crossover [rad/s]";
+  return name;
+}
+
+std::string num(double v) { return io::format_double(v); }
+std::string short_num(double v) { return format_number(v, 6); }
+
+struct JointRun {
+  design::DesignProblem problem;
+  design::DesignSummary summary;
+  std::vector<std::string> fixed;  //!< "n = 1 (fixed)"
+};
+
+io::Json summary_json(const JointRun& r, const io::DesignSettings& ds) {
+  const auto& s = r.summary;
+  io::Json j;
+  j["name"] = s.name;
+  io::Json d = io::Json::object();
+  const model::JointParams& p = s.x.empty() ? r.problem.joint : s.joint;
+  d["B"] = json_number(design::get_design_param(p, "B"));
+  d["n"] = json_number(p.gear_ratio);
+  for (size_t i = 0; i < s.x.size(); ++i)
+    if (s.variable_names[i] != "B" && s.variable_names[i] != "n") d[s.variable_names[i]] = json_number(s.x[i]);
+  j["design"] = d;
+  j["objective"] = {{"name", s.objective_name},
+                    {"value", json_number(s.objective)},
+                    {"unit", objective_unit(s.objective_name)},
+                    {"sense", "maximize"}};
+  io::Json cs = io::Json::array();
+  for (const auto& c : s.constraints)
+    cs.push_back({{"name", c.name},
+                  {"value", json_number(c.value)},
+                  {"bound", json_number(c.bound)},
+                  {"active", c.active},
+                  {"sense", c.sense},
+                  {"satisfied", c.satisfied},
+                  {"best_value", json_number(c.best_value)}});
+  j["constraints"] = cs;
+  j["evaluations"] = s.evaluations;
+  j["status"] = design::to_string(s.status);
+  j["message"] = s.message;
+  j["preset"] = ds.constraints.preset;
+  io::Json vars = io::Json::array();
+  for (const auto& v : r.problem.variables) {
+    io::Json jv = {{"name", v.name}, {"lo", json_number(v.lo)}, {"hi", json_number(v.hi)}};
+    if (v.discrete()) {
+      io::Json ch = io::Json::array();
+      for (double c : v.choices) ch.push_back(json_number(c));
+      jv["choices"] = ch;
+    }
+    vars.push_back(jv);
+  }
+  j["variables"] = vars;
+  j["margins"] = {{"gm_db", json_number(s.margins.gm_dB)},
+                  {"wg_rad_s", json_number(s.margins.wg_rad_s)},
+                  {"pm_deg", json_number(s.margins.pm_deg)},
+                  {"wp_rad_s", json_number(s.margins.wp_rad_s)},
+                  {"stable", s.margins.closed_loop_stable}};
+  io::Json st = io::Json::array();
+  for (const auto& g : s.stages)
+    st.push_back({{"algorithm", g.algorithm},
+                  {"nlopt_result", g.nlopt_result},
+                  {"nlopt_result_name", g.nlopt_result_name},
+                  {"evaluations", g.evaluations}});
+  j["stages"] = st;
+  j["seed"] = ds.options.seed;
+  j["xtol_log10"] = ds.options.xtol_log10;
+  j["wall_time_s"] = s.wall_time_s;
+  io::Json start = io::Json::object();
+  for (size_t i = 0; i < s.start_x.size(); ++i) start[s.variable_names[i]] = json_number(s.start_x[i]);
+  j["start"] = {{"design", start}, {"objective", json_number(s.start_objective)}, {"feasible", s.start_feasible}};
+  if (s.grid) {
+    io::Json gx = io::Json::object();
+    for (size_t i = 0; i < s.grid->x.size(); ++i) gx[s.variable_names[i]] = json_number(s.grid->x[i]);
+    io::Json sp = io::Json::array();
+    for (double v : s.grid->spacing_log10) sp.push_back(v);
+    j["verify_grid"] = {{"points_per_axis", s.grid->points_per_axis},
+                        {"evaluations", s.grid->evaluations},
+                        {"found_feasible", s.grid->found_feasible},
+                        {"design", gx},
+                        {"objective", json_number(s.grid->objective)},
+                        {"spacing_log10", sp}};
+  }
+  return j;
+}
+
+std::string summary_text(const JointRun& r, const io::DesignSettings& ds) {
+  const auto& s = r.summary;
+  const auto& p = r.problem;
+  std::string t = "joint " + s.name + ": preset " + ds.constraints.preset +
+                  (ds.constraints.preset == "paper"
+                       ? " (the paper's rule: both margins exist and PM in deg > GM in dB; not sound practice)"
+                       : " (GM >= bound dB, PM >= bound deg, closed loop stable)") +
+                  "\n";
+  const std::string unit = objective_unit(s.objective_name);
+  t += "  objective   maximise " + s.objective_name + " = " + short_num(s.objective) + " " + unit + "\n";
+  std::string dv;
+  for (size_t i = 0; i < p.variables.size(); ++i) {
+    const auto& v = p.variables[i];
+    dv += (dv.empty() ? "" : ", ") + v.name + " = " + (s.x.empty() ? "-" : short_num(s.x[i])) + " " + unit_of(v.name) +
+          (v.discrete() ? " (from " + std::to_string(v.choices.size()) + " available values)"
+                        : " (in [" + num(v.lo) + ", " + num(v.hi) + "])");
+  }
+  for (const auto& f : r.fixed) dv += ", " + f;
+  t += "  design      " + dv + "\n";
+  std::string st;
+  for (size_t i = 0; i < s.start_x.size(); ++i) st += (st.empty() ? "" : ", ") + s.variable_names[i] + " = " + short_num(s.start_x[i]);
+  t += "  start       " + st + ": " + s.objective_name + " = " + short_num(s.start_objective) + " " + unit +
+       (s.start_feasible ? ", feasible" : ", infeasible") + "\n";
+  t += "  margins     GM = " + short_num(s.margins.gm_dB) + " dB at wg = " + short_num(s.margins.wg_rad_s) +
+       " rad/s, PM = " + short_num(s.margins.pm_deg) + " deg at wp = " + short_num(s.margins.wp_rad_s) +
+       " rad/s, closed loop " + (s.margins.closed_loop_stable ? "stable" : "UNSTABLE") + "\n";
+  std::vector<std::vector<std::string>> rows{{"constraint", "value", "sense", "bound", "active", "satisfied", "quantity"}};
+  for (const auto& c : s.constraints)
+    rows.push_back({c.name, io::format_number(c.value, 8), c.sense, num(c.bound), c.active ? "active" : "-",
+                    c.satisfied ? "yes" : "NO", constraint_text(c.name)});
+  std::string table = io::format_table(rows);
+  size_t pos = 0;
+  while (pos < table.size()) {
+    const size_t e = table.find('\n', pos);
+    t += "    " + table.substr(pos, e - pos) + "\n";
+    if (e == std::string::npos) break;
+    pos = e + 1;
+  }
+  std::string stages;
+  for (const auto& g : s.stages)
+    stages += (stages.empty() ? "" : "; ") + g.algorithm + " " + g.nlopt_result_name + " (" +
+              std::to_string(g.nlopt_result) + ", " + std::to_string(g.evaluations) + " evals)";
+  t += "  search      " + stages + "\n";
+  t += "              seed " + std::to_string(ds.options.seed) + ", local stop: |step log10 x| < " +
+       num(ds.options.xtol_log10) + "; " + std::to_string(s.evaluations) + " model evaluations, " +
+       format_number(s.wall_time_s * 1e3, 3) + " ms\n";
+  t += "  status      " + std::string(design::to_string(s.status)) + ": " + s.message + "\n";
+  if (s.grid) {
+    const auto& g = *s.grid;
+    std::string gx;
+    for (size_t i = 0; i < g.x.size(); ++i) gx += (gx.empty() ? "" : ", ") + s.variable_names[i] + " = " + short_num(g.x[i]);
+    t += "  verify      " + std::to_string(g.points_per_axis) + "-point log grid per axis, " +
+         std::to_string(g.evaluations) + " evaluations: " +
+         (g.found_feasible ? "best feasible " + gx + ", " + s.objective_name + " = " + short_num(g.objective) + " " + unit
+                           : std::string("no feasible grid point")) +
+         "\n";
+    if (g.found_feasible && !s.x.empty()) {
+      double worst = 0.0;
+      std::string how;
+      for (size_t i = 0; i < g.x.size(); ++i)
+        if (g.spacing_log10[i] > 0.0) {
+          const double k = std::abs(std::log10(s.x[i]) - std::log10(g.x[i])) / g.spacing_log10[i];
+          worst = std::max(worst, k);
+        }
+      t += "              optimiser vs grid: " + format_number(worst, 3) + " grid spacings apart; objective " +
+           (s.objective >= g.objective ? "at least the grid's" : "BELOW the grid's") + "; " +
+           format_number(100.0 * s.evaluations / std::max(1, g.evaluations), 3) + " % of the grid's evaluations\n";
+    }
+  }
+  return t;
+}
+
+// --plot: the objective over the (B, n) log box (or over one variable), feasible region's
+// boundary and the optimum marked. One panel per joint.
+void draw_map(const std::vector<JointRun>& runs, const std::string& path) {
+  std::string body;
+  const size_t np = runs.size();
+  body += "set multiplot layout " + std::to_string(np) + ",1\n";
+  int block = 0;
+  for (const auto& r : runs) {
+    const auto& p = r.problem;
+    const auto& s = r.summary;
+    if (s.x.empty()) continue;
+    ++block;
+    const std::string b = std::to_string(block);
+    if (p.variables.size() >= 2) {
+      size_t ix = 0, iy = 1;
+      for (size_t i = 0; i < p.variables.size(); ++i) {
+        if (p.variables[i].name == "B") ix = i;
+        if (p.variables[i].name == "n") iy = i;
+      }
+      if (ix == iy) iy = ix == 0 ? 1 : 0;
+      const int nx = 120, ny = 120;
+      const auto m = design::objective_map(p, s.x, ix, iy, nx, ny);
+      body += "$map" + b + " << EOD\n";
+      for (int j = 0; j < ny; ++j) {
+        for (int i = 0; i < nx; ++i) {
+          const size_t k = static_cast<size_t>(j * nx + i);
+          body += io::format_double(std::log10(m.xs[i])) + " " + io::format_double(std::log10(m.ys[j])) + " " +
+                  (m.feasible[k] && std::isfinite(m.objective[k]) ? io::format_double(m.objective[k]) : "NaN") + "\n";
+        }
+        body += "\n";
+      }
+      body += "EOD\n$edge" + b + " << EOD\n";
+      for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+          const size_t k = static_cast<size_t>(j * nx + i);
+          if (i + 1 < nx && m.feasible[k] != m.feasible[k + 1])
+            body += io::format_double(0.5 * (std::log10(m.xs[i]) + std::log10(m.xs[i + 1]))) + " " +
+                    io::format_double(std::log10(m.ys[j])) + "\n";
+          if (j + 1 < ny && m.feasible[k] != m.feasible[k + static_cast<size_t>(nx)])
+            body += io::format_double(std::log10(m.xs[i])) + " " +
+                    io::format_double(0.5 * (std::log10(m.ys[j]) + std::log10(m.ys[j + 1]))) + "\n";
+        }
+      body += "EOD\n";
+      body += "set title \"joint " + s.name + ": " + s.objective_name + " (" + objective_unit(s.objective_name) +
+              ") over the feasible region (white: infeasible)\"\n";
+      body += "set xlabel 'log10 " + p.variables[ix].name + " [" + unit_of(p.variables[ix].name) + "]'\n";
+      body += "set ylabel 'log10 " + p.variables[iy].name + "'\nset key outside bottom\n";
+      body += "set xrange [" + io::format_double(std::log10(m.xs.front())) + ":" +
+              io::format_double(std::log10(m.xs.back())) + "]\nset yrange [" +
+              io::format_double(std::log10(m.ys.front())) + ":" + io::format_double(std::log10(m.ys.back())) + "]\n";
+      body += "set palette rgb 33,13,10\n";
+      body += "plot $map" + b + " using 1:2:3 with image notitle, $edge" + b +
+              " using 1:2 with points pt 7 ps 0.25 lc rgb 'black' title 'feasible boundary', '-' using 1:2 with "
+              "points pt 3 ps 2.5 lw 2 lc rgb 'white' title 'optimum'\n" +
+              io::format_double(std::log10(s.x[ix])) + " " + io::format_double(std::log10(s.x[iy])) + "\ne\n";
+    } else {
+      const auto& v = p.variables[0];
+      design::DesignProblem q = p;
+      // A 1-D map: reuse objective_map with a dummy second axis.
+      q.variables.push_back({v.name == "n" ? "B" : "n", 1.0, 1.0, {}});
+      std::vector<double> x0 = s.x;
+      x0.push_back(design::get_design_param(p.joint, q.variables[1].name));
+      q.variables[1].lo = q.variables[1].hi = x0[1];
+      const auto m = design::objective_map(q, x0, 0, 1, 600, 1);
+      body += "$line" + b + " << EOD\n";
+      for (size_t i = 0; i < m.xs.size(); ++i)
+        body += io::format_double(m.xs[i]) + " " + io::format_double(m.objective[i]) + " " +
+                (m.feasible[i] ? "1" : "0") + "\n";
+      body += "EOD\n";
+      body += "set title \"joint " + s.name + ": " + s.objective_name + " against " + v.name +
+              " (thick: feasible)\"\nset logscale x\nset xlabel '" + v.name + " [" + unit_of(v.name) +
+              "]'\nset ylabel '" + s.objective_name + " [" + objective_unit(s.objective_name) + "]'\nset key outside bottom\n";
+      body += "plot $line" + b + " using 1:2 with lines lw 1 lc rgb 'gray' title 'objective', $line" + b +
+              " using 1:($3 > 0 ? $2 : NaN) with lines lw 4 lc rgb 'blue' title 'feasible', '-' using 1:2 with points "
+              "pt 7 ps 1.5 lc rgb 'red' title 'optimum'\n" +
+              io::format_double(s.x[0]) + " " + io::format_double(s.objective) + "\ne\nunset logscale x\n";
+    }
+  }
+  body += "unset multiplot\n";
+  // Taller canvas for several joints.
+  const std::string sized = "set terminal svg size 900," + std::to_string(420 * std::max<size_t>(1, np)) +
+                            " dynamic enhanced font 'Helvetica,11'\n" + body;
+  std::string err;
+  if (!run_gnuplot(sized, path, &err)) std::cerr << "warning: " << err << "\n";
+}
+
+int run_design(const DesignArgs& a) {
+  if (a.common.config.empty() && a.model.empty())
+    throw InputError("", "design needs a CONFIG (e.g. configs/paper_joint1.yaml) or --model FIT.yaml");
+  CommonArgs ca = a.common;
+  if (!a.model.empty()) ca.config = a.model;  // joints from the fitted model
+  io::ModelConfig cfg = load_with_overrides(ca);
+  const std::string settings_file = a.common.config.empty() ? a.model : a.common.config;
+  if (!a.model.empty() && !a.common.config.empty()) {
+    const io::ModelConfig base = io::load_model_config(a.common.config);
+    cfg.analysis = base.analysis;  // analysis and design settings from CONFIG, joints from --model
+    cfg.sources.set("joints", a.model, "cli (--model)");
+  }
+  apply_analysis_args(a.analysis, &cfg);
+  io::DesignSettings ds = io::load_design_settings(settings_file, &cfg);
+  // CLI > YAML > defaults.
+  if (!a.preset.empty()) {
+    ds.constraints.preset = a.preset;
+    cfg.sources.set("design.preset", a.preset, "cli (--preset)");
+  }
+  for (const auto& v : a.vary) io::apply_vary(v, &ds, &cfg.sources);
+  if (!a.objective.empty()) {
+    ds.objective = a.objective;
+    cfg.sources.set("design.objective", a.objective, "cli (--objective)");
+  }
+  if (a.analysis.min_gm_dB > -1e299) ds.constraints.min_gm_dB = a.analysis.min_gm_dB;
+  if (a.analysis.min_pm_deg > -1e299) ds.constraints.min_pm_deg = a.analysis.min_pm_deg;
+  if (ds.constraints.preset == "classic") {
+    if (std::isnan(ds.constraints.min_gm_dB)) ds.constraints.min_gm_dB = cfg.analysis.min_gm_dB;
+    if (std::isnan(ds.constraints.min_pm_deg)) ds.constraints.min_pm_deg = cfg.analysis.min_pm_deg;
+  }
+  if (!std::isnan(a.min_peak_dB)) ds.constraints.min_peak_dB = a.min_peak_dB;
+  if (!a.crossover_band.empty()) {
+    analysis::MarginOptions band;
+    parse_band(a.crossover_band, "--crossover-band", &band);
+    if (!(band.band_lo_rad_s > 0.0) || !std::isfinite(band.band_hi_rad_s))
+      throw InputError("--crossover-band " + a.crossover_band, "expected LO:HI with 0 < LO < HI < inf [rad/s]");
+    ds.constraints.crossover_min_rad_s = band.band_lo_rad_s;
+    ds.constraints.crossover_max_rad_s = band.band_hi_rad_s;
+  }
+  if (!a.global.empty()) design::parse_global_algorithm(a.global, &ds.options.global);
+  if (!a.local.empty()) design::parse_local_algorithm(a.local, &ds.options.local);
+  if (a.seed >= 0) ds.options.seed = static_cast<unsigned>(a.seed);
+  if (a.global_evals >= 0) ds.options.global_max_evals = a.global_evals;
+  if (a.local_evals >= 0) ds.options.local_max_evals = a.local_evals;
+  if (a.verify_grid >= 0) ds.options.verify_grid = a.verify_grid;
+  {
+    std::string err;
+    if (!ds.options.IsValid(&err)) throw InputError("design options", err);
+  }
+  std::vector<design::ConstraintSpec> constraints;
+  {
+    std::string err;
+    if (!design::build_constraints(ds.constraints, &constraints, &err)) throw InputError(ds.where, err);
+  }
+  design::ObjectiveKind objective;
+  if (!design::parse_objective(ds.objective, &objective))
+    throw InputError("--objective " + ds.objective, "unknown objective; use peak:paper, peak:kv, peak:band, "
+                                                    "crossover or bandwidth");
+  cfg.sources.set("design.constraints", [&] {
+    std::string t;
+    for (const auto& c : constraints) t += (t.empty() ? "" : ", ") + std::string(design::to_string(c.kind)) + " " + num(c.bound);
+    return t;
+  }(), "preset " + ds.constraints.preset + " + overrides");
+  if (a.common.print_config) {
+    std::cout << cfg.sources.to_text();
+    return 0;
+  }
+  const double d_cont = [&] {
+    double k = 0;
+    for (const auto& v : ds.variables) k += v.discrete() ? 0 : 1;
+    return k;
+  }();
+  if (ds.options.verify_grid > 0 && std::pow(ds.options.verify_grid, d_cont) > 5e7)
+    throw InputError("--verify-grid " + std::to_string(ds.options.verify_grid),
+                     "grid of " + format_number(std::pow(ds.options.verify_grid, d_cont), 3) +
+                         " points is too large (at most 5e7); use fewer points per axis");
+
+  std::vector<size_t> idx;
+  if (!a.joint.empty()) idx.push_back(cfg.joint_index(a.joint));
+  else
+    for (size_t j = 0; j < cfg.joints.size(); ++j) idx.push_back(j);
+
+  std::vector<JointRun> runs;
+  bool all_ok = true;
+  for (size_t j : idx) {
+    JointRun r;
+    auto& p = r.problem;
+    p.name = cfg.joints[j].name;
+    p.joint = cfg.joints[j];
+    p.variables = ds.variables;
+    p.objective = objective;
+    p.peak = cfg.analysis.peak;
+    p.margins = cfg.analysis.margins;
+    p.constraints = constraints;
+    const io::AnalysisSettings an = cfg.analysis;
+    p.plant = [an](const model::JointParams& jp) { return io::plant(jp, an); };
+    bool n_varied = false, b_varied = false;
+    for (const auto& v : p.variables) {
+      n_varied = n_varied || v.name == "n";
+      b_varied = b_varied || v.name == "B";
+    }
+    if (!n_varied) r.fixed.push_back("n = " + short_num(p.joint.gear_ratio) + " (fixed)");
+    if (!b_varied) r.fixed.push_back("B = " + short_num(design::get_design_param(p.joint, "B")) + " N m s/rad (fixed)");
+    std::string err;
+    if (!p.IsValid(&err)) throw InputError(ds.where, err);
+    if (ds.options.verify_grid > 0 && std::pow(ds.options.verify_grid, d_cont) > 1e5)
+      std::cerr << "design: joint " << p.name << ": verify grid of "
+                << format_number(std::pow(ds.options.verify_grid, d_cont), 3) << " points...\n";
+    r.summary = design::optimize(p, ds.options);
+    if (!r.summary.ok()) {
+      all_ok = false;
+      std::cerr << "design: joint " << p.name << ": " << design::to_string(r.summary.status) << ": "
+                << r.summary.message << "\n";
+    }
+    runs.push_back(std::move(r));
+  }
+
+  const std::string source = a.model.empty() ? a.common.config
+                                             : (a.common.config.empty() ? a.model : a.common.config + " + " + a.model);
+  io::Json joints = io::Json::array();
+  std::string text = "jointdyn design: " + source + "\n";
+  for (const auto& r : runs) {
+    joints.push_back(summary_json(r, ds));
+    text += summary_text(r, ds);
+  }
+  io::Json jout = {{"source", source}, {"joints", joints}};
+  const std::string json_text = jout.dump(2) + "\n";
+  std::cout << (a.common.format == Format::Json ? json_text : text);
+  std::cout.flush();
+  if (!a.common.out.empty() && all_ok) {
+    const std::string& o = a.common.out;
+    if (o.size() >= 5 && o.substr(o.size() - 5) == ".json") {
+      io::write_file_atomic(o, json_text);
+    } else {
+      std::vector<model::JointParams> designed = cfg.joints;
+      std::vector<std::string> header{"Designed by `jointdyn design` from " + source + " (preset " +
+                                      ds.constraints.preset + ", objective " + ds.objective + ").",
+                                      "Check it with: jointdyn margins " + o};
+      for (size_t k = 0; k < runs.size(); ++k) {
+        designed[idx[k]] = runs[k].summary.joint;
+        header.push_back(runs[k].summary.BriefReport());
+      }
+      io::write_file_atomic(o, io::designed_config_yaml(cfg, designed, header));
+    }
+  } else if (!a.common.out.empty()) {
+    std::cerr << "design: " << a.common.out << " not written (no feasible design for every joint)\n";
+  }
+  if (!a.plot.empty() && all_ok) draw_map(runs, a.plot);
+  return all_ok ? 0 : 1;
+}
+
+void add_design_command(CLI::App& app, int* exit_code) {
+  auto args = std::make_shared<DesignArgs>();
+  CLI::App* sub = app.add_subcommand("design", "NLopt design search: damping and gear ratio under margin constraints");
+  sub->description(
+      "Search the joint's viscous damping B and gear ratio n (or any listed parameter) for the best objective\n"
+      "under gain/phase-margin constraints, with NLopt: a seeded global stage on the log box (GN_ISRES or\n"
+      "GN_ORIG_DIRECT_L) then a local refine (LN_COBYLA, or LD_SLSQP with central-difference gradients).\n"
+      "Constraints are NLopt inequality constraints, never penalties; margins are exact (polynomial roots).\n"
+      "Presets: classic (default): GM >= 6 dB, PM >= 45 deg, closed loop stable. paper: both margins exist and\n"
+      "PM in degrees > GM in dB, peak gain >= 20 dB - the paper's rule, which compares degrees with decibels and\n"
+      "is not sound practice. Defaults: vary B in [1e-5, 10] N m s/rad, n fixed at the config's value, objective\n"
+      "peak:<analysis.peak_definition>; a design: section in the config sets all of these (configs/README.md).\n"
+      "Objectives: peak:paper | peak:kv | peak:band (dB), crossover (gain crossover) | bandwidth (closed loop).\n"
+      "Exit 0 with a feasible design for every joint; 1 when a box is infeasible (the constraint that cannot be\n"
+      "met and the best value reached are named) or the solver fails; 2 on bad input.\n"
+      "Examples:\n"
+      "  jointdyn design configs/paper_joint1.yaml --preset paper --verify-grid 2000\n"
+      "  jointdyn design configs/paper_joint2.yaml --out design2.yaml && jointdyn margins design2.yaml\n"
+      "  jointdyn design configs/design_arm.yaml --plot map.svg --format json\n"
+      "  jointdyn design configs/paper_arm.yaml --vary B=1e-5:10 --vary n=1:100\n"
+      "  jointdyn design --model fit.yaml --vary n=5,10,20,50 --objective crossover");
+  add_common_options(sub, &args->common,
+                     "Write the designed model as a config (DESIGN.yaml, loadable by margins) or, for *.json, the "
+                     "JSON report; not written when a joint has no feasible design");
+  add_analysis_options(sub, &args->analysis);
+  sub->add_option("--model", args->model, "Start from a fitted model (FIT.yaml from `jointdyn fit --out`)")
+      ->check(CLI::ExistingFile);
+  sub->add_option("--joint", args->joint, "Only this joint of an arm config (base, shoulder, elbow)");
+  sub->add_option("--preset", args->preset, "Constraint preset: classic (default) or paper")
+      ->check(CLI::IsMember({"paper", "classic"}));
+  sub->add_option("--vary", args->vary,
+                  "Decision variable NAME=LO:HI (log box) or NAME=V1,V2,... (available values), repeatable; "
+                  "NAME: B, n, J, R, L, Kt, Ke, Jm, Bm, Jl, Bl. Replaces the config's bounds for NAME");
+  sub->add_option("--objective", args->objective, "peak:paper, peak:kv, peak:band, crossover or bandwidth")
+      ->check(CLI::IsMember(design::objective_names()));
+  sub->add_option("--min-peak", args->min_peak_dB, "Constraint: peak gain >= this [dB] (paper preset: 20)");
+  sub->add_option("--crossover-band", args->crossover_band, "Constraint: gain crossover in LO:HI [rad/s]");
+  sub->add_option("--global", args->global, "Global stage: isres (default, GN_ISRES), direct (GN_ORIG_DIRECT_L), none")
+      ->check(CLI::IsMember({"isres", "direct", "none"}));
+  sub->add_option("--local", args->local, "Local refine: cobyla (default), slsqp, none")
+      ->check(CLI::IsMember({"cobyla", "slsqp", "none"}));
+  sub->add_option("--seed", args->seed, "Seed for the global stage (default 1)")->check(CLI::NonNegativeNumber);
+  sub->add_option("--global-evals", args->global_evals, "Global budget in model evaluations (0 = 40 d^2)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--local-evals", args->local_evals, "Local budget in model evaluations (0 = 100 d)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--verify-grid", args->verify_grid,
+                  "Proof mode: also evaluate an N x N (log) grid over the box and print its best feasible point")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--plot", args->plot, "Draw the objective over the (B, n) box with the feasible boundary and the "
+                                        "optimum to this SVG (gnuplot)");
+  sub->callback([args, exit_code]() { *exit_code = run_design(*args); });
+}
+
+}  // namespace
+JOINTDYN_REGISTER_COMMAND(40, add_design_command);
+}  // namespace jointdyn::cli

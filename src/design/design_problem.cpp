@@ -1,0 +1,296 @@
+// jointdyn/design/design_problem.cpp: one model evaluation = exact margins (roots, ~us) plus the
+// objective and the constraints in NLopt's g(x) <= 0 form.
+#include "design/design_problem.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "analysis/closed_loop.hpp"
+#include "core/polynomial.hpp"
+
+namespace jointdyn::design {
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+bool is_peak(ObjectiveKind k) {
+  return k == ObjectiveKind::PeakPaper || k == ObjectiveKind::PeakKv || k == ObjectiveKind::PeakBand;
+}
+
+analysis::PeakOptions peak_options(const DesignProblem& p) {
+  analysis::PeakOptions o = p.peak;
+  if (p.objective == ObjectiveKind::PeakPaper) o.definition = analysis::PeakDefinition::Paper;
+  if (p.objective == ObjectiveKind::PeakKv) o.definition = analysis::PeakDefinition::Kv;
+  if (p.objective == ObjectiveKind::PeakBand) o.definition = analysis::PeakDefinition::Band;
+  return o;
+}
+
+// Largest real part of the closed-loop poles (unity negative feedback), Pade for a delay.
+double closed_loop_abscissa(const model::TransferFunction& g, int pade_order) {
+  Poly cl;
+  if (g.delay_s == 0.0) {
+    cl = add(g.den, g.num);
+  } else {
+    const auto [pn, pd] = analysis::pade(g.delay_s, pade_order);
+    cl = add(multiply(g.den, pd), multiply(g.num, pn));
+  }
+  double m = -std::numeric_limits<double>::infinity();
+  for (const auto& r : roots(cl)) m = std::max(m, r.real());
+  return m;
+}
+}  // namespace
+
+const char* to_string(ObjectiveKind k) {
+  switch (k) {
+    case ObjectiveKind::PeakPaper: return "peak:paper";
+    case ObjectiveKind::PeakKv: return "peak:kv";
+    case ObjectiveKind::PeakBand: return "peak:band";
+    case ObjectiveKind::Crossover: return "crossover";
+    case ObjectiveKind::Bandwidth: return "bandwidth";
+  }
+  return "?";
+}
+
+const std::vector<std::string>& objective_names() {
+  static const std::vector<std::string> k = {"peak:paper", "peak:kv", "peak:band", "crossover", "bandwidth"};
+  return k;
+}
+
+bool parse_objective(const std::string& s, ObjectiveKind* out) {
+  if (s == "peak:paper") *out = ObjectiveKind::PeakPaper;
+  else if (s == "peak:kv") *out = ObjectiveKind::PeakKv;
+  else if (s == "peak:band") *out = ObjectiveKind::PeakBand;
+  else if (s == "crossover") *out = ObjectiveKind::Crossover;
+  else if (s == "bandwidth") *out = ObjectiveKind::Bandwidth;
+  else return false;
+  return true;
+}
+
+const char* to_string(ConstraintKind k) {
+  switch (k) {
+    case ConstraintKind::MinGainMargin: return "gm_min_dB";
+    case ConstraintKind::MinPhaseMargin: return "pm_min_deg";
+    case ConstraintKind::PaperRule: return "paper_rule";
+    case ConstraintKind::MinCrossover: return "crossover_min_rad_s";
+    case ConstraintKind::MaxCrossover: return "crossover_max_rad_s";
+    case ConstraintKind::ClosedLoopStable: return "closed_loop_stable";
+    case ConstraintKind::MinPeak: return "peak_min_dB";
+  }
+  return "?";
+}
+
+const std::vector<std::string>& preset_names() {
+  static const std::vector<std::string> k = {"paper", "classic"};
+  return k;
+}
+
+bool build_constraints(const ConstraintSettings& s, std::vector<ConstraintSpec>* out, std::string* error) {
+  const bool paper = s.preset == "paper";
+  if (!paper && s.preset != "classic") {
+    if (error) *error = "unknown preset '" + s.preset + "' (use paper or classic)";
+    return false;
+  }
+  out->clear();
+  auto pick = [](double given, double preset) { return std::isnan(given) ? preset : given; };
+  const double gm = pick(s.min_gm_dB, paper ? kNaN : 6.0);
+  const double pm = pick(s.min_pm_deg, paper ? kNaN : 45.0);
+  const double peak = pick(s.min_peak_dB, paper ? 20.0 : kNaN);
+  const bool rule = s.paper_rule < 0 ? paper : s.paper_rule == 1;
+  const bool stable = s.closed_loop_stable < 0 ? !paper : s.closed_loop_stable == 1;
+  if (rule) out->push_back({ConstraintKind::PaperRule, 0.0});
+  if (!std::isnan(gm)) out->push_back({ConstraintKind::MinGainMargin, gm});
+  if (!std::isnan(pm)) out->push_back({ConstraintKind::MinPhaseMargin, pm});
+  if (stable) out->push_back({ConstraintKind::ClosedLoopStable, 0.0});
+  if (!std::isnan(peak)) out->push_back({ConstraintKind::MinPeak, peak});
+  const double lo = s.crossover_min_rad_s, hi = s.crossover_max_rad_s;
+  if ((!std::isnan(lo) && !(lo > 0.0)) || (!std::isnan(hi) && !(hi > 0.0)) ||
+      (!std::isnan(lo) && !std::isnan(hi) && !(hi > lo))) {
+    if (error) *error = "crossover band must satisfy 0 < lo < hi [rad/s]";
+    return false;
+  }
+  if (!std::isnan(lo)) out->push_back({ConstraintKind::MinCrossover, lo});
+  if (!std::isnan(hi)) out->push_back({ConstraintKind::MaxCrossover, hi});
+  for (const auto& c : *out)
+    if (!std::isfinite(c.bound)) {
+      if (error) *error = std::string("bound of '") + to_string(c.kind) + "' must be finite";
+      return false;
+    }
+  return true;
+}
+
+const std::vector<std::string>& design_param_names() {
+  static const std::vector<std::string> k = {"B", "n", "J", "R", "L", "Kt", "Ke", "Jm", "Bm", "Jl", "Bl"};
+  return k;
+}
+
+bool set_design_param(model::JointParams* p, const std::string& name, double v) {
+  if (name == "B") p->total_damping_Nms_per_rad = v;
+  else if (name == "n") p->gear_ratio = v;
+  else if (name == "J") p->total_inertia_kg_m2 = v;
+  else if (name == "R") p->resistance_ohm = v;
+  else if (name == "L") p->inductance_H = v;
+  else if (name == "Kt") p->torque_constant_Nm_per_A = v;
+  else if (name == "Ke") p->back_emf_V_s_per_rad = v;
+  else if (name == "Jm") p->motor_inertia_kg_m2 = v;
+  else if (name == "Bm") p->motor_damping_Nms_per_rad = v;
+  else if (name == "Jl") p->link_inertia_kg_m2 = v;
+  else if (name == "Bl") p->link_damping_Nms_per_rad = v;
+  else return false;
+  return true;
+}
+
+double get_design_param(const model::JointParams& p, const std::string& name) {
+  const model::Lumped<double> m = model::lump(p);
+  if (name == "B") return m.B;
+  if (name == "n") return p.gear_ratio;
+  if (name == "J") return m.J;
+  if (name == "R") return p.resistance_ohm;
+  if (name == "L") return p.inductance_H;
+  if (name == "Kt") return p.torque_constant_Nm_per_A;
+  if (name == "Ke") return p.back_emf_V_s_per_rad;
+  if (name == "Jm") return p.motor_inertia_kg_m2;
+  if (name == "Bm") return p.motor_damping_Nms_per_rad;
+  if (name == "Jl") return p.link_inertia_kg_m2;
+  if (name == "Bl") return p.link_damping_Nms_per_rad;
+  return kNaN;
+}
+
+bool DesignProblem::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& m) {
+    if (error) *error = m;
+    return false;
+  };
+  if (variables.empty()) return fail("no decision variable (vary at least B or n)");
+  for (size_t i = 0; i < variables.size(); ++i) {
+    const Variable& v = variables[i];
+    model::JointParams probe;
+    if (!set_design_param(&probe, v.name, 1.0)) return fail("unknown decision variable '" + v.name + "'");
+    for (size_t k = 0; k < i; ++k)
+      if (variables[k].name == v.name) return fail("decision variable '" + v.name + "' is given twice");
+    if (v.discrete()) {
+      for (double c : v.choices)
+        if (!(c > 0.0) || !std::isfinite(c)) return fail("'" + v.name + "' choices must be finite and > 0");
+    } else if (!(v.lo > 0.0) || !(v.hi >= v.lo) || !std::isfinite(v.hi)) {
+      return fail("'" + v.name + "' bounds must satisfy 0 < lo <= hi < inf (the search is in log space)");
+    }
+  }
+  std::string e;
+  if (!margins.IsValid(&e)) return fail(e);
+  if (!peak.IsValid(&e) && (objective == ObjectiveKind::PeakPaper || objective == ObjectiveKind::PeakBand))
+    return fail(e);
+  return true;
+}
+
+model::JointParams apply(const DesignProblem& p, const std::vector<double>& x) {
+  model::JointParams j = p.joint;
+  for (size_t i = 0; i < p.variables.size() && i < x.size(); ++i) set_design_param(&j, p.variables[i].name, x[i]);
+  return j;
+}
+
+Evaluation evaluate(const DesignProblem& p, const std::vector<double>& x) {
+  Evaluation e;
+  e.x = x;
+  const model::JointParams j = apply(p, x);
+  model::TransferFunction g;
+  if (p.plant) {
+    g = p.plant(j);
+  } else {
+    g = model::voltage_to_position(model::lump(j));
+    g.delay_s = p.delay_s;
+  }
+  e.margins = analysis::stability_margins(g, p.margins);
+  const analysis::Margins& m = e.margins;
+
+  bool need_peak = is_peak(p.objective);
+  bool need_abscissa = false;
+  for (const auto& c : p.constraints) {
+    need_peak = need_peak || c.kind == ConstraintKind::MinPeak;
+    need_abscissa = need_abscissa || c.kind == ConstraintKind::ClosedLoopStable;
+  }
+  if (need_peak) e.peak_dB = analysis::peak_gain(g, peak_options(p)).value_dB;
+
+  // Objective (maximised). Crossover and bandwidth are maximised as log10(w); when the
+  // quantity does not exist the point gets a finite, very poor value.
+  switch (p.objective) {
+    case ObjectiveKind::PeakPaper:
+    case ObjectiveKind::PeakKv:
+    case ObjectiveKind::PeakBand: e.objective = e.peak_dB; e.objective_internal = e.peak_dB; break;
+    case ObjectiveKind::Crossover:
+      e.objective = m.wp_rad_s;
+      e.objective_internal = (m.wp_rad_s > 0.0 && std::isfinite(m.wp_rad_s)) ? std::log10(m.wp_rad_s) : -1e3;
+      break;
+    case ObjectiveKind::Bandwidth:
+      e.bandwidth_rad_s = analysis::closed_loop_figures(g).bandwidth_rad_s;
+      e.objective = e.bandwidth_rad_s;
+      e.objective_internal =
+          (e.bandwidth_rad_s > 0.0 && std::isfinite(e.bandwidth_rad_s)) ? std::log10(e.bandwidth_rad_s) : -1e3;
+      break;
+  }
+  if (!std::isfinite(e.objective_internal)) e.objective_internal = -1e3;
+
+  const bool wp_ok = std::isfinite(m.wp_rad_s) && m.wp_rad_s > 0.0;
+  e.feasible = true;
+  for (const auto& c : p.constraints) {
+    ConstraintValue v;
+    v.name = to_string(c.kind);
+    v.bound = c.bound;
+    bool strict = false;
+    switch (c.kind) {
+      case ConstraintKind::MinGainMargin:
+        v.sense = ">=";
+        v.value = m.gm_dB;
+        v.exists = std::isfinite(m.gm_dB);
+        v.g = c.bound - m.gm_dB;
+        break;
+      case ConstraintKind::MinPhaseMargin:
+        v.sense = ">=";
+        v.value = m.pm_deg;
+        v.exists = std::isfinite(m.pm_deg);
+        v.g = c.bound - m.pm_deg;
+        break;
+      case ConstraintKind::PaperRule:
+        v.sense = ">";
+        strict = true;
+        v.value = m.pm_deg - m.gm_dB;
+        v.exists = std::isfinite(m.pm_deg) && std::isfinite(m.gm_dB);
+        v.g = c.bound - v.value;
+        break;
+      case ConstraintKind::MinCrossover:
+        v.sense = ">=";
+        v.value = m.wp_rad_s;
+        v.exists = wp_ok;
+        if (wp_ok) v.g = std::log10(c.bound) - std::log10(m.wp_rad_s);
+        break;
+      case ConstraintKind::MaxCrossover:
+        v.sense = "<=";
+        v.value = m.wp_rad_s;
+        v.exists = wp_ok;
+        if (wp_ok) v.g = std::log10(m.wp_rad_s) - std::log10(c.bound);
+        break;
+      case ConstraintKind::ClosedLoopStable: {
+        v.sense = "<";
+        strict = true;
+        v.value = need_abscissa ? closed_loop_abscissa(g, p.margins.pade_order) : kNaN;
+        v.exists = std::isfinite(v.value);
+        // Scaled by the largest pole modulus of the open loop's dynamics so g is O(1).
+        double scale = 0.0;
+        for (const auto& r : roots(g.den)) scale = std::max(scale, std::abs(r));
+        v.g = (v.value - c.bound) / std::max(scale, 1e-12);
+        break;
+      }
+      case ConstraintKind::MinPeak:
+        v.sense = ">=";
+        v.value = e.peak_dB;
+        v.exists = std::isfinite(e.peak_dB);
+        v.g = c.bound - e.peak_dB;
+        break;
+    }
+    if (!v.exists || !std::isfinite(v.g)) v.g = kMissing;
+    const double viol = (strict && v.g >= 0.0) ? std::max(v.g, 1e-300) : std::max(v.g, 0.0);
+    e.max_violation = std::max(e.max_violation, viol);
+    if (viol > 0.0) e.feasible = false;
+    e.constraints.push_back(v);
+  }
+  return e;
+}
+
+}  // namespace jointdyn::design

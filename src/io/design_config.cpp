@@ -1,0 +1,278 @@
+// jointdyn/io/design_config.cpp: design: section -> DesignSettings; designed joints -> YAML.
+#include "io/design_config.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.hpp"
+#include "io/text.hpp"
+#include "io/yaml_reader.hpp"
+
+namespace jointdyn::io {
+namespace {
+
+std::string list_text(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+
+void check_variable_name(const std::string& name, const std::string& where) {
+  model::JointParams probe;
+  if (design::set_design_param(&probe, name, 1.0)) return;
+  const std::string hint = closest_match(name, design::design_param_names());
+  throw InputError(where, "'" + name + "' is not a design variable" +
+                              (hint.empty() ? std::string() : " (did you mean '" + hint + "'?)") +
+                              "; use one of " + list_text(design::design_param_names()));
+}
+
+void check_bounds(const std::string& name, double lo, double hi, const std::string& where, const std::string& field) {
+  if (!(lo > 0.0) || !std::isfinite(lo) || !(hi >= lo) || !std::isfinite(hi))
+    throw InputError(where, "'" + field + "' = [" + format_double(lo) + ", " + format_double(hi) +
+                                "] should be [lo, hi] with 0 < lo <= hi < inf (" + name +
+                                " is searched in log space)");
+}
+
+void check_choices(const std::vector<double>& c, const std::string& where, const std::string& field) {
+  for (size_t i = 0; i < c.size(); ++i)
+    if (!(c[i] > 0.0) || !std::isfinite(c[i]))
+      throw InputError(where, "'" + field + "[" + std::to_string(i) + "]' = " + format_double(c[i]) +
+                                  " should be a finite value > 0");
+}
+
+// Put a variable in place (replace by name), B first, then n, then the rest in given order.
+void upsert(DesignSettings* s, const design::Variable& v, const std::string& where) {
+  for (size_t i = 0; i < s->variables.size(); ++i)
+    if (s->variables[i].name == v.name) {
+      s->variables[i] = v;
+      s->variable_where[i] = where;
+      return;
+    }
+  s->variables.push_back(v);
+  s->variable_where.push_back(where);
+  std::vector<size_t> order(s->variables.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  auto rank = [&](size_t i) {
+    const std::string& n = s->variables[i].name;
+    return n == "B" ? 0 : n == "n" ? 1 : 2;
+  };
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return rank(a) < rank(b); });
+  DesignSettings copy = *s;
+  for (size_t i = 0; i < order.size(); ++i) {
+    s->variables[i] = copy.variables[order[i]];
+    s->variable_where[i] = copy.variable_where[order[i]];
+  }
+}
+
+int read_bool(MapReader& r, const std::string& key) {
+  if (!r.has(key)) {
+    r.accept(key);
+    return -1;
+  }
+  const std::string v = r.choice_or(key, "", {"true", "false", "yes", "no", "on", "off"});
+  return (v == "true" || v == "yes" || v == "on") ? 1 : 0;
+}
+
+void write_joint_fields(std::string* y, const model::JointParams& p, const std::string& ind, bool in_arm,
+                        bool link_inertia_given) {
+  auto line = [&](const std::string& k, double v) { *y += ind + k + ": " + format_double(v) + "\n"; };
+  const model::Lumped<double> m = model::lump(p);
+  if (!in_arm && !std::isnan(p.total_inertia_kg_m2)) {
+    line("inertia_kg_m2", p.total_inertia_kg_m2);
+  } else {
+    line("motor_inertia_kg_m2", p.motor_inertia_kg_m2);
+    if (!in_arm || link_inertia_given) line("link_inertia_kg_m2", p.link_inertia_kg_m2);
+  }
+  line("damping_Nms_per_rad", m.B);
+  line("resistance_ohm", p.resistance_ohm);
+  line("inductance_H", p.inductance_H);
+  line("torque_constant_Nm_per_A", p.torque_constant_Nm_per_A);
+  line("back_emf_V_s_per_rad", p.back_emf_V_s_per_rad);
+  line("gear_ratio", p.gear_ratio);
+  *y += ind + "back_emf_convention: " +
+        std::string(p.back_emf_convention == model::BackEmfConvention::Physical ? "physical" : "paper_eq21") + "\n";
+}
+}  // namespace
+
+DesignSettings default_design_settings(const ModelConfig& cfg) {
+  DesignSettings s;
+  s.variables.push_back({"B", 1e-5, 10.0, {}});
+  s.variable_where.push_back("default");
+  s.objective = std::string("peak:") + analysis::to_string(cfg.analysis.peak.definition);
+  s.where = cfg.path;
+  return s;
+}
+
+DesignSettings load_design_settings(const std::string& path, ModelConfig* cfg) {
+  DesignSettings s = default_design_settings(*cfg);
+  ConfigSources* src = &cfg->sources;
+  const YAML::Node root = load_yaml_file(path);
+  const YAML::Node given = root["design"];
+  const bool has = given.IsDefined() && !given.IsNull();
+  const YAML::Node n = has ? given : YAML::Node(YAML::NodeType::Map);
+  MapReader r(n, path, "design", src);
+  s.where = has ? r.where() : path;
+
+  if (r.has("vary")) {
+    const YAML::Node vn = r.map("vary");
+    MapReader vr(vn, path, "design.vary", src);
+    s.variables.clear();
+    s.variable_where.clear();
+    for (const auto& kv : vn) {
+      const std::string name = kv.first.Scalar();
+      check_variable_name(name, where_of(path, kv.first));
+      const auto b = vr.numbers(name, 2);
+      if (b.size() != 2)
+        throw InputError(vr.where(name), "'design.vary." + name + "' should be [lo, hi] (2 numbers), not " +
+                                             std::to_string(b.size()) + " numbers; list available values under "
+                                             "design.gear_ratios");
+      check_bounds(name, b[0], b[1], vr.where(name), "design.vary." + name);
+      upsert(&s, {name, b[0], b[1], {}}, vr.where(name));
+    }
+    vr.finish();
+    if (s.variables.empty()) throw InputError(r.where("vary"), "'design.vary' is empty: vary at least B or n");
+  } else {
+    r.accept("vary");
+    src->set("design.vary.B", "[1e-05, 10]", "default");
+  }
+  if (r.has("gear_ratios")) {
+    const auto c = r.numbers("gear_ratios", 1);
+    check_choices(c, r.where("gear_ratios"), "design.gear_ratios");
+    design::Variable v{"n", *std::min_element(c.begin(), c.end()), *std::max_element(c.begin(), c.end()), c};
+    upsert(&s, v, r.where("gear_ratios"));
+  } else {
+    r.accept("gear_ratios");
+  }
+  s.objective = r.choice_or("objective", s.objective, design::objective_names());
+  s.constraints.preset = r.choice_or("preset", s.constraints.preset, design::preset_names());
+  if (r.has("constraints")) {
+    MapReader c(r.map("constraints"), path, "design.constraints", src);
+    auto opt_number = [&](const std::string& key, double* out) {
+      if (c.has(key)) *out = c.number_or(key, 0.0);
+      else c.accept(key);
+    };
+    opt_number("min_gm_dB", &s.constraints.min_gm_dB);
+    opt_number("min_pm_deg", &s.constraints.min_pm_deg);
+    opt_number("min_peak_dB", &s.constraints.min_peak_dB);
+    s.constraints.paper_rule = read_bool(c, "paper_rule");
+    s.constraints.closed_loop_stable = read_bool(c, "closed_loop_stable");
+    if (c.has("crossover_band_rad_s")) {
+      const auto b = c.numbers("crossover_band_rad_s", 2);
+      if (b.size() != 2 || !(b[0] > 0.0) || !(b[1] > b[0]) || !std::isfinite(b[1]))
+        throw InputError(c.where("crossover_band_rad_s"),
+                         "'design.constraints.crossover_band_rad_s' should be [lo, hi] with 0 < lo < hi < inf");
+      s.constraints.crossover_min_rad_s = b[0];
+      s.constraints.crossover_max_rad_s = b[1];
+    } else {
+      c.accept("crossover_band_rad_s");
+    }
+    c.finish();
+    std::vector<design::ConstraintSpec> tmp;
+    std::string err;
+    if (!design::build_constraints(s.constraints, &tmp, &err)) throw InputError(c.where(), err);
+  } else {
+    r.accept("constraints");
+  }
+  if (r.has("algorithm")) {
+    MapReader a(r.map("algorithm"), path, "design.algorithm", src);
+    const std::string g = a.choice_or("global", design::to_string(s.options.global), {"isres", "direct", "none"});
+    design::parse_global_algorithm(g, &s.options.global);
+    const std::string l = a.choice_or("local", design::to_string(s.options.local), {"cobyla", "slsqp", "none"});
+    design::parse_local_algorithm(l, &s.options.local);
+    auto whole = [&](const std::string& key, double v, double min) {
+      if (!(v >= min) || v != std::floor(v) || v > 1e9)
+        throw InputError(a.where(key), "'design.algorithm." + key + "' = " + format_double(v) +
+                                           " should be a whole number >= " + format_double(min));
+      return v;
+    };
+    s.options.seed = static_cast<unsigned>(whole("seed", a.number_or("seed", s.options.seed), 0));
+    s.options.global_max_evals = static_cast<int>(whole("global_max_evals", a.number_or("global_max_evals", 0), 0));
+    s.options.local_max_evals = static_cast<int>(whole("local_max_evals", a.number_or("local_max_evals", 0), 0));
+    s.options.xtol_log10 = a.number_or("xtol_log10", s.options.xtol_log10);
+    if (!(s.options.xtol_log10 > 0.0) || !(s.options.xtol_log10 < 1.0))
+      throw InputError(a.where("xtol_log10"), "'design.algorithm.xtol_log10' = " +
+                                                  format_double(s.options.xtol_log10) + " should be in (0, 1)");
+    a.finish();
+    std::string err;
+    if (!s.options.IsValid(&err)) throw InputError(a.where(), err);
+  } else {
+    r.accept("algorithm");
+  }
+  const double grid = r.number_or("verify_grid", 0.0);
+  if (!(grid >= 0.0) || grid != std::floor(grid) || grid == 1.0 || grid > 1e6)
+    throw InputError(r.where("verify_grid"), "'design.verify_grid' = " + format_double(grid) +
+                                                 " should be 0 (off) or a whole number >= 2");
+  s.options.verify_grid = static_cast<int>(grid);
+  r.finish();
+  return s;
+}
+
+void apply_vary(const std::string& text, DesignSettings* s, ConfigSources* sources) {
+  const std::string where = "--vary " + text;
+  const auto eq = text.find('=');
+  if (eq == std::string::npos)
+    throw InputError(where, "expected NAME=LO:HI (log box) or NAME=V1,V2,... (available values), e.g. --vary "
+                            "B=1e-5:10 or --vary n=5,10,20");
+  const std::string name = trim(text.substr(0, eq));
+  const std::string rhs = trim(text.substr(eq + 1));
+  check_variable_name(name, where);
+  design::Variable v;
+  v.name = name;
+  if (rhs.find(':') != std::string::npos) {
+    const auto parts = split(rhs, ':');
+    if (parts.size() != 2 || !parse_double(parts[0], &v.lo) || !parse_double(parts[1], &v.hi))
+      throw InputError(where, "expected " + name + "=LO:HI with two numbers, e.g. B=1e-5:10");
+    check_bounds(name, v.lo, v.hi, where, "--vary " + name);
+  } else {
+    v.choices = parse_coefficients(rhs, where);
+    if (v.choices.empty()) throw InputError(where, "no values given for " + name);
+    check_choices(v.choices, where, "--vary " + name);
+    v.lo = *std::min_element(v.choices.begin(), v.choices.end());
+    v.hi = *std::max_element(v.choices.begin(), v.choices.end());
+  }
+  upsert(s, v, "cli (--vary)");
+  sources->set("design.vary." + name, rhs, "cli (--vary)");
+}
+
+std::string designed_config_yaml(const ModelConfig& cfg, const std::vector<model::JointParams>& joints,
+                                 const std::vector<std::string>& header) {
+  std::string y;
+  for (const auto& h : header) y += "# " + h + "\n";
+  if (!cfg.arm) {
+    y += "joint:\n  name: " + joints.at(0).name + "\n";
+    write_joint_fields(&y, joints.at(0), "  ", false, false);
+  } else {
+    const model::Arm& a = *cfg.arm;
+    y += "arm:\n  pose: " + std::string(a.pose == model::ArmPose::Nominal ? "nominal" : "worst_case") + "\n";
+    y += "  payload_kg: " + format_double(a.payload_kg) + "\n  links:\n";
+    for (const model::ArmLink* l : {&a.upper, &a.fore})
+      y += "    " + l->name + ": {mass_kg: " + format_double(l->mass_kg) + ", length_m: " +
+           format_double(l->length_m) + ", com_m: " + format_double(l->com_m) + ", inertia_com_kg_m2: " +
+           format_double(l->inertia_com_kg_m2) + "}\n";
+    y += "  joints:\n";
+    const char* names[3] = {"base", "shoulder", "elbow"};
+    for (size_t k = 0; k < 3; ++k) {
+      const model::ArmJoint& aj = a.joints[k];
+      y += std::string("    ") + names[k] + ":\n";
+      write_joint_fields(&y, joints.at(k), "      ", true, aj.link_inertia_given);
+      y += "      nominal_rad: " + format_double(aj.nominal_rad) + "\n";
+      y += "      range_rad: [" + format_double(aj.min_rad) + ", " + format_double(aj.max_rad) + "]\n";
+    }
+  }
+  const AnalysisSettings& an = cfg.analysis;
+  y += "analysis:\n";
+  y += "  peak_definition: " + std::string(analysis::to_string(an.peak.definition)) + "\n";
+  y += "  peak_w_lo_rad_s: " + format_double(an.peak.w_lo_rad_s) + "\n";
+  y += "  peak_w_hi_rad_s: " + format_double(an.peak.w_hi_rad_s) + "\n";
+  if (std::isfinite(an.margins.band_hi_rad_s) || an.margins.band_lo_rad_s > 0.0)
+    y += "  band_rad_s: [" + format_double(an.margins.band_lo_rad_s) + ", " +
+         (std::isfinite(an.margins.band_hi_rad_s) ? format_double(an.margins.band_hi_rad_s) : std::string(".inf")) +
+         "]\n";
+  y += "  min_gm_dB: " + format_double(an.min_gm_dB) + "\n";
+  y += "  min_pm_deg: " + format_double(an.min_pm_deg) + "\n";
+  y += "  delay_s: " + format_double(an.delay_s) + "\n";
+  y += "  output: " + std::string(to_string(an.output)) + "\n";
+  return y;
+}
+
+}  // namespace jointdyn::io

@@ -1,0 +1,54 @@
+// jointdyn/io/design_config.hpp: the `design:` section of a config (keys in configs/README.md,
+// "design"), and writing a designed joint or arm back as a loadable config (DESIGN.yaml).
+//
+//   design:
+//     vary:                      # decision variables, searched in log10 space: NAME: [lo, hi]
+//       B: [1.0e-5, 10]          #   B total link-side damping [N m s/rad]; n gear ratio; also J R L Kt Ke Jm Bm Jl Bl
+//       n: [1, 100]
+//     gear_ratios: [5, 10, 20]   # optional: n restricted to these (enumerated)
+//     objective: peak:paper      # peak:paper | peak:kv | peak:band | crossover | bandwidth
+//     preset: classic            # classic (GM >= 6 dB, PM >= 45 deg, stable) | paper (PM deg > GM dB)
+//     constraints: {min_gm_dB: 6, min_pm_deg: 45, min_peak_dB: 20, paper_rule: false,
+//                   closed_loop_stable: true, crossover_band_rad_s: [1, 100]}
+//     algorithm: {global: isres, local: cobyla, seed: 1, global_max_evals: 0, local_max_evals: 0,
+//                 xtol_log10: 1.0e-10}
+//     verify_grid: 0             # N: also search an N^d log grid (proof mode)
+//
+// Without a design: section: vary B in [1e-5, 10] with n fixed at the config's value, objective
+// peak:<analysis.peak_definition>, preset classic.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "design/design_problem.hpp"
+#include "design/optimize.hpp"
+#include "io/model_config.hpp"
+
+namespace jointdyn::io {
+
+struct DesignSettings {
+  std::vector<design::Variable> variables;  //!< B first when varied, then n, then the others
+  std::vector<std::string> variable_where;  //!< file:line of each variable (or "default" / "cli (--vary)")
+  std::string objective;                    //!< a design::objective_names() entry
+  design::ConstraintSettings constraints;
+  design::DesignOptions options;
+  std::string where;                        //!< the design: section's location (or the file)
+};
+
+//! Defaults from the model config, then the file's design: section (if any). Records every
+//! value's origin in cfg->sources. Throws InputError at the offending key.
+DesignSettings load_design_settings(const std::string& path, ModelConfig* cfg);
+
+//! Defaults only (no file): vary B in [1e-5, 10], objective from the analysis settings.
+DesignSettings default_design_settings(const ModelConfig& cfg);
+
+//! Parse a --vary value: "B=1e-5:10" (log box) or "n=5,10,20" (available values). Replaces the
+//! variable of that name or adds it. Throws InputError naming the flag.
+void apply_vary(const std::string& text, DesignSettings* s, ConfigSources* sources);
+
+//! The config with the designed joints, as YAML that load_model_config reads back (so
+//! `jointdyn margins DESIGN.yaml` checks the design). header: comment lines without '#'.
+std::string designed_config_yaml(const ModelConfig& cfg, const std::vector<model::JointParams>& joints,
+                                 const std::vector<std::string>& header);
+
+}  // namespace jointdyn::io
