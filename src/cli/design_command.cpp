@@ -256,14 +256,14 @@ void draw_map(const std::vector<JointRun>& runs, const std::string& path) {
       body += "set title \"joint " + s.name + ": " + s.objective_name + " (" + objective_unit(s.objective_name) +
               ") over the feasible region (white: infeasible)\"\n";
       body += "set xlabel 'log10 " + p.variables[ix].name + " [" + unit_of(p.variables[ix].name) + "]'\n";
-      body += "set ylabel 'log10 " + p.variables[iy].name + "'\nset key outside bottom\n";
+      body += "set ylabel 'log10 " + p.variables[iy].name + "'\nset key below\n";
       body += "set xrange [" + io::format_double(std::log10(m.xs.front())) + ":" +
               io::format_double(std::log10(m.xs.back())) + "]\nset yrange [" +
               io::format_double(std::log10(m.ys.front())) + ":" + io::format_double(std::log10(m.ys.back())) + "]\n";
       body += "set palette rgb 33,13,10\n";
       body += "plot $map" + b + " using 1:2:3 with image notitle, $edge" + b +
               " using 1:2 with points pt 7 ps 0.25 lc rgb 'black' title 'feasible boundary', '-' using 1:2 with "
-              "points pt 3 ps 2.5 lw 2 lc rgb 'white' title 'optimum'\n" +
+              "points pt 8 ps 2.5 lw 3 lc rgb 'black' title 'optimum'\n" +
               io::format_double(std::log10(s.x[ix])) + " " + io::format_double(std::log10(s.x[iy])) + "\ne\n";
     } else {
       const auto& v = p.variables[0];
@@ -281,7 +281,7 @@ void draw_map(const std::vector<JointRun>& runs, const std::string& path) {
       body += "EOD\n";
       body += "set title \"joint " + s.name + ": " + s.objective_name + " against " + v.name +
               " (thick: feasible)\"\nset logscale x\nset xlabel '" + v.name + " [" + unit_of(v.name) +
-              "]'\nset ylabel '" + s.objective_name + " [" + objective_unit(s.objective_name) + "]'\nset key outside bottom\n";
+              "]'\nset ylabel '" + s.objective_name + " [" + objective_unit(s.objective_name) + "]'\nset key below\n";
       body += "plot $line" + b + " using 1:2 with lines lw 1 lc rgb 'gray' title 'objective', $line" + b +
               " using 1:($3 > 0 ? $2 : NaN) with lines lw 4 lc rgb 'blue' title 'feasible', '-' using 1:2 with points "
               "pt 7 ps 1.5 lc rgb 'red' title 'optimum'\n" +
@@ -290,8 +290,11 @@ void draw_map(const std::vector<JointRun>& runs, const std::string& path) {
   }
   body += "unset multiplot\n";
   // Taller canvas for several joints.
-  const std::string sized = "set terminal svg size 900," + std::to_string(420 * std::max<size_t>(1, np)) +
-                            " dynamic enhanced font 'Helvetica,11'\n" + body;
+  const bool png = path.size() >= 4 && path.substr(path.size() - 4) == ".png";
+  const std::string sized = std::string(png ? "set terminal pngcairo size 900," : "set terminal svg size 900,") +
+                            std::to_string(420 * std::max<size_t>(1, np)) +
+                            (png ? " enhanced font 'Helvetica,10'\n" : " dynamic enhanced font 'Helvetica,11'\n") +
+                            "set output '" + path + ".tmp.svg'\n" + body;
   std::string err;
   if (!run_gnuplot(sized, path, &err)) std::cerr << "warning: " << err << "\n";
 }
