@@ -99,13 +99,29 @@ int run_bode(const BodeArgs& a) {
     // gnuplot reads the data from a temporary CSV next to the plot.
     const std::string data = a.plot + ".data.csv";
     io::write_file_atomic(data, csv);
+    // Mark each system's crossovers: wp (|G| = 1, where PM is read) and wg (phase -180, GM).
+    std::string marks;
+    for (const auto& s : systems) {
+      const auto m = analysis::stability_margins(s.tf);
+      if (std::isfinite(m.wp_rad_s))
+        marks += "set arrow from " + io::format_double(m.wp_rad_s) + ", graph 0 to " + io::format_double(m.wp_rad_s) +
+                 ", graph 1 nohead dt 2 lc rgb 'gray40'\nset label 'wp " + s.name + ": PM " +
+                 io::format_number(m.pm_deg, 3) + " deg' at " + io::format_double(m.wp_rad_s) +
+                 ", graph 0.92 rotate by 90 right font ',9'\n";
+      if (std::isfinite(m.wg_rad_s) && m.wg_rad_s > 0)
+        marks += "set arrow from " + io::format_double(m.wg_rad_s) + ", graph 0 to " + io::format_double(m.wg_rad_s) +
+                 ", graph 1 nohead dt 3 lc rgb 'gray40'\nset label 'wg " + s.name + ": GM " +
+                 io::format_number(m.gm_dB, 3) + " dB' at " + io::format_double(m.wg_rad_s) +
+                 ", graph 0.92 rotate by 90 right font ',9'\n";
+    }
     std::string body = "set datafile separator ','\nset multiplot layout 2,1 title 'Bode: " +
                        (a.common.config.empty() ? std::string("G(s)") : a.common.config) +
-                       "'\nset logscale x\nset grid\nset ylabel 'magnitude [dB]'\nplot ";
+                       "'\nset logscale x\nset grid\n" + marks +
+                       "set ylabel 'magnitude [dB]'\nplot 0 with lines dt 2 lc rgb 'black' notitle, ";
     for (size_t i = 0; i < systems.size(); ++i)
       body += (i ? ", " : "") + std::string("'") + data + "' using (strcol(1) eq '" + systems[i].name +
               "' ? $2 : NaN):3 with lines lw 2 title '" + systems[i].name + "'";
-    body += "\nset ylabel 'phase [deg]'\nset xlabel 'w [rad/s]'\nplot ";
+    body += "\nunset label\nset ylabel 'phase [deg]'\nset xlabel 'w [rad/s]'\nplot -180 with lines dt 2 lc rgb 'black' notitle, ";
     for (size_t i = 0; i < systems.size(); ++i)
       body += (i ? ", " : "") + std::string("'") + data + "' using (strcol(1) eq '" + systems[i].name +
               "' ? $2 : NaN):4 with lines lw 2 title '" + systems[i].name + "'";

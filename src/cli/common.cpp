@@ -163,7 +163,7 @@ bool run_gnuplot(const std::string& body, const std::string& svg_path, std::stri
     *error = "cannot create a temporary gnuplot script";
     return false;
   }
-  const std::string script = "set terminal svg size 900,640 dynamic enhanced font 'Helvetica,12'\nset output '" +
+  const std::string script = "set terminal svg size 900,640 dynamic noenhanced font 'Helvetica,12'\nset output '" +
                              tmp_svg + "'\n" + body + "\nunset output\n";
   FILE* f = fdopen(fd, "w");
   std::fwrite(script.data(), 1, script.size(), f);
