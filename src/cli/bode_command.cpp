@@ -141,7 +141,7 @@ int run_bode(const BodeArgs& a) {
 void add_bode_command(CLI::App& app, int* exit_code) {
   auto args = std::make_shared<BodeArgs>();
   CLI::App* sub = app.add_subcommand("bode", "Frequency-response data (CSV/JSON) and an optional SVG Bode plot");
-  sub->description(
+  sub->footer(
       "Frequency response G(jw): magnitude [dB], continuous phase [deg], real and imaginary parts.\n"
       "Default grid: 500 log-spaced points, two decades beyond the outermost pole/zero and crossovers.\n"
       "Examples:\n"

@@ -63,7 +63,7 @@ int run_margins(const MarginsArgs& a) {
 void add_margins_command(CLI::App& app, int* exit_code) {
   auto args = std::make_shared<MarginsArgs>();
   CLI::App* sub = app.add_subcommand("margins", "Exact gain/phase margins, crossovers and peak gain of a joint");
-  sub->description(
+  sub->footer(
       "Exact gain/phase margins, crossover frequencies and peak gain of a joint (or any G(s)).\n"
       "Crossings come from polynomial roots, never a grid: |N(jw)|^2 = |D(jw)|^2 (gain), Im N conj D = 0 (phase).\n"
       "GM is reported as a ratio and in dB at the phase crossover wg; PM in [-180, 180) deg at the gain\n"

@@ -126,7 +126,7 @@ int run_sweep(const SweepArgs& a) {
 void add_sweep_command(CLI::App& app, int* exit_code) {
   auto args = std::make_shared<SweepArgs>();
   CLI::App* sub = app.add_subcommand("sweep", "Sweep one joint parameter; prints the paper's Tables 3 and 4");
-  sub->description(
+  sub->footer(
       "Sweep one joint parameter and tabulate GM, PM, peak gain, crossovers and two verdicts:\n"
       "the paper's rule (peak gain >> 0, both margins exist, PM deg > GM dB) and an engineering one\n"
       "(stable, GM >= 6 dB, PM >= 45 deg by default).\n"
