@@ -1,0 +1,263 @@
+// jointdyn/cli/bench_command.cpp: `jointdyn bench` - score every dataset of a suite (fit, truth
+// check, optional design) in parallel and in shards, merge shards, gate on a baseline (issue 6).
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <optional>
+
+#include "cli/command_registry.hpp"
+#include "cli/common.hpp"
+#include "core/error.hpp"
+#include "io/output.hpp"
+#include "io/suite.hpp"
+#include "io/suite_results.hpp"
+#include "io/text.hpp"
+
+namespace jointdyn::cli {
+namespace {
+
+struct BenchArgs {
+  std::string suite;                 //!< DIR or MANIFEST.yaml
+  int jobs = 0;                      //!< --jobs (0: all cores)
+  std::string shard;                 //!< --shard I/N
+  std::string out;                   //!< --out results.csv
+  std::string baseline;              //!< --baseline FILE
+  std::vector<std::string> merge;    //!< --merge a.csv b.csv ...
+  Format format = Format::Table;
+  bool list = false;                 //!< --list: show the selected datasets and exit
+  bool quiet = false;                //!< --quiet: no progress on stderr
+};
+
+std::string clock_text(double s) {
+  if (!std::isfinite(s)) return "--:--";
+  const long t = std::lround(s);
+  char buf[32];
+  if (t >= 3600) std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
+  else std::snprintf(buf, sizeof buf, "%ld:%02ld", t / 60, t % 60);
+  return buf;
+}
+
+std::string pct(double v) { return std::isnan(v) ? std::string("-") : io::format_number(v, 4); }
+
+std::string table_text(const std::vector<io::SuiteRow>& rows, const io::SuiteSummary& s, bool any_design) {
+  std::vector<std::vector<std::string>> t{{"dataset", "samples", "fit% q", "fit% q'", "fit% i", "max rel err", "tol",
+                                           "truth", "identifiable", "iters", "time s", "status / termination"}};
+  if (any_design) t[0].insert(t[0].end() - 1, "design");
+  for (const auto& r : rows) {
+    std::string err = std::isnan(r.max_rel_error) ? "-" : io::format_number(r.max_rel_error, 3) + " (" +
+                                                               r.max_rel_error_param + ")";
+    std::string ident = r.identifiable;
+    if (!r.undetermined.empty()) ident += " (not: " + r.undetermined + ")";
+    std::vector<std::string> cells{r.id,
+                                   std::to_string(r.samples),
+                                   pct(r.fit_position_pct),
+                                   pct(r.fit_velocity_pct),
+                                   pct(r.fit_current_pct),
+                                   err,
+                                   std::isnan(r.tolerance_rel) ? "-" : io::format_number(r.tolerance_rel, 3),
+                                   r.truth_check == "fail" ? "FAIL" : r.truth_check,
+                                   ident,
+                                   std::to_string(r.iterations),
+                                   io::format_number(r.time_s, 3),
+                                   r.status + (r.termination.empty() ? "" : " / " + r.termination)};
+    if (any_design) {
+      std::string d = r.design_status.empty() ? "-" : r.design_status;
+      if (!r.design_x.empty()) d += " " + r.design_x;
+      if (std::isfinite(r.design_objective))
+        d += " (" + r.design_objective_name + " " + io::format_number(r.design_objective, 5) + ")";
+      cells.insert(cells.end() - 1, d);
+    }
+    t.push_back(cells);
+  }
+  std::vector<std::string> total{"TOTAL " + std::to_string(s.datasets),
+                                 std::to_string(s.samples),
+                                 "min " + pct(s.min_fit_pct),
+                                 "",
+                                 "",
+                                 std::isnan(s.worst_rel_error) ? "-" : "max " + io::format_number(s.worst_rel_error, 3),
+                                 "",
+                                 std::to_string(s.truth_pass) + "/" + std::to_string(s.with_truth) + " pass",
+                                 std::to_string(s.identifiable) + "/" + std::to_string(s.datasets),
+                                 "",
+                                 io::format_number(s.cpu_time_s, 3),
+                                 std::to_string(s.converged) + "/" + std::to_string(s.datasets) + " converged"};
+  if (any_design) total.insert(total.end() - 1, std::to_string(s.designs_ok) + "/" + std::to_string(s.designs) + " ok");
+  t.push_back(total);
+  std::string out = io::format_table(t);
+  out += "fit%: 100 (1 - |y - yhat| / |y - mean y|) per channel over all records (q position, q' velocity, i current)\n"
+         "max rel err: largest |p - p_true| / |p_true| over the checked parameters (the truth file's bench.check,\n"
+         "  else every parameter the fit reports identifiable); truth: pass when it is <= tol\n";
+  if (s.failed > 0) out += std::to_string(s.failed) + " dataset(s) FAILED (truth check, fit status or design)\n";
+  return out;
+}
+
+std::string comparison_text(const io::BaselineComparison& c, const std::string& path, const io::BaselineTolerances& tol) {
+  std::string out = "baseline " + path + ": " + std::to_string(c.compared) + " dataset(s) compared; tolerances: fit% drop <= " +
+                    io::format_number(tol.fit_pct_drop, 3) + " points, max rel err <= max(" +
+                    io::format_number(tol.rel_error_factor, 3) + " x base, base + " +
+                    io::format_number(tol.rel_error_abs, 3) + "), design objective fall <= " +
+                    io::format_number(tol.design_objective_rel * 100, 3) + " %; times are not compared\n";
+  for (const auto& f : c.regressions)
+    out += "  REGRESSION " + f.id + " " + f.field + ": " + f.baseline + " -> " + f.current + ": " + f.why + "\n";
+  for (const auto& f : c.improvements)
+    out += "  improved   " + f.id + " " + f.field + ": " + f.baseline + " -> " + f.current + "\n";
+  for (const auto& id : c.new_ids) out += "  new        " + id + " (not in the baseline)\n";
+  for (const auto& id : c.missing_ids)
+    out += std::string(c.missing_is_regression ? "  REGRESSION " : "  not run    ") + id +
+           " (in the baseline, not in this run)\n";
+  out += c.regressed() ? "baseline: REGRESSED\n" : "baseline: ok\n";
+  return out;
+}
+
+int run_bench(const BenchArgs& a) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const bool merging = !a.merge.empty();
+  if (merging && !a.suite.empty())
+    throw InputError("--merge", "give either a suite (DIR or MANIFEST.yaml) or --merge FILES, not both");
+  if (!merging && a.suite.empty())
+    throw InputError("", "bench needs a suite: a folder of datasets or a MANIFEST.yaml (or --merge a.csv b.csv ...)");
+  if (merging && !a.shard.empty()) throw InputError("--shard", "--shard selects datasets to run; it does not apply to --merge");
+
+  // Everything the run reads is checked before any dataset is fitted.
+  io::Shard shard;
+  if (!a.shard.empty()) shard = io::parse_shard(a.shard);
+  std::vector<io::SuiteRow> baseline;
+  if (!a.baseline.empty()) baseline = io::read_results_csv(a.baseline);
+
+  std::vector<io::SuiteRow> rows;
+  io::Json j = io::Json::object();
+  int jobs = 0;
+  if (merging) {
+    rows = io::merge_results(a.merge);
+    j["merged"] = a.merge;
+  } else {
+    const io::Suite suite = io::load_suite(a.suite);
+    const auto selected = io::select_shard(suite.datasets, shard);
+    io::SuiteOptions opt;
+    opt.jobs = a.jobs;
+    jobs = opt.effective_jobs(selected.size());
+    j["suite"] = a.suite;
+    j["shard"] = std::to_string(shard.index) + "/" + std::to_string(shard.count);
+    j["jobs"] = jobs;
+    if (a.list) {
+      std::vector<std::vector<std::string>> t{{"dataset", "data", "truth", "config"}};
+      io::Json list = io::Json::array();
+      for (const auto& d : selected) {
+        std::string data;
+        for (const auto& p : d.data) data += (data.empty() ? "" : " ") + p;
+        t.push_back({d.id, data, d.truth.empty() ? "-" : d.truth, d.config.empty() ? "-" : d.config});
+        list.push_back({{"id", d.id}, {"data", d.data}, {"truth", d.truth}, {"config", d.config}});
+      }
+      j["datasets"] = list;
+      std::cout << (a.format == Format::Json ? j.dump(2) + "\n"
+                                             : io::format_table(t) + std::to_string(selected.size()) + " of " +
+                                                   std::to_string(suite.datasets.size()) + " dataset(s) in shard " +
+                                                   j["shard"].get<std::string>() + "\n");
+      return 0;
+    }
+    if (selected.empty())
+      std::cerr << "bench: shard " << a.shard << " of " << suite.datasets.size() << " dataset(s) is empty\n";
+    const bool tty = isatty(2) != 0;
+    io::ProgressFn progress;
+    if (!a.quiet) {
+      progress = [tty](const io::SuiteProgress& p) {
+        const io::SuiteRow& r = *p.row;
+        const std::string what = r.status + (r.truth_check == "none" ? "" : ", truth " + r.truth_check);
+        if (tty) {
+          std::fprintf(stderr, "\r\033[Kbench: [%zu/%zu] elapsed %s, ETA %s  (%s: %s)", p.done, p.total,
+                       clock_text(p.elapsed_s).c_str(), clock_text(p.eta_s).c_str(), r.id.c_str(), what.c_str());
+          if (p.done == p.total) std::fputc('\n', stderr);
+        } else {
+          std::fprintf(stderr, "bench: [%zu/%zu] %s: %s, %.3g s (elapsed %.1f s, ETA %.0f s)\n", p.done, p.total,
+                       r.id.c_str(), what.c_str(), r.time_s, p.elapsed_s, p.eta_s);
+        }
+        std::fflush(stderr);
+      };
+      std::fprintf(stderr, "bench: %zu dataset(s) over %d job(s)%s\n", selected.size(), jobs,
+                   shard.whole() ? "" : (" (shard " + a.shard + " of " + std::to_string(suite.datasets.size()) + ")").c_str());
+    }
+    rows = io::run_suite(selected, opt, progress);
+  }
+  const io::SuiteSummary s = io::summarize(rows);
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  bool any_design = false;
+  for (const auto& r : rows) any_design = any_design || !r.design_status.empty();
+
+  io::BaselineTolerances tol;
+  std::optional<io::BaselineComparison> cmp;
+  if (!a.baseline.empty()) cmp = io::compare_with_baseline(rows, baseline, tol, !shard.whole());
+
+  std::string text;
+  switch (a.format) {
+    case Format::Csv: text = io::results_csv(rows); break;
+    case Format::Json: {
+      io::Json ds = io::Json::array();
+      for (const auto& r : rows) ds.push_back(io::row_json(r));
+      j["datasets"] = ds;
+      j["summary"] = io::summary_json(s);
+      j["wall_time_s"] = wall_s;
+      if (cmp) {
+        j["baseline"] = io::comparison_json(*cmp);
+        j["baseline"]["file"] = a.baseline;
+      }
+      j["ok"] = s.failed == 0 && !(cmp && cmp->regressed());
+      text = j.dump(2) + "\n";
+      break;
+    }
+    case Format::Table:
+      text = table_text(rows, s, any_design);
+      if (!merging)
+        text += "wall time " + io::format_number(wall_s, 3) + " s over " + std::to_string(jobs) + " job(s)\n";
+      if (cmp) text += comparison_text(*cmp, a.baseline, tol);
+      break;
+  }
+  if (!a.out.empty()) io::write_file_atomic(a.out, io::results_csv(rows));
+  std::cout << text;
+  std::cout.flush();
+  return (s.failed > 0 || (cmp && cmp->regressed())) ? 1 : 0;
+}
+
+void add_bench_command(CLI::App& app, int* exit_code) {
+  auto args = std::make_shared<BenchArgs>();
+  CLI::App* sub = app.add_subcommand("bench", "Fit and score every dataset of a suite, in parallel or in shards");
+  sub->description(
+      "Fit every dataset of a suite and tabulate per dataset: samples, fit percent per channel, the largest\n"
+      "relative parameter error against the truth (when a truth file is given) and whether it is within\n"
+      "the stated tolerance, the identifiability verdict, iterations, time, termination and the design\n"
+      "result when the dataset's config has a design: section; then a summary row.\n"
+      "A suite is a folder (every <id>.csv, with <id>.truth.yaml and <id>.yaml beside it when present)\n"
+      "or a MANIFEST.yaml (see src/io/suite.hpp and the README). Rows are sorted by id: the table is the\n"
+      "same for any --jobs, and shards merged with --merge give the table of one run (times aside).\n"
+      "Exit code 1 when a dataset fails its truth check, a fit does not converge, a design fails, or\n"
+      "--baseline finds an accuracy regression; 2 on bad input (no output file is written then).\n"
+      "Examples:\n"
+      "  jointdyn bench datasets/                             # the bundled suite, all cores\n"
+      "  jointdyn bench datasets/ --jobs 2 --out results.csv  # keep the rows for --merge / --baseline\n"
+      "  jointdyn bench suite/MANIFEST.yaml --shard 2/3 --out part2.csv   # one of three machines\n"
+      "  jointdyn bench --merge part1.csv part2.csv part3.csv --out all.csv\n"
+      "  jointdyn bench datasets/ --baseline bench/baselines/datasets.csv  # exit 1 on regression\n"
+      "  parallel jointdyn bench suite/ --shard {}/4 --jobs 1 --out part{}.csv ::: 1 2 3 4");
+  sub->add_option("suite", args->suite, "A folder of datasets or a MANIFEST.yaml");
+  sub->add_option("--jobs,-j", args->jobs, "Worker threads (default 0: all cores)")->check(CLI::Range(0, 4096));
+  sub->add_option("--shard", args->shard,
+                  "Run only part I of N (1 <= I <= N): datasets sorted by id, every N-th from the I-th");
+  sub->add_option("--out", args->out, "Write the result rows as CSV (for --merge and --baseline), whole or not at all");
+  sub->add_option("--baseline", args->baseline,
+                  "A results CSV from an earlier run: exit 1 when accuracy regresses beyond the stated tolerances");
+  sub->add_option("--merge", args->merge, "Join result CSVs of shards into one table (no fitting)")->expected(1, -1);
+  const std::map<std::string, Format> fmts{{"table", Format::Table}, {"json", Format::Json}, {"csv", Format::Csv}};
+  sub->add_option("--format", args->format, "Output format: table (default), json or csv")
+      ->transform(CLI::CheckedTransformer(fmts, CLI::ignore_case));
+  sub->add_flag("--list", args->list, "List the datasets the run would take (after --shard) and exit");
+  sub->add_flag("--quiet,-q", args->quiet, "No progress on stderr");
+  sub->callback([args, exit_code]() { *exit_code = run_bench(*args); });
+}
+
+}  // namespace
+JOINTDYN_REGISTER_COMMAND(80, add_bench_command);
+}  // namespace jointdyn::cli

@@ -1,0 +1,380 @@
+// jointdyn/io/suite_results.cpp
+#include "io/suite_results.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "io/text.hpp"
+
+namespace jointdyn::io {
+namespace {
+
+enum class Kind { Text, Number, Integer };
+
+//! One CSV column: its name, how to print it and how to read it back.
+struct Column {
+  std::string name;
+  Kind kind;
+  std::function<std::string(const SuiteRow&)> get;
+  std::function<void(SuiteRow*, double, const std::string&)> set;  // number (NaN if empty) and raw text
+};
+
+std::string num(double v) { return std::isnan(v) ? std::string() : format_double(v); }
+
+#define JD_TEXT(field) \
+  Column { #field, Kind::Text, [](const SuiteRow& r) { return r.field; }, [](SuiteRow* r, double, const std::string& s) { r->field = s; } }
+#define JD_NUM(field) \
+  Column { #field, Kind::Number, [](const SuiteRow& r) { return num(r.field); }, [](SuiteRow* r, double v, const std::string&) { r->field = v; } }
+#define JD_INT(field, type) \
+  Column { #field, Kind::Integer, [](const SuiteRow& r) { return std::to_string(r.field); }, \
+           [](SuiteRow* r, double v, const std::string&) { r->field = static_cast<type>(v); } }
+
+const std::vector<Column>& columns() {
+  static const std::vector<Column> c = {
+      JD_TEXT(id),           JD_TEXT(data),          JD_INT(samples, long),     JD_TEXT(status),
+      JD_NUM(fit_position_pct), JD_NUM(fit_velocity_pct), JD_NUM(fit_current_pct), JD_NUM(max_rel_error),
+      JD_TEXT(max_rel_error_param), JD_NUM(tolerance_rel), JD_TEXT(truth_check), JD_TEXT(identifiable),
+      JD_TEXT(undetermined), JD_INT(iterations, int), JD_INT(starts, int),      JD_NUM(reduced_chi2),
+      JD_TEXT(termination),  JD_NUM(J),              JD_NUM(B),                 JD_NUM(R),
+      JD_NUM(L),             JD_NUM(Kt),             JD_NUM(Ke),                JD_TEXT(design_status),
+      JD_NUM(design_objective), JD_TEXT(design_objective_name), JD_TEXT(design_x), JD_NUM(time_s),
+  };
+  return c;
+}
+#undef JD_TEXT
+#undef JD_NUM
+#undef JD_INT
+
+//! CSV quoting for text cells that hold a comma, a quote or a line break.
+std::string quote(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char ch : s) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+  return q + "\"";
+}
+
+//! Split one CSV line with RFC 4180 quotes (no embedded line breaks). False on an open quote.
+bool split_csv_line(const std::string& line, std::vector<std::string>* out) {
+  out->clear();
+  std::string cell;
+  bool in_quotes = false;
+  for (size_t i = 0; i < line.size(); ++i) {
+    const char ch = line[i];
+    if (in_quotes) {
+      if (ch == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        cell += '"';
+        ++i;
+      } else if (ch == '"') {
+        in_quotes = false;
+      } else {
+        cell += ch;
+      }
+    } else if (ch == '"') {
+      in_quotes = true;
+    } else if (ch == ',') {
+      out->push_back(cell);
+      cell.clear();
+    } else {
+      cell += ch;
+    }
+  }
+  out->push_back(cell);
+  return !in_quotes;
+}
+
+bool is_ok_design(const std::string& s) {
+  return s == "converged" || s == "max_evaluations" || s == "roundoff_limited";
+}
+
+}  // namespace
+
+bool SuiteRow::failed() const {
+  if (truth_check == "fail") return true;
+  if (status != "converged") return true;
+  if (!design_status.empty() && !is_ok_design(design_status)) return true;
+  return false;
+}
+
+const std::vector<std::string>& suite_columns() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (const auto& c : columns()) n.push_back(c.name);
+    return n;
+  }();
+  return names;
+}
+
+bool is_timing_column(const std::string& name) { return name == "time_s"; }
+
+std::vector<std::string> row_cells(const SuiteRow& r) {
+  std::vector<std::string> cells;
+  for (const auto& c : columns()) cells.push_back(c.get(r));
+  return cells;
+}
+
+void sort_rows(std::vector<SuiteRow>* rows) {
+  std::stable_sort(rows->begin(), rows->end(), [](const SuiteRow& a, const SuiteRow& b) { return a.id < b.id; });
+  for (size_t i = 1; i < rows->size(); ++i)
+    if ((*rows)[i].id == (*rows)[i - 1].id)
+      throw InputError("", "dataset id '" + (*rows)[i].id + "' appears twice");
+}
+
+std::string results_csv(std::vector<SuiteRow> rows) {
+  sort_rows(&rows);
+  std::string out;
+  const auto& names = suite_columns();
+  for (size_t i = 0; i < names.size(); ++i) out += (i ? "," : "") + names[i];
+  out += "\n";
+  for (const auto& r : rows) {
+    const auto cells = row_cells(r);
+    for (size_t i = 0; i < cells.size(); ++i) out += (i ? "," : "") + quote(cells[i]);
+    out += "\n";
+  }
+  return out;
+}
+
+std::vector<SuiteRow> parse_results_csv(const std::string& text, const std::string& path) {
+  std::istringstream in(text);
+  std::string line;
+  int line_no = 0;
+  std::vector<int> col_of;  // column index in file -> index in columns()
+  bool have_header = false;
+  std::vector<SuiteRow> rows;
+  std::vector<std::string> cells;
+  const auto& cols = columns();
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line_no == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line = line.substr(3);
+    if (trim(line).empty() || line[0] == '#') continue;
+    if (!split_csv_line(line, &cells)) throw InputError(location(path, line_no), "unterminated quote");
+    if (!have_header) {
+      have_header = true;
+      std::vector<bool> seen(cols.size(), false);
+      for (size_t i = 0; i < cells.size(); ++i) {
+        const std::string name = trim(cells[i]);
+        const auto it = std::find(suite_columns().begin(), suite_columns().end(), name);
+        if (it == suite_columns().end()) {
+          const std::string hint = closest_match(name, suite_columns());
+          throw InputError(location(path, line_no), "column " + std::to_string(i + 1) + " '" + name +
+                                                        "' is not a bench results column" +
+                                                        (hint.empty() ? "" : " (did you mean '" + hint + "'?)") +
+                                                        "; is this a file written by `jointdyn bench --out`?");
+        }
+        const size_t k = static_cast<size_t>(it - suite_columns().begin());
+        if (seen[k]) throw InputError(location(path, line_no), "column '" + name + "' appears twice");
+        seen[k] = true;
+        col_of.push_back(static_cast<int>(k));
+      }
+      for (size_t k = 0; k < cols.size(); ++k)
+        if (!seen[k])
+          throw InputError(location(path, line_no), "missing column '" + cols[k].name +
+                                                        "' (written by a different jointdyn version?)");
+      continue;
+    }
+    if (cells.size() != col_of.size())
+      throw InputError(location(path, line_no), "expected " + std::to_string(col_of.size()) + " cells, found " +
+                                                    std::to_string(cells.size()));
+    SuiteRow r;
+    for (size_t i = 0; i < cells.size(); ++i) {
+      const Column& c = cols[static_cast<size_t>(col_of[i])];
+      const std::string cell = c.kind == Kind::Text ? cells[i] : trim(cells[i]);
+      double v = kSuiteNaN;
+      if (c.kind != Kind::Text && !cell.empty() && !parse_double(cell, &v))
+        throw InputError(location(path, line_no), "column '" + c.name + "': cannot parse \"" + cell + "\" as a number");
+      if (c.kind == Kind::Integer && (cell.empty() || !std::isfinite(v) || v != std::floor(v)))
+        throw InputError(location(path, line_no), "column '" + c.name + "': \"" + cell + "\" should be an integer");
+      c.set(&r, v, cell);
+    }
+    if (r.id.empty()) throw InputError(location(path, line_no), "column 'id' is empty");
+    rows.push_back(std::move(r));
+  }
+  if (!have_header) throw InputError(path, "empty results file (expected the header written by `jointdyn bench --out`)");
+  return rows;
+}
+
+std::vector<SuiteRow> read_results_csv(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "cannot open results file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_results_csv(ss.str(), path);
+}
+
+std::vector<SuiteRow> merge_results(const std::vector<std::string>& paths) {
+  std::vector<SuiteRow> all;
+  std::map<std::string, std::string> origin;  // id -> file
+  for (const auto& p : paths) {
+    for (auto& r : read_results_csv(p)) {
+      const auto it = origin.find(r.id);
+      if (it != origin.end())
+        throw InputError(p, "dataset '" + r.id + "' is also in " + it->second +
+                                " (overlapping shards, or the same shard given twice)");
+      origin[r.id] = p;
+      all.push_back(std::move(r));
+    }
+  }
+  sort_rows(&all);
+  return all;
+}
+
+SuiteSummary summarize(const std::vector<SuiteRow>& rows) {
+  SuiteSummary s;
+  for (const auto& r : rows) {
+    ++s.datasets;
+    s.samples += r.samples;
+    if (r.truth_check != "none" && !r.truth_check.empty()) ++s.with_truth;
+    if (r.truth_check == "pass") ++s.truth_pass;
+    if (r.truth_check == "fail") ++s.truth_fail;
+    if (r.status == "converged") ++s.converged;
+    if (r.identifiable == "yes") ++s.identifiable;
+    if (!r.design_status.empty()) {
+      ++s.designs;
+      if (is_ok_design(r.design_status)) ++s.designs_ok;
+    }
+    if (r.failed()) ++s.failed;
+    for (double f : {r.fit_position_pct, r.fit_velocity_pct, r.fit_current_pct})
+      if (!std::isnan(f) && (std::isnan(s.min_fit_pct) || f < s.min_fit_pct)) {
+        s.min_fit_pct = f;
+        s.min_fit_id = r.id;
+      }
+    if (!std::isnan(r.max_rel_error) && (std::isnan(s.worst_rel_error) || r.max_rel_error > s.worst_rel_error)) {
+      s.worst_rel_error = r.max_rel_error;
+      s.worst_rel_error_id = r.id;
+    }
+    if (std::isfinite(r.time_s)) s.cpu_time_s += r.time_s;
+  }
+  return s;
+}
+
+BaselineComparison compare_with_baseline(const std::vector<SuiteRow>& current, const std::vector<SuiteRow>& baseline,
+                                         const BaselineTolerances& tol, bool sharded) {
+  BaselineComparison c;
+  c.missing_is_regression = !sharded;
+  std::map<std::string, const SuiteRow*> base;
+  for (const auto& b : baseline) base[b.id] = &b;
+  std::map<std::string, bool> seen;
+  for (const auto& r : current) {
+    const auto it = base.find(r.id);
+    if (it == base.end()) {
+      c.new_ids.push_back(r.id);
+      continue;
+    }
+    seen[r.id] = true;
+    ++c.compared;
+    const SuiteRow& b = *it->second;
+    auto flag = [&](bool worse, bool better, const std::string& field, const std::string& bv, const std::string& cv,
+                    const std::string& why) {
+      if (worse) c.regressions.push_back({r.id, field, bv, cv, why});
+      else if (better) c.improvements.push_back({r.id, field, bv, cv, why});
+    };
+    flag(b.truth_check == "pass" && r.truth_check != "pass", b.truth_check != "pass" && r.truth_check == "pass",
+         "truth_check", b.truth_check, r.truth_check, "truth check changed");
+    flag(b.status == "converged" && r.status != "converged", b.status != "converged" && r.status == "converged",
+         "status", b.status, r.status, "fit status changed");
+    flag(b.identifiable == "yes" && r.identifiable != "yes", b.identifiable != "yes" && r.identifiable == "yes",
+         "identifiable", b.identifiable, r.identifiable, "identifiability verdict changed");
+    const std::pair<const char*, std::pair<double, double>> fits[] = {
+        {"fit_position_pct", {b.fit_position_pct, r.fit_position_pct}},
+        {"fit_velocity_pct", {b.fit_velocity_pct, r.fit_velocity_pct}},
+        {"fit_current_pct", {b.fit_current_pct, r.fit_current_pct}}};
+    for (const auto& [name, v] : fits) {
+      const double bv = v.first, cv = v.second;
+      if (std::isnan(bv)) continue;
+      if (std::isnan(cv)) {
+        flag(true, false, name, num(bv), "", "channel no longer scored");
+        continue;
+      }
+      const double drop = bv - cv;
+      flag(drop > tol.fit_pct_drop, drop < -tol.fit_pct_drop, name, num(bv), num(cv),
+           "fit percent " + std::string(drop > 0 ? "dropped" : "rose") + " by " + format_number(std::abs(drop), 3) +
+               " points (tolerance " + format_number(tol.fit_pct_drop, 3) + ")");
+    }
+    if (!std::isnan(b.max_rel_error)) {
+      const double allowed = std::max(tol.rel_error_factor * b.max_rel_error, b.max_rel_error + tol.rel_error_abs);
+      if (std::isnan(r.max_rel_error)) {
+        flag(true, false, "max_rel_error", num(b.max_rel_error), "", "no longer checked against the truth");
+      } else {
+        const double better_below = std::min(b.max_rel_error / tol.rel_error_factor, b.max_rel_error - tol.rel_error_abs);
+        flag(r.max_rel_error > allowed, r.max_rel_error < better_below, "max_rel_error", num(b.max_rel_error),
+             num(r.max_rel_error),
+             "largest relative parameter error " + format_number(r.max_rel_error, 3) + " vs " +
+                 format_number(b.max_rel_error, 3) + " (allowed up to " + format_number(allowed, 3) + ")");
+      }
+    }
+    if (!b.design_status.empty()) {
+      const bool b_ok = is_ok_design(b.design_status), r_ok = is_ok_design(r.design_status);
+      flag(b_ok && !r_ok, !b_ok && r_ok, "design_status", b.design_status, r.design_status, "design status changed");
+      if (b_ok && r_ok && std::isfinite(b.design_objective)) {
+        const double scale = std::max(std::abs(b.design_objective), 1e-9);
+        const double fall = (b.design_objective - r.design_objective) / scale;
+        flag(!(fall <= tol.design_objective_rel), fall < -tol.design_objective_rel, "design_objective",
+             num(b.design_objective), num(r.design_objective),
+             "design objective changed by " + format_number(-fall * 100, 3) + " % (tolerance " +
+                 format_number(tol.design_objective_rel * 100, 3) + " %)");
+      }
+    }
+  }
+  for (const auto& b : baseline)
+    if (!seen.count(b.id)) c.missing_ids.push_back(b.id);
+  return c;
+}
+
+Json row_json(const SuiteRow& r) {
+  Json j = Json::object();
+  const auto cells = row_cells(r);
+  const auto& cols = columns();
+  for (size_t i = 0; i < cols.size(); ++i) {
+    if (cols[i].kind == Kind::Text) {
+      j[cols[i].name] = cells[i];
+    } else {
+      double v = kSuiteNaN;
+      if (!cells[i].empty()) parse_double(cells[i], &v);
+      if (cols[i].kind == Kind::Integer) j[cols[i].name] = static_cast<long>(v);
+      else j[cols[i].name] = json_number(v);
+    }
+  }
+  j["failed"] = r.failed();
+  return j;
+}
+
+Json summary_json(const SuiteSummary& s) {
+  return Json{{"datasets", s.datasets},
+              {"with_truth", s.with_truth},
+              {"truth_pass", s.truth_pass},
+              {"truth_fail", s.truth_fail},
+              {"converged", s.converged},
+              {"identifiable", s.identifiable},
+              {"designs", s.designs},
+              {"designs_ok", s.designs_ok},
+              {"failed", s.failed},
+              {"samples", s.samples},
+              {"min_fit_pct", json_number(s.min_fit_pct)},
+              {"min_fit_id", s.min_fit_id},
+              {"worst_rel_error", json_number(s.worst_rel_error)},
+              {"worst_rel_error_id", s.worst_rel_error_id},
+              {"cpu_time_s", s.cpu_time_s}};
+}
+
+Json comparison_json(const BaselineComparison& c) {
+  auto list = [](const std::vector<BaselineFinding>& fs) {
+    Json a = Json::array();
+    for (const auto& f : fs)
+      a.push_back({{"id", f.id}, {"field", f.field}, {"baseline", f.baseline}, {"current", f.current}, {"why", f.why}});
+    return a;
+  };
+  return Json{{"compared", c.compared},
+              {"regressed", c.regressed()},
+              {"regressions", list(c.regressions)},
+              {"improvements", list(c.improvements)},
+              {"new_ids", c.new_ids},
+              {"missing_ids", c.missing_ids},
+              {"missing_is_regression", c.missing_is_regression}};
+}
+
+}  // namespace jointdyn::io

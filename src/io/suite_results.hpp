@@ -1,0 +1,125 @@
+// jointdyn/io/suite_results.hpp: the rows of a benchmark suite (`jointdyn bench`, issue 6), their
+// CSV form (written by --out, read back by --merge and --baseline), the summary row and the
+// accuracy-regression check against a stored baseline. Rows are always sorted by dataset id, so a
+// run, its shards merged, and a run with any --jobs give the same table (times aside).
+#pragma once
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "io/output.hpp"
+
+namespace jointdyn::io {
+
+constexpr double kSuiteNaN = std::numeric_limits<double>::quiet_NaN();
+
+//! One dataset's result. Numbers are NaN (an empty CSV cell) when not computed or not applicable.
+struct SuiteRow {
+  std::string id;                  //!< dataset id (unique in a suite; the sort key)
+  std::string data;                //!< measurement file(s), ' '-separated, as given
+  long samples = 0;                //!< time samples over all records
+  std::string status;              //!< fit status: converged | no_convergence | numerical_failure
+  double fit_position_pct = kSuiteNaN;  //!< 100 (1 - ||y - yhat|| / ||y - mean y||) over all records
+  double fit_velocity_pct = kSuiteNaN;
+  double fit_current_pct = kSuiteNaN;
+  double max_rel_error = kSuiteNaN;     //!< max |p - p_true| / |p_true| over the checked parameters
+  std::string max_rel_error_param;      //!< which parameter (J, B, R, L, Kt, Ke)
+  double tolerance_rel = kSuiteNaN;     //!< the dataset's stated tolerance on max_rel_error
+  std::string truth_check;              //!< pass | fail | none (no truth file)
+  std::string identifiable;             //!< yes | no
+  std::string undetermined;             //!< names of undetermined parameters, ' '-separated
+  int iterations = -1;
+  int starts = 0;
+  double reduced_chi2 = kSuiteNaN;
+  std::string termination;              //!< Ceres's termination of the best start
+  double J = kSuiteNaN, B = kSuiteNaN, R = kSuiteNaN, L = kSuiteNaN, Kt = kSuiteNaN, Ke = kSuiteNaN;  //!< SI
+  std::string design_status;            //!< empty: no design asked; else design::to_string(status)
+  double design_objective = kSuiteNaN;  //!< dB or rad/s (design_objective_name says which)
+  std::string design_objective_name;
+  std::string design_x;                 //!< "B=0.00123 n=10"
+  double time_s = kSuiteNaN;            //!< wall time of this dataset (reported, never compared)
+
+  //! A failed truth check, a fit that did not converge or a failed design.
+  bool failed() const;
+};
+
+//! The CSV header, in column order (stable: scripts and --merge rely on it).
+const std::vector<std::string>& suite_columns();
+//! Columns that are timings: reported, never compared (time_s).
+bool is_timing_column(const std::string& name);
+
+//! Cells of a row in suite_columns() order (round-trip number formatting; NaN as "").
+std::vector<std::string> row_cells(const SuiteRow& r);
+//! The CSV text: header, then rows sorted by id.
+std::string results_csv(std::vector<SuiteRow> rows);
+//! Parse results CSV text; InputError "file:line: column 'x': ..." on a bad header or cell.
+std::vector<SuiteRow> parse_results_csv(const std::string& text, const std::string& path);
+std::vector<SuiteRow> read_results_csv(const std::string& path);
+
+//! Join shards: every row of every file, sorted by id. A dataset id in two files is an InputError
+//! naming both places (the shards overlap, or the same shard was given twice).
+std::vector<SuiteRow> merge_results(const std::vector<std::string>& paths);
+
+//! Sort rows by id and reject duplicate ids (InputError naming the id).
+void sort_rows(std::vector<SuiteRow>* rows);
+
+struct SuiteSummary {
+  int datasets = 0;
+  int with_truth = 0;
+  int truth_pass = 0;
+  int truth_fail = 0;
+  int converged = 0;
+  int identifiable = 0;
+  int designs = 0;
+  int designs_ok = 0;
+  int failed = 0;              //!< rows with failed() true
+  long samples = 0;
+  double min_fit_pct = kSuiteNaN;     //!< lowest fit percent over all rows and channels
+  std::string min_fit_id;
+  double worst_rel_error = kSuiteNaN; //!< largest max_rel_error
+  std::string worst_rel_error_id;
+  double cpu_time_s = 0.0;            //!< sum of per-dataset times
+};
+SuiteSummary summarize(const std::vector<SuiteRow>& rows);
+
+//! Accuracy-regression tolerances for --baseline. Times are never gated.
+struct BaselineTolerances {
+  //! A channel's fit percent may drop by at most this many percentage points.
+  double fit_pct_drop = 0.5;
+  //! max_rel_error may grow to at most max(rel_error_factor * base, base + rel_error_abs).
+  double rel_error_factor = 1.25;
+  double rel_error_abs = 0.005;
+  //! A design objective may fall by at most this relative amount (of |base|, floor 1e-9).
+  double design_objective_rel = 1e-3;
+};
+
+struct BaselineFinding {
+  std::string id;
+  std::string field;
+  std::string baseline, current;
+  std::string why;  //!< "fit percent dropped by 2.1 points (> 0.5)"
+};
+
+struct BaselineComparison {
+  int compared = 0;                        //!< ids in both
+  std::vector<BaselineFinding> regressions;
+  std::vector<BaselineFinding> improvements;  //!< informative only
+  std::vector<std::string> new_ids;        //!< in the run, not in the baseline
+  std::vector<std::string> missing_ids;    //!< in the baseline, not in the run
+  bool missing_is_regression = false;      //!< true for an unsharded run
+  bool regressed() const { return !regressions.empty() || (missing_is_regression && !missing_ids.empty()); }
+};
+
+//! Compare the current rows with the baseline rows dataset by dataset. A regression is: truth
+//! check pass -> fail, converged -> not, identifiable yes -> no, a channel's fit percent dropping
+//! by more than fit_pct_drop, max_rel_error growing beyond its tolerance, a design that stops
+//! succeeding or whose objective falls. sharded: baseline ids outside the run are not regressions.
+BaselineComparison compare_with_baseline(const std::vector<SuiteRow>& current, const std::vector<SuiteRow>& baseline,
+                                         const BaselineTolerances& tol, bool sharded);
+
+//! JSON for a row and the summary (keys are the CSV column names; NaN -> null).
+Json row_json(const SuiteRow& r);
+Json summary_json(const SuiteSummary& s);
+Json comparison_json(const BaselineComparison& c);
+
+}  // namespace jointdyn::io
