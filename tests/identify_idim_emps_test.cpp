@@ -104,3 +104,40 @@ TEST_F(EmpsData, AsymmetricFrictionVariant) {
 
 }  // namespace
 }  // namespace jointdyn::identify
+
+namespace jointdyn::identify {
+namespace {
+// Published closed-loop simulation with the IDIM-LS values: position error 0.0138 % (train),
+// 0.0080 % (pulses); force 5.85 % / 8.94 %. Our loop is a discrete re-implementation of the
+// benchmark's Simulink model, so the bounds are looser than the published figures.
+TEST_F(EmpsData, ClosedLoopSimulationTracksThePosition) {
+  std::vector<double> qg;
+  {
+    std::ifstream in(emps_path("emps_train.csv"));
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+      std::stringstream ss(line);
+      std::string c[3];
+      for (auto& f : c) std::getline(ss, f, ',');
+      qg.push_back(std::strtod(c[2].c_str(), nullptr));
+    }
+  }
+  const IdimSummary s = fit_idim(train_, published_options());
+  ASSERT_EQ(s.status, IdimStatus::Solved);
+  const PositionLoop loop{160.18, 243.45, 10.0};
+  const auto sim = simulate_closed_loop(IdimOptions{}.terms, s.theta, kGtau, loop, train_.t_s, qg, train_.position[0]);
+  std::vector<double> force(train_.input.size()), force_sim(train_.input.size());
+  for (size_t k = 0; k < force.size(); ++k) {
+    force[k] = kGtau * train_.input[k];
+    force_sim[k] = kGtau * sim.input[k];
+  }
+  const double pos_err = relative_error_pct(train_.position, sim.position);
+  const double force_err = relative_error_pct(force, force_sim);
+  std::cout << "EMPS closed loop (train): position " << pos_err << " %, force " << force_err << " %\n";
+  EXPECT_LT(pos_err, 0.05);    // published 0.0138 %
+  EXPECT_LT(force_err, 8.0);   // published 5.85 %
+  EXPECT_GT(force_err, 3.0);   // the model is not the plant: some force error must remain
+}
+}  // namespace
+}  // namespace jointdyn::identify

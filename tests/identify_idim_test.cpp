@@ -242,3 +242,21 @@ TEST(IdimMechanical, RejectsShortAndNonUniformRecordsAndBadOptions) {
 
 }  // namespace
 }  // namespace jointdyn::identify
+
+namespace jointdyn::identify {
+namespace {
+TEST(IdimMechanical, FixedParameterMovesToTheMeasuredSide) {
+  const std::vector<double> truth{95.0, 200.0, 20.0, -3.0};
+  IdimOptions o;
+  o.fixed = {{"J", 95.0}};
+  const auto s = fit_idim(analytic_record(truth, false, 1.0), o);
+  ASSERT_EQ(s.status, IdimStatus::Solved) << s.message;
+  EXPECT_EQ(s.theta(0), 95.0);
+  EXPECT_TRUE(s.is_fixed[0]);
+  EXPECT_TRUE(std::isnan(s.stddev(0)));
+  for (int i = 1; i < 4; ++i) EXPECT_NEAR(s.theta(i), truth[static_cast<size_t>(i)], 0.01 * std::abs(truth[static_cast<size_t>(i)]));
+  o.fixed = {{"Kt", 1.0}};
+  EXPECT_EQ(fit_idim(analytic_record(truth, false, 1.0), o).status, IdimStatus::BadRecord);
+}
+}  // namespace
+}  // namespace jointdyn::identify

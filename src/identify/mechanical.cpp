@@ -1,8 +1,10 @@
 // jointdyn/identify/mechanical.cpp: IDIM-LS for gain*u = J q'' + B q' + Fc sign(q') + offset.
 #include "identify/mechanical.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 namespace jointdyn::identify {
 namespace {
@@ -163,26 +165,53 @@ IdimSummary fit_idim(const MechanicalRecord& record, const IdimOptions& o) {
     r.status = st;
     return r;
   }
-  const Eigen::Map<const Eigen::VectorXd> y(r.signals.force.data(), static_cast<Eigen::Index>(r.signals.force.size()));
-  const LeastSquaresResult ls = ordinary_least_squares(r.signals.X, y, o.least_squares);
+  // Fixed parameters: their columns times the value move to the measured side.
+  const size_t p = r.names.size();
+  r.is_fixed.assign(p, false);
+  std::vector<double> fixed_value(p, 0.0);
+  for (const auto& f : o.fixed) {
+    size_t i = 0;
+    while (i < p && r.names[i] != f.first) ++i;
+    if (i == p) {
+      r.status = IdimStatus::BadRecord;
+      r.message = "cannot fix '" + f.first + "': not a parameter of this model";
+      return r;
+    }
+    r.is_fixed[i] = true;
+    fixed_value[i] = f.second;
+  }
+  std::vector<Eigen::Index> free_cols;
+  for (size_t i = 0; i < p; ++i)
+    if (!r.is_fixed[i]) free_cols.push_back(static_cast<Eigen::Index>(i));
+  const Eigen::Index rows = r.signals.X.rows();
+  Eigen::VectorXd y = Eigen::Map<const Eigen::VectorXd>(r.signals.force.data(), rows);
+  Eigen::MatrixXd Xf(rows, static_cast<Eigen::Index>(free_cols.size()));
+  for (size_t i = 0; i < p; ++i)
+    if (r.is_fixed[i]) y -= fixed_value[i] * r.signals.X.col(static_cast<Eigen::Index>(i));
+  for (size_t j = 0; j < free_cols.size(); ++j) Xf.col(static_cast<Eigen::Index>(j)) = r.signals.X.col(free_cols[j]);
+  const LeastSquaresResult ls = ordinary_least_squares(Xf, y, o.least_squares);
   r.rows_used = r.signals.force.size();
   r.condition_number = ls.condition_number;
   if (ls.status != LeastSquaresStatus::Solved) {
     r.status = ls.status == LeastSquaresStatus::RankDeficient ? IdimStatus::RankDeficient : IdimStatus::BadRecord;
-    for (int c : ls.weak_columns) r.weak.push_back(r.names[static_cast<size_t>(c)]);
+    for (int c : ls.weak_columns) r.weak.push_back(r.names[static_cast<size_t>(free_cols[static_cast<size_t>(c)])]);
     std::string w;
     for (const auto& n : r.weak) w += (w.empty() ? "" : ", ") + n;
     r.message = ls.message + (w.empty() ? "" : "; not identifiable together: " + w) +
                 " (does the record move in both directions, with varying speed and acceleration?)";
     return r;
   }
-  r.theta = ls.theta;
-  r.stddev = ls.stddev;
+  r.theta = Eigen::Map<const Eigen::VectorXd>(fixed_value.data(), static_cast<Eigen::Index>(p));
+  r.stddev = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(p), std::numeric_limits<double>::quiet_NaN());
+  for (size_t j = 0; j < free_cols.size(); ++j) {
+    r.theta(free_cols[j]) = ls.theta(static_cast<Eigen::Index>(j));
+    r.stddev(free_cols[j]) = ls.stddev(static_cast<Eigen::Index>(j));
+  }
   r.sigma = ls.sigma;
-  r.relative_error_pct = ls.relative_error_pct;
   r.predicted.resize(r.rows_used);
   const Eigen::VectorXd yhat = r.signals.X * r.theta;
   for (size_t k = 0; k < r.rows_used; ++k) r.predicted[k] = yhat(static_cast<Eigen::Index>(k));
+  r.relative_error_pct = relative_error_pct(r.signals.force, r.predicted);
   r.fit_pct = fit_percent(r.signals.force, r.predicted);
   r.status = IdimStatus::Solved;
   r.message = "IDIM-LS solved: " + std::to_string(r.rows_used) + " rows after decimation by " +
@@ -226,6 +255,48 @@ IdimPrediction predict_idim(const MechanicalRecord& record, const IdimOptions& o
   r.status = IdimStatus::Solved;
   r.message = "predicted " + std::to_string(r.predicted.size()) + " decimated samples";
   return r;
+}
+
+ClosedLoopSimulation simulate_closed_loop(const MechanicalTerms& terms, const Eigen::VectorXd& theta, double gain,
+                                          const PositionLoop& loop, const std::vector<double>& t_s,
+                                          const std::vector<double>& reference, double q0, int substeps) {
+  ClosedLoopSimulation out;
+  const size_t n = t_s.size();
+  out.position.resize(n);
+  out.velocity.resize(n);
+  out.input.resize(n);
+  if (n == 0) return out;
+  std::vector<double> row;
+  // q'' = (gain u - friction(q') - offset) / J, with the regressor's own terms.
+  auto accel = [&](double qd, double force) {
+    regressor_row(terms, qd, 0.0, &row);
+    double f = force;
+    for (size_t c = 1; c < row.size(); ++c) f -= theta(static_cast<Eigen::Index>(c)) * row[c];
+    return f / theta(0);
+  };
+  double q = q0, qd = 0.0;
+  for (size_t k = 0; k < n; ++k) {
+    out.position[k] = q;
+    out.velocity[k] = qd;
+    const double dt = k + 1 < n ? t_s[k + 1] - t_s[k] : (n > 1 ? t_s[k] - t_s[k - 1] : 0.0);
+    const double qd_est = k >= 2 ? (out.position[k] - out.position[k - 2]) / (t_s[k] - t_s[k - 2])
+                          : k == 1 ? (out.position[1] - out.position[0]) / (t_s[1] - t_s[0])
+                                   : 0.0;
+    double u = loop.kp_1_s * loop.kv * (reference[k] - q) - loop.kv * qd_est;
+    if (loop.saturation > 0.0) u = std::max(-loop.saturation, std::min(loop.saturation, u));
+    out.input[k] = u;
+    if (k + 1 == n) break;
+    const double F = gain * u, h = dt / substeps;
+    for (int s = 0; s < substeps; ++s) {
+      const double k1q = qd, k1v = accel(qd, F);
+      const double k2q = qd + 0.5 * h * k1v, k2v = accel(k2q, F);
+      const double k3q = qd + 0.5 * h * k2v, k3v = accel(k3q, F);
+      const double k4q = qd + h * k3v, k4v = accel(k4q, F);
+      q += h / 6.0 * (k1q + 2 * k2q + 2 * k3q + k4q);
+      qd += h / 6.0 * (k1v + 2 * k2v + 2 * k3v + k4v);
+    }
+  }
+  return out;
 }
 
 }  // namespace jointdyn::identify

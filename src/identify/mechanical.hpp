@@ -32,6 +32,9 @@ struct IdimOptions {
   int decimation = 10;          //!< parallel decimation factor (1: none)
   int edge_samples = 50;        //!< samples dropped at each end after differentiation
   MechanicalTerms terms;
+  //! Parameters held at a value (name -> value, names as mechanical_param_names): their column
+  //! times the value moves to the measured side, and they get no standard deviation.
+  std::vector<std::pair<std::string, double>> fixed;
   LeastSquaresOptions least_squares;
   //! Relative tolerance on the sampling interval: the record must be uniformly sampled.
   double max_dt_deviation = 0.05;
@@ -82,8 +85,9 @@ struct IdimSummary {
   std::string message = "fit_idim() was not called";
   std::string method = "IDIM-LS";
   std::vector<std::string> names;
-  Eigen::VectorXd theta;   //!< estimates, in names order
-  Eigen::VectorXd stddev;  //!< standard deviations sigma sqrt(diag (X'X)^-1)
+  Eigen::VectorXd theta;   //!< estimates, in names order (fixed ones at their value)
+  Eigen::VectorXd stddev;  //!< standard deviations sigma sqrt(diag (X'X)^-1); NaN when fixed
+  std::vector<bool> is_fixed;
   double condition_number = std::numeric_limits<double>::quiet_NaN();
   double relative_error_pct = std::numeric_limits<double>::quiet_NaN();  //!< 100 ||F - X theta|| / ||F||
   double fit_pct = std::numeric_limits<double>::quiet_NaN();             //!< force fit percent
@@ -109,5 +113,25 @@ struct IdimPrediction {
   double fit_pct = std::numeric_limits<double>::quiet_NaN();
 };
 IdimPrediction predict_idim(const MechanicalRecord& record, const IdimOptions& options, const Eigen::VectorXd& theta);
+
+//! A position loop around the drive: u = kp kv (q_ref - q) - kv q'_est, |u| <= saturation
+//! (0: none), computed once per sample and held (ZOH); q'_est = (q[k] - q[k-2]) / (2 dt), the
+//! two-tap filtered position difference of the EMPS controller.
+struct PositionLoop {
+  double kp_1_s = 0.0;      //!< [1/s]
+  double kv = 0.0;          //!< [input unit per (m/s) or (rad/s)]
+  double saturation = 0.0;  //!< [input unit]
+};
+
+struct ClosedLoopSimulation {
+  std::vector<double> position, velocity, input;  //!< at the record's times; input before the gain
+};
+
+//! Simulate the fitted mechanical model in the loop, driven by the reference position, from the
+//! first measured position at rest. The plant is integrated by RK4 with `substeps` per sample.
+//! theta in mechanical_param_names(terms) order.
+ClosedLoopSimulation simulate_closed_loop(const MechanicalTerms& terms, const Eigen::VectorXd& theta, double gain,
+                                          const PositionLoop& loop, const std::vector<double>& t_s,
+                                          const std::vector<double>& reference, double q0, int substeps = 10);
 
 }  // namespace jointdyn::identify
