@@ -1,0 +1,109 @@
+// jointdyn/identify/excitation.cpp
+#include "identify/excitation.hpp"
+
+#include <cmath>
+#include <random>
+
+#include "analysis/simulate.hpp"
+
+namespace jointdyn::identify {
+
+bool ExcitationOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& m) {
+    if (error) *error = m;
+    return false;
+  };
+  if (!(dt_s > 0 && std::isfinite(dt_s))) return fail("dt should be > 0");
+  if (!(duration_s > dt_s && std::isfinite(duration_s))) return fail("duration should be > dt");
+  if (duration_s / dt_s > 5e7) return fail("duration/dt gives more than 5e7 samples");
+  if (!std::isfinite(amplitude_V) || !std::isfinite(offset_V)) return fail("amplitude and offset should be finite");
+  if (kind == InputKind::Prbs && !(prbs_bit_s >= dt_s)) return fail("PRBS bit duration should be >= dt");
+  if (kind == InputKind::Prbs && (prbs_order < 2 || prbs_order > 16)) return fail("PRBS order should be in 2..16");
+  if (kind == InputKind::Chirp && !(chirp_f0_hz > 0 && chirp_f1_hz > chirp_f0_hz))
+    return fail("chirp needs 0 < f0 < f1");
+  return true;
+}
+
+std::vector<double> time_grid(double duration_s, double dt_s) {
+  const size_t n = static_cast<size_t>(std::floor(duration_s / dt_s + 1e-9)) + 1;
+  std::vector<double> t(n);
+  for (size_t k = 0; k < n; ++k) t[k] = static_cast<double>(k) * dt_s;
+  return t;
+}
+
+namespace {
+// Taps of maximal-length Fibonacci LFSRs (x^n + ... + 1), bit positions 1-based.
+unsigned taps_for(int order) {
+  static const unsigned taps[17] = {0, 0, 0x3, 0x6, 0xC, 0x14, 0x30, 0x60, 0xB8, 0x110, 0x240,
+                                    0x500, 0xE08, 0x1C80, 0x3802, 0x6000, 0xD008};
+  return taps[order];
+}
+}  // namespace
+
+std::vector<double> excitation(const std::vector<double>& t, const ExcitationOptions& o) {
+  std::vector<double> u(t.size(), o.offset_V);
+  switch (o.kind) {
+    case InputKind::Step:
+      for (size_t k = 0; k < t.size(); ++k)
+        if (t[k] >= o.step_time_s - 1e-12) u[k] += o.amplitude_V;
+      break;
+    case InputKind::Prbs: {
+      unsigned state = 1;
+      const unsigned taps = taps_for(o.prbs_order);
+      long bit_index = -1;
+      int bit = 1;
+      for (size_t k = 0; k < t.size(); ++k) {
+        const long b = static_cast<long>(std::floor(t[k] / o.prbs_bit_s + 1e-9));
+        while (bit_index < b) {
+          bit = static_cast<int>(state & 1u);
+          const unsigned fb = static_cast<unsigned>(__builtin_parity(state & taps));
+          state = (state >> 1) | (fb << (o.prbs_order - 1));
+          ++bit_index;
+        }
+        u[k] += bit ? o.amplitude_V : -o.amplitude_V;
+      }
+      break;
+    }
+    case InputKind::Chirp: {
+      const double T = t.empty() ? 1.0 : std::max(t.back(), 1e-12);
+      for (size_t k = 0; k < t.size(); ++k) {
+        const double ph = 2 * M_PI * (o.chirp_f0_hz * t[k] + 0.5 * (o.chirp_f1_hz - o.chirp_f0_hz) / T * t[k] * t[k]);
+        u[k] += o.amplitude_V * std::sin(ph);
+      }
+      break;
+    }
+  }
+  return u;
+}
+
+Measurement synthesize(const model::JointParams& joint, const std::vector<double>& t,
+                       const std::vector<double>& V, const SensorOptions& s) {
+  const auto tr = analysis::simulate(model::lump(joint), t, V);
+  Measurement m;
+  m.source = "synthetic";
+  m.t_s = t;
+  m.voltage_V = V;
+  std::mt19937_64 rng(s.seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  if (s.position) {
+    m.position_rad = tr.position_rad;
+    for (double& v : m.position_rad) {
+      v += s.position_noise_rad * g(rng);
+      if (s.counts_per_rev > 0) {
+        const double q = 2 * M_PI / s.counts_per_rev;
+        v = std::round(v / q) * q;
+      }
+    }
+  }
+  if (s.velocity) {
+    m.velocity_rad_s = tr.velocity_rad_s;
+    for (double& v : m.velocity_rad_s) v += s.velocity_noise_rad_s * g(rng);
+  }
+  if (s.current) {
+    m.current_A = tr.current_A;
+    for (double& v : m.current_A) v += s.current_noise_A * g(rng);
+  }
+  return m;
+}
+
+}  // namespace jointdyn::identify

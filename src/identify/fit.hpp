@@ -1,0 +1,151 @@
+// jointdyn/identify/fit.hpp: identify J, B, R, L, Kt, Ke of a voltage-driven joint from recorded
+// step, PRBS, chirp or frequency-response data (issue 3). Output error with the exact ZOH model
+// (model/state_space.hpp), log-space parameters, derivatives by automatic differentiation
+// (ceres::Jet), channel residuals divided by each channel's noise level, standard deviations
+// from ceres::Covariance scaled by the residual variance, and an identifiability verdict from the
+// singular values of the weighted Jacobian.
+#pragma once
+#include <array>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "identify/measurement.hpp"
+
+namespace jointdyn::identify {
+
+//! Parameter order used by every array below.
+enum Param { kJ = 0, kB = 1, kR = 2, kL = 3, kKt = 4, kKe = 5, kNumParams = 6 };
+//! "J", "B", "R", "L", "Kt", "Ke".
+const char* param_name(int p);
+//! SI unit of a parameter ("kg m^2", "N m s/rad", "ohm", "H", "N m/A", "V s/rad").
+const char* param_unit(int p);
+//! Index of a parameter by short name (J, B, R, L, Kt, Ke; case-insensitive) or -1.
+int param_index(const std::string& name);
+
+enum class LossKind { Squared, Huber, Cauchy };
+const char* to_string(LossKind k);
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+using ParamArray = std::array<double, kNumParams>;
+inline ParamArray nan_params() { return {kNaN, kNaN, kNaN, kNaN, kNaN, kNaN}; }
+
+struct FitOptions {
+  ParamArray initial = nan_params();  //!< start values (NaN: derived from the data)
+  ParamArray fixed = nan_params();    //!< a finite value holds that parameter at it
+  ParamArray lower = nan_params();    //!< lower bounds (NaN: none; parameters stay > 0 by log space)
+  ParamArray upper = nan_params();    //!< upper bounds (NaN: none)
+  bool tie_ke_to_kt = true;           //!< Ke = Kt (SI units); false fits Ke separately
+  double gear_ratio = 1.0;            //!< n: back-EMF on link speed is n Ke
+  bool estimate_x0 = false;           //!< fit the initial state [q0, q'0, i0] of each record
+  bool estimate_offsets = false;      //!< fit a constant sensor offset per measured channel and record
+  LossKind loss = LossKind::Squared;  //!< robust loss on each normalized residual
+  double loss_scale = 3.0;            //!< residuals beyond this many noise sigmas are down-weighted
+  int max_starts = 8;                 //!< local solves at most (the first from the data-derived guess)
+  unsigned seed = 1;                  //!< for the random restarts (factor up to restart_spread)
+  double restart_spread = 3.0;        //!< restarts multiply each free start value by [1/s, s]
+  //! A solve is "good" (no further starts) when its reduced chi^2 is below this and it ends on
+  //! no bound. The residuals are divided by estimated noise, so a correct fit has chi^2 ~ 1.
+  double good_reduced_chi2 = 4.0;
+  int max_iterations = 200;             //!< per local solve
+  double function_tolerance = 1e-12;    //!< converged when |d cost| < this * cost
+  double parameter_tolerance = 1e-12;
+  //! A direction of the (column-normalized) weighted Jacobian with singular value below this
+  //! fraction of the largest is treated as undetermined.
+  double rank_tolerance = 1e-6;
+  //! A parameter whose relative standard deviation exceeds this is reported not identifiable.
+  double max_relative_std = 0.5;
+  bool verbose = false;  //!< progress per start on stderr
+
+  bool IsValid(std::string* error) const;
+};
+
+enum class FitStatus {
+  NotRun = -1,
+  Converged = 0,         //!< local solve converged; parameters identifiable or not (see flags)
+  NoConvergence = 1,     //!< iteration limit hit; the best point found is reported
+  NumericalFailure = 2,  //!< every start failed (non-finite cost)
+};
+const char* to_string(FitStatus s);
+
+//! A combination of parameters the data may determine even when the parameters are not.
+struct Combination {
+  std::string name;         //!< "b0", "a1", "a0", "dc_gain", "tau1", "tau2"
+  std::string formula;      //!< "Kt/(J L)"
+  std::string unit;         //!< SI unit
+  double value = kNaN;
+  double stddev = kNaN;
+  bool determined = false;  //!< invariant along the undetermined directions
+};
+
+//! Per channel figures ("position", "velocity", "current", "frf_magnitude", "frf_phase").
+struct ChannelFit {
+  std::string channel;
+  double fit_percent = kNaN;  //!< 100 (1 - ||y - yhat|| / ||y - mean(y)||), as MATLAB's compare
+  double rms = kNaN;          //!< root mean square residual in the channel's SI unit
+  double noise = kNaN;        //!< noise level used as weight (estimated or given)
+  size_t samples = 0;
+};
+
+struct RecordFit {
+  std::string source;
+  std::vector<ChannelFit> channels;
+  std::array<double, 3> x0 = {0, 0, 0};       //!< [rad, rad/s, A] initial state used
+  std::array<double, 3> offsets = {0, 0, 0};  //!< [rad, rad/s, A] sensor offsets used
+  //! Simulated outputs at the solution (same length as the record; empty for absent channels).
+  std::vector<double> position_rad, velocity_rad_s, current_A;
+};
+
+struct FitSummary {
+  FitStatus status = FitStatus::NotRun;
+  std::string message = "fit() was not called";
+  ParamArray params = nan_params();   //!< estimate (fixed ones at their value; Ke = Kt when tied)
+  ParamArray stddev = nan_params();   //!< NaN for fixed, tied or undetermined parameters
+  ParamArray initial = nan_params();  //!< the first start (data-derived or given)
+  std::array<bool, kNumParams> fixed{};
+  std::array<bool, kNumParams> identifiable{};  //!< determined by the data (false for fixed ones)
+  std::array<bool, kNumParams> at_bound{};
+  bool tied_ke = true;
+  double gear_ratio = 1.0;
+  //! Correlation matrix of the free parameters (rows/cols in Param order; NaN where undefined).
+  std::array<std::array<double, kNumParams>, kNumParams> correlation{};
+  bool all_identifiable = false;
+  std::vector<std::string> undetermined;    //!< names of free parameters the data do not fix
+  std::vector<Combination> combinations;    //!< b0, a1, a0, dc_gain, tau1, tau2
+  //! Singular values of the column-normalized weighted Jacobian, largest first (free columns).
+  std::vector<double> singular_values;
+  std::string advice;                       //!< what would fix it ("add a current channel", "--fix R=...")
+  std::vector<RecordFit> records;           //!< time-domain records, in input order
+  std::vector<ChannelFit> frf_channels;     //!< per frequency record: magnitude and phase figures
+  std::vector<ChannelFit> totals;           //!< per channel name over all records
+  double initial_cost = kNaN, final_cost = kNaN;
+  double reduced_chi2 = kNaN;               //!< 2 cost / (residuals - free parameters)
+  int num_residuals = 0, num_free = 0;
+  int iterations = -1;                      //!< over all starts
+  int starts = 0;                           //!< local solves run
+  int best_start = -1;
+  double total_time_s = kNaN;
+  std::string termination;                  //!< Ceres's termination of the best start
+
+  std::string BriefReport() const;
+  std::string FullReport() const;
+};
+
+//! Fit time-domain records (and optionally frequency-response records) jointly, with shared
+//! parameters. Numerical outcomes are statuses; bad data (no output channel, mismatched
+//! lengths, non-increasing time) are API misuse here: io validates files before this.
+FitSummary fit(const std::vector<Measurement>& records, const FitOptions& options);
+FitSummary fit(const std::vector<Measurement>& records, const std::vector<FrequencyMeasurement>& frf,
+               const FitOptions& options);
+
+//! Noise std of a sampled signal from its high-pass second difference: the median absolute
+//! d2 = y[k+1] - 2 y[k] + y[k-1] over 0.6745 sqrt(6) (white noise of std s gives var(d2) = 6 s^2).
+//! Floored at 1e-9 of the signal's range, so a noiseless record still gets a finite weight.
+double estimate_noise(const std::vector<double>& y);
+
+//! Initial values from the data: an equation-error least-squares fit of
+//! V = R i + L di/dt + n Ke q', J q'' + B q' = Kt i when current is measured, otherwise a
+//! first-order model q'[k+1] = a q'[k] + b V[k] mapped to the physical parameters.
+ParamArray initial_guess(const std::vector<Measurement>& records, const FitOptions& options);
+
+}  // namespace jointdyn::identify

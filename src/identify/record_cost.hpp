@@ -1,0 +1,114 @@
+// jointdyn/identify/record_cost.hpp: INTERNAL. The Ceres cost functions of the fit:
+// one CostFunction per time-domain record (its whole simulation, so the ZOH matrices are computed
+// once per evaluation for each distinct step dt) and one per frequency-response record.
+// Parameter block 0: theta = log [J, B, R, L, Kt, Ke] (Ke replaced by Kt when tied).
+// Parameter block 1 (time records only): [q0, q'0, i0, offset_q, offset_q', offset_i].
+#pragma once
+#include <ceres/ceres.h>
+
+#include <vector>
+
+#include "identify/fit.hpp"
+#include "model/state_space.hpp"
+
+namespace jointdyn::identify::internal {
+
+//! Robust loss applied per normalized residual r: r' = sign(r) sqrt(rho(r^2)).
+struct Robust {
+  LossKind kind = LossKind::Squared;
+  double c = 3.0;  //!< scale in noise sigmas
+  //! rho(s) and rho'(s) for s = r^2.
+  void eval(double s, double* rho, double* drho) const {
+    const double c2 = c * c;
+    switch (kind) {
+      case LossKind::Squared: *rho = s; *drho = 1.0; return;
+      case LossKind::Huber:
+        if (s <= c2) { *rho = s; *drho = 1.0; }
+        else { const double r = std::sqrt(s); *rho = 2.0 * c * r - c2; *drho = c / r; }
+        return;
+      case LossKind::Cauchy: *rho = c2 * std::log1p(s / c2); *drho = 1.0 / (1.0 + s / c2); return;
+    }
+  }
+};
+
+struct ChannelData {
+  int state = 0;                    //!< 0 position, 1 velocity, 2 current
+  const std::vector<double>* y = nullptr;
+  double sigma = 1.0;               //!< noise std (SI)
+};
+
+template <typename T>
+model::Lumped<T> lumped_from_theta(const T* th, bool tie, double n) {
+  using std::exp;
+  model::Lumped<T> p;
+  p.J = exp(th[kJ]);
+  p.B = exp(th[kB]);
+  p.R = exp(th[kR]);
+  p.L = exp(th[kL]);
+  p.Kt = exp(th[kKt]);
+  p.Kb = T(n) * (tie ? p.Kt : exp(th[kKe]));
+  return p;
+}
+
+class RecordCost : public ceres::CostFunction {
+ public:
+  RecordCost(const Measurement& m, std::vector<ChannelData> channels, bool tie, double n, Robust robust);
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+  //! Simulated [q, q', i] at every sample for given theta and extra (no derivatives).
+  std::vector<model::Vec3<double>> simulate(const double* theta, const double* extra) const;
+  const std::vector<ChannelData>& channels() const { return ch_; }
+
+ private:
+  template <typename T>
+  bool eval(const T* th, const double* ex, double* residuals, double** jacobians) const;
+  const Measurement& m_;
+  std::vector<ChannelData> ch_;
+  bool tie_;
+  double n_;
+  Robust robust_;
+};
+
+class FrfCost : public ceres::CostFunction {
+ public:
+  FrfCost(const FrequencyMeasurement& f, std::vector<double> phase_rad, bool tie, double n);
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+  //! Model log|G| and phase [rad] at each point.
+  template <typename T>
+  void response(const T* th, size_t k, T* logmag, T* phase) const;
+  const std::vector<double>& phase_rad() const { return phase_; }
+
+ private:
+  const FrequencyMeasurement& f_;
+  std::vector<double> phase_;  //!< measured, aligned to the model's branch
+  bool tie_;
+  double n_;
+};
+
+template <typename T>
+void FrfCost::response(const T* th, size_t k, T* logmag, T* phase) const {
+  using std::atan2;
+  using std::log;
+  const model::Lumped<T> p = lumped_from_theta(th, tie_, n_);
+  const double w = f_.w_rad_s[k];
+  // D(jw) = (J jw + B)(L jw + R) + Kb Kt
+  const T re = p.B * p.R + p.Kb * p.Kt - p.J * p.L * T(w * w);
+  const T im = T(w) * (p.J * p.R + p.B * p.L);
+  const T logD = T(0.5) * log(re * re + im * im);
+  const T argD = atan2(im, re);  // in (0, pi): im > 0 for w > 0
+  switch (f_.output) {
+    case FrfOutput::Position:
+      *logmag = log(p.Kt) - T(std::log(w)) - logD;
+      *phase = T(-M_PI / 2) - argD;
+      break;
+    case FrfOutput::Velocity:
+      *logmag = log(p.Kt) - logD;
+      *phase = -argD;
+      break;
+    case FrfOutput::Current:
+      *logmag = T(0.5) * log(p.B * p.B + p.J * p.J * T(w * w)) - logD;
+      *phase = atan2(p.J * T(w), p.B) - argD;
+      break;
+  }
+}
+
+}  // namespace jointdyn::identify::internal

@@ -1,0 +1,178 @@
+// tests/identify_fit_test.cpp: identify::fit on synthetic records with known truth.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "identify/excitation.hpp"
+#include "identify/fit.hpp"
+
+namespace jointdyn::identify {
+namespace {
+
+model::JointParams paper_joint1() {
+  model::JointParams p;
+  p.total_inertia_kg_m2 = 0.001;
+  p.total_damping_Nms_per_rad = 0.001;
+  p.resistance_ohm = 2.5;
+  p.inductance_H = 0.004;
+  p.torque_constant_Nm_per_A = 0.1;
+  p.back_emf_V_s_per_rad = 0.1;
+  return p;
+}
+// A heavy joint (datasets/heavy_*): B/J = 10 1/s is 8 % of a1 = R/L + B/J, so position alone
+// separates B/J from R/L once R and L are known. (For paper joint I, B/J is 0.16 % of a1 and
+// position alone leaves B poorly determined even with R and L fixed: the fit says so.)
+model::JointParams heavy_joint() {
+  model::JointParams p;
+  p.total_inertia_kg_m2 = 0.05;
+  p.total_damping_Nms_per_rad = 0.5;
+  p.resistance_ohm = 1.2;
+  p.inductance_H = 0.01;
+  p.torque_constant_Nm_per_A = 0.5;
+  p.back_emf_V_s_per_rad = 0.5;
+  return p;
+}
+ParamArray truth_of(const model::JointParams& p) {
+  return {p.total_inertia_kg_m2, p.total_damping_Nms_per_rad, p.resistance_ohm, p.inductance_H,
+          p.torque_constant_Nm_per_A, p.back_emf_V_s_per_rad};
+}
+
+Measurement record(const model::JointParams& p, InputKind kind, double duration, double dt, double amp,
+                   const SensorOptions& s) {
+  ExcitationOptions e;
+  e.kind = kind;
+  e.duration_s = duration;
+  e.dt_s = dt;
+  e.amplitude_V = amp;
+  e.prbs_bit_s = 0.02;
+  e.chirp_f0_hz = 0.2;
+  e.chirp_f1_hz = 40;
+  const auto t = time_grid(duration, dt);
+  return synthesize(p, t, excitation(t, e), s);
+}
+
+void expect_close(const FitSummary& s, const ParamArray& truth, double rel, const std::string& what) {
+  for (int i = 0; i < kNumParams; ++i)
+    EXPECT_NEAR(s.params[i], truth[i], rel * truth[i]) << what << ": " << param_name(i) << "\n" << s.FullReport();
+}
+
+TEST(IdentifyFit, NoiselessStepRecoversPaperJointI) {
+  const auto p = paper_joint1();
+  SensorOptions s;
+  const Measurement m = record(p, InputKind::Step, 1.0, 1e-4, 12.0, s);
+  const FitSummary r = fit({m}, FitOptions{});
+  ASSERT_EQ(r.status, FitStatus::Converged) << r.FullReport();
+  expect_close(r, truth_of(p), 1e-5, "noiseless step");
+  EXPECT_TRUE(r.all_identifiable) << r.FullReport();
+  EXPECT_GT(r.totals[0].fit_percent, 99.99);
+}
+
+TEST(IdentifyFit, NoisyPrbsWithinOnePercentOrThreeSigma) {
+  const auto p = paper_joint1();
+  SensorOptions s;
+  s.position_noise_rad = 1e-3;
+  s.current_noise_A = 0.01;
+  s.seed = 7;
+  const Measurement m = record(p, InputKind::Prbs, 2.0, 5e-4, 6.0, s);
+  const FitSummary r = fit({m}, FitOptions{});
+  ASSERT_NE(r.status, FitStatus::NumericalFailure) << r.FullReport();
+  EXPECT_TRUE(r.all_identifiable) << r.FullReport();
+  const auto t = truth_of(p);
+  for (int i = 0; i < kNumParams; ++i) {
+    const double err = std::abs(r.params[i] - t[i]);
+    EXPECT_TRUE(err <= 0.01 * t[i] || err <= 3 * r.stddev[i])
+        << param_name(i) << " = " << r.params[i] << " +- " << r.stddev[i] << ", truth " << t[i];
+    EXPECT_GT(r.stddev[i], 0.0) << param_name(i);
+  }
+}
+
+TEST(IdentifyFit, SameAnswerFromStartsOffByFactorThree) {
+  const auto p = paper_joint1();
+  SensorOptions s;
+  s.position_noise_rad = 1e-4;
+  s.current_noise_A = 1e-3;
+  const Measurement m = record(p, InputKind::Chirp, 2.0, 5e-4, 6.0, s);
+  const FitSummary ref = fit({m}, FitOptions{});
+  const auto t = truth_of(p);
+  for (int pattern = 0; pattern < 4; ++pattern) {
+    FitOptions o;
+    for (int i = 0; i < kNumParams; ++i) {
+      const bool up = ((i + pattern) % 2 == 0) != (pattern >= 2);
+      o.initial[i] = up ? 3.0 * t[i] : t[i] / 3.0;
+    }
+    o.initial[kKe] = o.initial[kKt];
+    const FitSummary r = fit({m}, o);
+    for (int i = 0; i < kNumParams; ++i) {
+      EXPECT_NEAR(r.params[i], ref.params[i], 1e-4 * ref.params[i]) << "pattern " << pattern << " " << param_name(i);
+      EXPECT_NEAR(r.params[i], t[i], 0.01 * t[i]) << "pattern " << pattern << " " << param_name(i);
+    }
+  }
+}
+
+TEST(IdentifyFit, PositionOnlyIsNotIdentifiableButCombinationsAre) {
+  const auto p = paper_joint1();
+  SensorOptions s;
+  s.current = false;
+  s.position_noise_rad = 1e-4;
+  const Measurement m = record(p, InputKind::Prbs, 2.0, 5e-4, 6.0, s);
+  const FitSummary r = fit({m}, FitOptions{});
+  EXPECT_FALSE(r.all_identifiable) << r.FullReport();
+  for (int i : {kJ, kB, kR, kL, kKt}) EXPECT_FALSE(r.identifiable[i]) << param_name(i) << "\n" << r.FullReport();
+  for (int i : {kJ, kB, kR, kL, kKt}) EXPECT_TRUE(std::isnan(r.stddev[i])) << param_name(i);
+  EXPECT_NE(r.advice.find("current"), std::string::npos) << r.advice;
+  // b0 = Kt/(J L), a1 = R/L + B/J, a0 = (B R + Ke Kt)/(J L)
+  const double b0 = 0.1 / (0.001 * 0.004), a1 = 2.5 / 0.004 + 1.0, a0 = (0.001 * 2.5 + 0.01) / (0.001 * 0.004);
+  std::map<std::string, double> want{{"b0", b0}, {"a1", a1}, {"a0", a0}, {"dc_gain", 0.1 / (0.0025 + 0.01)}};
+  for (const auto& c : r.combinations) {
+    if (!want.count(c.name)) continue;
+    EXPECT_TRUE(c.determined) << c.name << "\n" << r.FullReport();
+    EXPECT_NEAR(c.value, want[c.name], 0.01 * want[c.name]) << c.name;
+  }
+}
+
+TEST(IdentifyFit, PositionOnlyWithRAndLFixedIsIdentified) {
+  const auto p = heavy_joint();
+  SensorOptions s;
+  s.current = false;
+  s.position_noise_rad = 1e-4;
+  const Measurement m = record(p, InputKind::Prbs, 2.0, 1e-3, 24.0, s);
+  FitOptions o;
+  o.fixed[kR] = 1.2;
+  o.fixed[kL] = 0.01;
+  const FitSummary r = fit({m}, o);
+  EXPECT_EQ(r.status, FitStatus::Converged) << r.FullReport();
+  EXPECT_TRUE(r.all_identifiable) << r.FullReport();
+  const auto t = truth_of(p);
+  for (int i : {kJ, kB, kKt}) {
+    const double err = std::abs(r.params[i] - t[i]);
+    EXPECT_TRUE(err <= 0.01 * t[i] || err <= 3 * r.stddev[i]) << param_name(i) << "\n" << r.FullReport();
+  }
+  EXPECT_EQ(r.params[kR], 1.2);
+  EXPECT_TRUE(std::isnan(r.stddev[kR]));
+}
+
+// Over 60 seeded noise realisations the truth lies within 2 reported sigma in ~95 % of fits.
+TEST(IdentifyFit, StandardDeviationsAreHonest) {
+  const auto p = paper_joint1();
+  const auto t = truth_of(p);
+  int inside[kNumParams] = {0};
+  const int N = 60;
+  for (int seed = 1; seed <= N; ++seed) {
+    SensorOptions s;
+    s.position_noise_rad = 2e-3;
+    s.current_noise_A = 0.02;
+    s.seed = static_cast<unsigned>(seed);
+    const Measurement m = record(p, InputKind::Prbs, 1.0, 1e-3, 6.0, s);
+    const FitSummary r = fit({m}, FitOptions{});
+    for (int i = 0; i < kNumParams; ++i)
+      if (std::abs(r.params[i] - t[i]) <= 2 * r.stddev[i]) ++inside[i];
+  }
+  for (int i = 0; i < kNumParams; ++i) {
+    const double pct = 100.0 * inside[i] / N;
+    EXPECT_GE(pct, 85.0) << param_name(i);
+    EXPECT_LE(pct, 100.0) << param_name(i);
+  }
+}
+
+}  // namespace
+}  // namespace jointdyn::identify
