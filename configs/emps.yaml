@@ -29,3 +29,4 @@ experiment:
     kp_1_s: 160.18
     kv: 243.45                    # [V/(m/s)]
     saturation: 10                # [V]
+    added_input_column: pulses_N  # added to v before saturation (the pulses record only; absent: 0)

@@ -259,7 +259,8 @@ IdimPrediction predict_idim(const MechanicalRecord& record, const IdimOptions& o
 
 ClosedLoopSimulation simulate_closed_loop(const MechanicalTerms& terms, const Eigen::VectorXd& theta, double gain,
                                           const PositionLoop& loop, const std::vector<double>& t_s,
-                                          const std::vector<double>& reference, double q0, int substeps) {
+                                          const std::vector<double>& reference, double q0, int substeps,
+                                          const std::vector<double>& added_input) {
   ClosedLoopSimulation out;
   const size_t n = t_s.size();
   out.position.resize(n);
@@ -283,6 +284,7 @@ ClosedLoopSimulation simulate_closed_loop(const MechanicalTerms& terms, const Ei
                           : k == 1 ? (out.position[1] - out.position[0]) / (t_s[1] - t_s[0])
                                    : 0.0;
     double u = loop.kp_1_s * loop.kv * (reference[k] - q) - loop.kv * qd_est;
+    if (!added_input.empty()) u += added_input[k];
     if (loop.saturation > 0.0) u = std::max(-loop.saturation, std::min(loop.saturation, u));
     out.input[k] = u;
     if (k + 1 == n) break;

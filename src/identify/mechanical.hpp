@@ -129,9 +129,12 @@ struct ClosedLoopSimulation {
 
 //! Simulate the fitted mechanical model in the loop, driven by the reference position, from the
 //! first measured position at rest. The plant is integrated by RK4 with `substeps` per sample.
+//! added_input (empty: none) is added to the controller output before the saturation, as the
+//! force pulses of the EMPS validation record are.
 //! theta in mechanical_param_names(terms) order.
 ClosedLoopSimulation simulate_closed_loop(const MechanicalTerms& terms, const Eigen::VectorXd& theta, double gain,
                                           const PositionLoop& loop, const std::vector<double>& t_s,
-                                          const std::vector<double>& reference, double q0, int substeps = 10);
+                                          const std::vector<double>& reference, double q0, int substeps = 10,
+                                          const std::vector<double>& added_input = {});
 
 }  // namespace jointdyn::identify

@@ -136,7 +136,8 @@ ExperimentConfig read_experiment(const YAML::Node& root, const std::string& path
     ctl.kp_1_s = positive(k, "kp_1_s", k.number("kp_1_s", "position gain, 1/s"));
     ctl.kv = positive(k, "kv", k.number("kv", "velocity gain, input unit per (m/s) or per (rad/s)"));
     ctl.saturation = positive(k, "saturation", k.number_or("saturation", 0.0), true);
-    record_where(k, {"kp_1_s", "kv", "saturation"}, &c.where);
+    ctl.added_input_column = k.string_or("added_input_column", "");
+    record_where(k, {"kp_1_s", "kv", "saturation", "added_input_column"}, &c.where);
     k.finish();
     c.controller = ctl;
   } else {
@@ -220,6 +221,9 @@ MechanicalData read_mechanical_data(const ExperimentConfig& cfg, const std::stri
       throw InputError(header_at, missing_column(t, cfg.reference_column, "reference position", cfg,
                                                  "experiment.columns.reference"));
   }
+  const int ia = cfg.controller && !cfg.controller->added_input_column.empty()
+                     ? t.find(cfg.controller->added_input_column)
+                     : -1;
   const size_t n = t.rows();
   const auto& tc = t.columns[static_cast<size_t>(it)];
   for (size_t k = 0; k < n; ++k) {
@@ -227,6 +231,7 @@ MechanicalData read_mechanical_data(const ExperimentConfig& cfg, const std::stri
     d.record.position.push_back(t.columns[static_cast<size_t>(ip)][k] * cfg.position_scale);
     d.record.input.push_back(t.columns[static_cast<size_t>(iu)][k]);
     if (ir >= 0) d.reference.push_back(t.columns[static_cast<size_t>(ir)][k] * cfg.position_scale);
+    if (ia >= 0) d.added_input.push_back(t.columns[static_cast<size_t>(ia)][k]);
   }
   for (size_t k = 1; k < n; ++k)
     if (!(d.record.t_s[k] > d.record.t_s[k - 1]))
@@ -345,6 +350,8 @@ std::string mechanical_fit_yaml(const MechanicalFit& fit, const std::string& sou
     y += "    kp_1_s: " + format_double(c.controller->kp_1_s) + "\n";
     y += "    kv: " + format_double(c.controller->kv) + "\n";
     y += "    saturation: " + format_double(c.controller->saturation) + "\n";
+    if (!c.controller->added_input_column.empty())
+      y += "    added_input_column: " + q(c.controller->added_input_column) + "\n";
   }
   y += "fit:\n";
   y += "  method: " + fit.method + "\n";

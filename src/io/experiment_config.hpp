@@ -29,6 +29,9 @@ struct ClosedLoopController {
   double kp_1_s = 0.0;        //!< position gain [1/s]
   double kv = 0.0;            //!< velocity gain [input unit per (m/s) or per (rad/s)]
   double saturation = 0.0;    //!< |u| limit in the input's unit (0: none)
+  //! Optional CSV column added to the controller output before saturation (EMPS: pulses_N on
+  //! the validation record); a record without this column gets zero.
+  std::string added_input_column;
 };
 
 struct ExperimentConfig {
@@ -72,6 +75,7 @@ struct MechanicalData {
   std::string path;
   identify::MechanicalRecord record;
   std::vector<double> reference;  //!< reference position (SI), when the config names a column
+  std::vector<double> added_input;  //!< controller.added_input_column, when the record has it
 };
 
 //! Read and check a record: missing columns (with a hint), non-increasing time and non-uniform
