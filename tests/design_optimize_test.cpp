@@ -68,9 +68,9 @@ double paper_peak_dB(const model::JointParams& j, double B) {
          400.0;
 }
 
-class PaperRule : public ::testing::TestWithParam<int> {};
+class DesignPaperRule : public ::testing::TestWithParam<int> {};
 
-TEST_P(PaperRule, OptimumIsTheLowerEdgeOfTheFeasibleIntervalAndBeatsThePapersChoice) {
+TEST_P(DesignPaperRule, OptimumIsTheLowerEdgeOfTheFeasibleIntervalAndBeatsThePapersChoice) {
   const int k = GetParam();
   const DesignProblem p = paper_problem(k, "paper");
   DesignOptions o;
@@ -102,9 +102,9 @@ TEST_P(PaperRule, OptimumIsTheLowerEdgeOfTheFeasibleIntervalAndBeatsThePapersCho
   EXPECT_LE(s.evaluations, 100) << "5 % of 2000";
 }
 
-INSTANTIATE_TEST_SUITE_P(PaperJoints, PaperRule, ::testing::Values(1, 2));
+INSTANTIATE_TEST_SUITE_P(PaperJoints, DesignPaperRule, ::testing::Values(1, 2));
 
-TEST(Classic, ActivePhaseMarginHoldsToTheHundredthOfADegreeAtItsBisectionRoot) {
+TEST(DesignClassic, ActivePhaseMarginHoldsToTheHundredthOfADegreeAtItsBisectionRoot) {
   for (int k : {1, 2}) {
     const DesignProblem p = paper_problem(k, "classic");
     const DesignSummary s = optimize(p);
@@ -127,7 +127,7 @@ TEST(Classic, ActivePhaseMarginHoldsToTheHundredthOfADegreeAtItsBisectionRoot) {
   }
 }
 
-TEST(Infeasible, NamesTheConstraintThatCannotBeMetAndTheBestValueReached) {
+TEST(DesignInfeasible, NamesTheConstraintThatCannotBeMetAndTheBestValueReached) {
   DesignProblem p = paper_problem(1, "classic");
   p.variables = {{"B", 1e-5, 1e-4, {}}};  // PM < 45 deg everywhere here (the PM = 45 edge is at B = 1.37e-3)
   const DesignSummary s = optimize(p);
@@ -146,7 +146,7 @@ TEST(Infeasible, NamesTheConstraintThatCannotBeMetAndTheBestValueReached) {
     }
 }
 
-TEST(Errors, AnExceptionInsideTheObjectiveKeepsItsMessage) {
+TEST(DesignErrors, AnExceptionInsideTheObjectiveKeepsItsMessage) {
   DesignProblem p = paper_problem(1, "classic");
   int calls = 0;
   p.plant = [&calls](const model::JointParams& j) -> model::TransferFunction {
@@ -173,7 +173,7 @@ model::JointParams geared_joint() {
   return p;
 }
 
-TEST(GearRatios, AListOfAvailableRatiosIsEnumeratedExactly) {
+TEST(DesignGearRatios, AListOfAvailableRatiosIsEnumeratedExactly) {
   DesignProblem p;
   p.joint = geared_joint();
   p.variables = {{"n", 2.0, 50.0, {2.0, 5.0, 8.0, 12.0, 20.0, 50.0}}};
@@ -195,7 +195,7 @@ TEST(GearRatios, AListOfAvailableRatiosIsEnumeratedExactly) {
   EXPECT_EQ(s.evaluations, 6);
 }
 
-TEST(TwoVariables, DampingAndGearRatioBeatTheBruteForceGridUnderClassicMargins) {
+TEST(DesignTwoVariables, DampingAndGearRatioBeatTheBruteForceGridUnderClassicMargins) {
   DesignProblem p;
   p.joint = geared_joint();
   p.variables = {{"B", 1e-5, 10.0, {}}, {"n", 1.0, 200.0, {}}};
@@ -216,7 +216,7 @@ TEST(TwoVariables, DampingAndGearRatioBeatTheBruteForceGridUnderClassicMargins) 
   EXPECT_LT(s.evaluations, g.evaluations / 20);
 }
 
-TEST(Algorithms, EveryStageCombinationFindsTheSameEdge) {
+TEST(DesignAlgorithms, EveryStageCombinationFindsTheSameEdge) {
   const DesignProblem p = paper_problem(2, "paper");
   const DesignSummary ref = optimize(p);
   ASSERT_TRUE(ref.ok());
@@ -236,7 +236,7 @@ TEST(Algorithms, EveryStageCombinationFindsTheSameEdge) {
   }
 }
 
-TEST(Algorithms, SameSeedSameAnswerAndResultCodesAreReported) {
+TEST(DesignAlgorithms, SameSeedSameAnswerAndResultCodesAreReported) {
   const DesignProblem p = paper_problem(1, "classic");
   DesignOptions o;
   o.seed = 7;
@@ -252,7 +252,7 @@ TEST(Algorithms, SameSeedSameAnswerAndResultCodesAreReported) {
   EXPECT_GT(a.wall_time_s, 0.0);
 }
 
-TEST(Options, InvalidSettingsAreRejectedWithAMessage) {
+TEST(DesignOptionChecks, InvalidSettingsAreRejectedWithAMessage) {
   std::string err;
   DesignOptions o;
   EXPECT_TRUE(o.IsValid(&err));
@@ -283,7 +283,7 @@ TEST(Options, InvalidSettingsAreRejectedWithAMessage) {
   EXPECT_NE(err.find("loose"), std::string::npos);
 }
 
-TEST(Constraints, PresetsExpandToTheDocumentedLists) {
+TEST(DesignConstraints, PresetsExpandToTheDocumentedLists) {
   std::vector<ConstraintSpec> cs;
   ConstraintSettings paper;
   paper.preset = "paper";
@@ -306,7 +306,7 @@ TEST(Constraints, PresetsExpandToTheDocumentedLists) {
   EXPECT_EQ(cs[4].kind, ConstraintKind::MaxCrossover);
 }
 
-TEST(Evaluate, CrossoverObjectiveAndBandConstraintUseTheExactCrossover) {
+TEST(DesignEvaluate, CrossoverObjectiveAndBandConstraintUseTheExactCrossover) {
   DesignProblem p = paper_problem(1, "classic");
   p.objective = ObjectiveKind::Crossover;
   const Evaluation e = evaluate(p, {0.001});

@@ -280,12 +280,12 @@ void draw_map(const std::vector<JointRun>& runs, const std::string& path) {
                 (m.feasible[i] ? "1" : "0") + "\n";
       body += "EOD\n";
       body += "set title \"joint " + s.name + ": " + s.objective_name + " against " + v.name +
-              " (thick: feasible)\"\nset logscale x\nset xlabel '" + v.name + " [" + unit_of(v.name) +
+              " (thick: feasible)\"\nset logscale x\nset format x '10^{%L}'\nset xlabel '" + v.name + " [" + unit_of(v.name) +
               "]'\nset ylabel '" + s.objective_name + " [" + objective_unit(s.objective_name) + "]'\nset key below\n";
       body += "plot $line" + b + " using 1:2 with lines lw 1 lc rgb 'gray' title 'objective', $line" + b +
               " using 1:($3 > 0 ? $2 : NaN) with lines lw 4 lc rgb 'blue' title 'feasible', '-' using 1:2 with points "
               "pt 7 ps 1.5 lc rgb 'red' title 'optimum'\n" +
-              io::format_double(s.x[0]) + " " + io::format_double(s.objective) + "\ne\nunset logscale x\n";
+              io::format_double(s.x[0]) + " " + io::format_double(s.objective) + "\ne\nunset logscale x\nset format x '% h'\n";
     }
   }
   body += "unset multiplot\n";
@@ -426,7 +426,18 @@ int run_design(const DesignArgs& a) {
   }
   io::Json jout = {{"source", source}, {"joints", joints}};
   const std::string json_text = jout.dump(2) + "\n";
-  std::cout << (a.common.format == Format::Json ? json_text : text);
+  std::vector<std::vector<std::string>> csv_rows{{"joint", "status", "objective", "objective_value", "B", "n",
+                                                  "evaluations", "gm_db", "pm_deg", "wall_time_s"}};
+  for (const auto& r : runs) {
+    const auto& s = r.summary;
+    const model::JointParams& jp = s.x.empty() ? r.problem.joint : s.joint;
+    csv_rows.push_back({s.name, design::to_string(s.status), s.objective_name, num(s.objective),
+                        num(design::get_design_param(jp, "B")), num(jp.gear_ratio), std::to_string(s.evaluations),
+                        num(s.margins.gm_dB), num(s.margins.pm_deg), num(s.wall_time_s)});
+  }
+  std::cout << (a.common.format == Format::Json  ? json_text
+                : a.common.format == Format::Csv ? io::format_csv(csv_rows)
+                                                 : text);
   std::cout.flush();
   if (!a.common.out.empty() && all_ok) {
     const std::string& o = a.common.out;
