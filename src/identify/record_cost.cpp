@@ -71,7 +71,9 @@ bool RecordCost::eval(const T* th, const double* ex, double* residuals, double**
     }
     if (k + 1 == n) break;
     const double dt = m_.t_s[k + 1] - m_.t_s[k];
-    if (std::abs(dt - dt_cached) > 1e-12 * dt) {
+    // 1e-9, not 1e-12: time stamps k*dt with a decimal dt (5e-4 s) jitter by ~|t| eps, so past
+    // ~10 s a 1e-12 test re-ran expm (on Jets) nearly every sample (found by bench/bm_scaling).
+    if (std::abs(dt - dt_cached) > 1e-9 * dt) {
       d = model::discretize_zoh(c, dt);
       dt_cached = dt;
     }
@@ -114,7 +116,9 @@ std::vector<model::Vec3<double>> RecordCost::simulate(const double* theta, const
     out[k] = x;
     if (k + 1 == m_.size()) break;
     const double dt = m_.t_s[k + 1] - m_.t_s[k];
-    if (std::abs(dt - dt_cached) > 1e-12 * dt) {
+    // 1e-9, not 1e-12: time stamps k*dt with a decimal dt (5e-4 s) jitter by ~|t| eps, so past
+    // ~10 s a 1e-12 test re-ran expm (on Jets) nearly every sample (found by bench/bm_scaling).
+    if (std::abs(dt - dt_cached) > 1e-9 * dt) {
       d = model::discretize_zoh(c, dt);
       dt_cached = dt;
     }
