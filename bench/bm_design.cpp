@@ -19,21 +19,9 @@ std::vector<design::DesignProblem> problems(const std::string& config, const std
   io::ModelConfig cfg = io::load_model_config(std::string(JOINTDYN_SOURCE_DIR) + "/" + config);
   io::DesignSettings ds = io::load_design_settings(cfg.path, &cfg);
   ds.constraints.preset = preset;
-  std::vector<design::ConstraintSpec> cs;
-  design::build_constraints(ds.constraints, &cs, nullptr);
+  if (!vars.empty()) ds.variables = vars;
   std::vector<design::DesignProblem> out;
-  for (const auto& j : cfg.joints) {
-    design::DesignProblem p;
-    p.name = j.name;
-    p.joint = j;
-    p.variables = vars.empty() ? ds.variables : vars;
-    p.peak = cfg.analysis.peak;
-    p.margins = cfg.analysis.margins;
-    p.constraints = cs;
-    const io::AnalysisSettings an = cfg.analysis;
-    p.plant = [an](const model::JointParams& jp) { return io::plant(jp, an); };
-    out.push_back(p);
-  }
+  for (size_t j = 0; j < cfg.joints.size(); ++j) out.push_back(io::make_design_problem(ds, cfg, j));
   return out;
 }
 

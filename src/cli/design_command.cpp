@@ -325,10 +325,6 @@ int run_design(const DesignArgs& a) {
   }
   if (a.analysis.min_gm_dB > -1e299) ds.constraints.min_gm_dB = a.analysis.min_gm_dB;
   if (a.analysis.min_pm_deg > -1e299) ds.constraints.min_pm_deg = a.analysis.min_pm_deg;
-  if (ds.constraints.preset == "classic") {
-    if (std::isnan(ds.constraints.min_gm_dB)) ds.constraints.min_gm_dB = cfg.analysis.min_gm_dB;
-    if (std::isnan(ds.constraints.min_pm_deg)) ds.constraints.min_pm_deg = cfg.analysis.min_pm_deg;
-  }
   if (!std::isnan(a.min_peak_dB)) ds.constraints.min_peak_dB = a.min_peak_dB;
   if (!a.crossover_band.empty()) {
     analysis::MarginOptions band;
@@ -348,18 +344,12 @@ int run_design(const DesignArgs& a) {
     std::string err;
     if (!ds.options.IsValid(&err)) throw InputError("design options", err);
   }
-  std::vector<design::ConstraintSpec> constraints;
-  {
-    std::string err;
-    if (!design::build_constraints(ds.constraints, &constraints, &err)) throw InputError(ds.where, err);
-  }
-  design::ObjectiveKind objective;
-  if (!design::parse_objective(ds.objective, &objective))
-    throw InputError("--objective " + ds.objective, "unknown objective; use peak:paper, peak:kv, peak:band, "
-                                                    "crossover or bandwidth");
+  // Built once up front so bad settings fail before any output (exit 2).
+  const design::DesignProblem probe = io::make_design_problem(ds, cfg, 0);
   cfg.sources.set("design.constraints", [&] {
     std::string t;
-    for (const auto& c : constraints) t += (t.empty() ? "" : ", ") + std::string(design::to_string(c.kind)) + " " + num(c.bound);
+    for (const auto& c : probe.constraints)
+      t += (t.empty() ? "" : ", ") + std::string(design::to_string(c.kind)) + " " + num(c.bound);
     return t;
   }(), "preset " + ds.constraints.preset + " + overrides");
   if (a.common.print_config) {
@@ -385,16 +375,8 @@ int run_design(const DesignArgs& a) {
   bool all_ok = true;
   for (size_t j : idx) {
     JointRun r;
-    auto& p = r.problem;
-    p.name = cfg.joints[j].name;
-    p.joint = cfg.joints[j];
-    p.variables = ds.variables;
-    p.objective = objective;
-    p.peak = cfg.analysis.peak;
-    p.margins = cfg.analysis.margins;
-    p.constraints = constraints;
-    const io::AnalysisSettings an = cfg.analysis;
-    p.plant = [an](const model::JointParams& jp) { return io::plant(jp, an); };
+    r.problem = io::make_design_problem(ds, cfg, j);
+    const auto& p = r.problem;
     bool n_varied = false, b_varied = false;
     for (const auto& v : p.variables) {
       n_varied = n_varied || v.name == "n";
@@ -402,8 +384,6 @@ int run_design(const DesignArgs& a) {
     }
     if (!n_varied) r.fixed.push_back("n = " + short_num(p.joint.gear_ratio) + " (fixed)");
     if (!b_varied) r.fixed.push_back("B = " + short_num(design::get_design_param(p.joint, "B")) + " N m s/rad (fixed)");
-    std::string err;
-    if (!p.IsValid(&err)) throw InputError(ds.where, err);
     if (ds.options.verify_grid > 0 && std::pow(ds.options.verify_grid, d_cont) > 1e5)
       std::cerr << "design: joint " << p.name << ": verify grid of "
                 << format_number(std::pow(ds.options.verify_grid, d_cont), 3) << " points...\n";
@@ -464,7 +444,7 @@ int run_design(const DesignArgs& a) {
 void add_design_command(CLI::App& app, int* exit_code) {
   auto args = std::make_shared<DesignArgs>();
   CLI::App* sub = app.add_subcommand("design", "NLopt design search: damping and gear ratio under margin constraints");
-  sub->description(
+  sub->footer(
       "Search the joint's viscous damping B and gear ratio n (or any listed parameter) for the best objective\n"
       "under gain/phase-margin constraints, with NLopt: a seeded global stage on the log box (GN_ISRES or\n"
       "GN_ORIG_DIRECT_L) then a local refine (LN_COBYLA, or LD_SLSQP with central-difference gradients).\n"

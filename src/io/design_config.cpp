@@ -234,6 +234,30 @@ void apply_vary(const std::string& text, DesignSettings* s, ConfigSources* sourc
   sources->set("design.vary." + name, rhs, "cli (--vary)");
 }
 
+design::DesignProblem make_design_problem(const DesignSettings& s, const ModelConfig& cfg, size_t joint) {
+  design::DesignProblem p;
+  p.name = cfg.joints.at(joint).name;
+  p.joint = cfg.joints.at(joint);
+  p.variables = s.variables;
+  if (!design::parse_objective(s.objective, &p.objective))
+    throw InputError(s.where, "unknown design objective '" + s.objective + "'; use one of " +
+                                  list_text(design::objective_names()));
+  design::ConstraintSettings cs = s.constraints;
+  if (cs.preset == "classic") {
+    if (std::isnan(cs.min_gm_dB)) cs.min_gm_dB = cfg.analysis.min_gm_dB;
+    if (std::isnan(cs.min_pm_deg)) cs.min_pm_deg = cfg.analysis.min_pm_deg;
+  }
+  std::string err;
+  if (!design::build_constraints(cs, &p.constraints, &err)) throw InputError(s.where, err);
+  p.peak = cfg.analysis.peak;
+  p.margins = cfg.analysis.margins;
+  p.delay_s = cfg.analysis.delay_s;
+  const AnalysisSettings an = cfg.analysis;
+  p.plant = [an](const model::JointParams& j) { return plant(j, an); };
+  if (!p.IsValid(&err)) throw InputError(s.where, err);
+  return p;
+}
+
 std::string designed_config_yaml(const ModelConfig& cfg, const std::vector<model::JointParams>& joints,
                                  const std::vector<std::string>& header) {
   std::string y;

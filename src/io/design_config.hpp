@@ -46,6 +46,12 @@ DesignSettings default_design_settings(const ModelConfig& cfg);
 //! variable of that name or adds it. Throws InputError naming the flag.
 void apply_vary(const std::string& text, DesignSettings* s, ConfigSources* sources);
 
+//! The design problem for joint `joint` of cfg, as `jointdyn design` builds it: the settings'
+//! variables, objective and constraints (classic takes analysis.min_gm_dB / min_pm_deg unless
+//! overridden), the analysis band and peak options, and io::plant as the open loop (delay and
+//! output included). Throws InputError(s.where, ...) for an unknown objective or bad constraints.
+design::DesignProblem make_design_problem(const DesignSettings& s, const ModelConfig& cfg, size_t joint);
+
 //! The config with the designed joints, as YAML that load_model_config reads back (so
 //! `jointdyn margins DESIGN.yaml` checks the design). header: comment lines without '#'.
 std::string designed_config_yaml(const ModelConfig& cfg, const std::vector<model::JointParams>& joints,
