@@ -1,7 +1,8 @@
 // jointdyn/analysis/simulate.hpp: exact zero-order-hold simulation of the joint.
 // The input u[k] is held over [t_k, t_{k+1}) (what a PWM stage or a DAC applies), and each step
 // uses exp(A dt_k) exactly, so non-uniform sampling needs no resampling. The discretization is
-// recomputed only when dt changes by more than 1e-12 relative.
+// recomputed only when dt changes by more than 1e-9 relative (decimal time stamps k*dt jitter by
+// about |t| eps, so a tighter test would redo exp(A dt) almost every sample of a long record).
 #pragma once
 #include <cmath>
 #include <vector>
@@ -31,7 +32,7 @@ StateTrajectory<T> simulate_zoh(const model::Lumped<T>& p, const std::vector<dou
   model::DiscreteSS<T> d{model::Mat3<T>::Zero(), model::Vec3<T>::Zero(), model::Vec3<T>::Zero()};
   for (size_t k = 0; k + 1 < n; ++k) {
     const double dt = t_s[k + 1] - t_s[k];
-    if (std::abs(dt - dt_cached) > 1e-12 * dt) {
+    if (std::abs(dt - dt_cached) > 1e-9 * dt) {
       d = model::discretize_zoh(c, dt);
       dt_cached = dt;
     }
