@@ -230,7 +230,7 @@ void draw_map(const std::vector<JointRun>& runs, const std::string& path) {
         if (p.variables[i].name == "n") iy = i;
       }
       if (ix == iy) iy = ix == 0 ? 1 : 0;
-      const int nx = 120, ny = 120;
+      const int nx = 90, ny = 90;
       const auto m = design::objective_map(p, s.x, ix, iy, nx, ny);
       body += "$map" + b + " << EOD\n";
       for (int j = 0; j < ny; ++j) {

@@ -24,8 +24,9 @@ analysis::PeakOptions peak_options(const DesignProblem& p) {
   return o;
 }
 
-// Largest real part of the closed-loop poles (unity negative feedback), Pade for a delay.
-double closed_loop_abscissa(const model::TransferFunction& g, int pade_order) {
+// Largest real part of the closed-loop poles (unity negative feedback), Pade for a delay;
+// *modulus = the largest pole modulus (the scale that makes g O(1)).
+double closed_loop_abscissa(const model::TransferFunction& g, int pade_order, double* modulus) {
   Poly cl;
   if (g.delay_s == 0.0) {
     cl = add(g.den, g.num);
@@ -34,7 +35,11 @@ double closed_loop_abscissa(const model::TransferFunction& g, int pade_order) {
     cl = add(multiply(g.den, pd), multiply(g.num, pn));
   }
   double m = -std::numeric_limits<double>::infinity();
-  for (const auto& r : roots(cl)) m = std::max(m, r.real());
+  *modulus = 0.0;
+  for (const auto& r : roots(cl)) {
+    m = std::max(m, r.real());
+    *modulus = std::max(*modulus, std::abs(r));
+  }
   return m;
 }
 }  // namespace
@@ -269,11 +274,10 @@ Evaluation evaluate(const DesignProblem& p, const std::vector<double>& x) {
       case ConstraintKind::ClosedLoopStable: {
         v.sense = "<";
         strict = true;
-        v.value = need_abscissa ? closed_loop_abscissa(g, p.margins.pade_order) : kNaN;
-        v.exists = std::isfinite(v.value);
-        // Scaled by the largest pole modulus of the open loop's dynamics so g is O(1).
         double scale = 0.0;
-        for (const auto& r : roots(g.den)) scale = std::max(scale, std::abs(r));
+        v.value = need_abscissa ? closed_loop_abscissa(g, p.margins.pade_order, &scale) : kNaN;
+        v.exists = std::isfinite(v.value);
+        // Scaled by the largest closed-loop pole modulus so g is O(1) (a damping-ratio-like number).
         v.g = (v.value - c.bound) / std::max(scale, 1e-12);
         break;
       }
