@@ -465,6 +465,7 @@ FitSummary fit(const std::vector<Measurement>& records, const std::vector<Freque
     if (s.fixed[i] || tied) su.constant_theta.push_back(i);
     else su.free.push_back(i);
   }
+  if (o.verbose) std::fprintf(stderr, "fit: %-10s at %.1f ms\n", "setup", 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count());
   const ParamArray guess = (records.empty() ? guess_from_frf(frf, o) : initial_guess(records, o));
   s.initial = guess;
   // When the caller gave start values, the data-derived start is tried second.
@@ -521,7 +522,9 @@ FitSummary fit(const std::vector<Measurement>& records, const std::vector<Freque
     // q0 is always estimated when position is measured (it enters as a constant, and taking the
     // first noisy sample instead biases the fit); q'0 and i0 on request.
     for (int i = 0; i < 3; ++i) {
-      if (o.estimate_x0 || (i == 0 && m.has_position())) extra_free[r].push_back(i);
+      // q0 matters only when position is measured (speed and current do not see it).
+      const bool observable = i != 0 || m.has_position();
+      if (observable && (o.estimate_x0 || (i == 0 && m.has_position()))) extra_free[r].push_back(i);
       else constant.push_back(i);
     }
     const bool measured[3] = {m.has_position(), m.has_velocity(), m.has_current()};
@@ -553,7 +556,9 @@ FitSummary fit(const std::vector<Measurement>& records, const std::vector<Freque
   }
 
   ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
+  // Normal equations: J^T J is tiny (free parameters x free parameters), so each LM step costs
+  // one pass over the Jacobian instead of a dense QR of a (samples x channels)-row matrix.
+  so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
   so.max_num_iterations = o.max_iterations;
   so.function_tolerance = o.function_tolerance;
   so.parameter_tolerance = o.parameter_tolerance;
@@ -592,6 +597,7 @@ FitSummary fit(const std::vector<Measurement>& records, const std::vector<Freque
       if (std::abs(th[i] - std::log(data_guess[i])) > std::log(1e6)) return true;
     return false;
   };
+  if (o.verbose) std::fprintf(stderr, "fit: %-10s at %.1f ms\n", "guess", 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count());
   for (int start = 0; start < o.max_starts; ++start) {
     const bool second_plain = user_start && start == 1;
     const ParamArray& base = (start == 0) ? guess : data_guess;
@@ -644,6 +650,7 @@ FitSummary fit(const std::vector<Measurement>& records, const std::vector<Freque
                     (!std::isnan(o.upper[i]) && theta[i] >= std::log(o.upper[i]) - 1e-6);
   }
 
+  if (o.verbose) std::fprintf(stderr, "fit: %-10s at %.1f ms\n", "solved", 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count());
   // ---- Jacobian at the solution (free columns: theta's, then each record's free extras)
   std::vector<std::pair<int, int>> cols;  // (block: -1 theta, r record), index
   for (int i : su.free) cols.push_back({-1, i});
@@ -687,7 +694,14 @@ FitSummary fit(const std::vector<Measurement>& records, const std::vector<Freque
   Eigen::VectorXd D = Jac.colwise().norm().transpose();
   for (long c = 0; c < nf; ++c) D(c) = D(c) > 0 ? 1.0 / D(c) : 0.0;
   const Eigen::MatrixXd Jn = Jac * D.asDiagonal();
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(Jn, Eigen::ComputeThinV);
+  // SVD of the small triangular factor R of Jn = Q R: the same singular values and V as Jn's,
+  // at the cost of one Householder pass over the tall matrix.
+  Eigen::MatrixXd Rn = Eigen::MatrixXd::Zero(nf, nf);
+  if (Jn.rows() >= nf) {
+    Eigen::HouseholderQR<Eigen::MatrixXd> hqr(Jn);
+    Rn = hqr.matrixQR().topRows(nf).triangularView<Eigen::Upper>();
+  }
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(Rn, Eigen::ComputeThinV);
   const Eigen::VectorXd sv = svd.singularValues();
   const Eigen::MatrixXd V = svd.matrixV();
   const double smax = sv.size() ? sv(0) : 0.0;
@@ -710,7 +724,13 @@ FitSummary fit(const std::vector<Measurement>& records, const std::vector<Freque
   Eigen::MatrixXd Nq;
   if (!null_dirs.empty()) {
     Eigen::MatrixXd N(nf, static_cast<long>(null_dirs.size()));
-    for (size_t k = 0; k < null_dirs.size(); ++k) N.col(static_cast<long>(k)) = D.cwiseProduct(V.col(null_dirs[k]));
+    for (size_t k = 0; k < null_dirs.size(); ++k) {
+      Eigen::VectorXd v = D.cwiseProduct(V.col(null_dirs[k]));
+      // A column that is identically zero has D = 0; its direction is the column itself.
+      for (long c = 0; c < nf; ++c)
+        if (D(c) == 0.0) v(c) = V(c, null_dirs[k]);
+      N.col(static_cast<long>(k)) = v;
+    }
     Eigen::HouseholderQR<Eigen::MatrixXd> qr(N);
     Nq = qr.householderQ() * Eigen::MatrixXd::Identity(nf, N.cols());
   }
@@ -720,10 +740,12 @@ FitSummary fit(const std::vector<Measurement>& records, const std::vector<Freque
     return tot > 0 ? (Nq.transpose() * g_tangent).squaredNorm() / tot : 1.0;
   };
   // Where the problem has full rank, take the covariance from ceres::Covariance.
-  if (null_dirs.empty() && !su.free.empty()) {
+  // (For large records the same matrix comes from the QR factor above, Cn = (Rn^T Rn)^-1, which
+  // avoids ceres::Covariance's second factorization of the tall Jacobian; see covariance_max_residuals.)
+  s.covariance_source = "qr";
+  if (null_dirs.empty() && !su.free.empty() && num_res <= o.covariance_max_residuals) {
     ceres::Covariance::Options co;
-    co.algorithm_type = ceres::DENSE_SVD;
-    co.null_space_rank = 0;
+    co.algorithm_type = ceres::SPARSE_QR;
     co.min_reciprocal_condition_number = 1e-14;
     ceres::Covariance cov(co);
     std::vector<std::pair<const double*, const double*>> blocks{{theta, theta}};
@@ -733,9 +755,11 @@ FitSummary fit(const std::vector<Measurement>& records, const std::vector<Freque
         const size_t nt = su.free.size();
         for (size_t a = 0; a < nt; ++a)
           for (size_t b = 0; b < nt; ++b) C(static_cast<long>(a), static_cast<long>(b)) = ct[a * nt + b] * s.reduced_chi2;
+        s.covariance_source = "ceres";
       }
     }
   }
+  if (o.verbose) std::fprintf(stderr, "fit: %-10s at %.1f ms\n", "svd+cov", 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count());
   // ---- parameters: std, identifiability, correlation
   for (auto& row : s.correlation) row.fill(kNaN);
   std::vector<std::string> undetermined;
@@ -793,8 +817,8 @@ FitSummary fit(const std::vector<Measurement>& records, const std::vector<Freque
     std::vector<long> keep;
     for (long c = 0; c < nf; ++c) keep.push_back(c);
     for (size_t it = 0; it < null_dirs.size() + 2 && !keep.empty(); ++it) {
-      Eigen::MatrixXd Js(Jn.rows(), static_cast<long>(keep.size()));
-      for (size_t k = 0; k < keep.size(); ++k) Js.col(static_cast<long>(k)) = Jn.col(keep[k]);
+      Eigen::MatrixXd Js(Rn.rows(), static_cast<long>(keep.size()));
+      for (size_t k = 0; k < keep.size(); ++k) Js.col(static_cast<long>(k)) = Rn.col(keep[k]);
       Eigen::JacobiSVD<Eigen::MatrixXd> sv2(Js, Eigen::ComputeThinV);
       const auto& ss = sv2.singularValues();
       const long last = ss.size() - 1;
@@ -806,6 +830,7 @@ FitSummary fit(const std::vector<Measurement>& records, const std::vector<Freque
       for (size_t k = 0; k < keep.size(); ++k) {
         const auto [blk, idx] = cols[static_cast<size_t>(keep[k])];
         double w = std::abs(sv2.matrixV()(static_cast<long>(k), last));
+        if (blk != -1) w *= 1e-3;  // suggest physical parameters before initial states
         if (blk == -1 && (idx == kR || idx == kL)) w *= 1.5;
         if (w > best) best = w, pick = static_cast<long>(k);
       }
@@ -834,6 +859,7 @@ FitSummary fit(const std::vector<Measurement>& records, const std::vector<Freque
     for (size_t k = 0; k < s.undetermined.size(); ++k) s.advice += (k ? ", " : "") + s.undetermined[k];
     s.advice += ". A richer excitation (PRBS or chirp), a longer record or a current channel would help.";
   }
+  if (o.verbose) std::fprintf(stderr, "fit: %-10s at %.1f ms\n", "combos", 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count());
   // ---- per record figures
   std::map<std::string, std::pair<double, double>> tot_sse_sst;
   for (size_t r = 0; r < records.size(); ++r) {
@@ -912,6 +938,7 @@ FitSummary fit(const std::vector<Measurement>& records, const std::vector<Freque
     for (int i = 0; i < kNumParams; ++i)
       if (s.at_bound[i]) msg << " " << param_name(i);
   }
+  if (o.verbose) std::fprintf(stderr, "fit: %-10s at %.1f ms\n", "records", 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count());
   s.message = msg.str();
   s.total_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return s;

@@ -55,6 +55,10 @@ struct FitOptions {
   double rank_tolerance = 1e-6;
   //! A parameter whose relative standard deviation exceeds this is reported not identifiable.
   double max_relative_std = 0.5;
+  //! Up to this many residuals the covariance comes from ceres::Covariance (SPARSE_QR); above,
+  //! from the QR factor of the weighted Jacobian already computed for the rank test (the same
+  //! (J^T J)^-1, one factorization fewer). Both are scaled by the residual variance.
+  int covariance_max_residuals = 5000;
   bool verbose = false;  //!< progress per start on stderr
 
   bool IsValid(std::string* error) const;
@@ -126,6 +130,7 @@ struct FitSummary {
   int best_start = -1;
   double total_time_s = kNaN;
   std::string termination;                  //!< Ceres's termination of the best start
+  std::string covariance_source;            //!< "ceres" (ceres::Covariance) or "qr"
 
   std::string BriefReport() const;
   std::string FullReport() const;

@@ -1,0 +1,26 @@
+# Truth of paper_joint1_chirp.csv, written by `jointdyn simulate` (a joint config: margins/fit compare)
+joint:
+  name: "I"
+  inertia_kg_m2: 0.001
+  damping_Nms_per_rad: 0.001
+  resistance_ohm: 2.5
+  inductance_H: 0.004
+  torque_constant_Nm_per_A: 0.1
+  back_emf_V_s_per_rad: 0.1
+  gear_ratio: 1
+meta:
+  data: "paper_joint1_chirp.csv"
+  model_config: "configs/paper_joint1.yaml"
+  input: chirp
+  duration_s: 1
+  dt_s: 0.0002
+  amplitude_V: 6
+  offset_V: 0
+  channels: [position,current]
+  noise_position_rad: 0.0001
+  noise_velocity_rad_s: 0
+  noise_current_A: 0.001
+  quantize_counts_per_rev: 0
+  chirp_f0_hz: 0.5
+  chirp_f1_hz: 200
+  seed: 13
