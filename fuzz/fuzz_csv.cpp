@@ -1,4 +1,6 @@
-// fuzz/fuzz_csv.cpp: libFuzzer target for the measurement CSV reader (io::parse_csv).
+// fuzz/fuzz_csv.cpp: libFuzzer target for the measurement CSV reader (io::parse_csv) and, when
+// present, the measurement mapping on top of it (io/measurement.hpp: to_measurement,
+// to_frequency_measurement with the default column names).
 // Any input may be rejected with InputError; any other exception, crash or sanitizer report is a bug.
 #include <cmath>
 #include <cstddef>
@@ -8,6 +10,10 @@
 
 #include "core/error.hpp"
 #include "io/csv_table.hpp"
+#if __has_include("io/measurement.hpp")
+#include "io/measurement.hpp"
+#define JOINTDYN_FUZZ_MEASUREMENT 1
+#endif
 
 namespace {
 void check_table(const jointdyn::io::CsvTable& t, bool allow_nan) {
@@ -35,7 +41,20 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     o.allow_nan = variant == 1;
     o.max_rows = 10000;
     try {
-      check_table(jointdyn::io::parse_csv(text, "fuzz.csv", o), o.allow_nan);
+      const auto t = jointdyn::io::parse_csv(text, "fuzz.csv", o);
+      check_table(t, o.allow_nan);
+#ifdef JOINTDYN_FUZZ_MEASUREMENT
+      if (!o.allow_nan) {
+        const jointdyn::io::DataMapping map;
+        if (jointdyn::io::is_frequency_header(t.header)) {
+          const auto f = jointdyn::io::to_frequency_measurement(t, map);
+          if (f.magnitude.size() != f.w_rad_s.size()) std::abort();
+        } else {
+          const auto m = jointdyn::io::to_measurement(t, map);
+          if (m.voltage_V.size() != m.t_s.size()) std::abort();
+        }
+      }
+#endif
     } catch (const jointdyn::InputError& e) {
       // Expected for bad input; the message must name the file.
       if (std::string(e.what()).rfind("fuzz.csv", 0) != 0) std::abort();

@@ -211,7 +211,7 @@ int run_validate(const ValidateArgs& a) {
 void add_validate_command(CLI::App& app, int* exit_code) {
   auto args = std::make_shared<ValidateArgs>();
   CLI::App* sub = app.add_subcommand("validate", "Check a fitted model on a record it was not fitted to");
-  sub->description(
+  sub->footer(
       "Check a fitted model (FIT.yaml from `jointdyn fit --out`) on other records: the relative error\n"
       "100 ||F - F_model|| / ||F|| and fit percent 100 (1 - ||F - F_model|| / ||F - mean F||) of the force (or\n"
       "torque) the model predicts from each record's motion, processed exactly as in the fit. When the\n"
