@@ -213,7 +213,8 @@ TEST(CliMechanical, ValidateNeedsAMechanicalFitResult) {
   const Files f = make_files(experiment_yaml());
   // The experiment config itself is not a fit result.
   expect_bad("validate " + f.config + " --data " + f.test, "exp.yaml", "no 'fit:' section", f.dir + "/r.txt");
-  expect_bad("validate configs/paper_joint1.yaml --data " + f.test, "paper_joint1.yaml", "no mechanical", f.dir + "/r.txt");
+  // A joint model is validated by simulation: the mechanical record's columns do not map.
+  expect_bad("validate configs/paper_joint1.yaml --data " + f.test, "test.csv:1", "angle_deg", f.dir + "/r.txt");
   const std::string fit = f.dir + "/fit.yaml";
   ASSERT_EQ(run_jointdyn("fit " + f.config + " --data " + f.train + " --out " + fit).exit_code, 0);
   std::string text = slurp(fit);
@@ -221,6 +222,26 @@ TEST(CliMechanical, ValidateNeedsAMechanicalFitResult) {
   const std::string broken = f.dir + "/broken.yaml";
   std::ofstream(broken) << text;
   expect_bad("validate " + broken + " --data " + f.test, "broken.yaml:", "fit.params.Fc", f.dir + "/r.txt");
+}
+
+// A voltage-driven model fitted on one bundled record (datasets/README.md gives the truth)
+// predicts another record of the same joint by simulation.
+TEST(CliValidate, VoltageDrivenFitPredictsAnotherRecord) {
+  const std::string dir = temp_dir(), fit = dir + "/servo_fit.yaml", out = dir + "/report.json";
+  const auto f = run_jointdyn("fit --data datasets/servo_prbs.csv --out " + fit);
+  ASSERT_EQ(f.exit_code, 0) << f.err;
+  const auto v = run_jointdyn("validate " + fit + " --data datasets/servo_step.csv --format json --out " + out);
+  ASSERT_EQ(v.exit_code, 0) << v.err;
+  const auto j = nlohmann::json::parse(slurp(out));
+  const auto& ch = j["records"][0]["channels"];
+  ASSERT_TRUE(ch.contains("position")) << v.out;
+  EXPECT_GT(ch["position"]["fit_percent"].get<double>(), 99.0);
+  EXPECT_GT(ch["current"]["fit_percent"].get<double>(), 95.0);
+  // The wrong model (the paper's joint I) does not predict this servo.
+  const auto w = run_jointdyn("validate configs/paper_joint1.yaml --data datasets/servo_step.csv --format json "
+                              "--max-error 5");
+  EXPECT_EQ(w.exit_code, 1) << w.err;
+  EXPECT_FALSE(nlohmann::json::parse(w.out)["pass"].get<bool>());
 }
 
 TEST(CliMechanical, HelpTeachesWithExamples) {

@@ -5,7 +5,10 @@
 // velocity and force errors), as the EMPS benchmark's cross validation does.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -13,8 +16,13 @@
 #include "cli/command_registry.hpp"
 #include "cli/common.hpp"
 #include "core/error.hpp"
+#include "analysis/simulate.hpp"
+#include "identify/idim.hpp"
 #include "identify/mechanical.hpp"
 #include "io/experiment_config.hpp"
+#include "io/fit_config.hpp"
+#include "io/measurement.hpp"
+#include "io/model_config.hpp"
 #include "io/output.hpp"
 #include "io/text.hpp"
 
@@ -46,6 +54,7 @@ struct ValidateArgs {
   bool print_config = false;
   double max_error_pct = -1.0;  //!< --max-error: exit 1 when the force relative error exceeds it
   bool no_closed_loop = false;
+  std::string config;  //!< --config: a fit config whose data: block maps the record's columns/units
 };
 
 struct RecordResult {
@@ -200,19 +209,136 @@ int run_mechanical(const ValidateArgs& a, const io::MechanicalFit& fit) {
   return pass ? 0 : 1;
 }
 
+// A voltage-driven joint model (FIT.yaml from the voltage path, or any joint config): simulate it
+// with the record's voltage (exact ZOH, from the first measured position/speed, zero current)
+// and compare every measured channel.
+struct ChannelResult {
+  std::string name, unit;
+  double fit_pct = NAN, rel_err_pct = NAN;
+  std::vector<double> t, y, yhat;
+};
+
+int run_voltage(const ValidateArgs& a) {
+  io::ModelConfig model;
+  try {
+    model = io::load_model_config(a.fit);
+  } catch (const InputError& e) {
+    throw InputError(e.where(), e.message() + " (validate needs a fit result: a mechanical FIT.yaml from an "
+                                              "experiment: config such as configs/emps.yaml, or a joint model)");
+  }
+  if (model.joints.size() != 1) throw InputError(a.fit, "validate takes one joint; this config has an arm");
+  io::DataMapping map;
+  if (!a.config.empty()) map = io::load_fit_config(a.config).data;
+  if (a.print_config) {
+    std::cout << model.sources.to_text();
+    return 0;
+  }
+  if (a.data.empty()) throw InputError(a.fit, "no record given: pass --data OTHER.csv");
+  const io::LoadedData d = io::read_measurements(a.data, map);
+  if (d.time.empty()) throw InputError(a.data.front(), "validate compares time-domain records; this is a frequency response");
+  const model::Lumped<double> p = model::lump(model.joints[0]);
+  io::Json recs = io::Json::array();
+  std::vector<std::vector<std::string>> rows{{"record", "channel", "fit %", "rel. err %"}};
+  std::vector<std::vector<std::string>> csv{{"data", "channel", "fit_percent", "relative_error_pct"}};
+  std::vector<std::vector<ChannelResult>> all;
+  for (const auto& m : d.time) {
+    analysis::SimulateOptions so;
+    so.q0_rad = m.has_position() ? m.position_rad.front() : 0.0;
+    so.qd0_rad_s = m.has_velocity() ? m.velocity_rad_s.front() : 0.0;
+    const analysis::Trajectory tr = analysis::simulate(p, m.t_s, m.voltage_V, so);
+    std::vector<ChannelResult> ch;
+    auto add = [&](const char* name, const char* unit, const std::vector<double>& y, const std::vector<double>& yh) {
+      if (y.empty()) return;
+      ChannelResult c{name, unit, identify::fit_percent(y, yh), identify::relative_error_pct(y, yh), m.t_s, y, yh};
+      ch.push_back(c);
+    };
+    add("position", "rad", m.position_rad, tr.position_rad);
+    add("velocity", "rad/s", m.velocity_rad_s, tr.velocity_rad_s);
+    add("current", "A", m.current_A, tr.current_A);
+    io::Json jc = io::Json::object();
+    for (const auto& c : ch) {
+      jc[c.name] = {{"fit_percent", io::json_number(c.fit_pct)}, {"relative_error_pct", io::json_number(c.rel_err_pct)},
+                    {"unit", c.unit}};
+      rows.push_back({m.source, c.name, io::format_number(c.fit_pct, 4), io::format_number(c.rel_err_pct, 4)});
+      csv.push_back({m.source, c.name, io::format_double(c.fit_pct), io::format_double(c.rel_err_pct)});
+    }
+    recs.push_back({{"data", m.source}, {"samples", m.size()}, {"channels", jc}});
+    all.push_back(ch);
+  }
+  bool pass = true;
+  for (const auto& ch : all)
+    for (const auto& c : ch)
+      if (a.max_error_pct >= 0.0 && !(c.rel_err_pct <= a.max_error_pct)) pass = false;
+  std::string out;
+  switch (a.format) {
+    case Format::Json:
+      out = io::Json{{"fit", a.fit},
+                     {"method", "simulation (exact ZOH) from the record's voltage"},
+                     {"joint", model.joints[0].name},
+                     {"records", recs},
+                     {"max_error_pct", a.max_error_pct >= 0.0 ? io::json_number(a.max_error_pct) : io::Json(nullptr)},
+                     {"pass", pass}}
+                .dump(2) +
+            "\n";
+      break;
+    case Format::Csv: out = io::format_csv(csv); break;
+    case Format::Table:
+      out = "jointdyn validate: " + a.fit + " (voltage-driven joint '" + model.joints[0].name +
+            "', simulated with each record's voltage, exact ZOH)\n" + io::format_table(rows) +
+            "fit 100 (1 - ||y - y_model|| / ||y - mean y||), relative error 100 ||y - y_model|| / ||y||\n";
+      if (a.max_error_pct >= 0.0)
+        out += std::string(pass ? "PASS" : "FAIL") + ": every channel's relative error " + (pass ? "<=" : "> ") + " " +
+               io::format_number(a.max_error_pct, 4) + " %\n";
+      break;
+  }
+  if (!a.out.empty()) io::write_file_atomic(a.out, out);
+  if (!a.plot.empty()) {
+    for (size_t i = 0; i < all.size(); ++i) {
+      std::string body = "set multiplot layout " + std::to_string(all[i].size()) + ",1 title 'validate " + a.fit +
+                         " on " + d.time[i].source + "' noenhanced\nset grid\n";
+      std::vector<std::string> temps;
+      for (const auto& c : all[i]) {
+        char tmpl[] = "/tmp/jointdyn_validate_XXXXXX";
+        const int fd = mkstemp(tmpl);
+        if (fd < 0) continue;
+        close(fd);
+        temps.push_back(tmpl);
+        std::ofstream f(tmpl);
+        const size_t step = std::max<size_t>(1, c.t.size() / 5000);
+        for (size_t k = 0; k < c.t.size(); k += step) f << c.t[k] << " " << c.y[k] << " " << c.yhat[k] << "\n";
+        body += "set ylabel '" + c.name + " [" + c.unit + "]'\nset xlabel 'time [s]'\nplot '" + temps.back() +
+                "' using 1:2 with lines lw 1 title 'measured', '' using 1:3 with lines lw 2 dt 2 title 'model'\n";
+      }
+      body += "unset multiplot\n";
+      std::string err;
+      const std::string svg = plot_name(a.plot, i, all.size());
+      if (run_gnuplot(body, svg, &err)) std::cerr << "jointdyn validate: wrote " << svg << "\n";
+      else std::cerr << "jointdyn validate: " << err << "\n";
+      for (const auto& t : temps) std::remove(t.c_str());
+    }
+  }
+  std::cout << out;
+  std::cout.flush();
+  return pass ? 0 : 1;
+}
+
 int run_validate(const ValidateArgs& a) {
   const auto mfit = io::load_mechanical_fit(a.fit);
-  if (mfit) return run_mechanical(a, *mfit);
-  throw InputError(a.fit, "no mechanical (IDIM-LS) fit result here: `validate` reads a FIT.yaml written by "
-                          "`jointdyn fit CONFIG --data REC.csv --out FIT.yaml` for a current-, torque- or force-driven "
-                          "experiment (e.g. configs/emps.yaml). Voltage-driven fits are not supported by validate yet.");
+  if (mfit) {
+    if (!a.config.empty())
+      throw InputError("--config " + a.config, "a mechanical fit carries its own experiment: columns; drop --config");
+    return run_mechanical(a, *mfit);
+  }
+  return run_voltage(a);
 }
 
 void add_validate_command(CLI::App& app, int* exit_code) {
   auto args = std::make_shared<ValidateArgs>();
   CLI::App* sub = app.add_subcommand("validate", "Check a fitted model on a record it was not fitted to");
   sub->footer(
-      "Check a fitted model (FIT.yaml from `jointdyn fit --out`) on other records: the relative error\n"
+      "Voltage-driven models (FIT.yaml from a voltage fit, or any joint config) are simulated with each\n"
+      "record's voltage (exact ZOH) and every measured channel is compared (fit % and relative error).\n"
+      "Mechanical fits (current/torque/force-driven, IDIM-LS): the relative error\n"
       "100 ||F - F_model|| / ||F|| and fit percent 100 (1 - ||F - F_model|| / ||F - mean F||) of the force (or\n"
       "torque) the model predicts from each record's motion, processed exactly as in the fit. When the\n"
       "experiment has a controller: section and a reference column, the closed loop is also simulated\n"
@@ -222,7 +348,9 @@ void add_validate_command(CLI::App& app, int* exit_code) {
       "  jointdyn fit configs/emps.yaml --data ../shared/data/real/emps/emps_train.csv --out emps_fit.yaml\n"
       "  jointdyn validate emps_fit.yaml --data ../shared/data/real/emps/emps_test_pulses.csv\n"
       "  jointdyn validate emps_fit.yaml --data ../shared/data/real/emps/emps_test_pulses.csv --format json \\\n"
-      "      --max-error 6.5 --plot pulses.svg");
+      "      --max-error 6.5 --plot pulses.svg\n"
+      "  jointdyn fit --data datasets/servo_prbs.csv --out servo_fit.yaml\n"
+      "  jointdyn validate servo_fit.yaml --data datasets/servo_step.csv --plot servo_step.svg");
   sub->add_option("fit,--fit", args->fit, "Fit result (YAML) written by `jointdyn fit --out`")
       ->required()
       ->check(CLI::ExistingFile);
@@ -241,6 +369,10 @@ void add_validate_command(CLI::App& app, int* exit_code) {
                   "Fail (exit 1) when a record's force relative error exceeds this [%], e.g. 6.5")
       ->check(CLI::NonNegativeNumber);
   sub->add_flag("--no-closed-loop", args->no_closed_loop, "Skip the closed-loop simulation");
+  sub->add_option("--config", args->config,
+                  "Voltage-driven models only: a fit config whose data: block maps the record's column names "
+                  "and units (default: time_s, voltage_V, position_rad, velocity_rad_s, current_A)")
+      ->check(CLI::ExistingFile);
   sub->callback([args, exit_code]() { *exit_code = run_validate(*args); });
 }
 
