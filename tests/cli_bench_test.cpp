@@ -3,9 +3,12 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include <fstream>
-#include <sstream>
+#include <dirent.h>
 #include <sys/stat.h>
+
+#include <fstream>
+#include <set>
+#include <sstream>
 
 #include "cli_util.hpp"
 #include "io/suite_results.hpp"
@@ -155,6 +158,41 @@ TEST_F(BenchCli, ListShowsTheShardsDatasets) {
   EXPECT_EQ(j["datasets"][1]["id"], "joint_c");
   EXPECT_EQ(j["datasets"][2]["id"], "joint_e");
   EXPECT_EQ(j["datasets"][0]["truth"], *dir_ + "/joint_a.truth.yaml");
+}
+
+TEST(BenchCliDatasets, BundledSuiteHasEveryTruthWithinTolerance) {
+  // Every datasets/*.csv is a dataset; each with a <id>.truth.yaml must pass its truth check.
+  std::vector<std::string> ids;
+  if (DIR* dp = opendir((source_dir() + "/datasets").c_str())) {
+    while (const dirent* e = readdir(dp)) {
+      const std::string n = e->d_name;
+      if (n.size() > 4 && n.compare(n.size() - 4, 4, ".csv") == 0) ids.push_back(n.substr(0, n.size() - 4));
+    }
+    closedir(dp);
+  }
+  if (ids.empty()) GTEST_SKIP() << "datasets/ has no CSV files";
+  const auto r = run_jointdyn("bench datasets/ --jobs 2 --quiet --format json");
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out.substr(0, 2000);
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["datasets"].size(), ids.size());
+  int with_truth = 0;
+  for (const auto& row : j["datasets"]) {
+    const std::string id = row["id"];
+    SCOPED_TRACE(id);
+    EXPECT_EQ(row["status"], "converged");
+    if (exists(source_dir() + "/datasets/" + id + ".truth.yaml")) {
+      ++with_truth;
+      EXPECT_EQ(row["truth_check"], "pass") << row.dump();
+      EXPECT_LE(row["max_rel_error"].get<double>(), row["tolerance_rel"].get<double>());
+    }
+    // A record that cannot separate the parameters is scored on the combinations it determines.
+    if (row["identifiable"] == "no")
+      EXPECT_TRUE((std::set<std::string>{"b0", "a1", "a0", "dc_gain", "tau1", "tau2"}.count(row["max_rel_error_param"])))
+          << row.dump();
+  }
+  EXPECT_GT(with_truth, 0);
+  EXPECT_EQ(j["summary"]["truth_pass"], with_truth);
+  EXPECT_EQ(j["summary"]["failed"], 0);
 }
 
 TEST(BenchCliErrors, FailedTruthCheckExitsOne) {

@@ -8,6 +8,7 @@
 
 #include "cli_util.hpp"
 #include "core/error.hpp"
+#include "design/optimize.hpp"
 #include "io/suite.hpp"
 #include "io/suite_results.hpp"
 #include "io_suite_util.hpp"
@@ -56,8 +57,8 @@ TEST(SuiteDiscovery, FolderPairsEachCsvWithItsTruthAndConfig) {
   write(d + "/b_step.csv", "time_s,voltage_V,position_rad\n0,1,0\n");
   write(d + "/a_prbs.csv", "time_s,voltage_V,position_rad\n0,1,0\n");
   write(d + "/a_prbs.truth.yaml", "joint: {}\n");
-  write(d + "/bench.yaml", "fit: {max_starts: 2}\n");
-  write(d + "/b_step.yaml", "fit: {max_starts: 3}\n");
+  write(d + "/bench.yaml", "identify: {starts: 2}\n");
+  write(d + "/b_step.yaml", "identify: {starts: 3}\n");
   write(d + "/notes.txt", "not a dataset\n");
   const Suite s = load_suite(d);
   ASSERT_EQ(s.datasets.size(), 2u);
@@ -74,7 +75,7 @@ TEST(SuiteDiscovery, ManifestResolvesPathsNextToItAndAppliesDefaults) {
   write(d + "/x.csv", "time_s,voltage_V,position_rad\n0,1,0\n");
   write(d + "/y.csv", "time_s,voltage_V,position_rad\n0,1,0\n");
   write(d + "/x.truth.yaml", "joint: {}\n");
-  write(d + "/common.yaml", "fit: {}\n");
+  write(d + "/common.yaml", "identify: {}\n");
   write(d + "/MANIFEST.yaml",
         "defaults: {config: common.yaml, tolerance_rel: 0.02}\n"
         "datasets:\n"
@@ -234,7 +235,7 @@ TEST(SuiteRunErrors, BadMeasurementCellStopsTheRunWithFileLineAndColumn) {
   EXPECT_NE(e.find(d + "/bad.csv:8"), std::string::npos) << e;
   EXPECT_NE(e.find("position_rad"), std::string::npos) << e;
 
-  write(d + "/bad.csv", "time_s,volts,position_rad\n0,1,0\n0.1,1,0\n0.2,1,0\n");
+  write(d + "/bad.csv", "time_s,position_rad\n0,0\n0.1,0\n0.2,0\n");
   const std::string e2 = input_error([&] { run_suite(load_suite(d).datasets, SuiteOptions{}); });
   EXPECT_NE(e2.find(d + "/bad.csv:1"), std::string::npos) << e2;
   EXPECT_NE(e2.find("voltage_V"), std::string::npos) << e2;
@@ -247,10 +248,63 @@ TEST(SuiteRunErrors, UnknownConfigKeyIsReportedAtItsLine) {
   ds.joint = test::joint_of(0.001, 0.001);
   ds.duration_s = 0.05;
   test::write_dataset(d, ds);
-  write(d + "/j.yaml", "fit:\n  max_starts: 2\n  max_start: 3\n");
+  write(d + "/j.yaml", "identify:\n  starts: 2\n  start: 3\n");
   const std::string e = input_error([&] { run_suite(load_suite(d).datasets, SuiteOptions{}); });
   EXPECT_NE(e.find(d + "/j.yaml:3:"), std::string::npos) << e;
-  EXPECT_NE(e.find("did you mean 'max_starts'"), std::string::npos) << e;
+  EXPECT_NE(e.find("did you mean 'starts'"), std::string::npos) << e;
+}
+
+TEST(SuiteRunDesign, DesignOnTheFittedJointMatchesTheDesignOnTheTrueJoint) {
+  const std::string d = temp_dir();
+  test::SyntheticDataset ds;
+  ds.id = "paper_I";
+  ds.joint = test::joint_of(0.001, 0.001);
+  test::write_dataset(d, ds);
+  // The dataset's config: start values from a joint: section, and a design: section (B free).
+  write(d + "/paper_I.yaml",
+        "joint: {inertia_kg_m2: 0.002, damping_Nms_per_rad: 0.002, resistance_ohm: 2, inductance_H: 0.003,\n"
+        "        torque_constant_Nm_per_A: 0.08, back_emf_V_s_per_rad: 0.08}\n"
+        "design:\n  vary: {B: [1.0e-5, 10]}\n  objective: peak:kv\n  preset: classic\n");
+  const auto rows = run_suite(load_suite(d).datasets, SuiteOptions{});
+  ASSERT_EQ(rows.size(), 1u);
+  const SuiteRow& r = rows[0];
+  EXPECT_EQ(r.truth_check, "pass");
+  ASSERT_EQ(r.design_status, "converged") << r.design_x;
+  EXPECT_EQ(r.design_objective_name.rfind("peak", 0), 0u) << r.design_objective_name;
+  ASSERT_EQ(r.design_x.rfind("B=", 0), 0u) << r.design_x;
+  const double B_fit = std::stod(r.design_x.substr(2));
+
+  // The same search on the joint that generated the record.
+  design::DesignProblem p;
+  p.joint = ds.joint;
+  p.variables = {{"B", 1e-5, 10.0, {}}};
+  p.objective = design::ObjectiveKind::PeakKv;
+  design::ConstraintSettings cs;
+  cs.preset = "classic";
+  ASSERT_TRUE(design::build_constraints(cs, &p.constraints, nullptr));
+  const design::DesignSummary truth = design::optimize(p);
+  ASSERT_TRUE(truth.ok()) << truth.message;
+  // The fit is within 5 % per parameter, so the designed damping lands within 10 % of the truth's.
+  EXPECT_NEAR(B_fit, truth.x[0], 0.1 * truth.x[0]) << "fitted " << r.design_x << " vs true B=" << truth.x[0];
+  EXPECT_NEAR(r.design_objective, truth.objective, 1.0) << "dB";
+}
+
+TEST(SuiteDiscovery, ManifestEntryMayTakeItsDataFromTheConfig) {
+  const std::string d = temp_dir();
+  test::SyntheticDataset ds;
+  ds.id = "rec";
+  ds.joint = test::joint_of(0.001, 0.001);
+  ds.duration_s = 0.05;
+  test::write_dataset(d, ds);
+  write(d + "/rec_fit.yaml", "data:\n  files: [rec.csv]\n");
+  write(d + "/MANIFEST.yaml", "datasets:\n  - {id: from_config, config: rec_fit.yaml}\n  - {id: none}\n");
+  const std::string e = input_error([&] { load_suite(d); });
+  EXPECT_NE(e.find(d + "/MANIFEST.yaml:3:"), std::string::npos) << e;
+  EXPECT_NE(e.find("datasets[1].data"), std::string::npos) << e;
+  write(d + "/MANIFEST.yaml", "datasets:\n  - {id: from_config, config: rec_fit.yaml}\n");
+  const Suite s = load_suite(d);
+  ASSERT_EQ(s.datasets.size(), 1u);
+  EXPECT_EQ(s.datasets[0].data, std::vector<std::string>{d + "/rec.csv"});
 }
 
 SuiteRow sample_row(const std::string& id) {

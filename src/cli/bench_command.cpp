@@ -90,8 +90,9 @@ std::string table_text(const std::vector<io::SuiteRow>& rows, const io::SuiteSum
   t.push_back(total);
   std::string out = io::format_table(t);
   out += "fit%: 100 (1 - |y - yhat| / |y - mean y|) per channel over all records (q position, q' velocity, i current)\n"
-         "max rel err: largest |p - p_true| / |p_true| over the checked parameters (the truth file's bench.check,\n"
-         "  else every parameter the fit reports identifiable); truth: pass when it is <= tol\n";
+         "max rel err: largest |p - p_true| / |p_true| over the checked quantities (the truth file's bench.check,\n"
+         "  else every parameter the fit reports identifiable and, when some are not, the combinations it\n"
+         "  reports determined: b0, a1, a0, dc_gain, tau1, tau2); truth: pass when it is <= tol\n";
   if (s.failed > 0) out += std::to_string(s.failed) + " dataset(s) FAILED (truth check, fit status or design)\n";
   return out;
 }

@@ -99,26 +99,36 @@ Suite load_manifest(const std::string& path) {
     MapReader r(e, path, prefix, nullptr);
     SuiteDataset d;
     d.where = r.where();
+    bool own_config = false;
+    if (r.has("config")) {
+      d.config = manifest_file(r.node("config"), path, prefix + ".config");
+      own_config = true;
+    } else {
+      r.accept("config");
+      d.config = default_config;
+    }
     const YAML::Node data = r.node("data");
-    if (!data.IsDefined() || data.IsNull())
-      throw InputError(r.where(), "missing key '" + prefix + ".data' (the measurement CSV, or a list of them)");
-    if (data.IsSequence()) {
+    if (data.IsDefined() && data.IsSequence()) {
       if (data.size() == 0) throw InputError(where_of(path, data), "'" + prefix + ".data' is an empty list");
       for (size_t k = 0; k < data.size(); ++k)
         d.data.push_back(manifest_file(data[k], path, prefix + ".data[" + std::to_string(k) + "]"));
-    } else {
+    } else if (data.IsDefined() && !data.IsNull()) {
       d.data.push_back(manifest_file(data, path, prefix + ".data"));
+    } else if (own_config) {
+      // The dataset is a fit config with its own data.files (as `jointdyn fit CONFIG` reads it).
+      d.data = suite_config_files(d.config);
+      if (d.data.empty())
+        throw InputError(r.where(), "'" + prefix + "' has no 'data' and its config " + d.config +
+                                        " has no data.files");
+    } else {
+      throw InputError(r.where(), "missing key '" + prefix +
+                                      ".data' (the measurement CSV, or a list of them; or a config with data.files)");
     }
     d.id = r.string_or("id", stem_csv(d.data.front()));
     if (d.id.empty() || d.id.find_first_of(",\"\n") != std::string::npos)
       throw InputError(r.where("id"), "'" + prefix + ".id' should be a non-empty name without commas or quotes");
     if (r.has("truth")) d.truth = manifest_file(r.node("truth"), path, prefix + ".truth");
     else r.accept("truth");
-    if (r.has("config")) d.config = manifest_file(r.node("config"), path, prefix + ".config");
-    else {
-      r.accept("config");
-      d.config = default_config;
-    }
     d.tolerance_rel = tolerance_value(r, "tolerance_rel");
     if (std::isnan(d.tolerance_rel)) d.tolerance_rel = default_tol;
     r.finish();
@@ -175,6 +185,7 @@ model::JointParams fitted_joint(const identify::FitSummary& f, const std::string
 //! The truth: the six lumped parameters in fit order, the tolerance and which to check.
 struct Truth {
   identify::ParamArray value = identify::nan_params();
+  double gear_ratio = 1.0;
   double tolerance_rel = std::numeric_limits<double>::quiet_NaN();
   std::vector<int> check;  //!< empty: every identifiable parameter
 };
@@ -187,6 +198,7 @@ Truth load_truth(const std::string& path) {
   const model::JointParams& p = cfg.joints[0];
   const model::Lumped<double> m = model::lump(p);
   t.value = {m.J, m.B, m.R, m.L, m.Kt, p.back_emf_V_s_per_rad};
+  t.gear_ratio = m.Kb / p.back_emf_V_s_per_rad;
   const YAML::Node root = load_yaml_file(path);
   const YAML::Node b = root["bench"];
   if (b.IsDefined() && !b.IsNull()) {
@@ -211,21 +223,24 @@ Truth load_truth(const std::string& path) {
   return t;
 }
 
-//! The design problem for a fitted joint, built from the config's design: section.
-design::DesignProblem design_problem(const DesignSettings& s, const ModelConfig& cfg) {
-  design::DesignProblem p;
-  p.name = cfg.joints[0].name;
-  p.joint = cfg.joints[0];
-  p.variables = s.variables;
-  if (!design::parse_objective(s.objective, &p.objective))
-    throw InputError(s.where, "unknown design objective '" + s.objective + "'");
-  p.peak = cfg.analysis.peak;
-  p.margins = cfg.analysis.margins;
-  std::string err;
-  if (!design::build_constraints(s.constraints, &p.constraints, &err)) throw InputError(s.where, err);
-  p.delay_s = cfg.analysis.delay_s;
-  if (!p.IsValid(&err)) throw InputError(s.where, err);
-  return p;
+//! The true values of the combinations identify::fit reports (b0, a1, a0, dc_gain, tau1, tau2;
+//! formulas as in FitSummary::combinations), for records that determine them but not the parameters.
+std::map<std::string, double> true_combinations(const Truth& t) {
+  const double J = t.value[identify::kJ], B = t.value[identify::kB], R = t.value[identify::kR];
+  const double L = t.value[identify::kL], Kt = t.value[identify::kKt];
+  const double Kb = t.gear_ratio * t.value[identify::kKe];  // n Ke
+  std::map<std::string, double> c;
+  c["b0"] = Kt / (J * L);
+  c["a1"] = R / L + B / J;
+  c["a0"] = (B * R + Kb * Kt) / (J * L);
+  c["dc_gain"] = Kt / (B * R + Kb * Kt);
+  const double disc = c["a1"] * c["a1"] - 4.0 * c["a0"];
+  if (disc >= 0) {
+    const double slow = (-c["a1"] + std::sqrt(disc)) / 2.0, fast = (-c["a1"] - std::sqrt(disc)) / 2.0;
+    c["tau1"] = -1.0 / slow;
+    c["tau2"] = -1.0 / fast;
+  }
+  return c;
 }
 
 double now_s() {
@@ -314,6 +329,7 @@ SuiteRow run_dataset(const SuiteDataset& d, const SuiteOptions& options) {
   }
 
   for (const auto& m : in.records) row.samples += static_cast<long>(m.size());
+  for (const auto& m : in.frf) row.samples += static_cast<long>(m.size());
   const identify::FitSummary f = identify::fit(in.records, in.frf, in.fit);
   row.status = identify::to_string(f.status);
   for (const auto& c : f.totals) {
@@ -340,17 +356,27 @@ SuiteRow run_dataset(const SuiteDataset& d, const SuiteOptions& options) {
     row.tolerance_rel = !std::isnan(d.tolerance_rel)       ? d.tolerance_rel
                         : !std::isnan(truth.tolerance_rel) ? truth.tolerance_rel
                                                            : options.default_tolerance_rel;
+    auto score = [&](const std::string& name, double estimate, double true_value) {
+      const double e = std::abs(estimate - true_value) / std::abs(true_value);
+      if (std::isnan(row.max_rel_error) || !(e <= row.max_rel_error)) {
+        row.max_rel_error = std::isfinite(e) ? e : std::numeric_limits<double>::infinity();
+        row.max_rel_error_param = name;
+      }
+    };
     std::vector<int> check = truth.check;
     if (check.empty())
       for (int p = 0; p < identify::kNumParams; ++p)
         if (f.identifiable[p]) check.push_back(p);
-    for (int p : check) {
-      const double e = std::abs(f.params[p] - truth.value[p]) / std::abs(truth.value[p]);
-      if (std::isnan(row.max_rel_error) || !(e <= row.max_rel_error)) {
-        row.max_rel_error = std::isfinite(e) ? e : std::numeric_limits<double>::infinity();
-        row.max_rel_error_param = identify::param_name(p);
+    for (int p : check) score(identify::param_name(p), f.params[p], truth.value[p]);
+    // Parameters the data do not fix are not scored; the combinations they do fix are.
+    if (truth.check.empty() && !f.all_identifiable) {
+      const auto combos = true_combinations(truth);
+      for (const auto& c : f.combinations) {
+        const auto it = combos.find(c.name);
+        if (c.determined && it != combos.end() && std::isfinite(it->second)) score(c.name, c.value, it->second);
       }
     }
+    // Nothing determined by the data to compare: the truth check cannot pass.
     row.truth_check = row.max_rel_error <= row.tolerance_rel ? "pass" : "fail";
   }
 
@@ -359,7 +385,7 @@ SuiteRow run_dataset(const SuiteDataset& d, const SuiteOptions& options) {
     if (f.status == identify::FitStatus::NumericalFailure) {
       row.design_status = "not_run";
     } else {
-      const design::DesignSummary s = design::optimize(design_problem(*design_settings, design_cfg),
+      const design::DesignSummary s = design::optimize(make_design_problem(*design_settings, design_cfg, 0),
                                                        design_settings->options);
       row.design_status = design::to_string(s.status);
       row.design_objective = s.objective;

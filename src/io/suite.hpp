@@ -16,8 +16,11 @@
 //   Paths are relative to the manifest's folder.
 // A truth file is a joint config (joint: section with the true values, as configs/README.md) with
 // an optional bench: {tolerance_rel: 0.05, check: [J, B, Kt]} section: the dataset passes when the
-// largest relative error of the checked parameters (default: every parameter the fit reports
-// identifiable) is within tolerance_rel (default kDefaultToleranceRel).
+// largest relative error of the checked parameters is within tolerance_rel (default
+// kDefaultToleranceRel). Checked by default: every parameter the fit reports identifiable and,
+// when some are not, the combinations it reports determined (b0 = Kt/(J L), a1 = R/L + B/J,
+// a0 = (B R + n Ke Kt)/(J L), dc_gain, tau1, tau2): what the data can tell, against the truth.
+// The datasets/ truth files (`jointdyn simulate`'s <id>.truth.yaml, with a meta: block) qualify.
 //
 // Results do not depend on --jobs or on the order datasets finish in: each fit is single-threaded
 // and seeded, and rows are sorted by id.

@@ -19,12 +19,14 @@ struct SuiteInputs {
   ModelConfig analysis_config;     //!< analysis: settings (defaults when the config has none)
 };
 
-//! Read the measurement CSVs (columns time_s, voltage_V and any of position_rad, velocity_rad_s,
-//! current_A) and the optional config (fit:, design:, analysis: sections; a joint: section is
-//! allowed and ignored: the fit starts from the data). InputError with file:line on bad input.
+//! Read the measurement CSVs and the optional config as `jointdyn fit` does: io::read_measurements
+//! (time or frequency data by header; the config's data: block maps names and units) and
+//! io::load_fit_config (identify: section; a joint: section gives start values and, with its
+//! analysis: section, the design's settings). data empty: the config's data.files.
+//! InputError with file:line on bad input.
 SuiteInputs load_suite_inputs(const std::vector<std::string>& data, const std::string& config);
 
-//! One measurement CSV as a record.
-identify::Measurement read_suite_record(const std::string& path);
+//! The config's data.files (resolved against its folder), for manifest entries without data:.
+std::vector<std::string> suite_config_files(const std::string& config);
 
 }  // namespace jointdyn::io

@@ -17,13 +17,13 @@ constexpr double kSuiteNaN = std::numeric_limits<double>::quiet_NaN();
 struct SuiteRow {
   std::string id;                  //!< dataset id (unique in a suite; the sort key)
   std::string data;                //!< measurement file(s), ' '-separated, as given
-  long samples = 0;                //!< time samples over all records
+  long samples = 0;                //!< time samples over all records, plus frequency points
   std::string status;              //!< fit status: converged | no_convergence | numerical_failure
   double fit_position_pct = kSuiteNaN;  //!< 100 (1 - ||y - yhat|| / ||y - mean y||) over all records
   double fit_velocity_pct = kSuiteNaN;
   double fit_current_pct = kSuiteNaN;
-  double max_rel_error = kSuiteNaN;     //!< max |p - p_true| / |p_true| over the checked parameters
-  std::string max_rel_error_param;      //!< which parameter (J, B, R, L, Kt, Ke)
+  double max_rel_error = kSuiteNaN;     //!< max |p - p_true| / |p_true| over the checked quantities
+  std::string max_rel_error_param;      //!< which: J, B, R, L, Kt, Ke, or a combination (b0, a1, a0, ...)
   double tolerance_rel = kSuiteNaN;     //!< the dataset's stated tolerance on max_rel_error
   std::string truth_check;              //!< pass | fail | none (no truth file)
   std::string identifiable;             //!< yes | no
