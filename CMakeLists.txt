@@ -16,6 +16,13 @@ if(JOINTDYN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(JOINTDYN_SANITIZE OR JOINTDYN_BUILD_FUZZ)
+  # Under ASan, Eigen stops assuming malloc is 16-byte aligned and switches to its handmade
+  # aligned allocator; Debian's libceres (not instrumented) frees and allocates with plain malloc,
+  # so a matrix crossing the library boundary is freed the wrong way (heap-buffer-overflow in
+  # handmade_aligned_free). glibc's malloc is 16-byte aligned on x86_64: say so.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED)
