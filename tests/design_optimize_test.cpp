@@ -216,6 +216,23 @@ TEST(DesignTwoVariables, DampingAndGearRatioBeatTheBruteForceGridUnderClassicMar
   EXPECT_LE(s.evaluations, 150 * 150 / 20) << "at most 5 % of a 150 x 150 proof grid";
 }
 
+TEST(DesignGearRatios, AFixedVariableIsHeldAndTheSearchIsOneDimensional) {
+  DesignProblem p;
+  p.joint = geared_joint();
+  p.variables = {{"B", 0.001, 0.001, {}}, {"n", 1.0, 200.0, {}}};
+  ConstraintSettings cs;
+  build_constraints(cs, &p.constraints, nullptr);
+  const DesignSummary s = optimize(p);
+  ASSERT_TRUE(s.ok()) << s.FullReport();
+  EXPECT_EQ(s.x[0], 0.001);
+  ASSERT_FALSE(s.stages.empty());
+  EXPECT_EQ(s.stages[0].evaluations, 40) << "the 1-D global budget";
+  // n on the PM = 45 deg edge, by bisection on the exact PM (PM rises with n here: J = n Jm + Jl/n falls).
+  auto pm_at = [&](double n) { return evaluate(p, {0.001, n}).margins.pm_deg - 45.0; };
+  const double edge = log_bisect(pm_at, 1.0, 200.0);
+  EXPECT_NEAR(s.x[1] / edge, 1.0, 1e-6);
+}
+
 TEST(DesignAlgorithms, EveryStageCombinationFindsTheSameEdge) {
   const DesignProblem p = paper_problem(2, "paper");
   const DesignSummary ref = optimize(p);

@@ -255,8 +255,12 @@ MapGrid objective_map(const DesignProblem& p, const std::vector<double>& x0, siz
   return m;
 }
 
-DesignSummary optimize(const DesignProblem& p, const DesignOptions& o) {
+DesignSummary optimize(const DesignProblem& problem, const DesignOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
+  // A variable with lo == hi is fixed: enumerate its one value instead of searching a flat axis.
+  DesignProblem p = problem;
+  for (auto& v : p.variables)
+    if (!v.discrete() && v.lo == v.hi && v.lo > 0.0) v.choices = {v.lo};
   DesignSummary s;
   s.name = p.name;
   s.objective_name = to_string(p.objective);
@@ -373,7 +377,7 @@ DesignSummary optimize(const DesignProblem& p, const DesignOptions& o) {
   const Evaluation* ans = ob.have_feasible ? &ob.feasible : ob.have_any ? &ob.least_violation : nullptr;
   if (ans) {
     s.x = ans->x;
-    s.joint = apply(p, ans->x);
+    s.joint = design::apply(p, ans->x);
     s.objective = ans->objective;
     s.margins = ans->margins;
     for (size_t i = 0; i < ans->constraints.size(); ++i) {

@@ -102,6 +102,7 @@ struct DesignSummary {
   std::string FullReport() const;
 };
 
+//! A variable with lo == hi is held fixed (enumerated as its one value).
 DesignSummary optimize(const DesignProblem& problem, const DesignOptions& options = {});
 
 //! The N^d log grid over the box (discrete variables take their choices), best feasible point.
