@@ -34,11 +34,11 @@ Measurement small_record(bool current, unsigned seed) {
   return synthesize(p, t, excitation(t, e), s);
 }
 
-void check(LossKind loss, bool tie, int case_index) {
+void check(LossKind loss, bool tie, int case_index, bool profile = false) {
   const Measurement m = small_record(true, static_cast<unsigned>(case_index + 1));
   std::vector<internal::ChannelData> ch{{0, &m.position_rad, 1e-3}, {1, &m.velocity_rad_s, 0.01},
                                         {2, &m.current_A, 0.01}};
-  internal::RecordCost cost(m, ch, tie, 1.0, internal::Robust{loss, 2.0});
+  internal::RecordCost cost(m, ch, tie, 1.0, internal::Robust{loss, 2.0}, profile);
   // Start away from the truth so residuals are not all small.
   double theta[6] = {std::log(0.0013), std::log(0.0008), std::log(2.0), std::log(0.005), std::log(0.09),
                      std::log(0.11)};
@@ -57,6 +57,7 @@ void check(LossKind loss, bool tie, int case_index) {
 TEST(IdentifyCost, AutodiffJacobianMatchesNumericSquaredLoss) { check(LossKind::Squared, true, 0); }
 TEST(IdentifyCost, AutodiffJacobianMatchesNumericSquaredLoss2) { check(LossKind::Squared, true, 2); }
 TEST(IdentifyCost, AutodiffJacobianMatchesNumericUntiedKe) { check(LossKind::Squared, false, 1); }
+TEST(IdentifyCost, AutodiffJacobianMatchesNumericProfiledQ0) { check(LossKind::Squared, true, 4, true); }
 
 TEST(IdentifyCost, ResidualIsZeroAtTheTruthForNoiselessData) {
   model::JointParams p;

@@ -515,7 +515,10 @@ FitSummary fit(const std::vector<Measurement>& records, const std::vector<Freque
       if (m.has_current()) e[2] = m.current_A[0];
     }
     extra0[r] = e;
-    auto* cost = new internal::RecordCost(m, ch, o.tie_ke_to_kt, o.gear_ratio, robust);
+    // Without --estimate-x0 the initial position is profiled out of the problem (variable
+    // projection); with it, q0 is an ordinary parameter of the extra block.
+    const bool profile = m.has_position() && !o.estimate_x0;
+    auto* cost = new internal::RecordCost(m, ch, o.tie_ke_to_kt, o.gear_ratio, robust, profile);
     rcost.push_back(cost);
     problem.AddResidualBlock(cost, nullptr, theta, e.data());
     std::vector<int> constant;
@@ -524,7 +527,7 @@ FitSummary fit(const std::vector<Measurement>& records, const std::vector<Freque
     for (int i = 0; i < 3; ++i) {
       // q0 matters only when position is measured (speed and current do not see it).
       const bool observable = i != 0 || m.has_position();
-      if (observable && (o.estimate_x0 || (i == 0 && m.has_position()))) extra_free[r].push_back(i);
+      if (observable && o.estimate_x0) extra_free[r].push_back(i);
       else constant.push_back(i);
     }
     const bool measured[3] = {m.has_position(), m.has_velocity(), m.has_current()};
@@ -561,6 +564,7 @@ FitSummary fit(const std::vector<Measurement>& records, const std::vector<Freque
   so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
   so.max_num_iterations = o.max_iterations;
   so.function_tolerance = o.function_tolerance;
+  so.max_num_consecutive_invalid_steps = 10;
   so.parameter_tolerance = o.parameter_tolerance;
   so.gradient_tolerance = 1e-14;
   so.logging_type = ceres::SILENT;
@@ -572,6 +576,7 @@ FitSummary fit(const std::vector<Measurement>& records, const std::vector<Freque
   for (auto* c : fcost) num_res += c->num_residuals();
   int num_free = static_cast<int>(su.free.size());
   for (const auto& f : extra_free) num_free += static_cast<int>(f.size());
+  for (const auto& m : records) num_free += (m.has_position() && !o.estimate_x0) ? 1 : 0;  // profiled q0
   s.num_residuals = num_res;
   s.num_free = num_free;
   const double dof = std::max(1, num_res - num_free);
@@ -639,6 +644,7 @@ FitSummary fit(const std::vector<Measurement>& records, const std::vector<Freque
   }
   std::copy(best_theta, best_theta + kNumParams, theta);
   extra = best_extra;
+  for (size_t r = 0; r < records.size(); ++r) extra[r][0] += rcost[r]->profiled_q0(theta, extra[r].data());
   s.final_cost = best_cost;
   s.reduced_chi2 = 2.0 * best_cost / dof;
   s.termination = ceres::TerminationTypeToString(best_sum.termination_type);
@@ -657,9 +663,10 @@ FitSummary fit(const std::vector<Measurement>& records, const std::vector<Freque
   for (size_t r = 0; r < records.size(); ++r)
     for (int i : extra_free[r]) cols.push_back({static_cast<int>(r), i});
   const long nf = static_cast<long>(cols.size());
-  Eigen::MatrixXd Jac = Eigen::MatrixXd::Zero(num_res, nf);
+  // Gram matrix G = J^T J of the free columns, accumulated block by block (no tall copies).
+  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(nf, nf);
   {
-    long row0 = 0;
+    Eigen::VectorXd row(nf);
     for (size_t r = 0; r < rcost.size(); ++r) {
       const int nr = rcost[r]->num_residuals();
       std::vector<double> res(static_cast<size_t>(nr)), j0(static_cast<size_t>(nr) * kNumParams),
@@ -667,14 +674,14 @@ FitSummary fit(const std::vector<Measurement>& records, const std::vector<Freque
       const double* pars[2] = {theta, extra[r].data()};
       double* jacs[2] = {j0.data(), j1.data()};
       rcost[r]->Evaluate(pars, res.data(), jacs);
-      for (long c = 0; c < nf; ++c) {
-        const auto [blk, idx] = cols[static_cast<size_t>(c)];
-        if (blk == -1)
-          for (int k = 0; k < nr; ++k) Jac(row0 + k, c) = j0[static_cast<size_t>(k) * kNumParams + idx];
-        else if (blk == static_cast<int>(r))
-          for (int k = 0; k < nr; ++k) Jac(row0 + k, c) = j1[static_cast<size_t>(k) * 6 + idx];
+      for (int k = 0; k < nr; ++k) {
+        for (long c = 0; c < nf; ++c) {
+          const auto [blk, idx] = cols[static_cast<size_t>(c)];
+          row(c) = blk == -1 ? j0[static_cast<size_t>(k) * kNumParams + idx]
+                   : blk == static_cast<int>(r) ? j1[static_cast<size_t>(k) * 6 + idx] : 0.0;
+        }
+        G.selfadjointView<Eigen::Lower>().rankUpdate(row);
       }
-      row0 += nr;
     }
     for (auto* fc : fcost) {
       const int nr = fc->num_residuals();
@@ -682,24 +689,28 @@ FitSummary fit(const std::vector<Measurement>& records, const std::vector<Freque
       const double* pars[1] = {theta};
       double* jacs[1] = {j0.data()};
       fc->Evaluate(pars, res.data(), jacs);
-      for (long c = 0; c < nf; ++c) {
-        const auto [blk, idx] = cols[static_cast<size_t>(c)];
-        if (blk == -1)
-          for (int k = 0; k < nr; ++k) Jac(row0 + k, c) = j0[static_cast<size_t>(k) * kNumParams + idx];
+      for (int k = 0; k < nr; ++k) {
+        for (long c = 0; c < nf; ++c) {
+          const auto [blk, idx] = cols[static_cast<size_t>(c)];
+          row(c) = blk == -1 ? j0[static_cast<size_t>(k) * kNumParams + idx] : 0.0;
+        }
+        G.selfadjointView<Eigen::Lower>().rankUpdate(row);
       }
-      row0 += nr;
     }
+    G = G.selfadjointView<Eigen::Lower>();
   }
-  // Column-normalize, SVD, find the undetermined directions.
-  Eigen::VectorXd D = Jac.colwise().norm().transpose();
-  for (long c = 0; c < nf; ++c) D(c) = D(c) > 0 ? 1.0 / D(c) : 0.0;
-  const Eigen::MatrixXd Jn = Jac * D.asDiagonal();
-  // SVD of the small triangular factor R of Jn = Q R: the same singular values and V as Jn's,
-  // at the cost of one Householder pass over the tall matrix.
+  // Column-normalize: Gn = D G D with D = 1/||column||. Its eigenvalues are the squared singular
+  // values of the normalized Jacobian (resolvable down to ~1e-8 of the largest singular value,
+  // below rank_tolerance's default 1e-6).
+  Eigen::VectorXd D(nf);
+  for (long c = 0; c < nf; ++c) D(c) = G(c, c) > 0 ? 1.0 / std::sqrt(G(c, c)) : 0.0;
+  const Eigen::MatrixXd Gn = D.asDiagonal() * G * D.asDiagonal();
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Gn);
+  // Rn: any square factor with Rn^T Rn = Gn (here S V^T, singular values in descending order).
   Eigen::MatrixXd Rn = Eigen::MatrixXd::Zero(nf, nf);
-  if (Jn.rows() >= nf) {
-    Eigen::HouseholderQR<Eigen::MatrixXd> hqr(Jn);
-    Rn = hqr.matrixQR().topRows(nf).triangularView<Eigen::Upper>();
+  for (long k = 0; k < nf; ++k) {
+    const long src = nf - 1 - k;
+    Rn.row(k) = std::sqrt(std::max(0.0, eig.eigenvalues()(src))) * eig.eigenvectors().col(src).transpose();
   }
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(Rn, Eigen::ComputeThinV);
   const Eigen::VectorXd sv = svd.singularValues();

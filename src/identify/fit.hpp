@@ -48,8 +48,8 @@ struct FitOptions {
   //! no bound. The residuals are divided by estimated noise, so a correct fit has chi^2 ~ 1.
   double good_reduced_chi2 = 4.0;
   int max_iterations = 200;             //!< per local solve
-  double function_tolerance = 1e-12;    //!< converged when |d cost| < this * cost
-  double parameter_tolerance = 1e-12;
+  double function_tolerance = 1e-10;    //!< converged when |d cost| < this * cost
+  double parameter_tolerance = 1e-10;   //!< or when |d theta| < this * (|theta| + this)
   //! A direction of the (column-normalized) weighted Jacobian with singular value below this
   //! fraction of the largest is treated as undetermined.
   double rank_tolerance = 1e-6;

@@ -4,11 +4,16 @@
 #include <cassert>
 #include <cmath>
 #include <cstring>
+#include <type_traits>
 
 namespace jointdyn::identify::internal {
 
-RecordCost::RecordCost(const Measurement& m, std::vector<ChannelData> channels, bool tie, double n, Robust robust)
+RecordCost::RecordCost(const Measurement& m, std::vector<ChannelData> channels, bool tie, double n, Robust robust,
+                       bool profile_q0)
     : m_(m), ch_(std::move(channels)), tie_(tie), n_(n), robust_(robust) {
+  for (size_t j = 0; j < ch_.size(); ++j)
+    if (ch_[j].state == 0) pos_channel_ = static_cast<int>(j);
+  profile_q0_ = profile_q0 && pos_channel_ >= 0;
   set_num_residuals(static_cast<int>(m.size() * ch_.size()));
   mutable_parameter_block_sizes()->push_back(kNumParams);
   mutable_parameter_block_sizes()->push_back(6);
@@ -44,10 +49,43 @@ bool RecordCost::eval(const T* th, const double* ex, double* residuals, double**
   double S[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
   double dt_cached = -1.0;
   model::DiscreteSS<T> d = zero_discrete<T>();
+  std::vector<T>* buf = nullptr;
+  if constexpr (std::is_same_v<T, double>) buf = &buf_d_;
+  else buf = &buf_j_;
+  if (profile_q0_) buf->resize(n);
+  T sum_d(0.0);
+  double sum_s1 = 0.0, sum_s2 = 0.0;
+  if (profile_q0_ && want_x0) buf_s_.resize(2 * n);
+  auto write_row = [&](size_t row, const T& r, const ChannelData& cd) {
+    const double rv = JetInfo<T>::value(r);
+    double scale = 1.0, out = rv;
+    if (robust_.kind != LossKind::Squared) {
+      double rho = 0.0, drho = 1.0;
+      robust_.eval(rv * rv, &rho, &drho);
+      out = std::copysign(std::sqrt(rho), rv);
+      scale = out != 0.0 ? drho * rv / out : 1.0;
+    }
+    residuals[row] = out;
+    if (jacobians && jacobians[0])
+      for (int i = 0; i < kNumParams; ++i) jacobians[0][row * kNumParams + i] = scale * JetInfo<T>::deriv(r, i);
+    (void)cd;
+    return std::isfinite(out);
+  };
   for (size_t k = 0; k < n; ++k) {
     for (size_t j = 0; j < nc; ++j) {
       const ChannelData& cd = ch_[j];
       const T yhat = x[cd.state] + T(ex[3 + cd.state]);
+      if (profile_q0_ && static_cast<int>(j) == pos_channel_) {
+        (*buf)[k] = yhat - T((*cd.y)[k]);
+        sum_d += (*buf)[k];
+        if (want_x0) {
+          buf_s_[2 * k] = S[0][1];
+          buf_s_[2 * k + 1] = S[0][2];
+          sum_s1 += S[0][1];
+          sum_s2 += S[0][2];
+        }
+        continue;
+      }
       const T r = (yhat - T((*cd.y)[k])) * T(1.0 / cd.sigma);
       const size_t row = k * nc + j;
       const double rv = JetInfo<T>::value(r);
@@ -94,7 +132,39 @@ bool RecordCost::eval(const T* th, const double* ex, double* residuals, double**
       std::memcpy(S, nS, sizeof S);
     }
   }
+  if (profile_q0_) {
+    const ChannelData& cd = ch_[static_cast<size_t>(pos_channel_)];
+    const T mean = sum_d * T(1.0 / static_cast<double>(n));
+    for (size_t k = 0; k < n; ++k) {
+      const size_t row = k * nc + static_cast<size_t>(pos_channel_);
+      if (!write_row(row, ((*buf)[k] - mean) * T(1.0 / cd.sigma), cd)) return false;
+      if (want_x0) {
+        // Centred too: d/dx0 of (q_k - mean q); q0 and the position offset drop out.
+        double* jr = jacobians[1] + row * 6;
+        double rho = 0.0, drho = 1.0, scale = 1.0;
+        const double rv = residuals[row];
+        if (robust_.kind != LossKind::Squared) {
+          const double raw = JetInfo<T>::value(((*buf)[k] - mean) * T(1.0 / cd.sigma));
+          robust_.eval(raw * raw, &rho, &drho);
+          scale = rv != 0.0 ? drho * raw / rv : 1.0;
+        }
+        const double w = scale / cd.sigma, nn = static_cast<double>(n);
+        for (int i = 0; i < 6; ++i) jr[i] = 0.0;
+        jr[1] = w * (buf_s_[2 * k] - sum_s1 / nn);
+        jr[2] = w * (buf_s_[2 * k + 1] - sum_s2 / nn);
+      }
+    }
+  }
   return true;
+}
+
+double RecordCost::profiled_q0(const double* theta, const double* extra) const {
+  if (!profile_q0_) return 0.0;
+  const auto xs = simulate(theta, extra);
+  const auto& y = *ch_[static_cast<size_t>(pos_channel_)].y;
+  double s = 0;
+  for (size_t k = 0; k < xs.size(); ++k) s += y[k] - (xs[k](0) + extra[3]);
+  return s / static_cast<double>(xs.size());
 }
 
 bool RecordCost::Evaluate(double const* const* par, double* residuals, double** jacobians) const {

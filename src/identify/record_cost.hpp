@@ -52,7 +52,13 @@ model::Lumped<T> lumped_from_theta(const T* th, bool tie, double n) {
 
 class RecordCost : public ceres::CostFunction {
  public:
-  RecordCost(const Measurement& m, std::vector<ChannelData> channels, bool tie, double n, Robust robust);
+  //! profile_q0: the initial position is eliminated (variable projection): the position residual
+  //! is centred, which is the residual at the optimal q0 for the current theta, and its Jacobian
+  //! is the centred one (Golub-Pereyra), so theta's covariance is the marginal one.
+  RecordCost(const Measurement& m, std::vector<ChannelData> channels, bool tie, double n, Robust robust,
+             bool profile_q0 = false);
+  //! The optimal q0 shift mean(y - yhat) of the position channel (0 without profiling).
+  double profiled_q0(const double* theta, const double* extra) const;
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
   //! Simulated [q, q', i] at every sample for given theta and extra (no derivatives).
   std::vector<model::Vec3<double>> simulate(const double* theta, const double* extra) const;
@@ -66,6 +72,11 @@ class RecordCost : public ceres::CostFunction {
   bool tie_;
   double n_;
   Robust robust_;
+  bool profile_q0_ = false;
+  int pos_channel_ = -1;
+  mutable std::vector<double> buf_d_;
+  mutable std::vector<double> buf_s_;  //!< d q_k / d [q'0, i0] for the centred position rows
+  mutable std::vector<ceres::Jet<double, kNumParams>> buf_j_;
 };
 
 class FrfCost : public ceres::CostFunction {
