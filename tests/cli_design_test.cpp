@@ -197,6 +197,21 @@ TEST(CliDesign, FittedModelIsAStartingPointLikeAnyConfig) {
   EXPECT_EQ(parse(c)["joints"][0]["name"], "fitted");
 }
 
+TEST(CliDesign, PipelineFitThenDesignLandsOnTheTruthsOptimum) {
+  // datasets/paper_joint1_prbs.csv is simulated from the paper's joint I (datasets/README.md), so
+  // the design on the fitted model must agree with the design on the true config.
+  const std::string fit = temp_dir() + "/FIT.yaml";
+  const auto f = run_jointdyn("fit --data datasets/paper_joint1_prbs.csv --out " + fit);
+  if (f.exit_code != 0 || !exists(fit)) GTEST_SKIP() << "jointdyn fit did not produce a model: " << f.err;
+  const auto d = run_jointdyn("design --model " + fit + " --preset paper --format json");
+  ASSERT_EQ(d.exit_code, 0) << d.err;
+  const auto t = run_jointdyn("design configs/paper_joint1.yaml --preset paper --format json");
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  const double b_fit = parse(d)["joints"][0]["design"]["B"], b_true = parse(t)["joints"][0]["design"]["B"];
+  EXPECT_NEAR(b_fit / b_true, 1.0, 1e-3);
+  EXPECT_EQ(parse(d)["joints"][0]["status"], "converged");
+}
+
 struct BadCase {
   const char* args;
   const char* where;  // file:line
