@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
+#include <map>
 
 #include "identify/excitation.hpp"
 #include "identify/fit.hpp"
@@ -169,8 +171,53 @@ TEST(IdentifyFit, StandardDeviationsAreHonest) {
   }
   for (int i = 0; i < kNumParams; ++i) {
     const double pct = 100.0 * inside[i] / N;
+    std::cout << param_name(i) << ": truth within 2 sigma in " << pct << " % of " << N << " fits\n";
     EXPECT_GE(pct, 85.0) << param_name(i);
     EXPECT_LE(pct, 100.0) << param_name(i);
+  }
+}
+
+// ceres::Covariance (small problems) and the QR/Gram path (large ones) give the same std.
+TEST(IdentifyFit, CeresCovarianceAndGramPathAgree) {
+  const auto p = paper_joint1();
+  SensorOptions s;
+  s.position_noise_rad = 1e-3;
+  s.current_noise_A = 0.01;
+  const Measurement m = record(p, InputKind::Prbs, 1.0, 1e-3, 6.0, s);
+  FitOptions a, b;
+  a.covariance_max_residuals = 1 << 30;
+  b.covariance_max_residuals = 0;
+  const FitSummary ra = fit({m}, a), rb = fit({m}, b);
+  EXPECT_EQ(ra.covariance_source, "ceres");
+  EXPECT_EQ(rb.covariance_source, "qr");
+  for (int i = 0; i < kNumParams; ++i) {
+    EXPECT_NEAR(ra.stddev[i], rb.stddev[i], 1e-6 * ra.stddev[i]) << param_name(i);
+    for (int j = 0; j < kNumParams; ++j)
+      if (!std::isnan(ra.correlation[i][j])) EXPECT_NEAR(ra.correlation[i][j], rb.correlation[i][j], 1e-6);
+  }
+}
+
+TEST(IdentifyFit, SpeedOnlyDeterminesDcGainAndTimeConstantsOnly) {
+  const auto p = paper_joint1();
+  SensorOptions s;
+  s.position = false;
+  s.current = false;
+  s.velocity = true;
+  s.velocity_noise_rad_s = 0.05;
+  const Measurement m = record(p, InputKind::Prbs, 2.0, 5e-4, 6.0, s);
+  FitOptions o;
+  o.estimate_x0 = true;
+  const FitSummary r = fit({m}, o);
+  for (int i = 0; i < kNumParams; ++i) EXPECT_FALSE(r.identifiable[i]) << param_name(i);
+  for (const auto& c : r.combinations) {
+    if (c.name == "dc_gain") {  // Kt / (B R + Ke Kt) = 0.1 / 0.0125 = 8 rad/s/V
+      EXPECT_TRUE(c.determined);
+      EXPECT_NEAR(c.value, 8.0, 0.01 * 8.0);
+    }
+    if (c.name == "tau1") {  // slow pole of s^2 + 626 s + 3125: 1/5.0325 s
+      EXPECT_TRUE(c.determined);
+      EXPECT_NEAR(c.value, 0.19871, 0.01 * 0.19871);
+    }
   }
 }
 

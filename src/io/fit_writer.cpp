@@ -150,6 +150,7 @@ Json fit_json(const identify::FitSummary& s, const FitContext& c) {
                  {"initial_cost", json_number(s.initial_cost)},
                  {"final_cost", json_number(s.final_cost)},
                  {"reduced_chi2", json_number(s.reduced_chi2)},
+                 {"covariance", s.covariance_source},
                  {"num_residuals", s.num_residuals},
                  {"num_free", s.num_free},
                  {"singular_values", sv}};
