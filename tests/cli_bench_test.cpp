@@ -171,7 +171,9 @@ TEST(BenchCliDatasets, BundledSuiteHasEveryTruthWithinTolerance) {
     closedir(dp);
   }
   if (ids.empty()) GTEST_SKIP() << "datasets/ has no CSV files";
-  const auto r = run_jointdyn("bench datasets/ --jobs 2 --quiet --format json");
+  // Gated against the committed accuracy baseline too (refresh it with
+  // `jointdyn bench datasets/ --out bench/baselines/datasets.csv` after an intended change).
+  const auto r = run_jointdyn("bench datasets/ --jobs 2 --quiet --format json --baseline bench/baselines/datasets.csv");
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out.substr(0, 2000);
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["datasets"].size(), ids.size());
@@ -193,6 +195,8 @@ TEST(BenchCliDatasets, BundledSuiteHasEveryTruthWithinTolerance) {
   EXPECT_GT(with_truth, 0);
   EXPECT_EQ(j["summary"]["truth_pass"], with_truth);
   EXPECT_EQ(j["summary"]["failed"], 0);
+  EXPECT_EQ(j["baseline"]["regressed"], false) << j["baseline"].dump(2);
+  EXPECT_GT(j["baseline"]["compared"].get<int>(), 0) << j["baseline"].dump(2);  // new datasets are not regressions
 }
 
 TEST(BenchCliErrors, FailedTruthCheckExitsOne) {
