@@ -12,6 +12,10 @@
 #include <cstdlib>
 #include <iostream>
 #include <memory>
+#include <mutex>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 #include <numeric>
 #include <random>
 #include <sstream>
@@ -127,21 +131,28 @@ std::vector<double> cumzoh(const std::vector<double>& t, const std::vector<doubl
   for (size_t k = 1; k < u.size(); ++k) out[k] = out[k - 1] + u[k - 1] * (t[k] - t[k - 1]);
   return out;
 }
-// Least squares y ~ X b; returns b (columns of X given as vectors).
+// Least squares y ~ X b (columns of X given as vectors), by the column-scaled normal equations
+// accumulated in one pass (no tall copies: this is only a start value).
 Eigen::VectorXd lstsq(const std::vector<std::vector<double>>& cols, const std::vector<double>& y) {
-  const long n = static_cast<long>(y.size()), p = static_cast<long>(cols.size());
-  Eigen::MatrixXd X(n, p);
-  Eigen::VectorXd Y(n);
-  for (long r = 0; r < n; ++r) {
-    Y(r) = y[static_cast<size_t>(r)];
-    for (long c = 0; c < p; ++c) X(r, c) = cols[static_cast<size_t>(c)][static_cast<size_t>(r)];
+  const long p = static_cast<long>(cols.size());
+  const size_t n = y.size();
+  Eigen::VectorXd scale(p);
+  for (long c = 0; c < p; ++c) {
+    double ss = 0;
+    for (double v : cols[static_cast<size_t>(c)]) ss += v * v;
+    scale(c) = ss > 0 ? 1.0 / std::sqrt(ss) : 1.0;
   }
-  Eigen::VectorXd scale = X.colwise().norm().transpose();
-  for (long c = 0; c < p; ++c)
-    if (scale(c) == 0.0) scale(c) = 1.0;
-  const Eigen::MatrixXd Xs = X * scale.cwiseInverse().asDiagonal();
-  Eigen::VectorXd b = Xs.colPivHouseholderQr().solve(Y);
-  return b.cwiseQuotient(scale);
+  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(p, p);
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(p);
+  Eigen::VectorXd row(p);
+  for (size_t r = 0; r < n; ++r) {
+    for (long c = 0; c < p; ++c) row(c) = cols[static_cast<size_t>(c)][r] * scale(c);
+    G.selfadjointView<Eigen::Lower>().rankUpdate(row);
+    g += row * y[r];
+  }
+  G = G.selfadjointView<Eigen::Lower>();
+  const Eigen::VectorXd b = G.colPivHouseholderQr().solve(g);
+  return b.cwiseProduct(scale);
 }
 
 // Position of a record (measured, or the integral of the measured speed), from 0.
@@ -438,6 +449,15 @@ FitSummary fit(const std::vector<Measurement>& records, const FitOptions& option
 FitSummary fit(const std::vector<Measurement>& records, const std::vector<FrequencyMeasurement>& frf,
                const FitOptions& o) {
   const auto t_start = std::chrono::steady_clock::now();
+#ifdef __GLIBC__
+  if (o.retain_freed_memory) {
+    static std::once_flag once;
+    std::call_once(once, [] {
+      mallopt(M_MMAP_THRESHOLD, 256 << 20);
+      mallopt(M_TRIM_THRESHOLD, 512 << 20);
+    });
+  }
+#endif
   FitSummary s;
   s.tied_ke = o.tie_ke_to_kt;
   s.gear_ratio = o.gear_ratio;
@@ -625,6 +645,11 @@ FitSummary fit(const std::vector<Measurement>& records, const std::vector<Freque
       std::fprintf(stderr, "fit: start %d/%d cost %.6g -> %.6g, %zu iterations, %s\n", start + 1, o.max_starts,
                    sum.initial_cost, sum.final_cost, sum.iterations.size(),
                    ceres::TerminationTypeToString(sum.termination_type));
+    if (o.verbose)
+      std::fprintf(stderr, "fit:   ceres times [ms]: preprocess %.2f, residuals %.2f, jacobians %.2f, linear solver %.2f, total %.2f\n",
+                   1e3 * sum.preprocessor_time_in_seconds, 1e3 * sum.residual_evaluation_time_in_seconds,
+                   1e3 * sum.jacobian_evaluation_time_in_seconds, 1e3 * sum.linear_solver_time_in_seconds,
+                   1e3 * sum.total_time_in_seconds);
     if (ok && sum.final_cost < best_cost) {
       best_cost = sum.final_cost;
       std::copy(theta, theta + kNumParams, best_theta);

@@ -59,6 +59,11 @@ struct FitOptions {
   //! from the QR factor of the weighted Jacobian already computed for the rank test (the same
   //! (J^T J)^-1, one factorization fewer). Both are scaled by the residual variance.
   int covariance_max_residuals = 5000;
+  //! glibc only: keep freed large blocks in the heap (mallopt M_MMAP_THRESHOLD 256 MB,
+  //! M_TRIM_THRESHOLD 512 MB, set once per process). Ceres allocates its dense Jacobian and scratch
+  //! (~3 MB for 10 000 samples) per solve; on this VM the fresh page faults cost more than the
+  //! solve itself (20 ms vs 7 ms for a 10 000-sample step). Process-wide, hence an option.
+  bool retain_freed_memory = true;
   bool verbose = false;  //!< progress per start on stderr
 
   bool IsValid(std::string* error) const;
