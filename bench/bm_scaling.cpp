@@ -6,15 +6,18 @@
 // would give it; BM_FitSamplesBinaryDt uses dt = 2^-11 s, whose time stamps are exact in binary
 // (a diagnostic: the two agree once the discretization cache tolerates |t| eps jitter).
 // Target: fit time linear in samples from 1e4 to 1e6, within 1.3x of linear per decade
-// (time(10 N) / time(N) <= 13). Peak memory: ru_maxrss of a child process per size (wait4), minus
-// the same child's before fitting.
+// (time(10 N) / time(N) <= 13). Peak memory: ru_maxrss (wait4) of a fresh child process per size
+// (this program re-executed with --memory-child=N,fit), minus that of a child that only builds the record.
 //   build-bench/bench/bm_scaling --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdlib>
+#include <cstring>
 #include <random>
+#include <string>
 
 #include "analysis/simulate.hpp"
 #include "identify/fit.hpp"
@@ -85,17 +88,23 @@ BENCHMARK(BM_FitSamplesBinaryDt)->Arg(1000000)->Unit(benchmark::kMillisecond)->U
 BENCHMARK(BM_FitSamples)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_FitSamples)->Arg(1000000)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1)->Repetitions(3);
 
-//! Peak resident memory of a child that builds the record and fits it (KiB, from wait4's rusage),
-//! and of a child that only builds the record.
+//! The child's work: build the record and (fit = true) fit it. Exit 0 on success.
+int memory_child(size_t n, bool fit) {
+  const std::vector<identify::Measurement> recs{record(n, 7)};
+  if (!fit) return 0;
+  const auto s = identify::fit(recs, identify::FitOptions{});
+  return s.status == identify::FitStatus::Converged ? 0 : 3;
+}
+
+//! Peak resident memory (KiB, ru_maxrss from wait4) of a fresh process (this program re-executed
+//! with --memory-child, so nothing of the parent's heap is inherited) that builds the record and
+//! fits it, or only builds it.
 long child_peak_kib(size_t n, bool fit) {
   const pid_t pid = fork();
   if (pid == 0) {
-    const std::vector<identify::Measurement> recs{record(n, 7)};
-    if (fit) {
-      const auto s = identify::fit(recs, identify::FitOptions{});
-      _exit(s.status == identify::FitStatus::Converged ? 0 : 3);
-    }
-    _exit(0);
+    const std::string arg = "--memory-child=" + std::to_string(n) + (fit ? ",fit" : ",data");
+    execl("/proc/self/exe", "bm_scaling", arg.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
   }
   int status = 0;
   struct rusage ru {};
@@ -121,4 +130,14 @@ BENCHMARK(BM_FitPeakMemory)->Arg(1000)->Arg(10000)->Arg(100000)->Arg(1000000)->U
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  if (argc == 2 && std::strncmp(argv[1], "--memory-child=", 15) == 0) {
+    const char* spec = argv[1] + 15;
+    return memory_child(static_cast<size_t>(std::strtoull(spec, nullptr, 10)), std::strstr(spec, ",fit") != nullptr);
+  }
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
