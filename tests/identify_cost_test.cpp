@@ -34,11 +34,11 @@ Measurement small_record(bool current, unsigned seed) {
   return synthesize(p, t, excitation(t, e), s);
 }
 
-void check(LossKind loss, bool tie, int case_index, bool profile = false) {
+void check(LossKind loss, bool tie, int case_index, bool profile = false, double c = 2.0) {
   const Measurement m = small_record(true, static_cast<unsigned>(case_index + 1));
   std::vector<internal::ChannelData> ch{{0, &m.position_rad, 1e-3}, {1, &m.velocity_rad_s, 0.01},
                                         {2, &m.current_A, 0.01}};
-  internal::RecordCost cost(m, ch, tie, 1.0, internal::Robust{loss, 2.0}, profile);
+  internal::RecordCost cost(m, ch, tie, 1.0, internal::Robust{loss, c}, profile);
   // Start away from the truth so residuals are not all small.
   double theta[6] = {std::log(0.0013), std::log(0.0008), std::log(2.0), std::log(0.005), std::log(0.09),
                      std::log(0.11)};
