@@ -6,15 +6,17 @@
 // would give it; BM_FitSamplesBinaryDt uses dt = 2^-11 s, whose time stamps are exact in binary
 // (a diagnostic: the two agree once the discretization cache tolerates |t| eps jitter).
 // Target: fit time linear in samples from 1e4 to 1e6, within 1.3x of linear per decade
-// (time(10 N) / time(N) <= 13). Peak memory: ru_maxrss (wait4) of a fresh child process per size
-// (this program re-executed with --memory-child=N,fit), minus that of a child that only builds the record.
+// (time(10 N) / time(N) <= 13). Peak memory: VmHWM of a fresh child process per size (this program
+// re-executed with --memory-child=N,fit), minus that of a child that only builds the record.
 //   build-bench/bench/bm_scaling --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <cstring>
 #include <random>
 #include <string>
@@ -88,28 +90,39 @@ BENCHMARK(BM_FitSamplesBinaryDt)->Arg(1000000)->Unit(benchmark::kMillisecond)->U
 BENCHMARK(BM_FitSamples)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_FitSamples)->Arg(1000000)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1)->Repetitions(3);
 
-//! The child's work: build the record and (fit = true) fit it. Exit 0 on success.
+//! The child's work: build the record and (fit = true) fit it, then print its peak resident
+//! memory (VmHWM of /proc/self/status, KiB). VmHWM belongs to the process image started by exec, so
+//! unlike ru_maxrss (which Linux carries across execve from the forking parent) it sees nothing
+//! of the parent's heap. Exit 0 on success.
 int memory_child(size_t n, bool fit) {
-  const std::vector<identify::Measurement> recs{record(n, 7)};
-  if (!fit) return 0;
-  const auto s = identify::fit(recs, identify::FitOptions{});
-  return s.status == identify::FitStatus::Converged ? 0 : 3;
+  {
+    const std::vector<identify::Measurement> recs{record(n, 7)};
+    if (fit && identify::fit(recs, identify::FitOptions{}).status != identify::FitStatus::Converged) return 3;
+  }
+  std::ifstream st("/proc/self/status");
+  std::string line;
+  while (std::getline(st, line))
+    if (line.rfind("VmHWM:", 0) == 0) {
+      std::printf("%ld\n", std::strtol(line.c_str() + 6, nullptr, 10));
+      return 0;
+    }
+  return 4;
 }
 
-//! Peak resident memory (KiB, ru_maxrss from wait4) of a fresh process (this program re-executed
-//! with --memory-child, so nothing of the parent's heap is inherited) that builds the record and
-//! fits it, or only builds it.
+//! Peak resident memory (KiB) of a fresh process (this program re-executed with --memory-child)
+//! that builds the record and fits it, or only builds it; -1 on failure.
 long child_peak_kib(size_t n, bool fit) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    const std::string arg = "--memory-child=" + std::to_string(n) + (fit ? ",fit" : ",data");
-    execl("/proc/self/exe", "bm_scaling", arg.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  int status = 0;
-  struct rusage ru {};
-  if (pid < 0 || wait4(pid, &status, 0, &ru) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0) return -1;
-  return ru.ru_maxrss;
+  char exe[4096];
+  const ssize_t len = readlink("/proc/self/exe", exe, sizeof exe - 1);
+  if (len <= 0) return -1;
+  exe[len] = 0;
+  const std::string cmd =
+      "'" + std::string(exe) + "' --memory-child=" + std::to_string(n) + (fit ? ",fit" : ",data");
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return -1;
+  long kib = -1;
+  if (std::fscanf(p, "%ld", &kib) != 1) kib = -1;
+  return pclose(p) == 0 ? kib : -1;
 }
 
 void BM_FitPeakMemory(benchmark::State& state) {

@@ -1,5 +1,5 @@
 // bench/bm_suite.cpp: suite throughput of `jointdyn bench` (io::run_suite) with 1 and 2 jobs, over
-// 8 synthetic datasets (4001 samples each, 2 kHz, position + current, seeded noise) written once
+// 16 synthetic datasets (10001 samples each, 2 kHz, position + current, seeded noise) written once
 // to a temporary folder, so the timing includes reading the CSVs as the command does.
 // Target (issue 6): 2 jobs give >= 1.7x the throughput of 1 on a 2-core machine
 // (compare the datasets_per_s counters of BM_Suite/jobs:1 and BM_Suite/jobs:2).
@@ -19,13 +19,13 @@
 namespace {
 using namespace jointdyn;
 
-constexpr int kDatasets = 8;
+constexpr int kDatasets = 16;
 
 void write_dataset(const std::string& dir, int i) {
   const double J = 0.001 * (1.0 + 0.15 * i), B = 0.001 * (1.0 + 0.4 * (i % 3));
   const model::Lumped<double> p{J, B, 2.5, 0.004, 0.1, 0.1};
   std::mt19937 rng(100u + static_cast<unsigned>(i));
-  const size_t n = 4001;
+  const size_t n = 10001;
   std::vector<double> t(n), u(n);
   double level = 6.0;
   for (size_t k = 0; k < n; ++k) {
