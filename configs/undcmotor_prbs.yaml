@@ -4,7 +4,7 @@
 # every physical parameter is reported not identifiable.
 #   jointdyn fit configs/undcmotor_prbs.yaml --format json
 data:
-  files: [/work/shared/data/real/undcmotor/DCmotor_prbs_open_exp.csv]
+  files: [../../shared/data/real/undcmotor/DCmotor_prbs_open_exp.csv]   # relative to this file
   columns: {time: t, voltage: u, velocity: y}
   units: {time: s, voltage: V, velocity: deg/s}
   remove_mean: true        # operating point removed (the kit's own fit does the same)

@@ -39,6 +39,24 @@ TEST(CliFitUndcMotor, SpeedOnlyPrbsGivesTheVelocityCombinationsOnly) {
   // The brief's first-order figures (1748.9 (deg/s)/V, 0.491 s) are not what the better-fitting
   // second-order model gives; recorded here so a change is noticed: dc gain 3-5 % below it.
   EXPECT_LT(dc["value"].get<double>() * deg, 1748.9);
+  // The first-order model alpha/(tau s + 1), reported beside it for speed-only records. The
+  // recording's published first-order fit (alpha = 1748.87 (deg/s)/V, tau = 0.4914 s, fit 78.3 %)
+  // interpolates the input linearly between samples, as lsim does: with that hold (FOH) jointdyn
+  // lands within 2 % and 5 % of it. With the input held (ZOH, what the kit's 100 Hz PWM applies)
+  // the same model fits the record better and its figures move by a few per cent.
+  const auto& g1 = j["combinations"]["dc_gain_first_order_foh"];
+  const auto& tau1st = j["combinations"]["tau_first_order_foh"];
+  ASSERT_TRUE(g1.is_object()) << r.out;
+  EXPECT_NEAR(g1["value"].get<double>() * deg, 1748.9, 0.02 * 1748.9);
+  EXPECT_NEAR(tau1st["value"].get<double>(), 0.491, 0.05 * 0.491);
+  EXPECT_GT(g1["std"].get<double>(), 0.0);
+  EXPECT_GT(tau1st["std"].get<double>(), 0.0);
+  EXPECT_EQ(tau1st["unit"], "s");
+  const auto& gz = j["combinations"]["dc_gain_first_order"];
+  const auto& tz = j["combinations"]["tau_first_order"];
+  EXPECT_NEAR(gz["value"].get<double>() * deg, 1748.9, 0.03 * 1748.9);
+  EXPECT_NEAR(tz["value"].get<double>(), 0.491, 0.05 * 0.491);
+  EXPECT_LT(gz["value"].get<double>(), g1["value"].get<double>());
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // jointdyn/identify/fit.cpp: the fit driver: data-derived start, local Ceres solves, restarts,
 // identifiability (SVD of the weighted Jacobian), covariance (ceres::Covariance) and reports.
 #include "identify/fit.hpp"
+#include "identify/first_order.hpp"
 
 #include <Eigen/Dense>
 #include <ceres/ceres.h>
@@ -844,6 +845,26 @@ FitSummary fit(const std::vector<Measurement>& records, const std::vector<Freque
       cb.determined = det && std::abs(cb.stddev) <= o.max_relative_std * std::abs(cb.value);
     }
     s.combinations.push_back(cb);
+  }
+  // ---- speed-only records: the first-order model alpha/(tau s + 1) as well (identify/first_order.hpp)
+  {
+    bool speed_only = !records.empty();
+    for (const auto& m : records) speed_only = speed_only && m.has_velocity() && !m.has_position() && !m.has_current();
+    if (speed_only) {
+      for (const InputHold hold : {InputHold::Zoh, InputHold::Linear}) {
+        const FirstOrderFit fo = fit_first_order(records, hold);
+        if (!fo.ok) continue;
+        const bool zoh = hold == InputHold::Zoh;
+        char fit[96];
+        std::snprintf(fit, sizeof fit, " (output-error fit, input %s, %.1f %% on velocity)",
+                      zoh ? "held between samples (ZOH)" : "linear between samples (FOH, as lsim)", fo.fit_percent);
+        const std::string sfx = zoh ? "" : "_foh";
+        s.combinations.push_back({"dc_gain_first_order" + sfx, std::string("alpha of alpha/(tau s + 1)") + fit,
+                                  "rad/s/V", fo.dc_gain, fo.dc_gain_std, true});
+        s.combinations.push_back({"tau_first_order" + sfx, std::string("tau of alpha/(tau s + 1)") + fit, "s",
+                                  fo.tau_s, fo.tau_std_s, true});
+      }
+    }
   }
   // ---- advice: which parameters to fix (greedy: drop the largest null-space component)
   if (!null_dirs.empty()) {
