@@ -226,7 +226,7 @@ int run_bench(const BenchArgs& a) {
 void add_bench_command(CLI::App& app, int* exit_code) {
   auto args = std::make_shared<BenchArgs>();
   CLI::App* sub = app.add_subcommand("bench", "Fit and score every dataset of a suite, in parallel or in shards");
-  sub->description(
+  sub->footer(
       "Fit every dataset of a suite and tabulate per dataset: samples, fit percent per channel, the largest\n"
       "relative parameter error against the truth (when a truth file is given) and whether it is within\n"
       "the stated tolerance, the identifiability verdict, iterations, time, termination and the design\n"

@@ -172,7 +172,7 @@ int run_fit(const FitArgs& a) {
 void add_fit_command(CLI::App& app, int* exit_code) {
   auto a = std::make_shared<FitArgs>();
   CLI::App* sub = app.add_subcommand("fit", "Identify J, B, R, L, Kt, Ke from step/PRBS/chirp or frequency-response data");
-  sub->description(
+  sub->footer(
       "Identify a voltage-driven joint (J, B, R, L, Kt, Ke) from recorded data, with standard deviations\n"
       "and an identifiability verdict. Output error with the exact zero-order-hold model (the input is held\n"
       "between samples), parameters in log space, derivatives by automatic differentiation, residuals\n"

@@ -187,7 +187,7 @@ int run_simulate(const SimulateArgs& a) {
 void add_simulate_command(CLI::App& app, int* exit_code) {
   auto a = std::make_shared<SimulateArgs>();
   CLI::App* sub = app.add_subcommand("simulate", "Synthetic measurement CSV (exact ZOH, sensor noise) with its truth file");
-  sub->description(
+  sub->footer(
       "Simulate a joint (a config or a FIT.yaml) with the exact zero-order-hold model and write a measurement\n"
       "CSV (time_s, voltage_V, position_rad, velocity_rad_s, current_A) plus its truth file (a joint config\n"
       "next to it, <out>.truth.yaml). Optional seeded white sensor noise and encoder quantisation.\n"
