@@ -1,4 +1,4 @@
-# UNDCMotor lab kit (measured; /work/shared/data/real/undcmotor/README.md): PRBS on the voltage
+# UNDCMotor lab kit (measured; ../shared/data/real/undcmotor/README.md): PRBS on the voltage
 # around 0.39 V, output-shaft speed in deg/s at 50 Hz. Speed only, around an operating point:
 # only the velocity transfer function's combinations are determined (dc_gain, tau1, tau2);
 # every physical parameter is reported not identifiable.

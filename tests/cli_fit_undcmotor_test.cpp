@@ -1,5 +1,5 @@
 // tests/cli_fit_undcmotor_test.cpp: speed-only real record (UNDCMotor PRBS, deg/s at 50 Hz,
-// operating point removed) through the same `fit`. Runs only where /work/shared/data/real exists.
+// operating point removed) through the same `fit`. Runs only where ../shared/data/real (JOINTDYN_REAL_DATA_DIR) exists.
 #include <gtest/gtest.h>
 
 #include <sys/stat.h>
