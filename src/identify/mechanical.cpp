@@ -95,6 +95,8 @@ IdimSignals idim_signals(const MechanicalRecord& rec, const IdimOptions& o, Idim
     *message = m;
     return s;
   };
+  std::string err;
+  if (!o.IsValid(&err)) return bad("invalid options: " + err);
   if (rec.position.size() != n || rec.input.size() != n) return bad("time, position and input differ in length");
   const size_t need = 2 * static_cast<size_t>(o.edge_samples) + 10 * static_cast<size_t>(o.decimation) +
                       6 * static_cast<size_t>(o.filter_order) + 8;
@@ -153,12 +155,6 @@ IdimSignals idim_signals(const MechanicalRecord& rec, const IdimOptions& o, Idim
 IdimSummary fit_idim(const MechanicalRecord& record, const IdimOptions& o) {
   IdimSummary r;
   r.names = mechanical_param_names(o.terms);
-  std::string err;
-  if (!o.IsValid(&err)) {
-    r.status = IdimStatus::BadRecord;
-    r.message = "invalid options: " + err;
-    return r;
-  }
   IdimStatus st;
   r.signals = idim_signals(record, o, &st, &r.message);
   if (st != IdimStatus::Solved) {
@@ -230,12 +226,6 @@ std::string IdimSummary::BriefReport() const {
 
 IdimPrediction predict_idim(const MechanicalRecord& record, const IdimOptions& o, const Eigen::VectorXd& theta) {
   IdimPrediction r;
-  std::string err;
-  if (!o.IsValid(&err)) {
-    r.status = IdimStatus::BadRecord;
-    r.message = "invalid options: " + err;
-    return r;
-  }
   IdimStatus st;
   r.signals = idim_signals(record, o, &st, &r.message);
   if (st != IdimStatus::Solved) {
