@@ -1,5 +1,9 @@
 // tests/identify_cost_test.cpp: the whole-record residual's autodiff Jacobian against central
 // differences (ceres::GradientChecker), with and without initial-state columns and robust loss.
+// GradientChecker differentiates by Ridders' extrapolation (NumericDiffOptions::relative_step_size is
+// not used); its default first step, 1 % of each parameter, is too coarse for the robustified
+// residuals (sqrt(rho(r^2)) curves strongly where r is many sigmas), so the first step is 1e-5 (at 1e-4 one residual 1.6 % beyond the Huber kink still
+// differed by 5e-5; a hand-made central difference agrees with the Jets there to 8 digits).
 #include <ceres/gradient_checker.h>
 #include <gtest/gtest.h>
 
@@ -45,7 +49,7 @@ void check(LossKind loss, bool tie, int case_index, bool profile = false, double
   double extra[6] = {0.01, 0.2, 0.05, 0.001, -0.01, 0.002};
   std::vector<double*> params{theta, extra};
   ceres::NumericDiffOptions nd;
-  nd.relative_step_size = 1e-7;
+  nd.ridders_relative_initial_step_size = 1e-5;
   const std::vector<const ceres::Manifold*>* no_manifolds = nullptr;
   ceres::GradientChecker checker(&cost, no_manifolds, nd);
   ceres::GradientChecker::ProbeResults res;
@@ -58,6 +62,14 @@ TEST(IdentifyCost, AutodiffJacobianMatchesNumericSquaredLoss) { check(LossKind::
 TEST(IdentifyCost, AutodiffJacobianMatchesNumericSquaredLoss2) { check(LossKind::Squared, true, 2); }
 TEST(IdentifyCost, AutodiffJacobianMatchesNumericUntiedKe) { check(LossKind::Squared, false, 1); }
 TEST(IdentifyCost, AutodiffJacobianMatchesNumericProfiledQ0) { check(LossKind::Squared, true, 4, true); }
+
+// Robust loss: residuals here are 0.5 to 100 sigmas, so c = 2 puts most of them beyond Huber's
+// kink and c = 20 puts them on both sides of it.
+TEST(IdentifyCost, AutodiffJacobianMatchesNumericHuber) { check(LossKind::Huber, true, 0); }
+TEST(IdentifyCost, AutodiffJacobianMatchesNumericHuberBothSidesOfKink) { check(LossKind::Huber, true, 5, false, 20.0); }
+TEST(IdentifyCost, AutodiffJacobianMatchesNumericHuberProfiledQ0) { check(LossKind::Huber, true, 4, true); }
+TEST(IdentifyCost, AutodiffJacobianMatchesNumericCauchy) { check(LossKind::Cauchy, true, 1); }
+TEST(IdentifyCost, AutodiffJacobianMatchesNumericCauchyProfiledUntied) { check(LossKind::Cauchy, false, 3, true); }
 
 TEST(IdentifyCost, ResidualIsZeroAtTheTruthForNoiselessData) {
   model::JointParams p;
