@@ -32,7 +32,10 @@ std::vector<double> time_grid(double duration_s, double dt_s) {
 }
 
 namespace {
-// Taps of maximal-length Fibonacci LFSRs (x^n + ... + 1), bit positions 1-based.
+// Tap masks of maximal-length Galois LFSRs (x^n + ... + 1; bit i-1 set for the term x^i), used
+// as: out = state & 1; state >>= 1; if (out) state ^= taps. (They were once fed to a Fibonacci
+// parity update instead, which drops the shifted-out bit: the register fell to zero within a few
+// bits and the "PRBS" was a single step. tests/identify_excitation_test.cpp checks the period.)
 unsigned taps_for(int order) {
   static const unsigned taps[17] = {0, 0, 0x3, 0x6, 0xC, 0x14, 0x30, 0x60, 0xB8, 0x110, 0x240,
                                     0x500, 0xE08, 0x1C80, 0x3802, 0x6000, 0xD008};
@@ -56,8 +59,8 @@ std::vector<double> excitation(const std::vector<double>& t, const ExcitationOpt
         const long b = static_cast<long>(std::floor(t[k] / o.prbs_bit_s + 1e-9));
         while (bit_index < b) {
           bit = static_cast<int>(state & 1u);
-          const unsigned fb = static_cast<unsigned>(__builtin_parity(state & taps));
-          state = (state >> 1) | (fb << (o.prbs_order - 1));
+          state >>= 1;
+          if (bit) state ^= taps;
           ++bit_index;
         }
         u[k] += bit ? o.amplitude_V : -o.amplitude_V;
