@@ -1,10 +1,10 @@
 // tests/identify_cost_test.cpp: the whole-record residual's autodiff Jacobian against central
-// differences (ceres::GradientChecker), with and without initial-state columns and robust loss.
-// GradientChecker differentiates by Ridders' extrapolation (NumericDiffOptions::relative_step_size is
-// not used); its default first step, 1 % of each parameter, is too coarse for the robustified
-// residuals (sqrt(rho(r^2)) curves strongly where r is many sigmas), so the first step is 1e-5 (at 1e-4 one residual 1.6 % beyond the Huber kink still
-// differed by 5e-5; a hand-made central difference agrees with the Jets there to 8 digits).
-#include <ceres/gradient_checker.h>
+// differences (Richardson-extrapolated), with and without initial-state columns and robust loss;
+// and the compressed form against the per-sample rows.
+// (ceres::GradientChecker was tried first: it judges each entry by its own relative error, so
+// entries ~1e-8 of their column's largest, or exact zeros next to 4e-12 of rounding, fail it, and
+// its Ridders first step of 1 % is too coarse for robustified residuals. The tolerance here is
+// relative to the column's largest entry.)
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -15,7 +15,7 @@
 namespace jointdyn::identify {
 namespace {
 
-Measurement small_record(bool current, unsigned seed) {
+Measurement small_record(bool current, unsigned seed, double duration_s = 0.2) {
   model::JointParams p;
   p.total_inertia_kg_m2 = 0.001;
   p.total_damping_Nms_per_rad = 0.001;
@@ -23,7 +23,7 @@ Measurement small_record(bool current, unsigned seed) {
   p.inductance_H = 0.004;
   ExcitationOptions e;
   e.kind = InputKind::Prbs;
-  e.duration_s = 0.2;
+  e.duration_s = duration_s;
   e.dt_s = 1e-3;
   e.amplitude_V = 5;
   e.prbs_bit_s = 0.005;
@@ -47,15 +47,50 @@ void check(LossKind loss, bool tie, int case_index, bool profile = false, double
   double theta[6] = {std::log(0.0013), std::log(0.0008), std::log(2.0), std::log(0.005), std::log(0.09),
                      std::log(0.11)};
   double extra[6] = {0.01, 0.2, 0.05, 0.001, -0.01, 0.002};
-  std::vector<double*> params{theta, extra};
-  ceres::NumericDiffOptions nd;
-  nd.ridders_relative_initial_step_size = 1e-5;
-  const std::vector<const ceres::Manifold*>* no_manifolds = nullptr;
-  ceres::GradientChecker checker(&cost, no_manifolds, nd);
-  ceres::GradientChecker::ProbeResults res;
-  const bool ok = checker.Probe(params.data(), 1e-5, &res);
-  EXPECT_TRUE(ok) << "case " << case_index << ": max relative error " << res.maximum_relative_error << "\n"
-                  << res.error_log.substr(0, 2000);
+  const double* par[2] = {theta, extra};
+  const int nr = cost.num_residuals();
+  std::vector<double> r(static_cast<size_t>(nr)), j0(static_cast<size_t>(nr) * 6), j1(static_cast<size_t>(nr) * 6);
+  double* jac[2] = {j0.data(), j1.data()};
+  ASSERT_TRUE(cost.Evaluate(par, r.data(), jac));
+  auto eval = [&](std::vector<double>* out) { ASSERT_TRUE(cost.Evaluate(par, out->data(), nullptr)); };
+  std::vector<double> rp(r.size()), rm(r.size());
+  // Rounding floor of the differences: ~eps |r| / h, i.e. 1e-9 for residuals of 60 sigmas.
+  double rmax = 0;
+  for (double v : r) rmax = std::max(rmax, std::abs(v));
+  const double floor = 1e-8 * (1.0 + rmax);
+  int bad = 0;
+  for (int b = 0; b < 2; ++b) {
+    double* x = b == 0 ? theta : extra;
+    const std::vector<double>& J = b == 0 ? j0 : j1;
+    for (int c = 0; c < 6; ++c) {
+      // Central differences at h and h/2, Richardson-extrapolated (error O(h^4)).
+      std::vector<double> d[2];
+      for (int level = 0; level < 2; ++level) {
+        const double h = (level == 0 ? 1e-5 : 5e-6) * std::max(1.0, std::abs(x[c]));
+        const double x0 = x[c];
+        x[c] = x0 + h;
+        eval(&rp);
+        x[c] = x0 - h;
+        eval(&rm);
+        x[c] = x0;
+        d[level].resize(r.size());
+        for (size_t k = 0; k < r.size(); ++k) d[level][k] = (rp[k] - rm[k]) / (2 * h);
+      }
+      double colmax = 0;
+      for (int k = 0; k < nr; ++k) colmax = std::max(colmax, std::abs(J[static_cast<size_t>(k * 6 + c)]));
+      for (int k = 0; k < nr; ++k) {
+        const double u = J[static_cast<size_t>(k * 6 + c)];
+        const double n = (4 * d[1][static_cast<size_t>(k)] - d[0][static_cast<size_t>(k)]) / 3;
+        if (std::abs(u - n) > 1e-6 * colmax + 1e-6 * std::abs(u) + floor) {
+          if (++bad <= 5)
+            ADD_FAILURE() << "case " << case_index << " block " << b << " column " << c << " row " << k << ": autodiff "
+                          << u << ", numeric " << n << " (column's largest " << colmax << ", residual " << r[static_cast<size_t>(k)]
+                          << ")";
+        }
+      }
+    }
+  }
+  EXPECT_EQ(bad, 0) << "case " << case_index;
 }
 
 TEST(IdentifyCost, AutodiffJacobianMatchesNumericSquaredLoss) { check(LossKind::Squared, true, 0); }
@@ -70,6 +105,61 @@ TEST(IdentifyCost, AutodiffJacobianMatchesNumericHuberBothSidesOfKink) { check(L
 TEST(IdentifyCost, AutodiffJacobianMatchesNumericHuberProfiledQ0) { check(LossKind::Huber, true, 4, true); }
 TEST(IdentifyCost, AutodiffJacobianMatchesNumericCauchy) { check(LossKind::Cauchy, true, 1); }
 TEST(IdentifyCost, AutodiffJacobianMatchesNumericCauchyProfiledUntied) { check(LossKind::Cauchy, false, 3, true); }
+
+// The compressed form hands Ceres 13 residuals instead of one per sample; it must carry the same
+// cost, normal matrix J^T J and gradient J^T r as the per-sample rows, so every Gauss-Newton and
+// Levenberg-Marquardt step is the same.
+void check_compressed(bool profile, unsigned seed, double q_offset) {
+  // 1001 samples: several of the compressed form's 256-row blocks, merged.
+  Measurement m = small_record(true, seed, 1.0);
+  for (double& q : m.position_rad) q += q_offset;  // centring a large offset must lose nothing
+  std::vector<internal::ChannelData> ch{{0, &m.position_rad, 1e-3}, {1, &m.velocity_rad_s, 0.01},
+                                        {2, &m.current_A, 0.01}};
+  internal::RecordCost rows(m, ch, true, 1.0, internal::Robust{}, profile);
+  internal::RecordCost comp(m, ch, true, 1.0, internal::Robust{}, profile, internal::Residuals::Compressed);
+  ASSERT_EQ(comp.num_residuals(), internal::RecordCost::kCompressedRows);
+  ASSERT_EQ(comp.rows(), rows.rows());
+  double theta[6] = {std::log(0.0013), std::log(0.0008), std::log(2.0), std::log(0.005), std::log(0.09), 0.0};
+  double extra[6] = {0.01, 0.2, 0.05, 0.001, -0.01, 0.002};  // the q offset is left in the residual
+  const double* par[2] = {theta, extra};
+  auto dense = [&](const internal::RecordCost& c, Eigen::MatrixXd* J, Eigen::VectorXd* r) {
+    const int nr = c.num_residuals();
+    std::vector<double> res(static_cast<size_t>(nr)), j0(static_cast<size_t>(nr) * 6), j1(static_cast<size_t>(nr) * 6);
+    double* jac[2] = {j0.data(), j1.data()};
+    ASSERT_TRUE(c.Evaluate(par, res.data(), jac));
+    J->resize(nr, 12);
+    r->resize(nr);
+    for (int k = 0; k < nr; ++k) {
+      (*r)(k) = res[static_cast<size_t>(k)];
+      for (int i = 0; i < 6; ++i) {
+        (*J)(k, i) = j0[static_cast<size_t>(k * 6 + i)];
+        (*J)(k, 6 + i) = j1[static_cast<size_t>(k * 6 + i)];
+      }
+    }
+  };
+  Eigen::MatrixXd J, Jc;
+  Eigen::VectorXd r, rc;
+  dense(rows, &J, &r);
+  dense(comp, &Jc, &rc);
+  EXPECT_NEAR(rc.squaredNorm(), r.squaredNorm(), 1e-10 * r.squaredNorm());
+  const Eigen::MatrixXd N = J.transpose() * J, Nc = Jc.transpose() * Jc;
+  for (int a = 0; a < 12; ++a)
+    for (int b = 0; b < 12; ++b)
+      EXPECT_NEAR(Nc(a, b), N(a, b), 1e-9 * std::sqrt(N(a, a) * N(b, b)) + 1e-300) << "J^T J (" << a << ", " << b << ")";
+  const Eigen::VectorXd g = J.transpose() * r, gc = Jc.transpose() * rc;
+  for (int a = 0; a < 12; ++a)
+    EXPECT_NEAR(gc(a), g(a), 1e-9 * std::sqrt(N(a, a)) * r.norm() + 1e-300) << "J^T r (" << a << ")";
+  // Without Jacobians (Ceres's candidate-point evaluations) only the cost is needed.
+  std::vector<double> res(internal::RecordCost::kCompressedRows);
+  ASSERT_TRUE(comp.Evaluate(par, res.data(), nullptr));
+  double cost = 0;
+  for (double v : res) cost += v * v;
+  EXPECT_NEAR(cost, r.squaredNorm(), 1e-10 * r.squaredNorm());
+}
+
+TEST(IdentifyCost, CompressedFormCarriesTheSameCostNormalMatrixAndGradient) { check_compressed(false, 7, 0.0); }
+TEST(IdentifyCost, CompressedFormProfiledQ0) { check_compressed(true, 8, 0.0); }
+TEST(IdentifyCost, CompressedFormProfiledQ0LargeOffset) { check_compressed(true, 9, 1000.0); }
 
 TEST(IdentifyCost, ResidualIsZeroAtTheTruthForNoiselessData) {
   model::JointParams p;

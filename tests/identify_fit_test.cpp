@@ -197,6 +197,93 @@ TEST(IdentifyFit, CeresCovarianceAndGramPathAgree) {
   }
 }
 
+// The compressed residuals (13 per record) must give the fit that every per-sample row gives:
+// same optimum, standard deviations and figures, with q0 profiled and with x0 and offsets fitted.
+TEST(IdentifyFit, CompressedResidualsGiveThePerSampleFit) {
+  const auto p = paper_joint1();
+  SensorOptions s;
+  s.position_noise_rad = 1e-3;
+  s.velocity = true;
+  s.velocity_noise_rad_s = 0.02;
+  s.current_noise_A = 0.01;
+  s.seed = 11;
+  const Measurement m = record(p, InputKind::Prbs, 3.0, 5e-4, 6.0, s);  // 6001 samples, 3 channels
+  for (const bool x0 : {false, true}) {
+    FitOptions a, b;
+    a.estimate_x0 = b.estimate_x0 = x0;
+    a.estimate_offsets = b.estimate_offsets = x0;
+    b.compress_residuals = false;
+    const FitSummary ra = fit({m}, a), rb = fit({m}, b);
+    ASSERT_EQ(ra.status, FitStatus::Converged) << ra.FullReport();
+    ASSERT_EQ(rb.status, FitStatus::Converged) << rb.FullReport();
+    EXPECT_EQ(ra.num_residuals, rb.num_residuals);
+    EXPECT_NEAR(ra.final_cost, rb.final_cost, 1e-9 * rb.final_cost);
+    for (int i = 0; i < kNumParams; ++i) {
+      EXPECT_NEAR(ra.params[i], rb.params[i], 1e-3 * rb.stddev[i]) << "x0 " << x0 << " " << param_name(i);
+      EXPECT_NEAR(ra.stddev[i], rb.stddev[i], 1e-4 * rb.stddev[i]) << "x0 " << x0 << " " << param_name(i);
+    }
+    for (size_t c = 0; c < ra.records[0].channels.size(); ++c)
+      EXPECT_NEAR(ra.records[0].channels[c].fit_percent, rb.records[0].channels[c].fit_percent, 1e-6);
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(ra.records[0].x0[static_cast<size_t>(i)], rb.records[0].x0[static_cast<size_t>(i)], 1e-6);
+  }
+}
+
+// Coarse to fine (FitOptions::coarse_min_samples): a 100 000-sample record starts from a fit of its
+// first 10 000 samples and lands on the optimum the direct fit finds, in a few iterations there.
+TEST(IdentifyFit, CoarseToFineLandsOnTheDirectOptimum) {
+  const auto p = paper_joint1();
+  SensorOptions s;
+  s.position_noise_rad = 1e-4;
+  s.current_noise_A = 1e-3;
+  s.seed = 5;
+  const Measurement m = record(p, InputKind::Prbs, 50.0, 5e-4, 6.0, s);  // 100 001 samples
+  FitOptions direct;
+  direct.coarse_min_samples = 0;
+  const FitSummary staged = fit({m}, FitOptions{}), ref = fit({m}, direct);
+  ASSERT_EQ(staged.status, FitStatus::Converged) << staged.FullReport();
+  ASSERT_EQ(ref.status, FitStatus::Converged) << ref.FullReport();
+  EXPECT_TRUE(ref.stages.empty());
+  ASSERT_EQ(staged.stages.size(), 1u);
+  EXPECT_EQ(staged.stages[0].samples, 10001u);
+  EXPECT_TRUE(staged.stages[0].used);
+  const int full_iterations = staged.iterations - staged.stages[0].iterations;
+  EXPECT_LE(full_iterations, 4) << staged.FullReport();
+  EXPECT_LT(full_iterations, ref.iterations);
+  EXPECT_NEAR(staged.final_cost, ref.final_cost, 1e-8 * ref.final_cost);
+  const auto t = truth_of(p);
+  for (int i = 0; i < kNumParams; ++i) {
+    EXPECT_NEAR(staged.params[i], ref.params[i], 0.01 * ref.stddev[i]) << param_name(i);
+    EXPECT_NEAR(staged.stddev[i], ref.stddev[i], 1e-3 * ref.stddev[i]) << param_name(i);
+    EXPECT_NEAR(staged.params[i], t[i], 3 * ref.stddev[i]) << param_name(i);
+  }
+}
+
+// A prefix with no excitation (the input starts late) determines nothing: its result must not be
+// used as the start, and the full record is fitted from its own data-derived guess.
+TEST(IdentifyFit, CoarseStageWithoutExcitationIsNotUsed) {
+  const auto p = paper_joint1();
+  SensorOptions s;
+  s.position_noise_rad = 1e-4;
+  s.current_noise_A = 1e-3;
+  s.seed = 6;
+  ExcitationOptions e;
+  e.kind = InputKind::Prbs;
+  e.duration_s = 20.0;
+  e.dt_s = 5e-4;
+  e.amplitude_V = 6.0;
+  e.prbs_bit_s = 0.02;
+  const auto t = time_grid(e.duration_s, e.dt_s);
+  std::vector<double> u = excitation(t, e);
+  for (size_t k = 0; k < u.size() / 5; ++k) u[k] = 0.0;  // at rest for the first 4 s
+  const Measurement m = synthesize(p, t, u, s);           // 40 001 samples: one stage of 4001
+  const FitSummary r = fit({m}, FitOptions{});
+  ASSERT_EQ(r.stages.size(), 1u);
+  EXPECT_FALSE(r.stages[0].used);
+  ASSERT_EQ(r.status, FitStatus::Converged) << r.FullReport();
+  EXPECT_TRUE(r.all_identifiable) << r.FullReport();
+  expect_close(r, truth_of(p), 0.01, "late excitation");
+}
+
 TEST(IdentifyFit, SpeedOnlyDeterminesDcGainAndTimeConstantsOnly) {
   const auto p = paper_joint1();
   SensorOptions s;

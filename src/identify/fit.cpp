@@ -18,6 +18,7 @@
 #include <malloc.h>
 #endif
 #include <numeric>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -92,6 +93,9 @@ bool FitOptions::IsValid(std::string* error) const {
   if (!(restart_spread >= 1.0)) return fail("restart_spread should be >= 1");
   if (max_iterations < 1) return fail("max_iterations should be >= 1");
   if (!(rank_tolerance > 0 && rank_tolerance < 1)) return fail("rank_tolerance should be in (0, 1)");
+  if (!(coarse_fraction > 0 && coarse_fraction < 1)) return fail("coarse_fraction should be in (0, 1)");
+  if (!(initial_trust_region_radius > 0) || !(warm_trust_region_radius > 0))
+    return fail("trust-region radii should be > 0");
   bool any_free = false;
   for (int i = 0; i < kNumParams; ++i)
     if (std::isnan(fixed[i]) && !(i == kKe && tie_ke_to_kt)) any_free = true;
@@ -425,8 +429,9 @@ struct Setup {
   std::vector<int> constant_theta;
 };
 
-void fill_channel(ChannelFit* cf, const std::string& name, const std::vector<double>& y,
-                  const std::vector<double>& yhat, double noise) {
+//! Fills cf; returns {sum of squared errors, sum of squares about the mean}.
+std::pair<double, double> fill_channel(ChannelFit* cf, const std::string& name, const std::vector<double>& y,
+                                       const std::vector<double>& yhat, double noise) {
   double sse = 0, sst = 0, mean = 0;
   for (double v : y) mean += v;
   mean /= static_cast<double>(y.size());
@@ -439,6 +444,7 @@ void fill_channel(ChannelFit* cf, const std::string& name, const std::vector<dou
   cf->rms = std::sqrt(sse / static_cast<double>(y.size()));
   cf->fit_percent = sst > 0 ? 100.0 * (1.0 - std::sqrt(sse / sst)) : kNaN;
   cf->noise = noise;
+  return {sse, sst};
 }
 
 }  // namespace
@@ -447,8 +453,68 @@ FitSummary fit(const std::vector<Measurement>& records, const FitOptions& option
   return fit(records, {}, options);
 }
 
+namespace {
+
+//! What a coarse stage hands the next: fit_impl with a Coarse* stops after its local solves.
+struct Coarse {
+  bool good = false;
+  ParamArray params = nan_params();
+  ParamArray initial = nan_params();  //!< the data-derived start of the smallest stage
+  std::vector<FitSummary::Stage> stages;
+};
+
+//! The first `fraction` of each record (at least min(size, 1000) samples), with the noise levels
+//! of the whole record so the stage weighs its residuals as the full fit will.
+//! Each record's noise levels [position, velocity, current]: given, or estimated (NaN if absent).
+std::vector<std::array<double, 3>> noise_levels(const std::vector<Measurement>& records) {
+  std::vector<std::array<double, 3>> out;
+  auto level = [](double given, const std::vector<double>& y) {
+    return !std::isnan(given) || y.empty() ? given : estimate_noise(y);
+  };
+  for (const auto& m : records)
+    out.push_back({level(m.position_noise_rad, m.position_rad), level(m.velocity_noise_rad_s, m.velocity_rad_s),
+                   level(m.current_noise_A, m.current_A)});
+  return out;
+}
+
+std::vector<Measurement> prefixes(const std::vector<Measurement>& records,
+                                  const std::vector<std::array<double, 3>>& noise, double fraction) {
+  std::vector<Measurement> out;
+  for (size_t r = 0; r < records.size(); ++r) {
+    const Measurement& m = records[r];
+    const size_t n = std::min(m.size(), std::max<size_t>(static_cast<size_t>(std::ceil(fraction * static_cast<double>(m.size()))), 1000));
+    auto head = [n](const std::vector<double>& v) {
+      return v.empty() ? v : std::vector<double>(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(n));
+    };
+    Measurement p;
+    p.source = m.source;
+    p.t_s = head(m.t_s);
+    p.voltage_V = head(m.voltage_V);
+    p.position_rad = head(m.position_rad);
+    p.velocity_rad_s = head(m.velocity_rad_s);
+    p.current_A = head(m.current_A);
+    p.position_noise_rad = noise[r][0];
+    p.velocity_noise_rad_s = noise[r][1];
+    p.current_noise_A = noise[r][2];
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+FitSummary fit_impl(const std::vector<Measurement>& records, const std::vector<FrequencyMeasurement>& frf,
+                    const FitOptions& o, Coarse* stage_out);
+
+}  // namespace
+
 FitSummary fit(const std::vector<Measurement>& records, const std::vector<FrequencyMeasurement>& frf,
                const FitOptions& o) {
+  return fit_impl(records, frf, o, nullptr);
+}
+
+namespace {
+
+FitSummary fit_impl(const std::vector<Measurement>& records, const std::vector<FrequencyMeasurement>& frf,
+                    const FitOptions& o, Coarse* stage_out) {
   const auto t_start = std::chrono::steady_clock::now();
 #ifdef __GLIBC__
   if (o.retain_freed_memory) {
@@ -487,17 +553,46 @@ FitSummary fit(const std::vector<Measurement>& records, const std::vector<Freque
     else su.free.push_back(i);
   }
   if (o.verbose) std::fprintf(stderr, "fit: %-10s at %.1f ms\n", "setup", 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count());
-  const ParamArray guess = (records.empty() ? guess_from_frf(frf, o) : initial_guess(records, o));
-  s.initial = guess;
-  // When the caller gave start values, the data-derived start is tried second.
-  bool user_start = false;
-  for (int i = 0; i < kNumParams; ++i) user_start = user_start || !std::isnan(o.initial[i]);
-  ParamArray data_guess = guess;
-  if (user_start) {
-    FitOptions od = o;
-    od.initial = nan_params();
-    data_guess = records.empty() ? guess_from_frf(frf, od) : initial_guess(records, od);
+  // ---- coarse to fine: start from a fit of the records' first tenth (FitOptions::coarse_min_samples)
+  size_t total_samples = 0;
+  for (const auto& m : records) total_samples += m.size();
+  const std::vector<std::array<double, 3>> noise = noise_levels(records);
+  Coarse coarse;
+  if (o.coarse_min_samples > 0 && total_samples > o.coarse_min_samples) {
+    const std::vector<Measurement> head = prefixes(records, noise, o.coarse_fraction);
+    size_t head_samples = 0;
+    for (const auto& m : head) head_samples += m.size();
+    if (head_samples < total_samples) {
+      fit_impl(head, frf, o, &coarse);
+      if (!coarse.stages.empty()) coarse.stages.back().used = coarse.good;
+      if (o.verbose)
+        std::fprintf(stderr, "fit: coarse stage on %zu of %zu samples %s, at %.1f ms\n", head_samples, total_samples,
+                     coarse.good ? "good: its result is the start" : "not good: fitting the full records directly",
+                     1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count());
+    }
   }
+  const bool warm = coarse.good;
+  const ParamArray guess =
+      warm ? coarse.params : (records.empty() ? guess_from_frf(frf, o) : initial_guess(records, o));
+  s.initial = warm ? coarse.initial : guess;
+  // When the caller gave start values, the data-derived start is tried second (a warm start from
+  // the coarse stage has already tried both).
+  bool user_start = false;
+  for (int i = 0; i < kNumParams; ++i) user_start = user_start || (!warm && !std::isnan(o.initial[i]));
+  // The data-derived start on the full records: computed only when needed (a second start after a
+  // user start, or a warm start that was not good).
+  std::optional<ParamArray> data_guess_full;
+  if (!user_start && !warm) data_guess_full = guess;
+  auto data_guess = [&]() -> const ParamArray& {
+    if (!data_guess_full) {
+      FitOptions od = o;
+      od.initial = nan_params();
+      data_guess_full = records.empty() ? guess_from_frf(frf, od) : initial_guess(records, od);
+    }
+    return *data_guess_full;
+  };
+  // Where a run-away is measured from: the data-derived start (the coarse stage's, when warm).
+  const ParamArray runaway_ref = (user_start) ? data_guess() : guess;
 
   // ---- problem
   ceres::Problem::Options po;
@@ -522,13 +617,12 @@ FitSummary fit(const std::vector<Measurement>& records, const std::vector<Freque
   for (size_t r = 0; r < records.size(); ++r) {
     const Measurement& m = records[r];
     std::vector<internal::ChannelData> ch;
-    auto add = [&](int state, const std::vector<double>& y, double given) {
-      if (y.empty()) return;
-      ch.push_back({state, &y, std::isnan(given) ? estimate_noise(y) : given});
+    auto add = [&](int state, const std::vector<double>& y) {
+      if (!y.empty()) ch.push_back({state, &y, noise[r][static_cast<size_t>(state)]});
     };
-    add(0, m.position_rad, m.position_noise_rad);
-    add(1, m.velocity_rad_s, m.velocity_noise_rad_s);
-    add(2, m.current_A, m.current_noise_A);
+    add(0, m.position_rad);
+    add(1, m.velocity_rad_s);
+    add(2, m.current_A);
     auto& e = extra[r];
     e = {m.has_position() ? m.position_rad[0] : 0.0, 0, 0, 0, 0, 0};
     if (o.estimate_x0) {
@@ -539,7 +633,9 @@ FitSummary fit(const std::vector<Measurement>& records, const std::vector<Freque
     // Without --estimate-x0 the initial position is profiled out of the problem (variable
     // projection); with it, q0 is an ordinary parameter of the extra block.
     const bool profile = m.has_position() && !o.estimate_x0;
-    auto* cost = new internal::RecordCost(m, ch, o.tie_ke_to_kt, o.gear_ratio, robust, profile);
+    const auto form = (o.compress_residuals && o.loss == LossKind::Squared) ? internal::Residuals::Compressed
+                                                                            : internal::Residuals::PerSample;
+    auto* cost = new internal::RecordCost(m, ch, o.tie_ke_to_kt, o.gear_ratio, robust, profile, form);
     rcost.push_back(cost);
     problem.AddResidualBlock(cost, nullptr, theta, e.data());
     std::vector<int> constant;
@@ -586,6 +682,10 @@ FitSummary fit(const std::vector<Measurement>& records, const std::vector<Freque
   so.max_num_iterations = o.max_iterations;
   so.function_tolerance = o.function_tolerance;
   so.max_num_consecutive_invalid_steps = 10;
+  // From a coarse stage's result the problem is nearly quadratic: start as Gauss-Newton rather
+  // than with Ceres's cautious 1e4 radius, whose damping held back the weakly determined
+  // directions for 5-7 iterations (the radius grows 3x per step) on 1e5-1e6-sample records.
+  so.initial_trust_region_radius = warm ? o.warm_trust_region_radius : o.initial_trust_region_radius;
   so.parameter_tolerance = o.parameter_tolerance;
   so.gradient_tolerance = 1e-14;
   so.logging_type = ceres::SILENT;
@@ -593,7 +693,7 @@ FitSummary fit(const std::vector<Measurement>& records, const std::vector<Freque
   so.num_threads = 1;
 
   int num_res = 0;
-  for (auto* c : rcost) num_res += c->num_residuals();
+  for (auto* c : rcost) num_res += static_cast<int>(c->rows());
   for (auto* c : fcost) num_res += c->num_residuals();
   int num_free = static_cast<int>(su.free.size());
   for (const auto& f : extra_free) num_free += static_cast<int>(f.size());
@@ -620,13 +720,14 @@ FitSummary fit(const std::vector<Measurement>& records, const std::vector<Freque
   // infinity (the false minimum with B -> 0, for instance): not a "good" solve.
   auto runaway = [&](const double* th) {
     for (int i : su.free)
-      if (std::abs(th[i] - std::log(data_guess[i])) > std::log(1e6)) return true;
+      if (std::abs(th[i] - std::log(runaway_ref[i])) > std::log(1e6)) return true;
     return false;
   };
   if (o.verbose) std::fprintf(stderr, "fit: %-10s at %.1f ms\n", "guess", 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count());
   for (int start = 0; start < o.max_starts; ++start) {
-    const bool second_plain = user_start && start == 1;
-    const ParamArray& base = (start == 0) ? guess : data_guess;
+    // After a user's or a warm start, the second start is the plain data-derived one.
+    const bool second_plain = (user_start || warm) && start == 1;
+    const ParamArray& base = (start == 0) ? guess : data_guess();
     for (int i = 0; i < kNumParams; ++i) {
       theta[i] = std::log(base[i]);
       const bool is_free = std::find(su.free.begin(), su.free.end(), i) != su.free.end();
@@ -647,9 +748,10 @@ FitSummary fit(const std::vector<Measurement>& records, const std::vector<Freque
                    sum.initial_cost, sum.final_cost, sum.iterations.size(),
                    ceres::TerminationTypeToString(sum.termination_type));
     if (o.verbose)
-      std::fprintf(stderr, "fit:   ceres times [ms]: preprocess %.2f, residuals %.2f, jacobians %.2f, linear solver %.2f, total %.2f\n",
+      std::fprintf(stderr, "fit:   ceres times [ms]: preprocess %.2f, residuals %.2f (%d), jacobians %.2f (%d), linear solver %.2f, total %.2f\n",
                    1e3 * sum.preprocessor_time_in_seconds, 1e3 * sum.residual_evaluation_time_in_seconds,
-                   1e3 * sum.jacobian_evaluation_time_in_seconds, 1e3 * sum.linear_solver_time_in_seconds,
+                   sum.num_residual_evaluations, 1e3 * sum.jacobian_evaluation_time_in_seconds,
+                   sum.num_jacobian_evaluations, 1e3 * sum.linear_solver_time_in_seconds,
                    1e3 * sum.total_time_in_seconds);
     if (ok && sum.final_cost < best_cost) {
       best_cost = sum.final_cost;
@@ -662,6 +764,9 @@ FitSummary fit(const std::vector<Measurement>& records, const std::vector<Freque
         !on_bound(theta) && !runaway(theta))
       break;
   }
+  const int own_iterations = s.iterations;
+  s.stages = coarse.stages;
+  for (const auto& st : s.stages) s.iterations += st.iterations;
   if (!std::isfinite(best_cost)) {
     s.status = FitStatus::NumericalFailure;
     s.message = "every start failed (the simulated record is not finite); try --fix for known values";
@@ -670,7 +775,6 @@ FitSummary fit(const std::vector<Measurement>& records, const std::vector<Freque
   }
   std::copy(best_theta, best_theta + kNumParams, theta);
   extra = best_extra;
-  for (size_t r = 0; r < records.size(); ++r) extra[r][0] += rcost[r]->profiled_q0(theta, extra[r].data());
   s.final_cost = best_cost;
   s.reduced_chi2 = 2.0 * best_cost / dof;
   s.termination = ceres::TerminationTypeToString(best_sum.termination_type);
@@ -749,12 +853,28 @@ FitSummary fit(const std::vector<Measurement>& records, const std::vector<Freque
     if (!(sv(k) > o.rank_tolerance * smax)) null_dirs.push_back(k);
     else Cn += V.col(k) * V.col(k).transpose() / (sv(k) * sv(k));
   }
-  for (long c = 0; c < nf; ++c)
-    if (D(c) == 0.0) {
-      bool listed = false;
-      for (long k : null_dirs) listed = listed || std::abs(V(c, k)) > 0.5;
-      (void)listed;
-    }
+  if (stage_out) {  // a coarse stage: hand the result up, no statistics
+    // Good: converged, chi^2 as for a correct model, on no bound, not run away, and every free
+    // direction determined (a prefix without excitation determines nothing: no warm start then).
+    stage_out->good = best_sum.termination_type == ceres::CONVERGENCE && s.reduced_chi2 < o.good_reduced_chi2 &&
+                      !on_bound(theta) && !runaway(theta) && null_dirs.empty();
+    stage_out->params = s.params;
+    stage_out->initial = s.initial;
+    stage_out->stages = coarse.stages;
+    stage_out->stages.push_back({total_samples, own_iterations, s.starts, false});
+    return s;
+  }
+  // The profiled q0 (its optimum for this theta) into the extra block, after the Jacobian above:
+  // the centred residual does not depend on it, and the compressed cost's last evaluation (at
+  // exactly these parameters) is reused there.
+  // (One simulation per record serves this and the per-record figures below.)
+  std::vector<std::vector<model::Vec3<double>>> sims(records.size());
+  for (size_t r = 0; r < records.size(); ++r) {
+    sims[r] = rcost[r]->simulate(theta, extra[r].data());
+    const double dq0 = rcost[r]->profiled_q0(sims[r], extra[r].data());
+    extra[r][0] += dq0;
+    for (auto& x : sims[r]) x(0) += dq0;
+  }
   Eigen::MatrixXd C = D.asDiagonal() * Cn * D.asDiagonal() * s.reduced_chi2;  // tangent covariance
   // The undetermined directions in the log-parameter coordinates themselves (theta = D z),
   // orthonormalized: a unit step there is a factor e on a parameter, so shares are scale-free.
@@ -927,24 +1047,19 @@ FitSummary fit(const std::vector<Measurement>& records, const std::vector<Freque
       rf.x0[static_cast<size_t>(i)] = extra[r][static_cast<size_t>(i)];
       rf.offsets[static_cast<size_t>(i)] = extra[r][static_cast<size_t>(3 + i)];
     }
-    const auto xs = rcost[r]->simulate(theta, extra[r].data());
+    const auto& xs = sims[r];
     for (const auto& cd : rcost[r]->channels()) {
       std::vector<double> yhat(m.size());
       for (size_t k = 0; k < m.size(); ++k) yhat[k] = xs[k](cd.state) + extra[r][static_cast<size_t>(3 + cd.state)];
       static const char* names[] = {"position", "velocity", "current"};
       ChannelFit cf;
-      fill_channel(&cf, names[cd.state], *cd.y, yhat, cd.sigma);
+      const auto [sse, sst] = fill_channel(&cf, names[cd.state], *cd.y, yhat, cd.sigma);
       rf.channels.push_back(cf);
-      (cd.state == 0 ? rf.position_rad : cd.state == 1 ? rf.velocity_rad_s : rf.current_A) = yhat;
-      // pooled over records
-      double mean = 0;
-      for (double v : *cd.y) mean += v;
-      mean /= static_cast<double>(m.size());
+      (cd.state == 0 ? rf.position_rad : cd.state == 1 ? rf.velocity_rad_s : rf.current_A) = std::move(yhat);
+      // pooled over records (each about its own mean)
       auto& acc = tot_sse_sst[names[cd.state]];
-      for (size_t k = 0; k < m.size(); ++k) {
-        acc.first += std::pow((*cd.y)[k] - yhat[k], 2);
-        acc.second += std::pow((*cd.y)[k] - mean, 2);
-      }
+      acc.first += sse;
+      acc.second += sst;
     }
     s.records.push_back(rf);
   }
@@ -1001,7 +1116,6 @@ FitSummary fit(const std::vector<Measurement>& records, const std::vector<Freque
   return s;
 }
 
-namespace {
 std::string num(double v, int sig = 6) {
   if (std::isnan(v)) return "-";
   char b[40];
@@ -1014,6 +1128,12 @@ std::string FitSummary::BriefReport() const {
   std::ostringstream o;
   o << "fit: " << to_string(status) << ", " << starts << " start(s), " << iterations << " iterations, "
     << num(total_time_s * 1e3, 3) << " ms, reduced chi2 " << num(reduced_chi2, 4) << "; " << message;
+  if (!stages.empty()) {
+    o << "; started from a fit of the records' first";
+    for (size_t k = stages.size(); k-- > 0;)
+      o << " " << stages[k].samples << " samples (" << stages[k].iterations << " iterations"
+        << (stages[k].used ? "" : ", not good: not used") << ")" << (k ? ", itself from" : "");
+  }
   return o.str();
 }
 

@@ -64,6 +64,25 @@ struct FitOptions {
   //! (~3 MB for 10 000 samples) per solve; on this VM the fresh page faults cost more than the
   //! solve itself (20 ms vs 7 ms for a 10 000-sample step). Process-wide, hence an option.
   bool retain_freed_memory = true;
+  //! With the squared loss, each record reaches Ceres as 13 compressed residuals carrying the same
+  //! cost, J^T J and J^T r as its per-sample rows (identify/record_cost.hpp, Residuals::Compressed):
+  //! the same steps, without storing a (samples x channels) x parameters Jacobian. False hands
+  //! Ceres every row (a robust loss always does).
+  bool compress_residuals = true;
+  //! Coarse to fine: when the time records hold more than this many samples in all, the start
+  //! comes from a fit of the first coarse_fraction of each record (itself staged the same way),
+  //! so the full record needs only the few iterations that refine it; the data-derived guess is
+  //! then computed on the smallest prefix. If that fit is not good (not converged, reduced chi^2
+  //! above good_reduced_chi2, on a bound, or run away) the full record is fitted as without it.
+  //! 0 disables.
+  size_t coarse_min_samples = 30000;
+  double coarse_fraction = 0.1;
+  //! Levenberg-Marquardt's first trust-region radius (Ceres's default, 1e4) for a start from the
+  //! data or the user; from a good coarse stage, warm_trust_region_radius (Gauss-Newton-like: the
+  //! start is a few sigmas from the optimum; a rejected step still shrinks the radius).
+  //! A cold radius of 1e8 lost one of the factor-3 starts in the tests; 1e4 loses none.
+  double initial_trust_region_radius = 1e4;
+  double warm_trust_region_radius = 1e10;
   bool verbose = false;  //!< progress per start on stderr
 
   bool IsValid(std::string* error) const;
@@ -130,7 +149,16 @@ struct FitSummary {
   double initial_cost = kNaN, final_cost = kNaN;
   double reduced_chi2 = kNaN;               //!< 2 cost / (residuals - free parameters)
   int num_residuals = 0, num_free = 0;
-  int iterations = -1;                      //!< over all starts
+  int iterations = -1;                      //!< over all starts and stages
+  //! Coarse-to-fine stages that gave the start, smallest first (empty: fitted directly). Each:
+  //! time samples fitted, local-solve iterations and starts there, whether its result was used.
+  struct Stage {
+    size_t samples = 0;
+    int iterations = 0;
+    int starts = 0;
+    bool used = false;
+  };
+  std::vector<Stage> stages;
   int starts = 0;                           //!< local solves run
   int best_start = -1;
   double total_time_s = kNaN;

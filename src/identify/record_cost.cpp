@@ -1,25 +1,51 @@
 // jointdyn/identify/record_cost.cpp: whole-record residuals with forward-mode autodiff (Jets).
 #include "identify/record_cost.hpp"
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <cstring>
 #include <type_traits>
 
+#include <Eigen/Dense>
+
+#if defined(__SSE2__)
+#include <xmmintrin.h>
+#endif
+
 namespace jointdyn::identify::internal {
 
 RecordCost::RecordCost(const Measurement& m, std::vector<ChannelData> channels, bool tie, double n, Robust robust,
-                       bool profile_q0)
-    : m_(m), ch_(std::move(channels)), tie_(tie), n_(n), robust_(robust) {
+                       bool profile_q0, Residuals form)
+    : m_(m), ch_(std::move(channels)), tie_(tie), n_(n), robust_(robust), form_(form) {
+  assert(form != Residuals::Compressed || robust.kind == LossKind::Squared);
   for (size_t j = 0; j < ch_.size(); ++j)
     if (ch_[j].state == 0) pos_channel_ = static_cast<int>(j);
   profile_q0_ = profile_q0 && pos_channel_ >= 0;
-  set_num_residuals(static_cast<int>(m.size() * ch_.size()));
+  set_num_residuals(form == Residuals::Compressed ? kCompressedRows : static_cast<int>(m.size() * ch_.size()));
   mutable_parameter_block_sizes()->push_back(kNumParams);
   mutable_parameter_block_sizes()->push_back(6);
 }
 
 namespace {
+//! Flushes subnormal results to zero and reads subnormal operands as zero (x86 MXCSR FTZ | DAZ)
+//! for the scope, restoring the caller's mode after. Decaying states and sensitivities (d x_k /
+//! d x0 of the damped modes, the speed during a long rest) underflow into subnormals, which a
+//! factor like 0.9975 per step never brings to zero (it rounds back to the same subnormal), and
+//! every operation on them costs ~100 cycles: a 1e6-sample fit spent 27 % more per sample than a
+//! 1e5 one until this guard (bench/bm_scaling). The change to any result is below 1e-308.
+struct SubnormalsAreZero {
+#if defined(__SSE2__)
+  unsigned saved = _mm_getcsr();
+  SubnormalsAreZero() { _mm_setcsr(saved | 0x8040u); }
+  ~SubnormalsAreZero() { _mm_setcsr(saved); }
+#else
+  SubnormalsAreZero() = default;
+#endif
+  SubnormalsAreZero(const SubnormalsAreZero&) = delete;
+  SubnormalsAreZero& operator=(const SubnormalsAreZero&) = delete;
+};
+
 template <typename T>
 struct JetInfo {
   static constexpr int N = 0;
@@ -38,74 +64,23 @@ model::DiscreteSS<T> zero_discrete() {
 }
 }  // namespace
 
-template <typename T>
-bool RecordCost::eval(const T* th, const double* ex, double* residuals, double** jacobians) const {
+template <typename T, typename Row>
+bool RecordCost::for_each_row(const T* th, const double* ex, bool want_S, Row&& row) const {
+  const SubnormalsAreZero ftz;
   const model::Lumped<T> p = lumped_from_theta(th, tie_, n_);
   const model::ContinuousSS<T> c = model::state_space(p);
   const size_t n = m_.size(), nc = ch_.size();
   T x[3] = {T(ex[0]), T(ex[1]), T(ex[2])};
   // S = d x_k / d x0 (3x3, doubles): S_0 = I, S_k+1 = Ad S_k. Offsets enter with derivative 1.
-  const bool want_x0 = jacobians && jacobians[1];
   double S[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
   double dt_cached = -1.0;
   model::DiscreteSS<T> d = zero_discrete<T>();
-  std::vector<T>* buf = nullptr;
-  if constexpr (std::is_same_v<T, double>) buf = &buf_d_;
-  else buf = &buf_j_;
-  if (profile_q0_) buf->resize(n);
-  T sum_d(0.0);
-  double sum_s1 = 0.0, sum_s2 = 0.0;
-  if (profile_q0_ && want_x0) buf_s_.resize(2 * n);
-  auto write_row = [&](size_t row, const T& r, const ChannelData& cd) {
-    const double rv = JetInfo<T>::value(r);
-    double scale = 1.0, out = rv;
-    if (robust_.kind != LossKind::Squared) {
-      double rho = 0.0, drho = 1.0;
-      robust_.eval(rv * rv, &rho, &drho);
-      out = std::copysign(std::sqrt(rho), rv);
-      scale = out != 0.0 ? drho * rv / out : 1.0;
-    }
-    residuals[row] = out;
-    if (jacobians && jacobians[0])
-      for (int i = 0; i < kNumParams; ++i) jacobians[0][row * kNumParams + i] = scale * JetInfo<T>::deriv(r, i);
-    (void)cd;
-    return std::isfinite(out);
-  };
   for (size_t k = 0; k < n; ++k) {
     for (size_t j = 0; j < nc; ++j) {
       const ChannelData& cd = ch_[j];
-      const T yhat = x[cd.state] + T(ex[3 + cd.state]);
-      if (profile_q0_ && static_cast<int>(j) == pos_channel_) {
-        (*buf)[k] = yhat - T((*cd.y)[k]);
-        sum_d += (*buf)[k];
-        if (want_x0) {
-          buf_s_[2 * k] = S[0][1];
-          buf_s_[2 * k + 1] = S[0][2];
-          sum_s1 += S[0][1];
-          sum_s2 += S[0][2];
-        }
-        continue;
-      }
-      const T r = (yhat - T((*cd.y)[k])) * T(1.0 / cd.sigma);
-      const size_t row = k * nc + j;
-      const double rv = JetInfo<T>::value(r);
-      double scale = 1.0, out = rv;
-      if (robust_.kind != LossKind::Squared) {
-        double rho = 0.0, drho = 1.0;
-        robust_.eval(rv * rv, &rho, &drho);
-        out = std::copysign(std::sqrt(rho), rv);
-        scale = out != 0.0 ? drho * rv / out : 1.0;
-      }
-      if (!std::isfinite(out)) return false;
-      residuals[row] = out;
-      if (jacobians && jacobians[0])
-        for (int i = 0; i < kNumParams; ++i) jacobians[0][row * kNumParams + i] = scale * JetInfo<T>::deriv(r, i);
-      if (want_x0) {
-        double* jr = jacobians[1] + row * 6;
-        const double w = scale / cd.sigma;
-        for (int i = 0; i < 3; ++i) jr[i] = w * S[cd.state][i];
-        for (int i = 0; i < 3; ++i) jr[3 + i] = (i == cd.state) ? w : 0.0;
-      }
+      const T r = (x[cd.state] + T(ex[3 + cd.state]) - T((*cd.y)[k])) * T(1.0 / cd.sigma);
+      if (!std::isfinite(JetInfo<T>::value(r))) return false;
+      row(k, j, r, want_S ? S[cd.state] : nullptr);
     }
     if (k + 1 == n) break;
     const double dt = m_.t_s[k + 1] - m_.t_s[k];
@@ -121,7 +96,7 @@ bool RecordCost::eval(const T* th, const double* ex, double* residuals, double**
     x[0] = nx[0];
     x[1] = nx[1];
     x[2] = nx[2];
-    if (want_x0) {
+    if (want_S) {
       double nS[3][3];
       for (int r = 0; r < 3; ++r)
         for (int cc = 0; cc < 3; ++cc) {
@@ -132,35 +107,217 @@ bool RecordCost::eval(const T* th, const double* ex, double* residuals, double**
       std::memcpy(S, nS, sizeof S);
     }
   }
+  return true;
+}
+
+template <typename T>
+bool RecordCost::eval(const T* th, const double* ex, double* residuals, double** jacobians) const {
+  const size_t n = m_.size(), nc = ch_.size();
+  const bool want_x0 = jacobians && jacobians[1];
+  std::vector<T>* buf = nullptr;
+  if constexpr (std::is_same_v<T, double>) buf = &buf_d_;
+  else buf = &buf_j_;
+  if (profile_q0_) buf->resize(n);
+  if (profile_q0_ && want_x0) buf_s_.resize(2 * n);
+  T sum_r(0.0);
+  double sum_s1 = 0.0, sum_s2 = 0.0;
+  // One weighted row: the robust loss maps r to sign(r) sqrt(rho(r^2)), whose derivative is
+  // rho'(r^2) r / sqrt(rho(r^2)) times dr (checked against numeric differences in the tests).
+  // x0_row: d r / d [q0, q'0, i0, offsets] before that factor (nullptr: no extra Jacobian).
+  auto write_row = [&](size_t row, const T& r, const double* x0_row) {
+    const double rv = JetInfo<T>::value(r);
+    double scale = 1.0, out = rv;
+    if (robust_.kind != LossKind::Squared) {
+      double rho = 0.0, drho = 1.0;
+      robust_.eval(rv * rv, &rho, &drho);
+      out = std::copysign(std::sqrt(rho), rv);
+      scale = out != 0.0 ? drho * rv / out : 1.0;
+    }
+    if (!std::isfinite(out)) return false;
+    residuals[row] = out;
+    if (jacobians && jacobians[0])
+      for (int i = 0; i < kNumParams; ++i) jacobians[0][row * kNumParams + i] = scale * JetInfo<T>::deriv(r, i);
+    if (want_x0)
+      for (int i = 0; i < 6; ++i) jacobians[1][row * 6 + i] = scale * x0_row[i];
+    return true;
+  };
+  bool finite = true;
+  const bool ok = for_each_row(th, ex, want_x0, [&](size_t k, size_t j, const T& r, const double* S) {
+    const ChannelData& cd = ch_[j];
+    if (profile_q0_ && static_cast<int>(j) == pos_channel_) {
+      (*buf)[k] = r;  // centred below, once the mean is known
+      sum_r += r;
+      if (want_x0) {
+        buf_s_[2 * k] = S[1];
+        buf_s_[2 * k + 1] = S[2];
+        sum_s1 += S[1];
+        sum_s2 += S[2];
+      }
+      return;
+    }
+    double x0_row[6] = {0, 0, 0, 0, 0, 0};
+    if (want_x0) {
+      for (int i = 0; i < 3; ++i) x0_row[i] = S[i] / cd.sigma;
+      x0_row[3 + cd.state] = 1.0 / cd.sigma;
+    }
+    finite = write_row(k * nc + j, r, x0_row) && finite;
+  });
+  if (!ok || !finite) return false;
   if (profile_q0_) {
     const ChannelData& cd = ch_[static_cast<size_t>(pos_channel_)];
-    const T mean = sum_d * T(1.0 / static_cast<double>(n));
+    const double nn = static_cast<double>(n);
+    const T mean = sum_r * T(1.0 / nn);
     for (size_t k = 0; k < n; ++k) {
-      const size_t row = k * nc + static_cast<size_t>(pos_channel_);
-      if (!write_row(row, ((*buf)[k] - mean) * T(1.0 / cd.sigma), cd)) return false;
+      // Centred too: d/dx0 of (q_k - mean q); q0 and the position offset drop out.
+      double x0_row[6] = {0, 0, 0, 0, 0, 0};
       if (want_x0) {
-        // Centred too: d/dx0 of (q_k - mean q); q0 and the position offset drop out.
-        double* jr = jacobians[1] + row * 6;
-        double rho = 0.0, drho = 1.0, scale = 1.0;
-        const double rv = residuals[row];
-        if (robust_.kind != LossKind::Squared) {
-          const double raw = JetInfo<T>::value(((*buf)[k] - mean) * T(1.0 / cd.sigma));
-          robust_.eval(raw * raw, &rho, &drho);
-          scale = rv != 0.0 ? drho * raw / rv : 1.0;
-        }
-        const double w = scale / cd.sigma, nn = static_cast<double>(n);
-        for (int i = 0; i < 6; ++i) jr[i] = 0.0;
-        jr[1] = w * (buf_s_[2 * k] - sum_s1 / nn);
-        jr[2] = w * (buf_s_[2 * k + 1] - sum_s2 / nn);
+        x0_row[1] = (buf_s_[2 * k] - sum_s1 / nn) / cd.sigma;
+        x0_row[2] = (buf_s_[2 * k + 1] - sum_s2 / nn) / cd.sigma;
       }
+      if (!write_row(k * nc + static_cast<size_t>(pos_channel_), (*buf)[k] - mean, x0_row)) return false;
     }
   }
   return true;
 }
 
-double RecordCost::profiled_q0(const double* theta, const double* extra) const {
+namespace {
+constexpr int kCols = RecordCost::kCompressedRows;  // [d r/d theta (6), d r/d extra (6), r]
+using Gram = Eigen::Matrix<double, kCols, kCols>;
+using RowBlock = Eigen::Matrix<double, Eigen::Dynamic, kCols>;
+constexpr Eigen::Index kBlockRows = 256;
+
+//! Sum of the outer products of rows (lower triangle), block by block.
+struct PlainAccumulator {
+  RowBlock blk = RowBlock(kBlockRows, kCols);
+  Eigen::Index used = 0;
+  Gram G = Gram::Zero();
+  void flush() {
+    if (used == 0) return;
+    G.selfadjointView<Eigen::Lower>().rankUpdate(blk.topRows(used).transpose());
+    used = 0;
+  }
+};
+//! Mean and centred sum of outer products of rows (Chan et al.'s pairwise update per block), so
+//! centring a position record with a large offset loses nothing to cancellation.
+struct CentredAccumulator {
+  RowBlock blk = RowBlock(kBlockRows, kCols);
+  Eigen::Index used = 0;
+  double count = 0;
+  Eigen::Matrix<double, 1, kCols> mean = Eigen::Matrix<double, 1, kCols>::Zero();
+  Gram M = Gram::Zero();
+  void flush() {
+    if (used == 0) return;
+    const double nb = static_cast<double>(used);
+    const Eigen::Matrix<double, 1, kCols> mb = blk.topRows(used).colwise().mean();
+    const RowBlock c = blk.topRows(used).rowwise() - mb;
+    Gram Cb = Gram::Zero();
+    Cb.selfadjointView<Eigen::Lower>().rankUpdate(c.transpose());
+    const Eigen::Matrix<double, 1, kCols> delta = mb - mean;
+    const double n = count + nb;
+    M += Cb.selfadjointView<Eigen::Lower>() * Gram::Identity();
+    M += (count * nb / n) * (delta.transpose() * delta);
+    mean += (nb / n) * delta;
+    count = n;
+    used = 0;
+  }
+};
+}  // namespace
+
+bool RecordCost::eval_compressed_cost(const double* th, const double* ex, double* residuals) const {
+  // ||r||^2 without derivatives: plain rows summed, the profiled position channel by Welford's
+  // running variance (its centred sum of squares).
+  double ss = 0.0, count = 0.0, mean = 0.0, m2 = 0.0;
+  const bool ok = for_each_row(th, ex, false, [&](size_t, size_t j, const double& r, const double*) {
+    if (profile_q0_ && static_cast<int>(j) == pos_channel_) {
+      count += 1.0;
+      const double dlt = r - mean;
+      mean += dlt / count;
+      m2 += dlt * (r - mean);
+    } else {
+      ss += r * r;
+    }
+  });
+  if (!ok) return false;
+  for (int i = 0; i + 1 < kCols; ++i) residuals[i] = 0.0;
+  residuals[kCols - 1] = std::sqrt(ss + m2);
+  return std::isfinite(residuals[kCols - 1]);
+}
+
+bool RecordCost::eval_compressed(const double* th_d, const double* ex, double* residuals, double** jacobians) const {
+  using J6 = ceres::Jet<double, kNumParams>;
+  J6 th[kNumParams];
+  for (int i = 0; i < kNumParams; ++i) th[i] = J6(th_d[i], i);
+  PlainAccumulator plain;
+  CentredAccumulator centred;
+  const bool ok = for_each_row(th, ex, true, [&](size_t, size_t j, const J6& r, const double* S) {
+    const ChannelData& cd = ch_[j];
+    const bool profiled = profile_q0_ && static_cast<int>(j) == pos_channel_;
+    RowBlock* blk = nullptr;
+    Eigen::Index row = 0;
+    if (profiled) {
+      if (centred.used == kBlockRows) centred.flush();
+      blk = &centred.blk;
+      row = centred.used++;
+    } else {
+      if (plain.used == kBlockRows) plain.flush();
+      blk = &plain.blk;
+      row = plain.used++;
+    }
+    auto a = blk->row(row);
+    for (int i = 0; i < kNumParams; ++i) a(i) = r.v[i];
+    // Profiled rows keep q0 and the position offset columns at 1/sigma: centring zeroes them.
+    const double w = 1.0 / cd.sigma;
+    for (int i = 0; i < 3; ++i) a(kNumParams + i) = w * S[i];
+    for (int i = 0; i < 3; ++i) a(kNumParams + 3 + i) = i == cd.state ? w : 0.0;
+    a(kCols - 1) = r.a;
+  });
+  if (!ok) return false;
+  plain.flush();
+  centred.flush();
+  Gram G = plain.G.selfadjointView<Eigen::Lower>() * Gram::Identity();
+  G += centred.M;
+  constexpr int np = kCols - 1;
+  const Eigen::Matrix<double, np, np> N = G.topLeftCorner<np, np>();
+  const Eigen::Matrix<double, np, 1> b = G.col(np).head<np>();
+  // N = R^T R with R = Lambda^1/2 V^T D^-1 from the eigen-decomposition of the column-normalized
+  // D N D (D = 1/sqrt(diag N), 0 for a column that is identically zero, such as Ke when tied).
+  // Then R^T z = b with z = Lambda^-1/2 V^T D b on the non-null directions, and the last residual
+  // carries the rest of ||r||^2, so the cost is exact.
+  Eigen::Matrix<double, np, 1> D;
+  for (int i = 0; i < np; ++i) D(i) = N(i, i) > 0 ? 1.0 / std::sqrt(N(i, i)) : 0.0;
+  const Eigen::Matrix<double, np, np> Ns = D.asDiagonal() * N * D.asDiagonal();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, np, np>> eig(Ns);
+  if (eig.info() != Eigen::Success) return false;
+  const Eigen::Matrix<double, np, 1> Db = D.cwiseProduct(b);
+  const double lmax = std::max(eig.eigenvalues().maxCoeff(), 0.0);
+  Eigen::Matrix<double, np, np> R = Eigen::Matrix<double, np, np>::Zero();
+  double zz = 0.0;
+  for (int k = 0; k < np; ++k) {
+    const double lam = eig.eigenvalues()(k);
+    residuals[k] = 0.0;
+    if (!(lam > 1e-15 * lmax)) continue;
+    const double sl = std::sqrt(lam);
+    const auto v = eig.eigenvectors().col(k);
+    for (int i = 0; i < np; ++i) R(k, i) = D(i) > 0 ? sl * v(i) / D(i) : 0.0;
+    residuals[k] = v.dot(Db) / sl;
+    zz += residuals[k] * residuals[k];
+  }
+  residuals[np] = std::sqrt(std::max(0.0, G(np, np) - zz));
+  if (jacobians) {
+    for (int k = 0; k < kCols; ++k) {
+      if (jacobians[0])
+        for (int i = 0; i < kNumParams; ++i) jacobians[0][k * kNumParams + i] = k < np ? R(k, i) : 0.0;
+      if (jacobians[1])
+        for (int i = 0; i < 6; ++i) jacobians[1][k * 6 + i] = k < np ? R(k, kNumParams + i) : 0.0;
+    }
+  }
+  for (int k = 0; k < kCols; ++k)
+    if (!std::isfinite(residuals[k])) return false;
+  return true;
+}
+
+double RecordCost::profiled_q0(const std::vector<model::Vec3<double>>& xs, const double* extra) const {
   if (!profile_q0_) return 0.0;
-  const auto xs = simulate(theta, extra);
   const auto& y = *ch_[static_cast<size_t>(pos_channel_)].y;
   double s = 0;
   for (size_t k = 0; k < xs.size(); ++k) s += y[k] - (xs[k](0) + extra[3]);
@@ -168,6 +325,23 @@ double RecordCost::profiled_q0(const double* theta, const double* extra) const {
 }
 
 bool RecordCost::Evaluate(double const* const* par, double* residuals, double** jacobians) const {
+  if (form_ == Residuals::Compressed) {
+    if (!jacobians || (!jacobians[0] && !jacobians[1])) return eval_compressed_cost(par[0], par[1], residuals);
+    const bool hit = cache_valid_ && std::equal(par[0], par[0] + kNumParams, cache_par_.begin()) &&
+                     std::equal(par[1], par[1] + 6, cache_par_.begin() + kNumParams);
+    if (!hit) {
+      cache_valid_ = false;
+      double* jac[2] = {cache_j0_.data(), cache_j1_.data()};
+      if (!eval_compressed(par[0], par[1], cache_res_.data(), jac)) return false;
+      std::copy(par[0], par[0] + kNumParams, cache_par_.begin());
+      std::copy(par[1], par[1] + 6, cache_par_.begin() + kNumParams);
+      cache_valid_ = true;
+    }
+    std::copy(cache_res_.begin(), cache_res_.end(), residuals);
+    if (jacobians[0]) std::copy(cache_j0_.begin(), cache_j0_.end(), jacobians[0]);
+    if (jacobians[1]) std::copy(cache_j1_.begin(), cache_j1_.end(), jacobians[1]);
+    return true;
+  }
   if (!jacobians || (!jacobians[0] && !jacobians[1])) return eval<double>(par[0], par[1], residuals, nullptr);
   using J6 = ceres::Jet<double, kNumParams>;
   J6 th[kNumParams];
@@ -176,6 +350,7 @@ bool RecordCost::Evaluate(double const* const* par, double* residuals, double** 
 }
 
 std::vector<model::Vec3<double>> RecordCost::simulate(const double* theta, const double* extra) const {
+  const SubnormalsAreZero ftz;
   const model::Lumped<double> p = lumped_from_theta(theta, tie_, n_);
   const model::ContinuousSS<double> c = model::state_space(p);
   std::vector<model::Vec3<double>> out(m_.size());

@@ -6,6 +6,7 @@
 #pragma once
 #include <ceres/ceres.h>
 
+#include <array>
 #include <vector>
 
 #include "identify/fit.hpp"
@@ -50,15 +51,35 @@ model::Lumped<T> lumped_from_theta(const T* th, bool tie, double n) {
   return p;
 }
 
+//! How RecordCost hands its residuals to Ceres.
+enum class Residuals {
+  //! One residual per sample and channel (the weighted, robustified row).
+  PerSample,
+  //! kCompressedRows residuals r_c and their Jacobian J_c, built so that ||r_c||^2 = ||r||^2,
+  //! J_c^T J_c = J^T J and J_c^T r_c = J^T r for the per-sample r and J of the same record.
+  //! Ceres's Gauss-Newton / Levenberg-Marquardt model ||r + J d||^2 = ||r_c + J_c d||^2 + const,
+  //! its gradient and its cost are therefore exact, and so is every step; but the Jacobian is
+  //! never stored: the rows are folded into a 13 x 13 Gram matrix block by block while the record
+  //! is simulated, so memory and time per evaluation are linear in the samples and stay in cache.
+  //! Squared loss only (a robust loss reweights each row, which Ceres must see).
+  Compressed,
+};
+
 class RecordCost : public ceres::CostFunction {
  public:
+  //! Rows of the compressed form: one per column of [theta (6), extra (6)] and one for the rest.
+  static constexpr int kCompressedRows = kNumParams + 6 + 1;
   //! profile_q0: the initial position is eliminated (variable projection): the position residual
   //! is centred, which is the residual at the optimal q0 for the current theta, and its Jacobian
   //! is the centred one (Golub-Pereyra), so theta's covariance is the marginal one.
   RecordCost(const Measurement& m, std::vector<ChannelData> channels, bool tie, double n, Robust robust,
-             bool profile_q0 = false);
-  //! The optimal q0 shift mean(y - yhat) of the position channel (0 without profiling).
-  double profiled_q0(const double* theta, const double* extra) const;
+             bool profile_q0 = false, Residuals form = Residuals::PerSample);
+  //! Weighted residual rows of the record (samples x channels), whatever the form handed to Ceres.
+  size_t rows() const { return m_.size() * ch_.size(); }
+  Residuals form() const { return form_; }
+  //! The optimal q0 shift mean(y - yhat) of the position channel (0 without profiling), given the
+  //! states simulate() returned for the same parameters. q0 moves only the position, by itself.
+  double profiled_q0(const std::vector<model::Vec3<double>>& states, const double* extra) const;
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
   //! Simulated [q, q', i] at every sample for given theta and extra (no derivatives).
   std::vector<model::Vec3<double>> simulate(const double* theta, const double* extra) const;
@@ -67,16 +88,31 @@ class RecordCost : public ceres::CostFunction {
  private:
   template <typename T>
   bool eval(const T* th, const double* ex, double* residuals, double** jacobians) const;
+  bool eval_compressed_cost(const double* th, const double* ex, double* residuals) const;
+  bool eval_compressed(const double* th, const double* ex, double* residuals, double** jacobians) const;
+  //! Simulates the record and calls row(k, channel index, r, S) for every sample k and channel, with
+  //! the normalized residual r = (yhat - y) / sigma (T: double or Jet) and S the row of
+  //! d x_k / d x0 for that channel's state (nullptr unless want_S). False if r is not finite.
+  template <typename T, typename Row>
+  bool for_each_row(const T* th, const double* ex, bool want_S, Row&& row) const;
   const Measurement& m_;
   std::vector<ChannelData> ch_;
   bool tie_;
   double n_;
   Robust robust_;
+  Residuals form_ = Residuals::PerSample;
   bool profile_q0_ = false;
   int pos_channel_ = -1;
   mutable std::vector<double> buf_d_;
   mutable std::vector<double> buf_s_;  //!< d q_k / d [q'0, i0] for the centred position rows
   mutable std::vector<ceres::Jet<double, kNumParams>> buf_j_;
+  //! The compressed form's last evaluation with Jacobians, by parameter values: fit() asks again
+  //! at the solution, where Ceres's last accepted step already evaluated it (a whole pass saved).
+  mutable bool cache_valid_ = false;
+  mutable std::array<double, kNumParams + 6> cache_par_{};
+  mutable std::array<double, kCompressedRows> cache_res_{};
+  mutable std::array<double, kCompressedRows * kNumParams> cache_j0_{};
+  mutable std::array<double, kCompressedRows * 6> cache_j1_{};
 };
 
 class FrfCost : public ceres::CostFunction {

@@ -142,6 +142,10 @@ Json fit_json(const identify::FitSummary& s, const FitContext& c) {
   j["records"] = recs;
   Json sv = Json::array();
   for (double v : s.singular_values) sv.push_back(json_number(v));
+  Json stages = Json::array();
+  for (const auto& st : s.stages)
+    stages.push_back({{"samples", static_cast<double>(st.samples)}, {"iterations", st.iterations}, {"starts", st.starts},
+                      {"used", st.used}});
   j["solver"] = {{"iterations", s.iterations},
                  {"time_s", json_number(s.total_time_s)},
                  {"termination", s.termination},
@@ -153,6 +157,7 @@ Json fit_json(const identify::FitSummary& s, const FitContext& c) {
                  {"covariance", s.covariance_source},
                  {"num_residuals", s.num_residuals},
                  {"num_free", s.num_free},
+                 {"coarse_stages", stages},
                  {"singular_values", sv}};
   j["data"] = c.data_files;
   j["method"] = c.method;
