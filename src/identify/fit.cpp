@@ -868,12 +868,15 @@ FitSummary fit_impl(const std::vector<Measurement>& records, const std::vector<F
   // the centred residual does not depend on it, and the compressed cost's last evaluation (at
   // exactly these parameters) is reused there.
   // (One simulation per record serves this and the per-record figures below.)
-  std::vector<std::vector<model::Vec3<double>>> sims(records.size());
+  std::vector<std::vector<std::vector<double>>> sims(records.size());  // [record][channel][sample]
   for (size_t r = 0; r < records.size(); ++r) {
-    sims[r] = rcost[r]->simulate(theta, extra[r].data());
-    const double dq0 = rcost[r]->profiled_q0(sims[r], extra[r].data());
+    sims[r] = rcost[r]->simulate_channels(theta, extra[r].data());
+    const double dq0 = rcost[r]->profiled_q0(sims[r]);
     extra[r][0] += dq0;
-    for (auto& x : sims[r]) x(0) += dq0;
+    const auto& chs = rcost[r]->channels();
+    for (size_t j = 0; j < chs.size(); ++j)
+      if (chs[j].state == 0)
+        for (double& v : sims[r][j]) v += dq0;
   }
   Eigen::MatrixXd C = D.asDiagonal() * Cn * D.asDiagonal() * s.reduced_chi2;  // tangent covariance
   // The undetermined directions in the log-parameter coordinates themselves (theta = D z),
@@ -1047,10 +1050,10 @@ FitSummary fit_impl(const std::vector<Measurement>& records, const std::vector<F
       rf.x0[static_cast<size_t>(i)] = extra[r][static_cast<size_t>(i)];
       rf.offsets[static_cast<size_t>(i)] = extra[r][static_cast<size_t>(3 + i)];
     }
-    const auto& xs = sims[r];
-    for (const auto& cd : rcost[r]->channels()) {
-      std::vector<double> yhat(m.size());
-      for (size_t k = 0; k < m.size(); ++k) yhat[k] = xs[k](cd.state) + extra[r][static_cast<size_t>(3 + cd.state)];
+    const auto& chs = rcost[r]->channels();
+    for (size_t j = 0; j < chs.size(); ++j) {
+      const auto& cd = chs[j];
+      std::vector<double> yhat = std::move(sims[r][j]);
       static const char* names[] = {"position", "velocity", "current"};
       ChannelFit cf;
       const auto [sse, sst] = fill_channel(&cf, names[cd.state], *cd.y, yhat, cd.sigma);
@@ -1061,7 +1064,7 @@ FitSummary fit_impl(const std::vector<Measurement>& records, const std::vector<F
       acc.first += sse;
       acc.second += sst;
     }
-    s.records.push_back(rf);
+    s.records.push_back(std::move(rf));
   }
   for (size_t fi = 0; fi < fcost.size(); ++fi) {
     const auto& f = frf[fi];

@@ -70,7 +70,15 @@ bool RecordCost::for_each_row(const T* th, const double* ex, bool want_S, Row&& 
   const model::Lumped<T> p = lumped_from_theta(th, tie_, n_);
   const model::ContinuousSS<T> c = model::state_space(p);
   const size_t n = m_.size(), nc = ch_.size();
-  T x[3] = {T(ex[0]), T(ex[1]), T(ex[2])};
+  // The position is tracked as its error against the measured position, e_k = q_k - y_k, not as
+  // q_k: A's first column is zero (nothing depends on q), so q_k+1 = q_k + dq_k exactly and
+  // e_k+1 = e_k + dq_k - (y_k+1 - y_k), where the data difference is exact (Sterbenz) and e stays
+  // near the noise level. Accumulating q itself rounds at ulp(q) per sample: a 1e6-sample step
+  // record reaching 9600 rad (ulp 2e-12) drifted 0.02 sigma coherently, the cost jittered by more
+  // than its convergence tolerance between parameters 1e-12 apart, and Levenberg-Marquardt
+  // wandered for dozens of rejected steps (bench/bm_fit, BM_FitStepScaling/1000000).
+  const std::vector<double>* ypos = pos_channel_ >= 0 ? ch_[static_cast<size_t>(pos_channel_)].y : nullptr;
+  T x[3] = {T(ex[0]) - T(ypos ? (*ypos)[0] : 0.0), T(ex[1]), T(ex[2])};
   // S = d x_k / d x0 (3x3, doubles): S_0 = I, S_k+1 = Ad S_k. Offsets enter with derivative 1.
   double S[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
   double dt_cached = -1.0;
@@ -78,7 +86,8 @@ bool RecordCost::for_each_row(const T* th, const double* ex, bool want_S, Row&& 
   for (size_t k = 0; k < n; ++k) {
     for (size_t j = 0; j < nc; ++j) {
       const ChannelData& cd = ch_[j];
-      const T r = (x[cd.state] + T(ex[3 + cd.state]) - T((*cd.y)[k])) * T(1.0 / cd.sigma);
+      const T err = cd.state == 0 ? x[0] : x[cd.state] - T((*cd.y)[k]);
+      const T r = (err + T(ex[3 + cd.state])) * T(1.0 / cd.sigma);
       if (!std::isfinite(JetInfo<T>::value(r))) return false;
       row(k, j, r, want_S ? S[cd.state] : nullptr);
     }
@@ -91,11 +100,13 @@ bool RecordCost::for_each_row(const T* th, const double* ex, bool want_S, Row&& 
       dt_cached = dt;
     }
     const T u(m_.voltage_V[k]);
-    T nx[3];
-    for (int r = 0; r < 3; ++r) nx[r] = d.Ad(r, 0) * x[0] + d.Ad(r, 1) * x[1] + d.Ad(r, 2) * x[2] + d.bd(r) * u;
-    x[0] = nx[0];
-    x[1] = nx[1];
-    x[2] = nx[2];
+    // Ad's first column is e1 (exactly, in exact arithmetic; expm returns it to the last bit too).
+    const T dq = d.Ad(0, 1) * x[1] + d.Ad(0, 2) * x[2] + d.bd(0) * u;
+    const T nx1 = d.Ad(1, 1) * x[1] + d.Ad(1, 2) * x[2] + d.bd(1) * u;
+    const T nx2 = d.Ad(2, 1) * x[1] + d.Ad(2, 2) * x[2] + d.bd(2) * u;
+    x[0] = ypos ? x[0] + (dq - T((*ypos)[k + 1] - (*ypos)[k])) : x[0] + dq;
+    x[1] = nx1;
+    x[2] = nx2;
     if (want_S) {
       double nS[3][3];
       for (int r = 0; r < 3; ++r)
@@ -316,12 +327,13 @@ bool RecordCost::eval_compressed(const double* th_d, const double* ex, double* r
   return true;
 }
 
-double RecordCost::profiled_q0(const std::vector<model::Vec3<double>>& xs, const double* extra) const {
+double RecordCost::profiled_q0(const std::vector<std::vector<double>>& outputs) const {
   if (!profile_q0_) return 0.0;
   const auto& y = *ch_[static_cast<size_t>(pos_channel_)].y;
+  const auto& yhat = outputs[static_cast<size_t>(pos_channel_)];
   double s = 0;
-  for (size_t k = 0; k < xs.size(); ++k) s += y[k] - (xs[k](0) + extra[3]);
-  return s / static_cast<double>(xs.size());
+  for (size_t k = 0; k < y.size(); ++k) s += y[k] - yhat[k];
+  return s / static_cast<double>(y.size());
 }
 
 bool RecordCost::Evaluate(double const* const* par, double* residuals, double** jacobians) const {
@@ -349,25 +361,29 @@ bool RecordCost::Evaluate(double const* const* par, double* residuals, double** 
   return eval<J6>(th, par[1], residuals, jacobians);
 }
 
-std::vector<model::Vec3<double>> RecordCost::simulate(const double* theta, const double* extra) const {
+std::vector<std::vector<double>> RecordCost::simulate_channels(const double* theta, const double* extra) const {
   const SubnormalsAreZero ftz;
   const model::Lumped<double> p = lumped_from_theta(theta, tie_, n_);
   const model::ContinuousSS<double> c = model::state_space(p);
-  std::vector<model::Vec3<double>> out(m_.size());
-  model::Vec3<double> x(extra[0], extra[1], extra[2]);
+  const size_t n = m_.size();
+  std::vector<std::vector<double>> out(ch_.size(), std::vector<double>(n));
+  double x[3] = {extra[0], extra[1], extra[2]};
   double dt_cached = -1.0;
   model::DiscreteSS<double> d = zero_discrete<double>();
-  for (size_t k = 0; k < m_.size(); ++k) {
-    out[k] = x;
-    if (k + 1 == m_.size()) break;
+  for (size_t k = 0; k < n; ++k) {
+    for (size_t j = 0; j < ch_.size(); ++j) out[j][k] = x[ch_[j].state] + extra[3 + ch_[j].state];
+    if (k + 1 == n) break;
     const double dt = m_.t_s[k + 1] - m_.t_s[k];
-    // 1e-9, not 1e-12: time stamps k*dt with a decimal dt (5e-4 s) jitter by ~|t| eps, so past
-    // ~10 s a 1e-12 test re-ran expm (on Jets) nearly every sample (found by bench/bm_scaling).
-    if (std::abs(dt - dt_cached) > 1e-9 * dt) {
+    if (std::abs(dt - dt_cached) > 1e-9 * dt) {  // as in for_each_row
       d = model::discretize_zoh(c, dt);
       dt_cached = dt;
     }
-    x = d.Ad * x + d.bd * m_.voltage_V[k];
+    const double u = m_.voltage_V[k];
+    double nx[3];
+    for (int r = 0; r < 3; ++r) nx[r] = d.Ad(r, 0) * x[0] + d.Ad(r, 1) * x[1] + d.Ad(r, 2) * x[2] + d.bd(r) * u;
+    x[0] = nx[0];
+    x[1] = nx[1];
+    x[2] = nx[2];
   }
   return out;
 }

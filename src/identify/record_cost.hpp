@@ -77,12 +77,13 @@ class RecordCost : public ceres::CostFunction {
   //! Weighted residual rows of the record (samples x channels), whatever the form handed to Ceres.
   size_t rows() const { return m_.size() * ch_.size(); }
   Residuals form() const { return form_; }
-  //! The optimal q0 shift mean(y - yhat) of the position channel (0 without profiling), given the
-  //! states simulate() returned for the same parameters. q0 moves only the position, by itself.
-  double profiled_q0(const std::vector<model::Vec3<double>>& states, const double* extra) const;
+  //! The optimal q0 shift mean(y - yhat) of the position channel (0 without profiling), given
+  //! simulate_channels() for the same parameters. q0 moves only the position, by itself.
+  double profiled_q0(const std::vector<std::vector<double>>& outputs) const;
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
-  //! Simulated [q, q', i] at every sample for given theta and extra (no derivatives).
-  std::vector<model::Vec3<double>> simulate(const double* theta, const double* extra) const;
+  //! Simulated output of each channel (channels() order) at every sample, sensor offset included,
+  //! for given theta and extra (no derivatives).
+  std::vector<std::vector<double>> simulate_channels(const double* theta, const double* extra) const;
   const std::vector<ChannelData>& channels() const { return ch_; }
 
  private:
