@@ -24,6 +24,9 @@ const std::string kRows = "0,1,0,0\n0.001,1,0.0001,0.1\n0.002,1,0.0004,0.15\n0.0
 std::vector<BadCase> cases() {
   return {
       {"missing_voltage", "time_s,position_rad\n0,0\n0.001,0.1\n0.002,0.2\n", "", "", "bad.csv:1", "voltage_V"},
+      // The header's own line, past comments (and with comments between it and the data).
+      {"missing_voltage_after_comments", "# rig 3, 2026-12-01\n# encoder in rad\ntime_s,position_rad\n# start\n0,0\n0.001,0.1\n0.002,0.2\n",
+       "", "", "bad.csv:3", "voltage_V"},
       {"bad_number", kHead + "0,1,0,0\n0.001,1,1.2.3,0.1\n0.002,1,0.0004,0.15\n", "", "", "bad.csv:3", "1.2.3"},
       {"nan", kHead + "0,1,0,0\n0.001,1,nan,0.1\n0.002,1,0.0004,0.15\n", "", "", "bad.csv:3", "finite"},
       {"inf", kHead + "0,1,0,0\n0.001,inf,0,0.1\n0.002,1,0.0004,0.15\n", "", "", "bad.csv:3", "finite"},

@@ -80,6 +80,7 @@ CsvTable parse_csv(const std::string& text_in, const std::string& path, const Cs
         t.header.push_back(h);
       }
       t.columns.assign(t.header.size(), {});
+      t.header_line = line;
       have_header = true;
       continue;
     }

@@ -13,6 +13,7 @@ struct CsvTable {
   std::vector<std::string> header;          //!< column names as written (trimmed)
   std::vector<std::vector<double>> columns; //!< columns[c][r]
   std::vector<int> line_of_row;             //!< 1-based file line of each data row
+  int header_line = 1;                      //!< 1-based file line of the header row
   size_t rows() const { return columns.empty() ? 0 : columns[0].size(); }
   //! Index of a column by exact name, or -1.
   int find(const std::string& name) const;

@@ -28,15 +28,7 @@ std::string join(const std::vector<std::string>& v) {
   return s;
 }
 
-std::string header_where(const CsvTable& t) {
-  // The header is the line before the first data row at the latest; use line 1 if unknown.
-  int line = 1;
-  if (!t.line_of_row.empty()) {
-    line = t.line_of_row[0] - 1;
-    if (line < 1) line = 1;
-  }
-  return location(t.path, line);
-}
+std::string header_where(const CsvTable& t) { return location(t.path, t.header_line); }
 
 // Column index of a channel: the mapped name, else the canonical or bare name; -1 when absent.
 int find_channel(const CsvTable& t, const DataMapping& map, const std::string& ch, bool* mapped) {
