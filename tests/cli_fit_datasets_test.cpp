@@ -107,6 +107,19 @@ TEST(CliFit, JointFitOfTwoRecordsSharesParameters) {
   EXPECT_EQ(j["data"].size(), 2u);
 }
 
+// --plot draws every record's channels (trace and residual panels), not only the first record's.
+TEST(CliFit, PlotDrawsEveryRecord) {
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) GTEST_SKIP() << "gnuplot is not installed";
+  const std::string svg = temp_dir() + "/fit2.svg";
+  const auto r = run_jointdyn("fit --data datasets/paper_joint1_step.csv --data datasets/paper_joint1_prbs.csv --quiet --plot " + svg);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string s = slurp(svg);
+  EXPECT_NE(s.find("<svg"), std::string::npos);
+  EXPECT_NE(s.find("measured (datasets/paper_joint1_step.csv)"), std::string::npos);
+  EXPECT_NE(s.find("measured (datasets/paper_joint1_prbs.csv)"), std::string::npos);
+  EXPECT_NE(s.find("residual [A]"), std::string::npos);
+}
+
 TEST(CliFit, PositionOnlyAllFreeIsNotIdentifiableAndSaysWhy) {
   const json j = fit_json("--data datasets/heavy_position_only_prbs.csv");
   EXPECT_FALSE(j["identifiable"].get<bool>());

@@ -39,20 +39,28 @@ struct FitArgs {
 std::string plot_script(const identify::FitSummary& s, const std::vector<identify::Measurement>& recs,
                         std::vector<std::string>* temps) {
   if (recs.empty() || s.records.empty()) return "";
-  const auto& m = recs[0];
-  const auto& rf = s.records[0];
   struct Ch {
+    const identify::Measurement* m;
     const char* name;
     const char* unit;
     const std::vector<double>* y;
     const std::vector<double>* yh;
   };
+  // Every record, every measured channel: a trace panel and a residual panel each.
   std::vector<Ch> chs;
-  if (m.has_position()) chs.push_back({"position", "rad", &m.position_rad, &rf.position_rad});
-  if (m.has_velocity()) chs.push_back({"velocity", "rad/s", &m.velocity_rad_s, &rf.velocity_rad_s});
-  if (m.has_current()) chs.push_back({"current", "A", &m.current_A, &rf.current_A});
-  std::string body = "set multiplot layout " + std::to_string(2 * chs.size()) + ",1 title 'jointdyn fit: " +
-                     m.source + "'\nset grid\nset key top left\n";
+  for (size_t r = 0; r < recs.size() && r < s.records.size(); ++r) {
+    const auto& m = recs[r];
+    const auto& rf = s.records[r];
+    if (m.has_position()) chs.push_back({&m, "position", "rad", &m.position_rad, &rf.position_rad});
+    if (m.has_velocity()) chs.push_back({&m, "velocity", "rad/s", &m.velocity_rad_s, &rf.velocity_rad_s});
+    if (m.has_current()) chs.push_back({&m, "current", "A", &m.current_A, &rf.current_A});
+  }
+  const bool several = recs.size() > 1;
+  std::string title = "jointdyn fit: " + recs[0].source + (several ? " and " + std::to_string(recs.size() - 1) + " more" : "");
+  // The terminal is 900 x 640; past 3 channels, the panels would be too thin: grow the canvas.
+  std::string body;
+  if (chs.size() > 3) body += "set terminal svg size 900," + std::to_string(220 * chs.size()) + " dynamic noenhanced font 'Helvetica,12'\n";
+  body += "set multiplot layout " + std::to_string(2 * chs.size()) + ",1 title '" + title + "'\nset grid\nset key top left\n";
   for (const auto& c : chs) {
     char tmpl[] = "/tmp/jointdyn_fitplot_XXXXXX";
     const int fd = mkstemp(tmpl);
@@ -60,11 +68,14 @@ std::string plot_script(const identify::FitSummary& s, const std::vector<identif
     close(fd);
     temps->push_back(tmpl);
     std::ofstream f(tmpl);
+    const auto& m = *c.m;
     const size_t step = std::max<size_t>(1, m.size() / 5000);
     for (size_t k = 0; k < m.size(); k += step)
       f << m.t_s[k] << " " << (*c.y)[k] << " " << (*c.yh)[k] << " " << (*c.y)[k] - (*c.yh)[k] << "\n";
+    const std::string who = several ? " (" + m.source + ")" : "";
     body += "set ylabel '" + std::string(c.name) + " [" + c.unit + "]'\nunset xlabel\n";
-    body += "plot '" + std::string(tmpl) + "' using 1:2 with lines lw 1 title 'measured', '' using 1:3 with lines lw 2 title 'fitted'\n";
+    body += "plot '" + std::string(tmpl) + "' using 1:2 with lines lw 1 title 'measured" + who +
+            "', '' using 1:3 with lines lw 2 title 'fitted'\n";
     body += "set ylabel 'residual [" + std::string(c.unit) + "]'\nset xlabel 'time [s]'\n";
     body += "plot '" + std::string(tmpl) + "' using 1:4 with lines lw 1 notitle\n";
   }
