@@ -230,12 +230,18 @@ TEST(IdentifyFit, CompressedResidualsGiveThePerSampleFit) {
 
 // Coarse to fine (FitOptions::coarse_min_samples): a 100 000-sample record starts from a fit of its
 // first 10 000 samples and lands on the optimum the direct fit finds, in a few iterations there.
-TEST(IdentifyFit, CoarseToFineLandsOnTheDirectOptimum) {
-  const auto p = paper_joint1();
+//! Position and current with the bench's noise (1e-4 rad, 1e-3 A).
+SensorOptions position_and_current(unsigned seed) {
   SensorOptions s;
   s.position_noise_rad = 1e-4;
   s.current_noise_A = 1e-3;
-  s.seed = 5;
+  s.seed = seed;
+  return s;
+}
+
+TEST(IdentifyFit, CoarseToFineLandsOnTheDirectOptimum) {
+  const auto p = paper_joint1();
+  const SensorOptions s = position_and_current(5);
   const Measurement m = record(p, InputKind::Prbs, 50.0, 5e-4, 6.0, s);  // 100 001 samples
   FitOptions direct;
   direct.coarse_min_samples = 0;
@@ -262,10 +268,7 @@ TEST(IdentifyFit, CoarseToFineLandsOnTheDirectOptimum) {
 // used as the start, and the full record is fitted from its own data-derived guess.
 TEST(IdentifyFit, CoarseStageWithoutExcitationIsNotUsed) {
   const auto p = paper_joint1();
-  SensorOptions s;
-  s.position_noise_rad = 1e-4;
-  s.current_noise_A = 1e-3;
-  s.seed = 6;
+  const SensorOptions s = position_and_current(6);
   ExcitationOptions e;
   e.kind = InputKind::Prbs;
   e.duration_s = 20.0;
