@@ -161,6 +161,24 @@ TEST(CliFit, FrequencyResponseWithRAndLFixed) {
   EXPECT_GT(j["fit_percent"]["frf_magnitude_dB"].get<double>(), 95.0);
 }
 
+// A frequency-response file without weights: log-magnitude and phase are weighed by their own
+// residual noise, which the fit reports and which must match what was simulated (0.3 dB and
+// 0.1 deg here: very different shares), and the standard deviations must cover the truth.
+TEST(CliFit, FrequencyResponseNoiseIsEstimatedPerChannel) {
+  const std::string f = temp_dir() + "/frf_noise.csv";
+  ASSERT_EQ(run_jointdyn("simulate datasets/heavy_joint.yaml --input frf --f0 0.05 --f1 200 --points 200 "
+                         "--noise-db 0.3 --noise-phase 0.1 --seed 61 --out " + f).exit_code, 0);
+  const json j = fit_json("--data " + f + " --fix R=1.2 --fix L=0.01");
+  EXPECT_NEAR(j["noise"]["frf_magnitude_dB"].get<double>(), 0.3, 0.3 * 0.15);
+  EXPECT_NEAR(j["noise"]["frf_phase_deg"].get<double>(), 0.1, 0.1 * 0.15);
+  const std::map<std::string, double> t{{"J", 0.05}, {"B", 0.5}, {"Kt", 0.5}};
+  for (const auto& [name, v] : t) {
+    const double x = j["parameters"][name]["value"].get<double>(), s = j["parameters"][name]["std"].get<double>();
+    EXPECT_LE(std::abs(x - v), 3 * s) << name << " = " << x << " +- " << s;
+  }
+  EXPECT_NEAR(j["solver"]["reduced_chi2"].get<double>(), 1.0, 0.2);
+}
+
 TEST(CliFit, JsonHasTheStableKeys) {
   const json j = fit_json("--data datasets/heavy_step.csv");
   for (const char* k : {"status", "message", "parameters", "combinations", "fit_percent", "rms", "noise", "identifiable",

@@ -764,6 +764,30 @@ FitSummary fit_impl(const std::vector<Measurement>& records, const std::vector<F
         !on_bound(theta) && !runaway(theta))
       break;
   }
+  // ---- frequency records without weights: weigh log-magnitude and phase by their own noise
+  if (o.estimate_frf_noise && std::isfinite(best_cost)) {
+    bool reweighted = false;
+    for (auto* fc : fcost)
+      if (!fc->has_weights()) reweighted = fc->set_noise_from_residuals(best_theta) || reweighted;
+    if (reweighted) {
+      std::copy(best_theta, best_theta + kNumParams, theta);
+      extra = best_extra;
+      ceres::Solver::Options so2 = so;
+      so2.initial_trust_region_radius = o.warm_trust_region_radius;
+      ceres::Solver::Summary sum;
+      ceres::Solve(so2, &problem, &sum);
+      s.iterations += static_cast<int>(sum.iterations.size());
+      if (o.verbose)
+        std::fprintf(stderr, "fit: frequency records reweighted by their residual noise: cost %.6g -> %.6g, %zu iterations\n",
+                     sum.initial_cost, sum.final_cost, sum.iterations.size());
+      if (sum.termination_type != ceres::FAILURE && std::isfinite(sum.final_cost)) {
+        best_cost = sum.final_cost;
+        std::copy(theta, theta + kNumParams, best_theta);
+        best_extra = extra;
+        best_sum = sum;
+      }
+    }
+  }
   const int own_iterations = s.iterations;
   s.stages = coarse.stages;
   for (const auto& st : s.stages) s.iterations += st.iterations;
@@ -1079,8 +1103,9 @@ FitSummary fit_impl(const std::vector<Measurement>& records, const std::vector<F
       phh[k] *= 180.0 / M_PI;
     }
     ChannelFit a, b;
-    fill_channel(&a, "frf_magnitude_dB", lm, lmh, kNaN);
-    fill_channel(&b, "frf_phase_deg", ph, phh, kNaN);
+    const bool est = !fcost[fi]->has_weights() && o.estimate_frf_noise;
+    fill_channel(&a, "frf_magnitude_dB", lm, lmh, est ? fcost[fi]->noise_logmag() * 20.0 / std::log(10.0) : kNaN);
+    fill_channel(&b, "frf_phase_deg", ph, phh, est ? fcost[fi]->noise_phase_rad() * 180.0 / M_PI : kNaN);
     s.frf_channels.push_back(a);
     s.frf_channels.push_back(b);
   }

@@ -60,9 +60,10 @@ struct FitOptions {
   //! (J^T J)^-1, one factorization fewer). Both are scaled by the residual variance.
   int covariance_max_residuals = 5000;
   //! glibc only: keep freed large blocks in the heap (mallopt M_MMAP_THRESHOLD 256 MB,
-  //! M_TRIM_THRESHOLD 512 MB, set once per process). Ceres allocates its dense Jacobian and scratch
-  //! (~3 MB for 10 000 samples) per solve; on this VM the fresh page faults cost more than the
-  //! solve itself (20 ms vs 7 ms for a 10 000-sample step). Process-wide, hence an option.
+  //! M_TRIM_THRESHOLD 512 MB, set once per process), so repeated fits do not page-fault their
+  //! buffers afresh (slow on this VM). With the compressed residuals the 10 000-sample step takes
+  //! 5.7 ms with it and 8.6 ms without (it was 7 vs 20 ms when Ceres stored the whole Jacobian).
+  //! Process-wide, hence an option.
   bool retain_freed_memory = true;
   //! With the squared loss, each record reaches Ceres as 13 compressed residuals carrying the same
   //! cost, J^T J and J^T r as its per-sample rows (identify/record_cost.hpp, Residuals::Compressed):
@@ -82,6 +83,10 @@ struct FitOptions {
   //! start is a few sigmas from the optimum; a rejected step still shrinks the radius).
   //! A cold radius of 1e8 lost one of the factor-3 starts in the tests; 1e4 loses none.
   double initial_trust_region_radius = 1e4;
+  //! A frequency-response file without a weight column: after the solve, its log-magnitude and
+  //! phase residuals are divided by their own rms (the two differ in unit and noise) and the fit is
+  //! refined once; the levels are reported as the channels' noise. False keeps weight 1.
+  bool estimate_frf_noise = true;
   double warm_trust_region_radius = 1e10;
   bool verbose = false;  //!< progress per start on stderr
 

@@ -402,8 +402,8 @@ bool FrfCost::Evaluate(double const* const* par, double* residuals, double** jac
     J6 lm, ph;
     response(th, k, &lm, &ph);
     const double w = f_.weight.empty() ? 1.0 : f_.weight[k];
-    const J6 r0 = (lm - J6(std::log(f_.magnitude[k]))) * J6(w);
-    const J6 r1 = (ph - J6(phase_[k])) * J6(w);
+    const J6 r0 = (lm - J6(std::log(f_.magnitude[k]))) * J6(w / s_mag_);
+    const J6 r1 = (ph - J6(phase_[k])) * J6(w / s_ph_);
     residuals[2 * k] = r0.a;
     residuals[2 * k + 1] = r1.a;
     if (!std::isfinite(r0.a) || !std::isfinite(r1.a)) return false;
@@ -413,6 +413,23 @@ bool FrfCost::Evaluate(double const* const* par, double* residuals, double** jac
         jacobians[0][(2 * k + 1) * kNumParams + i] = r1.v[i];
       }
   }
+  return true;
+}
+
+bool FrfCost::set_noise_from_residuals(const double* theta) {
+  double sm = 0, sp = 0;
+  for (size_t k = 0; k < f_.size(); ++k) {
+    double lm = 0, ph = 0;
+    response(theta, k, &lm, &ph);
+    const double w = f_.weight.empty() ? 1.0 : f_.weight[k];
+    sm += std::pow((lm - std::log(f_.magnitude[k])) * w, 2);
+    sp += std::pow((ph - phase_[k]) * w, 2);
+  }
+  const double n = static_cast<double>(std::max<size_t>(f_.size(), 1));
+  const double a = std::sqrt(sm / n), b = std::sqrt(sp / n);
+  if (!std::isfinite(a) || !std::isfinite(b)) return false;
+  s_mag_ = std::max(a, 1e-9);
+  s_ph_ = std::max(b, 1e-9);
   return true;
 }
 

@@ -124,12 +124,20 @@ class FrfCost : public ceres::CostFunction {
   template <typename T>
   void response(const T* th, size_t k, T* logmag, T* phase) const;
   const std::vector<double>& phase_rad() const { return phase_; }
+  bool has_weights() const { return !f_.weight.empty(); }
+  //! Sets the noise levels that divide the residuals to their rms at theta (log-magnitude [ln
+  //! units] and phase [rad] separately; floored at 1e-9): the file gave no weights, and the two
+  //! are in different units with different noise. Returns false if not finite.
+  bool set_noise_from_residuals(const double* theta);
+  double noise_logmag() const { return s_mag_; }
+  double noise_phase_rad() const { return s_ph_; }
 
  private:
   const FrequencyMeasurement& f_;
   std::vector<double> phase_;  //!< measured, aligned to the model's branch
   bool tie_;
   double n_;
+  double s_mag_ = 1.0, s_ph_ = 1.0;  //!< residual divisors (1: unweighted)
 };
 
 template <typename T>
