@@ -44,30 +44,42 @@ double closed_loop_abscissa(const model::TransferFunction& g, int pade_order, do
 }
 }  // namespace
 
+namespace {
+//! The objectives' names, in the order `--help` lists them: the one table behind to_string,
+//! objective_names and parse_objective.
+struct ObjectiveName {
+  ObjectiveKind kind;
+  const char* name;
+};
+constexpr ObjectiveName kObjectiveNames[] = {{ObjectiveKind::PeakPaper, "peak:paper"},
+                                             {ObjectiveKind::PeakKv, "peak:kv"},
+                                             {ObjectiveKind::PeakBand, "peak:band"},
+                                             {ObjectiveKind::Crossover, "crossover"},
+                                             {ObjectiveKind::Bandwidth, "bandwidth"}};
+}  // namespace
+
 const char* to_string(ObjectiveKind k) {
-  switch (k) {
-    case ObjectiveKind::PeakPaper: return "peak:paper";
-    case ObjectiveKind::PeakKv: return "peak:kv";
-    case ObjectiveKind::PeakBand: return "peak:band";
-    case ObjectiveKind::Crossover: return "crossover";
-    case ObjectiveKind::Bandwidth: return "bandwidth";
-  }
+  for (const auto& o : kObjectiveNames)
+    if (o.kind == k) return o.name;
   return "?";
 }
 
 const std::vector<std::string>& objective_names() {
-  static const std::vector<std::string> k = {"peak:paper", "peak:kv", "peak:band", "crossover", "bandwidth"};
+  static const std::vector<std::string> k = [] {
+    std::vector<std::string> v;
+    for (const auto& o : kObjectiveNames) v.push_back(o.name);
+    return v;
+  }();
   return k;
 }
 
 bool parse_objective(const std::string& s, ObjectiveKind* out) {
-  if (s == "peak:paper") *out = ObjectiveKind::PeakPaper;
-  else if (s == "peak:kv") *out = ObjectiveKind::PeakKv;
-  else if (s == "peak:band") *out = ObjectiveKind::PeakBand;
-  else if (s == "crossover") *out = ObjectiveKind::Crossover;
-  else if (s == "bandwidth") *out = ObjectiveKind::Bandwidth;
-  else return false;
-  return true;
+  for (const auto& o : kObjectiveNames)
+    if (s == o.name) {
+      *out = o.kind;
+      return true;
+    }
+  return false;
 }
 
 const char* to_string(ConstraintKind k) {
