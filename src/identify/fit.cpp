@@ -463,8 +463,6 @@ struct Coarse {
   std::vector<FitSummary::Stage> stages;
 };
 
-//! The first `fraction` of each record (at least min(size, 1000) samples), with the noise levels
-//! of the whole record so the stage weighs its residuals as the full fit will.
 //! Each record's noise levels [position, velocity, current]: given, or estimated (NaN if absent).
 std::vector<std::array<double, 3>> noise_levels(const std::vector<Measurement>& records) {
   std::vector<std::array<double, 3>> out;
@@ -477,6 +475,8 @@ std::vector<std::array<double, 3>> noise_levels(const std::vector<Measurement>& 
   return out;
 }
 
+//! The first `fraction` of each record (at least min(size, 1000) samples), with the noise levels
+//! of the whole record so the stage weighs its residuals as the full fit will.
 std::vector<Measurement> prefixes(const std::vector<Measurement>& records,
                                   const std::vector<std::array<double, 3>>& noise, double fraction) {
   std::vector<Measurement> out;
