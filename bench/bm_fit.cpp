@@ -5,18 +5,13 @@
 
 #include "identify/excitation.hpp"
 #include "identify/fit.hpp"
+#include "model/joint.hpp"
 
 namespace {
 using namespace jointdyn;
 
 identify::Measurement step_record(long n) {
-  model::JointParams p;
-  p.total_inertia_kg_m2 = 0.001;
-  p.total_damping_Nms_per_rad = 0.001;
-  p.resistance_ohm = 2.5;
-  p.inductance_H = 0.004;
-  p.torque_constant_Nm_per_A = 0.1;
-  p.back_emf_V_s_per_rad = 0.1;
+  const model::JointParams p = model::paper_joint1();
   identify::ExcitationOptions e;
   e.kind = identify::InputKind::Step;
   e.amplitude_V = 12;

@@ -33,7 +33,7 @@ constexpr double kDt_s = 5e-4;
 //! 2048 Hz (2^-11 s): every t[k] = k dt and every difference is exact in binary.
 constexpr double kBinaryDt_s = 1.0 / 2048.0;
 
-model::Lumped<double> paper_joint1() { return {0.001, 0.001, 2.5, 0.004, 0.1, 0.1}; }
+model::Lumped<double> paper_joint1() { return model::lump(model::paper_joint1()); }
 
 identify::Measurement record(size_t n, unsigned seed, double dt_s = kDt_s) {
   std::mt19937 rng(seed);

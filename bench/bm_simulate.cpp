@@ -5,18 +5,12 @@
 #include "analysis/simulate.hpp"
 #include "identify/excitation.hpp"
 #include "identify/record_cost.hpp"
+#include "model/joint.hpp"
 
 namespace {
 using namespace jointdyn;
 
-model::JointParams joint1() {
-  model::JointParams p;
-  p.total_inertia_kg_m2 = 0.001;
-  p.total_damping_Nms_per_rad = 0.001;
-  p.resistance_ohm = 2.5;
-  p.inductance_H = 0.004;
-  return p;
-}
+model::JointParams joint1() { return model::paper_joint1(); }
 
 void BM_SimulateZoh(benchmark::State& state) {
   const auto t = identify::time_grid(static_cast<double>(state.range(0) - 1) * 1e-4, 1e-4);

@@ -11,16 +11,13 @@
 
 #include "identify/excitation.hpp"
 #include "identify/record_cost.hpp"
+#include "model/joint.hpp"
 
 namespace jointdyn::identify {
 namespace {
 
 Measurement small_record(bool current, unsigned seed, double duration_s = 0.2) {
-  model::JointParams p;
-  p.total_inertia_kg_m2 = 0.001;
-  p.total_damping_Nms_per_rad = 0.001;
-  p.resistance_ohm = 2.5;
-  p.inductance_H = 0.004;
+  const model::JointParams p = model::paper_joint1();
   ExcitationOptions e;
   e.kind = InputKind::Prbs;
   e.duration_s = duration_s;
@@ -162,11 +159,7 @@ TEST(IdentifyCost, CompressedFormProfiledQ0) { check_compressed(true, 8, 0.0); }
 TEST(IdentifyCost, CompressedFormProfiledQ0LargeOffset) { check_compressed(true, 9, 1000.0); }
 
 TEST(IdentifyCost, ResidualIsZeroAtTheTruthForNoiselessData) {
-  model::JointParams p;
-  p.total_inertia_kg_m2 = 0.001;
-  p.total_damping_Nms_per_rad = 0.001;
-  p.resistance_ohm = 2.5;
-  p.inductance_H = 0.004;
+  const model::JointParams p = model::paper_joint1();
   const auto t = time_grid(0.1, 1e-3);
   ExcitationOptions e;
   const Measurement m = synthesize(p, t, excitation(t, e), SensorOptions{});

@@ -7,20 +7,12 @@
 
 #include "identify/excitation.hpp"
 #include "identify/fit.hpp"
+#include "model/joint.hpp"
 
 namespace jointdyn::identify {
 namespace {
 
-model::JointParams paper_joint1() {
-  model::JointParams p;
-  p.total_inertia_kg_m2 = 0.001;
-  p.total_damping_Nms_per_rad = 0.001;
-  p.resistance_ohm = 2.5;
-  p.inductance_H = 0.004;
-  p.torque_constant_Nm_per_A = 0.1;
-  p.back_emf_V_s_per_rad = 0.1;
-  return p;
-}
+using model::paper_joint1;
 // A heavy joint (datasets/heavy_*): B/J = 10 1/s is 8 % of a1 = R/L + B/J, so position alone
 // separates B/J from R/L once R and L are known. (For paper joint I, B/J is 0.16 % of a1 and
 // position alone leaves B poorly determined even with R and L fixed: the fit says so.)

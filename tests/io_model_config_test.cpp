@@ -6,6 +6,7 @@
 #include "io/csv_table.hpp"
 #include "io/model_config.hpp"
 #include "io/text.hpp"
+#include "model/joint.hpp"
 
 using namespace jointdyn;
 using test::write_temp;
@@ -50,6 +51,21 @@ TEST(ModelConfig, GoodConfigLoadsWithLocations) {
   const auto* e = c.sources.find("joint.gear_ratio");
   ASSERT_NE(e, nullptr);
   EXPECT_EQ(e->origin, "default");
+}
+
+// model::paper_joint1() (tests and benchmarks build their records from it) is the joint of
+// configs/paper_joint1.yaml.
+TEST(ModelConfig, PaperJointOneConfigMatchesTheModelsPreset) {
+  const auto c = io::load_model_config(std::string(JOINTDYN_SOURCE_DIR) + "/configs/paper_joint1.yaml");
+  ASSERT_EQ(c.joints.size(), 1u);
+  const model::Lumped<double> a = model::lump(c.joints[0]), b = model::lump(model::paper_joint1());
+  EXPECT_EQ(c.joints[0].name, model::paper_joint1().name);
+  EXPECT_EQ(a.J, b.J);
+  EXPECT_EQ(a.B, b.B);
+  EXPECT_EQ(a.R, b.R);
+  EXPECT_EQ(a.L, b.L);
+  EXPECT_EQ(a.Kt, b.Kt);
+  EXPECT_EQ(a.Kb, b.Kb);
 }
 
 TEST(ModelConfig, MissingKeyReportedAtItsMap) {

@@ -5,6 +5,19 @@
 
 namespace jointdyn::model {
 
+JointParams paper_joint1(double damping_Nms_per_rad) {
+  JointParams p;
+  p.name = "I";
+  p.total_inertia_kg_m2 = 0.001;
+  p.total_damping_Nms_per_rad = damping_Nms_per_rad;
+  p.resistance_ohm = 2.5;
+  p.inductance_H = 0.004;
+  p.torque_constant_Nm_per_A = 0.1;
+  p.back_emf_V_s_per_rad = 0.1;
+  p.gear_ratio = 1.0;
+  return p;
+}
+
 Lumped<double> lump(const JointParams& p) {
   const double n = p.gear_ratio;
   Lumped<double> m{};

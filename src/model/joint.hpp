@@ -44,6 +44,11 @@ struct Lumped {
   T Kb;  //!< [V s/rad] back-EMF coefficient on link speed: n Ke (or Ke under PaperEq21)
 };
 
+//! The paper's Table 2 joint I as link-side totals: J = 0.001 kg m^2, R = 2.5 ohm, L = 0.004 H,
+//! Kt = Ke = 0.1, n = 1, with damping B (the paper sweeps it; 0.001 N m s/rad is its first value).
+//! configs/paper_joint1.yaml holds the same joint (tests/io_model_config_test.cpp checks they agree).
+JointParams paper_joint1(double damping_Nms_per_rad = 0.001);
+
 //! Reflect the components to the link (eq. 19) and pick the back-EMF term (eq. 20/21).
 Lumped<double> lump(const JointParams& p);
 
