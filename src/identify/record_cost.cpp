@@ -362,29 +362,12 @@ bool RecordCost::Evaluate(double const* const* par, double* residuals, double** 
 }
 
 std::vector<std::vector<double>> RecordCost::simulate_channels(const double* theta, const double* extra) const {
-  const SubnormalsAreZero ftz;
-  const model::Lumped<double> p = lumped_from_theta(theta, tie_, n_);
-  const model::ContinuousSS<double> c = model::state_space(p);
-  const size_t n = m_.size();
-  std::vector<std::vector<double>> out(ch_.size(), std::vector<double>(n));
-  double x[3] = {extra[0], extra[1], extra[2]};
-  double dt_cached = -1.0;
-  model::DiscreteSS<double> d = zero_discrete<double>();
-  for (size_t k = 0; k < n; ++k) {
-    for (size_t j = 0; j < ch_.size(); ++j) out[j][k] = x[ch_[j].state] + extra[3 + ch_[j].state];
-    if (k + 1 == n) break;
-    const double dt = m_.t_s[k + 1] - m_.t_s[k];
-    if (std::abs(dt - dt_cached) > 1e-9 * dt) {  // as in for_each_row
-      d = model::discretize_zoh(c, dt);
-      dt_cached = dt;
-    }
-    const double u = m_.voltage_V[k];
-    double nx[3];
-    for (int r = 0; r < 3; ++r) nx[r] = d.Ad(r, 0) * x[0] + d.Ad(r, 1) * x[1] + d.Ad(r, 2) * x[2] + d.bd(r) * u;
-    x[0] = nx[0];
-    x[1] = nx[1];
-    x[2] = nx[2];
-  }
+  // The residual pass itself (one propagation mechanism): yhat = y + sigma r. Samples past a
+  // non-finite one stay NaN.
+  std::vector<std::vector<double>> out(ch_.size(), std::vector<double>(m_.size(), kNaN));
+  for_each_row(theta, extra, false, [&](size_t k, size_t j, const double& r, const double*) {
+    out[j][k] = (*ch_[j].y)[k] + ch_[j].sigma * r;
+  });
   return out;
 }
 
