@@ -3,10 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "analysis/margins.hpp"
 #include "design/optimize.hpp"
+#include "model/joint.hpp"
 
 namespace jointdyn::design {
 namespace {
@@ -159,17 +161,13 @@ TEST(DesignErrors, AnExceptionInsideTheObjectiveKeepsItsMessage) {
 }
 
 // An arm-like joint: rotor inertia and a link inertia reflected as J = n Jm + Jl/n, Kb = n Ke.
+// (The paper's joint I with its inertia split into rotor and link.)
 model::JointParams geared_joint() {
-  model::JointParams p;
+  model::JointParams p = model::paper_joint1();
   p.name = "geared";
+  p.total_inertia_kg_m2 = std::numeric_limits<double>::quiet_NaN();
   p.motor_inertia_kg_m2 = 0.001;
   p.link_inertia_kg_m2 = 0.4;
-  p.total_damping_Nms_per_rad = 0.001;
-  p.resistance_ohm = 2.5;
-  p.inductance_H = 0.004;
-  p.torque_constant_Nm_per_A = 0.1;
-  p.back_emf_V_s_per_rad = 0.1;
-  p.gear_ratio = 1.0;
   return p;
 }
 
