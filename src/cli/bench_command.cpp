@@ -239,10 +239,12 @@ void add_bench_command(CLI::App& app, int* exit_code) {
       "Examples:\n"
       "  jointdyn bench datasets/                             # the bundled suite, all cores\n"
       "  jointdyn bench datasets/ --jobs 2 --out results.csv  # keep the rows for --merge / --baseline\n"
-      "  jointdyn bench suite/MANIFEST.yaml --shard 2/3 --out part2.csv   # one of three machines\n"
-      "  jointdyn bench --merge part1.csv part2.csv part3.csv --out all.csv\n"
+      "  jointdyn bench datasets/ --shard 1/2 --out part1.csv  # on one machine (or suite/MANIFEST.yaml)\n"
+      "  jointdyn bench datasets/ --shard 2/2 --out part2.csv  # on another\n"
+      "  jointdyn bench --merge part1.csv part2.csv --out all.csv\n"
       "  jointdyn bench datasets/ --baseline bench/baselines/datasets.csv  # exit 1 on regression\n"
-      "  parallel jointdyn bench suite/ --shard {}/4 --jobs 1 --out part{}.csv ::: 1 2 3 4");
+      "  parallel jointdyn bench suite/ --shard {}/4 --jobs 1 --out part{}.csv ::: 1 2 3 4"
+      "   # illustrative: needs GNU parallel");
   sub->add_option("suite", args->suite, "A folder of datasets or a MANIFEST.yaml");
   sub->add_option("--jobs,-j", args->jobs, "Worker threads (default 0: all cores)")->check(CLI::Range(0, 4096));
   sub->add_option("--shard", args->shard,

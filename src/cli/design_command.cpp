@@ -462,6 +462,7 @@ void add_design_command(CLI::App& app, int* exit_code) {
       "  jointdyn design configs/paper_joint2.yaml --out design2.yaml && jointdyn margins design2.yaml\n"
       "  jointdyn design configs/design_arm.yaml --plot map.svg --format json\n"
       "  jointdyn design configs/paper_arm.yaml --vary B=1e-5:10 --vary n=1:100\n"
+      "  jointdyn fit --data datasets/paper_joint1_step.csv --out fit.yaml\n"
       "  jointdyn design --model fit.yaml --vary n=5,10,20,50 --objective crossover");
   add_common_options(sub, &args->common,
                      "Write the designed model as a config (DESIGN.yaml, loadable by margins) or, for *.json, the "

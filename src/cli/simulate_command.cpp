@@ -195,6 +195,7 @@ void add_simulate_command(CLI::App& app, int* exit_code) {
       "Examples:\n"
       "  jointdyn simulate configs/paper_joint1.yaml --input step --amplitude 12 --duration 1 --dt 1e-4 --out step.csv\n"
       "  jointdyn simulate configs/paper_joint2.yaml --input prbs --bit 0.01 --noise-position 1e-4 --noise-current 1e-3 --seed 3 --out prbs.csv\n"
+      "  jointdyn fit --data datasets/servo_prbs.csv --out FIT.yaml\n"
       "  jointdyn simulate FIT.yaml --input chirp --f0 0.5 --f1 100 --quantize 4096 --out chirp.csv\n"
       "  jointdyn simulate configs/paper_joint1.yaml --input frf --f0 0.1 --f1 500 --points 80 --out frf.csv");
   sub->add_option("config,--config", a->common.config, "Joint config or FIT.yaml")->check(CLI::ExistingFile);
