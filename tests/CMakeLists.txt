@@ -25,3 +25,25 @@ foreach(module core model analysis io identify design cli)
   gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                        PROPERTIES TIMEOUT 600)
 endforeach()
+
+# Every example a reader can copy (README.md, configs/, datasets/, bench/README.md and each
+# subcommand's --help "Examples:") runs from a clean copy of the repository: tests/examples/.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  set(JOINTDYN_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
+      "The folder that the docs' ../shared means (real recordings)")
+  set(examples_runner ${CMAKE_CURRENT_SOURCE_DIR}/examples/run_examples.py)
+  add_test(NAME docs_examples
+           COMMAND ${Python3_EXECUTABLE} ${examples_runner} --bin $<TARGET_FILE:jointdyn>
+                   --source ${PROJECT_SOURCE_DIR} --shared ${JOINTDYN_SHARED_DIR} --jobs 2)
+  # Several `jointdyn bench datasets/` runs: about 2 cores' worth of work for a minute or more.
+  set_tests_properties(docs_examples PROPERTIES TIMEOUT 900 PROCESSORS 2)
+  foreach(case broken passing)
+    add_test(NAME docs_examples_selftest_${case}
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/examples/self_test.py ${case}
+                     --bin $<TARGET_FILE:jointdyn> --source ${PROJECT_SOURCE_DIR})
+    set_tests_properties(docs_examples_selftest_${case} PROPERTIES TIMEOUT 300)
+  endforeach()
+else()
+  message(STATUS "python3 not found: the docs_examples tests are not added")
+endif()
