@@ -239,9 +239,10 @@ void add_bench_command(CLI::App& app, int* exit_code) {
       "Examples:\n"
       "  jointdyn bench datasets/                             # the bundled suite, all cores\n"
       "  jointdyn bench datasets/ --jobs 2 --out results.csv  # keep the rows for --merge / --baseline\n"
-      "  jointdyn bench datasets/ --shard 1/2 --out part1.csv  # on one machine (or suite/MANIFEST.yaml)\n"
-      "  jointdyn bench datasets/ --shard 2/2 --out part2.csv  # on another\n"
-      "  jointdyn bench --merge part1.csv part2.csv --out all.csv\n"
+      "  jointdyn bench datasets/ --shard 1/3 --out part1.csv  # one shard per machine (or suite/MANIFEST.yaml)\n"
+      "  jointdyn bench datasets/ --shard 2/3 --out part2.csv\n"
+      "  jointdyn bench datasets/ --shard 3/3 --out part3.csv\n"
+      "  jointdyn bench --merge part1.csv part2.csv part3.csv --out all.csv\n"
       "  jointdyn bench datasets/ --baseline bench/baselines/datasets.csv  # exit 1 on regression\n"
       "  parallel jointdyn bench suite/ --shard {}/4 --jobs 1 --out part{}.csv ::: 1 2 3 4"
       "   # illustrative: needs GNU parallel");
