@@ -1,6 +1,8 @@
 // jointdyn/identify/first_order.cpp
 #include "identify/first_order.hpp"
 
+#include "analysis/fit_metrics.hpp"
+
 #include <Eigen/Dense>
 #include <cmath>
 
@@ -129,7 +131,7 @@ FirstOrderFit fit_first_order(const std::vector<Measurement>& recs, InputHold ho
   mean /= static_cast<double>(n);
   for (const auto& m : recs)
     for (double v : m.velocity_rad_s) sst += (v - mean) * (v - mean);
-  f.fit_percent = 100.0 * (1.0 - std::sqrt(e.sse / sst));
+  f.fit_percent = analysis::fit_percent(e.sse, sst);
   f.ok = std::isfinite(f.dc_gain) && std::isfinite(f.tau_s);
   f.message = f.ok ? "converged" : "first-order fit failed";
   return f;

@@ -4,6 +4,8 @@
 // edge prewarped to c = tan(pi f/fs), bilinear map z = (1 + c p)/(1 - c p), zeros at z = -1.
 #include "identify/idim.hpp"
 
+#include "analysis/fit_metrics.hpp"
+
 #include <algorithm>
 #include <cassert>
 #include <cmath>
@@ -254,18 +256,7 @@ LeastSquaresResult ordinary_least_squares(const Eigen::MatrixXd& X, const Eigen:
 }
 
 double fit_percent(const std::vector<double>& y, const std::vector<double>& yhat) {
-  assert(y.size() == yhat.size());
-  if (y.empty()) return std::numeric_limits<double>::quiet_NaN();
-  double mean = 0.0;
-  for (double v : y) mean += v;
-  mean /= static_cast<double>(y.size());
-  double num = 0.0, den = 0.0;
-  for (size_t k = 0; k < y.size(); ++k) {
-    num += (y[k] - yhat[k]) * (y[k] - yhat[k]);
-    den += (y[k] - mean) * (y[k] - mean);
-  }
-  if (!(den > 0.0)) return std::numeric_limits<double>::quiet_NaN();
-  return 100.0 * (1.0 - std::sqrt(num / den));
+  return analysis::fit_percent(y, yhat);  // the one definition (analysis/fit_metrics.hpp)
 }
 
 double relative_error_pct(const std::vector<double>& y, const std::vector<double>& yhat) {
