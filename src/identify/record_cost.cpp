@@ -1,6 +1,8 @@
 // jointdyn/identify/record_cost.cpp: whole-record residuals with forward-mode autodiff (Jets).
 #include "identify/record_cost.hpp"
 
+#include <ceres/jet.h>
+
 #include <algorithm>
 #include <cassert>
 #include <cmath>
@@ -15,17 +17,22 @@
 
 namespace jointdyn::identify::internal {
 
+struct RecordCost::JetBuffer {
+  std::vector<ceres::Jet<double, kNumParams>> rows;
+};
+
 RecordCost::RecordCost(const Measurement& m, std::vector<ChannelData> channels, bool tie, double n, Robust robust,
                        bool profile_q0, Residuals form)
-    : m_(m), ch_(std::move(channels)), tie_(tie), n_(n), robust_(robust), form_(form) {
+    : m_(m), ch_(std::move(channels)), tie_(tie), n_(n), robust_(robust), form_(form),
+      buf_j_(std::make_unique<JetBuffer>()) {
   assert(form != Residuals::Compressed || robust.kind == LossKind::Squared);
   for (size_t j = 0; j < ch_.size(); ++j)
     if (ch_[j].state == 0) pos_channel_ = static_cast<int>(j);
   profile_q0_ = profile_q0 && pos_channel_ >= 0;
-  set_num_residuals(form == Residuals::Compressed ? kCompressedRows : static_cast<int>(m.size() * ch_.size()));
-  mutable_parameter_block_sizes()->push_back(kNumParams);
-  mutable_parameter_block_sizes()->push_back(6);
+  num_residuals_ = form == Residuals::Compressed ? kCompressedRows : static_cast<int>(m.size() * ch_.size());
 }
+
+RecordCost::~RecordCost() = default;
 
 namespace {
 //! Flushes subnormal results to zero and reads subnormal operands as zero (x86 MXCSR FTZ | DAZ)
@@ -127,7 +134,7 @@ bool RecordCost::eval(const T* th, const double* ex, double* residuals, double**
   const bool want_x0 = jacobians && jacobians[1];
   std::vector<T>* buf = nullptr;
   if constexpr (std::is_same_v<T, double>) buf = &buf_d_;
-  else buf = &buf_j_;
+  else buf = &buf_j_->rows;
   if (profile_q0_) buf->resize(n);
   if (profile_q0_ && want_x0) buf_s_.resize(2 * n);
   T sum_r(0.0);
@@ -373,8 +380,6 @@ std::vector<std::vector<double>> RecordCost::simulate_channels(const double* the
 
 FrfCost::FrfCost(const FrequencyMeasurement& f, std::vector<double> phase_rad, bool tie, double n)
     : f_(f), phase_(std::move(phase_rad)), tie_(tie), n_(n) {
-  set_num_residuals(static_cast<int>(2 * f.size()));
-  mutable_parameter_block_sizes()->push_back(kNumParams);
 }
 
 bool FrfCost::Evaluate(double const* const* par, double* residuals, double** jacobians) const {

@@ -1,12 +1,15 @@
-// jointdyn/identify/record_cost.hpp: INTERNAL. The Ceres cost functions of the fit:
-// one CostFunction per time-domain record (its whole simulation, so the ZOH matrices are computed
-// once per evaluation for each distinct step dt) and one per frequency-response record.
+// jointdyn/identify/record_cost.hpp: INTERNAL. The cost functions of the fit: one per
+// time-domain record (its whole simulation, so the ZOH matrices are computed once per evaluation
+// for each distinct step dt) and one per frequency-response record. They have the shape of a
+// ceres::CostFunction (num_residuals(), Evaluate(parameters, residuals, jacobians)) without
+// deriving from it, so no header includes Ceres: identify/fit_problem.cpp hands them to Ceres
+// through a forwarding adapter, and the Jets live in record_cost.cpp.
 // Parameter block 0: theta = log [J, B, R, L, Kt, Ke] (Ke replaced by Kt when tied).
 // Parameter block 1 (time records only): [q0, q'0, i0, offset_q, offset_q', offset_i].
 #pragma once
-#include <ceres/ceres.h>
-
 #include <array>
+#include <cmath>
+#include <memory>
 #include <vector>
 
 #include "identify/fit.hpp"
@@ -65,26 +68,35 @@ enum class Residuals {
   Compressed,
 };
 
-class RecordCost : public ceres::CostFunction {
+class RecordCost {
  public:
   //! Rows of the compressed form: one per column of [theta (6), extra (6)] and one for the rest.
   static constexpr int kCompressedRows = kNumParams + 6 + 1;
+  //! Sizes of the two parameter blocks, theta and extra.
+  static constexpr std::array<int, 2> kBlockSizes = {kNumParams, 6};
   //! profile_q0: the initial position is eliminated (variable projection): the position residual
   //! is centred, which is the residual at the optimal q0 for the current theta, and its Jacobian
   //! is the centred one (Golub-Pereyra), so theta's covariance is the marginal one.
   RecordCost(const Measurement& m, std::vector<ChannelData> channels, bool tie, double n, Robust robust,
              bool profile_q0 = false, Residuals form = Residuals::PerSample);
-  //! Weighted residual rows of the record (samples x channels), whatever the form handed to Ceres.
+  ~RecordCost();
+  RecordCost(const RecordCost&) = delete;
+  RecordCost& operator=(const RecordCost&) = delete;
+  //! Residuals handed to the solver: rows() per sample, or kCompressedRows.
+  int num_residuals() const { return num_residuals_; }  //! Weighted residual rows of the record (samples x channels), whatever the form handed to Ceres.
   size_t rows() const { return m_.size() * ch_.size(); }
   Residuals form() const { return form_; }
   //! The optimal q0 shift mean(y - yhat) of the position channel (0 without profiling), given
   //! simulate_channels() for the same parameters. q0 moves only the position, by itself.
   double profiled_q0(const std::vector<std::vector<double>>& outputs) const;
-  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+  //! As ceres::CostFunction::Evaluate: parameters {theta, extra}; jacobians (row-major, per
+  //! block) may be null, as may each block's.
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const;
   //! Simulated output of each channel (channels() order) at every sample, sensor offset included,
   //! for given theta and extra (no derivatives).
   std::vector<std::vector<double>> simulate_channels(const double* theta, const double* extra) const;
   const std::vector<ChannelData>& channels() const { return ch_; }
+  const Measurement& measurement() const { return m_; }
 
  private:
   template <typename T>
@@ -96,8 +108,10 @@ class RecordCost : public ceres::CostFunction {
   //! d x_k / d x0 for that channel's state (nullptr unless want_S). False if r is not finite.
   template <typename T, typename Row>
   bool for_each_row(const T* th, const double* ex, bool want_S, Row&& row) const;
+  struct JetBuffer;  //!< std::vector<ceres::Jet<double, kNumParams>>, defined in the .cpp
   const Measurement& m_;
   std::vector<ChannelData> ch_;
+  int num_residuals_ = 0;
   bool tie_;
   double n_;
   Robust robust_;
@@ -106,7 +120,7 @@ class RecordCost : public ceres::CostFunction {
   int pos_channel_ = -1;
   mutable std::vector<double> buf_d_;
   mutable std::vector<double> buf_s_;  //!< d q_k / d [q'0, i0] for the centred position rows
-  mutable std::vector<ceres::Jet<double, kNumParams>> buf_j_;
+  std::unique_ptr<JetBuffer> buf_j_;  //!< the profiled position rows with derivatives
   //! The compressed form's last evaluation with Jacobians, by parameter values: fit() asks again
   //! at the solution, where Ceres's last accepted step already evaluated it (a whole pass saved).
   mutable bool cache_valid_ = false;
@@ -116,10 +130,15 @@ class RecordCost : public ceres::CostFunction {
   mutable std::array<double, kCompressedRows * 6> cache_j1_{};
 };
 
-class FrfCost : public ceres::CostFunction {
+class FrfCost {
  public:
+  //! One parameter block, theta.
+  static constexpr std::array<int, 1> kBlockSizes = {kNumParams};
   FrfCost(const FrequencyMeasurement& f, std::vector<double> phase_rad, bool tie, double n);
-  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+  //! Two residuals per point: log-magnitude and phase, each divided by its noise level.
+  int num_residuals() const { return static_cast<int>(2 * f_.size()); }
+  //! As ceres::CostFunction::Evaluate with parameters {theta}.
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const;
   //! Model log|G| and phase [rad] at each point.
   template <typename T>
   void response(const T* th, size_t k, T* logmag, T* phase) const;

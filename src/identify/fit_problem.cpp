@@ -1,0 +1,248 @@
+// jointdyn/identify/fit_problem.cpp: the Ceres problem of a fit stage: parameter blocks, bounds,
+// manifolds for fixed entries, one residual block per record, the local solver, the Gram matrix
+// and ceres::Covariance. The only identify file that builds a ceres::Problem.
+#include "identify/fit_problem.hpp"
+
+#include <ceres/ceres.h>
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace jointdyn::identify::internal {
+
+namespace {
+
+//! Hands a cost (RecordCost or FrfCost, owned by FitProblem) to Ceres, forwarding Evaluate.
+template <typename Cost>
+class CeresCost final : public ceres::CostFunction {
+ public:
+  explicit CeresCost(const Cost* cost) : cost_(cost) {
+    set_num_residuals(cost->num_residuals());
+    for (int size : Cost::kBlockSizes) mutable_parameter_block_sizes()->push_back(size);
+  }
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    return cost_->Evaluate(parameters, residuals, jacobians);
+  }
+
+ private:
+  const Cost* cost_;
+};
+
+//! The measured phase aligned to the model's branch at theta (multiples of 360 deg), in rad.
+std::vector<double> aligned_phase(const FrequencyMeasurement& f, const double* theta, const FitOptions& o) {
+  std::vector<double> ph(f.size());
+  double shift_sum = 0;
+  const FrfCost probe(f, std::vector<double>(f.size(), 0.0), o.tie_ke_to_kt, o.gear_ratio);
+  for (size_t k = 0; k < f.size(); ++k) {
+    double lm, mp;
+    probe.response(theta, k, &lm, &mp);
+    shift_sum += mp - f.phase_deg[k] * M_PI / 180.0;
+  }
+  const double turns = std::round(shift_sum / static_cast<double>(f.size()) / (2 * M_PI));
+  for (size_t k = 0; k < f.size(); ++k) ph[k] = f.phase_deg[k] * M_PI / 180.0 + turns * 2 * M_PI;
+  return ph;
+}
+
+ceres::Solver::Options solver_options(const FitOptions& o) {
+  ceres::Solver::Options so;
+  // Normal equations: J^T J is tiny (free parameters x free parameters), so each LM step costs
+  // one pass over the Jacobian instead of a dense QR of a (samples x channels)-row matrix.
+  so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+  so.max_num_iterations = o.max_iterations;
+  so.function_tolerance = o.function_tolerance;
+  so.max_num_consecutive_invalid_steps = 10;
+  so.parameter_tolerance = o.parameter_tolerance;
+  so.gradient_tolerance = 1e-14;
+  so.logging_type = ceres::SILENT;
+  so.minimizer_progress_to_stdout = false;
+  so.num_threads = 1;
+  return so;
+}
+
+}  // namespace
+
+bool FreeSet::is_free(int i) const { return std::find(free.begin(), free.end(), i) != free.end(); }
+
+FreeSet free_parameters(const FitOptions& o) {
+  FreeSet fs;
+  for (int i = 0; i < kNumParams; ++i) {
+    const bool tied = (i == kKe && o.tie_ke_to_kt);
+    if (!std::isnan(o.fixed[i]) || tied) fs.constant_theta.push_back(i);
+    else fs.free.push_back(i);
+  }
+  return fs;
+}
+
+struct FitProblem::Solver {
+  ceres::Problem problem;
+  ceres::Solver::Options options;
+  static ceres::Problem::Options problem_options() {
+    ceres::Problem::Options po;
+    po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+    po.manifold_ownership = ceres::TAKE_OWNERSHIP;
+    return po;
+  }
+  Solver() : problem(problem_options()) {}
+};
+
+FitProblem::FitProblem(const std::vector<Measurement>& records, const std::vector<FrequencyMeasurement>& frf,
+                       const std::vector<std::array<double, 3>>& noise, const FitOptions& o, const FreeSet& fs,
+                       const ParamArray& start)
+    : extra_(records.size()), extra0_(records.size()), extra_free_(records.size()),
+      free_(fs.free), solver_(std::make_unique<Solver>()) {
+  ceres::Problem& problem = solver_->problem;
+  for (int i = 0; i < kNumParams; ++i) theta_[static_cast<size_t>(i)] = std::log(start[static_cast<size_t>(i)]);
+  double* theta = theta_.data();
+  problem.AddParameterBlock(theta, kNumParams);
+  if (fs.free.empty()) problem.SetParameterBlockConstant(theta);
+  else if (!fs.constant_theta.empty())
+    problem.SetManifold(theta, new ceres::SubsetManifold(kNumParams, fs.constant_theta));
+  for (int i : fs.free) {
+    if (!std::isnan(o.lower[i])) problem.SetParameterLowerBound(theta, i, std::log(o.lower[i]));
+    if (!std::isnan(o.upper[i])) problem.SetParameterUpperBound(theta, i, std::log(o.upper[i]));
+  }
+  const Robust robust{o.loss, o.loss_scale};
+  for (size_t r = 0; r < records.size(); ++r) add_record(r, records[r], noise[r], o, robust);
+  for (const auto& f : frf) {
+    fcost_.push_back(std::make_unique<FrfCost>(f, aligned_phase(f, theta, o), o.tie_ke_to_kt, o.gear_ratio));
+    problem.AddResidualBlock(new CeresCost<FrfCost>(fcost_.back().get()), nullptr, theta);
+  }
+
+  solver_->options = solver_options(o);
+  for (const auto& c : rcost_) num_residuals_ += static_cast<int>(c->rows());
+  for (const auto& c : fcost_) num_residuals_ += c->num_residuals();
+  num_free_ = static_cast<int>(fs.free.size());
+  for (const auto& f : extra_free_) num_free_ += static_cast<int>(f.size());
+  for (const auto& m : records) num_free_ += (m.has_position() && !o.estimate_x0) ? 1 : 0;  // profiled q0
+}
+
+FitProblem::~FitProblem() = default;
+
+void FitProblem::add_record(size_t r, const Measurement& m, const std::array<double, 3>& noise, const FitOptions& o,
+                            const Robust& robust) {
+  ceres::Problem& problem = solver_->problem;
+  double* theta = theta_.data();
+  std::vector<ChannelData> ch;
+  auto add = [&](int state, const std::vector<double>& y) {
+    if (!y.empty()) ch.push_back({state, &y, noise[static_cast<size_t>(state)]});
+  };
+  add(0, m.position_rad);
+  add(1, m.velocity_rad_s);
+  add(2, m.current_A);
+  auto& e = extra_[r];
+  e = {m.has_position() ? m.position_rad[0] : 0.0, 0, 0, 0, 0, 0};
+  if (o.estimate_x0) {
+    if (m.has_velocity()) e[1] = m.velocity_rad_s[0];
+    if (m.has_current()) e[2] = m.current_A[0];
+  }
+  extra0_[r] = e;
+  // Without --estimate-x0 the initial position is profiled out of the problem (variable
+  // projection); with it, q0 is an ordinary parameter of the extra block.
+  const bool profile = m.has_position() && !o.estimate_x0;
+  const auto form = (o.compress_residuals && o.loss == LossKind::Squared) ? Residuals::Compressed
+                                                                          : Residuals::PerSample;
+  rcost_.push_back(std::make_unique<RecordCost>(m, ch, o.tie_ke_to_kt, o.gear_ratio, robust, profile, form));
+  problem.AddResidualBlock(new CeresCost<RecordCost>(rcost_.back().get()), nullptr, theta, e.data());
+  std::vector<int> constant;
+  // q0 is always estimated when position is measured (it enters as a constant, and taking the
+  // first noisy sample instead biases the fit); q'0 and i0 on request.
+  for (int i = 0; i < 3; ++i) {
+    // q0 matters only when position is measured (speed and current do not see it).
+    const bool observable = i != 0 || m.has_position();
+    if (observable && o.estimate_x0) extra_free_[r].push_back(i);
+    else constant.push_back(i);
+  }
+  const bool measured[3] = {m.has_position(), m.has_velocity(), m.has_current()};
+  for (int i = 0; i < 3; ++i) {
+    // A position offset is the same as q0, so it is estimated only without x0.
+    const bool est = o.estimate_offsets && measured[i] && i != 0;
+    if (est) extra_free_[r].push_back(3 + i);
+    else constant.push_back(3 + i);
+  }
+  if (extra_free_[r].empty()) problem.SetParameterBlockConstant(e.data());
+  else if (!constant.empty()) problem.SetManifold(e.data(), new ceres::SubsetManifold(6, constant));
+}
+
+LocalSolve FitProblem::solve(double initial_trust_region_radius) {
+  ceres::Solver::Options so = solver_->options;
+  so.initial_trust_region_radius = initial_trust_region_radius;
+  ceres::Solver::Summary sum;
+  ceres::Solve(so, &solver_->problem, &sum);
+  LocalSolve out;
+  out.initial_cost = sum.initial_cost;
+  out.final_cost = sum.final_cost;
+  out.iterations = static_cast<int>(sum.iterations.size());
+  out.ok = sum.termination_type != ceres::FAILURE && std::isfinite(sum.final_cost);
+  out.converged = sum.termination_type == ceres::CONVERGENCE;
+  out.termination = ceres::TerminationTypeToString(sum.termination_type);
+  char b[240];
+  std::snprintf(b, sizeof b,
+                "preprocess %.2f, residuals %.2f (%d), jacobians %.2f (%d), linear solver %.2f, total %.2f",
+                1e3 * sum.preprocessor_time_in_seconds, 1e3 * sum.residual_evaluation_time_in_seconds,
+                sum.num_residual_evaluations, 1e3 * sum.jacobian_evaluation_time_in_seconds,
+                sum.num_jacobian_evaluations, 1e3 * sum.linear_solver_time_in_seconds, 1e3 * sum.total_time_in_seconds);
+  out.timing = b;
+  return out;
+}
+
+std::vector<Column> FitProblem::free_columns() const {
+  std::vector<Column> cols;
+  for (int i : free_) cols.push_back({-1, i});
+  for (size_t r = 0; r < extra_free_.size(); ++r)
+    for (int i : extra_free_[r]) cols.push_back({static_cast<int>(r), i});
+  return cols;
+}
+
+Eigen::MatrixXd FitProblem::gram(const std::vector<Column>& cols) const {
+  const long nf = static_cast<long>(cols.size());
+  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(nf, nf);
+  Eigen::VectorXd row(nf);
+  for (size_t r = 0; r < rcost_.size(); ++r) {
+    const int nr = rcost_[r]->num_residuals();
+    std::vector<double> res(static_cast<size_t>(nr)), j0(static_cast<size_t>(nr) * kNumParams),
+        j1(static_cast<size_t>(nr) * 6);
+    const double* pars[2] = {theta_.data(), extra_[r].data()};
+    double* jacs[2] = {j0.data(), j1.data()};
+    rcost_[r]->Evaluate(pars, res.data(), jacs);
+    for (int k = 0; k < nr; ++k) {
+      for (long c = 0; c < nf; ++c) {
+        const auto [blk, idx] = cols[static_cast<size_t>(c)];
+        row(c) = blk == -1 ? j0[static_cast<size_t>(k) * kNumParams + static_cast<size_t>(idx)]
+                 : blk == static_cast<int>(r) ? j1[static_cast<size_t>(k) * 6 + static_cast<size_t>(idx)] : 0.0;
+      }
+      G.selfadjointView<Eigen::Lower>().rankUpdate(row);
+    }
+  }
+  for (const auto& fc : fcost_) {
+    const int nr = fc->num_residuals();
+    std::vector<double> res(static_cast<size_t>(nr)), j0(static_cast<size_t>(nr) * kNumParams);
+    const double* pars[1] = {theta_.data()};
+    double* jacs[1] = {j0.data()};
+    fc->Evaluate(pars, res.data(), jacs);
+    for (int k = 0; k < nr; ++k) {
+      for (long c = 0; c < nf; ++c) {
+        const auto [blk, idx] = cols[static_cast<size_t>(c)];
+        row(c) = blk == -1 ? j0[static_cast<size_t>(k) * kNumParams + static_cast<size_t>(idx)] : 0.0;
+      }
+      G.selfadjointView<Eigen::Lower>().rankUpdate(row);
+    }
+  }
+  G = G.selfadjointView<Eigen::Lower>();
+  return G;
+}
+
+bool FitProblem::theta_covariance(std::vector<double>* out) {
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::SPARSE_QR;
+  co.min_reciprocal_condition_number = 1e-14;
+  ceres::Covariance cov(co);
+  std::vector<std::pair<const double*, const double*>> blocks{{theta_.data(), theta_.data()}};
+  if (!cov.Compute(blocks, &solver_->problem)) return false;
+  out->assign(free_.size() * free_.size(), 0.0);
+  return cov.GetCovarianceBlockInTangentSpace(theta_.data(), theta_.data(), out->data());
+}
+
+}  // namespace jointdyn::identify::internal

@@ -1,0 +1,111 @@
+// jointdyn/identify/fit_report.cpp: the fit's vocabulary (parameter names and units, status and
+// loss names) and its reports (FitSummary::BriefReport, FullReport).
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "identify/fit.hpp"
+
+namespace jointdyn::identify {
+
+const char* param_name(int p) {
+  static const char* n[] = {"J", "B", "R", "L", "Kt", "Ke"};
+  return (p >= 0 && p < kNumParams) ? n[p] : "?";
+}
+const char* param_unit(int p) {
+  static const char* u[] = {"kg m^2", "N m s/rad", "ohm", "H", "N m/A", "V s/rad"};
+  return (p >= 0 && p < kNumParams) ? u[p] : "?";
+}
+int param_index(const std::string& name) {
+  std::string s;
+  for (char c : name) s += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  static const char* n[] = {"j", "b", "r", "l", "kt", "ke"};
+  for (int i = 0; i < kNumParams; ++i)
+    if (s == n[i]) return i;
+  return -1;
+}
+const char* to_string(LossKind k) {
+  switch (k) {
+    case LossKind::Squared: return "squared";
+    case LossKind::Huber: return "huber";
+    case LossKind::Cauchy: return "cauchy";
+  }
+  return "?";
+}
+const char* to_string(FitStatus s) {
+  switch (s) {
+    case FitStatus::NotRun: return "not_run";
+    case FitStatus::Converged: return "converged";
+    case FitStatus::NoConvergence: return "no_convergence";
+    case FitStatus::NumericalFailure: return "numerical_failure";
+  }
+  return "?";
+}
+const char* to_string(FrfOutput o) {
+  switch (o) {
+    case FrfOutput::Position: return "position";
+    case FrfOutput::Velocity: return "velocity";
+    case FrfOutput::Current: return "current";
+  }
+  return "?";
+}
+
+namespace {
+std::string num(double v, int sig = 6) {
+  if (std::isnan(v)) return "-";
+  char b[40];
+  std::snprintf(b, sizeof b, "%.*g", sig, v);
+  return b;
+}
+}  // namespace
+
+std::string FitSummary::BriefReport() const {
+  std::ostringstream o;
+  o << "fit: " << to_string(status) << ", " << starts << " start(s), " << iterations << " iterations, "
+    << num(total_time_s * 1e3, 3) << " ms, reduced chi2 " << num(reduced_chi2, 4) << "; " << message;
+  if (!stages.empty()) {
+    o << "; started from a fit of the records' first";
+    for (size_t k = stages.size(); k-- > 0;)
+      o << " " << stages[k].samples << " samples (" << stages[k].iterations << " iterations"
+        << (stages[k].used ? "" : ", not good: not used") << ")" << (k ? ", itself from" : "");
+  }
+  return o.str();
+}
+
+std::string FitSummary::FullReport() const {
+  std::ostringstream o;
+  o << BriefReport() << "\n";
+  o << "parameter        value          std            identifiable\n";
+  for (int i = 0; i < kNumParams; ++i) {
+    char b[160];
+    const std::string state = fixed[i] ? "fixed" : (i == kKe && tied_ke) ? (identifiable[i] ? "tied to Kt" : "no (tied to Kt)")
+                                       : identifiable[i] ? "yes" : "NO";
+    const std::string v = (fixed[i] || identifiable[i]) ? num(params[i]) : "(" + num(params[i], 3) + ")";
+    std::snprintf(b, sizeof b, "%-4s %-10s  %-14s %-14s %s\n", param_name(i), param_unit(i), v.c_str(),
+                  num(stddev[i], 3).c_str(), state.c_str());
+    o << b;
+  }
+  o << "combinations:\n";
+  for (const auto& c : combinations) {
+    char b[200];
+    std::snprintf(b, sizeof b, "  %-8s = %-14s std %-12s %-12s %s%s\n", c.name.c_str(), num(c.value).c_str(),
+                  num(c.stddev, 3).c_str(), c.unit.c_str(), c.formula.c_str(), c.determined ? "" : "  (undetermined)");
+    o << b;
+  }
+  for (const auto& c : totals) {
+    char b[160];
+    std::snprintf(b, sizeof b, "  %-18s fit %6.2f %%  rms %-12s noise %s\n", c.channel.c_str(), c.fit_percent,
+                  num(c.rms, 4).c_str(), num(c.noise, 3).c_str());
+    o << b;
+  }
+  o << "singular values (normalized Jacobian):";
+  for (double v : singular_values) o << " " << num(v, 3);
+  o << "\n";
+  if (!advice.empty()) o << "advice: " << advice << "\n";
+  o << "solver: " << termination << ", initial cost " << num(initial_cost, 4) << ", final cost " << num(final_cost, 6)
+    << ", best start " << best_start + 1 << "\n";
+  return o.str();
+}
+
+}  // namespace jointdyn::identify
