@@ -255,12 +255,231 @@ MapGrid objective_map(const DesignProblem& p, const std::vector<double>& x0, siz
   return m;
 }
 
-DesignSummary optimize(const DesignProblem& problem, const DesignOptions& o) {
-  const auto t0 = std::chrono::steady_clock::now();
-  // A variable with lo == hi is fixed: enumerate its one value instead of searching a flat axis.
+namespace {
+
+// A variable with lo == hi is fixed: enumerate its one value instead of searching a flat axis.
+DesignProblem with_fixed_axes_enumerated(const DesignProblem& problem) {
   DesignProblem p = problem;
   for (auto& v : p.variables)
     if (!v.discrete() && v.lo == v.hi && v.lo > 0.0) v.choices = {v.lo};
+  return p;
+}
+
+// The starting design, for comparison (not counted in the evaluations).
+void record_start_design(const DesignProblem& p, DesignSummary* s) {
+  for (const auto& v : p.variables) s->start_x.push_back(get_design_param(p.joint, v.name));
+  try {
+    const Evaluation e0 = evaluate(p, s->start_x);
+    s->start_objective = e0.objective;
+    s->start_feasible = e0.feasible;
+  } catch (const std::exception&) {
+  }
+}
+
+// The log10 box of the continuous variables and the stages' budgets.
+struct SearchBox {
+  std::vector<double> lo, hi;
+  size_t d = 0;  // continuous variables
+  int global_evals = 0, local_evals = 0, population = 0;
+};
+
+SearchBox search_box(const DesignProblem& p, const DesignOptions& o) {
+  SearchBox b;
+  for (const auto& v : p.variables)
+    if (!v.discrete()) {
+      b.lo.push_back(std::log10(v.lo));
+      b.hi.push_back(std::log10(v.hi));
+    }
+  const size_t d = b.d = b.lo.size();
+  b.global_evals = o.global_max_evals > 0 ? o.global_max_evals : static_cast<int>(40 * d * d);
+  b.local_evals = o.local_max_evals > 0 ? o.local_max_evals : static_cast<int>(100 * d);
+  b.population = o.isres_population > 0 ? o.isres_population : static_cast<int>(10 * (d + 1));
+  return b;
+}
+
+// How the search went: the model's error or NLopt's failure (either stops it), and the result
+// of the combination that holds the overall best point.
+struct SearchState {
+  std::string error, failure;
+  int best_local_result = 0;
+  bool best_from_failed = false;
+};
+
+// One NLopt stage from z0; its report appended to s, its error or failure into st.
+detail::NloptOutcome run_stage(const detail::NloptSettings& sets, const SearchBox& box, const std::vector<double>& z0,
+                               const detail::Fn& f, const std::vector<detail::Fn>& gs, const char* stage, Tracker& t,
+                               SearchState* st, DesignSummary* s) {
+  const int before = t.evaluations();
+  const auto r = detail::run_nlopt(sets, box.lo, box.hi, z0, f, gs);
+  s->stages.push_back({sets.algorithm, r.result, r.result_name, t.evaluations() - before});
+  if (!r.error.empty()) st->error = r.error;
+  if (!r.failure.empty()) st->failure = std::string(stage) + " stage: " + r.failure;
+  return r;
+}
+
+// The local refine starts from the combination's best point so far (feasible, else the least
+// violating; the box centre without either), with steps of ~1/(global samples per axis).
+detail::NloptSettings local_settings(const DesignOptions& o, const SearchBox& box) {
+  detail::NloptSettings lsets;
+  lsets.algorithm = local_nlopt_name(o.local);
+  lsets.max_evals = box.local_evals;
+  lsets.xtol_abs = o.xtol_log10;
+  lsets.ftol_rel = o.ftol_rel;
+  lsets.constraint_tol = o.constraint_tol;
+  double span = 0.0;
+  for (size_t i = 0; i < box.d; ++i) span = std::max(span, box.hi[i] - box.lo[i]);
+  lsets.initial_step = span > 0.0 ? span / std::max(4.0, std::pow(box.global_evals, 1.0 / box.d)) : 0.0;
+  return lsets;
+}
+
+std::vector<double> local_start(const DesignProblem& p, const Tracker& t, std::vector<double> z0) {
+  const auto& b = t.combo();
+  const Evaluation* from = b.have_feasible ? &b.feasible : b.have_any ? &b.least_violation : nullptr;
+  if (from) {
+    size_t iz = 0;
+    for (size_t i = 0; i < p.variables.size(); ++i)
+      if (!p.variables[i].discrete()) z0[iz++] = std::log10(from->x[i]);
+  }
+  return z0;
+}
+
+// The global stage then the local refine over the continuous variables, for one combination of
+// the discrete ones. Returns the last stage's NLopt result; *failed when a stage failed.
+int search_combination(const DesignProblem& p, const DesignOptions& o, const SearchBox& box,
+                       const std::vector<double>& combo, Tracker& t, SearchState* st, bool* failed,
+                       DesignSummary* s) {
+  if (box.d == 0) {
+    t.at(full_x(p, {}, combo));
+    return 1;  // NLOPT_SUCCESS: nothing to search
+  }
+  auto f = [&](const std::vector<double>& z) { return -t.at(full_x(p, z, combo)).objective_internal; };
+  std::vector<detail::Fn> gs;
+  for (size_t i = 0; i < p.constraints.size(); ++i)
+    gs.push_back([&, i](const std::vector<double>& z) { return t.at(full_x(p, z, combo)).constraints[i].g; });
+  std::vector<double> z0(box.d);
+  for (size_t i = 0; i < box.d; ++i) z0[i] = 0.5 * (box.lo[i] + box.hi[i]);
+  int result = 0;
+  if (o.global != GlobalAlgorithm::None) {
+    detail::NloptSettings gsets;
+    gsets.algorithm = global_nlopt_name(o.global);
+    gsets.max_evals = box.global_evals;
+    gsets.constraint_tol = o.constraint_tol;
+    gsets.population = o.global == GlobalAlgorithm::Isres ? box.population : 0;
+    gsets.seeded = true;
+    gsets.seed = o.seed;
+    const auto r = run_stage(gsets, box, z0, f, gs, "global", t, st, s);
+    result = r.result;
+    *failed = !r.error.empty() || !r.failure.empty();
+  }
+  if (st->error.empty() && st->failure.empty() && o.local != LocalAlgorithm::None) {
+    const auto r = run_stage(local_settings(o, box), box, local_start(p, t, z0), f, gs, "local", t, st, s);
+    result = r.result;
+    *failed = !r.error.empty() || !r.failure.empty();
+    if (!*failed) t.at(full_x(p, r.x, combo));  // ROUNDOFF_LIMITED keeps its x: consider it
+  }
+  return result;
+}
+
+// Every combination of the discrete variables searched in turn, until one fails.
+void search(const DesignProblem& p, const DesignOptions& o, const SearchBox& box, Tracker& t, SearchState* st,
+            DesignSummary* s) {
+  for (const auto& combo : combinations(p)) {
+    t.new_combo();
+    int combo_result = 0;
+    bool combo_failed = false;
+    try {
+      combo_result = search_combination(p, o, box, combo, t, st, &combo_failed, s);
+    } catch (const std::exception& e) {
+      st->error = e.what();
+      combo_failed = true;
+    }
+    // The status belongs to the combination that holds the overall best point.
+    const auto& ob = t.overall();
+    const auto& cb = t.combo();
+    if (cb.have_feasible && ob.have_feasible && cb.feasible.x == ob.feasible.x) {
+      st->best_local_result = combo_result;
+      st->best_from_failed = combo_failed;
+    }
+    if (!st->error.empty() || !st->failure.empty()) break;
+  }
+}
+
+// The answer: the best feasible point evaluated, else the least violating one.
+const Evaluation* report_answer(const DesignProblem& p, const DesignOptions& o, const Tracker& t, DesignSummary* s) {
+  const auto& ob = t.overall();
+  const Evaluation* ans = ob.have_feasible ? &ob.feasible : ob.have_any ? &ob.least_violation : nullptr;
+  if (!ans) return nullptr;
+  s->x = ans->x;
+  s->joint = design::apply(p, ans->x);
+  s->objective = ans->objective;
+  s->margins = ans->margins;
+  for (size_t i = 0; i < ans->constraints.size(); ++i) {
+    const auto& c = ans->constraints[i];
+    ConstraintReport r;
+    r.name = c.name;
+    r.value = c.value;
+    r.bound = c.bound;
+    r.sense = c.sense;
+    r.active = active(c, o.active_tol);
+    r.satisfied = c.exists && (c.sense.size() == 1 ? c.g < 0.0 : c.g <= 0.0);
+    r.best_value = t.best_value()[i];
+    s->constraints.push_back(r);
+  }
+  return ans;
+}
+
+// Name the constraint that no evaluated point met; else the worst one at the least violation.
+std::string infeasible_message(const DesignProblem& p, const Tracker& t, const Evaluation* ans,
+                               const DesignSummary& s) {
+  std::string which;
+  for (size_t i = 0; i < p.constraints.size(); ++i)
+    if (t.best_g()[i] > 0.0 || (s.constraints[i].sense.size() == 1 && t.best_g()[i] >= 0.0)) {
+      const auto& c = s.constraints[i];
+      if (!which.empty()) which += "; ";
+      which += "'" + c.name + "' (" + c.sense + " " + fmt(c.bound) + ") cannot be met: best value reached " +
+               fmt(c.best_value);
+    }
+  if (which.empty() && ans) {
+    size_t worst = 0;
+    for (size_t i = 0; i < ans->constraints.size(); ++i)
+      if (ans->constraints[i].g > ans->constraints[worst].g) worst = i;
+    const auto& c = s.constraints[worst];
+    which = "each constraint can be met alone but not together; at the least-violating point '" + c.name + "' (" +
+            c.sense + " " + fmt(c.bound) + ") is " + fmt(c.value);
+  }
+  return "no feasible design in the box after " + std::to_string(s.evaluations) + " evaluations: " + which;
+}
+
+void set_status(const DesignProblem& p, const Tracker& t, const SearchState& st, const Evaluation* ans,
+                DesignSummary* s) {
+  if (!st.error.empty()) {
+    s->status = DesignStatus::ObjectiveError;
+    s->message = "the model failed inside the objective: " + st.error;
+  } else if (!st.failure.empty()) {
+    s->status = DesignStatus::Failed;
+    s->message = st.failure;
+  } else if (!t.overall().have_feasible) {
+    s->status = DesignStatus::Infeasible;
+    s->message = infeasible_message(p, t, ans, *s);
+  } else if (st.best_from_failed) {
+    s->status = DesignStatus::Failed;
+    s->message = "a stage failed; the best feasible point found is reported";
+  } else {
+    switch (st.best_local_result) {
+      case 5: s->status = DesignStatus::MaxEvaluations; s->message = "an evaluation budget ran out (NLOPT_MAXEVAL_REACHED); best feasible point reported"; break;
+      case -4: s->status = DesignStatus::RoundoffLimited; s->message = "NLOPT_ROUNDOFF_LIMITED: roundoff limited; x kept (NLopt: typically a useful result)"; break;
+      default:
+        s->status = DesignStatus::Converged;
+        s->message = std::string("the last stage met its stopping rule (") + detail::nlopt_result_name(st.best_local_result) + ")";
+    }
+  }
+}
+
+}  // namespace
+
+DesignSummary optimize(const DesignProblem& problem, const DesignOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const DesignProblem p = with_fixed_axes_enumerated(problem);
   DesignSummary s;
   s.name = p.name;
   s.objective_name = to_string(p.objective);
@@ -271,167 +490,14 @@ DesignSummary optimize(const DesignProblem& problem, const DesignOptions& o) {
     s.message = "invalid design problem: " + err;
     return s;
   }
-
-  // The starting design, for comparison (not counted in the evaluations).
-  for (const auto& v : p.variables) s.start_x.push_back(get_design_param(p.joint, v.name));
-  try {
-    const Evaluation e0 = evaluate(p, s.start_x);
-    s.start_objective = e0.objective;
-    s.start_feasible = e0.feasible;
-  } catch (const std::exception&) {
-  }
-
-  std::vector<double> lo, hi;
-  for (const auto& v : p.variables)
-    if (!v.discrete()) {
-      lo.push_back(std::log10(v.lo));
-      hi.push_back(std::log10(v.hi));
-    }
-  const size_t d = lo.size();
-  const int global_evals = o.global_max_evals > 0 ? o.global_max_evals : static_cast<int>(40 * d * d);
-  const int local_evals = o.local_max_evals > 0 ? o.local_max_evals : static_cast<int>(100 * d);
-  const int population = o.isres_population > 0 ? o.isres_population : static_cast<int>(10 * (d + 1));
-
+  record_start_design(p, &s);
+  const SearchBox box = search_box(p, o);
   Tracker t(p);
-  std::string error, failure;
-  int best_local_result = 0;
-  bool best_from_failed = false;
-  bool have_result = false;
-  for (const auto& combo : combinations(p)) {
-    t.new_combo();
-    int combo_result = 0;
-    bool combo_failed = false;
-    try {
-      if (d == 0) {
-        t.at(full_x(p, {}, combo));
-        combo_result = 1;  // NLOPT_SUCCESS: nothing to search
-      } else {
-        auto f = [&](const std::vector<double>& z) { return -t.at(full_x(p, z, combo)).objective_internal; };
-        std::vector<detail::Fn> gs;
-        for (size_t i = 0; i < p.constraints.size(); ++i)
-          gs.push_back([&, i](const std::vector<double>& z) { return t.at(full_x(p, z, combo)).constraints[i].g; });
-        std::vector<double> z0(d);
-        for (size_t i = 0; i < d; ++i) z0[i] = 0.5 * (lo[i] + hi[i]);
-        if (o.global != GlobalAlgorithm::None) {
-          detail::NloptSettings gsets;
-          gsets.algorithm = global_nlopt_name(o.global);
-          gsets.max_evals = global_evals;
-          gsets.constraint_tol = o.constraint_tol;
-          gsets.population = o.global == GlobalAlgorithm::Isres ? population : 0;
-          gsets.seeded = true;
-          gsets.seed = o.seed;
-          const int before = t.evaluations();
-          const auto r = detail::run_nlopt(gsets, lo, hi, z0, f, gs);
-          s.stages.push_back({gsets.algorithm, r.result, r.result_name, t.evaluations() - before});
-          combo_result = r.result;
-          if (!r.error.empty()) error = r.error;
-          if (!r.failure.empty()) failure = "global stage: " + r.failure;
-          combo_failed = !r.error.empty() || !r.failure.empty();
-        }
-        if (error.empty() && failure.empty() && o.local != LocalAlgorithm::None) {
-          const auto& b = t.combo();
-          std::vector<double> zs = z0;
-          const Evaluation* from = b.have_feasible ? &b.feasible : b.have_any ? &b.least_violation : nullptr;
-          if (from) {
-            size_t iz = 0;
-            for (size_t i = 0; i < p.variables.size(); ++i)
-              if (!p.variables[i].discrete()) zs[iz++] = std::log10(from->x[i]);
-          }
-          detail::NloptSettings lsets;
-          lsets.algorithm = local_nlopt_name(o.local);
-          lsets.max_evals = local_evals;
-          lsets.xtol_abs = o.xtol_log10;
-          lsets.ftol_rel = o.ftol_rel;
-          lsets.constraint_tol = o.constraint_tol;
-          double span = 0.0;
-          for (size_t i = 0; i < d; ++i) span = std::max(span, hi[i] - lo[i]);
-          // A refine: start with steps of ~1/(global samples per axis) of the box.
-          lsets.initial_step = span > 0.0 ? span / std::max(4.0, std::pow(global_evals, 1.0 / d)) : 0.0;
-          const int before = t.evaluations();
-          const auto r = detail::run_nlopt(lsets, lo, hi, zs, f, gs);
-          s.stages.push_back({lsets.algorithm, r.result, r.result_name, t.evaluations() - before});
-          combo_result = r.result;
-          if (!r.error.empty()) error = r.error;
-          if (!r.failure.empty()) failure = "local stage: " + r.failure;
-          combo_failed = !r.error.empty() || !r.failure.empty();
-          if (!combo_failed) t.at(full_x(p, r.x, combo));  // ROUNDOFF_LIMITED keeps its x: consider it
-        }
-      }
-    } catch (const std::exception& e) {
-      error = e.what();
-      combo_failed = true;
-    }
-    // The status belongs to the combination that holds the overall best point.
-    const auto& ob = t.overall();
-    const auto& cb = t.combo();
-    if (cb.have_feasible && ob.have_feasible && cb.feasible.x == ob.feasible.x) {
-      best_local_result = combo_result;
-      best_from_failed = combo_failed;
-      have_result = true;
-    }
-    if (!error.empty() || !failure.empty()) break;
-  }
-
+  SearchState st;
+  search(p, o, box, t, &st, &s);
   s.evaluations = t.evaluations();
-  const auto& ob = t.overall();
-  const Evaluation* ans = ob.have_feasible ? &ob.feasible : ob.have_any ? &ob.least_violation : nullptr;
-  if (ans) {
-    s.x = ans->x;
-    s.joint = design::apply(p, ans->x);
-    s.objective = ans->objective;
-    s.margins = ans->margins;
-    for (size_t i = 0; i < ans->constraints.size(); ++i) {
-      const auto& c = ans->constraints[i];
-      ConstraintReport r;
-      r.name = c.name;
-      r.value = c.value;
-      r.bound = c.bound;
-      r.sense = c.sense;
-      r.active = active(c, o.active_tol);
-      r.satisfied = c.exists && (c.sense.size() == 1 ? c.g < 0.0 : c.g <= 0.0);
-      r.best_value = t.best_value()[i];
-      s.constraints.push_back(r);
-    }
-  }
-  if (!error.empty()) {
-    s.status = DesignStatus::ObjectiveError;
-    s.message = "the model failed inside the objective: " + error;
-  } else if (!failure.empty()) {
-    s.status = DesignStatus::Failed;
-    s.message = failure;
-  } else if (!ob.have_feasible) {
-    s.status = DesignStatus::Infeasible;
-    // Name the constraint that no evaluated point met; else the worst one at the least violation.
-    std::string which;
-    for (size_t i = 0; i < p.constraints.size(); ++i)
-      if (t.best_g()[i] > 0.0 || (s.constraints[i].sense.size() == 1 && t.best_g()[i] >= 0.0)) {
-        const auto& c = s.constraints[i];
-        if (!which.empty()) which += "; ";
-        which += "'" + c.name + "' (" + c.sense + " " + fmt(c.bound) + ") cannot be met: best value reached " +
-                 fmt(c.best_value);
-      }
-    if (which.empty() && ans) {
-      size_t worst = 0;
-      for (size_t i = 0; i < ans->constraints.size(); ++i)
-        if (ans->constraints[i].g > ans->constraints[worst].g) worst = i;
-      const auto& c = s.constraints[worst];
-      which = "each constraint can be met alone but not together; at the least-violating point '" + c.name + "' (" +
-              c.sense + " " + fmt(c.bound) + ") is " + fmt(c.value);
-    }
-    s.message = "no feasible design in the box after " + std::to_string(s.evaluations) + " evaluations: " + which;
-  } else if (best_from_failed) {
-    s.status = DesignStatus::Failed;
-    s.message = "a stage failed; the best feasible point found is reported";
-  } else {
-    (void)have_result;
-    switch (best_local_result) {
-      case 5: s.status = DesignStatus::MaxEvaluations; s.message = "an evaluation budget ran out (NLOPT_MAXEVAL_REACHED); best feasible point reported"; break;
-      case -4: s.status = DesignStatus::RoundoffLimited; s.message = "NLOPT_ROUNDOFF_LIMITED: roundoff limited; x kept (NLopt: typically a useful result)"; break;
-      default:
-        s.status = DesignStatus::Converged;
-        s.message = std::string("the last stage met its stopping rule (") + detail::nlopt_result_name(best_local_result) + ")";
-    }
-  }
+  const Evaluation* ans = report_answer(p, o, t, &s);
+  set_status(p, t, st, ans, &s);
   s.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (o.verify_grid > 0) s.grid = verify_grid(p, o.verify_grid, o.active_tol);
   return s;
