@@ -29,7 +29,7 @@ TEST_F(CliEmps, FitReproducesThePublishedIdimLsEstimates) {
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["method"], "IDIM-LS");
   EXPECT_EQ(j["joint_type"], "prismatic");
-  const auto& p = j["params"];
+  const auto& p = j["parameters"];
   EXPECT_NEAR(p["J"]["value"].get<double>(), 95.1089, 0.01 * 95.1089);
   EXPECT_NEAR(p["B"]["value"].get<double>(), 203.50, 0.02 * 203.50);
   EXPECT_NEAR(p["Fc"]["value"].get<double>(), 20.39, 0.02 * 20.39);

@@ -82,14 +82,14 @@ TEST(CliMechanical, FitRecoversTheTruthAndReportsElectricalParametersNotIdentifi
   const double truth[4] = {kJ, kB, kFc, kOffset};
   const char* names[4] = {"J", "B", "Fc", "offset"};
   for (int i = 0; i < 4; ++i) {
-    const auto& p = j["params"][names[i]];
+    const auto& p = j["parameters"][names[i]];
     EXPECT_NEAR(p["value"].get<double>(), truth[i], 0.01 * truth[i]) << names[i];
     EXPECT_GT(p["std"].get<double>(), 0.0) << names[i];
   }
-  EXPECT_EQ(j["params"]["J"]["unit"], "kg m^2");
-  EXPECT_EQ(j["params"]["B"]["unit"], "N m s/rad");
+  EXPECT_EQ(j["parameters"]["J"]["unit"], "kg m^2");
+  EXPECT_EQ(j["parameters"]["B"]["unit"], "N m s/rad");
   for (const char* p : {"R", "L", "Ke", "Kt"}) EXPECT_TRUE(j["not_identifiable"].contains(p)) << p;
-  EXPECT_FALSE(j["params"].contains("R"));
+  EXPECT_FALSE(j["parameters"].contains("R"));
   EXPECT_LT(j["relative_error_pct"].get<double>(), 1.0);
   EXPECT_GT(j["condition_number"].get<double>(), 1.0);
 }
@@ -111,7 +111,7 @@ TEST(CliMechanical, FitOutThenValidateOnAnotherRecord) {
   EXPECT_GT(rec["force_fit_percent"].get<double>(), 98.0);
   EXPECT_TRUE(rec["closed_loop"].is_null());  // no controller: section
   EXPECT_TRUE(j["pass"].get<bool>());
-  EXPECT_NEAR(j["params"]["J"]["value"].get<double>(), kJ, 0.01 * kJ);
+  EXPECT_NEAR(j["parameters"]["J"]["value"].get<double>(), kJ, 0.01 * kJ);
   // A threshold the record cannot meet: exit 1, still a report.
   const auto fail = run_jointdyn("validate " + fit + " --data " + f.test + " --max-error 0.0001");
   EXPECT_EQ(fail.exit_code, 1) << fail.err;
@@ -123,14 +123,14 @@ TEST(CliMechanical, FixedParameterAndAsymmetricFriction) {
   const auto r = run_jointdyn("fit " + f.config + " --data " + f.train + " --format json --fix J=0.02");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  EXPECT_EQ(j["params"]["J"]["value"].get<double>(), 0.02);
-  EXPECT_TRUE(j["params"]["J"]["fixed"].get<bool>());
-  for (const char* p : {"B_pos", "Fc_pos", "B_neg", "Fc_neg"}) EXPECT_TRUE(j["params"].contains(p)) << p;
+  EXPECT_EQ(j["parameters"]["J"]["value"].get<double>(), 0.02);
+  EXPECT_TRUE(j["parameters"]["J"]["fixed"].get<bool>());
+  for (const char* p : {"B_pos", "Fc_pos", "B_neg", "Fc_neg"}) EXPECT_TRUE(j["parameters"].contains(p)) << p;
   // Symmetric truth with an offset: Fc_pos - offset and Fc_neg + offset, B on both sides.
-  EXPECT_NEAR(j["params"]["B_pos"]["value"].get<double>(), kB, 0.02 * kB);
-  EXPECT_NEAR(j["params"]["B_neg"]["value"].get<double>(), kB, 0.02 * kB);
-  EXPECT_NEAR(j["params"]["Fc_pos"]["value"].get<double>(), kFc + kOffset, 0.02 * kFc);
-  EXPECT_NEAR(j["params"]["Fc_neg"]["value"].get<double>(), kFc - kOffset, 0.02 * kFc);
+  EXPECT_NEAR(j["parameters"]["B_pos"]["value"].get<double>(), kB, 0.02 * kB);
+  EXPECT_NEAR(j["parameters"]["B_neg"]["value"].get<double>(), kB, 0.02 * kB);
+  EXPECT_NEAR(j["parameters"]["Fc_pos"]["value"].get<double>(), kFc + kOffset, 0.02 * kFc);
+  EXPECT_NEAR(j["parameters"]["Fc_neg"]["value"].get<double>(), kFc - kOffset, 0.02 * kFc);
   const auto bad = run_jointdyn("fit " + f.config + " --data " + f.train + " --fix Jm=1");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("--fix Jm=1"), std::string::npos) << bad.err;
@@ -221,7 +221,7 @@ TEST(CliMechanical, ValidateNeedsAMechanicalFitResult) {
   text.replace(text.find("    Fc: {value:"), 15, "    Fk: {value:");
   const std::string broken = f.dir + "/broken.yaml";
   std::ofstream(broken) << text;
-  expect_bad("validate " + broken + " --data " + f.test, "broken.yaml:", "fit.params.Fc", f.dir + "/r.txt");
+  expect_bad("validate " + broken + " --data " + f.test, "broken.yaml:", "fit.parameters.Fc", f.dir + "/r.txt");
 }
 
 // A voltage-driven model fitted on one bundled record (datasets/README.md gives the truth)

@@ -5,12 +5,15 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "cli/command_registry.hpp"
 #include "cli/common.hpp"
-#include "cli/fit_hooks.hpp"
+#include "cli/fit_presentation.hpp"
 #include "core/error.hpp"
 #include "identify/fit.hpp"
+#include "identify/fit_request.hpp"
+#include "io/experiment_config.hpp"
 #include "io/fit_config.hpp"
 #include "io/fit_writer.hpp"
 #include "io/measurement.hpp"
@@ -82,18 +85,56 @@ std::string plot_script(const identify::FitSummary& s, const std::vector<identif
   return body + "unset multiplot\n";
 }
 
-int run_fit(const FitArgs& a) {
-  FitRequestView view;
-  view.config = a.config;
-  view.data = a.data;
-  view.format = a.format;
-  view.out = a.out;
-  view.plot = a.plot;
-  view.fix = a.fix;
-  view.print_config = a.print_config;
-  int rc = 0;
-  if (run_mechanical_fit(view, &rc)) return rc;
+// The flags of the voltage-driven path that mean nothing to IDIM-LS: refused, with the reason.
+void refuse_inapplicable(const FitArgs& a, const io::ExperimentConfig& cfg) {
+  struct Flag {
+    const char* name;
+    bool given;
+    const char* why;
+  };
+  const Flag flags[] = {
+      {"--initial", !a.initial.empty(),
+       "IDIM-LS is linear least squares, solved in one step: it has no start value (hold a parameter at a value "
+       "with --fix NAME=VALUE)"},
+      {"--bound", !a.bound.empty(),
+       "IDIM-LS is unconstrained linear least squares (hold a parameter at a value with --fix NAME=VALUE)"},
+      {"--untie-ke", a.untie_ke,
+       "the record carries no back-EMF: R, L and Ke never enter a current-, torque- or force-driven record"},
+      {"--estimate-x0", a.estimate_x0,
+       "IDIM-LS differentiates the measured position; it does not simulate from an initial state"},
+      {"--estimate-offsets", a.estimate_offsets,
+       "a constant force or torque is the model's offset term (experiment.friction.offset); a position offset "
+       "does not enter the derivatives"},
+      {"--remove-mean", a.remove_mean,
+       "the record is used as logged: removing the mean would change the Coulomb friction and offset terms"},
+      {"--starts", a.starts > 0, "linear least squares has one solution: there are no restarts"},
+      {"--seed", a.seed >= 0, "linear least squares has no random restarts to seed"},
+      {"--gear-ratio", a.gear_ratio > 0,
+       "the transmission is in experiment.drive_gain (force or torque per unit of the logged input), and J, B, Fc "
+       "are those the input sees"},
+  };
+  for (const auto& f : flags)
+    if (f.given)
+      throw InputError("", std::string(f.name) + " does not apply to a " + io::to_string(cfg.input) +
+                               "-driven (IDIM-LS) fit: " + f.why);
+}
 
+identify::LossKind loss_of(const std::string& name) {
+  return name == "huber" ? identify::LossKind::Huber
+         : name == "cauchy" ? identify::LossKind::Cauchy
+                            : identify::LossKind::Squared;
+}
+
+//! A request ready to run, what its reports need, and the settings with their origins.
+struct PreparedFit {
+  identify::FitRequest request;
+  io::FitContext context;
+  io::ConfigSources sources;
+  std::string where;  //!< the config (or "command line") for errors about the request
+};
+
+// Voltage-driven: the config's data:/identify: sections, the flags over them, the records.
+PreparedFit prepare_voltage(const FitArgs& a) {
   io::FitConfig cfg = io::load_fit_config(a.config);
   auto& o = cfg.options;
   for (const auto& f : a.fix) {
@@ -115,69 +156,144 @@ int run_fit(const FitArgs& a) {
   if (a.estimate_offsets)
     o.estimate_offsets = true, cfg.sources.set("identify.estimate_offsets", "true", "cli (--estimate-offsets)");
   if (a.remove_mean) cfg.data.remove_mean = true, cfg.sources.set("data.remove_mean", "true", "cli (--remove-mean)");
-  if (!a.loss.empty()) {
-    o.loss = a.loss == "huber" ? identify::LossKind::Huber : a.loss == "cauchy" ? identify::LossKind::Cauchy
-                                                                                : identify::LossKind::Squared;
-    cfg.sources.set("identify.loss", a.loss, "cli (--loss)");
+  if (!a.loss.empty()) o.loss = loss_of(a.loss), cfg.sources.set("identify.loss", a.loss, "cli (--loss)");
+  if (a.loss_scale > 0) {
+    if (o.loss == identify::LossKind::Squared)
+      throw InputError("", "--loss-scale applies to a robust loss: add --loss huber or --loss cauchy (the squared "
+                           "loss has no scale)");
+    o.loss_scale = a.loss_scale, cfg.sources.set("identify.loss_scale", io::format_double(a.loss_scale), "cli (--loss-scale)");
   }
-  if (a.loss_scale > 0) o.loss_scale = a.loss_scale, cfg.sources.set("identify.loss_scale", io::format_double(a.loss_scale), "cli (--loss-scale)");
   if (a.starts > 0) o.max_starts = a.starts, cfg.sources.set("identify.starts", std::to_string(a.starts), "cli (--starts)");
   if (a.seed >= 0) o.seed = static_cast<unsigned>(a.seed), cfg.sources.set("identify.seed", std::to_string(a.seed), "cli (--seed)");
   if (a.gear_ratio > 0) o.gear_ratio = a.gear_ratio, cfg.sources.set("identify.gear_ratio", io::format_double(a.gear_ratio), "cli (--gear-ratio)");
-  std::vector<std::string> files = a.data.empty() ? cfg.files : a.data;
+  const std::vector<std::string> files = a.data.empty() ? cfg.files : a.data;
   if (!a.data.empty()) {
     std::string t;
     for (const auto& f : a.data) t += (t.empty() ? "" : ", ") + f;
     cfg.sources.set("data.files", "[" + t + "]", "cli (--data)");
   }
+  PreparedFit p;
+  p.where = a.config.empty() ? "command line" : a.config;
   std::string err;
-  if (!o.IsValid(&err)) throw InputError(a.config.empty() ? "command line" : a.config, err);
-  if (a.print_config) {
-    std::cout << cfg.sources.to_text();
-    return 0;
-  }
+  if (!o.IsValid(&err)) throw InputError(p.where, err);
+  o.verbose = !a.quiet;
+  p.sources = cfg.sources;
+  p.context.joint_name = cfg.joint_name;
+  p.context.data_files = files;
+  p.context.config = a.config;
+  p.request.family = identify::ModelFamily::VoltageDriven;
+  p.request.options = o;
+  if (a.print_config) return p;
   if (files.empty())
-    throw InputError(a.config.empty() ? "command line" : a.config,
-                     "no data: give --data FILE.csv (repeatable) or data.files in the config");
+    throw InputError(p.where, "no data: give --data FILE.csv (repeatable) or data.files in the config");
   io::LoadedData d = io::read_measurements(files, cfg.data);
   for (auto& m : d.time) {
     m.position_noise_rad = cfg.position_noise_rad;
     m.velocity_noise_rad_s = cfg.velocity_noise_rad_s;
     m.current_noise_A = cfg.current_noise_A;
   }
-  o.verbose = !a.quiet;
   if (!a.quiet) {
     size_t n = 0;
     for (const auto& m : d.time) n += m.size();
     std::fprintf(stderr, "fit: %zu time record(s) (%zu samples), %zu frequency record(s)\n", d.time.size(), n,
                  d.frequency.size());
   }
-  const identify::FitSummary s = identify::fit(d.time, d.frequency, o);
-  io::FitContext ctx;
-  ctx.joint_name = cfg.joint_name;
-  ctx.data_files = files;
-  ctx.config = a.config;
-  const bool failed = s.status == identify::FitStatus::NumericalFailure;
-  std::string text;
-  switch (a.format) {
-    case Format::Json: text = io::fit_json(s, ctx).dump(2) + "\n"; break;
-    case Format::Csv: text = io::fit_csv(s); break;
-    case Format::Table: text = io::fit_text(s, ctx); break;
+  p.request.records = std::move(d.time);
+  p.request.frequency_records = std::move(d.frequency);
+  return p;
+}
+
+// Current-, torque- or force-driven (an experiment: section): IDIM-LS of one record.
+PreparedFit prepare_mechanical(const FitArgs& a) {
+  std::optional<io::ExperimentConfig> loaded = io::load_experiment_config(a.config);
+  io::ExperimentConfig& cfg = *loaded;
+  refuse_inapplicable(a, cfg);
+  for (const auto& f : a.fix) {
+    const auto [name, v] = io::parse_mechanical_assignment(f, "--fix", cfg.idim.terms);
+    cfg.idim.fixed.push_back({name, v});
+    cfg.sources.set("fix." + name, io::format_double(v), "cli (--fix)");
   }
-  if (!failed && !a.out.empty()) io::write_file_atomic(a.out, io::fit_yaml(s, ctx));
+  if (!a.loss.empty()) cfg.idim.loss = loss_of(a.loss), cfg.sources.set("loss", a.loss, "cli (--loss)");
+  if (a.loss_scale > 0) {
+    if (cfg.idim.loss == identify::LossKind::Squared)
+      throw InputError("", "--loss-scale applies to a robust loss: add --loss huber or --loss cauchy (the squared "
+                           "loss has no scale)");
+    cfg.idim.loss_scale = a.loss_scale;
+    cfg.sources.set("loss_scale", io::format_double(a.loss_scale), "cli (--loss-scale)");
+  }
+  PreparedFit p;
+  p.where = a.config;
+  p.sources = cfg.sources;
+  p.context.config = a.config;
+  p.context.data_files = a.data;
+  p.context.method = "IDIM-LS";
+  p.context.experiment = cfg;
+  p.request.family = identify::ModelFamily::Mechanical;
+  p.request.idim = cfg.idim;
+  p.request.prismatic = cfg.prismatic;
+  if (a.print_config) return p;
+  if (a.data.empty())
+    throw InputError(a.config, "no record given: pass --data REC.csv (e.g. --data "
+                               "../shared/data/real/emps/emps_train.csv)");
+  if (a.data.size() > 1)
+    throw InputError("--data " + a.data[1], "the mechanical (IDIM-LS) fit takes one record; check the model on "
+                                            "others with `jointdyn validate FIT.yaml --data OTHER.csv`");
+  io::MechanicalData d = io::read_mechanical_data(cfg, a.data[0]);
+  if (!a.quiet)
+    std::fprintf(stderr, "fit: 1 %s-driven record (%zu samples), IDIM-LS, %s loss\n", io::to_string(cfg.input),
+                 d.record.t_s.size(), identify::to_string(cfg.idim.loss));
+  p.request.mechanical_records.push_back(std::move(d.record));
+  return p;
+}
+
+void plot_result(const FitArgs& a, const identify::FitRequest& req, const identify::FitResult& r,
+                 const io::FitContext& ctx) {
+  std::string perr;
+  if (r.family == identify::ModelFamily::Mechanical) {
+    const auto& s = r.mechanical;
+    if (plot_force(a.plot, "IDIM-LS fit: " + ctx.experiment->name + " on " + ctx.data_files[0],
+                   ctx.experiment->force_si(), s.signals.t_s, s.signals.force, s.predicted, &perr)) {
+      if (!a.quiet) std::cerr << "jointdyn fit: wrote " << a.plot << "\n";
+    } else {
+      std::cerr << "jointdyn fit: " << perr << "\n";
+    }
+    return;
+  }
+  std::vector<std::string> temps;
+  const std::string body = plot_script(r.voltage, req.records, &temps);
+  if (body.empty()) std::cerr << "fit: --plot draws time records only; nothing drawn\n";
+  else if (!run_gnuplot(body, a.plot, &perr)) std::cerr << "fit: " << perr << "\n";
+  for (const auto& t : temps) std::remove(t.c_str());
+}
+
+int run_fit(const FitArgs& a) {
+  const bool mechanical = !a.config.empty() && io::is_mechanical_experiment(a.config);
+  const PreparedFit p = mechanical ? prepare_mechanical(a) : prepare_voltage(a);
+  if (a.print_config) {
+    std::cout << p.sources.to_text();
+    return 0;
+  }
+  std::string err;
+  if (!p.request.IsValid(&err)) throw InputError(p.where, err);
+  const identify::FitResult r = identify::run_fit(p.request);
+  const bool failed = r.outcome == identify::FitOutcome::Failed;
+  const io::ReportFormat fmt = a.format == Format::Json  ? io::ReportFormat::Json
+                               : a.format == Format::Csv ? io::ReportFormat::Csv
+                                                         : io::ReportFormat::Table;
+  const std::string text = io::fit_report(r, p.context, fmt);
+  if (!failed && !a.out.empty()) {
+    io::write_file_atomic(a.out, io::fit_result_yaml(r, p.context));
+    if (mechanical && !a.quiet)
+      std::cerr << "jointdyn fit: wrote " << a.out << " (validate it with `jointdyn validate " << a.out
+                << " --data OTHER.csv`)\n";
+  }
   if (!a.report.empty()) io::write_file_atomic(a.report, text);
   std::cout << text;
   std::cout.flush();
-  if (!failed && !a.plot.empty()) {
-    std::vector<std::string> temps;
-    const std::string body = plot_script(s, d.time, &temps);
-    std::string perr;
-    if (body.empty()) std::cerr << "fit: --plot draws time records only; nothing drawn\n";
-    else if (!run_gnuplot(body, a.plot, &perr)) std::cerr << "fit: " << perr << "\n";
-    for (const auto& t : temps) std::remove(t.c_str());
-  }
-  if (failed) std::cerr << "fit: " << s.message << "\n";
-  return (failed || s.status == identify::FitStatus::NoConvergence) ? 1 : 0;
+  if (!failed && !a.plot.empty()) plot_result(a, p.request, r, p.context);
+  if (failed && mechanical) std::cerr << "jointdyn fit: " << r.BriefReport() << "\n";
+  else if (failed) std::cerr << "fit: " << r.message << "\n";
+  return (failed || r.outcome == identify::FitOutcome::NotConverged) ? 1 : 0;
 }
 
 void add_fit_command(CLI::App& app, int* exit_code) {
@@ -198,11 +314,16 @@ void add_fit_command(CLI::App& app, int* exit_code) {
       "CSV columns: time_s, voltage_V and any of position_rad, velocity_rad_s, current_A (or a data: block\n"
       "mapping other names and units); frequency data: frequency_hz|omega_rad_s, magnitude_db|magnitude,\n"
       "phase_deg. Keys: datasets/README.md.\n"
+      "Current-, torque- or force-driven records (a config with an experiment: section, such as\n"
+      "configs/emps.yaml): IDIM-LS of gain * u = J q'' + B q' + Fc sign(q') + offset on one record; --fix,\n"
+      "--loss/--loss-scale (huber or cauchy by iteratively reweighted least squares), --format, --out,\n"
+      "--report, --plot and -q apply there, the other identify flags are refused (exit 2). Keys: configs/README.md.\n"
       "Examples:\n"
       "  jointdyn fit --data datasets/paper_joint1_step.csv\n"
       "  jointdyn fit --data datasets/paper_joint1_prbs.csv --data datasets/paper_joint1_chirp.csv --format json\n"
       "  jointdyn fit --data datasets/heavy_position_only_prbs.csv --fix R=1.2 --fix L=0.01\n"
       "  jointdyn fit configs/undcmotor_prbs.yaml --out FIT.yaml --plot FIT.svg\n"
+      "  jointdyn fit configs/emps.yaml --data ../shared/data/real/emps/emps_train.csv --out emps_fit.yaml\n"
       "  jointdyn margins FIT.yaml");
   sub->add_option("config,--config", a->config, "Fit config (YAML with data:/identify: sections; optional)")
       ->check(CLI::ExistingFile);

@@ -35,6 +35,57 @@ void regressor_row(const MechanicalTerms& t, double qd, double qdd, std::vector<
   }
 }
 
+double robust_weight(LossKind k, double u) {
+  if (k == LossKind::Huber) return std::abs(u) <= 1.0 ? 1.0 : 1.0 / std::abs(u);
+  if (k == LossKind::Cauchy) return 1.0 / (1.0 + u * u);
+  return 1.0;
+}
+
+double median_abs(const Eigen::VectorXd& r) {
+  std::vector<double> a(static_cast<size_t>(r.size()));
+  for (Eigen::Index k = 0; k < r.size(); ++k) a[static_cast<size_t>(k)] = std::abs(r(k));
+  if (a.empty()) return 0.0;
+  std::nth_element(a.begin(), a.begin() + static_cast<std::ptrdiff_t>(a.size() / 2), a.end());
+  return a[a.size() / 2];
+}
+
+// IRLS from the ordinary solution: rows weighed by the robust loss of the previous pass's
+// residuals (scale loss_scale * 1.4826 median |r|), until theta stops moving. Returns the last
+// weighted solve (its stddev and sigma are those of the weighted problem).
+LeastSquaresResult reweighted_least_squares(const Eigen::MatrixXd& X, const Eigen::VectorXd& y,
+                                            const IdimOptions& o, const LeastSquaresResult& start, IdimSummary* r) {
+  LeastSquaresResult cur = start;
+  Eigen::VectorXd resid = start.residual;
+  r->irls_converged = false;
+  for (int it = 0; it < o.max_irls_iterations; ++it) {
+    const double c = o.loss_scale * 1.4826 * median_abs(resid);
+    if (!(c > 0.0)) {  // half the rows fitted exactly: nothing to down-weight
+      r->irls_converged = true;
+      break;
+    }
+    Eigen::VectorXd sw(y.size());
+    size_t down = 0;
+    for (Eigen::Index k = 0; k < y.size(); ++k) {
+      const double w = robust_weight(o.loss, resid(k) / c);
+      sw(k) = std::sqrt(w);
+      if (w < 1.0) ++down;
+    }
+    LeastSquaresResult next = ordinary_least_squares(sw.asDiagonal() * X, sw.cwiseProduct(y), o.least_squares);
+    if (next.status != LeastSquaresStatus::Solved) return next;
+    r->irls_iterations = it + 1;
+    r->loss_scale_force = c;
+    r->downweighted_rows = down;
+    const double step = (next.theta - cur.theta).norm();
+    cur = std::move(next);
+    resid = y - X * cur.theta;
+    if (step <= o.irls_tolerance * cur.theta.norm()) {
+      r->irls_converged = true;
+      break;
+    }
+  }
+  return cur;
+}
+
 }  // namespace
 
 const char* to_string(IdimStatus s) {
@@ -61,6 +112,9 @@ bool IdimOptions::IsValid(std::string* error) const {
     return fail("offset with asymmetric Coulomb friction is collinear (Fc_pos [q'>0] - Fc_neg [q'<0] already "
                 "holds a constant while moving); drop the offset or the asymmetry");
   if (!(max_dt_deviation > 0.0)) return fail("max_dt_deviation should be > 0");
+  if (!(loss_scale > 0.0) || !std::isfinite(loss_scale)) return fail("loss_scale should be > 0");
+  if (max_irls_iterations < 1) return fail("max_irls_iterations should be >= 1");
+  if (!(irls_tolerance > 0.0)) return fail("irls_tolerance should be > 0");
   return least_squares.IsValid(error);
 }
 
@@ -83,6 +137,31 @@ std::string mechanical_param_unit(const std::string& name, bool prismatic) {
   if (name == "J") return prismatic ? "kg" : "kg m^2";
   if (name.rfind("B", 0) == 0) return prismatic ? "N s/m" : "N m s/rad";
   return prismatic ? "N" : "N m";
+}
+
+std::string mechanical_param_meaning(const std::string& name, bool prismatic) {
+  if (name == "J") return prismatic ? "mass (inertia) M" : "inertia";
+  if (name == "B") return "viscous friction";
+  if (name == "Fc") return "Coulomb friction";
+  if (name == "B_pos") return "viscous friction, q' > 0";
+  if (name == "B_neg") return "viscous friction, q' < 0";
+  if (name == "Fc_pos") return "Coulomb friction, q' > 0";
+  if (name == "Fc_neg") return "Coulomb friction, q' < 0";
+  if (name == "offset") return prismatic ? "constant force" : "constant torque";
+  return "";
+}
+
+std::string mechanical_model_equation(const MechanicalTerms& t) {
+  std::string s = "gain * u = J q''";
+  if (!t.asymmetric) {
+    if (t.viscous) s += " + B q'";
+    if (t.coulomb) s += " + Fc sign(q')";
+  } else {
+    if (t.viscous) s += " + B_pos q' [q'>0] + B_neg q' [q'<0]";
+    if (t.coulomb) s += " + Fc_pos [q'>0] - Fc_neg [q'<0]";
+  }
+  if (t.offset) s += " + offset";
+  return s;
 }
 
 IdimSignals idim_signals(const MechanicalRecord& rec, const IdimOptions& o, IdimStatus* status, std::string* message) {
@@ -185,9 +264,12 @@ IdimSummary fit_idim(const MechanicalRecord& record, const IdimOptions& o) {
   for (size_t i = 0; i < p; ++i)
     if (r.is_fixed[i]) y -= fixed_value[i] * r.signals.X.col(static_cast<Eigen::Index>(i));
   for (size_t j = 0; j < free_cols.size(); ++j) Xf.col(static_cast<Eigen::Index>(j)) = r.signals.X.col(free_cols[j]);
-  const LeastSquaresResult ls = ordinary_least_squares(Xf, y, o.least_squares);
+  LeastSquaresResult ls = ordinary_least_squares(Xf, y, o.least_squares);
   r.rows_used = r.signals.force.size();
   r.condition_number = ls.condition_number;
+  r.loss = o.loss;
+  if (ls.status == LeastSquaresStatus::Solved && o.loss != LossKind::Squared)
+    ls = reweighted_least_squares(Xf, y, o, ls, &r);
   if (ls.status != LeastSquaresStatus::Solved) {
     r.status = ls.status == LeastSquaresStatus::RankDeficient ? IdimStatus::RankDeficient : IdimStatus::BadRecord;
     for (int c : ls.weak_columns) r.weak.push_back(r.names[static_cast<size_t>(free_cols[static_cast<size_t>(c)])]);
@@ -212,6 +294,10 @@ IdimSummary fit_idim(const MechanicalRecord& record, const IdimOptions& o) {
   r.status = IdimStatus::Solved;
   r.message = "IDIM-LS solved: " + std::to_string(r.rows_used) + " rows after decimation by " +
               std::to_string(o.decimation) + ", condition number " + fmt(r.condition_number, 4);
+  if (o.loss != LossKind::Squared)
+    r.message += "; " + std::string(to_string(o.loss)) + " loss by IRLS, " + std::to_string(r.irls_iterations) +
+                 " reweighted solve(s)" + (r.irls_converged ? "" : " (iteration limit: not converged)") + ", " +
+                 std::to_string(r.downweighted_rows) + " rows down-weighted at scale " + fmt(r.loss_scale_force, 4);
   return r;
 }
 

@@ -7,11 +7,13 @@
 // the force decimated in parallel (decimate()), then ordinary least squares.
 // A current/force-driven record carries no electrical information: R, L and Ke are not
 // identifiable from it, and this model never reports them.
+// A robust loss (Huber, Cauchy) is solved by iteratively reweighted least squares (IRLS).
 #pragma once
 #include <limits>
 #include <string>
 #include <vector>
 
+#include "identify/fit.hpp"
 #include "identify/idim.hpp"
 
 namespace jointdyn::identify {
@@ -36,6 +38,14 @@ struct IdimOptions {
   //! times the value moves to the measured side, and they get no standard deviation.
   std::vector<std::pair<std::string, double>> fixed;
   LeastSquaresOptions least_squares;
+  //! Loss on the force residuals r: squared (ordinary least squares, the published IDIM-LS) or
+  //! huber / cauchy, solved by IRLS: each pass weighs row k by w(r_k / c), c = loss_scale * s,
+  //! s = 1.4826 median |r| of the previous pass (a robust residual std); Huber w(u) = min(1, 1/|u|),
+  //! Cauchy w(u) = 1 / (1 + u^2) (the weights of ceres::HuberLoss / CauchyLoss at scale c).
+  LossKind loss = LossKind::Squared;
+  double loss_scale = 3.0;        //!< robust scale in residual stds (as FitOptions::loss_scale)
+  int max_irls_iterations = 50;   //!< reweighted solves at most
+  double irls_tolerance = 1e-9;   //!< converged when ||d theta|| <= this * ||theta||
   //! Relative tolerance on the sampling interval: the record must be uniformly sampled.
   double max_dt_deviation = 0.05;
   bool IsValid(std::string* error) const;
@@ -62,6 +72,10 @@ const char* to_string(IdimStatus s);
 std::vector<std::string> mechanical_param_names(const MechanicalTerms& terms);
 //! Unit of a parameter for a prismatic (N, kg, m) or revolute (N m, kg m^2, rad) joint.
 std::string mechanical_param_unit(const std::string& name, bool prismatic);
+//! What a parameter is ("inertia", "viscous friction, q' > 0", ...; "mass (inertia) M" when prismatic).
+std::string mechanical_param_meaning(const std::string& name, bool prismatic);
+//! "gain * u = J q'' + B q' + Fc sign(q') + offset" for these terms.
+std::string mechanical_model_equation(const MechanicalTerms& terms);
 
 //! The filtered, differentiated and decimated signals the least squares sees.
 struct IdimSignals {
@@ -96,6 +110,11 @@ struct IdimSummary {
   IdimSignals signals;             //!< what was fitted (for plots)
   std::vector<double> predicted;   //!< X theta at the decimated times
   std::vector<std::string> weak;   //!< parameters in the undetermined direction when rank deficient
+  LossKind loss = LossKind::Squared;  //!< as in the options
+  int irls_iterations = 0;         //!< reweighted solves after the ordinary one (0: squared loss)
+  bool irls_converged = true;      //!< false when max_irls_iterations ended the reweighting
+  double loss_scale_force = std::numeric_limits<double>::quiet_NaN();  //!< final c [N or N m]
+  size_t downweighted_rows = 0;    //!< rows with weight < 1 in the last pass
   std::string BriefReport() const;
 };
 

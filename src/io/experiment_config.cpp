@@ -52,6 +52,12 @@ ExperimentConfig read_experiment(const YAML::Node& root, const std::string& path
   ExperimentConfig c;
   c.path = path;
   MapReader top(root, path, "", &c.sources);
+  // The voltage-driven fit's sections would be read and then ignored here: refuse them.
+  for (const char* s : {"identify", "data"})
+    if (top.has(s))
+      throw InputError(top.where(s), std::string("'") + s + ":' belongs to a voltage-driven fit config; an experiment: "
+                       "config is fitted by IDIM-LS (records come from --data, fixed values from --fix, the loss "
+                       "from --loss); remove the section");
   for (const auto& s : known_sections()) top.accept(s);
   top.finish();
   MapReader r(top.map("experiment"), path, "experiment", &c.sources);
@@ -261,6 +267,34 @@ MechanicalData read_mechanical_data(const ExperimentConfig& cfg, const std::stri
   return d;
 }
 
+std::pair<std::string, double> parse_mechanical_assignment(const std::string& text, const std::string& flag,
+                                                           const identify::MechanicalTerms& terms) {
+  const auto eq = text.find('=');
+  double v;
+  if (eq == std::string::npos || !parse_double(text.substr(eq + 1), &v) || !std::isfinite(v))
+    throw InputError(flag + " " + text, "expected NAME=NUMBER, e.g. " + flag + " J=95");
+  const std::string name = trim(text.substr(0, eq));
+  const auto names = identify::mechanical_param_names(terms);
+  for (const auto& n : names)
+    if (n == name) return {name, v};
+  std::string list;
+  for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+  const std::string hint = closest_match(name, names);
+  throw InputError(flag + " " + text, "'" + name + "' is not a parameter of this mechanical model (" + list + ")" +
+                                          (hint.empty() ? "" : "; did you mean '" + hint + "'?"));
+}
+
+std::vector<identify::FittedParameter> MechanicalFit::parameters() const {
+  std::vector<identify::FittedParameter> p;
+  for (size_t i = 0; i < names.size(); ++i) {
+    const bool f = i < fixed.size() && fixed[i];
+    p.push_back({names[i], i < units.size() ? units[i] : identify::mechanical_param_unit(names[i], experiment.prismatic),
+                 values[i], i < stddev.size() ? stddev[i] : std::nan(""), f,
+                 !f && i < stddev.size() && std::isfinite(stddev[i])});
+  }
+  return p;
+}
+
 std::optional<MechanicalFit> load_mechanical_fit(const std::string& path) {
   const YAML::Node root = load_yaml_file(path);
   const YAML::Node f = root["fit"];
@@ -278,29 +312,38 @@ std::optional<MechanicalFit> load_mechanical_fit(const std::string& path) {
   r.accept("relative_error_pct");
   r.accept("condition_number");
   r.accept("not_identifiable");
-  if (!r.has("params")) throw InputError(r.where(), "missing key 'fit.params' (the fitted values)");
-  MapReader p(r.map("params"), path, "fit.params", &exp.sources);
+  fit.loss = r.choice_or("loss", "squared", {"squared", "huber", "cauchy"});
+  // `parameters:` as the voltage-driven FIT.yaml has it; files written before 0.2 say `params:`.
+  const std::string key = r.has("params") && !r.has("parameters") ? "params" : "parameters";
+  if (!r.has(key)) throw InputError(r.where(), "missing key 'fit.parameters' (the fitted values)");
+  if (key == "parameters") r.accept("params");
+  const std::string at = "fit." + key;
+  MapReader p(r.map(key), path, at, &exp.sources);
   for (const auto& name : identify::mechanical_param_names(exp.idim.terms)) {
     if (!p.has(name))
-      throw InputError(p.where(), "missing key 'fit.params." + name + "' (the experiment's friction terms need it)");
+      throw InputError(p.where(), "missing key '" + at + "." + name + "' (the experiment's friction terms need it)");
     const YAML::Node pn = p.node(name);
     double v, s = std::nan("");
+    bool fixed = false;
     std::string unit = identify::mechanical_param_unit(name, exp.prismatic);
     if (pn.IsMap()) {
-      MapReader q(pn, path, "fit.params." + name, &exp.sources);
+      MapReader q(pn, path, at + "." + name, &exp.sources);
       v = q.number("value", "the estimate");
       s = q.number_or("std", std::nan(""));
+      fixed = bool_or(q, "fixed", false);
       q.accept("unit");
+      q.accept("identifiable");
       q.accept("relative_std_pct");
       q.finish();
     } else {
       v = p.number(name, "the estimate");
     }
-    if (!std::isfinite(v)) throw InputError(p.where(name), "'fit.params." + name + "' should be a finite number");
+    if (!std::isfinite(v)) throw InputError(p.where(name), "'" + at + "." + name + "' should be a finite number");
     fit.names.push_back(name);
     fit.values.push_back(v);
     fit.stddev.push_back(s);
     fit.units.push_back(unit);
+    fit.fixed.push_back(fixed);
   }
   p.finish();
   r.finish();
@@ -362,10 +405,11 @@ std::string mechanical_fit_yaml(const MechanicalFit& fit, const std::string& sou
   y += "  condition_number: " + format_double(cond) + "\n";
   y += "  not_identifiable: [R, L, Ke]   # a " + std::string(to_string(c.input)) +
        "-driven record carries no electrical information\n";
-  y += "  params:\n";
+  y += "  loss: " + fit.loss + "\n";
+  y += "  parameters:\n";
   for (size_t i = 0; i < fit.names.size(); ++i)
     y += "    " + fit.names[i] + ": {value: " + format_double(fit.values[i]) + ", std: " + format_double(fit.stddev[i]) +
-         ", unit: " + q(fit.units[i]) + "}\n";
+         ", fixed: " + b(i < fit.fixed.size() && fit.fixed[i]) + ", unit: " + q(fit.units[i]) + "}\n";
   return y;
 }
 

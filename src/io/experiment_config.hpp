@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "identify/fit_request.hpp"
 #include "identify/mechanical.hpp"
 #include "io/config_sources.hpp"
 
@@ -70,6 +71,11 @@ bool is_mechanical_experiment(const std::string& path);
 //! and unknown top-level sections are InputErrors with file:line:col.
 std::optional<ExperimentConfig> load_experiment_config(const std::string& path);
 
+//! Parse "NAME=VALUE" of --fix against the mechanical model's parameter names (with a
+//! "did you mean" hint); InputError naming the flag and the text.
+std::pair<std::string, double> parse_mechanical_assignment(const std::string& text, const std::string& flag,
+                                                           const identify::MechanicalTerms& terms);
+
 //! A mechanical record read from a CSV per the config's columns and units (SI after this).
 struct MechanicalData {
   std::string path;
@@ -90,13 +96,18 @@ struct MechanicalFit {
   std::vector<std::string> names;     //!< J, B, Fc, offset (or the asymmetric names)
   std::vector<double> values, stddev;
   std::vector<std::string> units;
+  std::vector<bool> fixed;            //!< held at its value by --fix (no std)
+  std::string loss = "squared";       //!< squared (IDIM-LS) or huber/cauchy (IRLS)
   std::string fitted_on;              //!< data file of the fit
+  //! The parameters in the shared vocabulary (identifiable: a finite std and not fixed).
+  std::vector<identify::FittedParameter> parameters() const;
 };
 
 //! Load FIT.yaml; nullopt when it has no mechanical `fit:` result (a voltage-driven fit, say).
 std::optional<MechanicalFit> load_mechanical_fit(const std::string& path);
 
-//! The YAML text of a fit result: the experiment settings as used, then the `fit:` section.
+//! The YAML text of a fit result: the experiment settings as used, then the `fit:` section with
+//! `parameters: {NAME: {value, std, fixed, unit}}` (older files' `params:` are still read).
 std::string mechanical_fit_yaml(const MechanicalFit& fit, const std::string& source_config, double relative_error_pct,
                                 double condition_number);
 

@@ -116,6 +116,10 @@ Json fit_json(const identify::FitSummary& s, const FitContext& c) {
   j["fit_percent"] = fp;
   j["rms"] = rms;
   j["noise"] = noise;
+  Json why = Json::object();
+  for (const auto& u : s.undetermined)
+    why[u] = "not determined by these data" + (s.advice.empty() ? std::string() : ": " + s.advice);
+  j["not_identifiable"] = why;
   j["identifiable"] = s.all_identifiable;
   j["undetermined"] = s.undetermined;
   j["advice"] = s.advice;
@@ -182,6 +186,188 @@ std::string fit_csv(const identify::FitSummary& s) {
     rows.push_back({cb.name, format_double(cb.value), std::isnan(cb.stddev) ? "" : format_double(cb.stddev),
                     cb.determined ? "true" : "false", "false", cb.unit});
   return format_csv(rows);
+}
+
+// ---- mechanical (IDIM-LS) fits ----
+
+Json mechanical_parameters_json(const std::vector<identify::FittedParameter>& ps, bool prismatic) {
+  Json j = Json::object();
+  for (const auto& p : ps)
+    j[p.name] = {{"value", json_number(p.value)},
+                 {"std", json_number(p.stddev)},
+                 {"identifiable", p.identifiable},
+                 {"fixed", p.fixed},
+                 {"unit", p.unit},
+                 {"relative_std_pct", json_number(100.0 * p.stddev / std::abs(p.value))},
+                 {"meaning", identify::mechanical_param_meaning(p.name, prismatic)}};
+  return j;
+}
+
+std::vector<std::vector<std::string>> mechanical_parameters_rows(const std::vector<identify::FittedParameter>& ps,
+                                                                 bool prismatic) {
+  std::vector<std::vector<std::string>> rows{{"param", "value", "std", "rel. std %", "unit", "meaning"}};
+  for (const auto& p : ps) {
+    const bool no_std = std::isnan(p.stddev);
+    rows.push_back({p.name, format_number(p.value, 6), no_std ? std::string("fixed") : format_number(p.stddev, 4),
+                    no_std ? std::string("-") : format_number(100.0 * p.stddev / std::abs(p.value), 3), p.unit,
+                    identify::mechanical_param_meaning(p.name, prismatic)});
+  }
+  return rows;
+}
+
+Json mechanical_not_identifiable_json(const ExperimentConfig& c) {
+  const std::string why = std::string("the record is ") + to_string(c.input) + "-driven: the amplifier imposes the " +
+                          (c.input == InputKind::Current ? "current" : "drive") +
+                          ", so the armature voltage equation (R, L, back-EMF) never enters the data";
+  Json j = Json::object();
+  for (const char* p : {"R", "L", "Ke"}) j[p] = why;
+  if (c.input == InputKind::Current)
+    j["Kt"] = "not identified: given as drive_gain (" + format_double(c.idim.input_gain) +
+              "); only the products J/Kt, B/Kt, ... are determined by a current-driven record";
+  return j;
+}
+
+std::string idim_processing_text(const identify::IdimOptions& o) {
+  return "Butterworth order " + std::to_string(o.filter_order) + " at " + format_number(o.cutoff_Hz, 4) +
+         " Hz (filtfilt), central differences, " + std::to_string(o.edge_samples) +
+         " edge samples dropped, decimation x" + std::to_string(o.decimation);
+}
+
+Json idim_processing_json(const identify::IdimOptions& o) {
+  return {{"filter", "butterworth"},     {"filter_order", o.filter_order}, {"cutoff_Hz", o.cutoff_Hz},
+          {"zero_phase", true},          {"derivatives", "central differences"},
+          {"edge_samples", o.edge_samples}, {"decimation", o.decimation}};
+}
+
+namespace {
+
+std::vector<identify::FittedParameter> idim_parameters(const identify::IdimSummary& s, bool prismatic) {
+  std::vector<identify::FittedParameter> p;
+  if (s.status != identify::IdimStatus::Solved) return p;
+  for (size_t i = 0; i < s.names.size(); ++i) {
+    const auto k = static_cast<Eigen::Index>(i);
+    const bool f = i < s.is_fixed.size() && s.is_fixed[i];
+    p.push_back({s.names[i], identify::mechanical_param_unit(s.names[i], prismatic), s.theta(k), s.stddev(k), f,
+                 !f && std::isfinite(s.stddev(k))});
+  }
+  return p;
+}
+
+double residual_rms(const identify::IdimSummary& s) {
+  if (s.predicted.empty() || s.predicted.size() != s.signals.force.size()) return identify::kNaN;
+  double ss = 0.0;
+  for (size_t k = 0; k < s.predicted.size(); ++k) ss += std::pow(s.signals.force[k] - s.predicted[k], 2);
+  return std::sqrt(ss / static_cast<double>(s.predicted.size()));
+}
+
+std::string files_text(const std::vector<std::string>& files) {
+  std::string t;
+  for (const auto& f : files) t += (t.empty() ? "" : ", ") + f;
+  return t;
+}
+
+}  // namespace
+
+Json mechanical_fit_json(const identify::IdimSummary& s, const FitContext& c) {
+  const ExperimentConfig& e = *c.experiment;
+  const bool solved = s.status == identify::IdimStatus::Solved;
+  Json j;
+  j["status"] = identify::to_string(s.status);
+  j["message"] = s.message;
+  j["parameters"] = mechanical_parameters_json(idim_parameters(s, e.prismatic), e.prismatic);
+  j["not_identifiable"] = mechanical_not_identifiable_json(e);
+  j["identifiable"] = solved;
+  j["undetermined"] = s.weak;
+  j["fit_percent"] = {{"force", json_number(s.fit_pct)}};
+  j["rms"] = {{"force", json_number(residual_rms(s))}};
+  j["relative_error_pct"] = json_number(s.relative_error_pct);
+  j["condition_number"] = json_number(s.condition_number);
+  j["residual_std"] = json_number(s.sigma);
+  j["residual_unit"] = e.force_si();
+  j["rows_used"] = s.rows_used;
+  j["samples"] = s.signals.raw_rows;
+  j["sample_rate_Hz"] = json_number(s.signals.sample_rate_Hz);
+  j["experiment"] = e.name;
+  j["model"] = identify::mechanical_model_equation(e.idim.terms);
+  j["input"] = to_string(e.input);
+  j["joint_type"] = e.prismatic ? "prismatic" : "revolute";
+  j["drive_gain"] = e.idim.input_gain;
+  j["processing"] = idim_processing_json(e.idim);
+  const bool robust = s.loss != identify::LossKind::Squared;
+  j["solver"] = {{"loss", identify::to_string(s.loss)},
+                 {"loss_scale", robust ? json_number(e.idim.loss_scale) : Json(nullptr)},
+                 {"loss_scale_force", json_number(s.loss_scale_force)},
+                 {"irls_iterations", s.irls_iterations},
+                 {"irls_converged", s.irls_converged},
+                 {"downweighted_rows", s.downweighted_rows}};
+  j["data"] = c.data_files;
+  j["config"] = c.config;
+  j["method"] = s.method;
+  return j;
+}
+
+std::string mechanical_fit_text(const identify::IdimSummary& s, const FitContext& c) {
+  const ExperimentConfig& e = *c.experiment;
+  const std::string fu = e.force_si();
+  std::string out = "jointdyn fit: " + c.config + " on " + files_text(c.data_files) + "\n";
+  out += "experiment " + e.name + ": " + to_string(e.input) + "-driven " + (e.prismatic ? "prismatic" : "revolute") +
+         " joint, gain " + format_double(e.idim.input_gain) + " " + fu + " per input unit\n";
+  out += "method: " + s.method + " (" + idim_processing_text(e.idim) + ")\n";
+  if (s.loss != identify::LossKind::Squared)
+    out += "loss:   " + std::string(identify::to_string(s.loss)) + " at " + format_number(e.idim.loss_scale, 4) +
+           " robust residual stds, by IRLS (" + std::to_string(s.irls_iterations) + " reweighted solves, " +
+           std::to_string(s.downweighted_rows) + " rows down-weighted)\n";
+  out += "model:  " + identify::mechanical_model_equation(e.idim.terms) + "\n";
+  if (s.status != identify::IdimStatus::Solved) return out + "\n" + s.BriefReport() + "\n";
+  out += "\n" + format_table(mechanical_parameters_rows(idim_parameters(s, e.prismatic), e.prismatic));
+  out += "\nrelative error " + format_number(s.relative_error_pct, 4) + " % (100 ||F - X theta|| / ||F||), fit " +
+         format_number(s.fit_pct, 4) + " %, residual std " + format_number(s.sigma, 4) + " " + fu +
+         "\ncondition number of the regressor " + format_number(s.condition_number, 4) + ", " +
+         std::to_string(s.rows_used) + " rows after decimation (" + std::to_string(s.signals.raw_rows) + " samples at " +
+         format_number(s.signals.sample_rate_Hz, 5) + " Hz)\n";
+  out += "not identifiable: R, L, Ke (a " + std::string(to_string(e.input)) +
+         "-driven record carries no electrical dynamics)";
+  if (e.input == InputKind::Current) out += "; Kt is the given drive_gain";
+  return out + "\n";
+}
+
+std::string mechanical_fit_csv(const identify::IdimSummary& s, const FitContext& c) {
+  std::vector<std::vector<std::string>> rows{{"parameter", "value", "std", "identifiable", "fixed", "unit"}};
+  for (const auto& p : idim_parameters(s, c.experiment->prismatic))
+    rows.push_back({p.name, format_double(p.value), std::isnan(p.stddev) ? "" : format_double(p.stddev),
+                    p.identifiable ? "true" : "false", p.fixed ? "true" : "false", p.unit});
+  return format_csv(rows);
+}
+
+// ---- either family ----
+
+std::string fit_report(const identify::FitResult& r, const FitContext& c, ReportFormat format) {
+  const bool mech = r.family == identify::ModelFamily::Mechanical;
+  switch (format) {
+    case ReportFormat::Json:
+      return (mech ? mechanical_fit_json(r.mechanical, c) : fit_json(r.voltage, c)).dump(2) + "\n";
+    case ReportFormat::Csv: return mech ? mechanical_fit_csv(r.mechanical, c) : fit_csv(r.voltage);
+    case ReportFormat::Table: return mech ? mechanical_fit_text(r.mechanical, c) : fit_text(r.voltage, c);
+  }
+  return "";
+}
+
+std::string fit_result_yaml(const identify::FitResult& r, const FitContext& c) {
+  if (r.family == identify::ModelFamily::VoltageDriven) return fit_yaml(r.voltage, c);
+  const identify::IdimSummary& s = r.mechanical;
+  MechanicalFit fit;
+  fit.experiment = *c.experiment;
+  fit.method = s.method;
+  fit.loss = identify::to_string(s.loss);
+  fit.fitted_on = c.data_files.empty() ? "" : c.data_files.front();
+  for (const auto& p : r.parameters) {
+    fit.names.push_back(p.name);
+    fit.values.push_back(p.value);
+    fit.stddev.push_back(p.stddev);
+    fit.units.push_back(p.unit);
+    fit.fixed.push_back(p.fixed);
+  }
+  return mechanical_fit_yaml(fit, c.config, s.relative_error_pct, s.condition_number);
 }
 
 }  // namespace jointdyn::io

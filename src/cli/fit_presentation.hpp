@@ -1,0 +1,16 @@
+// jointdyn/cli/fit_presentation.hpp: drawing a mechanical (IDIM-LS) model's force against the
+// logged one, shared by `jointdyn fit` and `jointdyn validate` (text and JSON of a mechanical fit
+// are io/fit_writer.hpp's). Plots go through run_gnuplot (cli/common.hpp).
+#pragma once
+#include <string>
+#include <vector>
+
+namespace jointdyn::cli {
+
+//! Measured vs predicted force (or torque) and the error over time, as an SVG (gnuplot).
+//! Returns false with *error set when gnuplot is missing or fails.
+bool plot_force(const std::string& svg, const std::string& title, const std::string& force_unit,
+                const std::vector<double>& t, const std::vector<double>& measured,
+                const std::vector<double>& predicted, std::string* error);
+
+}  // namespace jointdyn::cli

@@ -1,0 +1,19 @@
+// jointdyn/pipeline/validate_report.hpp: a validation's results as JSON, CSV and table text.
+// JSON keys: mechanical {"fit", "fitted_on", "method", "model", "parameters", "processing",
+// "records": [{"data", "samples", "rows_used", "force_relative_error_pct", "force_fit_percent",
+// "closed_loop": null | {...}}], "max_error_pct", "pass"}; voltage-driven {"fit", "method",
+// "joint", "records": [{"data", "samples", "channels": {NAME: {"fit_percent",
+// "relative_error_pct", "unit"}}}], "max_error_pct", "pass"}.
+#pragma once
+#include <string>
+
+#include "io/output.hpp"
+#include "pipeline/validate.hpp"
+
+namespace jointdyn::pipeline {
+
+io::Json validate_json(const ValidationModel& model, const ValidateSummary& s);
+std::string validate_csv(const ValidationModel& model, const ValidateSummary& s);
+std::string validate_text(const ValidationModel& model, const ValidateSummary& s);
+
+}  // namespace jointdyn::pipeline
