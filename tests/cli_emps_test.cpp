@@ -57,6 +57,42 @@ TEST_F(CliEmps, TheDocumentedCommandWorksFromTheRepoRoot) {
   EXPECT_NE(r.out.find("not identifiable: R, L, Ke"), std::string::npos) << r.out;
 }
 
+// The flags that apply to the IDIM-LS path keep working: --fix, -q, --out (read back by validate),
+// --loss (IRLS); a voltage-only flag is refused naming it.
+TEST_F(CliEmps, FixQuietOutAndLossApplyAndVoltageFlagsAreRefused) {
+  const std::string dir = temp_dir(), fit = dir + "/emps_fit.yaml";
+  const auto r = run_jointdyn("fit configs/emps.yaml --data '" + emps("emps_train.csv") +
+                              "' --fix J=95 -q --format json --out " + fit);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["parameters"]["J"]["value"].get<double>(), 95.0);
+  EXPECT_TRUE(j["parameters"]["J"]["fixed"].get<bool>());
+  EXPECT_TRUE(j["parameters"]["J"]["std"].is_null());
+  EXPECT_NEAR(j["parameters"]["B"]["value"].get<double>(), 203.50, 0.02 * 203.50);
+  EXPECT_NEAR(j["parameters"]["Fc"]["value"].get<double>(), 20.39, 0.02 * 20.39);
+  const auto v = run_jointdyn("validate " + fit + " --data '" + emps("emps_test_pulses.csv") +
+                              "' --format json --no-closed-loop");
+  ASSERT_EQ(v.exit_code, 0) << v.err;
+  const auto jv = nlohmann::json::parse(v.out);
+  EXPECT_EQ(jv["parameters"]["J"]["value"].get<double>(), 95.0);
+  EXPECT_TRUE(jv["parameters"]["J"]["fixed"].get<bool>());
+  EXPECT_LT(jv["records"][0]["force_relative_error_pct"].get<double>(), 6.5);
+
+  const auto h = run_jointdyn("fit configs/emps.yaml --data '" + emps("emps_train.csv") + "' --loss huber -q --format json");
+  ASSERT_EQ(h.exit_code, 0) << h.err;
+  const auto jh = nlohmann::json::parse(h.out);
+  EXPECT_EQ(jh["solver"]["loss"], "huber");
+  EXPECT_GE(jh["solver"]["irls_iterations"].get<int>(), 1);
+  EXPECT_NEAR(jh["parameters"]["J"]["value"].get<double>(), 95.1089, 0.01 * 95.1089);
+
+  const auto u = run_jointdyn("fit configs/emps.yaml --data '" + emps("emps_train.csv") + "' --untie-ke --out " + fit +
+                              ".2");
+  EXPECT_EQ(u.exit_code, 2) << u.err;
+  EXPECT_NE(u.err.find("--untie-ke does not apply to a force-driven (IDIM-LS) fit"), std::string::npos) << u.err;
+  EXPECT_FALSE(std::ifstream(fit + ".2").good());
+}
+
 TEST_F(CliEmps, ValidateOnThePulsesRecordMeetsThePublishedError) {
   const std::string dir = temp_dir(), fit = dir + "/emps_fit.yaml", svg = dir + "/fit.svg";
   const auto f = run_jointdyn("fit configs/emps.yaml --data '" + emps("emps_train.csv") + "' --out " + fit);

@@ -222,6 +222,14 @@ TEST(CliMechanical, ValidateNeedsAMechanicalFitResult) {
   const std::string broken = f.dir + "/broken.yaml";
   std::ofstream(broken) << text;
   expect_bad("validate " + broken + " --data " + f.test, "broken.yaml:", "fit.parameters.Fc", f.dir + "/r.txt");
+  // A FIT.yaml written before the shared vocabulary (fit.params) still validates.
+  std::string old = slurp(fit);
+  old.replace(old.find("  parameters:\n"), 14, "  params:\n");
+  const std::string legacy = f.dir + "/legacy.yaml";
+  std::ofstream(legacy) << old;
+  const auto v = run_jointdyn("validate " + legacy + " --data " + f.test + " --format json");
+  ASSERT_EQ(v.exit_code, 0) << v.err;
+  EXPECT_NEAR(nlohmann::json::parse(v.out)["parameters"]["J"]["value"].get<double>(), kJ, 0.01 * kJ);
 }
 
 // A voltage-driven model fitted on one bundled record (datasets/README.md gives the truth)
