@@ -206,6 +206,7 @@ PreparedFit prepare_voltage(const FitArgs& a) {
 // Current-, torque- or force-driven (an experiment: section): IDIM-LS of one record.
 PreparedFit prepare_mechanical(const FitArgs& a) {
   std::optional<io::ExperimentConfig> loaded = io::load_experiment_config(a.config);
+  if (!loaded) throw InputError(a.config, "no current-, torque- or force-driven experiment: section");
   io::ExperimentConfig& cfg = *loaded;
   refuse_inapplicable(a, cfg);
   for (const auto& f : a.fix) {
