@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include "model/joint_fields.hpp"
+
 namespace jointdyn::model {
 
 JointParams paper_joint1(double damping_Nms_per_rad) {
@@ -35,23 +37,12 @@ Lumped<double> lump(const JointParams& p) {
 
 std::vector<FieldIssue> validate(const JointParams& p) {
   std::vector<FieldIssue> out;
-  auto positive = [&](const char* f, double v) {
-    if (!(std::isfinite(v) && v > 0.0)) out.push_back({f, v, "a finite value > 0"});
-  };
-  auto nonneg = [&](const char* f, double v) {
-    if (!(std::isfinite(v) && v >= 0.0)) out.push_back({f, v, "a finite value >= 0"});
-  };
-  positive("resistance_ohm", p.resistance_ohm);
-  positive("inductance_H", p.inductance_H);
-  positive("torque_constant_Nm_per_A", p.torque_constant_Nm_per_A);
-  positive("back_emf_V_s_per_rad", p.back_emf_V_s_per_rad);
-  positive("gear_ratio", p.gear_ratio);
-  nonneg("motor_inertia_kg_m2", p.motor_inertia_kg_m2);
-  nonneg("motor_damping_Nms_per_rad", p.motor_damping_Nms_per_rad);
-  nonneg("link_inertia_kg_m2", p.link_inertia_kg_m2);
-  nonneg("link_damping_Nms_per_rad", p.link_damping_Nms_per_rad);
-  if (!std::isnan(p.total_inertia_kg_m2)) positive("inertia_kg_m2", p.total_inertia_kg_m2);
-  if (!std::isnan(p.total_damping_Nms_per_rad)) nonneg("damping_Nms_per_rad", p.total_damping_Nms_per_rad);
+  for (const JointField& f : joint_fields()) {
+    const double v = field_value(p, f);
+    if (f.total && std::isnan(v)) continue;  // not given: the components are reflected
+    const bool ok = std::isfinite(v) && (f.bound == FieldBound::Positive ? v > 0.0 : v >= 0.0);
+    if (!ok) out.push_back({f.key, v, std::string("a finite value ") + to_string(f.bound)});
+  }
   if (out.empty()) {
     const Lumped<double> m = lump(p);
     if (!(m.J > 0.0))
@@ -59,6 +50,16 @@ std::vector<FieldIssue> validate(const JointParams& p) {
                      "motor or link inertia > 0 (the reflected inertia n Jm + Jl/n is 0)"});
   }
   return out;
+}
+
+JointParams link_side_totals(const JointParams& p) {
+  const Lumped<double> m = lump(p);
+  JointParams t = p;
+  t.total_inertia_kg_m2 = m.J;
+  t.total_damping_Nms_per_rad = m.B;
+  t.motor_inertia_kg_m2 = t.link_inertia_kg_m2 = 0.0;
+  t.motor_damping_Nms_per_rad = t.link_damping_Nms_per_rad = 0.0;
+  return t;
 }
 
 }  // namespace jointdyn::model

@@ -58,7 +58,13 @@ struct FieldIssue {
   double value;
   std::string expected;  //!< e.g. "> 0"
 };
-//! Physical checks: R, L, Kt, Ke, n > 0; inertias and damping >= 0; total J > 0; all finite.
+//! Physical checks, as model::joint_fields() states them (R, L, Kt, Ke, n, total J > 0; the other
+//! inertias and damping >= 0; all finite), then the reflected inertia > 0. Issues come in table
+//! order; `field` is the YAML key.
 std::vector<FieldIssue> validate(const JointParams& p);
+
+//! The same joint with J and B given as the link-side totals lump() reflects (components zeroed):
+//! the form a truth file or a fit result states.
+JointParams link_side_totals(const JointParams& p);
 
 }  // namespace jointdyn::model
