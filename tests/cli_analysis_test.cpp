@@ -76,7 +76,7 @@ TEST(CliMargins, PrintConfigShowsOrigins) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("joint.inductance_H = 0.004"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("configs/paper_joint1.yaml:8:17"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("joint.R = 3"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("joint.resistance_ohm = 3"), std::string::npos) << r.out;  // replaces the file's value
   EXPECT_NE(r.out.find("cli (--set)"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("analysis.min_pm_deg = 45"), std::string::npos) << r.out;
 }

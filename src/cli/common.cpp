@@ -1,6 +1,7 @@
 // jointdyn/cli/common.cpp
 #include "cli/common.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -9,6 +10,7 @@
 #include "core/error.hpp"
 #include "io/output.hpp"
 #include "io/text.hpp"
+#include "model/joint_fields.hpp"
 
 namespace jointdyn::cli {
 
@@ -22,8 +24,8 @@ void add_common_options(CLI::App* sub, CommonArgs* a, const std::string& out_hel
   sub->add_flag("--print-config", a->print_config,
                 "Print the effective settings with where each came from (default, file:line, cli) and exit");
   sub->add_option("--set", a->set,
-                  "Override a joint parameter, KEY=VALUE (repeatable): B, J, R, L, Kt, Ke, n, Jm, Bm, Jl, Bl "
-                  "or a YAML key such as resistance_ohm");
+                  "Override a joint parameter, KEY=VALUE (repeatable): " + model::joint_field_names_text() +
+                      " or a YAML key such as resistance_ohm");
 }
 
 void emit(const CommonArgs& a, const std::string& text) {
@@ -38,28 +40,50 @@ void add_coefficient_options(CLI::App* sub, CoefficientArgs* c) {
   sub->add_option("--delay", c->delay_s, "Dead time T in seconds: G(s) e^(-sT)")->check(CLI::NonNegativeNumber);
 }
 
+namespace {
+// The total (J or B) that replaces a component field, or nullptr for any other field.
+const model::JointField* total_of(const model::JointField& f) {
+  using P = model::JointParams;
+  if (f.member == &P::motor_inertia_kg_m2 || f.member == &P::link_inertia_kg_m2) return model::find_joint_field("J");
+  if (f.member == &P::motor_damping_Nms_per_rad || f.member == &P::link_damping_Nms_per_rad)
+    return model::find_joint_field("B");
+  return nullptr;
+}
+
+// One --set KEY=VALUE applied to every joint of cfg, recorded under the field's YAML key.
+void apply_set(const std::string& kv, io::ModelConfig* cfg) {
+  const auto eq = kv.find('=');
+  double v;
+  if (eq == std::string::npos || !io::parse_double(kv.substr(eq + 1), &v))
+    throw InputError("--set " + kv, "expected KEY=NUMBER, e.g. --set B=0.001");
+  const std::string key = io::trim(kv.substr(0, eq));
+  const model::JointField* f = model::find_joint_field(key);
+  if (!f) {
+    const std::string hint = io::closest_joint_param(key);
+    throw InputError("--set " + kv, "unknown joint parameter '" + key + "'" +
+                                        (hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
+  }
+  for (size_t j = 0; j < cfg->joints.size(); ++j) {
+    model::JointParams& p = cfg->joints[j];
+    const model::JointField* total = total_of(*f);
+    if (total && !std::isnan(model::field_value(p, *total)))
+      throw InputError("--set " + kv, "'" + key + "' would have no effect: the config gives the total '" +
+                                          total->key + "' (" + total->name + "), which replaces the components; "
+                                          "use --set " + total->name + "=...");
+    model::set_field(&p, *f, v);
+    const std::string prefix = cfg->arm ? "arm.joints." + p.name : std::string("joint");
+    cfg->sources.set(prefix + "." + f->key, io::format_double(v), "cli (--set)");
+    const auto issues = model::validate(p);
+    if (!issues.empty())
+      throw InputError("--set " + kv, "'" + issues.front().field + "' = " + io::format_double(issues.front().value) +
+                                          " should be " + issues.front().expected);
+  }
+}
+}  // namespace
+
 io::ModelConfig load_with_overrides(const CommonArgs& a) {
   io::ModelConfig cfg = io::load_model_config(a.config);
-  for (const auto& kv : a.set) {
-    const auto eq = kv.find('=');
-    double v;
-    if (eq == std::string::npos || !io::parse_double(kv.substr(eq + 1), &v))
-      throw InputError("--set " + kv, "expected KEY=NUMBER, e.g. --set B=0.001");
-    const std::string key = io::trim(kv.substr(0, eq));
-    for (size_t j = 0; j < cfg.joints.size(); ++j) {
-      if (!io::set_joint_param(&cfg.joints[j], key, v)) {
-        const std::string hint = io::closest_match(key, io::joint_param_names());
-        throw InputError("--set " + kv, "unknown joint parameter '" + key + "'" +
-                                            (hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
-      }
-      const std::string prefix = cfg.arm ? "arm.joints." + cfg.joints[j].name : std::string("joint");
-      cfg.sources.set(prefix + "." + key, io::format_double(v), "cli (--set)");
-      const auto issues = model::validate(cfg.joints[j]);
-      if (!issues.empty())
-        throw InputError("--set " + kv, "'" + issues.front().field + "' = " + io::format_double(issues.front().value) +
-                                            " should be " + issues.front().expected);
-    }
-  }
+  for (const auto& kv : a.set) apply_set(kv, &cfg);
   return cfg;
 }
 

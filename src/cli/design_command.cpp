@@ -11,6 +11,7 @@
 #include "io/design_config.hpp"
 #include "io/output.hpp"
 #include "io/text.hpp"
+#include "model/joint_fields.hpp"
 
 namespace jointdyn::cli {
 namespace {
@@ -35,13 +36,8 @@ struct DesignArgs {
 };
 
 std::string unit_of(const std::string& var) {
-  if (var == "B" || var == "Bm" || var == "Bl") return "N m s/rad";
-  if (var == "J" || var == "Jm" || var == "Jl") return "kg m^2";
-  if (var == "R") return "ohm";
-  if (var == "L") return "H";
-  if (var == "Kt") return "N m/A";
-  if (var == "Ke") return "V s/rad";
-  return "";
+  const model::JointField* f = model::find_joint_field_by_name(var);
+  return f ? f->unit : "";
 }
 
 std::string objective_unit(const std::string& name) { return name.rfind("peak:", 0) == 0 ? "dB" : "rad/s"; }
@@ -474,7 +470,7 @@ void add_design_command(CLI::App& app, int* exit_code) {
       ->check(CLI::IsMember({"paper", "classic"}));
   sub->add_option("--vary", args->vary,
                   "Decision variable NAME=LO:HI (log box) or NAME=V1,V2,... (available values), repeatable; "
-                  "NAME: B, n, J, R, L, Kt, Ke, Jm, Bm, Jl, Bl. Replaces the config's bounds for NAME");
+                  "NAME: " + model::joint_field_names_text() + ". Replaces the config's bounds for NAME");
   sub->add_option("--objective", args->objective, "peak:paper, peak:kv, peak:band, crossover or bandwidth")
       ->check(CLI::IsMember(design::objective_names()));
   sub->add_option("--min-peak", args->min_peak_dB, "Constraint: peak gain >= this [dB] (paper preset: 20)");

@@ -9,6 +9,7 @@
 #include "core/error.hpp"
 #include "io/output.hpp"
 #include "io/text.hpp"
+#include "model/joint_fields.hpp"
 
 namespace jointdyn::cli {
 namespace {
@@ -41,10 +42,10 @@ int run_sweep(const SweepArgs& a) {
   {
     model::JointParams probe;
     if (!io::set_joint_param(&probe, param, 1.0)) {
-      const std::string hint = io::closest_match(param, io::joint_param_names());
+      const std::string hint = io::closest_joint_param(param);
       throw InputError("--param " + param, "not a joint parameter" +
                                                (hint.empty() ? std::string() : " (did you mean '" + hint + "'?)") +
-                                               "; use one of B, J, R, L, Kt, Ke, n, Jm, Bm, Jl, Bl");
+                                               "; use one of " + model::joint_field_names_text() + " or a YAML key");
     }
   }
   if (a.common.print_config) {
@@ -136,7 +137,7 @@ void add_sweep_command(CLI::App& app, int* exit_code) {
       "  jointdyn sweep configs/paper_joint1.yaml --band 1e-2:1e5      # as read off the paper's plots");
   add_common_options(sub, &args->common, "Also write the table to this file");
   add_analysis_options(sub, &args->analysis);
-  sub->add_option("--param", args->param, "Parameter to sweep: B (default), J, R, L, Kt, Ke, n, Jm, Bm, Jl, Bl");
+  sub->add_option("--param", args->param, "Parameter to sweep: B (default) or another of " + model::joint_field_names_text() + " (or a YAML key)");
   sub->add_option("--values", args->values, "Comma-separated values, e.g. 10,0.1,0.01,0.001,1e-5");
   sub->add_option("--joint", args->joint, "Only this joint of an arm config");
   sub->callback([args, exit_code]() { *exit_code = run_sweep(*args); });

@@ -7,6 +7,7 @@
 
 #include "analysis/closed_loop.hpp"
 #include "core/polynomial.hpp"
+#include "model/joint_fields.hpp"
 
 namespace jointdyn::design {
 namespace {
@@ -134,41 +135,19 @@ bool build_constraints(const ConstraintSettings& s, std::vector<ConstraintSpec>*
   return true;
 }
 
-const std::vector<std::string>& design_param_names() {
-  static const std::vector<std::string> k = {"B", "n", "J", "R", "L", "Kt", "Ke", "Jm", "Bm", "Jl", "Bl"};
-  return k;
-}
+// The design variables are the joint fields by short name (model::joint_fields()).
+const std::vector<std::string>& design_param_names() { return model::joint_field_names(); }
 
 bool set_design_param(model::JointParams* p, const std::string& name, double v) {
-  if (name == "B") p->total_damping_Nms_per_rad = v;
-  else if (name == "n") p->gear_ratio = v;
-  else if (name == "J") p->total_inertia_kg_m2 = v;
-  else if (name == "R") p->resistance_ohm = v;
-  else if (name == "L") p->inductance_H = v;
-  else if (name == "Kt") p->torque_constant_Nm_per_A = v;
-  else if (name == "Ke") p->back_emf_V_s_per_rad = v;
-  else if (name == "Jm") p->motor_inertia_kg_m2 = v;
-  else if (name == "Bm") p->motor_damping_Nms_per_rad = v;
-  else if (name == "Jl") p->link_inertia_kg_m2 = v;
-  else if (name == "Bl") p->link_damping_Nms_per_rad = v;
-  else return false;
+  const model::JointField* f = model::find_joint_field_by_name(name);
+  if (!f) return false;
+  model::set_field(p, *f, v);
   return true;
 }
 
 double get_design_param(const model::JointParams& p, const std::string& name) {
-  const model::Lumped<double> m = model::lump(p);
-  if (name == "B") return m.B;
-  if (name == "n") return p.gear_ratio;
-  if (name == "J") return m.J;
-  if (name == "R") return p.resistance_ohm;
-  if (name == "L") return p.inductance_H;
-  if (name == "Kt") return p.torque_constant_Nm_per_A;
-  if (name == "Ke") return p.back_emf_V_s_per_rad;
-  if (name == "Jm") return p.motor_inertia_kg_m2;
-  if (name == "Bm") return p.motor_damping_Nms_per_rad;
-  if (name == "Jl") return p.link_inertia_kg_m2;
-  if (name == "Bl") return p.link_damping_Nms_per_rad;
-  return kNaN;
+  const model::JointField* f = model::find_joint_field_by_name(name);
+  return f ? model::effective_value(p, *f) : kNaN;
 }
 
 bool DesignProblem::IsValid(std::string* error) const {

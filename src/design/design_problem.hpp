@@ -65,18 +65,19 @@ bool build_constraints(const ConstraintSettings& s, std::vector<ConstraintSpec>*
 //! A decision variable, optimised in log10 space over [lo, hi] (lo > 0), or restricted to a
 //! list of available values (choices, e.g. the gear ratios on offer).
 struct Variable {
-  std::string name;  //!< B, n, J, R, L, Kt, Ke, Jm, Bm, Jl or Bl (see set_design_param)
+  std::string name;  //!< a short name of model::joint_fields(): J, Jm, Jl, B, Bm, Bl, R, L, Kt, Ke or n
   double lo = 0.0;
   double hi = 0.0;
   std::vector<double> choices;  //!< non-empty: only these values (lo/hi are then their min/max)
   bool discrete() const { return !choices.empty(); }
 };
 
-//! Set a joint parameter by short name (B = total link-side damping, n = gear ratio, ...).
-//! False when the name is unknown.
+//! Set a joint parameter by its short name in model::joint_fields() (B = total link-side damping,
+//! n = gear ratio, ...). False when the name is unknown (YAML keys are not design variables).
 bool set_design_param(model::JointParams* p, const std::string& name, double value);
-//! The current value of a parameter (B and J as the lumped link-side totals).
+//! The current value of a parameter (B and J as the lumped link-side totals); NaN when unknown.
 double get_design_param(const model::JointParams& p, const std::string& name);
+//! model::joint_field_names().
 const std::vector<std::string>& design_param_names();
 
 struct DesignProblem {

@@ -24,6 +24,7 @@
 
 #include "analysis/simulate.hpp"
 #include "identify/record_cost.hpp"
+#include "model/joint_fields.hpp"
 
 namespace jointdyn::identify {
 
@@ -32,8 +33,8 @@ const char* param_name(int p) {
   return (p >= 0 && p < kNumParams) ? n[p] : "?";
 }
 const char* param_unit(int p) {
-  static const char* u[] = {"kg m^2", "N m s/rad", "ohm", "H", "N m/A", "V s/rad"};
-  return (p >= 0 && p < kNumParams) ? u[p] : "?";
+  const model::JointField* f = (p >= 0 && p < kNumParams) ? model::find_joint_field_by_name(param_name(p)) : nullptr;
+  return f ? f->unit : "?";
 }
 int param_index(const std::string& name) {
   std::string s;

@@ -6,20 +6,32 @@
 #include "core/error.hpp"
 #include "io/text.hpp"
 #include "io/yaml_reader.hpp"
+#include "model/joint_fields.hpp"
 
 namespace jointdyn::io {
 namespace {
 
-const std::vector<std::string> kJointKeys = {
-    "name", "inertia_kg_m2", "damping_Nms_per_rad", "motor_inertia_kg_m2", "motor_damping_Nms_per_rad",
-    "link_inertia_kg_m2", "link_damping_Nms_per_rad", "resistance_ohm", "inductance_H",
-    "torque_constant_Nm_per_A", "back_emf_V_s_per_rad", "gear_ratio", "back_emf_convention"};
+// Every key of a joint: section: name, the numeric fields of model::joint_fields(), the convention.
+const std::vector<std::string>& joint_keys() {
+  static const std::vector<std::string> k = [] {
+    std::vector<std::string> v = {model::kJointNameKey};
+    for (const auto& key : model::joint_field_keys()) v.push_back(key);
+    v.push_back(model::kBackEmfConventionKey);
+    return v;
+  }();
+  return k;
+}
+
+// "armature resistance R, ohm": what a missing key's message says the field is.
+std::string field_what(const model::JointField& f) {
+  return std::string(f.description) + (*f.unit ? std::string(", ") + f.unit : std::string());
+}
 
 // Reads the joint keys of one map. In an arm, link inertia comes from the geometry unless given.
 model::JointParams read_joint(MapReader& r, const std::string& default_name, bool in_arm, bool* link_inertia_given,
                               std::map<std::string, std::string>* where) {
   model::JointParams p;
-  p.name = r.string_or("name", default_name);
+  p.name = r.string_or(model::kJointNameKey, default_name);
   const bool total_J = r.has("inertia_kg_m2");
   const bool comp_J = r.has("motor_inertia_kg_m2") || r.has("link_inertia_kg_m2");
   if (total_J && comp_J)
@@ -41,22 +53,22 @@ model::JointParams read_joint(MapReader& r, const std::string& default_name, boo
     throw InputError(r.where("damping_Nms_per_rad"),
                      "give either '" + r.prefix() + ".damping_Nms_per_rad' (link-side total B) or "
                      "motor_damping_Nms_per_rad / link_damping_Nms_per_rad, not both");
-  if (total_J) p.total_inertia_kg_m2 = r.number("inertia_kg_m2", "link-side inertia J, kg m^2");
-  p.motor_inertia_kg_m2 = r.number_or("motor_inertia_kg_m2", 0.0);
-  p.link_inertia_kg_m2 = r.number_or("link_inertia_kg_m2", 0.0);
+  // Every numeric field, in table order: a total only when given, a required one or its default.
+  const model::JointParams defaults;
+  for (const model::JointField& f : model::joint_fields()) {
+    if (f.total) {
+      if (r.has(f.key)) model::set_field(&p, f, r.number(f.key, field_what(f)));
+    } else if (f.required) {
+      model::set_field(&p, f, r.number(f.key, field_what(f)));
+    } else {
+      model::set_field(&p, f, r.number_or(f.key, model::field_value(defaults, f)));
+    }
+  }
   if (link_inertia_given) *link_inertia_given = r.has("link_inertia_kg_m2");
-  if (total_B) p.total_damping_Nms_per_rad = r.number("damping_Nms_per_rad", "link-side damping B, N m s/rad");
-  p.motor_damping_Nms_per_rad = r.number_or("motor_damping_Nms_per_rad", 0.0);
-  p.link_damping_Nms_per_rad = r.number_or("link_damping_Nms_per_rad", 0.0);
-  p.resistance_ohm = r.number("resistance_ohm", "armature resistance R, ohm");
-  p.inductance_H = r.number("inductance_H", "armature inductance L, H");
-  p.torque_constant_Nm_per_A = r.number("torque_constant_Nm_per_A", "torque constant Kt, N m/A");
-  p.back_emf_V_s_per_rad = r.number("back_emf_V_s_per_rad", "back-EMF constant Ke, V s/rad");
-  p.gear_ratio = r.number_or("gear_ratio", 1.0);
-  const std::string conv = r.choice_or("back_emf_convention", "physical", {"physical", "paper_eq21"});
-  p.back_emf_convention =
-      conv == "physical" ? model::BackEmfConvention::Physical : model::BackEmfConvention::PaperEq21;
-  for (const auto& k : kJointKeys) (*where)[r.prefix() + "." + k] = r.where(k);
+  const std::string conv = r.choice_or(model::kBackEmfConventionKey, model::to_string(defaults.back_emf_convention),
+                                       model::back_emf_convention_names());
+  model::parse_back_emf_convention(conv, &p.back_emf_convention);
+  for (const auto& k : joint_keys()) (*where)[r.prefix() + "." + k] = r.where(k);
   return p;
 }
 
@@ -228,9 +240,8 @@ ModelConfig load_model_config(const std::string& path) {
     sw.param = s.string_or("param", "B");
     sw.values = s.numbers("values", 1);
     s.finish();
-    model::JointParams probe;
-    if (!set_joint_param(&probe, sw.param, 1.0)) {
-      const std::string hint = closest_match(sw.param, joint_param_names());
+    if (!model::find_joint_field(sw.param)) {
+      const std::string hint = closest_joint_param(sw.param);
       throw InputError(s.where("param"), "'sweep.param' = \"" + sw.param + "\" is not a joint parameter" +
                                              (hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
     }
@@ -252,25 +263,22 @@ model::TransferFunction plant(const model::JointParams& p, const AnalysisSetting
   return g;
 }
 
-const std::vector<std::string>& joint_param_names() {
-  static const std::vector<std::string> k = {"B", "J", "R", "L", "Kt", "Ke", "n", "Jm", "Bm", "Jl", "Bl"};
-  return k;
-}
+const std::vector<std::string>& joint_param_names() { return model::joint_field_names(); }
 
 bool set_joint_param(model::JointParams* p, const std::string& name, double v) {
-  if (name == "B" || name == "damping_Nms_per_rad") p->total_damping_Nms_per_rad = v;
-  else if (name == "J" || name == "inertia_kg_m2") p->total_inertia_kg_m2 = v;
-  else if (name == "R" || name == "resistance_ohm") p->resistance_ohm = v;
-  else if (name == "L" || name == "inductance_H") p->inductance_H = v;
-  else if (name == "Kt" || name == "torque_constant_Nm_per_A") p->torque_constant_Nm_per_A = v;
-  else if (name == "Ke" || name == "back_emf_V_s_per_rad") p->back_emf_V_s_per_rad = v;
-  else if (name == "n" || name == "gear_ratio") p->gear_ratio = v;
-  else if (name == "Jm" || name == "motor_inertia_kg_m2") p->motor_inertia_kg_m2 = v;
-  else if (name == "Bm" || name == "motor_damping_Nms_per_rad") p->motor_damping_Nms_per_rad = v;
-  else if (name == "Jl" || name == "link_inertia_kg_m2") p->link_inertia_kg_m2 = v;
-  else if (name == "Bl" || name == "link_damping_Nms_per_rad") p->link_damping_Nms_per_rad = v;
-  else return false;
+  const model::JointField* f = model::find_joint_field(name);
+  if (!f) return false;
+  model::set_field(p, *f, v);
   return true;
+}
+
+std::string closest_joint_param(const std::string& word) {
+  static const std::vector<std::string> k = [] {
+    std::vector<std::string> v = model::joint_field_names();
+    for (const auto& key : model::joint_field_keys()) v.push_back(key);
+    return v;
+  }();
+  return closest_match(word, k);
 }
 
 }  // namespace jointdyn::io

@@ -65,9 +65,12 @@ void validate_joint(const ModelConfig& cfg, size_t joint);
 //! The transfer function the analysis settings select, delay included.
 model::TransferFunction plant(const model::JointParams& p, const AnalysisSettings& a);
 
-//! Set a joint parameter by its short name (B, J, R, L, Kt, Ke, n) or YAML key; false if unknown.
+//! Set a joint parameter by its short name (J, B, R, ..., model::joint_fields()) or YAML key;
+//! false if unknown.
 bool set_joint_param(model::JointParams* p, const std::string& name, double value);
-//! Short names accepted by set_joint_param, for help texts.
+//! Short names accepted by set_joint_param (model::joint_field_names()), for help texts.
 const std::vector<std::string>& joint_param_names();
+//! The short name or YAML key closest to a misspelt one ("" if none), for "did you mean".
+std::string closest_joint_param(const std::string& word);
 
 }  // namespace jointdyn::io
