@@ -7,6 +7,7 @@
 #include <string>
 
 #include "analysis/simulate.hpp"
+#include "io/joint_writer.hpp"
 #include "io/text.hpp"
 #include "model/joint.hpp"
 
@@ -62,13 +63,7 @@ inline void write_dataset(const std::string& dir, const SyntheticDataset& d) {
   }
   if (!d.truth) return;
   std::ofstream tr(dir + "/" + d.id + ".truth.yaml");
-  tr << "joint:\n"
-     << "  inertia_kg_m2: " << io::format_double(d.joint.total_inertia_kg_m2) << "\n"
-     << "  damping_Nms_per_rad: " << io::format_double(d.joint.total_damping_Nms_per_rad) << "\n"
-     << "  resistance_ohm: " << io::format_double(d.joint.resistance_ohm) << "\n"
-     << "  inductance_H: " << io::format_double(d.joint.inductance_H) << "\n"
-     << "  torque_constant_Nm_per_A: " << io::format_double(d.joint.torque_constant_Nm_per_A) << "\n"
-     << "  back_emf_V_s_per_rad: " << io::format_double(d.joint.back_emf_V_s_per_rad) << "\n";
+  tr << "joint:\n" << io::joint_yaml(d.joint);
   if (d.tolerance_rel == d.tolerance_rel) tr << "bench:\n  tolerance_rel: " << io::format_double(d.tolerance_rel) << "\n";
 }
 

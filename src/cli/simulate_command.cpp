@@ -14,6 +14,7 @@
 #include "core/units.hpp"
 #include "identify/excitation.hpp"
 #include "io/csv_table.hpp"
+#include "io/joint_writer.hpp"
 #include "io/output.hpp"
 #include "io/text.hpp"
 
@@ -45,18 +46,12 @@ std::string num(double v) {
 }
 
 std::string truth_yaml(const model::JointParams& p, const SimulateArgs& a, const std::string& csv) {
-  const model::Lumped<double> m = model::lump(p);
   std::ostringstream o;
   o << "# Truth of " << csv << ", written by `jointdyn simulate` (a joint config: margins/fit compare)\n";
-  o << "joint:\n  name: \"" << p.name << "\"\n";
-  o << "  inertia_kg_m2: " << io::format_double(m.J) << "\n";
-  o << "  damping_Nms_per_rad: " << io::format_double(m.B) << "\n";
-  o << "  resistance_ohm: " << io::format_double(p.resistance_ohm) << "\n";
-  o << "  inductance_H: " << io::format_double(p.inductance_H) << "\n";
-  o << "  torque_constant_Nm_per_A: " << io::format_double(p.torque_constant_Nm_per_A) << "\n";
-  o << "  back_emf_V_s_per_rad: " << io::format_double(p.back_emf_V_s_per_rad) << "\n";
-  o << "  gear_ratio: " << io::format_double(p.gear_ratio) << "\n";
-  o << "meta:\n  data: \"" << csv << "\"\n  model_config: \"" << a.common.config << "\"\n  input: " << a.input << "\n";
+  // The link-side totals J and B, as a fit states them, with every other field and the convention.
+  o << "joint:\n" << io::joint_yaml(model::link_side_totals(p));
+  o << "meta:\n  data: " << io::yaml_quoted(csv) << "\n  model_config: " << io::yaml_quoted(a.common.config)
+    << "\n  input: " << a.input << "\n";
   if (a.input == "frf") {
     o << "  output: " << a.frf_output << "\n  f0_hz: " << num(a.f0_hz) << "\n  f1_hz: " << num(a.f1_hz)
       << "\n  points: " << a.points << "\n  noise_db: " << num(a.noise_db) << "\n  noise_phase_deg: " << num(a.noise_phase_deg) << "\n";

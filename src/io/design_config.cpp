@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "io/joint_writer.hpp"
 #include "io/text.hpp"
 #include "io/yaml_reader.hpp"
 
@@ -73,25 +74,6 @@ int read_bool(MapReader& r, const std::string& key) {
   return (v == "true" || v == "yes" || v == "on") ? 1 : 0;
 }
 
-void write_joint_fields(std::string* y, const model::JointParams& p, const std::string& ind, bool in_arm,
-                        bool link_inertia_given) {
-  auto line = [&](const std::string& k, double v) { *y += ind + k + ": " + format_double(v) + "\n"; };
-  const model::Lumped<double> m = model::lump(p);
-  if (!in_arm && !std::isnan(p.total_inertia_kg_m2)) {
-    line("inertia_kg_m2", p.total_inertia_kg_m2);
-  } else {
-    line("motor_inertia_kg_m2", p.motor_inertia_kg_m2);
-    if (!in_arm || link_inertia_given) line("link_inertia_kg_m2", p.link_inertia_kg_m2);
-  }
-  line("damping_Nms_per_rad", m.B);
-  line("resistance_ohm", p.resistance_ohm);
-  line("inductance_H", p.inductance_H);
-  line("torque_constant_Nm_per_A", p.torque_constant_Nm_per_A);
-  line("back_emf_V_s_per_rad", p.back_emf_V_s_per_rad);
-  line("gear_ratio", p.gear_ratio);
-  *y += ind + "back_emf_convention: " +
-        std::string(p.back_emf_convention == model::BackEmfConvention::Physical ? "physical" : "paper_eq21") + "\n";
-}
 }  // namespace
 
 DesignSettings default_design_settings(const ModelConfig& cfg) {
@@ -263,8 +245,7 @@ std::string designed_config_yaml(const ModelConfig& cfg, const std::vector<model
   std::string y;
   for (const auto& h : header) y += "# " + h + "\n";
   if (!cfg.arm) {
-    y += "joint:\n  name: " + joints.at(0).name + "\n";
-    write_joint_fields(&y, joints.at(0), "  ", false, false);
+    y += "joint:\n" + joint_yaml(joints.at(0));
   } else {
     const model::Arm& a = *cfg.arm;
     y += "arm:\n  pose: " + std::string(a.pose == model::ArmPose::Nominal ? "nominal" : "worst_case") + "\n";
@@ -277,8 +258,11 @@ std::string designed_config_yaml(const ModelConfig& cfg, const std::vector<model
     const char* names[3] = {"base", "shoulder", "elbow"};
     for (size_t k = 0; k < 3; ++k) {
       const model::ArmJoint& aj = a.joints[k];
-      y += std::string("    ") + names[k] + ":\n";
-      write_joint_fields(&y, joints.at(k), "      ", true, aj.link_inertia_given);
+      JointYamlOptions o;
+      o.indent = 6;
+      o.arm_joint = true;
+      o.link_inertia_given = aj.link_inertia_given;
+      y += std::string("    ") + names[k] + ":\n" + joint_yaml(joints.at(k), o);
       y += "      nominal_rad: " + format_double(aj.nominal_rad) + "\n";
       y += "      range_rad: [" + format_double(aj.min_rad) + ", " + format_double(aj.max_rad) + "]\n";
     }

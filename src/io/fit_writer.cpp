@@ -4,30 +4,16 @@
 #include <cmath>
 #include <sstream>
 
+#include "io/joint_writer.hpp"
 #include "io/text.hpp"
+#include "model/joint_fields.hpp"
 
 namespace jointdyn::io {
 namespace {
 using identify::kNumParams;
 
-const char* yaml_key(int i) {
-  static const char* k[] = {"inertia_kg_m2", "damping_Nms_per_rad", "resistance_ohm", "inductance_H",
-                            "torque_constant_Nm_per_A", "back_emf_V_s_per_rad"};
-  return k[i];
-}
-std::string yq(const std::string& s) {  // YAML double-quoted string
-  std::string o = "\"";
-  for (char ch : s) {
-    if (ch == '"' || ch == '\\') o += '\\';
-    o += ch;
-  }
-  return o + "\"";
-}
-std::string ynum(double v) {
-  if (std::isnan(v)) return ".nan";
-  if (std::isinf(v)) return v > 0 ? ".inf" : "-.inf";
-  return format_double(v);
-}
+std::string yq(const std::string& s) { return yaml_quoted(s); }
+std::string ynum(double v) { return yaml_number(v); }
 bool shown(const identify::FitSummary& s, int i) { return s.fixed[static_cast<size_t>(i)] || s.identifiable[static_cast<size_t>(i)]; }
 }  // namespace
 
@@ -38,15 +24,21 @@ std::string fit_yaml(const identify::FitSummary& s, const FitContext& c) {
   if (!s.all_identifiable)
     o << "# WARNING: not every parameter is determined by the data (see fit.undetermined); those\n"
          "# values are one of many that fit equally well. " << s.advice << "\n";
-  o << "joint:\n  name: " << yq(c.joint_name) << "\n";
-  for (int i = 0; i < kNumParams; ++i) {
-    o << "  " << yaml_key(i) << ": " << ynum(s.params[static_cast<size_t>(i)]);
-    if (s.fixed[static_cast<size_t>(i)]) o << "   # fixed";
-    else if (!s.identifiable[static_cast<size_t>(i)]) o << "   # NOT identifiable from these data";
-    else o << "   # +- " << format_number(s.stddev[static_cast<size_t>(i)], 3) << " (1 sigma)";
-    o << "\n";
-  }
-  o << "  gear_ratio: " << ynum(s.gear_ratio) << "\n";
+  model::JointParams joint;  // the fitted link-side totals J, B with R, L, Kt, Ke and the gear ratio
+  joint.name = c.joint_name;
+  for (int i = 0; i < kNumParams; ++i)
+    model::set_field(&joint, *model::find_joint_field(identify::param_name(i)), s.params[static_cast<size_t>(i)]);
+  joint.gear_ratio = s.gear_ratio;
+  JointYamlOptions jo;
+  jo.comment = [&](const model::JointField& f) -> std::string {
+    const int i = identify::param_index(f.name);
+    if (i < 0 || f.name != std::string(identify::param_name(i))) return "";
+    const size_t u = static_cast<size_t>(i);
+    if (s.fixed[u]) return "fixed";
+    if (!s.identifiable[u]) return "NOT identifiable from these data";
+    return "+- " + format_number(s.stddev[u], 3) + " (1 sigma)";
+  };
+  o << "joint:\n" << joint_yaml(joint, jo);
   o << "fit:\n";
   o << "  method: " << yq(c.method) << "\n";
   o << "  status: " << identify::to_string(s.status) << "\n";
