@@ -137,7 +137,8 @@ void add_sweep_command(CLI::App& app, int* exit_code) {
       "  jointdyn sweep configs/paper_joint1.yaml --band 1e-2:1e5      # as read off the paper's plots");
   add_common_options(sub, &args->common, "Also write the table to this file");
   add_analysis_options(sub, &args->analysis);
-  sub->add_option("--param", args->param, "Parameter to sweep: B (default) or another of " + model::joint_field_names_text() + " (or a YAML key)");
+  sub->add_option("--param", args->param,
+                  "Parameter to sweep: B (default) or another of " + model::joint_field_names_text() + " (or a YAML key)");
   sub->add_option("--values", args->values, "Comma-separated values, e.g. 10,0.1,0.01,0.001,1e-5");
   sub->add_option("--joint", args->joint, "Only this joint of an arm config");
   sub->callback([args, exit_code]() { *exit_code = run_sweep(*args); });

@@ -6,7 +6,8 @@ namespace jointdyn::model {
 const std::vector<JointField>& joint_fields() {
   using B = FieldBound;
   static const std::vector<JointField> k = {
-      {"J", "inertia_kg_m2", "kg m^2", "link-side inertia J", &JointParams::total_inertia_kg_m2, B::Positive, false, true},
+      {"J", "inertia_kg_m2", "kg m^2", "link-side inertia J", &JointParams::total_inertia_kg_m2, B::Positive, false,
+       true},
       {"Jm", "motor_inertia_kg_m2", "kg m^2", "rotor inertia Jm", &JointParams::motor_inertia_kg_m2, B::NonNegative,
        false, false},
       {"Jl", "link_inertia_kg_m2", "kg m^2", "link inertia Jl", &JointParams::link_inertia_kg_m2, B::NonNegative, false,
