@@ -1,35 +1,103 @@
 // jointdyn/io/output.cpp
 #include "io/output.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <random>
-
-#include <unistd.h>
+#include <sstream>
 
 #include "core/error.hpp"
 
 namespace jointdyn::io {
 
-void write_file_atomic(const std::string& path, const std::string& content) {
-  std::random_device rd;
-  const std::string tmp = path + ".tmp" + std::to_string(getpid()) + "_" + std::to_string(rd() % 100000);
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path, "cannot write output file (does the folder exist and is it writable?)");
-    out << content;
-    out.flush();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw InputError(path, "writing the output file failed (disk full?)");
+namespace {
+
+//! The mode open(path, O_CREAT, 0666) would give a new file (mkstemp makes 0600).
+mode_t default_file_mode() {
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  return static_cast<mode_t>(0666 & ~mask);
+}
+
+bool write_all(int fd, const std::string& content) {
+  size_t done = 0;
+  while (done < content.size()) {
+    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return false;
+    }
+    done += static_cast<size_t>(n);
+  }
+  return true;
+}
+
+}  // namespace
+
+OutputSet::~OutputSet() { discard(); }
+
+void OutputSet::stage(const std::string& path, const std::string& content) {
+  if (path.empty()) throw InputError("", "empty output file name");
+  for (const auto& s : staged_)
+    if (s.path == path) throw InputError(path, "given twice as an output of this run");
+  std::string tmpl = path + ".tmpXXXXXX";
+  const int fd = ::mkstemp(tmpl.data());
+  if (fd < 0) throw InputError(path, "cannot write output file (does the folder exist and is it writable?)");
+  staged_.push_back({path, tmpl});  // from here on, discard() removes it
+  const bool ok = ::fchmod(fd, default_file_mode()) == 0 && write_all(fd, content);
+  const bool closed = ::close(fd) == 0;
+  if (!ok || !closed) {
+    ::unlink(tmpl.c_str());
+    staged_.pop_back();
+    throw InputError(path, "writing the output file failed (disk full?)");
+  }
+}
+
+void OutputSet::stage_file(const std::string& path, const std::string& source) {
+  std::ifstream in(source, std::ios::binary);
+  if (!in.is_open()) throw InputError(source, "cannot read the file to be written as " + path);
+  std::ostringstream ss;
+  if (in.peek() != std::ifstream::traits_type::eof()) ss << in.rdbuf();
+  if (in.bad()) throw InputError(source, "cannot read the file to be written as " + path);
+  stage(path, ss.str());
+}
+
+void OutputSet::commit() {
+  for (size_t i = 0; i < staged_.size(); ++i) {
+    if (std::rename(staged_[i].temp.c_str(), staged_[i].path.c_str()) != 0) {
+      const std::string failed = staged_[i].path;
+      std::string done;
+      for (size_t k = 0; k < i; ++k) done += (done.empty() ? "" : ", ") + staged_[k].path;
+      staged_.erase(staged_.begin(), staged_.begin() + static_cast<std::ptrdiff_t>(i));
+      discard();
+      throw InputError(failed, "cannot move the finished output into place" +
+                                   (done.empty() ? std::string() : " (already written: " + done + ")"));
     }
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw InputError(path, "cannot move the finished output into place");
-  }
+  staged_.clear();
+}
+
+void OutputSet::discard() {
+  for (const auto& s : staged_) ::unlink(s.temp.c_str());
+  staged_.clear();
+}
+
+std::vector<std::string> OutputSet::paths() const {
+  std::vector<std::string> p;
+  for (const auto& s : staged_) p.push_back(s.path);
+  return p;
+}
+
+void write_file_atomic(const std::string& path, const std::string& content) {
+  OutputSet out;
+  out.stage(path, content);
+  out.commit();
 }
 
 Json json_number(double v) {
