@@ -55,14 +55,14 @@ std::string read_text(const std::string& path) {
   return ss.str();
 }
 
-//! The last lines of gnuplot's messages, indented, at most ~1500 characters.
+//! ":\n" and the last lines of gnuplot's messages, indented, at most ~1500 characters ("" if none).
 std::string message_tail(const std::string& log) {
   std::string t = log;
   while (!t.empty() && (t.back() == '\n' || t.back() == ' ')) t.pop_back();
   if (t.size() > 1500) t = "..." + t.substr(t.size() - 1500);
   std::string out;
   for (char c : t) out += c == '\n' ? std::string("\n    ") : std::string(1, c);
-  return out.empty() ? "(no message)" : "    " + out;
+  return out.empty() ? std::string() : ":\n    " + out;
 }
 
 struct RunOutcome {
@@ -163,13 +163,13 @@ bool draw_plot(const PlotJob& job, const std::string& dest, OutputSet* outputs, 
       *error = program + " failed drawing " + dest +
                (r.signal ? " (killed by signal " + std::to_string(r.signal) + ")"
                          : " (exit " + std::to_string(r.exit_status) + ")") +
-               ":\n" + message_tail(log);
+               message_tail(log);
       return false;
     }
     std::error_code ec;
     const auto size = std::filesystem::file_size(dir->file(picture), ec);
     if (ec || size == 0) {
-      *error = program + " drew nothing for " + dest + ":\n" + message_tail(log);
+      *error = program + " drew nothing for " + dest + message_tail(log);
       return false;
     }
     outputs->stage_file(dest, dir->file(picture));
