@@ -9,6 +9,7 @@
 #include "cli/common.hpp"
 #include "core/error.hpp"
 #include "io/output.hpp"
+#include "io/plot.hpp"
 #include "io/text.hpp"
 
 namespace jointdyn::cli {
@@ -83,22 +84,25 @@ int run_bode(const BodeArgs& a) {
     jj.push_back({{"name", s.name}, {"points", pts}});
   }
   const std::string csv = io::format_csv(rows);
+  // Every file of the run is staged and committed together: a failed plot writes none (exit 1).
+  io::OutputSet outputs;
+  std::string report, wrote;  // stdout; the "wrote" lines only once the files are in place
   if (a.common.format == Format::Json) {
     const std::string text = io::Json{{"source", a.common.config}, {"joints", jj}}.dump(2) + "\n";
-    if (!a.common.out.empty()) io::write_file_atomic(a.common.out, text);
-    else std::cout << text;
+    if (!a.common.out.empty()) outputs.stage(a.common.out, text);
+    else report = text;
   } else {
     if (!a.common.out.empty()) {
-      io::write_file_atomic(a.common.out, csv);
-      std::cout << "wrote " << a.common.out << " (" << rows.size() - 1 << " points: w_rad_s, magnitude_dB, phase_deg, re, im)\n";
+      outputs.stage(a.common.out, csv);
+      wrote = "wrote " + a.common.out + " (" + std::to_string(rows.size() - 1) +
+               " points: w_rad_s, magnitude_dB, phase_deg, re, im)\n";
     } else {
-      std::cout << (a.common.format == Format::Csv ? csv : io::format_table(rows));
+      report = a.common.format == Format::Csv ? csv : io::format_table(rows);
     }
   }
   if (!a.plot.empty()) {
-    // gnuplot reads the data from a temporary CSV next to the plot.
-    const std::string data = a.plot + ".data.csv";
-    io::write_file_atomic(data, csv);
+    // gnuplot reads the data from bode.csv in its private temporary folder.
+    const std::string data = "bode.csv";
     // Mark each system's crossovers: wp (|G| = 1, where PM is read) and wg (phase -180, GM).
     std::string marks;
     for (const auto& s : systems) {
@@ -127,14 +131,15 @@ int run_bode(const BodeArgs& a) {
               "' ? $2 : NaN):4 with lines lw 2 title '" + systems[i].name + "'";
     body += "\nunset multiplot\n";
     std::string err;
-    const bool ok = run_gnuplot(body, a.plot, &err);
-    std::remove(data.c_str());
-    if (!ok) {
-      std::cerr << "error: " << err << "\n";
+    if (!io::draw_plot({body, {{data, csv}}}, a.plot, &outputs, &err)) {
+      std::cout << report;
+      std::cerr << "error: " << err << "\nbode: no output file written\n";
       return 1;
     }
-    std::cout << "wrote " << a.plot << "\n";
+    wrote += "wrote " + a.plot + "\n";
   }
+  outputs.commit();
+  std::cout << report << wrote;
   return 0;
 }
 
@@ -154,7 +159,7 @@ void add_bode_command(CLI::App& app, int* exit_code) {
   sub->add_option("--w-max", args->w_max, "Highest frequency [rad/s]")->check(CLI::PositiveNumber);
   sub->add_option("--points", args->points, "Grid points (log-spaced)")->check(CLI::Range(2, 1000000));
   sub->add_option("--frequencies", args->frequencies, "Exact frequencies instead of a grid, e.g. 0.1,1,10 [rad/s]");
-  sub->add_option("--plot", args->plot, "Draw magnitude and phase into this SVG (needs gnuplot)");
+  sub->add_option("--plot", args->plot, plot_option_help("magnitude and phase"));
   sub->callback([args, exit_code]() { *exit_code = run_bode(*args); });
 }
 

@@ -1,8 +1,6 @@
 // jointdyn/cli/common.cpp
 #include "cli/common.hpp"
 
-#include <cstdio>
-#include <cstdlib>
 #include <iostream>
 #include <map>
 
@@ -149,34 +147,9 @@ io::Json poly_json(const Poly& p) {
   return a;
 }
 
-bool run_gnuplot(const std::string& body, const std::string& svg_path, std::string* error) {
-  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
-    *error = "gnuplot is not installed, so " + svg_path +
-             " was not drawn. Install it with `apt-get install gnuplot-nox` (scripts/setup does this); "
-             "the data files were written.";
-    return false;
-  }
-  const std::string tmp_svg = svg_path + ".tmp.svg";
-  char script_path[] = "/tmp/jointdyn_gnuplot_XXXXXX";
-  const int fd = mkstemp(script_path);
-  if (fd < 0) {
-    *error = "cannot create a temporary gnuplot script";
-    return false;
-  }
-  const std::string script = "set terminal svg size 900,640 dynamic noenhanced font 'Helvetica,12'\nset output '" +
-                             tmp_svg + "'\n" + body + "\nunset output\n";
-  FILE* f = fdopen(fd, "w");
-  std::fwrite(script.data(), 1, script.size(), f);
-  std::fclose(f);
-  const std::string cmd = std::string("gnuplot ") + script_path + " 2>/tmp/jointdyn_gnuplot_err.txt";
-  const int rc = std::system(cmd.c_str());
-  std::remove(script_path);
-  if (rc != 0 || std::rename(tmp_svg.c_str(), svg_path.c_str()) != 0) {
-    std::remove(tmp_svg.c_str());
-    *error = "gnuplot failed drawing " + svg_path + " (see /tmp/jointdyn_gnuplot_err.txt)";
-    return false;
-  }
-  return true;
+std::string plot_option_help(const std::string& what) {
+  return "Draw " + what + " to this SVG (gnuplot, or the program in $JOINTDYN_GNUPLOT). When it cannot be "
+         "drawn (gnuplot missing or failing) the run fails with exit 1 and writes none of its output files";
 }
 
 }  // namespace jointdyn::cli

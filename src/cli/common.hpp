@@ -58,9 +58,10 @@ std::string format_tf(const model::TransferFunction& g);
 //! Coefficients as a JSON array.
 io::Json poly_json(const Poly& p);
 
-//! Run gnuplot on a script that writes `svg_path`; false with a how-to-install message if it
-//! is not installed or fails. The SVG is produced under a temporary name, then renamed.
-bool run_gnuplot(const std::string& script_body, const std::string& svg_path, std::string* error);
+//! Help text of a --plot option: "Draw <what> to this SVG (gnuplot) ..." with what happens when
+//! it cannot be drawn: the run fails with exit 1 and writes none of its output files (io/plot.hpp
+//! draws, io/output.hpp's OutputSet commits; JOINTDYN_GNUPLOT names another gnuplot program).
+std::string plot_option_help(const std::string& what);
 
 }  // namespace jointdyn::cli
 

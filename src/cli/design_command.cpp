@@ -10,6 +10,7 @@
 #include "design/optimize.hpp"
 #include "io/design_config.hpp"
 #include "io/output.hpp"
+#include "io/plot.hpp"
 #include "io/text.hpp"
 
 namespace jointdyn::cli {
@@ -211,8 +212,9 @@ std::string summary_text(const JointRun& r, const io::DesignSettings& ds) {
 }
 
 // --plot: the objective over the (B, n) log box (or over one variable), feasible region's
-// boundary and the optimum marked. One panel per joint.
-void draw_map(const std::vector<JointRun>& runs, const std::string& path) {
+// boundary and the optimum marked. One panel per joint. Staged in *outputs; false with *error
+// when gnuplot is missing or fails.
+bool draw_map(const std::vector<JointRun>& runs, const std::string& path, io::OutputSet* outputs, std::string* error) {
   std::string body;
   const size_t np = runs.size();
   body += "set multiplot layout " + std::to_string(np) + ",1\n";
@@ -291,12 +293,11 @@ void draw_map(const std::vector<JointRun>& runs, const std::string& path) {
   body += "unset multiplot\n";
   // Taller canvas for several joints.
   const bool png = path.size() >= 4 && path.substr(path.size() - 4) == ".png";
-  const std::string sized = std::string(png ? "set terminal pngcairo size 900," : "set terminal svg size 900,") +
-                            std::to_string(420 * std::max<size_t>(1, np)) +
-                            (png ? " enhanced font 'Helvetica,10'\n" : " dynamic enhanced font 'Helvetica,11'\n") +
-                            "set output '" + path + ".tmp.svg'\n" + body;
-  std::string err;
-  if (!run_gnuplot(sized, path, &err)) std::cerr << "warning: " << err << "\n";
+  io::PlotJob job;
+  job.terminal = std::string(png ? "pngcairo size 900," : "svg size 900,") + std::to_string(420 * std::max<size_t>(1, np)) +
+                 (png ? " enhanced font 'Helvetica,10'" : " dynamic enhanced font 'Helvetica,11'");
+  job.script = body;
+  return io::draw_plot(job, path, outputs, error);
 }
 
 int run_design(const DesignArgs& a) {
@@ -419,10 +420,12 @@ int run_design(const DesignArgs& a) {
                 : a.common.format == Format::Csv ? io::format_csv(csv_rows)
                                                  : text);
   std::cout.flush();
+  // --out and --plot are committed together: a failed plot (exit 1) writes neither.
+  io::OutputSet outputs;
   if (!a.common.out.empty() && all_ok) {
     const std::string& o = a.common.out;
     if (o.size() >= 5 && o.substr(o.size() - 5) == ".json") {
-      io::write_file_atomic(o, json_text);
+      outputs.stage(o, json_text);
     } else {
       std::vector<model::JointParams> designed = cfg.joints;
       std::vector<std::string> header{"Designed by `jointdyn design` from " + source + " (preset " +
@@ -432,12 +435,19 @@ int run_design(const DesignArgs& a) {
         designed[idx[k]] = runs[k].summary.joint;
         header.push_back(runs[k].summary.BriefReport());
       }
-      io::write_file_atomic(o, io::designed_config_yaml(cfg, designed, header));
+      outputs.stage(o, io::designed_config_yaml(cfg, designed, header));
     }
   } else if (!a.common.out.empty()) {
     std::cerr << "design: " << a.common.out << " not written (no feasible design for every joint)\n";
   }
-  if (!a.plot.empty() && all_ok) draw_map(runs, a.plot);
+  if (!a.plot.empty() && all_ok) {
+    std::string err;
+    if (!draw_map(runs, a.plot, &outputs, &err)) {
+      std::cerr << "design: " << err << "\ndesign: no output file written\n";
+      return 1;
+    }
+  }
+  outputs.commit();
   return all_ok ? 0 : 1;
 }
 
@@ -456,7 +466,8 @@ void add_design_command(CLI::App& app, int* exit_code) {
       "src/io/design_config.hpp; every key is used in tests/data/design_gear_list.yaml). --vary B=V:V fixes B.\n"
       "Objectives: peak:paper | peak:kv | peak:band (dB), crossover (gain crossover) | bandwidth (closed loop).\n"
       "Exit 0 with a feasible design for every joint; 1 when a box is infeasible (the constraint that cannot be\n"
-      "met and the best value reached are named) or the solver fails; 2 on bad input.\n"
+      "met and the best value reached are named), the solver fails or --plot cannot be drawn; 2 on bad input.\n"
+      "--out and --plot are written together or not at all.\n"
       "Examples:\n"
       "  jointdyn design configs/paper_joint1.yaml --preset paper --verify-grid 2000\n"
       "  jointdyn design configs/paper_joint2.yaml --out design2.yaml && jointdyn margins design2.yaml\n"
@@ -491,8 +502,9 @@ void add_design_command(CLI::App& app, int* exit_code) {
   sub->add_option("--verify-grid", args->verify_grid,
                   "Proof mode: also evaluate an N x N (log) grid over the box and print its best feasible point")
       ->check(CLI::NonNegativeNumber);
-  sub->add_option("--plot", args->plot, "Draw the objective over the (B, n) box with the feasible boundary and the "
-                                        "optimum to this SVG (gnuplot)");
+  sub->add_option("--plot", args->plot,
+                  plot_option_help("the objective over the (B, n) box with the feasible boundary and the optimum") +
+                      " (*.png: a PNG)");
   sub->callback([args, exit_code]() { *exit_code = run_design(*args); });
 }
 

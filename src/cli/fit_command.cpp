@@ -5,6 +5,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 #include "cli/command_registry.hpp"
 #include "cli/common.hpp"
@@ -15,6 +16,7 @@
 #include "io/fit_writer.hpp"
 #include "io/measurement.hpp"
 #include "io/output.hpp"
+#include "io/plot.hpp"
 #include "io/text.hpp"
 
 namespace jointdyn::cli {
@@ -36,9 +38,10 @@ struct FitArgs {
   bool quiet = false;
 };
 
-std::string plot_script(const identify::FitSummary& s, const std::vector<identify::Measurement>& recs,
-                        std::vector<std::string>* temps) {
-  if (recs.empty() || s.records.empty()) return "";
+//! The plot of the fit (empty script when there is no time record); data files by bare name.
+io::PlotJob plot_job(const identify::FitSummary& s, const std::vector<identify::Measurement>& recs) {
+  io::PlotJob job;
+  if (recs.empty() || s.records.empty()) return job;
   struct Ch {
     const identify::Measurement* m;
     const char* name;
@@ -62,12 +65,8 @@ std::string plot_script(const identify::FitSummary& s, const std::vector<identif
   if (chs.size() > 3) body += "set terminal svg size 900," + std::to_string(220 * chs.size()) + " dynamic noenhanced font 'Helvetica,12'\n";
   body += "set multiplot layout " + std::to_string(2 * chs.size()) + ",1 title '" + title + "'\nset grid\nset key top left\n";
   for (const auto& c : chs) {
-    char tmpl[] = "/tmp/jointdyn_fitplot_XXXXXX";
-    const int fd = mkstemp(tmpl);
-    if (fd < 0) continue;
-    close(fd);
-    temps->push_back(tmpl);
-    std::ofstream f(tmpl);
+    const std::string tmpl = "channel" + std::to_string(job.data.size()) + ".dat";
+    std::ostringstream f;
     const auto& m = *c.m;
     const size_t step = std::max<size_t>(1, m.size() / 5000);
     for (size_t k = 0; k < m.size(); k += step)
@@ -78,8 +77,10 @@ std::string plot_script(const identify::FitSummary& s, const std::vector<identif
             "', '' using 1:3 with lines lw 2 title 'fitted'\n";
     body += "set ylabel 'residual [" + std::string(c.unit) + "]'\nset xlabel 'time [s]'\n";
     body += "plot '" + std::string(tmpl) + "' using 1:4 with lines lw 1 notitle\n";
+    job.data.emplace_back(tmpl, f.str());
   }
-  return body + "unset multiplot\n";
+  job.script = body + "unset multiplot\n";
+  return job;
 }
 
 int run_fit(const FitArgs& a) {
@@ -164,18 +165,23 @@ int run_fit(const FitArgs& a) {
     case Format::Csv: text = io::fit_csv(s); break;
     case Format::Table: text = io::fit_text(s, ctx); break;
   }
-  if (!failed && !a.out.empty()) io::write_file_atomic(a.out, io::fit_yaml(s, ctx));
-  if (!a.report.empty()) io::write_file_atomic(a.report, text);
+  // All files of the run are committed together: an unwritable path (exit 2) or a failed plot
+  // (exit 1) leaves none of them.
+  io::OutputSet outputs;
+  if (!failed && !a.out.empty()) outputs.stage(a.out, io::fit_yaml(s, ctx));
+  if (!a.report.empty()) outputs.stage(a.report, text);
   std::cout << text;
   std::cout.flush();
   if (!failed && !a.plot.empty()) {
-    std::vector<std::string> temps;
-    const std::string body = plot_script(s, d.time, &temps);
+    const io::PlotJob job = plot_job(s, d.time);
     std::string perr;
-    if (body.empty()) std::cerr << "fit: --plot draws time records only; nothing drawn\n";
-    else if (!run_gnuplot(body, a.plot, &perr)) std::cerr << "fit: " << perr << "\n";
-    for (const auto& t : temps) std::remove(t.c_str());
+    if (job.script.empty()) std::cerr << "fit: --plot draws time records only; nothing drawn\n";
+    else if (!io::draw_plot(job, a.plot, &outputs, &perr)) {
+      std::cerr << "fit: " << perr << "\nfit: no output file written\n";
+      return 1;
+    }
   }
+  outputs.commit();
   if (failed) std::cerr << "fit: " << s.message << "\n";
   return (failed || s.status == identify::FitStatus::NoConvergence) ? 1 : 0;
 }
@@ -228,7 +234,7 @@ void add_fit_command(CLI::App& app, int* exit_code) {
       ->transform(CLI::CheckedTransformer(fmts, CLI::ignore_case));
   sub->add_option("--out", a->out, "Write the fitted model as FIT.yaml (a joint config margins/bode/sweep/design/simulate accept)");
   sub->add_option("--report", a->report, "Also write the report (in --format) to this file");
-  sub->add_option("--plot", a->plot, "Draw measured and fitted traces with residuals to this SVG (gnuplot)");
+  sub->add_option("--plot", a->plot, plot_option_help("measured and fitted traces with residuals"));
   sub->add_flag("--print-config", a->print_config, "Print the effective settings with their origins and exit");
   sub->add_flag("-q,--quiet", a->quiet, "No progress on stderr");
   sub->callback([a, exit_code]() { *exit_code = run_fit(*a); });

@@ -8,12 +8,14 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include "cli/fit_hooks.hpp"
 #include "core/error.hpp"
 #include "identify/mechanical.hpp"
 #include "io/experiment_config.hpp"
 #include "io/output.hpp"
+#include "io/plot.hpp"
 #include "io/text.hpp"
 
 namespace jointdyn::cli {
@@ -59,37 +61,23 @@ io::Json not_identifiable_json(const io::ExperimentConfig& c) {
   return j;
 }
 
-void write_plot_data(const std::string& path, const std::vector<double>& t, const std::vector<double>& measured,
-                     const std::vector<double>& predicted) {
-  std::ofstream f(path);
+//! Measured vs predicted force (or torque) and the error over time, as an SVG (gnuplot), staged
+//! as `svg` in *outputs. Returns false with *error set when gnuplot is missing or fails.
+bool plot_force(const std::string& svg, const std::string& title, const std::string& force_unit,
+                const std::vector<double>& t, const std::vector<double>& measured,
+                const std::vector<double>& predicted, io::OutputSet* outputs, std::string* error) {
+  std::ostringstream f;
   f.precision(10);
   f << "# t_s measured predicted error\n";
   for (size_t k = 0; k < t.size(); ++k)
     f << t[k] << " " << measured[k] << " " << predicted[k] << " " << measured[k] - predicted[k] << "\n";
-}
-
-//! Measured vs predicted force (or torque) and the error over time, as an SVG (gnuplot).
-//! Returns false with *error set when gnuplot is missing or fails.
-bool plot_force(const std::string& svg, const std::string& title, const std::string& force_unit,
-                const std::vector<double>& t, const std::vector<double>& measured,
-                const std::vector<double>& predicted, std::string* error) {
-  char tmpl[] = "/tmp/jointdyn_mech_plot_XXXXXX";
-  const int fd = mkstemp(tmpl);
-  if (fd < 0) {
-    *error = "cannot create a temporary plot data file";
-    return false;
-  }
-  close(fd);
-  const std::string data = tmpl;
-  write_plot_data(data, t, measured, predicted);
+  const std::string data = "force.dat";
   const std::string body = "set title '" + title + "' noenhanced\nset xlabel 'time [s]'\nset ylabel 'force [" +
                            force_unit + "]'\nset grid\nset key top left\nplot '" + data +
                            "' using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'measured (gain * u)', '" + data +
                            "' using 1:3 with lines lw 1.5 dt 2 lc rgb '#d62728' title 'model', '" + data +
                            "' using 1:4 with lines lw 1 lc rgb '#444444' title 'error'";
-  const bool ok = run_gnuplot(body, svg, error);
-  std::remove(data.c_str());
-  return ok;
+  return io::draw_plot({body, {{data, f.str()}}}, svg, outputs, error);
 }
 
 io::Json params_json(const std::vector<std::string>& names, const std::vector<double>& values,
@@ -246,19 +234,24 @@ int run(const FitRequestView& req, const io::ExperimentConfig& cfg_in) {
       break;
     }
   }
-  if (!req.out.empty()) {
-    io::write_file_atomic(req.out, io::mechanical_fit_yaml(fit, req.config, s.relative_error_pct, s.condition_number));
-    std::cerr << "jointdyn fit: wrote " << req.out << " (validate it with `jointdyn validate " << req.out
-              << " --data OTHER.csv`)\n";
-  }
+  // FIT.yaml and the plot are committed together: a failed plot (exit 1) writes neither.
+  io::OutputSet outputs;
+  if (!req.out.empty())
+    outputs.stage(req.out, io::mechanical_fit_yaml(fit, req.config, s.relative_error_pct, s.condition_number));
   if (!req.plot.empty()) {
     std::string err;
-    if (mech::plot_force(req.plot, "IDIM-LS fit: " + cfg.name + " on " + req.data[0], force_unit, s.signals.t_s,
-                         s.signals.force, s.predicted, &err))
-      std::cerr << "jointdyn fit: wrote " << req.plot << "\n";
-    else
-      std::cerr << "jointdyn fit: " << err << "\n";
+    if (!mech::plot_force(req.plot, "IDIM-LS fit: " + cfg.name + " on " + req.data[0], force_unit, s.signals.t_s,
+                          s.signals.force, s.predicted, &outputs, &err)) {
+      std::cout << out;
+      std::cerr << "jointdyn fit: " << err << "\njointdyn fit: no output file written\n";
+      return 1;
+    }
   }
+  outputs.commit();
+  if (!req.out.empty())
+    std::cerr << "jointdyn fit: wrote " << req.out << " (validate it with `jointdyn validate " << req.out
+              << " --data OTHER.csv`)\n";
+  if (!req.plot.empty()) std::cerr << "jointdyn fit: wrote " << req.plot << "\n";
   std::cout << out;
   std::cout.flush();
   return 0;

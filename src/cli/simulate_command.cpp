@@ -178,8 +178,11 @@ int run_simulate(const SimulateArgs& a) {
   std::string base = a.common.out;
   const auto slash = base.find_last_of('/');
   if (slash != std::string::npos) base = base.substr(slash + 1);
-  io::write_file_atomic(a.common.out, csv);
-  io::write_file_atomic(truth, truth_yaml(p, a, base));
+  // The CSV and its truth file are committed together or not at all.
+  io::OutputSet outputs;
+  outputs.stage(a.common.out, csv);
+  outputs.stage(truth, truth_yaml(p, a, base));
+  outputs.commit();
   std::cerr << "simulate: wrote " << a.common.out << " (" << rows.size() - 1 << " rows) and " << truth << "\n";
   return 0;
 }

@@ -12,6 +12,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <sstream>
 
 #include "cli/command_registry.hpp"
 #include "cli/common.hpp"
@@ -24,6 +25,7 @@
 #include "io/measurement.hpp"
 #include "io/model_config.hpp"
 #include "io/output.hpp"
+#include "io/plot.hpp"
 #include "io/text.hpp"
 
 namespace jointdyn::cli {
@@ -40,7 +42,7 @@ std::string processing_text(const io::ExperimentConfig& c);
 io::Json processing_json(const io::ExperimentConfig& c);
 bool plot_force(const std::string& svg, const std::string& title, const std::string& force_unit,
                 const std::vector<double>& t, const std::vector<double>& measured,
-                const std::vector<double>& predicted, std::string* error);
+                const std::vector<double>& predicted, io::OutputSet* outputs, std::string* error);
 }  // namespace mech
 
 namespace {
@@ -191,19 +193,26 @@ int run_mechanical(const ValidateArgs& a, const io::MechanicalFit& fit) {
       break;
     }
   }
-  if (!a.out.empty()) io::write_file_atomic(a.out, out);
+  // The report and every plot are committed together: a failed plot (exit 1) writes none.
+  io::OutputSet outputs;
+  if (!a.out.empty()) outputs.stage(a.out, out);
   if (!a.plot.empty()) {
     for (size_t i = 0; i < results.size(); ++i) {
       const auto& p = results[i].prediction;
       std::string err;
       const std::string svg = plot_name(a.plot, i, results.size());
-      if (mech::plot_force(svg, "validate " + fit.method + " model on " + results[i].path, fu, p.signals.t_s,
-                           p.signals.force, p.predicted, &err))
-        std::cerr << "jointdyn validate: wrote " << svg << "\n";
-      else
-        std::cerr << "jointdyn validate: " << err << "\n";
+      if (!mech::plot_force(svg, "validate " + fit.method + " model on " + results[i].path, fu, p.signals.t_s,
+                            p.signals.force, p.predicted, &outputs, &err)) {
+        std::cout << out;
+        std::cerr << "jointdyn validate: " << err << "\njointdyn validate: no output file written\n";
+        return 1;
+      }
     }
   }
+  outputs.commit();
+  if (!a.plot.empty())
+    for (size_t i = 0; i < results.size(); ++i)
+      std::cerr << "jointdyn validate: wrote " << plot_name(a.plot, i, results.size()) << "\n";
   std::cout << out;
   std::cout.flush();
   return pass ? 0 : 1;
@@ -291,32 +300,36 @@ int run_voltage(const ValidateArgs& a) {
                io::format_number(a.max_error_pct, 4) + " %\n";
       break;
   }
-  if (!a.out.empty()) io::write_file_atomic(a.out, out);
+  // The report and every plot are committed together: a failed plot (exit 1) writes none.
+  io::OutputSet outputs;
+  if (!a.out.empty()) outputs.stage(a.out, out);
   if (!a.plot.empty()) {
     for (size_t i = 0; i < all.size(); ++i) {
-      std::string body = "set multiplot layout " + std::to_string(all[i].size()) + ",1 title 'validate " + a.fit +
-                         " on " + d.time[i].source + "' noenhanced\nset grid\n";
-      std::vector<std::string> temps;
+      io::PlotJob job;
+      job.script = "set multiplot layout " + std::to_string(all[i].size()) + ",1 title 'validate " + a.fit + " on " +
+                   d.time[i].source + "' noenhanced\nset grid\n";
       for (const auto& c : all[i]) {
-        char tmpl[] = "/tmp/jointdyn_validate_XXXXXX";
-        const int fd = mkstemp(tmpl);
-        if (fd < 0) continue;
-        close(fd);
-        temps.push_back(tmpl);
-        std::ofstream f(tmpl);
+        const std::string name = c.name + ".dat";
+        std::ostringstream f;
         const size_t step = std::max<size_t>(1, c.t.size() / 5000);
         for (size_t k = 0; k < c.t.size(); k += step) f << c.t[k] << " " << c.y[k] << " " << c.yhat[k] << "\n";
-        body += "set ylabel '" + c.name + " [" + c.unit + "]'\nset xlabel 'time [s]'\nplot '" + temps.back() +
-                "' using 1:2 with lines lw 1 title 'measured', '' using 1:3 with lines lw 2 dt 2 title 'model'\n";
+        job.data.emplace_back(name, f.str());
+        job.script += "set ylabel '" + c.name + " [" + c.unit + "]'\nset xlabel 'time [s]'\nplot '" + name +
+                      "' using 1:2 with lines lw 1 title 'measured', '' using 1:3 with lines lw 2 dt 2 title 'model'\n";
       }
-      body += "unset multiplot\n";
+      job.script += "unset multiplot\n";
       std::string err;
-      const std::string svg = plot_name(a.plot, i, all.size());
-      if (run_gnuplot(body, svg, &err)) std::cerr << "jointdyn validate: wrote " << svg << "\n";
-      else std::cerr << "jointdyn validate: " << err << "\n";
-      for (const auto& t : temps) std::remove(t.c_str());
+      if (!io::draw_plot(job, plot_name(a.plot, i, all.size()), &outputs, &err)) {
+        std::cout << out;
+        std::cerr << "jointdyn validate: " << err << "\njointdyn validate: no output file written\n";
+        return 1;
+      }
     }
   }
+  outputs.commit();
+  if (!a.plot.empty())
+    for (size_t i = 0; i < all.size(); ++i)
+      std::cerr << "jointdyn validate: wrote " << plot_name(a.plot, i, all.size()) << "\n";
   std::cout << out;
   std::cout.flush();
   return pass ? 0 : 1;
@@ -361,8 +374,8 @@ void add_validate_command(CLI::App& app, int* exit_code) {
       ->transform(CLI::CheckedTransformer(fmts, CLI::ignore_case));
   sub->add_option("--out", args->out, "Also write the report to this file (written whole or not at all)");
   sub->add_option("--plot", args->plot,
-                  "Draw measured vs model force and the error to this SVG (gnuplot); one file per record, "
-                  "numbered when several");
+                  plot_option_help("measured vs model (force and error, or every channel)") +
+                      "; one file per record, numbered when several");
   sub->add_flag("--print-config", args->print_config,
                 "Print the fit's settings with where each came from and exit");
   sub->add_option("--max-error", args->max_error_pct,
