@@ -9,12 +9,14 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <sstream>
 
 #include "cli/command_registry.hpp"
 #include "cli/common.hpp"
 #include "cli/fit_presentation.hpp"
 #include "core/error.hpp"
 #include "io/output.hpp"
+#include "io/plot.hpp"
 #include "pipeline/validate.hpp"
 #include "pipeline/validate_report.hpp"
 
@@ -40,49 +42,48 @@ std::string plot_name(const std::string& svg, size_t i, size_t n) {
   return stem + "_" + std::to_string(i + 1) + (dot == std::string::npos ? ".svg" : svg.substr(dot));
 }
 
-void report_plot(bool ok, const std::string& svg, const std::string& err) {
-  if (ok) std::cerr << "jointdyn validate: wrote " << svg << "\n";
-  else std::cerr << "jointdyn validate: " << err << "\n";
-}
-
-void plot_mechanical(const std::string& svg_base, const pipeline::ValidationModel& model,
-                     const pipeline::ValidateSummary& s) {
+// Every picture is staged in *outputs; false (message printed) when one could not be drawn.
+bool plot_mechanical(const std::string& svg_base, const pipeline::ValidationModel& model,
+                     const pipeline::ValidateSummary& s, io::OutputSet* outputs) {
   const auto& recs = s.mechanical_records;
   for (size_t i = 0; i < recs.size(); ++i) {
     const auto& p = recs[i].prediction;
     std::string err;
     const std::string svg = plot_name(svg_base, i, recs.size());
-    report_plot(plot_force(svg, "validate " + model.mechanical->method + " model on " + recs[i].path,
-                           model.mechanical->experiment.force_si(), p.signals.t_s, p.signals.force, p.predicted, &err),
-                svg, err);
+    if (!plot_force(svg, "validate " + model.mechanical->method + " model on " + recs[i].path,
+                    model.mechanical->experiment.force_si(), p.signals.t_s, p.signals.force, p.predicted, outputs,
+                    &err)) {
+      std::cerr << "jointdyn validate: " << err << "\n";
+      return false;
+    }
   }
+  return true;
 }
 
-void plot_voltage(const std::string& svg_base, const pipeline::ValidationModel& model,
-                  const pipeline::ValidateSummary& s) {
+bool plot_voltage(const std::string& svg_base, const pipeline::ValidationModel& model,
+                  const pipeline::ValidateSummary& s, io::OutputSet* outputs) {
   const auto& recs = s.voltage_records;
   for (size_t i = 0; i < recs.size(); ++i) {
-    std::string body = "set multiplot layout " + std::to_string(recs[i].channels.size()) + ",1 title 'validate " +
-                       model.path + " on " + recs[i].source + "' noenhanced\nset grid\n";
-    std::vector<std::string> temps;
+    io::PlotJob job;
+    job.script = "set multiplot layout " + std::to_string(recs[i].channels.size()) + ",1 title 'validate " +
+                 model.path + " on " + recs[i].source + "' noenhanced\nset grid\n";
     for (const auto& c : recs[i].channels) {
-      char tmpl[] = "/tmp/jointdyn_validate_XXXXXX";
-      const int fd = mkstemp(tmpl);
-      if (fd < 0) continue;
-      close(fd);
-      temps.push_back(tmpl);
-      std::ofstream f(tmpl);
+      const std::string name = c.name + ".dat";
+      std::ostringstream f;
       const size_t step = std::max<size_t>(1, c.t_s.size() / 5000);
       for (size_t k = 0; k < c.t_s.size(); k += step) f << c.t_s[k] << " " << c.measured[k] << " " << c.simulated[k] << "\n";
-      body += "set ylabel '" + c.name + " [" + c.unit + "]'\nset xlabel 'time [s]'\nplot '" + temps.back() +
-              "' using 1:2 with lines lw 1 title 'measured', '' using 1:3 with lines lw 2 dt 2 title 'model'\n";
+      job.data.emplace_back(name, f.str());
+      job.script += "set ylabel '" + c.name + " [" + c.unit + "]'\nset xlabel 'time [s]'\nplot '" + name +
+                    "' using 1:2 with lines lw 1 title 'measured', '' using 1:3 with lines lw 2 dt 2 title 'model'\n";
     }
-    body += "unset multiplot\n";
+    job.script += "unset multiplot\n";
     std::string err;
-    const std::string svg = plot_name(svg_base, i, recs.size());
-    report_plot(run_gnuplot(body, svg, &err), svg, err);
-    for (const auto& t : temps) std::remove(t.c_str());
+    if (!io::draw_plot(job, plot_name(svg_base, i, recs.size()), outputs, &err)) {
+      std::cerr << "jointdyn validate: " << err << "\n";
+      return false;
+    }
   }
+  return true;
 }
 
 int run_validate(const ValidateArgs& a) {
@@ -105,10 +106,21 @@ int run_validate(const ValidateArgs& a) {
     case Format::Csv: out = pipeline::validate_csv(model, s); break;
     case Format::Table: out = pipeline::validate_text(model, s); break;
   }
-  if (!a.out.empty()) io::write_file_atomic(a.out, out);
+  // The report and every plot are committed together: a failed plot (exit 1) writes none.
+  io::OutputSet outputs;
+  if (!a.out.empty()) outputs.stage(a.out, out);
   if (!a.plot.empty()) {
-    if (s.mechanical) plot_mechanical(a.plot, model, s);
-    else plot_voltage(a.plot, model, s);
+    const bool ok = s.mechanical ? plot_mechanical(a.plot, model, s, &outputs) : plot_voltage(a.plot, model, s, &outputs);
+    if (!ok) {
+      std::cout << out;
+      std::cerr << "jointdyn validate: no output file written\n";
+      return 1;
+    }
+  }
+  outputs.commit();
+  if (!a.plot.empty()) {
+    const size_t n = s.mechanical ? s.mechanical_records.size() : s.voltage_records.size();
+    for (size_t i = 0; i < n; ++i) std::cerr << "jointdyn validate: wrote " << plot_name(a.plot, i, n) << "\n";
   }
   std::cout << out;
   std::cout.flush();
@@ -144,8 +156,8 @@ void add_validate_command(CLI::App& app, int* exit_code) {
       ->transform(CLI::CheckedTransformer(fmts, CLI::ignore_case));
   sub->add_option("--out", args->out, "Also write the report to this file (written whole or not at all)");
   sub->add_option("--plot", args->plot,
-                  "Draw measured vs model force and the error to this SVG (gnuplot); one file per record, "
-                  "numbered when several");
+                  plot_option_help("measured vs model (force and error, or every channel)") +
+                      "; one file per record, numbered when several");
   sub->add_flag("--print-config", args->print_config,
                 "Print the fit's settings with where each came from and exit");
   sub->add_option("--max-error", args->max_error_pct,
