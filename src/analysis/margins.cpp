@@ -13,29 +13,11 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 bool in_band(double w, const MarginOptions& o) { return w >= o.band_lo_rad_s && w <= o.band_hi_rad_s; }
 
-// Characteristic frequencies: moduli of the nonzero poles and zeros, and 1/T.
+// Characteristic frequencies with the delay's 1/T; {1, 1} when there is none.
 void char_freqs(const model::TransferFunction& g, double* lo, double* hi) {
-  *lo = kInf;
-  *hi = 0.0;
-  auto visit = [&](const std::vector<std::complex<double>>& r) {
-    for (const auto& z : r) {
-      const double m = std::abs(z);
-      if (m > 0.0) {
-        *lo = std::min(*lo, m);
-        *hi = std::max(*hi, m);
-      }
-    }
-  };
-  visit(roots(g.num));
-  visit(roots(g.den));
-  if (g.delay_s > 0.0) {
-    *lo = std::min(*lo, 1.0 / g.delay_s);
-    *hi = std::max(*hi, 1.0 / g.delay_s);
-  }
-  if (!(*hi > 0.0)) {
-    *lo = 1.0;
-    *hi = 1.0;
-  }
+  const FrequencySpan s = characteristic_frequencies(g, true);
+  *lo = s.empty() ? 1.0 : s.lo_rad_s;
+  *hi = s.empty() ? 1.0 : s.hi_rad_s;
 }
 
 // Phase crossings with a delay: zeros of Im G(jw) e^(-jwT) with Re < 0, bracketed on a grid
@@ -78,6 +60,31 @@ void delay_phase_crossings(const model::TransferFunction& g, const MarginOptions
   }
 }
 }  // namespace
+
+void FrequencySpan::include(double w) {
+  if (!(w > 0.0) || !std::isfinite(w)) return;
+  lo_rad_s = std::min(lo_rad_s, w);
+  hi_rad_s = std::max(hi_rad_s, w);
+}
+
+FrequencySpan characteristic_frequencies(const model::TransferFunction& g, bool include_delay) {
+  FrequencySpan s;
+  for (const auto& z : roots(g.num)) s.include(std::abs(z));
+  for (const auto& z : roots(g.den)) s.include(std::abs(z));
+  if (include_delay && g.delay_s > 0.0) s.include(1.0 / g.delay_s);
+  return s;
+}
+
+FrequencySpan default_frequency_range(const model::TransferFunction& g, double decades) {
+  FrequencySpan s = characteristic_frequencies(g, false);
+  const Margins m = stability_margins(g);
+  s.include(m.wg_rad_s);
+  s.include(m.wp_rad_s);
+  if (s.empty()) s.lo_rad_s = s.hi_rad_s = 1.0;
+  const double scale = std::pow(10.0, decades);
+  return FrequencySpan{std::pow(10.0, std::floor(std::log10(s.lo_rad_s / scale))),
+                       std::pow(10.0, std::ceil(std::log10(s.hi_rad_s * scale)))};
+}
 
 bool MarginOptions::IsValid(std::string* error) const {
   if (!(band_lo_rad_s >= 0.0) || !(band_hi_rad_s > band_lo_rad_s)) {

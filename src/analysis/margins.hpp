@@ -61,6 +61,24 @@ Margins stability_margins(const model::TransferFunction& g, const MarginOptions&
 //! Closed loop T = G / (1 + G) is stable (see header comment for the method).
 bool closed_loop_stable(const model::TransferFunction& g, int pade_order = 6, std::string* method = nullptr);
 
+//! A span of frequencies [lo, hi]; empty (lo = inf, hi = 0) until a frequency is included.
+struct FrequencySpan {
+  double lo_rad_s = std::numeric_limits<double>::infinity();
+  double hi_rad_s = 0.0;
+  bool empty() const { return !(hi_rad_s > 0.0); }
+  void include(double w_rad_s);  //!< widen to w (ignored unless w > 0 and finite)
+};
+
+//! g's characteristic frequencies: the moduli of its nonzero poles and zeros and, when
+//! include_delay and g has a delay T, 1/T. Empty when there is none (e.g. G = K/s).
+FrequencySpan characteristic_frequencies(const model::TransferFunction& g, bool include_delay = true);
+
+//! The default frequency grid range (`jointdyn bode`): from the decade `decades` below the lowest
+//! to the decade `decades` above the highest of g's pole/zero moduli (the delay's 1/T is not
+//! included) and margin crossovers wg, wp; around 1 rad/s when there is none. Both ends are powers
+//! of 10: lo = 10^floor(log10(w_lo) - decades), hi = 10^ceil(log10(w_hi) + decades).
+FrequencySpan default_frequency_range(const model::TransferFunction& g, double decades = 2.0);
+
 //! Pade approximant of e^(-sT): {numerator, denominator}, descending powers.
 std::pair<Poly, Poly> pade(double delay_s, int order);
 

@@ -24,29 +24,6 @@ struct BodeArgs {
   std::string plot;
 };
 
-// Default range: two decades beyond the outermost pole/zero moduli (and crossovers).
-void default_range(const model::TransferFunction& g, double* lo, double* hi) {
-  double a = INFINITY, b = 0;
-  auto visit = [&](const Poly& p) {
-    for (const auto& z : roots(p))
-      if (std::abs(z) > 0) {
-        a = std::min(a, std::abs(z));
-        b = std::max(b, std::abs(z));
-      }
-  };
-  visit(g.num);
-  visit(g.den);
-  const auto m = analysis::stability_margins(g);
-  for (double w : {m.wg_rad_s, m.wp_rad_s})
-    if (std::isfinite(w) && w > 0) {
-      a = std::min(a, w);
-      b = std::max(b, w);
-    }
-  if (!(b > 0)) a = b = 1.0;
-  *lo = std::pow(10.0, std::floor(std::log10(a / 100.0)));
-  *hi = std::pow(10.0, std::ceil(std::log10(b * 100.0)));
-}
-
 int run_bode(const BodeArgs& a) {
   io::ModelConfig cfg;
   auto systems = systems_from(a.common, a.coeffs, a.joint, &cfg);
@@ -65,8 +42,8 @@ int run_bode(const BodeArgs& a) {
       for (double x : w)
         if (!(x > 0)) throw InputError("--frequencies", "frequencies must be > 0 rad/s, got " + io::format_double(x));
     } else {
-      double lo, hi;
-      default_range(s.tf, &lo, &hi);
+      const analysis::FrequencySpan range = analysis::default_frequency_range(s.tf);
+      double lo = range.lo_rad_s, hi = range.hi_rad_s;
       if (a.w_min > 0) lo = a.w_min;
       if (a.w_max > 0) hi = a.w_max;
       if (!(hi > lo)) throw InputError("--w-min/--w-max", "need w_min < w_max");
