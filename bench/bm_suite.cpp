@@ -1,4 +1,4 @@
-// bench/bm_suite.cpp: suite throughput of `jointdyn bench` (io::run_suite) with 1 and 2 jobs, over
+// bench/bm_suite.cpp: suite throughput of `jointdyn bench` (pipeline::run_suite) with 1 and 2 jobs, over
 // 16 synthetic datasets (10001 samples each, 2 kHz, position + current, seeded noise) written once
 // to a temporary folder, so the timing includes reading the CSVs as the command does.
 // Target (issue 6): 2 jobs give >= 1.7x the throughput of 1 on a 2-core machine
@@ -15,6 +15,7 @@
 #include "io/suite.hpp"
 #include "io/text.hpp"
 #include "model/joint.hpp"
+#include "pipeline/suite.hpp"
 
 namespace {
 using namespace jointdyn;
@@ -60,11 +61,11 @@ const std::string& suite_dir() {
 
 void BM_Suite(benchmark::State& state) {
   const io::Suite suite = io::load_suite(suite_dir());
-  io::SuiteOptions o;
+  pipeline::SuiteOptions o;
   o.jobs = static_cast<int>(state.range(0));
   int passed = 0;
   for (auto _ : state) {
-    const auto rows = io::run_suite(suite.datasets, o);
+    const auto rows = pipeline::run_suite(suite.datasets, o);
     passed = 0;
     for (const auto& r : rows) passed += r.truth_check == "pass";
   }

@@ -6,7 +6,7 @@ include(GoogleTest)
 set(JOINTDYN_REAL_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data/real" CACHE PATH
     "Folder with the real recordings (emps/, undcmotor/); tests skip when it is absent")
 
-foreach(module core model analysis io identify design cli)
+foreach(module core model analysis io pipeline identify design cli)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}_*_test.cpp)
   if(NOT srcs)
     continue()
@@ -15,6 +15,9 @@ foreach(module core model analysis io identify design cli)
   target_include_directories(test_${module} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   # Tests may use any module (the library targets enforce the direction among themselves).
   target_link_libraries(test_${module} PRIVATE jointdyn::io GTest::gtest GTest::gtest_main)
+  if(module STREQUAL "pipeline")
+    target_link_libraries(test_pipeline PRIVATE jointdyn::pipeline)
+  endif()
   target_compile_definitions(test_${module} PRIVATE
     JOINTDYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     JOINTDYN_BIN="$<TARGET_FILE:jointdyn>"

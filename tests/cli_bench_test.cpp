@@ -12,7 +12,7 @@
 
 #include "cli_util.hpp"
 #include "io/suite_results.hpp"
-#include "io_suite_util.hpp"
+#include "suite_util.hpp"
 
 namespace jointdyn::test {
 namespace {

@@ -1,5 +1,5 @@
-// tests/io_suite_test.cpp: benchmark suites (issue 6): discovery, shards, running over threads,
-// truth scoring, the results CSV, merging and the baseline check.
+// tests/pipeline_suite_test.cpp: running benchmark suites (issue 6): shards, running over threads,
+// truth scoring, merging shard results and the baseline check.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,11 +11,20 @@
 #include "design/optimize.hpp"
 #include "io/suite.hpp"
 #include "io/suite_results.hpp"
-#include "io_suite_util.hpp"
+#include "pipeline/suite.hpp"
+#include "pipeline/suite_scoring.hpp"
+#include "pipeline/thread_pool.hpp"
+#include "suite_util.hpp"
 
-namespace jointdyn::io {
+namespace jointdyn::pipeline {
 namespace {
 
+using io::load_suite;
+using io::Suite;
+using io::SuiteDataset;
+using io::SuiteRow;
+using io::SuiteSummary;
+using test::sample_row;
 using test::temp_dir;
 
 void write(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
@@ -32,11 +41,11 @@ std::string input_error(F f) {
 }
 
 std::vector<std::string> cells_without_time(const SuiteRow& r) {
-  std::vector<std::string> c = row_cells(r);
-  const auto& names = suite_columns();
+  std::vector<std::string> c = io::row_cells(r);
+  const auto& names = io::suite_columns();
   std::vector<std::string> out;
   for (size_t i = 0; i < c.size(); ++i)
-    if (!is_timing_column(names[i])) out.push_back(c[i]);
+    if (!io::is_timing_column(names[i])) out.push_back(c[i]);
   return out;
 }
 
@@ -51,82 +60,6 @@ class SuiteRun : public ::testing::Test {
   static std::string* dir_;
 };
 std::string* SuiteRun::dir_ = nullptr;
-
-TEST(SuiteDiscovery, FolderPairsEachCsvWithItsTruthAndConfig) {
-  const std::string d = temp_dir();
-  write(d + "/b_step.csv", "time_s,voltage_V,position_rad\n0,1,0\n");
-  write(d + "/a_prbs.csv", "time_s,voltage_V,position_rad\n0,1,0\n");
-  write(d + "/a_prbs.truth.yaml", "joint: {}\n");
-  write(d + "/bench.yaml", "identify: {starts: 2}\n");
-  write(d + "/b_step.yaml", "identify: {starts: 3}\n");
-  write(d + "/notes.txt", "not a dataset\n");
-  const Suite s = load_suite(d);
-  ASSERT_EQ(s.datasets.size(), 2u);
-  EXPECT_EQ(s.datasets[0].id, "a_prbs");
-  EXPECT_EQ(s.datasets[0].truth, d + "/a_prbs.truth.yaml");
-  EXPECT_EQ(s.datasets[0].config, d + "/bench.yaml");  // the folder's common config
-  EXPECT_EQ(s.datasets[1].id, "b_step");
-  EXPECT_EQ(s.datasets[1].truth, "");
-  EXPECT_EQ(s.datasets[1].config, d + "/b_step.yaml");  // its own config wins
-}
-
-TEST(SuiteDiscovery, ManifestResolvesPathsNextToItAndAppliesDefaults) {
-  const std::string d = temp_dir();
-  write(d + "/x.csv", "time_s,voltage_V,position_rad\n0,1,0\n");
-  write(d + "/y.csv", "time_s,voltage_V,position_rad\n0,1,0\n");
-  write(d + "/x.truth.yaml", "joint: {}\n");
-  write(d + "/common.yaml", "identify: {}\n");
-  write(d + "/MANIFEST.yaml",
-        "defaults: {config: common.yaml, tolerance_rel: 0.02}\n"
-        "datasets:\n"
-        "  - {id: second, data: y.csv}\n"
-        "  - data: [x.csv, y.csv]\n"
-        "    truth: x.truth.yaml\n"
-        "    tolerance_rel: 0.1\n");
-  for (const std::string& path : {d, d + "/MANIFEST.yaml"}) {
-    const Suite s = load_suite(path);
-    ASSERT_EQ(s.datasets.size(), 2u) << path;
-    EXPECT_EQ(s.datasets[0].id, "second");  // sorted by id
-    EXPECT_EQ(s.datasets[0].config, d + "/common.yaml");
-    EXPECT_DOUBLE_EQ(s.datasets[0].tolerance_rel, 0.02);
-    EXPECT_EQ(s.datasets[1].id, "x");  // default id: the first data file's name
-    EXPECT_EQ(s.datasets[1].data, (std::vector<std::string>{d + "/x.csv", d + "/y.csv"}));
-    EXPECT_EQ(s.datasets[1].truth, d + "/x.truth.yaml");
-    EXPECT_DOUBLE_EQ(s.datasets[1].tolerance_rel, 0.1);
-  }
-}
-
-TEST(SuiteDiscovery, ManifestErrorsNameFileLineAndField) {
-  const std::string d = temp_dir();
-  write(d + "/x.csv", "time_s,voltage_V,position_rad\n0,1,0\n");
-  const std::string m = d + "/MANIFEST.yaml";
-  write(m, "datasets:\n  - data: x.csv\n    truht: x.truth.yaml\n");
-  std::string e = input_error([&] { load_suite(m); });
-  EXPECT_NE(e.find(m + ":3:"), std::string::npos) << e;
-  EXPECT_NE(e.find("did you mean 'truth'"), std::string::npos) << e;
-
-  write(m, "datasets:\n  - data: x.csv\n  - data: missing.csv\n");
-  e = input_error([&] { load_suite(m); });
-  EXPECT_NE(e.find(m + ":3:"), std::string::npos) << e;
-  EXPECT_NE(e.find("datasets[1].data"), std::string::npos) << e;
-  EXPECT_NE(e.find("missing.csv"), std::string::npos) << e;
-
-  write(m, "datasets:\n  - {data: x.csv, tolerance_rel: -1}\n");
-  e = input_error([&] { load_suite(m); });
-  EXPECT_NE(e.find(m + ":2:"), std::string::npos) << e;
-  EXPECT_NE(e.find("tolerance_rel"), std::string::npos) << e;
-
-  write(m, "datasets:\n  - {data: x.csv}\n  - {data: x.csv}\n");
-  e = input_error([&] { load_suite(m); });
-  EXPECT_NE(e.find("dataset id 'x'"), std::string::npos) << e;
-
-  write(m, "dataset:\n  - {data: x.csv}\n");
-  e = input_error([&] { load_suite(m); });
-  EXPECT_NE(e.find(m + ":1"), std::string::npos) << e;
-
-  e = input_error([&] { load_suite(temp_dir()); });
-  EXPECT_NE(e.find("no datasets"), std::string::npos) << e;
-}
 
 TEST(SuiteShard, ParsesIOverNAndRejectsTheRest) {
   const Shard s = parse_shard("2/3");
@@ -289,89 +222,10 @@ TEST(SuiteRunDesign, DesignOnTheFittedJointMatchesTheDesignOnTheTrueJoint) {
   EXPECT_NEAR(r.design_objective, truth.objective, 1.0) << "dB";
 }
 
-TEST(SuiteDiscovery, ManifestEntryMayTakeItsDataFromTheConfig) {
-  const std::string d = temp_dir();
-  test::SyntheticDataset ds;
-  ds.id = "rec";
-  ds.joint = test::joint_of(0.001, 0.001);
-  ds.duration_s = 0.05;
-  test::write_dataset(d, ds);
-  write(d + "/rec_fit.yaml", "data:\n  files: [rec.csv]\n");
-  write(d + "/MANIFEST.yaml", "datasets:\n  - {id: from_config, config: rec_fit.yaml}\n  - {id: none}\n");
-  const std::string e = input_error([&] { load_suite(d); });
-  EXPECT_NE(e.find(d + "/MANIFEST.yaml:3:"), std::string::npos) << e;
-  EXPECT_NE(e.find("datasets[1].data"), std::string::npos) << e;
-  write(d + "/MANIFEST.yaml", "datasets:\n  - {id: from_config, config: rec_fit.yaml}\n");
-  const Suite s = load_suite(d);
-  ASSERT_EQ(s.datasets.size(), 1u);
-  EXPECT_EQ(s.datasets[0].data, std::vector<std::string>{d + "/rec.csv"});
-}
-
-SuiteRow sample_row(const std::string& id) {
-  SuiteRow r;
-  r.id = id;
-  r.data = "data/" + id + ".csv";
-  r.samples = 2001;
-  r.status = "converged";
-  r.fit_position_pct = 99.5;
-  r.fit_current_pct = 97.25;
-  r.max_rel_error = 0.01;
-  r.max_rel_error_param = "L";
-  r.tolerance_rel = 0.05;
-  r.truth_check = "pass";
-  r.identifiable = "yes";
-  r.iterations = 12;
-  r.starts = 1;
-  r.reduced_chi2 = 1.0123456789012345;
-  r.termination = "CONVERGENCE";
-  r.J = 0.001;
-  r.B = 1.0000000000000002e-3;
-  r.R = 2.5;
-  r.L = 0.004;
-  r.Kt = 0.1;
-  r.Ke = 0.1;
-  r.time_s = 0.5;
-  return r;
-}
-
-TEST(SuiteResults, CsvRoundTripsEveryCellExactly) {
-  std::vector<SuiteRow> rows{sample_row("b"), sample_row("a, with comma \"quoted\"")};
-  rows[0].design_status = "converged";
-  rows[0].design_objective = 401.5;
-  rows[0].design_objective_name = "peak:paper";
-  rows[0].design_x = "B=0.00123 n=10";
-  rows[0].undetermined = "R L";
-  const std::string csv = results_csv(rows);
-  const auto back = parse_results_csv(csv, "r.csv");
-  ASSERT_EQ(back.size(), 2u);
-  EXPECT_EQ(back[0].id, "a, with comma \"quoted\"");  // sorted by id
-  EXPECT_EQ(row_cells(back[1]), row_cells(rows[0]));
-  EXPECT_EQ(back[1].B, 1.0000000000000002e-3);  // round-trip formatting keeps every bit
-  EXPECT_TRUE(std::isnan(back[1].fit_velocity_pct));
-  EXPECT_EQ(results_csv(back), csv);
-}
-
-TEST(SuiteResults, BadResultsFilesNameFileLineAndColumn) {
-  const std::string good = results_csv({sample_row("a")});
-  std::string e = input_error([&] { parse_results_csv("id,samples\n", "r.csv"); });
-  EXPECT_NE(e.find("r.csv:1"), std::string::npos) << e;
-  EXPECT_NE(e.find("missing column"), std::string::npos) << e;
-  e = input_error([&] { parse_results_csv("idd\n", "r.csv"); });
-  EXPECT_NE(e.find("did you mean 'id'"), std::string::npos) << e;
-  std::string bad = good;
-  bad.replace(bad.find(",2001,"), 6, ",20x1,");
-  e = input_error([&] { parse_results_csv(bad, "r.csv"); });
-  EXPECT_NE(e.find("r.csv:2: column 'samples'"), std::string::npos) << e;
-  e = input_error([&] { parse_results_csv(good + "a,b\n", "r.csv"); });
-  EXPECT_NE(e.find("r.csv:3"), std::string::npos) << e;
-  e = input_error([&] { parse_results_csv("", "r.csv"); });
-  EXPECT_NE(e.find("empty"), std::string::npos) << e;
-}
-
 TEST(SuiteResults, MergeJoinsShardsAndRejectsOverlap) {
   const std::string d = temp_dir();
-  write(d + "/1.csv", results_csv({sample_row("c"), sample_row("a")}));
-  write(d + "/2.csv", results_csv({sample_row("b")}));
+  write(d + "/1.csv", io::results_csv({sample_row("c"), sample_row("a")}));
+  write(d + "/2.csv", io::results_csv({sample_row("b")}));
   const auto m = merge_results({d + "/2.csv", d + "/1.csv"});
   ASSERT_EQ(m.size(), 3u);
   EXPECT_EQ(m[0].id, "a");
@@ -442,4 +296,4 @@ TEST(SuiteBaseline, FlagsRegressionsBeyondToleranceOnly) {
 }
 
 }  // namespace
-}  // namespace jointdyn::io
+}  // namespace jointdyn::pipeline

@@ -1,4 +1,4 @@
-// tests/io_suite_util.hpp: synthetic suite datasets for the bench tests: a record of a known joint
+// tests/suite_util.hpp: synthetic suite datasets for the bench tests: a record of a known joint
 // (exact ZOH simulation by analysis::simulate, seeded white noise), written as a measurement CSV
 // with its truth file beside it.
 #pragma once
@@ -7,6 +7,7 @@
 #include <string>
 
 #include "analysis/simulate.hpp"
+#include "io/suite_results.hpp"
 #include "io/text.hpp"
 #include "model/joint.hpp"
 
@@ -86,6 +87,34 @@ inline std::vector<SyntheticDataset> small_suite() {
     s.push_back(d);
   }
   return s;
+}
+
+//! A plausible result row (every column set), for the results-file and baseline tests.
+inline io::SuiteRow sample_row(const std::string& id) {
+  io::SuiteRow r;
+  r.id = id;
+  r.data = "data/" + id + ".csv";
+  r.samples = 2001;
+  r.status = "converged";
+  r.fit_position_pct = 99.5;
+  r.fit_current_pct = 97.25;
+  r.max_rel_error = 0.01;
+  r.max_rel_error_param = "L";
+  r.tolerance_rel = 0.05;
+  r.truth_check = "pass";
+  r.identifiable = "yes";
+  r.iterations = 12;
+  r.starts = 1;
+  r.reduced_chi2 = 1.0123456789012345;
+  r.termination = "CONVERGENCE";
+  r.J = 0.001;
+  r.B = 1.0000000000000002e-3;
+  r.R = 2.5;
+  r.L = 0.004;
+  r.Kt = 0.1;
+  r.Ke = 0.1;
+  r.time_s = 0.5;
+  return r;
 }
 
 }  // namespace jointdyn::test

@@ -2,21 +2,19 @@
 // check, optional design) in parallel and in shards, merge shards, gate on a baseline (issue 6).
 #include <unistd.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <map>
 #include <memory>
-#include <optional>
 
 #include "cli/command_registry.hpp"
 #include "cli/common.hpp"
 #include "core/error.hpp"
 #include "io/output.hpp"
-#include "io/suite.hpp"
 #include "io/suite_results.hpp"
 #include "io/text.hpp"
+#include "pipeline/bench.hpp"
 
 namespace jointdyn::cli {
 namespace {
@@ -97,7 +95,7 @@ std::string table_text(const std::vector<io::SuiteRow>& rows, const io::SuiteSum
   return out;
 }
 
-std::string comparison_text(const io::BaselineComparison& c, const std::string& path, const io::BaselineTolerances& tol) {
+std::string comparison_text(const io::BaselineComparison& c, const std::string& path, const pipeline::BaselineTolerances& tol) {
   std::string out = "baseline " + path + ": " + std::to_string(c.compared) + " dataset(s) compared; tolerances: fit% drop <= " +
                     io::format_number(tol.fit_pct_drop, 3) + " points, max rel err <= max(" +
                     io::format_number(tol.rel_error_factor, 3) + " x base, base + " +
@@ -115,112 +113,91 @@ std::string comparison_text(const io::BaselineComparison& c, const std::string& 
   return out;
 }
 
+//! --list: the datasets the run would take, after --shard.
+std::string list_text(const pipeline::BenchPlan& plan, Format format, io::Json j) {
+  std::vector<std::vector<std::string>> t{{"dataset", "data", "truth", "config"}};
+  io::Json list = io::Json::array();
+  for (const auto& d : plan.selected) {
+    std::string data;
+    for (const auto& p : d.data) data += (data.empty() ? "" : " ") + p;
+    t.push_back({d.id, data, d.truth.empty() ? "-" : d.truth, d.config.empty() ? "-" : d.config});
+    list.push_back({{"id", d.id}, {"data", d.data}, {"truth", d.truth}, {"config", d.config}});
+  }
+  j["datasets"] = list;
+  return format == Format::Json ? j.dump(2) + "\n"
+                                : io::format_table(t) + std::to_string(plan.selected.size()) + " of " +
+                                      std::to_string(plan.suite_size) + " dataset(s) in shard " + plan.shard_text() +
+                                      "\n";
+}
+
+//! One progress line per finished dataset on stderr (rewritten in place on a terminal).
+pipeline::ProgressFn progress_printer() {
+  const bool tty = isatty(2) != 0;
+  return [tty](const pipeline::SuiteProgress& p) {
+    const io::SuiteRow& r = *p.row;
+    const std::string what = r.status + (r.truth_check == "none" ? "" : ", truth " + r.truth_check);
+    if (tty) {
+      std::fprintf(stderr, "\r\033[Kbench: [%zu/%zu] elapsed %s, ETA %s  (%s: %s)", p.done, p.total,
+                   clock_text(p.elapsed_s).c_str(), clock_text(p.eta_s).c_str(), r.id.c_str(), what.c_str());
+      if (p.done == p.total) std::fputc('\n', stderr);
+    } else {
+      std::fprintf(stderr, "bench: [%zu/%zu] %s: %s, %.3g s (elapsed %.1f s, ETA %.0f s)\n", p.done, p.total,
+                   r.id.c_str(), what.c_str(), r.time_s, p.elapsed_s, p.eta_s);
+    }
+    std::fflush(stderr);
+  };
+}
+
+std::string json_text(const pipeline::BenchPlan& plan, const pipeline::BenchOutcome& o, io::Json j) {
+  io::Json ds = io::Json::array();
+  for (const auto& r : o.rows) ds.push_back(io::row_json(r));
+  j["datasets"] = ds;
+  j["summary"] = io::summary_json(o.summary);
+  j["wall_time_s"] = o.wall_time_s;
+  if (o.comparison) {
+    j["baseline"] = io::comparison_json(*o.comparison);
+    j["baseline"]["file"] = plan.request.baseline;
+  }
+  j["ok"] = o.ok();
+  return j.dump(2) + "\n";
+}
+
 int run_bench(const BenchArgs& a) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const bool merging = !a.merge.empty();
-  if (merging && !a.suite.empty())
-    throw InputError("--merge", "give either a suite (DIR or MANIFEST.yaml) or --merge FILES, not both");
-  if (!merging && a.suite.empty())
-    throw InputError("", "bench needs a suite: a folder of datasets or a MANIFEST.yaml (or --merge a.csv b.csv ...)");
-  if (merging && !a.shard.empty()) throw InputError("--shard", "--shard selects datasets to run; it does not apply to --merge");
-
-  // Everything the run reads is checked before any dataset is fitted.
-  io::Shard shard;
-  if (!a.shard.empty()) shard = io::parse_shard(a.shard);
-  std::vector<io::SuiteRow> baseline;
-  if (!a.baseline.empty()) baseline = io::read_results_csv(a.baseline);
-
-  std::vector<io::SuiteRow> rows;
+  const pipeline::BenchPlan plan = pipeline::plan_bench({a.suite, a.merge, a.shard, a.jobs, a.baseline});
   io::Json j = io::Json::object();
-  int jobs = 0;
-  if (merging) {
-    rows = io::merge_results(a.merge);
+  if (plan.merging()) {
     j["merged"] = a.merge;
   } else {
-    const io::Suite suite = io::load_suite(a.suite);
-    const auto selected = io::select_shard(suite.datasets, shard);
-    io::SuiteOptions opt;
-    opt.jobs = a.jobs;
-    jobs = opt.effective_jobs(selected.size());
     j["suite"] = a.suite;
-    j["shard"] = std::to_string(shard.index) + "/" + std::to_string(shard.count);
-    j["jobs"] = jobs;
+    j["shard"] = plan.shard_text();
+    j["jobs"] = plan.jobs;
     if (a.list) {
-      std::vector<std::vector<std::string>> t{{"dataset", "data", "truth", "config"}};
-      io::Json list = io::Json::array();
-      for (const auto& d : selected) {
-        std::string data;
-        for (const auto& p : d.data) data += (data.empty() ? "" : " ") + p;
-        t.push_back({d.id, data, d.truth.empty() ? "-" : d.truth, d.config.empty() ? "-" : d.config});
-        list.push_back({{"id", d.id}, {"data", d.data}, {"truth", d.truth}, {"config", d.config}});
-      }
-      j["datasets"] = list;
-      std::cout << (a.format == Format::Json ? j.dump(2) + "\n"
-                                             : io::format_table(t) + std::to_string(selected.size()) + " of " +
-                                                   std::to_string(suite.datasets.size()) + " dataset(s) in shard " +
-                                                   j["shard"].get<std::string>() + "\n");
+      std::cout << list_text(plan, a.format, j);
       return 0;
     }
-    if (selected.empty())
-      std::cerr << "bench: shard " << a.shard << " of " << suite.datasets.size() << " dataset(s) is empty\n";
-    const bool tty = isatty(2) != 0;
-    io::ProgressFn progress;
-    if (!a.quiet) {
-      progress = [tty](const io::SuiteProgress& p) {
-        const io::SuiteRow& r = *p.row;
-        const std::string what = r.status + (r.truth_check == "none" ? "" : ", truth " + r.truth_check);
-        if (tty) {
-          std::fprintf(stderr, "\r\033[Kbench: [%zu/%zu] elapsed %s, ETA %s  (%s: %s)", p.done, p.total,
-                       clock_text(p.elapsed_s).c_str(), clock_text(p.eta_s).c_str(), r.id.c_str(), what.c_str());
-          if (p.done == p.total) std::fputc('\n', stderr);
-        } else {
-          std::fprintf(stderr, "bench: [%zu/%zu] %s: %s, %.3g s (elapsed %.1f s, ETA %.0f s)\n", p.done, p.total,
-                       r.id.c_str(), what.c_str(), r.time_s, p.elapsed_s, p.eta_s);
-        }
-        std::fflush(stderr);
-      };
-      std::fprintf(stderr, "bench: %zu dataset(s) over %d job(s)%s\n", selected.size(), jobs,
-                   shard.whole() ? "" : (" (shard " + a.shard + " of " + std::to_string(suite.datasets.size()) + ")").c_str());
-    }
-    rows = io::run_suite(selected, opt, progress);
+    if (plan.selected.empty())
+      std::cerr << "bench: shard " << a.shard << " of " << plan.suite_size << " dataset(s) is empty\n";
+    if (!a.quiet)
+      std::fprintf(stderr, "bench: %zu dataset(s) over %d job(s)%s\n", plan.selected.size(), plan.jobs,
+                   plan.shard.whole() ? "" : (" (shard " + a.shard + " of " + std::to_string(plan.suite_size) + ")").c_str());
   }
-  const io::SuiteSummary s = io::summarize(rows);
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  bool any_design = false;
-  for (const auto& r : rows) any_design = any_design || !r.design_status.empty();
-
-  io::BaselineTolerances tol;
-  std::optional<io::BaselineComparison> cmp;
-  if (!a.baseline.empty()) cmp = io::compare_with_baseline(rows, baseline, tol, !shard.whole());
+  const pipeline::BenchOutcome o = pipeline::run_bench(plan, a.quiet ? pipeline::ProgressFn{} : progress_printer());
 
   std::string text;
   switch (a.format) {
-    case Format::Csv: text = io::results_csv(rows); break;
-    case Format::Json: {
-      io::Json ds = io::Json::array();
-      for (const auto& r : rows) ds.push_back(io::row_json(r));
-      j["datasets"] = ds;
-      j["summary"] = io::summary_json(s);
-      j["wall_time_s"] = wall_s;
-      if (cmp) {
-        j["baseline"] = io::comparison_json(*cmp);
-        j["baseline"]["file"] = a.baseline;
-      }
-      j["ok"] = s.failed == 0 && !(cmp && cmp->regressed());
-      text = j.dump(2) + "\n";
-      break;
-    }
+    case Format::Csv: text = io::results_csv(o.rows); break;
+    case Format::Json: text = json_text(plan, o, j); break;
     case Format::Table:
-      text = table_text(rows, s, any_design);
-      if (!merging)
-        text += "wall time " + io::format_number(wall_s, 3) + " s over " + std::to_string(jobs) + " job(s)\n";
-      if (cmp) text += comparison_text(*cmp, a.baseline, tol);
+      text = table_text(o.rows, o.summary, o.any_design);
+      if (!plan.merging())
+        text += "wall time " + io::format_number(o.wall_time_s, 3) + " s over " + std::to_string(plan.jobs) + " job(s)\n";
+      if (o.comparison) text += comparison_text(*o.comparison, a.baseline, o.tolerances);
       break;
   }
-  if (!a.out.empty()) io::write_file_atomic(a.out, io::results_csv(rows));
+  if (!a.out.empty()) io::write_file_atomic(a.out, io::results_csv(o.rows));
   std::cout << text;
   std::cout.flush();
-  return (s.failed > 0 || (cmp && cmp->regressed())) ? 1 : 0;
+  return o.ok() ? 0 : 1;
 }
 
 void add_bench_command(CLI::App& app, int* exit_code) {

@@ -1,24 +1,15 @@
-// jointdyn/io/suite.cpp
+// jointdyn/io/suite.cpp: reading a suite: the folder or MANIFEST.yaml, and the truth files.
 #include "io/suite.hpp"
 
 #include <sys/stat.h>
 
 #include <algorithm>
-#include <atomic>
-#include <chrono>
 #include <cmath>
 #include <dirent.h>
-#include <exception>
-#include <map>
-#include <mutex>
-#include <optional>
-#include <set>
-#include <thread>
+#include <limits>
 
 #include "core/error.hpp"
-#include "design/optimize.hpp"
 #include "identify/fit.hpp"
-#include "io/design_config.hpp"
 #include "io/model_config.hpp"
 #include "io/suite_measurement.hpp"
 #include "io/text.hpp"
@@ -168,30 +159,33 @@ Suite load_folder(const std::string& dir) {
   return s;
 }
 
-//! The fitted joint as JointParams (link-side totals, the fit's gear ratio).
-model::JointParams fitted_joint(const identify::FitSummary& f, const std::string& name) {
-  model::JointParams p;
-  p.name = name;
-  p.total_inertia_kg_m2 = f.params[identify::kJ];
-  p.total_damping_Nms_per_rad = f.params[identify::kB];
-  p.resistance_ohm = f.params[identify::kR];
-  p.inductance_H = f.params[identify::kL];
-  p.torque_constant_Nm_per_A = f.params[identify::kKt];
-  p.back_emf_V_s_per_rad = f.params[identify::kKe];
-  p.gear_ratio = f.gear_ratio;
-  return p;
+}  // namespace
+
+Suite load_suite(const std::string& path) {
+  Suite s;
+  if (is_dir(path)) {
+    const std::string m = join(path, "MANIFEST.yaml");
+    s = is_file(m) ? load_manifest(m) : load_folder(path);
+    s.source = path;
+  } else if (is_file(path)) {
+    if (!ends_with(path, ".yaml") && !ends_with(path, ".yml"))
+      throw InputError(path, "expected a folder of datasets or a MANIFEST.yaml");
+    s = load_manifest(path);
+  } else {
+    throw InputError(path, "no such folder or manifest");
+  }
+  if (s.datasets.empty()) throw InputError(path, "the suite lists no datasets");
+  std::stable_sort(s.datasets.begin(), s.datasets.end(),
+                   [](const SuiteDataset& a, const SuiteDataset& b) { return a.id < b.id; });
+  for (size_t i = 1; i < s.datasets.size(); ++i)
+    if (s.datasets[i].id == s.datasets[i - 1].id)
+      throw InputError(s.datasets[i].where, "dataset id '" + s.datasets[i].id + "' is already used at " +
+                                                s.datasets[i - 1].where + " (give each entry a distinct 'id:')");
+  return s;
 }
 
-//! The truth: the six lumped parameters in fit order, the tolerance and which to check.
-struct Truth {
-  identify::ParamArray value = identify::nan_params();
-  double gear_ratio = 1.0;
-  double tolerance_rel = std::numeric_limits<double>::quiet_NaN();
-  std::vector<int> check;  //!< empty: every identifiable parameter
-};
-
-Truth load_truth(const std::string& path) {
-  Truth t;
+SuiteTruth load_truth(const std::string& path) {
+  SuiteTruth t;
   const ModelConfig cfg = load_model_config(path);
   if (cfg.joints.size() != 1)
     throw InputError(path, "a truth file holds one joint (a 'joint:' section), not an arm");
@@ -221,229 +215,6 @@ Truth load_truth(const std::string& path) {
     r.finish();
   }
   return t;
-}
-
-//! The true values of the combinations identify::fit reports (b0, a1, a0, dc_gain, tau1, tau2;
-//! formulas as in FitSummary::combinations), for records that determine them but not the parameters.
-std::map<std::string, double> true_combinations(const Truth& t) {
-  const double J = t.value[identify::kJ], B = t.value[identify::kB], R = t.value[identify::kR];
-  const double L = t.value[identify::kL], Kt = t.value[identify::kKt];
-  const double Kb = t.gear_ratio * t.value[identify::kKe];  // n Ke
-  std::map<std::string, double> c;
-  c["b0"] = Kt / (J * L);
-  c["a1"] = R / L + B / J;
-  c["a0"] = (B * R + Kb * Kt) / (J * L);
-  c["dc_gain"] = Kt / (B * R + Kb * Kt);
-  const double disc = c["a1"] * c["a1"] - 4.0 * c["a0"];
-  if (disc >= 0) {
-    const double slow = (-c["a1"] + std::sqrt(disc)) / 2.0, fast = (-c["a1"] - std::sqrt(disc)) / 2.0;
-    c["tau1"] = -1.0 / slow;
-    c["tau2"] = -1.0 / fast;
-  }
-  return c;
-}
-
-double now_s() {
-  using namespace std::chrono;
-  return duration<double>(steady_clock::now().time_since_epoch()).count();
-}
-
-}  // namespace
-
-Suite load_suite(const std::string& path) {
-  Suite s;
-  if (is_dir(path)) {
-    const std::string m = join(path, "MANIFEST.yaml");
-    s = is_file(m) ? load_manifest(m) : load_folder(path);
-    s.source = path;
-  } else if (is_file(path)) {
-    if (!ends_with(path, ".yaml") && !ends_with(path, ".yml"))
-      throw InputError(path, "expected a folder of datasets or a MANIFEST.yaml");
-    s = load_manifest(path);
-  } else {
-    throw InputError(path, "no such folder or manifest");
-  }
-  if (s.datasets.empty()) throw InputError(path, "the suite lists no datasets");
-  std::stable_sort(s.datasets.begin(), s.datasets.end(),
-                   [](const SuiteDataset& a, const SuiteDataset& b) { return a.id < b.id; });
-  for (size_t i = 1; i < s.datasets.size(); ++i)
-    if (s.datasets[i].id == s.datasets[i - 1].id)
-      throw InputError(s.datasets[i].where, "dataset id '" + s.datasets[i].id + "' is already used at " +
-                                                s.datasets[i - 1].where + " (give each entry a distinct 'id:')");
-  return s;
-}
-
-Shard parse_shard(const std::string& text, const std::string& flag) {
-  const auto slash = text.find('/');
-  double i = 0, n = 0;
-  if (slash == std::string::npos || !parse_double(text.substr(0, slash), &i) ||
-      !parse_double(text.substr(slash + 1), &n) || i != std::floor(i) || n != std::floor(n) || n < 1 || i < 1 ||
-      i > n || n > 1e6)
-    throw InputError(flag + " " + text, "expected I/N with 1 <= I <= N (e.g. --shard 2/3: the second of three parts)");
-  return Shard{static_cast<int>(i), static_cast<int>(n)};
-}
-
-std::vector<SuiteDataset> select_shard(const std::vector<SuiteDataset>& datasets, const Shard& shard) {
-  std::vector<SuiteDataset> sorted = datasets;
-  std::stable_sort(sorted.begin(), sorted.end(), [](const SuiteDataset& a, const SuiteDataset& b) { return a.id < b.id; });
-  std::vector<SuiteDataset> out;
-  for (size_t p = 0; p < sorted.size(); ++p)
-    if (static_cast<int>(p % static_cast<size_t>(shard.count)) == shard.index - 1) out.push_back(sorted[p]);
-  return out;
-}
-
-bool SuiteOptions::IsValid(std::string* error) const {
-  if (jobs < 0 || jobs > 4096) {
-    if (error) *error = "jobs = " + std::to_string(jobs) + " should be between 0 (all cores) and 4096";
-    return false;
-  }
-  if (!(default_tolerance_rel > 0) || !std::isfinite(default_tolerance_rel)) {
-    if (error) *error = "default_tolerance_rel should be a finite number > 0";
-    return false;
-  }
-  return true;
-}
-
-int SuiteOptions::effective_jobs(size_t datasets) const {
-  int j = jobs > 0 ? jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  return std::max(1, std::min<int>(j, static_cast<int>(std::max<size_t>(datasets, 1))));
-}
-
-SuiteRow run_dataset(const SuiteDataset& d, const SuiteOptions& options) {
-  const double t0 = now_s();
-  SuiteRow row;
-  row.id = d.id;
-  for (size_t i = 0; i < d.data.size(); ++i) row.data += (i ? " " : "") + d.data[i];
-
-  // Inputs first (all of them), so a bad file fails before any time is spent fitting.
-  SuiteInputs in = load_suite_inputs(d.data, d.config);
-  Truth truth;
-  if (!d.truth.empty()) truth = load_truth(d.truth);
-  std::optional<DesignSettings> design_settings;
-  ModelConfig design_cfg;
-  if (!d.config.empty() && in.wants_design) {
-    design_cfg = in.analysis_config;
-    design_cfg.path = d.config;
-    design_cfg.joints = {model::JointParams{}};
-    design_settings = load_design_settings(d.config, &design_cfg);
-  }
-
-  for (const auto& m : in.records) row.samples += static_cast<long>(m.size());
-  for (const auto& m : in.frf) row.samples += static_cast<long>(m.size());
-  const identify::FitSummary f = identify::fit(in.records, in.frf, in.fit);
-  row.status = identify::to_string(f.status);
-  for (const auto& c : f.totals) {
-    if (c.channel == "position") row.fit_position_pct = c.fit_percent;
-    if (c.channel == "velocity") row.fit_velocity_pct = c.fit_percent;
-    if (c.channel == "current") row.fit_current_pct = c.fit_percent;
-  }
-  row.identifiable = f.all_identifiable ? "yes" : "no";
-  for (size_t i = 0; i < f.undetermined.size(); ++i) row.undetermined += (i ? " " : "") + f.undetermined[i];
-  row.iterations = f.iterations;
-  row.starts = f.starts;
-  row.reduced_chi2 = f.reduced_chi2;
-  row.termination = f.termination;
-  row.J = f.params[identify::kJ];
-  row.B = f.params[identify::kB];
-  row.R = f.params[identify::kR];
-  row.L = f.params[identify::kL];
-  row.Kt = f.params[identify::kKt];
-  row.Ke = f.params[identify::kKe];
-
-  if (d.truth.empty()) {
-    row.truth_check = "none";
-  } else {
-    row.tolerance_rel = !std::isnan(d.tolerance_rel)       ? d.tolerance_rel
-                        : !std::isnan(truth.tolerance_rel) ? truth.tolerance_rel
-                                                           : options.default_tolerance_rel;
-    auto score = [&](const std::string& name, double estimate, double true_value) {
-      const double e = std::abs(estimate - true_value) / std::abs(true_value);
-      if (std::isnan(row.max_rel_error) || !(e <= row.max_rel_error)) {
-        row.max_rel_error = std::isfinite(e) ? e : std::numeric_limits<double>::infinity();
-        row.max_rel_error_param = name;
-      }
-    };
-    std::vector<int> check = truth.check;
-    if (check.empty())
-      for (int p = 0; p < identify::kNumParams; ++p)
-        if (f.identifiable[p]) check.push_back(p);
-    for (int p : check) score(identify::param_name(p), f.params[p], truth.value[p]);
-    // Parameters the data do not fix are not scored; the combinations they do fix are.
-    if (truth.check.empty() && !f.all_identifiable) {
-      const auto combos = true_combinations(truth);
-      for (const auto& c : f.combinations) {
-        const auto it = combos.find(c.name);
-        if (c.determined && it != combos.end() && std::isfinite(it->second)) score(c.name, c.value, it->second);
-      }
-    }
-    // Nothing determined by the data to compare: the truth check cannot pass.
-    row.truth_check = row.max_rel_error <= row.tolerance_rel ? "pass" : "fail";
-  }
-
-  if (design_settings) {
-    design_cfg.joints = {fitted_joint(f, d.id)};
-    if (f.status == identify::FitStatus::NumericalFailure) {
-      row.design_status = "not_run";
-    } else {
-      const design::DesignSummary s = design::optimize(make_design_problem(*design_settings, design_cfg, 0),
-                                                       design_settings->options);
-      row.design_status = design::to_string(s.status);
-      row.design_objective = s.objective;
-      row.design_objective_name = s.objective_name;
-      for (size_t i = 0; i < s.x.size() && i < s.variable_names.size(); ++i)
-        row.design_x += (i ? " " : "") + s.variable_names[i] + "=" + format_double(s.x[i]);
-    }
-  }
-  row.time_s = now_s() - t0;
-  return row;
-}
-
-std::vector<SuiteRow> run_suite(const std::vector<SuiteDataset>& datasets, const SuiteOptions& options,
-                                const ProgressFn& progress) {
-  std::string err;
-  if (!options.IsValid(&err)) throw InputError("--jobs", err);
-  const size_t n = datasets.size();
-  std::vector<SuiteRow> rows(n);
-  std::vector<std::exception_ptr> errors(n);
-  std::atomic<size_t> next{0};
-  std::atomic<bool> stop{false};
-  std::mutex mu;
-  size_t done = 0;
-  const double t0 = now_s();
-  auto worker = [&]() {
-    for (;;) {
-      if (stop.load()) return;
-      const size_t i = next.fetch_add(1);
-      if (i >= n) return;
-      try {
-        rows[i] = run_dataset(datasets[i], options);
-      } catch (...) {
-        errors[i] = std::current_exception();
-        stop.store(true);
-        return;
-      }
-      std::lock_guard<std::mutex> lock(mu);
-      ++done;
-      if (progress) {
-        SuiteProgress p;
-        p.done = done;
-        p.total = n;
-        p.elapsed_s = now_s() - t0;
-        p.eta_s = p.elapsed_s / static_cast<double>(done) * static_cast<double>(n - done);
-        p.row = &rows[i];
-        progress(p);
-      }
-    }
-  };
-  const int jobs = options.effective_jobs(n);
-  std::vector<std::thread> pool;
-  for (int k = 1; k < jobs; ++k) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  for (size_t i = 0; i < n; ++i)
-    if (errors[i]) std::rethrow_exception(errors[i]);
-  sort_rows(&rows);
-  return rows;
 }
 
 }  // namespace jointdyn::io

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
-#include <map>
 #include <sstream>
 
 #include "core/error.hpp"
@@ -87,16 +86,16 @@ bool split_csv_line(const std::string& line, std::vector<std::string>* out) {
   return !in_quotes;
 }
 
-bool is_ok_design(const std::string& s) {
+}  // namespace
+
+bool design_succeeded(const std::string& s) {
   return s == "converged" || s == "max_evaluations" || s == "roundoff_limited";
 }
-
-}  // namespace
 
 bool SuiteRow::failed() const {
   if (truth_check == "fail") return true;
   if (status != "converged") return true;
-  if (!design_status.empty() && !is_ok_design(design_status)) return true;
+  if (!design_status.empty() && !design_succeeded(design_status)) return true;
   return false;
 }
 
@@ -204,125 +203,6 @@ std::vector<SuiteRow> read_results_csv(const std::string& path) {
   std::stringstream ss;
   ss << in.rdbuf();
   return parse_results_csv(ss.str(), path);
-}
-
-std::vector<SuiteRow> merge_results(const std::vector<std::string>& paths) {
-  std::vector<SuiteRow> all;
-  std::map<std::string, std::string> origin;  // id -> file
-  for (const auto& p : paths) {
-    for (auto& r : read_results_csv(p)) {
-      const auto it = origin.find(r.id);
-      if (it != origin.end())
-        throw InputError(p, "dataset '" + r.id + "' is also in " + it->second +
-                                " (overlapping shards, or the same shard given twice)");
-      origin[r.id] = p;
-      all.push_back(std::move(r));
-    }
-  }
-  sort_rows(&all);
-  return all;
-}
-
-SuiteSummary summarize(const std::vector<SuiteRow>& rows) {
-  SuiteSummary s;
-  for (const auto& r : rows) {
-    ++s.datasets;
-    s.samples += r.samples;
-    if (r.truth_check != "none" && !r.truth_check.empty()) ++s.with_truth;
-    if (r.truth_check == "pass") ++s.truth_pass;
-    if (r.truth_check == "fail") ++s.truth_fail;
-    if (r.status == "converged") ++s.converged;
-    if (r.identifiable == "yes") ++s.identifiable;
-    if (!r.design_status.empty()) {
-      ++s.designs;
-      if (is_ok_design(r.design_status)) ++s.designs_ok;
-    }
-    if (r.failed()) ++s.failed;
-    for (double f : {r.fit_position_pct, r.fit_velocity_pct, r.fit_current_pct})
-      if (!std::isnan(f) && (std::isnan(s.min_fit_pct) || f < s.min_fit_pct)) {
-        s.min_fit_pct = f;
-        s.min_fit_id = r.id;
-      }
-    if (!std::isnan(r.max_rel_error) && (std::isnan(s.worst_rel_error) || r.max_rel_error > s.worst_rel_error)) {
-      s.worst_rel_error = r.max_rel_error;
-      s.worst_rel_error_id = r.id;
-    }
-    if (std::isfinite(r.time_s)) s.cpu_time_s += r.time_s;
-  }
-  return s;
-}
-
-BaselineComparison compare_with_baseline(const std::vector<SuiteRow>& current, const std::vector<SuiteRow>& baseline,
-                                         const BaselineTolerances& tol, bool sharded) {
-  BaselineComparison c;
-  c.missing_is_regression = !sharded;
-  std::map<std::string, const SuiteRow*> base;
-  for (const auto& b : baseline) base[b.id] = &b;
-  std::map<std::string, bool> seen;
-  for (const auto& r : current) {
-    const auto it = base.find(r.id);
-    if (it == base.end()) {
-      c.new_ids.push_back(r.id);
-      continue;
-    }
-    seen[r.id] = true;
-    ++c.compared;
-    const SuiteRow& b = *it->second;
-    auto flag = [&](bool worse, bool better, const std::string& field, const std::string& bv, const std::string& cv,
-                    const std::string& why) {
-      if (worse) c.regressions.push_back({r.id, field, bv, cv, why});
-      else if (better) c.improvements.push_back({r.id, field, bv, cv, why});
-    };
-    flag(b.truth_check == "pass" && r.truth_check != "pass", b.truth_check != "pass" && r.truth_check == "pass",
-         "truth_check", b.truth_check, r.truth_check, "truth check changed");
-    flag(b.status == "converged" && r.status != "converged", b.status != "converged" && r.status == "converged",
-         "status", b.status, r.status, "fit status changed");
-    flag(b.identifiable == "yes" && r.identifiable != "yes", b.identifiable != "yes" && r.identifiable == "yes",
-         "identifiable", b.identifiable, r.identifiable, "identifiability verdict changed");
-    const std::pair<const char*, std::pair<double, double>> fits[] = {
-        {"fit_position_pct", {b.fit_position_pct, r.fit_position_pct}},
-        {"fit_velocity_pct", {b.fit_velocity_pct, r.fit_velocity_pct}},
-        {"fit_current_pct", {b.fit_current_pct, r.fit_current_pct}}};
-    for (const auto& [name, v] : fits) {
-      const double bv = v.first, cv = v.second;
-      if (std::isnan(bv)) continue;
-      if (std::isnan(cv)) {
-        flag(true, false, name, num(bv), "", "channel no longer scored");
-        continue;
-      }
-      const double drop = bv - cv;
-      flag(drop > tol.fit_pct_drop, drop < -tol.fit_pct_drop, name, num(bv), num(cv),
-           "fit percent " + std::string(drop > 0 ? "dropped" : "rose") + " by " + format_number(std::abs(drop), 3) +
-               " points (tolerance " + format_number(tol.fit_pct_drop, 3) + ")");
-    }
-    if (!std::isnan(b.max_rel_error)) {
-      const double allowed = std::max(tol.rel_error_factor * b.max_rel_error, b.max_rel_error + tol.rel_error_abs);
-      if (std::isnan(r.max_rel_error)) {
-        flag(true, false, "max_rel_error", num(b.max_rel_error), "", "no longer checked against the truth");
-      } else {
-        const double better_below = std::min(b.max_rel_error / tol.rel_error_factor, b.max_rel_error - tol.rel_error_abs);
-        flag(r.max_rel_error > allowed, r.max_rel_error < better_below, "max_rel_error", num(b.max_rel_error),
-             num(r.max_rel_error),
-             "largest relative parameter error " + format_number(r.max_rel_error, 3) + " vs " +
-                 format_number(b.max_rel_error, 3) + " (allowed up to " + format_number(allowed, 3) + ")");
-      }
-    }
-    if (!b.design_status.empty()) {
-      const bool b_ok = is_ok_design(b.design_status), r_ok = is_ok_design(r.design_status);
-      flag(b_ok && !r_ok, !b_ok && r_ok, "design_status", b.design_status, r.design_status, "design status changed");
-      if (b_ok && r_ok && std::isfinite(b.design_objective)) {
-        const double scale = std::max(std::abs(b.design_objective), 1e-9);
-        const double fall = (b.design_objective - r.design_objective) / scale;
-        flag(!(fall <= tol.design_objective_rel), fall < -tol.design_objective_rel, "design_objective",
-             num(b.design_objective), num(r.design_objective),
-             "design objective changed by " + format_number(-fall * 100, 3) + " % (tolerance " +
-                 format_number(tol.design_objective_rel * 100, 3) + " %)");
-      }
-    }
-  }
-  for (const auto& b : baseline)
-    if (!seen.count(b.id)) c.missing_ids.push_back(b.id);
-  return c;
 }
 
 Json row_json(const SuiteRow& r) {

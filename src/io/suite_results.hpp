@@ -1,7 +1,8 @@
 // jointdyn/io/suite_results.hpp: the rows of a benchmark suite (`jointdyn bench`, issue 6), their
-// CSV form (written by --out, read back by --merge and --baseline), the summary row and the
-// accuracy-regression check against a stored baseline. Rows are always sorted by dataset id, so a
-// run, its shards merged, and a run with any --jobs give the same table (times aside).
+// CSV form (written by --out, read back by --merge and --baseline) and the JSON of a row, the
+// summary and the baseline comparison. Rows are always sorted by dataset id, so a run, its shards
+// merged, and a run with any --jobs give the same table (times aside). Computing the summary and
+// the comparison, and merging shards, is pipeline/suite_scoring.hpp.
 #pragma once
 #include <limits>
 #include <string>
@@ -43,6 +44,9 @@ struct SuiteRow {
   bool failed() const;
 };
 
+//! A design status that counts as success: converged, max_evaluations or roundoff_limited.
+bool design_succeeded(const std::string& design_status);
+
 //! The CSV header, in column order (stable: scripts and --merge rely on it).
 const std::vector<std::string>& suite_columns();
 //! Columns that are timings: reported, never compared (time_s).
@@ -56,13 +60,10 @@ std::string results_csv(std::vector<SuiteRow> rows);
 std::vector<SuiteRow> parse_results_csv(const std::string& text, const std::string& path);
 std::vector<SuiteRow> read_results_csv(const std::string& path);
 
-//! Join shards: every row of every file, sorted by id. A dataset id in two files is an InputError
-//! naming both places (the shards overlap, or the same shard was given twice).
-std::vector<SuiteRow> merge_results(const std::vector<std::string>& paths);
-
 //! Sort rows by id and reject duplicate ids (InputError naming the id).
 void sort_rows(std::vector<SuiteRow>* rows);
 
+//! Totals over the rows (pipeline::summarize computes it).
 struct SuiteSummary {
   int datasets = 0;
   int with_truth = 0;
@@ -80,18 +81,6 @@ struct SuiteSummary {
   std::string worst_rel_error_id;
   double cpu_time_s = 0.0;            //!< sum of per-dataset times
 };
-SuiteSummary summarize(const std::vector<SuiteRow>& rows);
-
-//! Accuracy-regression tolerances for --baseline. Times are never gated.
-struct BaselineTolerances {
-  //! A channel's fit percent may drop by at most this many percentage points.
-  double fit_pct_drop = 0.5;
-  //! max_rel_error may grow to at most max(rel_error_factor * base, base + rel_error_abs).
-  double rel_error_factor = 1.25;
-  double rel_error_abs = 0.005;
-  //! A design objective may fall by at most this relative amount (of |base|, floor 1e-9).
-  double design_objective_rel = 1e-3;
-};
 
 struct BaselineFinding {
   std::string id;
@@ -100,6 +89,7 @@ struct BaselineFinding {
   std::string why;  //!< "fit percent dropped by 2.1 points (> 0.5)"
 };
 
+//! The outcome of pipeline::compare_with_baseline.
 struct BaselineComparison {
   int compared = 0;                        //!< ids in both
   std::vector<BaselineFinding> regressions;
@@ -109,13 +99,6 @@ struct BaselineComparison {
   bool missing_is_regression = false;      //!< true for an unsharded run
   bool regressed() const { return !regressions.empty() || (missing_is_regression && !missing_ids.empty()); }
 };
-
-//! Compare the current rows with the baseline rows dataset by dataset. A regression is: truth
-//! check pass -> fail, converged -> not, identifiable yes -> no, a channel's fit percent dropping
-//! by more than fit_pct_drop, max_rel_error growing beyond its tolerance, a design that stops
-//! succeeding or whose objective falls. sharded: baseline ids outside the run are not regressions.
-BaselineComparison compare_with_baseline(const std::vector<SuiteRow>& current, const std::vector<SuiteRow>& baseline,
-                                         const BaselineTolerances& tol, bool sharded);
 
 //! JSON for a row and the summary (keys are the CSV column names; NaN -> null).
 Json row_json(const SuiteRow& r);
