@@ -11,6 +11,8 @@
 #include "io/design_config.hpp"
 #include "io/output.hpp"
 #include "io/text.hpp"
+#include "pipeline/design_joints.hpp"
+#include "pipeline/design_map.hpp"
 
 namespace jointdyn::cli {
 namespace {
@@ -59,11 +61,20 @@ std::string constraint_text(const std::string& name) {
 std::string num(double v) { return io::format_double(v); }
 std::string short_num(double v) { return format_number(v, 6); }
 
-struct JointRun {
-  design::DesignProblem problem;
-  design::DesignSummary summary;
-  std::vector<std::string> fixed;  //!< "n = 1 (fixed)"
-};
+using JointRun = pipeline::JointDesign;
+
+//! The design parameters B and n when they are not varied: "n = 1 (fixed)".
+std::vector<std::string> fixed_text(const design::DesignProblem& p) {
+  bool n_varied = false, b_varied = false;
+  for (const auto& v : p.variables) {
+    n_varied = n_varied || v.name == "n";
+    b_varied = b_varied || v.name == "B";
+  }
+  std::vector<std::string> fixed;
+  if (!n_varied) fixed.push_back("n = " + short_num(p.joint.gear_ratio) + " (fixed)");
+  if (!b_varied) fixed.push_back("B = " + short_num(design::get_design_param(p.joint, "B")) + " N m s/rad (fixed)");
+  return fixed;
+}
 
 io::Json summary_json(const JointRun& r, const io::DesignSettings& ds) {
   const auto& s = r.summary;
@@ -155,7 +166,7 @@ std::string summary_text(const JointRun& r, const io::DesignSettings& ds) {
           (v.discrete() ? " (from " + std::to_string(v.choices.size()) + " available values)"
                         : " (in [" + num(v.lo) + ", " + num(v.hi) + "])");
   }
-  for (const auto& f : r.fixed) dv += ", " + f;
+  for (const auto& f : fixed_text(p)) dv += ", " + f;
   t += "  design      " + dv + "\n";
   std::string st;
   for (size_t i = 0; i < s.start_x.size(); ++i) st += (st.empty() ? "" : ", ") + s.variable_names[i] + " = " + short_num(s.start_x[i]);
@@ -211,83 +222,60 @@ std::string summary_text(const JointRun& r, const io::DesignSettings& ds) {
 }
 
 // --plot: the objective over the (B, n) log box (or over one variable), feasible region's
-// boundary and the optimum marked. One panel per joint.
-void draw_map(const std::vector<JointRun>& runs, const std::string& path) {
+// boundary and the optimum marked (pipeline::design_map computes them). One panel per joint.
+std::string map_panel(const pipeline::DesignMap& m, const std::string& b) {
+  using io::format_double;
   std::string body;
-  const size_t np = runs.size();
-  body += "set multiplot layout " + std::to_string(np) + ",1\n";
-  int block = 0;
-  for (const auto& r : runs) {
-    const auto& p = r.problem;
-    const auto& s = r.summary;
-    if (s.x.empty()) continue;
-    ++block;
-    const std::string b = std::to_string(block);
-    if (p.variables.size() >= 2) {
-      size_t ix = 0, iy = 1;
-      for (size_t i = 0; i < p.variables.size(); ++i) {
-        if (p.variables[i].name == "B") ix = i;
-        if (p.variables[i].name == "n") iy = i;
+  const std::string unit = objective_unit(m.objective_name);
+  if (m.two_variables()) {
+    const size_t nx = m.xs.size();
+    body += "$map" + b + " << EOD\n";
+    for (size_t j = 0; j < m.ys.size(); ++j) {
+      for (size_t i = 0; i < nx; ++i) {
+        const size_t k = j * nx + i;
+        body += format_double(std::log10(m.xs[i])) + " " + format_double(std::log10(m.ys[j])) + " " +
+                (m.feasible[k] && std::isfinite(m.objective[k]) ? format_double(m.objective[k]) : "NaN") + "\n";
       }
-      if (ix == iy) iy = ix == 0 ? 1 : 0;
-      const int nx = 90, ny = 90;
-      const auto m = design::objective_map(p, s.x, ix, iy, nx, ny);
-      body += "$map" + b + " << EOD\n";
-      for (int j = 0; j < ny; ++j) {
-        for (int i = 0; i < nx; ++i) {
-          const size_t k = static_cast<size_t>(j * nx + i);
-          body += io::format_double(std::log10(m.xs[i])) + " " + io::format_double(std::log10(m.ys[j])) + " " +
-                  (m.feasible[k] && std::isfinite(m.objective[k]) ? io::format_double(m.objective[k]) : "NaN") + "\n";
-        }
-        body += "\n";
-      }
-      body += "EOD\n$edge" + b + " << EOD\n";
-      for (int j = 0; j < ny; ++j)
-        for (int i = 0; i < nx; ++i) {
-          const size_t k = static_cast<size_t>(j * nx + i);
-          if (i + 1 < nx && m.feasible[k] != m.feasible[k + 1])
-            body += io::format_double(0.5 * (std::log10(m.xs[i]) + std::log10(m.xs[i + 1]))) + " " +
-                    io::format_double(std::log10(m.ys[j])) + "\n";
-          if (j + 1 < ny && m.feasible[k] != m.feasible[k + static_cast<size_t>(nx)])
-            body += io::format_double(std::log10(m.xs[i])) + " " +
-                    io::format_double(0.5 * (std::log10(m.ys[j]) + std::log10(m.ys[j + 1]))) + "\n";
-        }
-      body += "EOD\n";
-      body += "set title \"joint " + s.name + ": " + s.objective_name + " (" + objective_unit(s.objective_name) +
-              ") over the feasible region (white: infeasible)\"\n";
-      body += "set xlabel 'log10 " + p.variables[ix].name + " [" + unit_of(p.variables[ix].name) + "]'\n";
-      body += "set ylabel 'log10 " + p.variables[iy].name + "'\nset key below\n";
-      body += "set xrange [" + io::format_double(std::log10(m.xs.front())) + ":" +
-              io::format_double(std::log10(m.xs.back())) + "]\nset yrange [" +
-              io::format_double(std::log10(m.ys.front())) + ":" + io::format_double(std::log10(m.ys.back())) + "]\n";
-      body += "set palette rgb 33,13,10\n";
-      body += "plot $map" + b + " using 1:2:3 with image notitle, $edge" + b +
-              " using 1:2 with points pt 7 ps 0.25 lc rgb 'black' title 'feasible boundary', '-' using 1:2 with "
-              "points pt 8 ps 2.5 lw 3 lc rgb 'black' title 'optimum'\n" +
-              io::format_double(std::log10(s.x[ix])) + " " + io::format_double(std::log10(s.x[iy])) + "\ne\n";
-    } else {
-      const auto& v = p.variables[0];
-      design::DesignProblem q = p;
-      // A 1-D map: reuse objective_map with a dummy second axis.
-      q.variables.push_back({v.name == "n" ? "B" : "n", 1.0, 1.0, {}});
-      std::vector<double> x0 = s.x;
-      x0.push_back(design::get_design_param(p.joint, q.variables[1].name));
-      q.variables[1].lo = q.variables[1].hi = x0[1];
-      const auto m = design::objective_map(q, x0, 0, 1, 600, 1);
-      body += "$line" + b + " << EOD\n";
-      for (size_t i = 0; i < m.xs.size(); ++i)
-        body += io::format_double(m.xs[i]) + " " + io::format_double(m.objective[i]) + " " +
-                (m.feasible[i] ? "1" : "0") + "\n";
-      body += "EOD\n";
-      body += "set title \"joint " + s.name + ": " + s.objective_name + " against " + v.name +
-              " (thick: feasible)\"\nset logscale x\nset format x '10^{%L}'\nset xlabel '" + v.name + " [" + unit_of(v.name) +
-              "]'\nset ylabel '" + s.objective_name + " [" + objective_unit(s.objective_name) + "]'\nset key below\n";
-      body += "plot $line" + b + " using 1:2 with lines lw 1 lc rgb 'gray' title 'objective', $line" + b +
-              " using 1:($3 > 0 ? $2 : NaN) with lines lw 4 lc rgb 'blue' title 'feasible', '-' using 1:2 with points "
-              "pt 7 ps 1.5 lc rgb 'red' title 'optimum'\n" +
-              io::format_double(s.x[0]) + " " + io::format_double(s.objective) + "\ne\nunset logscale x\nset format x '% h'\n";
+      body += "\n";
     }
+    body += "EOD\n$edge" + b + " << EOD\n";
+    for (const auto& e : m.boundary_log10) body += format_double(e[0]) + " " + format_double(e[1]) + "\n";
+    body += "EOD\n";
+    body += "set title \"joint " + m.joint + ": " + m.objective_name + " (" + unit +
+            ") over the feasible region (white: infeasible)\"\n";
+    body += "set xlabel 'log10 " + m.x_name + " [" + unit_of(m.x_name) + "]'\n";
+    body += "set ylabel 'log10 " + m.y_name + "'\nset key below\n";
+    body += "set xrange [" + format_double(std::log10(m.xs.front())) + ":" + format_double(std::log10(m.xs.back())) +
+            "]\nset yrange [" + format_double(std::log10(m.ys.front())) + ":" + format_double(std::log10(m.ys.back())) +
+            "]\n";
+    body += "set palette rgb 33,13,10\n";
+    body += "plot $map" + b + " using 1:2:3 with image notitle, $edge" + b +
+            " using 1:2 with points pt 7 ps 0.25 lc rgb 'black' title 'feasible boundary', '-' using 1:2 with "
+            "points pt 8 ps 2.5 lw 3 lc rgb 'black' title 'optimum'\n" +
+            format_double(std::log10(m.optimum_x)) + " " + format_double(std::log10(m.optimum_y)) + "\ne\n";
+    return body;
   }
+  body += "$line" + b + " << EOD\n";
+  for (size_t i = 0; i < m.xs.size(); ++i)
+    body += format_double(m.xs[i]) + " " + format_double(m.objective[i]) + " " + (m.feasible[i] ? "1" : "0") + "\n";
+  body += "EOD\n";
+  body += "set title \"joint " + m.joint + ": " + m.objective_name + " against " + m.x_name +
+          " (thick: feasible)\"\nset logscale x\nset format x '10^{%L}'\nset xlabel '" + m.x_name + " [" +
+          unit_of(m.x_name) + "]'\nset ylabel '" + m.objective_name + " [" + unit + "]'\nset key below\n";
+  body += "plot $line" + b + " using 1:2 with lines lw 1 lc rgb 'gray' title 'objective', $line" + b +
+          " using 1:($3 > 0 ? $2 : NaN) with lines lw 4 lc rgb 'blue' title 'feasible', '-' using 1:2 with points "
+          "pt 7 ps 1.5 lc rgb 'red' title 'optimum'\n" +
+          format_double(m.optimum_x) + " " + format_double(m.optimum_objective) +
+          "\ne\nunset logscale x\nset format x '% h'\n";
+  return body;
+}
+
+void draw_map(const std::vector<JointRun>& runs, const std::string& path) {
+  const size_t np = runs.size();
+  std::string body = "set multiplot layout " + std::to_string(np) + ",1\n";
+  int block = 0;
+  for (const auto& r : runs)
+    if (const auto m = pipeline::design_map(r.problem, r.summary)) body += map_panel(*m, std::to_string(++block));
   body += "unset multiplot\n";
   // Taller canvas for several joints.
   const bool png = path.size() >= 4 && path.substr(path.size() - 4) == ".png";
@@ -299,12 +287,19 @@ void draw_map(const std::vector<JointRun>& runs, const std::string& path) {
   if (!run_gnuplot(sized, path, &err)) std::cerr << "warning: " << err << "\n";
 }
 
-int run_design(const DesignArgs& a) {
+//! The effective config and design settings: CLI > YAML > defaults, each value's origin recorded.
+struct DesignInputs {
+  io::ModelConfig cfg;
+  io::DesignSettings ds;
+};
+
+DesignInputs design_inputs(const DesignArgs& a) {
   if (a.common.config.empty() && a.model.empty())
     throw InputError("", "design needs a CONFIG (e.g. configs/paper_joint1.yaml) or --model FIT.yaml");
   CommonArgs ca = a.common;
   if (!a.model.empty()) ca.config = a.model;  // joints from the fitted model
-  io::ModelConfig cfg = load_with_overrides(ca);
+  DesignInputs in{load_with_overrides(ca), {}};
+  io::ModelConfig& cfg = in.cfg;
   const std::string settings_file = a.common.config.empty() ? a.model : a.common.config;
   if (!a.model.empty() && !a.common.config.empty()) {
     const io::ModelConfig base = io::load_model_config(a.common.config);
@@ -312,7 +307,8 @@ int run_design(const DesignArgs& a) {
     cfg.sources.set("joints", a.model, "cli (--model)");
   }
   apply_analysis_args(a.analysis, &cfg);
-  io::DesignSettings ds = io::load_design_settings(settings_file, &cfg);
+  in.ds = io::load_design_settings(settings_file, &cfg);
+  io::DesignSettings& ds = in.ds;
   // CLI > YAML > defaults.
   if (!a.preset.empty()) {
     ds.constraints.preset = a.preset;
@@ -352,92 +348,69 @@ int run_design(const DesignArgs& a) {
       t += (t.empty() ? "" : ", ") + std::string(design::to_string(c.kind)) + " " + num(c.bound);
     return t;
   }(), "preset " + ds.constraints.preset + " + overrides");
-  if (a.common.print_config) {
-    std::cout << cfg.sources.to_text();
-    return 0;
-  }
-  const double d_cont = [&] {
-    double k = 0;
-    for (const auto& v : ds.variables) k += v.discrete() ? 0 : 1;
-    return k;
-  }();
-  if (ds.options.verify_grid > 0 && std::pow(ds.options.verify_grid, d_cont) > 5e7)
-    throw InputError("--verify-grid " + std::to_string(ds.options.verify_grid),
-                     "grid of " + format_number(std::pow(ds.options.verify_grid, d_cont), 3) +
-                         " points is too large (at most 5e7); use fewer points per axis");
+  return in;
+}
 
-  std::vector<size_t> idx;
-  if (!a.joint.empty()) idx.push_back(cfg.joint_index(a.joint));
-  else
-    for (size_t j = 0; j < cfg.joints.size(); ++j) idx.push_back(j);
-
-  std::vector<JointRun> runs;
-  bool all_ok = true;
-  for (size_t j : idx) {
-    JointRun r;
-    r.problem = io::make_design_problem(ds, cfg, j);
-    const auto& p = r.problem;
-    bool n_varied = false, b_varied = false;
-    for (const auto& v : p.variables) {
-      n_varied = n_varied || v.name == "n";
-      b_varied = b_varied || v.name == "B";
-    }
-    if (!n_varied) r.fixed.push_back("n = " + short_num(p.joint.gear_ratio) + " (fixed)");
-    if (!b_varied) r.fixed.push_back("B = " + short_num(design::get_design_param(p.joint, "B")) + " N m s/rad (fixed)");
-    if (ds.options.verify_grid > 0 && std::pow(ds.options.verify_grid, d_cont) > 1e5)
-      std::cerr << "design: joint " << p.name << ": verify grid of "
-                << format_number(std::pow(ds.options.verify_grid, d_cont), 3) << " points...\n";
-    r.summary = design::optimize(p, ds.options);
-    if (!r.summary.ok()) {
-      all_ok = false;
-      std::cerr << "design: joint " << p.name << ": " << design::to_string(r.summary.status) << ": "
-                << r.summary.message << "\n";
-    }
-    runs.push_back(std::move(r));
+//! --out: the designed model as a config (loadable by margins) or, for *.json, the JSON report.
+void write_design(const std::string& o, const io::ModelConfig& cfg, const io::DesignSettings& ds,
+                  const pipeline::DesignRun& run, const std::string& source, const std::string& json_text) {
+  if (o.size() >= 5 && o.substr(o.size() - 5) == ".json") {
+    io::write_file_atomic(o, json_text);
+    return;
   }
-
-  const std::string source = a.model.empty() ? a.common.config
-                                             : (a.common.config.empty() ? a.model : a.common.config + " + " + a.model);
-  io::Json joints = io::Json::array();
-  std::string text = "jointdyn design: " + source + "\n";
-  for (const auto& r : runs) {
-    joints.push_back(summary_json(r, ds));
-    text += summary_text(r, ds);
+  std::vector<model::JointParams> designed = cfg.joints;
+  std::vector<std::string> header{"Designed by `jointdyn design` from " + source + " (preset " +
+                                  ds.constraints.preset + ", objective " + ds.objective + ").",
+                                  "Check it with: jointdyn margins " + o};
+  for (const auto& r : run.joints) {
+    designed[r.joint_index] = r.summary.joint;
+    header.push_back(r.summary.BriefReport());
   }
-  io::Json jout = {{"source", source}, {"joints", joints}};
-  const std::string json_text = jout.dump(2) + "\n";
+  io::write_file_atomic(o, io::designed_config_yaml(cfg, designed, header));
+}
+
+std::string csv_text(const pipeline::DesignRun& run) {
   std::vector<std::vector<std::string>> csv_rows{{"joint", "status", "objective", "objective_value", "B", "n",
                                                   "evaluations", "gm_db", "pm_deg", "wall_time_s"}};
-  for (const auto& r : runs) {
+  for (const auto& r : run.joints) {
     const auto& s = r.summary;
     const model::JointParams& jp = s.x.empty() ? r.problem.joint : s.joint;
     csv_rows.push_back({s.name, design::to_string(s.status), s.objective_name, num(s.objective),
                         num(design::get_design_param(jp, "B")), num(jp.gear_ratio), std::to_string(s.evaluations),
                         num(s.margins.gm_dB), num(s.margins.pm_deg), num(s.wall_time_s)});
   }
+  return io::format_csv(csv_rows);
+}
+
+int run_design(const DesignArgs& a) {
+  const DesignInputs in = design_inputs(a);
+  const io::ModelConfig& cfg = in.cfg;
+  const io::DesignSettings& ds = in.ds;
+  if (a.common.print_config) {
+    std::cout << cfg.sources.to_text();
+    return 0;
+  }
+  const pipeline::DesignRun run =
+      pipeline::design_joints(ds, cfg, a.joint, [](const std::string& note) { std::cerr << "design: " << note << "\n"; });
+  const bool all_ok = run.all_ok();
+
+  const std::string source = a.model.empty() ? a.common.config
+                                             : (a.common.config.empty() ? a.model : a.common.config + " + " + a.model);
+  io::Json joints = io::Json::array();
+  std::string text = "jointdyn design: " + source + "\n";
+  for (const auto& r : run.joints) {
+    joints.push_back(summary_json(r, ds));
+    text += summary_text(r, ds);
+  }
+  const std::string json_text = io::Json{{"source", source}, {"joints", joints}}.dump(2) + "\n";
   std::cout << (a.common.format == Format::Json  ? json_text
-                : a.common.format == Format::Csv ? io::format_csv(csv_rows)
+                : a.common.format == Format::Csv ? csv_text(run)
                                                  : text);
   std::cout.flush();
-  if (!a.common.out.empty() && all_ok) {
-    const std::string& o = a.common.out;
-    if (o.size() >= 5 && o.substr(o.size() - 5) == ".json") {
-      io::write_file_atomic(o, json_text);
-    } else {
-      std::vector<model::JointParams> designed = cfg.joints;
-      std::vector<std::string> header{"Designed by `jointdyn design` from " + source + " (preset " +
-                                      ds.constraints.preset + ", objective " + ds.objective + ").",
-                                      "Check it with: jointdyn margins " + o};
-      for (size_t k = 0; k < runs.size(); ++k) {
-        designed[idx[k]] = runs[k].summary.joint;
-        header.push_back(runs[k].summary.BriefReport());
-      }
-      io::write_file_atomic(o, io::designed_config_yaml(cfg, designed, header));
-    }
-  } else if (!a.common.out.empty()) {
+  if (!a.common.out.empty() && all_ok) write_design(a.common.out, cfg, ds, run, source, json_text);
+  else if (!a.common.out.empty())
     std::cerr << "design: " << a.common.out << " not written (no feasible design for every joint)\n";
-  }
-  if (!a.plot.empty() && all_ok) draw_map(runs, a.plot);
+  if (!a.plot.empty() && all_ok) draw_map(run.joints, a.plot);
   return all_ok ? 0 : 1;
 }
 
