@@ -2,7 +2,10 @@
 #include "io/yaml_reader.hpp"
 
 #include <fstream>
+#include <map>
+#include <set>
 #include <sstream>
+#include <utility>
 
 #include "core/error.hpp"
 #include "io/text.hpp"
@@ -15,11 +18,40 @@ std::string where_of(const std::string& file, const YAML::Node& node) {
   return location(file, m.line + 1, m.column + 1);
 }
 
+void check_unique_keys(const YAML::Node& map, const std::string& file) {
+  if (!map.IsMap()) return;
+  std::map<std::string, int> first_line;  // key -> 1-based line of its first occurrence
+  for (const auto& kv : map) {
+    if (!kv.first.IsScalar()) continue;  // complex keys (? [a, b]) are never looked up by name
+    const int line = kv.first.Mark().line >= 0 ? kv.first.Mark().line + 1 : 0;
+    const auto seen = first_line.emplace(kv.first.Scalar(), line);
+    if (!seen.second)
+      throw InputError(where_of(file, kv.first), "duplicate key '" + kv.first.Scalar() + "' (first at line " +
+                                                     std::to_string(seen.first->second) + ")");
+  }
+}
+
+// Every map of the document, nested in maps and lists. An alias shares its anchor's node (and
+// its mark), and `&a [*a]` is a cycle in yaml-cpp: each collection is visited once, by position.
+static void check_unique_keys_deep(const YAML::Node& n, const std::string& file,
+                                   std::set<std::pair<int, int>>* seen) {
+  if (!n.IsMap() && !n.IsSequence()) return;
+  if (n.Mark().pos >= 0 && !seen->emplace(n.Mark().pos, static_cast<int>(n.Type())).second) return;
+  if (n.IsMap()) {
+    check_unique_keys(n, file);
+    for (const auto& kv : n) check_unique_keys_deep(kv.second, file, seen);
+  } else {
+    for (const auto& e : n) check_unique_keys_deep(e, file, seen);
+  }
+}
+
 MapReader::MapReader(const YAML::Node& map, std::string file, std::string prefix, ConfigSources* sources)
     : map_(map), file_(std::move(file)), prefix_(std::move(prefix)), sources_(sources) {
   if (!map_.IsMap())
     throw InputError(where_of(file_, map_), "'" + (prefix_.empty() ? std::string("document") : prefix_) +
                                                 "' should be a map of key: value lines");
+  // load_yaml_file already checked the whole document; a map built another way is checked here.
+  check_unique_keys(map_, file_);
   for (const auto& kv : map_) known_.push_back(kv.first.Scalar());
 }
 
@@ -164,6 +196,9 @@ YAML::Node load_yaml_file(const std::string& path) {
   }
   if (!root.IsDefined() || root.IsNull()) throw InputError(location(path, 1), "config file is empty");
   if (!root.IsMap()) throw InputError(where_of(path, root), "config should be a YAML map of sections (joint:, arm:, ...)");
+  // yaml-cpp keeps both entries of a repeated key and a lookup silently takes one of them.
+  std::set<std::pair<int, int>> seen;
+  check_unique_keys_deep(root, path, &seen);
   return root;
 }
 

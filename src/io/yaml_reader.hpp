@@ -16,6 +16,10 @@ namespace jointdyn::io {
 
 std::string where_of(const std::string& file, const YAML::Node& node);
 
+//! Throws InputError at the second occurrence of a key repeated in `map` (one level; does
+//! nothing for a non-map): "file:9:3: duplicate key 'resistance_ohm' (first at line 5)".
+void check_unique_keys(const YAML::Node& map, const std::string& file);
+
 class MapReader {
  public:
   //! prefix: dotted path of this map ("joint", "arm.links.upper"), used in sources and messages.
@@ -58,8 +62,9 @@ class MapReader {
   const YAML::Node& cmap() const { return map_; }
 };
 
-//! Load a YAML file: empty files, non-map roots and syntax errors become InputError with the
-//! file and line.
+//! Load a YAML file: empty files, non-map roots, syntax errors and a key repeated in any map
+//! of the document (nested maps and lists included) become InputError with the file and line.
+//! Every config, manifest and truth file is read through here.
 YAML::Node load_yaml_file(const std::string& path);
 
 }  // namespace jointdyn::io
