@@ -35,6 +35,8 @@ if(NOT TARGET yaml-cpp::yaml-cpp)
   add_library(yaml-cpp::yaml-cpp ALIAS yaml-cpp)
 endif()
 
+# Per-module include roots (src/CMakeLists.txt): build/include/<module>/<module> -> src/<module>.
+set(JOINTDYN_INCLUDE_ROOTS ${PROJECT_BINARY_DIR}/include)
 add_subdirectory(src)
 
 if(JOINTDYN_BUILD_TESTS)

@@ -5,6 +5,8 @@ file(GLOB bms CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bm_*.cpp)
 foreach(src ${bms})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE jointdyn::io benchmark::benchmark)
+  # The top library (everything below comes with it): bm_suite runs the suite runner, which
+  # lives in pipeline (issue 10).
+  target_link_libraries(${name} PRIVATE jointdyn::pipeline benchmark::benchmark)
   target_compile_definitions(${name} PRIVATE JOINTDYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()

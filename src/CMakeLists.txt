@@ -1,22 +1,42 @@
 # One static library per module; dependencies point one way:
-#   cli -> io -> {identify, design} -> analysis -> model -> core
-# Each module lists exactly what it may link, so a wrong include fails the build.
+#   cli -> pipeline -> io -> {identify, design} -> analysis -> model -> core
+# Each module lists exactly what it may link, and the build enforces it: a module's include path
+# holds only its own headers and those of the modules it links (below), so an include against
+# the direction is "file not found" (tests/checks/layering.cmake proves it for every pair).
 # Sources are globbed per folder, so adding a file needs no edit here.
+#
+# How: headers are included as "module/file.hpp". Each module gets an include root in the build
+# tree, build/include/<module>/ (JOINTDYN_INCLUDE_ROOTS), holding one symlink <module> -> src/<module>; that root is the
+# module's only PUBLIC include directory. src/ itself is on no include path.
+# DEPS propagate (PUBLIC); PRIVATE_DEPS are for third-party libraries whose headers must stay in
+# the module's .cpp files (Ceres, NLopt): linked, but not part of the module's interface.
+
+# The include root of one module (also used by the executable and by the layering check).
+function(jointdyn_include_root name out_var)
+  set(root ${JOINTDYN_INCLUDE_ROOTS}/${name})
+  file(MAKE_DIRECTORY ${root})
+  # A folder that does not exist yet (a module being added) gets a dangling link that resolves
+  # as soon as the folder appears; its first .cpp reconfigures (CONFIGURE_DEPENDS below) and
+  # turns the INTERFACE target into a library.
+  file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/${name} ${root}/${name} SYMBOLIC)
+  set(${out_var} ${root} PARENT_SCOPE)
+endfunction()
 
 function(jointdyn_module name)
-  cmake_parse_arguments(M "" "" "DEPS" ${ARGN})
+  cmake_parse_arguments(M "" "" "DEPS;PRIVATE_DEPS" ${ARGN})
+  jointdyn_include_root(${name} root)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
   if(srcs)
     add_library(jointdyn_${name} STATIC ${srcs})
-    target_include_directories(jointdyn_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+    target_include_directories(jointdyn_${name} PUBLIC ${root})
     target_compile_features(jointdyn_${name} PUBLIC cxx_std_17)
     target_compile_options(jointdyn_${name} PRIVATE -Wall -Wextra -Wpedantic)
-    target_link_libraries(jointdyn_${name} PUBLIC ${M_DEPS})
-  else()  # header-only so far
+    target_link_libraries(jointdyn_${name} PUBLIC ${M_DEPS} PRIVATE ${M_PRIVATE_DEPS})
+  else()  # header-only so far (or not there yet)
     add_library(jointdyn_${name} INTERFACE)
-    target_include_directories(jointdyn_${name} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_include_directories(jointdyn_${name} INTERFACE ${root})
     target_compile_features(jointdyn_${name} INTERFACE cxx_std_17)
-    target_link_libraries(jointdyn_${name} INTERFACE ${M_DEPS})
+    target_link_libraries(jointdyn_${name} INTERFACE ${M_DEPS} ${M_PRIVATE_DEPS})
   endif()
   add_library(jointdyn::${name} ALIAS jointdyn_${name})
 endfunction()
@@ -24,11 +44,14 @@ endfunction()
 jointdyn_module(core     DEPS Eigen3::Eigen)
 jointdyn_module(model    DEPS jointdyn::core)
 jointdyn_module(analysis DEPS jointdyn::model)
-jointdyn_module(identify DEPS jointdyn::analysis Ceres::ceres Threads::Threads)
-jointdyn_module(design   DEPS jointdyn::analysis NLopt::nlopt)
+jointdyn_module(identify DEPS jointdyn::analysis Threads::Threads PRIVATE_DEPS Ceres::ceres)
+jointdyn_module(design   DEPS jointdyn::analysis PRIVATE_DEPS NLopt::nlopt)
 jointdyn_module(io       DEPS jointdyn::identify jointdyn::design yaml-cpp::yaml-cpp nlohmann_json::nlohmann_json)
+jointdyn_module(pipeline DEPS jointdyn::io)
 
+jointdyn_include_root(cli cli_root)
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(jointdyn ${cli_srcs})
-target_link_libraries(jointdyn PRIVATE jointdyn::io CLI11::CLI11 Threads::Threads)
+target_include_directories(jointdyn PRIVATE ${cli_root})
+target_link_libraries(jointdyn PRIVATE jointdyn::pipeline CLI11::CLI11 Threads::Threads)
 target_compile_options(jointdyn PRIVATE -Wall -Wextra)

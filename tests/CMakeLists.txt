@@ -1,20 +1,38 @@
 # One GoogleTest executable per module (tests/<module>_*_test.cpp), discovered test by test so
 # `ctest -j` runs them in parallel. Adding a test file needs no edit here.
+# Each test executable links only its own module (and so sees only the headers of that module
+# and of those below it); test_cli runs the binary and links what the binary links.
+# Plus the source checks of issue 10 under tests/checks/ (layering, third-party includes, sizes).
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
 set(JOINTDYN_REAL_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data/real" CACHE PATH
     "Folder with the real recordings (emps/, undcmotor/); tests skip when it is absent")
 
-foreach(module core model analysis io identify design cli)
+# Per-test timeouts live here, and only here (scripts/test passes no --timeout: ctest's flag
+# is ignored for a test with a TIMEOUT property anyway). The slowest test takes about a minute
+# in Release; sanitizer builds run ~3x slower.
+if(JOINTDYN_SANITIZE OR JOINTDYN_BUILD_FUZZ)
+  set(JOINTDYN_TEST_TIMEOUT_DEFAULT 1800)
+else()
+  set(JOINTDYN_TEST_TIMEOUT_DEFAULT 600)
+endif()
+set(JOINTDYN_TEST_TIMEOUT ${JOINTDYN_TEST_TIMEOUT_DEFAULT} CACHE STRING
+    "Seconds before ctest kills one test (default 600, 1800 with JOINTDYN_SANITIZE)")
+
+foreach(module core model analysis identify design io pipeline cli)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}_*_test.cpp)
   if(NOT srcs)
     continue()
   endif()
+  if(module STREQUAL "cli")
+    set(under_test jointdyn::pipeline)  # the libraries the jointdyn binary links
+  else()
+    set(under_test jointdyn::${module})
+  endif()
   add_executable(test_${module} ${srcs})
   target_include_directories(test_${module} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  # Tests may use any module (the library targets enforce the direction among themselves).
-  target_link_libraries(test_${module} PRIVATE jointdyn::io GTest::gtest GTest::gtest_main)
+  target_link_libraries(test_${module} PRIVATE ${under_test} GTest::gtest GTest::gtest_main)
   target_compile_definitions(test_${module} PRIVATE
     JOINTDYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     JOINTDYN_BIN="$<TARGET_FILE:jointdyn>"
@@ -23,5 +41,53 @@ foreach(module core model analysis io identify design cli)
     add_dependencies(test_cli jointdyn)
   endif()
   gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                       PROPERTIES TIMEOUT 600)
+                       PROPERTIES TIMEOUT ${JOINTDYN_TEST_TIMEOUT})
 endforeach()
+
+# --- Source checks (tests/checks/) ---------------------------------------------------------
+set(checks ${CMAKE_CURRENT_SOURCE_DIR}/checks)
+
+# Layering: for every module, a file compiled with exactly that target's include path and
+# definitions can include the headers of the modules below it and cannot include any other.
+set(layering_targets "")
+foreach(m core model analysis identify design io pipeline cli)
+  if(m STREQUAL "cli")
+    set(tgt jointdyn)
+  else()
+    set(tgt jointdyn_${m})
+  endif()
+  get_target_property(type ${tgt} TYPE)
+  if(type STREQUAL "INTERFACE_LIBRARY")  # a module with no .cpp yet: what its users would get
+    set(inc "$<TARGET_PROPERTY:${tgt},INTERFACE_INCLUDE_DIRECTORIES>")
+    set(def "$<TARGET_PROPERTY:${tgt},INTERFACE_COMPILE_DEFINITIONS>")
+  else()
+    set(inc "$<TARGET_PROPERTY:${tgt},INCLUDE_DIRECTORIES>")
+    set(def "$<TARGET_PROPERTY:${tgt},COMPILE_DEFINITIONS>")
+  endif()
+  string(APPEND layering_targets "set(INCLUDES_${m} \"${inc}\")\nset(DEFINES_${m} \"${def}\")\n")
+endforeach()
+file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/checks/layering_targets.cmake CONTENT "${layering_targets}")
+add_test(NAME check_layering
+         COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER} -DSRC=${PROJECT_SOURCE_DIR}/src
+                 -DTARGETS=${CMAKE_CURRENT_BINARY_DIR}/checks/layering_targets.cmake
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/checks/layering -DROOTS=${JOINTDYN_INCLUDE_ROOTS}
+                 "-DIMPLICIT=${CMAKE_CXX_IMPLICIT_INCLUDE_DIRECTORIES}" -P ${checks}/layering.cmake)
+
+# Ceres and NLopt headers only in identify/design .cpp files; includes are "module/file.hpp".
+add_test(NAME check_includes COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR}/src -P ${checks}/includes.cmake)
+
+# No file under src/ over 600 lines, no function over 150 (as universal-ctags reports them).
+# Missing tools make the check fail (with the reason), not vanish.
+find_package(Python3 COMPONENTS Interpreter)
+find_program(JOINTDYN_CTAGS NAMES ctags-universal universal-ctags ctags)
+if(NOT JOINTDYN_CTAGS)
+  set(JOINTDYN_CTAGS ctags)
+endif()
+if(Python3_Interpreter_FOUND)
+  add_test(NAME check_sizes COMMAND ${Python3_EXECUTABLE} ${checks}/sizes.py --ctags ${JOINTDYN_CTAGS}
+                                    --max-file-lines 600 --max-function-lines 150 ${PROJECT_SOURCE_DIR}/src)
+else()
+  add_test(NAME check_sizes COMMAND ${CMAKE_COMMAND} -E echo "check_sizes needs python3 (scripts/setup)")
+  set_tests_properties(check_sizes PROPERTIES WILL_FAIL TRUE)
+endif()
+set_tests_properties(check_layering check_includes check_sizes PROPERTIES TIMEOUT ${JOINTDYN_TEST_TIMEOUT} LABELS checks)
