@@ -170,7 +170,8 @@ TEST(BenchCliDatasets, BundledSuiteHasEveryTruthWithinTolerance) {
     }
     closedir(dp);
   }
-  if (ids.empty()) GTEST_SKIP() << "datasets/ has no CSV files";
+  // datasets/ is part of the repository: an empty one is a broken checkout, not a reason to skip.
+  ASSERT_FALSE(ids.empty()) << "no CSV files in " << source_dir() << "/datasets";
   // Gated against the committed accuracy baseline too (refresh it with
   // `jointdyn bench datasets/ --out bench/baselines/datasets.csv` after an intended change).
   const auto r = run_jointdyn("bench datasets/ --jobs 2 --quiet --format json --baseline bench/baselines/datasets.csv");

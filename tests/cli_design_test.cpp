@@ -202,7 +202,9 @@ TEST(CliDesign, PipelineFitThenDesignLandsOnTheTruthsOptimum) {
   // the design on the fitted model must agree with the design on the true config.
   const std::string fit = temp_dir() + "/FIT.yaml";
   const auto f = run_jointdyn("fit --data datasets/paper_joint1_prbs.csv --out " + fit);
-  if (f.exit_code != 0 || !exists(fit)) GTEST_SKIP() << "jointdyn fit did not produce a model: " << f.err;
+  // A fit that fails here is a regression of fit (or of the bundled dataset), not a reason to skip.
+  ASSERT_EQ(f.exit_code, 0) << "jointdyn fit failed: " << f.err;
+  ASSERT_TRUE(exists(fit)) << "jointdyn fit exited 0 but wrote no " << fit;
   const auto d = run_jointdyn("design --model " + fit + " --preset paper --format json");
   ASSERT_EQ(d.exit_code, 0) << d.err;
   const auto t = run_jointdyn("design configs/paper_joint1.yaml --preset paper --format json");

@@ -49,9 +49,11 @@ IdimOptions published_options() {
 class EmpsData : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (!read_emps(emps_path("emps_train.csv"), &train_))
+    if (!std::ifstream(emps_path("emps_train.csv")).good())
       GTEST_SKIP() << "EMPS recordings not found at " << emps_path("emps_train.csv")
                    << " (JOINTDYN_REAL_DATA_DIR); this test needs ../shared/data/real/emps/";
+    // Present but unreadable is a failure, not a skip.
+    ASSERT_TRUE(read_emps(emps_path("emps_train.csv"), &train_)) << emps_path("emps_train.csv") << " has no rows";
   }
   MechanicalRecord train_;
 };
