@@ -10,15 +10,17 @@ set(JOINTDYN_REAL_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data/real" CACHE PAT
     "Folder with the real recordings (emps/, undcmotor/); tests skip when it is absent")
 
 # Per-test timeouts live here, and only here (scripts/test passes no --timeout: ctest's flag
-# is ignored for a test with a TIMEOUT property anyway). The slowest test takes about a minute
-# in Release; sanitizer builds run ~3x slower.
-if(JOINTDYN_SANITIZE OR JOINTDYN_BUILD_FUZZ)
-  set(JOINTDYN_TEST_TIMEOUT_DEFAULT 1800)
-else()
-  set(JOINTDYN_TEST_TIMEOUT_DEFAULT 600)
+# is ignored for a test with a TIMEOUT property anyway). In Release on the 2-core VM the slowest
+# gtest takes under a second and check_layering (one compiler run per module pair) about 25 s,
+# so 300 s only catches a hang, even on a loaded machine; sanitizer builds run ~3x slower: 900 s.
+set(JOINTDYN_TEST_TIMEOUT "" CACHE STRING
+    "Seconds before ctest kills one test (empty: 300, or 900 with JOINTDYN_SANITIZE)")
+set(test_timeout ${JOINTDYN_TEST_TIMEOUT})
+if(NOT test_timeout AND (JOINTDYN_SANITIZE OR JOINTDYN_BUILD_FUZZ))
+  set(test_timeout 900)
+elseif(NOT test_timeout)
+  set(test_timeout 300)
 endif()
-set(JOINTDYN_TEST_TIMEOUT ${JOINTDYN_TEST_TIMEOUT_DEFAULT} CACHE STRING
-    "Seconds before ctest kills one test (default 600, 1800 with JOINTDYN_SANITIZE)")
 
 foreach(module core model analysis identify design io pipeline cli)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}_*_test.cpp)
@@ -41,7 +43,7 @@ foreach(module core model analysis identify design io pipeline cli)
     add_dependencies(test_cli jointdyn)
   endif()
   gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                       PROPERTIES TIMEOUT ${JOINTDYN_TEST_TIMEOUT})
+                       PROPERTIES TIMEOUT ${test_timeout})
 endforeach()
 
 # --- Source checks (tests/checks/) ---------------------------------------------------------
@@ -90,4 +92,4 @@ else()
   add_test(NAME check_sizes COMMAND ${CMAKE_COMMAND} -E echo "check_sizes needs python3 (scripts/setup)")
   set_tests_properties(check_sizes PROPERTIES WILL_FAIL TRUE)
 endif()
-set_tests_properties(check_layering check_includes check_sizes PROPERTIES TIMEOUT ${JOINTDYN_TEST_TIMEOUT} LABELS checks)
+set_tests_properties(check_layering check_includes check_sizes PROPERTIES TIMEOUT ${test_timeout} LABELS checks)
