@@ -1,6 +1,7 @@
 # tests/checks/includes.cmake (cmake -DSRC=<src> -P): issue 10 item 7, the part the include
 # path cannot enforce (Ceres and NLopt install their headers in /usr/include, visible to all):
 # - <ceres/...> only in src/identify/*.cpp, <nlopt...> only in src/design/*.cpp, never in a header;
+# - <yaml-cpp/...> only in src/io/, <CLI/...> (CLI11) only in src/cli/ (the README's layout);
 # - project includes are "module/file.hpp", never "../x.hpp" (a relative path would walk around
 #   the per-module include roots that tests/checks/layering.cmake checks).
 # Prints every offender and fails.
@@ -24,6 +25,14 @@ foreach(f ${files})
       if(NOT f MATCHES "^design/[^/]*\\.cpp$")
         list(APPEND offenders "src/${f}: ${l}  (NLopt belongs in design/*.cpp only)")
       endif()
+    elseif(l MATCHES "<(yaml-cpp/[^>]*)>")
+      if(NOT f MATCHES "^io/")
+        list(APPEND offenders "src/${f}: ${l}  (yaml-cpp belongs in io/ only)")
+      endif()
+    elseif(l MATCHES "<(CLI/[^>]*)>")
+      if(NOT f MATCHES "^cli/")
+        list(APPEND offenders "src/${f}: ${l}  (CLI11 belongs in cli/ only)")
+      endif()
     elseif(l MATCHES "\"([^\"]*)\"")
       set(inc "${CMAKE_MATCH_1}")
       if(inc MATCHES "(^|/)\\.\\.(/|$)" OR NOT inc MATCHES "^[a-z_]+/[^/]")
@@ -40,4 +49,5 @@ endforeach()
 if(n GREATER 0)
   message(FATAL_ERROR "check_includes: ${n} offending include(s)")
 endif()
-message("check_includes: Ceres only in identify/*.cpp, NLopt only in design/*.cpp, every include module/file.hpp")
+message("check_includes: Ceres only in identify/*.cpp, NLopt only in design/*.cpp, yaml-cpp only in io/, "
+        "CLI11 only in cli/, every include module/file.hpp")
