@@ -3,7 +3,9 @@
 # - <ceres/...> only in src/identify/*.cpp, <nlopt...> only in src/design/*.cpp, never in a header;
 # - <yaml-cpp/...> only in src/io/, <CLI/...> (CLI11) only in src/cli/ (the README's layout);
 # - project includes are "module/file.hpp", never "../x.hpp" (a relative path would walk around
-#   the per-module include roots that tests/checks/layering.cmake checks).
+#   the per-module include roots that tests/checks/layering.cmake checks);
+# - YAML::Load* only in io/yaml_reader.cpp, so every YAML file goes through load_yaml_file and
+#   its duplicate-key check (issue 10 item 6).
 # Prints every offender and fails.
 if(NOT SRC)
   message(FATAL_ERROR "usage: cmake -DSRC=<src dir> -P includes.cmake")
@@ -14,6 +16,14 @@ set(offenders "")
 set(count 0)
 foreach(f ${files})
   math(EXPR count "${count} + 1")
+  if(NOT f STREQUAL "io/yaml_reader.cpp")
+    file(STRINGS ${SRC}/${f} loads REGEX "YAML::Load")
+    foreach(l ${loads})
+      string(REPLACE ";" "" l "${l}")  # a list separator to CMake
+      string(STRIP "${l}" l)
+      list(APPEND offenders "src/${f}: ${l}  (read YAML with io::load_yaml_file, which rejects duplicate keys)")
+    endforeach()
+  endif()
   file(STRINGS ${SRC}/${f} lines REGEX "^[ \t]*#[ \t]*include")
   foreach(l ${lines})
     string(STRIP "${l}" l)
@@ -50,4 +60,4 @@ if(n GREATER 0)
   message(FATAL_ERROR "check_includes: ${n} offending include(s)")
 endif()
 message("check_includes: Ceres only in identify/*.cpp, NLopt only in design/*.cpp, yaml-cpp only in io/, "
-        "CLI11 only in cli/, every include module/file.hpp")
+        "CLI11 only in cli/, every include module/file.hpp, YAML parsed only by load_yaml_file")
