@@ -12,6 +12,7 @@
 #include <string>
 
 #include "analysis/simulate.hpp"
+#include "io/joint_writer.hpp"
 #include "io/suite.hpp"
 #include "io/text.hpp"
 #include "model/joint.hpp"
@@ -43,10 +44,10 @@ void write_dataset(const std::string& dir, int i) {
     out << io::format_double(t[k]) << "," << io::format_double(u[k]) << ","
         << io::format_double(x.position_rad[k] + 1e-4 * noise(rng)) << ","
         << io::format_double(x.current_A[k] + 1e-3 * noise(rng)) << "\n";
+  model::JointParams truth = model::paper_joint1(B);  // R 2.5, L 0.004, Kt = Ke = 0.1, n = 1
+  truth.total_inertia_kg_m2 = J;
   std::ofstream tr(dir + "/" + id + ".truth.yaml");
-  tr << "joint:\n  inertia_kg_m2: " << io::format_double(J) << "\n  damping_Nms_per_rad: " << io::format_double(B)
-     << "\n  resistance_ohm: 2.5\n  inductance_H: 0.004\n  torque_constant_Nm_per_A: 0.1\n"
-     << "  back_emf_V_s_per_rad: 0.1\nbench:\n  tolerance_rel: 0.05\n";
+  tr << "joint:\n" << io::joint_yaml(truth, {}) << "bench:\n  tolerance_rel: 0.05\n";
 }
 
 const std::string& suite_dir() {

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "identify/measurement.hpp"
+#include "model/joint.hpp"
 
 namespace jointdyn::identify {
 
@@ -180,6 +181,10 @@ struct FitSummary {
 FitSummary fit(const std::vector<Measurement>& records, const FitOptions& options);
 FitSummary fit(const std::vector<Measurement>& records, const std::vector<FrequencyMeasurement>& frf,
                const FitOptions& options);
+
+//! The fitted joint as a model: link-side totals J and B with R, L, Kt, Ke and the fit's gear ratio
+//! (the one conversion FIT.yaml, the suite's design step and the report use).
+model::JointParams fitted_joint(const FitSummary& s, const std::string& name);
 
 //! Noise std of a sampled signal from its high-pass second difference: the median absolute
 //! d2 = y[k+1] - 2 y[k] + y[k-1] over 0.6745 sqrt(6) (white noise of std s gives var(d2) = 6 s^2).

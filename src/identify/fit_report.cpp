@@ -14,6 +14,15 @@ const char* param_name(int p) {
   static const char* n[] = {"J", "B", "R", "L", "Kt", "Ke"};
   return (p >= 0 && p < kNumParams) ? n[p] : "?";
 }
+model::JointParams fitted_joint(const FitSummary& s, const std::string& name) {
+  model::JointParams joint;
+  joint.name = name;
+  for (int i = 0; i < kNumParams; ++i)
+    model::set_field(&joint, *model::find_joint_field(param_name(i)), s.params[static_cast<size_t>(i)]);
+  joint.gear_ratio = s.gear_ratio;
+  return joint;
+}
+
 const char* param_unit(int p) {
   const model::JointField* f = (p >= 0 && p < kNumParams) ? model::find_joint_field_by_name(param_name(p)) : nullptr;
   return f ? f->unit : "?";

@@ -24,11 +24,7 @@ std::string fit_yaml(const identify::FitSummary& s, const FitContext& c) {
   if (!s.all_identifiable)
     o << "# WARNING: not every parameter is determined by the data (see fit.undetermined); those\n"
          "# values are one of many that fit equally well. " << s.advice << "\n";
-  model::JointParams joint;  // the fitted link-side totals J, B with R, L, Kt, Ke and the gear ratio
-  joint.name = c.joint_name;
-  for (int i = 0; i < kNumParams; ++i)
-    model::set_field(&joint, *model::find_joint_field(identify::param_name(i)), s.params[static_cast<size_t>(i)]);
-  joint.gear_ratio = s.gear_ratio;
+  const model::JointParams joint = identify::fitted_joint(s, c.joint_name);  // link-side totals
   JointYamlOptions jo;
   jo.comment = [&](const model::JointField& f) -> std::string {
     const int i = identify::param_index(f.name);

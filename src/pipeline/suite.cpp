@@ -28,19 +28,6 @@ double now_s() {
 }
 
 //! The fitted joint as JointParams (link-side totals, the fit's gear ratio).
-model::JointParams fitted_joint(const identify::FitSummary& f, const std::string& name) {
-  model::JointParams p;
-  p.name = name;
-  p.total_inertia_kg_m2 = f.params[identify::kJ];
-  p.total_damping_Nms_per_rad = f.params[identify::kB];
-  p.resistance_ohm = f.params[identify::kR];
-  p.inductance_H = f.params[identify::kL];
-  p.torque_constant_Nm_per_A = f.params[identify::kKt];
-  p.back_emf_V_s_per_rad = f.params[identify::kKe];
-  p.gear_ratio = f.gear_ratio;
-  return p;
-}
-
 //! The fit's verdict, fit percent per channel and estimates into the row.
 void record_fit(const identify::FitSummary& f, io::SuiteRow* row) {
   row->status = identify::to_string(f.status);
@@ -66,7 +53,7 @@ void record_fit(const identify::FitSummary& f, io::SuiteRow* row) {
 //! The dataset's design (its config's design: section) on the fitted joint, into the row.
 void record_design(const identify::FitSummary& f, const std::string& id, const io::DesignSettings& settings,
                    io::ModelConfig design_cfg, io::SuiteRow* row) {
-  design_cfg.joints = {fitted_joint(f, id)};
+  design_cfg.joints = {identify::fitted_joint(f, id)};
   if (f.status == identify::FitStatus::NumericalFailure) {
     row->design_status = "not_run";
     return;
