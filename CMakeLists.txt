@@ -50,5 +50,20 @@ if(JOINTDYN_BUILD_FUZZ)
   add_subdirectory(fuzz)
 endif()
 
+# Installed tree: bin/jointdyn, share/jointdyn/configs/, and the CMake package (src/CMakeLists.txt
+# installs the libraries and headers): lib/cmake/jointdyn/jointdyn{Config,ConfigVersion,Targets}.cmake.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(JOINTDYN_INSTALL_CONFIGSDIR share/jointdyn/configs)
+set(JOINTDYN_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/jointdyn)
 install(TARGETS jointdyn RUNTIME DESTINATION bin)
-install(DIRECTORY configs/ DESTINATION share/jointdyn/configs FILES_MATCHING PATTERN "*.yaml" PATTERN "*.md")
+install(DIRECTORY configs/ DESTINATION ${JOINTDYN_INSTALL_CONFIGSDIR} FILES_MATCHING PATTERN "*.yaml" PATTERN "*.md")
+install(EXPORT jointdynTargets NAMESPACE jointdyn:: DESTINATION ${JOINTDYN_INSTALL_CMAKEDIR})
+configure_package_config_file(cmake/jointdynConfig.cmake.in ${PROJECT_BINARY_DIR}/jointdynConfig.cmake
+                              INSTALL_DESTINATION ${JOINTDYN_INSTALL_CMAKEDIR}
+                              PATH_VARS JOINTDYN_INSTALL_CONFIGSDIR)
+# 0.x: a minor version may change the API, so only the same major.minor is compatible.
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/jointdynConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/jointdynConfig.cmake ${PROJECT_BINARY_DIR}/jointdynConfigVersion.cmake
+        DESTINATION ${JOINTDYN_INSTALL_CMAKEDIR})

@@ -10,6 +10,12 @@
 # module's only PUBLIC include directory. src/ itself is on no include path.
 # DEPS propagate (PUBLIC); PRIVATE_DEPS are for third-party libraries whose headers must stay in
 # the module's .cpp files (Ceres, NLopt): linked, but not part of the module's interface.
+#
+# Installed (`cmake --install`, the CMake package of README "Using jointdyn from C++"): each module
+# is exported as jointdyn::<module> (static library, lib/), its headers go to
+# include/jointdyn/<module>/, and include/jointdyn is the installed include directory, so
+# "module/file.hpp" resolves the same way in both trees. The build-tree roots stay BUILD_INTERFACE
+# only (the layering above is a property of this build, not of the installed package).
 
 # The include root of one module (also used by the executable and by the layering check).
 function(jointdyn_include_root name out_var)
@@ -28,17 +34,35 @@ function(jointdyn_module name)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
   if(srcs)
     add_library(jointdyn_${name} STATIC ${srcs})
-    target_include_directories(jointdyn_${name} PUBLIC ${root})
+    target_include_directories(jointdyn_${name} PUBLIC $<BUILD_INTERFACE:${root}>)
     target_compile_features(jointdyn_${name} PUBLIC cxx_std_17)
     target_compile_options(jointdyn_${name} PRIVATE -Wall -Wextra -Wpedantic)
     target_link_libraries(jointdyn_${name} PUBLIC ${M_DEPS} PRIVATE ${M_PRIVATE_DEPS})
   else()  # header-only so far (or not there yet)
     add_library(jointdyn_${name} INTERFACE)
-    target_include_directories(jointdyn_${name} INTERFACE ${root})
+    target_include_directories(jointdyn_${name} INTERFACE $<BUILD_INTERFACE:${root}>)
     target_compile_features(jointdyn_${name} INTERFACE cxx_std_17)
     target_link_libraries(jointdyn_${name} INTERFACE ${M_DEPS} ${M_PRIVATE_DEPS})
   endif()
   add_library(jointdyn::${name} ALIAS jointdyn_${name})
+  jointdyn_install_module(${name})
+endfunction()
+
+include(GNUInstallDirs)
+set(JOINTDYN_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/jointdyn)
+function(jointdyn_install_module name)
+  get_target_property(type jointdyn_${name} TYPE)
+  set(scope PUBLIC)
+  if(type STREQUAL "INTERFACE_LIBRARY")
+    set(scope INTERFACE)
+  endif()
+  # The include path in the installed tree (the build tree's root above is BUILD_INTERFACE).
+  target_include_directories(jointdyn_${name} ${scope} $<INSTALL_INTERFACE:${JOINTDYN_INSTALL_INCLUDEDIR}>)
+  set_target_properties(jointdyn_${name} PROPERTIES EXPORT_NAME ${name})
+  install(TARGETS jointdyn_${name} EXPORT jointdynTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  file(GLOB headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.hpp)
+  install(FILES ${headers} DESTINATION ${JOINTDYN_INSTALL_INCLUDEDIR}/${name})
 endfunction()
 
 jointdyn_module(core     DEPS Eigen3::Eigen)
@@ -48,6 +72,16 @@ jointdyn_module(identify DEPS jointdyn::analysis Threads::Threads PRIVATE_DEPS C
 jointdyn_module(design   DEPS jointdyn::analysis PRIVATE_DEPS NLopt::nlopt)
 jointdyn_module(io       DEPS jointdyn::identify jointdyn::design yaml-cpp::yaml-cpp nlohmann_json::nlohmann_json)
 jointdyn_module(pipeline DEPS jointdyn::io)
+
+# A sanitized build installs instrumented libraries: their users must compile and link with the
+# same runtime (and Eigen's allocator choice, see the top-level CMakeLists.txt). Installed
+# interface only: in this tree the flags are set for every target already.
+if(JOINTDYN_SANITIZE)
+  target_compile_options(jointdyn_core INTERFACE
+    $<INSTALL_INTERFACE:-fsanitize=address,undefined;-fno-omit-frame-pointer;-fno-sanitize-recover=undefined>)
+  target_compile_definitions(jointdyn_core INTERFACE $<INSTALL_INTERFACE:EIGEN_MALLOC_ALREADY_ALIGNED=1>)
+  target_link_options(jointdyn_core INTERFACE $<INSTALL_INTERFACE:-fsanitize=address,undefined>)
+endif()
 
 jointdyn_include_root(cli cli_root)
 file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)

@@ -115,3 +115,22 @@ else()
   set_tests_properties(check_sizes PROPERTIES WILL_FAIL TRUE)
 endif()
 set_tests_properties(check_layering check_includes check_sizes PROPERTIES TIMEOUT ${test_timeout} LABELS checks)
+
+# --- Issue 14: the CMake package and the GNU parallel recipe (h-package) -----------------------
+if(Python3_Interpreter_FOUND)
+  # Installs this build into a temporary prefix, builds tests/package_consumer/ against it with
+  # find_package(jointdyn) and checks its output. Under JOINTDYN_SANITIZE the installed package
+  # carries the sanitizer flags in its interface, so the consumer is built with them too.
+  add_test(NAME package_consumer
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/package_consumer_test.py
+                   --build ${PROJECT_BINARY_DIR} --source ${PROJECT_SOURCE_DIR} --cmake ${CMAKE_COMMAND}
+                   --cxx ${CMAKE_CXX_COMPILER} --build-type ${CMAKE_BUILD_TYPE})
+  # README's recipe: 4 shards of `jointdyn bench datasets/` through GNU parallel, merged, equal one run.
+  add_test(NAME bench_parallel_shards
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bench_parallel_shards_test.py
+                   --bin $<TARGET_FILE:jointdyn> --source ${PROJECT_SOURCE_DIR})
+  set_tests_properties(package_consumer PROPERTIES TIMEOUT ${test_timeout} LABELS package)
+  set_tests_properties(bench_parallel_shards PROPERTIES TIMEOUT ${test_timeout} PROCESSORS 2)
+else()
+  message(STATUS "python3 not found: the package_consumer and bench_parallel_shards tests are not added")
+endif()
