@@ -221,8 +221,8 @@ void add_bench_command(CLI::App& app, int* exit_code) {
       "  jointdyn bench datasets/ --shard 3/3 --out part3.csv\n"
       "  jointdyn bench --merge part1.csv part2.csv part3.csv --out all.csv\n"
       "  jointdyn bench datasets/ --baseline bench/baselines/datasets.csv  # exit 1 on regression\n"
-      "  parallel jointdyn bench suite/ --shard {}/4 --jobs 1 --out part{}.csv ::: 1 2 3 4"
-      "   # illustrative: needs GNU parallel");
+      "  parallel jointdyn bench datasets/ --shard {}/4 --jobs 1 --quiet --out part{}.csv ::: 1 2 3 4"
+      "  # GNU parallel");
   sub->add_option("suite", args->suite, "A folder of datasets or a MANIFEST.yaml");
   sub->add_option("--jobs,-j", args->jobs, "Worker threads (default 0: all cores)")->check(CLI::Range(0, 4096));
   sub->add_option("--shard", args->shard,
