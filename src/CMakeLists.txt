@@ -78,7 +78,7 @@ jointdyn_module(pipeline DEPS jointdyn::io)
 # interface only: in this tree the flags are set for every target already.
 if(JOINTDYN_SANITIZE)
   target_compile_options(jointdyn_core INTERFACE
-    $<INSTALL_INTERFACE:-fsanitize=address,undefined;-fno-omit-frame-pointer;-fno-sanitize-recover=undefined>)
+    "$<INSTALL_INTERFACE:-fsanitize=address,undefined;-fno-omit-frame-pointer;-fno-sanitize-recover=undefined>")
   target_compile_definitions(jointdyn_core INTERFACE $<INSTALL_INTERFACE:EIGEN_MALLOC_ALREADY_ALIGNED=1>)
   target_link_options(jointdyn_core INTERFACE $<INSTALL_INTERFACE:-fsanitize=address,undefined>)
 endif()
