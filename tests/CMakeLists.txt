@@ -64,6 +64,12 @@ if(Python3_Interpreter_FOUND)
                      --bin $<TARGET_FILE:jointdyn> --source ${PROJECT_SOURCE_DIR})
     set_tests_properties(docs_examples_selftest_${case} PROPERTIES TIMEOUT 300)
   endforeach()
+  # `jointdyn report`'s page in headless Chromium (clean console, sections, non-blank screenshot).
+  # Fails, not skips, when chromium is missing: scripts/setup installs it.
+  add_test(NAME report_browser
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/report_browser_test.py
+                   --bin $<TARGET_FILE:jointdyn> --source ${PROJECT_SOURCE_DIR})
+  set_tests_properties(report_browser PROPERTIES TIMEOUT ${test_timeout})
 else()
   message(STATUS "python3 not found: the docs_examples tests are not added")
 endif()

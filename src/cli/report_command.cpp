@@ -1,0 +1,108 @@
+// jointdyn/cli/report_command.cpp: `jointdyn report` - fit, margins and design of one joint in one
+// self-contained HTML page (pipeline/report.hpp runs it, io/html_report.hpp renders it).
+// Not to be confused with cli/report.hpp (the margins command's table/JSON helpers).
+#include <cstdlib>
+#include <ctime>
+#include <iostream>
+#include <memory>
+
+#include "cli/command_registry.hpp"
+#include "core/error.hpp"
+#include "io/output.hpp"
+#include "pipeline/report.hpp"
+
+#ifndef JOINTDYN_VERSION
+#define JOINTDYN_VERSION "unknown"
+#endif
+
+namespace jointdyn::cli {
+namespace {
+
+struct ReportArgs {
+  std::string config;
+  std::vector<std::string> data;
+  std::string out;
+  std::string preset;
+  std::vector<std::string> vary;
+  bool quiet = false;
+};
+
+//! The command as parsed (quoted where needed), for the page's header.
+std::string command_line(const ReportArgs& a) {
+  auto q = [](const std::string& s) {
+    return s.find_first_of(" \t'\"$") == std::string::npos ? s : "'" + s + "'";
+  };
+  std::string t = "jointdyn report";
+  if (!a.config.empty()) t += " " + q(a.config);
+  for (const auto& d : a.data) t += " --data " + q(d);
+  if (!a.preset.empty()) t += " --preset " + a.preset;
+  for (const auto& v : a.vary) t += " --vary " + q(v);
+  return t + " --out " + q(a.out);
+}
+
+//! Now in UTC, or SOURCE_DATE_EPOCH's time when set (reproducible pages).
+std::string date_utc() {
+  std::time_t t = std::time(nullptr);
+  if (const char* e = std::getenv("SOURCE_DATE_EPOCH")) t = static_cast<std::time_t>(std::strtoll(e, nullptr, 10));
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char b[40];
+  std::strftime(b, sizeof b, "%Y-%m-%d %H:%M:%S UTC", &tm);
+  return b;
+}
+
+int run_report(const ReportArgs& a) {
+  pipeline::ReportRequest q;
+  q.config = a.config;
+  q.data = a.data;
+  q.preset = a.preset;
+  q.vary = a.vary;
+  q.command_line = command_line(a);
+  q.date_utc = date_utc();
+  q.version = std::string("jointdyn ") + JOINTDYN_VERSION;
+  const pipeline::ReportRun run = pipeline::run_report(q, [&](const std::string& n) {
+    if (!a.quiet) std::cerr << n << "\n";
+  });
+  io::OutputSet outputs;
+  outputs.stage(a.out, run.html);
+  outputs.commit();
+  std::string line = "report: wrote " + a.out;
+  for (const auto& v : run.page.verdicts) line += "; " + v.title + " " + v.answer;
+  std::cout << line << "\n";
+  return run.exit_code();
+}
+
+void add_report_command(CLI::App& app, int* exit_code) {
+  auto a = std::make_shared<ReportArgs>();
+  CLI::App* sub = app.add_subcommand("report", "Fit, margins and design of one joint in one self-contained HTML page");
+  sub->footer(
+      "Fit a voltage-driven joint to recorded data (as `jointdyn fit`), compute the fitted loop's exact margins\n"
+      "(as `jointdyn margins`) and search its design (as `jointdyn design`: vary B in [1e-5, 10] with n fixed,\n"
+      "preset classic, unless --preset/--vary say otherwise), then write one HTML page: the verdicts first\n"
+      "(identifiable? margins met? recommended design) with the key numbers, what was run, data vs model and\n"
+      "residuals per channel, parameters with sigma, the correlation matrix, warnings, the Bode plot with GM\n"
+      "marked at the phase crossover and PM at the gain crossover, the design map with the feasible region\n"
+      "and the optimum, and the constraint table. Charts are inline SVG; the page has no script and no\n"
+      "external reference (it opens offline and prints on A4). Without data, a joint or arm config (such as\n"
+      "configs/paper_arm.yaml) gives the joints and the page holds margins and design per joint only.\n"
+      "Exit 0 when the page is written (verdicts are on the page), 1 when the fit failed or did not converge\n"
+      "(the page is still written and says so), 2 on bad input.\n"
+      "Examples:\n"
+      "  jointdyn report --data datasets/paper_joint1_step.csv --out report.html\n"
+      "  jointdyn report --data datasets/paper_joint1_prbs.csv --vary B=1e-5:10 --vary n=1:100 --out report.html\n"
+      "  jointdyn report configs/design_arm.yaml --out arm_report.html");
+  sub->add_option("config,--config", a->config,
+                  "Fit config (data:/identify: sections), or a joint/arm config for margins and design only")
+      ->check(CLI::ExistingFile);
+  sub->add_option("--data", a->data, "Measurement CSV (repeatable: records are fitted jointly)")->check(CLI::ExistingFile);
+  sub->add_option("--out", a->out, "The HTML page to write (written whole or not at all)")->required();
+  sub->add_option("--preset", a->preset, "Design constraint preset: classic (default) or paper")
+      ->check(CLI::IsMember({"paper", "classic"}));
+  sub->add_option("--vary", a->vary, "Design variable NAME=LO:HI or NAME=V1,V2,... (repeatable), as `jointdyn design`");
+  sub->add_flag("-q,--quiet", a->quiet, "No progress on stderr");
+  sub->callback([a, exit_code]() { *exit_code = run_report(*a); });
+}
+
+}  // namespace
+JOINTDYN_REGISTER_COMMAND(65, add_report_command);
+}  // namespace jointdyn::cli

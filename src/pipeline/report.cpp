@@ -1,0 +1,218 @@
+// jointdyn/pipeline/report.cpp: the run behind `jointdyn report` (fit -> margins -> design) and the
+// page's outline; the sections are built in report_fit_page.cpp and report_loop_page.cpp.
+#include "pipeline/report.hpp"
+
+#include <cmath>
+
+#include "core/error.hpp"
+#include "io/experiment_config.hpp"
+#include "io/fit_config.hpp"
+#include "io/measurement.hpp"
+#include "io/text.hpp"
+#include "model/joint_fields.hpp"
+
+namespace jointdyn::pipeline {
+namespace {
+
+std::string join(const std::vector<std::string>& v, const std::string& sep = ", ") {
+  std::string t;
+  for (const auto& s : v) t += (t.empty() ? "" : sep) + s;
+  return t;
+}
+
+void say(const ReportNoteFn& note, const std::string& text) {
+  if (note) note(text);
+}
+
+//! The fit, as `jointdyn fit` runs it on a voltage-driven config (or none) and --data.
+void run_fit_step(const ReportRequest& q, ReportRun* run, const ReportNoteFn& note) {
+  io::FitConfig cfg = io::load_fit_config(q.config);
+  const std::vector<std::string> files = q.data.empty() ? cfg.files : q.data;
+  const std::string where = q.config.empty() ? "command line" : q.config;
+  std::string err;
+  if (!cfg.options.IsValid(&err)) throw InputError(where, err);
+  cfg.options.verbose = false;
+  io::LoadedData d = io::read_measurements(files, cfg.data);
+  for (auto& m : d.time) {
+    m.position_noise_rad = cfg.position_noise_rad;
+    m.velocity_noise_rad_s = cfg.velocity_noise_rad_s;
+    m.current_noise_A = cfg.current_noise_A;
+  }
+  identify::FitRequest req;
+  req.family = identify::ModelFamily::VoltageDriven;
+  req.options = cfg.options;
+  req.records = d.time;
+  req.frequency_records = std::move(d.frequency);
+  if (!req.IsValid(&err)) throw InputError(where, err);
+  size_t n = 0;
+  for (const auto& m : d.time) n += m.size();
+  say(note, "fit: " + std::to_string(d.time.size()) + " time record(s) (" + std::to_string(n) + " samples), " +
+                std::to_string(req.frequency_records.size()) + " frequency record(s)");
+  run->fitted = true;
+  run->context.joint_name = cfg.joint_name;
+  run->context.data_files = files;
+  run->context.config = q.config;
+  run->fit = identify::run_fit(req);
+  run->records = std::move(d.time);
+  say(note, "fit: " + run->fit.BriefReport());
+  // The fitted joint as FIT.yaml states it: link-side totals with R, L, Kt, Ke and n.
+  const identify::FitSummary& s = run->fit.voltage;
+  model::JointParams joint;
+  joint.name = cfg.joint_name;
+  for (int i = 0; i < identify::kNumParams; ++i)
+    model::set_field(&joint, *model::find_joint_field(identify::param_name(i)), s.params[static_cast<size_t>(i)]);
+  joint.gear_ratio = s.gear_ratio;
+  run->model.path = files.empty() ? "" : files[0];
+  run->model.joints = {joint};
+  run->design_settings = io::default_design_settings(run->model);
+}
+
+//! Margins, Bode data and design of every joint of run->model.
+void run_loops(const ReportRequest& q, ReportRun* run, const ReportNoteFn& note) {
+  io::DesignSettings& ds = run->design_settings;
+  if (!q.preset.empty()) ds.constraints.preset = q.preset, run->model.sources.set("design.preset", q.preset, "cli (--preset)");
+  for (const auto& v : q.vary) io::apply_vary(v, &ds, &run->model.sources);
+  std::string err;
+  if (!ds.options.IsValid(&err)) throw InputError("design options", err);
+  (void)io::make_design_problem(ds, run->model, 0);  // bad settings fail before any work (exit 2)
+  const auto& a = run->model.analysis;
+  for (const auto& j : run->model.joints) {
+    ReportJoint r;
+    r.name = j.name;
+    r.loop = io::plant(j, a);
+    r.margins = analysis::analyze(r.loop, a.margins, a.peak);
+    r.margins_met = analysis::engineering_rule(r.margins, a.min_gm_dB, a.min_pm_deg);
+    const analysis::FrequencySpan span = analysis::default_frequency_range(r.loop, 1.0);
+    const double lo = span.empty() ? 1e-2 : span.lo_rad_s, hi = span.empty() ? 1e3 : span.hi_rad_s;
+    r.bode = analysis::frequency_response(r.loop, analysis::log_grid(lo, hi, std::max(2, q.bode_points)));
+    run->joints.push_back(std::move(r));
+  }
+  const DesignRun d = design_joints(ds, run->model, "", [&](const std::string& n) { say(note, "design: " + n); });
+  for (const auto& jd : d.joints) {
+    ReportJoint& r = run->joints[jd.joint_index];
+    r.design = jd;
+    r.map = design_map(jd.problem, jd.summary);
+    say(note, "design: " + jd.summary.BriefReport());
+  }
+}
+
+}  // namespace
+
+int ReportRun::exit_code() const {
+  if (!fitted) return 0;
+  return fit.outcome == identify::FitOutcome::Solved ? 0 : 1;
+}
+
+ReportRun run_report(const ReportRequest& q, const ReportNoteFn& note) {
+  ReportRun run;
+  if (!q.config.empty() && io::is_mechanical_experiment(q.config))
+    throw InputError(q.config, "report covers voltage-driven joints; a current-, torque- or force-driven record is "
+                               "fitted and plotted with `jointdyn fit CONFIG --data REC.csv --plot FIT.svg`");
+  bool has_data = !q.data.empty();
+  if (!has_data && !q.config.empty()) {
+    try {
+      has_data = !io::load_fit_config(q.config).files.empty();
+    } catch (const InputError&) {
+      has_data = false;  // not a fit config: a joint or arm config (loaded below, with its own errors)
+    }
+  }
+  if (has_data) {
+    run_fit_step(q, &run, note);
+  } else if (!q.config.empty()) {
+    run.model = io::load_model_config(q.config);
+    for (size_t j = 0; j < run.model.joints.size(); ++j) io::validate_joint(run.model, j);
+    run.design_settings = io::load_design_settings(q.config, &run.model);
+  } else {
+    throw InputError("command line", "no data: give --data FILE.csv (repeatable), a fit config with data.files, or "
+                                     "a joint/arm config (margins and design only)");
+  }
+  if (!run.fitted || run.fit.outcome != identify::FitOutcome::Failed) run_loops(q, &run, note);
+  run.page = report_page(run, q);
+  run.html = io::html_report(run.page);
+  return run;
+}
+
+std::vector<std::string> report_warnings(const ReportRun& run) {
+  std::vector<std::string> w;
+  if (run.fitted) {
+    const auto& f = run.fit;
+    const auto& s = f.voltage;
+    if (f.outcome == identify::FitOutcome::Failed) w.push_back("The fit failed: " + f.message);
+    if (f.outcome == identify::FitOutcome::NotConverged)
+      w.push_back("The fit did not converge (iteration limit): the best point found is reported.");
+    if (!s.undetermined.empty())
+      w.push_back("Not determined by these data: " + join(s.undetermined) +
+                  ". Their values are one of many that fit equally well; the margins and the design below use them.");
+    if (!s.advice.empty()) w.push_back("Advice: " + s.advice);
+    std::vector<std::string> bound;
+    for (int i = 0; i < identify::kNumParams; ++i)
+      if (s.at_bound[static_cast<size_t>(i)]) bound.push_back(identify::param_name(i));
+    if (!bound.empty()) w.push_back("On a bound at the solution: " + join(bound) + ".");
+    if (std::isfinite(s.reduced_chi2) && s.reduced_chi2 > 4.0)
+      w.push_back("Reduced chi^2 = " + io::format_number(s.reduced_chi2, 3) +
+                  " (about 1 for a model that explains the data down to the noise): model error or mis-estimated noise.");
+  }
+  for (const auto& j : run.joints) {
+    const auto& s = j.design.summary;
+    if (!j.margins.margins.closed_loop_stable) w.push_back("Joint " + j.name + ": the closed loop is UNSTABLE.");
+    if (!s.ok() && s.status != design::DesignStatus::NotRun)
+      w.push_back("Joint " + j.name + ": no design: " + std::string(design::to_string(s.status)) + ": " + s.message);
+  }
+  return w;
+}
+
+io::HtmlReport report_page(const ReportRun& run, const ReportRequest& q) {
+  io::HtmlReport p;
+  const std::string who = run.fitted ? join(run.context.data_files) : q.config;
+  if (run.fitted) {
+    p.title = "jointdyn report: joint '" + run.context.joint_name + "' fitted to " + who;
+    p.subtitle = "Fit, stability margins and design of one voltage-driven joint, from recorded data.";
+  } else {
+    p.title = "jointdyn report: " + q.config;
+    p.subtitle = run.joints.size() > 1
+                     ? "Margins and design per joint of an arm config (" + std::to_string(run.joints.size()) +
+                           " joints); no fit: the config gives the joints, and the arm's workspace maps are not part "
+                           "of this page."
+                     : "Margins and design of a joint config; no fit: the config gives the joint.";
+  }
+  if (run.fitted) p.verdicts.push_back(identifiability_verdict(run));
+  if (!run.joints.empty()) {
+    p.verdicts.push_back(margins_verdict(run));
+    p.verdicts.push_back(design_verdict(run));
+  }
+  const auto& a = run.model.analysis;
+  p.run_info.push_back({"command", q.command_line});
+  if (run.fitted) p.run_info.push_back({"data", who});
+  if (!q.config.empty()) p.run_info.push_back({"config", q.config});
+  p.run_info.push_back({"date", q.date_utc});
+  p.run_info.push_back({"version", q.version});
+  std::string how;
+  if (run.fitted) how += "fit: " + run.context.method + " (identify::run_fit, as `jointdyn fit`); ";
+  how += "margins: exact, from polynomial roots, loop V -> " + std::string(io::to_string(a.output)) +
+         ", criteria GM >= " + io::format_number(a.min_gm_dB, 3) + " dB, PM >= " + io::format_number(a.min_pm_deg, 3) +
+         " deg, closed loop stable (as `jointdyn margins`); design: NLopt, preset " + run.design_settings.constraints.preset +
+         ", objective " + run.design_settings.objective + " (as `jointdyn design`)";
+  p.run_info.push_back({"how", how});
+  if (run.fitted) {
+    auto fs = fit_sections(run);
+    p.sections.insert(p.sections.end(), fs.begin(), fs.end());
+  }
+  const auto w = report_warnings(run);
+  if (!w.empty()) {
+    io::ReportSection sec;
+    sec.id = "warnings";
+    sec.heading = "Warnings";
+    sec.paragraphs = w;
+    sec.warning = true;
+    p.sections.insert(p.sections.begin(), sec);  // right under the verdicts
+  }
+  for (const auto& j : run.joints) {
+    auto js = joint_sections(run, j);
+    p.sections.insert(p.sections.end(), js.begin(), js.end());
+  }
+  p.footer = "Written by " + q.version + " (`jointdyn report`). Numbers in SI units; every figure's exact value is in "
+             "its data-value attribute. Self-contained: no script, no external resource.";
+  return p;
+}
+
+}  // namespace jointdyn::pipeline

@@ -1,0 +1,81 @@
+// jointdyn/pipeline/report.hpp: `jointdyn report`: fit -> margins -> design of one joint, and the
+// one-page HTML report of all three (io/html_report.hpp renders it). With data (--data or a fit
+// config's data.files) the joint is fitted (identify::run_fit, voltage-driven, as `jointdyn fit`
+// does) and the fitted joint's loop is analysed and designed with the defaults of `jointdyn design`
+// (vary B in [1e-5, 10], n fixed, classic preset) and the request's overrides. Without data, a
+// joint or arm config gives the joints: the page then holds margins and design per joint only.
+#pragma once
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "analysis/frequency_response.hpp"
+#include "analysis/loop_report.hpp"
+#include "identify/fit_request.hpp"
+#include "io/design_config.hpp"
+#include "io/fit_writer.hpp"
+#include "io/html_report.hpp"
+#include "io/model_config.hpp"
+#include "pipeline/design_joints.hpp"
+#include "pipeline/design_map.hpp"
+
+namespace jointdyn::pipeline {
+
+struct ReportRequest {
+  std::string config;             //!< a fit config (data:/identify:), a joint/arm config, or ""
+  std::vector<std::string> data;  //!< measurement CSVs (replace the config's data.files)
+  std::string preset;             //!< design preset: "" (config's, else classic), classic, paper
+  std::vector<std::string> vary;  //!< --vary NAME=LO:HI or NAME=V1,V2 (io::apply_vary)
+  std::string command_line;       //!< the command as run, shown in the header
+  std::string date_utc;           //!< when, shown in the header (the caller reads the clock)
+  std::string version;            //!< "jointdyn 0.1.0"
+  int bode_points = 400;          //!< points of each Bode curve
+};
+
+//! One joint's loop: its margins and design.
+struct ReportJoint {
+  std::string name;
+  model::TransferFunction loop;     //!< io::plant of the joint (the analysis settings' output)
+  analysis::LoopReport margins;
+  bool margins_met = false;         //!< analysis::engineering_rule with the analysis settings
+  std::vector<analysis::FrequencyPoint> bode;
+  JointDesign design;
+  std::optional<DesignMap> map;
+};
+
+struct ReportRun {
+  bool fitted = false;              //!< false: joints from a config (no fit section)
+  identify::FitResult fit;
+  io::FitContext context;
+  std::vector<identify::Measurement> records;  //!< the fitted time records (for the charts)
+  io::ModelConfig model;            //!< the fitted joint (or the config's joints) and analysis settings
+  io::DesignSettings design_settings;
+  std::vector<ReportJoint> joints;
+  io::HtmlReport page;
+  std::string html;
+  //! 0: page written and the fit converged (or no fit); 1: the fit failed or did not converge
+  //! (the page says so). Verdicts (margins, design) do not change it: they are on the page.
+  int exit_code() const;
+};
+
+//! Notes while the run goes ("fit: 1 record ...", "design: ..."), for stderr.
+using ReportNoteFn = std::function<void(const std::string& note)>;
+
+//! Fit, analyse, design and render. InputError for bad input (files, config, flags: exit 2).
+ReportRun run_report(const ReportRequest& request, const ReportNoteFn& note = {});
+
+//! The page of a run (what run_report stores in page); split out for tests.
+io::HtmlReport report_page(const ReportRun& run, const ReportRequest& request);
+//! The fit's sections (data vs model, parameters, correlation, warnings); report_fit_page.cpp.
+std::vector<io::ReportSection> fit_sections(const ReportRun& run);
+//! The verdict on identifiability; report_fit_page.cpp.
+io::ReportVerdict identifiability_verdict(const ReportRun& run);
+//! Bode with margins, design map and constraint table of one joint; report_loop_page.cpp.
+std::vector<io::ReportSection> joint_sections(const ReportRun& run, const ReportJoint& joint);
+//! The margins and design verdicts (of the first joint; an arm: over all joints).
+io::ReportVerdict margins_verdict(const ReportRun& run);
+io::ReportVerdict design_verdict(const ReportRun& run);
+//! Warnings of the run (fit advice, undetermined parameters, bounds, infeasible designs).
+std::vector<std::string> report_warnings(const ReportRun& run);
+
+}  // namespace jointdyn::pipeline

@@ -1,0 +1,264 @@
+// jointdyn/pipeline/report_loop_page.cpp: the loop's part of the report page: Bode of the joint's
+// open loop with GM marked at the phase crossover and PM at the gain crossover, the margins table,
+// the design map (feasible region, optimum), the design and constraint tables, and their verdicts.
+// data-keys: "margins.<joint>.<key of `jointdyn margins --format json`>" and
+// "design.<joint>.<key of `jointdyn design --format json`'s joint>".
+#include <cctype>
+#include <cmath>
+
+#include "design/design_problem.hpp"
+#include "io/output.hpp"
+#include "model/joint_fields.hpp"
+#include "pipeline/report.hpp"
+
+namespace jointdyn::pipeline {
+namespace {
+using io::format_number;
+using io::ReportCell;
+
+std::string unit_of(const std::string& var) {
+  const model::JointField* f = model::find_joint_field_by_name(var);
+  return f ? f->unit : "";
+}
+std::string objective_unit(const std::string& name) { return name.rfind("peak:", 0) == 0 ? "dB" : "rad/s"; }
+std::string slug(const std::string& s) {
+  std::string o;
+  for (char c : s) o += std::isalnum(static_cast<unsigned char>(c)) ? c : '-';
+  return o;
+}
+
+std::string constraint_text(const std::string& name) {
+  if (name == "paper_rule") return "PM [deg] - GM [dB] (the paper's rule, not sound practice)";
+  if (name == "gm_min_dB") return "gain margin [dB]";
+  if (name == "pm_min_deg") return "phase margin [deg]";
+  if (name == "closed_loop_stable") return "max Re(closed-loop pole) [rad/s]";
+  if (name == "peak_min_dB") return "peak gain [dB]";
+  if (name == "crossover_min_rad_s" || name == "crossover_max_rad_s") return "gain crossover [rad/s]";
+  return name;
+}
+
+//! Magnitude and phase charts with the margins marked.
+std::vector<io::LineChart> bode_charts(const ReportJoint& j) {
+  const auto& m = j.margins.margins;
+  io::LineChart mag, ph;
+  mag.id = "bode-magnitude-" + slug(j.name);
+  ph.id = "bode-phase-" + slug(j.name);
+  mag.title = "Bode magnitude of joint " + j.name + "'s open loop";
+  ph.title = "Bode phase of joint " + j.name + "'s open loop";
+  mag.x = ph.x = {"frequency", "rad/s", true};
+  mag.y = {"magnitude", "dB"};
+  ph.y = {"phase", "deg"};
+  io::ChartSeries sm{"|G(jw)|", {}, {}, "#1f4e99", 2.0, false}, sp{"arg G(jw)", {}, {}, "#1f4e99", 2.0, false};
+  for (const auto& p : j.bode) {
+    sm.x.push_back(p.w_rad_s), sm.y.push_back(p.magnitude_dB);
+    sp.x.push_back(p.w_rad_s), sp.y.push_back(p.phase_deg);
+  }
+  mag.series.push_back(sm);
+  ph.series.push_back(sp);
+  mag.rules.push_back({false, 0.0, "0 dB", "#555555"});
+  const bool has_gm = std::isfinite(m.gm_dB) && std::isfinite(m.wg_rad_s);
+  const bool has_pm = std::isfinite(m.pm_deg) && std::isfinite(m.wp_rad_s);
+  if (has_gm) {
+    mag.segments.push_back({m.wg_rad_s, -m.gm_dB, m.wg_rad_s, 0.0, "GM = " + format_number(m.gm_dB, 4) + " dB", "#c0392b"});
+    mag.rules.push_back({true, m.wg_rad_s, "wg = " + format_number(m.wg_rad_s, 4) + " rad/s", "#c0392b"});
+    ph.rules.push_back({true, m.wg_rad_s, "phase crossover wg", "#c0392b"});
+    const auto at = analysis::frequency_response(j.loop, {m.wg_rad_s});
+    ph.points.push_back({m.wg_rad_s, at[0].phase_deg, "", "#c0392b"});
+  }
+  if (has_pm) {
+    const auto at = analysis::frequency_response(j.loop, {m.wp_rad_s});
+    const double phase = at[0].phase_deg, ref = phase - m.pm_deg;
+    ph.rules.push_back({false, ref, format_number(ref, 4) + " deg", "#555555"});
+    ph.segments.push_back({m.wp_rad_s, ref, m.wp_rad_s, phase, "PM = " + format_number(m.pm_deg, 4) + " deg", "#1a7f37"});
+    ph.rules.push_back({true, m.wp_rad_s, "wp = " + format_number(m.wp_rad_s, 4) + " rad/s", "#1a7f37"});
+    mag.rules.push_back({true, m.wp_rad_s, "gain crossover wp", "#1a7f37"});
+    mag.points.push_back({m.wp_rad_s, 0.0, "", "#1a7f37"});
+  }
+  return {mag, ph};
+}
+
+io::ReportTable margins_table(const ReportRun& run, const ReportJoint& j) {
+  const auto& m = j.margins.margins;
+  const auto& a = run.model.analysis;
+  const std::string k = "margins." + j.name + ".";
+  io::ReportTable t;
+  t.id = "margins-" + slug(j.name);
+  t.caption = "Exact margins (polynomial roots, never a grid); inf: no crossover in the band.";
+  t.header = {"figure", "value", "where", "criterion", "met"};
+  const bool gm_ok = m.gm_dB >= a.min_gm_dB, pm_ok = m.pm_deg >= a.min_pm_deg;
+  t.rows.push_back({io::text_cell("gain margin GM"), io::figure_cell({k + "gm_db", m.gm_dB, "dB", 5}),
+                    io::figure_cell({k + "wg_rad_s", m.wg_rad_s, "rad/s", 5}),
+                    io::text_cell(">= " + format_number(a.min_gm_dB, 3) + " dB"),
+                    io::text_cell(gm_ok ? "yes" : "NO", gm_ok ? "good" : "bad")});
+  t.rows.push_back({io::text_cell("phase margin PM"), io::figure_cell({k + "pm_deg", m.pm_deg, "deg", 5}),
+                    io::figure_cell({k + "wp_rad_s", m.wp_rad_s, "rad/s", 5}),
+                    io::text_cell(">= " + format_number(a.min_pm_deg, 3) + " deg"),
+                    io::text_cell(pm_ok ? "yes" : "NO", pm_ok ? "good" : "bad")});
+  t.rows.push_back({io::text_cell("closed loop"), io::text_cell(m.closed_loop_stable ? "stable" : "UNSTABLE"),
+                    io::text_cell(m.stability_method), io::text_cell("stable"),
+                    io::text_cell(m.closed_loop_stable ? "yes" : "NO", m.closed_loop_stable ? "good" : "bad")});
+  t.rows.push_back({io::text_cell("peak gain"), io::figure_cell({k + "peak_db", j.margins.peak.value_dB, "dB", 5}),
+                    io::text_cell(j.margins.peak.definition), io::text_cell(""), io::text_cell("")});
+  t.rows.push_back({io::text_cell("closed-loop -3 dB bandwidth"),
+                    io::figure_cell({k + "closed_loop.bandwidth_rad_s", j.margins.closed_loop.bandwidth_rad_s, "rad/s", 4}),
+                    io::text_cell(""), io::text_cell(""), io::text_cell("")});
+  return t;
+}
+
+//! The design map: a heat map over two variables, or the objective along one.
+void map_figure(const DesignMap& m, io::ReportSection* sec) {
+  const std::string unit = objective_unit(m.objective_name);
+  if (m.two_variables()) {
+    io::HeatMap h;
+    h.id = "design-map-" + slug(m.joint);
+    h.title = "joint " + m.joint + ": " + m.objective_name + " over the (" + m.x_name + ", " + m.y_name + ") box";
+    h.x = {m.x_name, unit_of(m.x_name), true};
+    h.y = {m.y_name, unit_of(m.y_name), true};
+    h.value_label = m.objective_name + " [" + unit + "]";
+    h.xs = m.xs, h.ys = m.ys, h.values = m.objective, h.mask = m.feasible;
+    for (const auto& b : m.boundary_log10) h.boundary.push_back({std::pow(10.0, b[0]), std::pow(10.0, b[1])});
+    h.has_marker = std::isfinite(m.optimum_x) && std::isfinite(m.optimum_y);
+    h.marker = {m.optimum_x, m.optimum_y,
+                "optimum " + m.x_name + " = " + format_number(m.optimum_x, 4) + ", " + m.y_name + " = " +
+                    format_number(m.optimum_y, 4),
+                "#d62728"};
+    sec->maps.push_back(h);
+    return;
+  }
+  io::LineChart c;
+  c.id = "design-map-" + slug(m.joint);
+  c.title = "joint " + m.joint + ": " + m.objective_name + " against " + m.x_name + " (thick: feasible)";
+  c.x = {m.x_name, unit_of(m.x_name), true};
+  c.y = {m.objective_name, unit};
+  io::ChartSeries all{"objective", m.xs, m.objective, "#9aa0a6", 1.2, false};
+  io::ChartSeries ok{"feasible", m.xs, m.objective, "#1f4e99", 4.0, false};
+  for (size_t i = 0; i < ok.y.size(); ++i)
+    if (i >= m.feasible.size() || !m.feasible[i]) ok.y[i] = std::nan("");
+  c.series = {all, ok};
+  c.points.push_back({m.optimum_x, m.optimum_objective,
+                      "optimum " + m.x_name + " = " + format_number(m.optimum_x, 4) + " " + unit_of(m.x_name), "#d62728"});
+  sec->charts.push_back(c);
+}
+
+io::ReportSection design_section(const ReportRun& run, const ReportJoint& j) {
+  const auto& s = j.design.summary;
+  const auto& p = j.design.problem;
+  const std::string k = "design." + j.name + ".";
+  io::ReportSection sec;
+  sec.id = "design-" + slug(j.name);
+  sec.heading = "Design of joint " + j.name + ": maximise " + s.objective_name;
+  sec.page_break_before = true;
+  sec.paragraphs.push_back("Preset " + run.design_settings.constraints.preset + ", status " + design::to_string(s.status) +
+                           ": " + s.message + " (" + std::to_string(s.evaluations) + " model evaluations).");
+  io::ReportTable v;
+  v.id = "design-variables-" + slug(j.name);
+  v.caption = "Decision variables: the start (the joint as given) and the optimum.";
+  v.header = {"variable", "start", "optimum", "box", "unit"};
+  for (size_t i = 0; i < p.variables.size(); ++i) {
+    const auto& var = p.variables[i];
+    const std::string box = var.discrete() ? std::to_string(var.choices.size()) + " available values"
+                                           : "[" + format_number(var.lo, 3) + ", " + format_number(var.hi, 3) + "]";
+    v.rows.push_back({io::text_cell(var.name),
+                      io::figure_cell({"", i < s.start_x.size() ? s.start_x[i] : std::nan(""), "", 5}),
+                      io::figure_cell({k + "design." + var.name, i < s.x.size() ? s.x[i] : std::nan(""), "", 6}),
+                      io::text_cell(box), io::text_cell(unit_of(var.name))});
+  }
+  const std::string ou = objective_unit(s.objective_name);
+  v.rows.push_back({io::text_cell(s.objective_name + " (objective)"), io::figure_cell({"", s.start_objective, ou, 5}),
+                    io::figure_cell({k + "objective.value", s.objective, ou, 6}), io::text_cell("maximise"),
+                    io::text_cell(ou)});
+  sec.tables.push_back(v);
+  io::ReportTable c;
+  c.id = "constraints-" + slug(j.name);
+  c.caption = "Constraints at the optimum (NLopt inequality constraints, never penalties).";
+  c.header = {"constraint", "value", "sense", "bound", "active", "satisfied", "quantity"};
+  for (size_t i = 0; i < s.constraints.size(); ++i) {
+    const auto& q = s.constraints[i];
+    c.rows.push_back({io::text_cell(q.name), io::figure_cell({k + "constraints." + std::to_string(i) + ".value", q.value, "", 6}),
+                      io::text_cell(q.sense), io::text_cell(format_number(q.bound, 4)), io::text_cell(q.active ? "active" : "-"),
+                      io::text_cell(q.satisfied ? "yes" : "NO", q.satisfied ? "good" : "bad"),
+                      io::text_cell(constraint_text(q.name))});
+  }
+  sec.tables.push_back(c);
+  if (j.map) map_figure(*j.map, &sec);
+  else sec.paragraphs.push_back("No design map: the search found no design.");
+  return sec;
+}
+
+//! "B = 0.0125 N m s/rad, n = 1" of a design summary.
+std::string design_text(const JointDesign& d) {
+  std::string t;
+  for (size_t i = 0; i < d.summary.x.size(); ++i)
+    t += (t.empty() ? "" : ", ") + d.summary.variable_names[i] + " = " + format_number(d.summary.x[i], 4) + " " +
+         unit_of(d.summary.variable_names[i]);
+  return t;
+}
+
+}  // namespace
+
+std::vector<io::ReportSection> joint_sections(const ReportRun& run, const ReportJoint& j) {
+  io::ReportSection b;
+  b.id = "bode-" + slug(j.name);
+  b.heading = "Loop of joint " + j.name + ": Bode with the margins";
+  b.page_break_before = true;
+  b.paragraphs.push_back("Open loop V -> " + std::string(io::to_string(run.model.analysis.output)) +
+                         (j.loop.delay_s > 0 ? ", delay " + format_number(j.loop.delay_s, 4) + " s" : "") +
+                         ". GM is marked at the phase crossover wg (red), PM at the gain crossover wp (green).");
+  b.tables.push_back(margins_table(run, j));
+  b.charts = bode_charts(j);
+  return {b, design_section(run, j)};
+}
+
+io::ReportVerdict margins_verdict(const ReportRun& run) {
+  io::ReportVerdict v;
+  v.id = "margins";
+  v.title = "Stability margins met?";
+  const auto& a = run.model.analysis;
+  bool all = true;
+  std::string failing;
+  for (const auto& j : run.joints)
+    if (!j.margins_met) all = false, failing += (failing.empty() ? "" : ", ") + j.name;
+  v.answer = all ? "met" : "NOT met";
+  v.tone = all ? io::ReportVerdict::Tone::Good : io::ReportVerdict::Tone::Bad;
+  v.detail = "Criteria: GM >= " + format_number(a.min_gm_dB, 3) + " dB, PM >= " + format_number(a.min_pm_deg, 3) +
+             " deg, closed loop stable" + (all ? "." : "; failing: joint " + failing + ".");
+  if (run.joints.size() > 1) v.detail += " Figures of joint " + run.joints[0].name + "; the others below.";
+  const ReportJoint& j = run.joints[0];
+  const auto& m = j.margins.margins;
+  const std::string k = "margins." + j.name + ".";
+  v.figures = {{k + "gm_db", m.gm_dB, "dB", 4}, {k + "wg_rad_s", m.wg_rad_s, "rad/s", 4},
+               {k + "pm_deg", m.pm_deg, "deg", 4}, {k + "wp_rad_s", m.wp_rad_s, "rad/s", 4}};
+  v.figure_labels = {"gain margin GM", "at phase crossover wg", "phase margin PM", "at gain crossover wp"};
+  return v;
+}
+
+io::ReportVerdict design_verdict(const ReportRun& run) {
+  io::ReportVerdict v;
+  v.id = "design";
+  v.title = "Recommended design";
+  bool all = true;
+  for (const auto& j : run.joints) all = all && j.design.summary.ok();
+  const ReportJoint& j = run.joints[0];
+  const auto& s = j.design.summary;
+  v.answer = s.ok() ? design_text(j.design) : "no feasible design";
+  v.tone = all ? io::ReportVerdict::Tone::Good : io::ReportVerdict::Tone::Bad;
+  const std::string ou = objective_unit(s.objective_name);
+  v.detail = s.ok() ? "Maximises " + s.objective_name + " under preset " + run.design_settings.constraints.preset +
+                          (run.joints.size() > 1 ? " (joint " + j.name + "; every joint below)." : ".")
+                    : s.message;
+  if (!s.ok()) return v;
+  const std::string k = "design." + j.name + ".";
+  v.figures = {{k + "objective.value", s.objective, ou, 4},
+               {"", s.start_objective, ou, 4},
+               {k + "margins.gm_db", s.margins.gm_dB, "dB", 4},
+               {k + "margins.pm_deg", s.margins.pm_deg, "deg", 4}};
+  v.figure_labels = {s.objective_name + " at the optimum", "at the start (as given)", "GM at the optimum",
+                     "PM at the optimum"};
+  for (size_t i = 0; i < s.start_x.size() && i < s.variable_names.size(); ++i) {
+    v.figures.push_back({"", s.start_x[i], unit_of(s.variable_names[i]), 4});
+    v.figure_labels.push_back(s.variable_names[i] + (run.fitted ? " as fitted" : " as given"));
+  }
+  return v;
+}
+
+}  // namespace jointdyn::pipeline
