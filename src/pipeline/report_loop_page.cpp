@@ -189,8 +189,8 @@ io::ReportSection design_section(const ReportRun& run, const ReportJoint& j) {
 std::string design_text(const JointDesign& d) {
   std::string t;
   for (size_t i = 0; i < d.summary.x.size(); ++i)
-    t += (t.empty() ? "" : ", ") + d.summary.variable_names[i] + " = " + format_number(d.summary.x[i], 4) + " " +
-         unit_of(d.summary.variable_names[i]);
+    t += (t.empty() ? "" : ", ") + d.summary.variable_names[i] + " = " + format_number(d.summary.x[i], 4) +
+         (unit_of(d.summary.variable_names[i]).empty() ? "" : " " + unit_of(d.summary.variable_names[i]));
   return t;
 }
 
@@ -243,8 +243,13 @@ io::ReportVerdict design_verdict(const ReportRun& run) {
   v.answer = s.ok() ? design_text(j.design) : "no feasible design";
   v.tone = all ? io::ReportVerdict::Tone::Good : io::ReportVerdict::Tone::Bad;
   const std::string ou = objective_unit(s.objective_name);
+  std::string active;
+  for (const auto& c : s.constraints)
+    if (c.active) active += (active.empty() ? "" : ", ") + constraint_text(c.name);
   v.detail = s.ok() ? "Maximises " + s.objective_name + " under preset " + run.design_settings.constraints.preset +
-                          (run.joints.size() > 1 ? " (joint " + j.name + "; every joint below)." : ".")
+                          ": every constraint holds at the optimum" +
+                          (active.empty() ? "" : " (binding: " + active + ")") +
+                          (run.joints.size() > 1 ? "; joint " + j.name + ", every joint below." : ".")
                     : s.message;
   if (!s.ok()) return v;
   const std::string k = "design." + j.name + ".";
