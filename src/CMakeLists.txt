@@ -56,4 +56,4 @@ target_include_directories(jointdyn PRIVATE ${cli_root})
 target_link_libraries(jointdyn PRIVATE jointdyn::pipeline CLI11::CLI11 Threads::Threads)
 target_compile_options(jointdyn PRIVATE -Wall -Wextra)
 # The version `jointdyn report` writes into its page (the project's VERSION).
-target_compile_definitions(jointdyn PRIVATE JOINTDYN_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(jointdyn PRIVATE JOINTDYN_VERSION=${PROJECT_VERSION})  # unquoted: stringified in the code

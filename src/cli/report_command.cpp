@@ -11,9 +11,13 @@
 #include "io/output.hpp"
 #include "pipeline/report.hpp"
 
+// JOINTDYN_VERSION is the project's VERSION, unquoted (src/CMakeLists.txt): a quoted string on
+// the command line would not survive the layering check's re-compilation.
 #ifndef JOINTDYN_VERSION
-#define JOINTDYN_VERSION "unknown"
+#define JOINTDYN_VERSION unknown
 #endif
+#define JOINTDYN_STR2(x) #x
+#define JOINTDYN_STR(x) JOINTDYN_STR2(x)
 
 namespace jointdyn::cli {
 namespace {
@@ -59,7 +63,7 @@ int run_report(const ReportArgs& a) {
   q.vary = a.vary;
   q.command_line = command_line(a);
   q.date_utc = date_utc();
-  q.version = std::string("jointdyn ") + JOINTDYN_VERSION;
+  q.version = std::string("jointdyn ") + JOINTDYN_STR(JOINTDYN_VERSION);
   const pipeline::ReportRun run = pipeline::run_report(q, [&](const std::string& n) {
     if (!a.quiet) std::cerr << n << "\n";
   });
