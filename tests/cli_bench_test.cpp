@@ -6,6 +6,7 @@
 #include <dirent.h>
 #include <sys/stat.h>
 
+#include <cstdio>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -216,11 +217,15 @@ TEST(BenchCliErrors, BadInputExitsTwoNamesFileLineAndWritesNothing) {
   const std::string d = temp_dir();
   std::ofstream(d + "/a.csv") << "time_s,voltage_V,position_rad\n0,1,0\n0.001,1,x\n0.002,1,0\n";
   const std::string out = d + "/out.csv";
+  // A bad data file is the dataset's error (a row, exit 1), not the run's (issue 16).
   auto r = run_jointdyn("bench " + d + " --out " + out);
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find(d + "/a.csv:3"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("position_rad"), std::string::npos) << r.err;
-  EXPECT_FALSE(exists(out));
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.out.find("ERROR   a: " + d + "/a.csv:3"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("position_rad"), std::string::npos) << r.out;
+  ASSERT_TRUE(exists(out));
+  ASSERT_EQ(io::read_results_csv(out).size(), 1u);
+  EXPECT_EQ(io::read_results_csv(out)[0].status, "error");
+  std::remove(out.c_str());
 
   std::ofstream(d + "/MANIFEST.yaml") << "datasets:\n  - data: a.csv\n    config: nope.yaml\n";
   r = run_jointdyn("bench " + d + " --out " + out);
@@ -252,7 +257,8 @@ TEST(BenchCliErrors, BadInputExitsTwoNamesFileLineAndWritesNothing) {
 TEST(BenchCliErrors, HelpTeachesWithExamples) {
   const auto r = run_jointdyn("bench --help");
   EXPECT_EQ(r.exit_code, 0);
-  for (const std::string s : {"--shard 2/3", "--merge", "--baseline", "--jobs", "MANIFEST.yaml", "Examples:"})
+  for (const std::string s : {"--shard 2/3", "--merge", "--baseline", "--jobs", "MANIFEST.yaml", "Examples:", "--resume",
+                              "--junit", "journal"})
     EXPECT_NE(r.out.find(s), std::string::npos) << s;
 }
 

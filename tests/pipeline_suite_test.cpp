@@ -158,18 +158,25 @@ TEST_F(SuiteRun, TightToleranceFailsTheTruthCheck) {
   EXPECT_TRUE(rows[0].failed());
 }
 
-TEST(SuiteRunErrors, BadMeasurementCellStopsTheRunWithFileLineAndColumn) {
+//! The message of the one dataset's error row ("" when it is not an error).
+std::string error_row(const std::vector<SuiteDataset>& datasets) {
+  const auto rows = run_suite(datasets, SuiteOptions{});
+  if (rows.size() != 1 || rows[0].status != "error") return "";
+  return rows[0].message;
+}
+
+TEST(SuiteRunErrors, BadMeasurementCellIsAnErrorRowWithFileLineAndColumn) {
   const std::string d = temp_dir();
   std::string csv = "time_s,voltage_V,position_rad\n";
   for (int k = 0; k < 10; ++k) csv += std::to_string(k * 0.001) + ",1," + (k == 6 ? "1.2.3" : "0") + "\n";
   write(d + "/bad.csv", csv);
   const Suite s = load_suite(d);
-  const std::string e = input_error([&] { run_suite(s.datasets, SuiteOptions{}); });
+  const std::string e = error_row(s.datasets);
   EXPECT_NE(e.find(d + "/bad.csv:8"), std::string::npos) << e;
   EXPECT_NE(e.find("position_rad"), std::string::npos) << e;
 
   write(d + "/bad.csv", "time_s,position_rad\n0,0\n0.1,0\n0.2,0\n");
-  const std::string e2 = input_error([&] { run_suite(load_suite(d).datasets, SuiteOptions{}); });
+  const std::string e2 = error_row(load_suite(d).datasets);
   EXPECT_NE(e2.find(d + "/bad.csv:1"), std::string::npos) << e2;
   EXPECT_NE(e2.find("voltage_V"), std::string::npos) << e2;
 }
@@ -182,7 +189,7 @@ TEST(SuiteRunErrors, UnknownConfigKeyIsReportedAtItsLine) {
   ds.duration_s = 0.05;
   test::write_dataset(d, ds);
   write(d + "/j.yaml", "identify:\n  starts: 2\n  start: 3\n");
-  const std::string e = input_error([&] { run_suite(load_suite(d).datasets, SuiteOptions{}); });
+  const std::string e = error_row(load_suite(d).datasets);
   EXPECT_NE(e.find(d + "/j.yaml:3:"), std::string::npos) << e;
   EXPECT_NE(e.find("did you mean 'starts'"), std::string::npos) << e;
 }

@@ -11,6 +11,7 @@
 #include "cli/command_registry.hpp"
 #include "cli/common.hpp"
 #include "core/error.hpp"
+#include "io/junit_writer.hpp"
 #include "io/output.hpp"
 #include "io/suite_results.hpp"
 #include "io/text.hpp"
@@ -26,6 +27,8 @@ struct BenchArgs {
   std::string out;                   //!< --out results.csv
   std::string baseline;              //!< --baseline FILE
   std::vector<std::string> merge;    //!< --merge a.csv b.csv ...
+  std::string resume;                //!< --resume FILE: keep its rows, run the rest
+  std::string junit;                 //!< --junit FILE: JUnit XML
   Format format = Format::Table;
   bool list = false;                 //!< --list: show the selected datasets and exit
   bool quiet = false;                //!< --quiet: no progress on stderr
@@ -44,7 +47,7 @@ std::string pct(double v) { return std::isnan(v) ? std::string("-") : io::format
 
 std::string table_text(const std::vector<io::SuiteRow>& rows, const io::SuiteSummary& s, bool any_design) {
   std::vector<std::vector<std::string>> t{{"dataset", "samples", "fit% q", "fit% q'", "fit% i", "max rel err", "tol",
-                                           "truth", "identifiable", "iters", "time s", "status / termination"}};
+                                           "truth", "identifiable", "iters", "time s", "warnings", "status / termination"}};
   if (any_design) t[0].insert(t[0].end() - 1, "design");
   for (const auto& r : rows) {
     std::string err = std::isnan(r.max_rel_error) ? "-" : io::format_number(r.max_rel_error, 3) + " (" +
@@ -62,6 +65,7 @@ std::string table_text(const std::vector<io::SuiteRow>& rows, const io::SuiteSum
                                    ident,
                                    std::to_string(r.iterations),
                                    io::format_number(r.time_s, 3),
+                                   r.warnings.empty() ? "-" : std::to_string(r.warning_list().size()),
                                    r.status + (r.termination.empty() ? "" : " / " + r.termination)};
     if (any_design) {
       std::string d = r.design_status.empty() ? "-" : r.design_status;
@@ -83,6 +87,7 @@ std::string table_text(const std::vector<io::SuiteRow>& rows, const io::SuiteSum
                                  std::to_string(s.identifiable) + "/" + std::to_string(s.datasets),
                                  "",
                                  io::format_number(s.cpu_time_s, 3),
+                                 std::to_string(s.with_warnings) + " with",
                                  std::to_string(s.converged) + "/" + std::to_string(s.datasets) + " converged"};
   if (any_design) total.insert(total.end() - 1, std::to_string(s.designs_ok) + "/" + std::to_string(s.designs) + " ok");
   t.push_back(total);
@@ -91,7 +96,10 @@ std::string table_text(const std::vector<io::SuiteRow>& rows, const io::SuiteSum
          "max rel err: largest |p - p_true| / |p_true| over the checked quantities (the truth file's bench.check,\n"
          "  else every parameter the fit reports identifiable and, when some are not, the combinations it\n"
          "  reports determined: b0, a1, a0, dc_gain, tau1, tau2); truth: pass when it is <= tol\n";
-  if (s.failed > 0) out += std::to_string(s.failed) + " dataset(s) FAILED (truth check, fit status or design)\n";
+  for (const auto& r : rows)
+    if (r.status == "error") out += "ERROR   " + r.id + ": " + r.message + "\n";
+  for (const auto& r : rows)
+    for (const auto& w : r.warning_list()) out += "warning " + r.id + ": " + w + "\n";
   return out;
 }
 
@@ -163,7 +171,7 @@ std::string json_text(const pipeline::BenchPlan& plan, const pipeline::BenchOutc
 }
 
 int run_bench(const BenchArgs& a) {
-  const pipeline::BenchPlan plan = pipeline::plan_bench({a.suite, a.merge, a.shard, a.jobs, a.baseline});
+  const pipeline::BenchPlan plan = pipeline::plan_bench({a.suite, a.merge, a.shard, a.jobs, a.baseline, a.out, a.resume});
   io::Json j = io::Json::object();
   if (plan.merging()) {
     j["merged"] = a.merge;
@@ -177,8 +185,12 @@ int run_bench(const BenchArgs& a) {
     }
     if (plan.selected.empty())
       std::cerr << "bench: shard " << a.shard << " of " << plan.suite_size << " dataset(s) is empty\n";
+    if (!a.quiet && !a.resume.empty())
+      std::fprintf(stderr, "bench: resuming from %s: %zu of %zu dataset(s) already done%s\n", a.resume.c_str(),
+                   plan.resumed.size(), plan.selected.size(),
+                   plan.dropped_partial ? " (its cut last row dropped: that dataset runs again)" : "");
     if (!a.quiet)
-      std::fprintf(stderr, "bench: %zu dataset(s) over %d job(s)%s\n", plan.selected.size(), plan.jobs,
+      std::fprintf(stderr, "bench: %zu dataset(s) over %d job(s)%s\n", plan.pending.size(), plan.jobs,
                    plan.shard.whole() ? "" : (" (shard " + a.shard + " of " + std::to_string(plan.suite_size) + ")").c_str());
   }
   const pipeline::BenchOutcome o = pipeline::run_bench(plan, a.quiet ? pipeline::ProgressFn{} : progress_printer());
@@ -192,9 +204,17 @@ int run_bench(const BenchArgs& a) {
       if (!plan.merging())
         text += "wall time " + io::format_number(o.wall_time_s, 3) + " s over " + std::to_string(plan.jobs) + " job(s)\n";
       if (o.comparison) text += comparison_text(*o.comparison, a.baseline, o.tolerances);
+      if (o.summary.failed > 0)
+        text += std::to_string(o.summary.failed) + " dataset(s) FAILED (" + std::to_string(o.summary.errors) +
+                " could not be read or fitted, " + std::to_string(o.summary.regressed) +
+                " regressed against the baseline; the others: truth check, fit status or design)\n";
       break;
   }
-  if (!a.out.empty()) io::write_file_atomic(a.out, io::results_csv(o.rows));
+  if (!a.junit.empty()) {
+    std::string name = plan.merging() ? std::string("merged") : a.suite;
+    while (name.size() > 1 && name.back() == '/') name.pop_back();
+    io::write_file_atomic(a.junit, io::junit_xml(o.rows, o.comparison ? &*o.comparison : nullptr, name, o.wall_time_s));
+  }
   std::cout << text;
   std::cout.flush();
   return o.ok() ? 0 : 1;
@@ -211,8 +231,20 @@ void add_bench_command(CLI::App& app, int* exit_code) {
       "A suite is a folder (every <id>.csv, with <id>.truth.yaml and <id>.yaml beside it when present)\n"
       "or a MANIFEST.yaml (see src/io/suite.hpp and the README). Rows are sorted by id: the table is the\n"
       "same for any --jobs, and shards merged with --merge give the table of one run (times aside).\n"
-      "Exit code 1 when a dataset fails its truth check, a fit does not converge, a design fails, or\n"
-      "--baseline finds an accuracy regression; 2 on bad input (no output file is written then).\n"
+      "One bad dataset never stops the run: a file that cannot be read (a bad or NaN cell, a missing column,\n"
+      "a truncated last line, an empty file) or a record with nothing to fit is a row with status error and\n"
+      "the reason (file:line) in message; the others are scored. Output channels that hold one value\n"
+      "(all zero, a stuck encoder) are dropped before the fit, outliers beyond 6 robust sigmas of the\n"
+      "residuals counted after it: both named per dataset in warnings (they do not fail the dataset).\n"
+      "Exit code 1 when a dataset fails its truth check, a fit does not converge, a design fails, a dataset\n"
+      "could not be read or fitted, or --baseline finds an accuracy regression; 2 on a bad suite, manifest,\n"
+      "baseline or command line (no output file is written then).\n"
+      "--out is a journal by design: each row is appended (and flushed) as its dataset finishes, so an\n"
+      "interrupted run keeps what it did; when the run ends the file is replaced, atomically, by the\n"
+      "complete CSV with rows sorted by id. --resume FILE skips the datasets already in FILE (rows kept;\n"
+      "--out defaults to FILE): the final file equals an uninterrupted run's (times aside).\n"
+      "--junit FILE: JUnit XML for CI, one testcase per dataset (failure: truth or baseline regression;\n"
+      "error: could not be read or fitted; warnings in system-out).\n"
       "Examples:\n"
       "  jointdyn bench datasets/                             # the bundled suite, all cores\n"
       "  jointdyn bench datasets/ --jobs 2 --out results.csv  # keep the rows for --merge / --baseline\n"
@@ -221,13 +253,21 @@ void add_bench_command(CLI::App& app, int* exit_code) {
       "  jointdyn bench datasets/ --shard 3/3 --out part3.csv\n"
       "  jointdyn bench --merge part1.csv part2.csv part3.csv --out all.csv\n"
       "  jointdyn bench datasets/ --baseline bench/baselines/datasets.csv  # exit 1 on regression\n"
+      "  jointdyn bench datasets/ --shard 1/4 --out night.csv --junit night.xml  # journal + CI report\n"
+      "  jointdyn bench datasets/ --shard 1/4 --resume night.csv --junit night.xml  # after an interruption\n"
       "  parallel jointdyn bench suite/ --shard {}/4 --jobs 1 --out part{}.csv ::: 1 2 3 4"
       "   # illustrative: needs GNU parallel");
   sub->add_option("suite", args->suite, "A folder of datasets or a MANIFEST.yaml");
   sub->add_option("--jobs,-j", args->jobs, "Worker threads (default 0: all cores)")->check(CLI::Range(0, 4096));
   sub->add_option("--shard", args->shard,
                   "Run only part I of N (1 <= I <= N): datasets sorted by id, every N-th from the I-th");
-  sub->add_option("--out", args->out, "Write the result rows as CSV (for --merge and --baseline), whole or not at all");
+  sub->add_option("--out", args->out,
+                  "Write the result rows as CSV (for --merge, --baseline, --resume): a journal while the run goes, "
+                  "the complete sorted file at its end");
+  sub->add_option("--resume", args->resume,
+                  "Continue an interrupted run: skip the datasets already in this results file (their rows are "
+                  "kept; --out defaults to it)");
+  sub->add_option("--junit", args->junit, "Also write the run as JUnit XML (one testcase per dataset) for CI");
   sub->add_option("--baseline", args->baseline,
                   "A results CSV from an earlier run: exit 1 when accuracy regresses beyond the stated tolerances");
   sub->add_option("--merge", args->merge, "Join result CSVs of shards into one table (no fitting)")->expected(1, -1);

@@ -14,6 +14,7 @@
 #include "core/error.hpp"
 #include "identify/fit.hpp"
 #include "identify/fit_request.hpp"
+#include "identify/record_checks.hpp"
 #include "io/experiment_config.hpp"
 #include "io/fit_config.hpp"
 #include "io/fit_writer.hpp"
@@ -193,6 +194,12 @@ PreparedFit prepare_voltage(const FitArgs& a) {
     m.velocity_noise_rad_s = cfg.velocity_noise_rad_s;
     m.current_noise_A = cfg.current_noise_A;
   }
+  // Channels that hold one value carry no information: dropped with a warning, or an error when
+  // one was a record's only output (the same check and words as `jointdyn bench`).
+  const identify::RecordScreen screen = identify::screen_records(d.time);
+  if (!screen.ok()) throw InputError("", screen.error);
+  for (const auto& w : screen.warnings()) std::fprintf(stderr, "fit: warning: %s\n", w.c_str());
+  d.time = identify::apply_screen(std::move(d.time), screen);
   if (!a.quiet) {
     size_t n = 0;
     for (const auto& m : d.time) n += m.size();
@@ -280,6 +287,9 @@ int run_fit(const FitArgs& a) {
   std::string err;
   if (!p.request.IsValid(&err)) throw InputError(p.where, err);
   const identify::FitResult r = identify::run_fit(p.request);
+  if (r.family == identify::ModelFamily::VoltageDriven)
+    for (const auto& o : identify::find_outliers(p.request.records, r.voltage))
+      std::fprintf(stderr, "fit: warning: %s\n", o.text.c_str());
   const bool failed = r.outcome == identify::FitOutcome::Failed;
   const io::ReportFormat fmt = a.format == Format::Json  ? io::ReportFormat::Json
                                : a.format == Format::Csv ? io::ReportFormat::Csv

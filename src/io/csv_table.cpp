@@ -53,7 +53,8 @@ CsvTable parse_csv(const std::string& text_in, const std::string& path, const Cs
   char delim = o.delimiter;
   while (pos < text.size()) {
     size_t end = text.find('\n', pos);
-    if (end == std::string::npos) end = text.size();
+    const bool terminated = end != std::string::npos;  // false: the file's last line, without a line break
+    if (!terminated) end = text.size();
     std::string ln = text.substr(pos, end - pos);
     pos = end + 1;
     ++line;
@@ -85,6 +86,14 @@ CsvTable parse_csv(const std::string& text_in, const std::string& path, const Cs
       continue;
     }
     const auto cells = split(tl, delim);
+    // The truncated-line rule (issue 16): a data row must end with a line break. A last row
+    // without one may have been cut anywhere, even inside a number ("0.00" of "0.0021"), so it is
+    // refused whether or not its fields parse; and a last row with too few fields says so.
+    if (!terminated)
+      throw InputError(location(path, line), "the last row has no line break: the file looks truncated (was it "
+                                             "still being written?); a complete CSV ends each row with a newline");
+    const bool last = pos >= text.size() || text.find_first_not_of(" \t\r\n", pos) == std::string::npos;
+    const std::string truncated = last && cells.size() < t.header.size() ? "; the last row is short: the file looks truncated" : "";
     if (cells.size() != t.header.size())
       throw InputError(location(path, line), "row has " + std::to_string(cells.size()) + " fields; the header has " +
                                                  std::to_string(t.header.size()) + " (" +
@@ -92,7 +101,7 @@ CsvTable parse_csv(const std::string& text_in, const std::string& path, const Cs
                                                    std::string s;
                                                    for (const auto& h : t.header) s += (s.empty() ? "" : ",") + h;
                                                    return s;
-                                                 }() + ")");
+                                                 }() + ")" + truncated);
     if (t.rows() >= o.max_rows)
       throw InputError(location(path, line), "more than " + std::to_string(o.max_rows) + " rows; refusing to read");
     for (size_t c = 0; c < cells.size(); ++c) {

@@ -30,6 +30,9 @@ struct CsvOptions {
 
 //! Parse CSV text (path is used in messages only). Blank lines and lines starting with '#' are
 //! skipped. Quoted header names ("time_s") are unquoted. A UTF-8 BOM is ignored.
+//! Truncated files are refused: every data row must end with a line break (a last row without
+//! one may be cut inside a number, so it is an error even when it parses), and a row with fewer
+//! fields than the header is an error (the message says "truncated" when it is the last row).
 CsvTable parse_csv(const std::string& text, const std::string& path, const CsvOptions& options = {});
 //! Read and parse a file.
 CsvTable read_csv(const std::string& path, const CsvOptions& options = {});

@@ -35,7 +35,8 @@ std::string num(double v) { return std::isnan(v) ? std::string() : format_double
 
 const std::vector<Column>& columns() {
   static const std::vector<Column> c = {
-      JD_TEXT(id),           JD_TEXT(data),          JD_INT(samples, long),     JD_TEXT(status),
+      JD_TEXT(id),           JD_TEXT(data),          JD_INT(samples, long),
+      JD_TEXT(status),       JD_TEXT(message),       JD_TEXT(warnings),  // issue 16: one block
       JD_NUM(fit_position_pct), JD_NUM(fit_velocity_pct), JD_NUM(fit_current_pct), JD_NUM(max_rel_error),
       JD_TEXT(max_rel_error_param), JD_NUM(tolerance_rel), JD_TEXT(truth_check), JD_TEXT(identifiable),
       JD_TEXT(undetermined), JD_INT(iterations, int), JD_INT(starts, int),      JD_NUM(reduced_chi2),
@@ -98,6 +99,20 @@ bool SuiteRow::failed() const {
   if (!design_status.empty() && !design_succeeded(design_status)) return true;
   return false;
 }
+
+std::vector<std::string> SuiteRow::warning_list() const {
+  std::vector<std::string> out;
+  const std::string sep = kWarningSeparator;
+  for (size_t pos = 0; pos < warnings.size();) {
+    size_t end = warnings.find(sep, pos);
+    if (end == std::string::npos) end = warnings.size();
+    if (end > pos) out.push_back(warnings.substr(pos, end - pos));
+    pos = end + sep.size();
+  }
+  return out;
+}
+
+bool is_optional_column(const std::string& name) { return name == "message" || name == "warnings"; }
 
 const std::vector<std::string>& suite_columns() {
   static const std::vector<std::string> names = [] {
@@ -171,7 +186,7 @@ std::vector<SuiteRow> parse_results_csv(const std::string& text, const std::stri
         col_of.push_back(static_cast<int>(k));
       }
       for (size_t k = 0; k < cols.size(); ++k)
-        if (!seen[k])
+        if (!seen[k] && !is_optional_column(cols[k].name))
           throw InputError(location(path, line_no), "missing column '" + cols[k].name +
                                                         "' (written by a different jointdyn version?)");
       continue;
@@ -233,6 +248,9 @@ Json summary_json(const SuiteSummary& s) {
               {"designs", s.designs},
               {"designs_ok", s.designs_ok},
               {"failed", s.failed},
+              {"errors", s.errors},
+              {"regressed", s.regressed},
+              {"with_warnings", s.with_warnings},
               {"samples", s.samples},
               {"min_fit_pct", json_number(s.min_fit_pct)},
               {"min_fit_id", s.min_fit_id},

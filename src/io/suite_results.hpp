@@ -19,7 +19,12 @@ struct SuiteRow {
   std::string id;                  //!< dataset id (unique in a suite; the sort key)
   std::string data;                //!< measurement file(s), ' '-separated, as given
   long samples = 0;                //!< time samples over all records, plus frequency points
-  std::string status;              //!< fit status: converged | no_convergence | numerical_failure
+  std::string status;              //!< fit status: converged | no_convergence | numerical_failure, or error
+  //! status error: why the dataset could not be read or fitted ("file:line: ..."), else empty.
+  std::string message;
+  //! What the run noticed without failing, "; "-separated: uninformative channels dropped before
+  //! the fit, outliers in the residuals after it (identify/record_checks.hpp). Empty: none.
+  std::string warnings;
   double fit_position_pct = kSuiteNaN;  //!< 100 (1 - ||y - yhat|| / ||y - mean y||) over all records
   double fit_velocity_pct = kSuiteNaN;
   double fit_current_pct = kSuiteNaN;
@@ -40,8 +45,12 @@ struct SuiteRow {
   std::string design_x;                 //!< "B=0.00123 n=10"
   double time_s = kSuiteNaN;            //!< wall time of this dataset (reported, never compared)
 
-  //! A failed truth check, a fit that did not converge or a failed design.
+  //! A failed truth check, a fit that did not converge, a failed design, or an error.
   bool failed() const;
+  //! The dataset could not be read or fitted (status error or numerical_failure).
+  bool errored() const { return status == "error" || status == "numerical_failure"; }
+  //! warnings split at "; ".
+  std::vector<std::string> warning_list() const;
 };
 
 //! A design status that counts as success: converged, max_evaluations or roundoff_limited.
@@ -49,6 +58,10 @@ bool design_succeeded(const std::string& design_status);
 
 //! The CSV header, in column order (stable: scripts and --merge rely on it).
 const std::vector<std::string>& suite_columns();
+//! Columns a results file may lack (written before they existed: message, warnings): read as empty.
+bool is_optional_column(const std::string& name);
+//! The separator of SuiteRow::warnings.
+constexpr const char* kWarningSeparator = "; ";
 //! Columns that are timings: reported, never compared (time_s).
 bool is_timing_column(const std::string& name);
 
@@ -73,7 +86,10 @@ struct SuiteSummary {
   int identifiable = 0;
   int designs = 0;
   int designs_ok = 0;
-  int failed = 0;              //!< rows with failed() true
+  int failed = 0;              //!< datasets that failed: failed() rows, and baseline regressions (set by pipeline::run_bench)
+  int errors = 0;              //!< rows that could not be read or fitted (errored())
+  int regressed = 0;           //!< datasets with a baseline regression (incl. baseline ids missing from an unsharded run)
+  int with_warnings = 0;       //!< rows with warnings
   long samples = 0;
   double min_fit_pct = kSuiteNaN;     //!< lowest fit percent over all rows and channels
   std::string min_fit_id;

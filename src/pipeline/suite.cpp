@@ -12,6 +12,7 @@
 #include "core/error.hpp"
 #include "design/optimize.hpp"
 #include "identify/fit.hpp"
+#include "identify/record_checks.hpp"
 #include "io/design_config.hpp"
 #include "io/model_config.hpp"
 #include "io/suite_measurement.hpp"
@@ -118,12 +119,22 @@ int SuiteOptions::effective_jobs(size_t datasets) const {
   return std::max(1, std::min<int>(j, static_cast<int>(std::max<size_t>(datasets, 1))));
 }
 
-io::SuiteRow run_dataset(const io::SuiteDataset& d, const SuiteOptions& options) {
-  const double t0 = now_s();
-  io::SuiteRow row;
-  row.id = d.id;
-  for (size_t i = 0; i < d.data.size(); ++i) row.data += (i ? " " : "") + d.data[i];
+namespace {
 
+//! One line, for a CSV cell (an error message may quote a line break of a bad file).
+std::string one_line(std::string s) {
+  for (char& ch : s)
+    if (ch == '\n' || ch == '\r') ch = ' ';
+  return s;
+}
+
+void add_warning(io::SuiteRow* row, const std::string& w) {
+  row->warnings += (row->warnings.empty() ? "" : io::kWarningSeparator) + one_line(w);
+}
+
+//! run_dataset's work; InputError on bad input (run_dataset turns it into an error row).
+void fit_dataset(const io::SuiteDataset& d, const SuiteOptions& options, io::SuiteRow* out) {
+  io::SuiteRow& row = *out;
   // Inputs first (all of them), so a bad file fails before any time is spent fitting.
   io::SuiteInputs in = io::load_suite_inputs(d.data, d.config);
   io::SuiteTruth truth;
@@ -139,8 +150,15 @@ io::SuiteRow run_dataset(const io::SuiteDataset& d, const SuiteOptions& options)
 
   for (const auto& m : in.records) row.samples += static_cast<long>(m.size());
   for (const auto& m : in.frf) row.samples += static_cast<long>(m.size());
+  // A channel that holds one value carries no information: dropped (a warning), or the dataset
+  // is an error when it was a record's only output (identify/record_checks.hpp).
+  const identify::RecordScreen screen = identify::screen_records(in.records);
+  if (!screen.ok()) throw InputError("", screen.error);
+  for (const auto& w : screen.warnings()) add_warning(&row, w);
+  in.records = identify::apply_screen(std::move(in.records), screen);
   const identify::FitSummary f = identify::fit(in.records, in.frf, in.fit);
   record_fit(f, &row);
+  for (const auto& o : identify::find_outliers(in.records, f)) add_warning(&row, o.text);
 
   if (d.truth.empty()) {
     row.truth_check = "none";
@@ -151,6 +169,28 @@ io::SuiteRow run_dataset(const io::SuiteDataset& d, const SuiteOptions& options)
     score_against_truth(f, truth, tol, &row);
   }
   if (design_settings) record_design(f, d.id, *design_settings, design_cfg, &row);
+}
+
+}  // namespace
+
+io::SuiteRow run_dataset(const io::SuiteDataset& d, const SuiteOptions& options) {
+  const double t0 = now_s();
+  io::SuiteRow row;
+  row.id = d.id;
+  for (size_t i = 0; i < d.data.size(); ++i) row.data += (i ? " " : "") + d.data[i];
+  try {
+    fit_dataset(d, options, &row);
+  } catch (const std::exception& e) {
+    // One bad dataset never stops the run: it becomes a row that says why (issue 16).
+    io::SuiteRow err;
+    err.id = row.id;
+    err.data = row.data;
+    err.samples = row.samples;
+    err.warnings = row.warnings;
+    err.status = "error";
+    err.message = one_line(dynamic_cast<const InputError*>(&e) ? e.what() : std::string("internal error: ") + e.what());
+    row = err;
+  }
   row.time_s = now_s() - t0;
   return row;
 }

@@ -49,12 +49,16 @@ struct SuiteProgress {
 //! Called from worker threads, one call at a time (serialized by the runner).
 using ProgressFn = std::function<void(const SuiteProgress&)>;
 
-//! Fit one dataset (and run its design if asked) and score it. Reads its files: InputError on bad
-//! input. Numerical outcomes (no convergence, infeasible design) are in the row.
+//! Fit one dataset (and run its design if asked) and score it. Never throws for the dataset's own
+//! files: a file that cannot be read (bad cell, NaN, missing column, truncated, empty) or a
+//! record with nothing to fit gives a row with status "error" and the InputError's text
+//! ("file:line: ...") in message. Uninformative channels are dropped before the fit and outliers
+//! found after it (identify/record_checks.hpp), both named in warnings. Numerical outcomes (no
+//! convergence, infeasible design) are in the row.
 io::SuiteRow run_dataset(const io::SuiteDataset& d, const SuiteOptions& options);
 
-//! Run every dataset over options.jobs threads; rows sorted by id. An InputError in any dataset
-//! stops the run (no new datasets start) and is rethrown here (the lowest-id one when several).
+//! Run every dataset over options.jobs threads; rows sorted by id. A dataset that fails is a row
+//! (run_dataset): the others still run.
 std::vector<io::SuiteRow> run_suite(const std::vector<io::SuiteDataset>& datasets, const SuiteOptions& options,
                                     const ProgressFn& progress = {});
 

@@ -1,0 +1,78 @@
+// jointdyn/io/results_journal.cpp
+#include "io/results_journal.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "io/output.hpp"
+
+namespace jointdyn::io {
+namespace {
+
+//! The CSV line of one row (results_csv of one row, without its header).
+std::string row_line(const SuiteRow& row) {
+  const std::string csv = results_csv({row});
+  return csv.substr(csv.find('\n') + 1);
+}
+
+}  // namespace
+
+ResultsJournal::ResultsJournal(const std::string& path, const std::vector<SuiteRow>& kept) : path_(path) {
+  write_file_atomic(path, results_csv(kept));
+  fd_ = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+  if (fd_ < 0) throw InputError(path, std::string("cannot append to the results journal: ") + std::strerror(errno));
+}
+
+ResultsJournal::~ResultsJournal() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void ResultsJournal::append(const SuiteRow& row) {
+  if (fd_ < 0 || !error_.empty()) return;
+  const std::string line = row_line(row);
+  size_t done = 0;
+  while (done < line.size()) {
+    const ssize_t n = ::write(fd_, line.data() + done, line.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      error_ = std::string("writing the row of '") + row.id + "' failed: " + std::strerror(errno);
+      return;
+    }
+    done += static_cast<size_t>(n);
+  }
+  ::fdatasync(fd_);
+}
+
+void ResultsJournal::finish(const std::vector<SuiteRow>& rows) {
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+  if (!error_.empty()) throw InputError(path_, error_);
+  write_file_atomic(path_, results_csv(rows));
+}
+
+std::vector<SuiteRow> read_results_journal(const std::string& path, bool* dropped_partial) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "cannot open results file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  bool dropped = false;
+  if (!text.empty() && text.back() != '\n') {
+    const size_t nl = text.rfind('\n');
+    // Only a data row is dropped: a file that is all header (no line break at all) stays an error.
+    if (nl != std::string::npos) {
+      text.erase(nl + 1);
+      dropped = true;
+    }
+  }
+  if (dropped_partial) *dropped_partial = dropped;
+  return parse_results_csv(text, path);
+}
+
+}  // namespace jointdyn::io
