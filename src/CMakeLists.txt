@@ -55,3 +55,6 @@ add_executable(jointdyn ${cli_srcs})
 target_include_directories(jointdyn PRIVATE ${cli_root})
 target_link_libraries(jointdyn PRIVATE jointdyn::pipeline CLI11::CLI11 Threads::Threads)
 target_compile_options(jointdyn PRIVATE -Wall -Wextra)
+
+# The Python module (pybind11): build/python/jointdyn, skipped with a message without pybind11.
+add_subdirectory(python)

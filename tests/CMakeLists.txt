@@ -68,6 +68,16 @@ else()
   message(STATUS "python3 not found: the docs_examples tests are not added")
 endif()
 
+# The Python module's tests (tests/python/, pytest) against the module in build/python and the CLI,
+# under the python3 the module was built for (src/python/CMakeLists.txt; not under ASan).
+if(TARGET jointdyn_python)
+  add_test(NAME python_module
+           COMMAND ${JOINTDYN_PYTHON_EXECUTABLE} -m pytest ${CMAKE_CURRENT_SOURCE_DIR}/python -q -p no:cacheprovider
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(python_module PROPERTIES TIMEOUT ${test_timeout} ENVIRONMENT
+    "PYTHONPATH=${JOINTDYN_PYTHON_DIR};PYTHONDONTWRITEBYTECODE=1;JOINTDYN_BIN=$<TARGET_FILE:jointdyn>;JOINTDYN_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()
+
 # --- Source checks (tests/checks/) ---------------------------------------------------------
 set(checks ${CMAKE_CURRENT_SOURCE_DIR}/checks)
 

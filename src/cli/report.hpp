@@ -1,4 +1,4 @@
-// jointdyn/cli/report.hpp: how a LoopReport is printed (table) and serialised (JSON keys are
+// jointdyn/cli/report.hpp: how a LoopReport is printed (table) and serialised (io/loop_json.hpp; keys are
 // documented in README.md, "JSON output").
 #pragma once
 #include <nlohmann/json.hpp>

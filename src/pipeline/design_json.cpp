@@ -1,0 +1,84 @@
+// jointdyn/pipeline/design_json.cpp
+#include "pipeline/design_json.hpp"
+
+#include "design/optimize.hpp"
+
+namespace jointdyn::pipeline {
+using io::json_number;
+
+std::string objective_unit(const std::string& name) { return name.rfind("peak:", 0) == 0 ? "dB" : "rad/s"; }
+
+io::Json design_json(const JointDesign& r, const io::DesignSettings& ds) {
+  const auto& s = r.summary;
+  io::Json j;
+  j["name"] = s.name;
+  io::Json d = io::Json::object();
+  const model::JointParams& p = s.x.empty() ? r.problem.joint : s.joint;
+  d["B"] = json_number(design::get_design_param(p, "B"));
+  d["n"] = json_number(p.gear_ratio);
+  for (size_t i = 0; i < s.x.size(); ++i)
+    if (s.variable_names[i] != "B" && s.variable_names[i] != "n") d[s.variable_names[i]] = json_number(s.x[i]);
+  j["design"] = d;
+  j["objective"] = {{"name", s.objective_name},
+                    {"value", json_number(s.objective)},
+                    {"unit", objective_unit(s.objective_name)},
+                    {"sense", "maximize"}};
+  io::Json cs = io::Json::array();
+  for (const auto& c : s.constraints)
+    cs.push_back({{"name", c.name},
+                  {"value", json_number(c.value)},
+                  {"bound", json_number(c.bound)},
+                  {"active", c.active},
+                  {"sense", c.sense},
+                  {"satisfied", c.satisfied},
+                  {"best_value", json_number(c.best_value)}});
+  j["constraints"] = cs;
+  j["evaluations"] = s.evaluations;
+  j["status"] = design::to_string(s.status);
+  j["message"] = s.message;
+  j["preset"] = ds.constraints.preset;
+  io::Json vars = io::Json::array();
+  for (const auto& v : r.problem.variables) {
+    io::Json jv = {{"name", v.name}, {"lo", json_number(v.lo)}, {"hi", json_number(v.hi)}};
+    if (v.discrete()) {
+      io::Json ch = io::Json::array();
+      for (double c : v.choices) ch.push_back(json_number(c));
+      jv["choices"] = ch;
+    }
+    vars.push_back(jv);
+  }
+  j["variables"] = vars;
+  j["margins"] = {{"gm_db", json_number(s.margins.gm_dB)},
+                  {"wg_rad_s", json_number(s.margins.wg_rad_s)},
+                  {"pm_deg", json_number(s.margins.pm_deg)},
+                  {"wp_rad_s", json_number(s.margins.wp_rad_s)},
+                  {"stable", s.margins.closed_loop_stable}};
+  io::Json st = io::Json::array();
+  for (const auto& g : s.stages)
+    st.push_back({{"algorithm", g.algorithm},
+                  {"nlopt_result", g.nlopt_result},
+                  {"nlopt_result_name", g.nlopt_result_name},
+                  {"evaluations", g.evaluations}});
+  j["stages"] = st;
+  j["seed"] = ds.options.seed;
+  j["xtol_log10"] = ds.options.xtol_log10;
+  j["wall_time_s"] = s.wall_time_s;
+  io::Json start = io::Json::object();
+  for (size_t i = 0; i < s.start_x.size(); ++i) start[s.variable_names[i]] = json_number(s.start_x[i]);
+  j["start"] = {{"design", start}, {"objective", json_number(s.start_objective)}, {"feasible", s.start_feasible}};
+  if (s.grid) {
+    io::Json gx = io::Json::object();
+    for (size_t i = 0; i < s.grid->x.size(); ++i) gx[s.variable_names[i]] = json_number(s.grid->x[i]);
+    io::Json sp = io::Json::array();
+    for (double v : s.grid->spacing_log10) sp.push_back(v);
+    j["verify_grid"] = {{"points_per_axis", s.grid->points_per_axis},
+                        {"evaluations", s.grid->evaluations},
+                        {"found_feasible", s.grid->found_feasible},
+                        {"design", gx},
+                        {"objective", json_number(s.grid->objective)},
+                        {"spacing_log10", sp}};
+  }
+  return j;
+}
+
+}  // namespace jointdyn::pipeline

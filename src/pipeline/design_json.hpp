@@ -1,0 +1,19 @@
+// jointdyn/pipeline/design_json.hpp: one joint's design result as JSON, the keys of
+// `jointdyn design --format json` ("joints" entries). Shared by the CLI and the Python module.
+#pragma once
+#include <string>
+
+#include "io/design_config.hpp"
+#include "io/output.hpp"
+#include "pipeline/design_joints.hpp"
+
+namespace jointdyn::pipeline {
+
+//! {"name", "design" {B, n, ...}, "objective" {name, value, unit, sense}, "constraints" [...],
+//! "evaluations", "status", "message", "preset", "variables", "margins", "stages", "seed",
+//! "xtol_log10", "wall_time_s", "start", "verify_grid" (with --verify-grid)}.
+io::Json design_json(const JointDesign& r, const io::DesignSettings& ds);
+//! "dB" for a peak:* objective, "rad/s" for crossover and bandwidth.
+std::string objective_unit(const std::string& objective_name);
+
+}  // namespace jointdyn::pipeline

@@ -1,0 +1,14 @@
+"""jointdyn from Python: the CLI's commands as functions, numpy arrays in, the CLI's JSON out.
+
+    margins(num, den, delay=0.0, dt=None, **options)   # jointdyn margins --num --den --format json
+    margins("configs/paper_joint1.yaml")                # jointdyn margins CONFIG --format json
+    fit(t, voltage, position=None, velocity=None, current=None, **options)   # jointdyn fit --format json
+    design("configs/paper_joint1.yaml", preset="paper") # jointdyn design CONFIG --format json
+    simulate("configs/paper_joint1.yaml", input="step", duration=1.0, dt=1e-4)  # CSV columns as arrays
+
+Dicts carry the CLI's keys and values: "inf"/"-inf" strings where the JSON has them, None for null.
+Bad input raises ValueError with the CLI's message; an unknown option raises TypeError.
+"""
+from ._jointdyn import design, fit, margins, simulate
+
+__all__ = ["margins", "fit", "design", "simulate"]

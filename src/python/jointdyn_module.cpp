@@ -1,0 +1,499 @@
+// jointdyn/python/jointdyn_module.cpp: the Python module (pybind11; the only file that includes
+// it). Each function calls the library functions the matching CLI command calls and returns the
+// CLI's JSON (--format json) as a dict: the same keys and values ("inf"/"-inf" strings and None
+// for NaN, as the CLI writes them); simulate returns the CSV's columns as numpy arrays.
+// Bad input raises ValueError with the CLI's message (jointdyn::InputError); an unknown keyword
+// raises TypeError naming it, with a did-you-mean.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "analysis/frequency_response.hpp"
+#include "analysis/loop_report.hpp"
+#include "core/error.hpp"
+#include "core/units.hpp"
+#include "design/optimize.hpp"
+#include "identify/excitation.hpp"
+#include "identify/fit_request.hpp"
+#include "io/design_config.hpp"
+#include "io/fit_config.hpp"
+#include "io/fit_writer.hpp"
+#include "io/loop_json.hpp"
+#include "io/model_config.hpp"
+#include "io/text.hpp"
+#include "pipeline/design_joints.hpp"
+#include "pipeline/design_json.hpp"
+
+namespace py = pybind11;
+
+namespace jointdyn::python {
+namespace {
+using io::Json;
+
+py::object to_python(const Json& j) {
+  switch (j.type()) {
+    case Json::value_t::null: return py::none();
+    case Json::value_t::boolean: return py::bool_(j.get<bool>());
+    case Json::value_t::number_integer: return py::int_(j.get<long long>());
+    case Json::value_t::number_unsigned: return py::int_(j.get<unsigned long long>());
+    case Json::value_t::number_float: return py::float_(j.get<double>());
+    case Json::value_t::string: return py::str(j.get<std::string>());
+    case Json::value_t::array: {
+      py::list l;
+      for (const auto& e : j) l.append(to_python(e));
+      return std::move(l);
+    }
+    case Json::value_t::object: {
+      py::dict d;
+      for (auto it = j.begin(); it != j.end(); ++it) d[py::str(it.key())] = to_python(it.value());
+      return std::move(d);
+    }
+    default: return py::none();
+  }
+}
+
+std::string num_text(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
+
+//! The keyword options of one function: unknown names are a TypeError with a did-you-mean.
+class Options {
+ public:
+  Options(std::string fn, const py::kwargs& kw, const std::vector<std::string>& allowed) : fn_(std::move(fn)) {
+    for (auto item : kw) {
+      const std::string name = py::cast<std::string>(item.first);
+      bool known = false;
+      for (const auto& a : allowed) known = known || a == name;
+      if (!known) {
+        const std::string hint = io::closest_match(name, allowed);
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        throw py::type_error(fn_ + "() got an unexpected keyword argument '" + name + "'" +
+                             (hint.empty() ? "" : " (did you mean '" + hint + "'?)") + "; options: " + list);
+      }
+      if (!item.second.is_none()) values_[name] = py::reinterpret_borrow<py::object>(item.second);
+    }
+  }
+  bool has(const std::string& name) const { return values_.count(name) > 0; }
+  py::object raw(const std::string& name) const { return values_.at(name); }
+  //! Sets *out when the option was given (and not None); TypeError when it has the wrong type.
+  template <class T>
+  bool get(const std::string& name, T* out) const {
+    auto it = values_.find(name);
+    if (it == values_.end()) return false;
+    try {
+      *out = it->second.cast<T>();
+    } catch (const py::cast_error&) {
+      throw py::type_error(fn_ + "(): option '" + name + "' has the wrong type (" +
+                           py::cast<std::string>(py::str(it->second.get_type().attr("__name__"))) + ")");
+    }
+    return true;
+  }
+
+ private:
+  std::string fn_;
+  std::map<std::string, py::object> values_;
+};
+
+//! A 1-D array of finite numbers; ValueError naming the field (and the sample) otherwise.
+std::vector<double> samples(const std::string& field, const py::object& obj, long expected = -1) {
+  py::array_t<double, py::array::c_style | py::array::forcecast> a;
+  try {
+    a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obj);
+  } catch (const py::error_already_set&) {
+  }
+  if (!a) throw InputError(field, "expected a 1-D array of numbers");
+  if (a.ndim() != 1) throw InputError(field, "expected a 1-D array, got " + std::to_string(a.ndim()) + " dimensions");
+  const long n = static_cast<long>(a.shape(0));
+  if (expected >= 0 && n != expected)
+    throw InputError(field, "has " + std::to_string(n) + " samples, t has " + std::to_string(expected) +
+                                "; every channel needs one value per time");
+  std::vector<double> v(a.data(), a.data() + n);
+  for (size_t k = 0; k < v.size(); ++k)
+    if (!std::isfinite(v[k]))
+      throw InputError(field + "[" + std::to_string(k) + "]", "value " + num_text(v[k]) + " is not a finite number");
+  return v;
+}
+
+Poly coefficients(const std::string& field, const py::object& obj) {
+  if (py::isinstance<py::str>(obj)) return io::parse_coefficients(py::cast<std::string>(obj), field);
+  return samples(field, obj);
+}
+
+// --- margins ------------------------------------------------------------------------------------
+
+void apply_analysis(const Options& o, io::AnalysisSettings* an) {
+  std::pair<double, double> band;
+  if (o.get("band", &band)) {
+    if (!(band.first >= 0.0) || !(band.second > band.first))
+      throw InputError("band", "expected (LO, HI) in rad/s with 0 <= LO < HI, e.g. (1e-2, 1e5)");
+    an->margins.band_lo_rad_s = band.first;
+    an->margins.band_hi_rad_s = band.second;
+  }
+  std::string peak;
+  if (o.get("peak", &peak) && !analysis::parse_peak_definition(peak, &an->peak.definition))
+    throw InputError("peak", "unknown peak definition '" + peak + "'; use paper, kv or band");
+  o.get("peak_w_lo", &an->peak.w_lo_rad_s);
+  o.get("peak_w_hi", &an->peak.w_hi_rad_s);
+  o.get("min_gm", &an->min_gm_dB);
+  o.get("min_pm", &an->min_pm_deg);
+  std::string err;
+  if (!an->peak.IsValid(&err)) throw InputError("peak_w_lo/peak_w_hi", err);
+}
+
+py::object margins(const py::object& num, const py::object& den, double delay_s, const py::object& dt,
+                   const py::kwargs& kw) {
+  const Options o("margins", kw, {"joint", "band", "peak", "peak_w_lo", "peak_w_hi", "min_gm", "min_pm"});
+  if (!dt.is_none()) {
+    PyErr_SetString(PyExc_NotImplementedError,
+                    "discrete-time margins are not available yet (issue 13): call margins() without dt");
+    throw py::error_already_set();
+  }
+  if (!(delay_s >= 0.0) || !std::isfinite(delay_s)) throw InputError("delay", "the dead time should be >= 0 s");
+  io::ModelConfig cfg;
+  std::vector<std::pair<std::string, model::TransferFunction>> systems;
+  bool from_joint = false;
+  std::string source = "--num/--den";
+  if (py::isinstance<py::str>(num) && den.is_none()) {  // a config, as `jointdyn margins CONFIG`
+    source = py::cast<std::string>(num);
+    cfg = io::load_model_config(source);
+    if (delay_s > 0.0) cfg.analysis.delay_s = delay_s;
+    from_joint = true;
+    std::string joint;
+    const bool one = o.get("joint", &joint);
+    for (size_t j = 0; j < cfg.joints.size(); ++j)
+      if (!one || j == cfg.joint_index(joint)) systems.emplace_back(cfg.joints[j].name, io::plant(cfg.joints[j], cfg.analysis));
+  } else {
+    if (den.is_none()) throw InputError("den", "num and den go together (descending powers of s)");
+    if (o.has("joint")) throw InputError("joint", "applies to a config, not to num/den");
+    model::TransferFunction g;
+    g.num = coefficients("num", num);
+    g.den = coefficients("den", den);
+    g.delay_s = delay_s;
+    if (degree(g.den) < 0) throw InputError("den", "the denominator is zero");
+    if (degree(g.num) < 0) throw InputError("num", "the numerator is zero");
+    if (degree(g.num) > degree(g.den))
+      throw InputError("num", "improper transfer function: numerator degree " + std::to_string(degree(g.num)) +
+                                  " > denominator degree " + std::to_string(degree(g.den)));
+    cfg.analysis.delay_s = delay_s;
+    systems.emplace_back("G", g);
+  }
+  apply_analysis(o, &cfg.analysis);
+  Json arr = Json::array();
+  for (const auto& [name, g] : systems)
+    arr.push_back(io::loop_json(name, g, from_joint,
+                                analysis::analyze(g, cfg.analysis.margins, cfg.analysis.peak), cfg.analysis));
+  Json j = arr.size() == 1 ? arr[0] : Json{{"joints", arr}};
+  j["source"] = source;
+  return to_python(j);
+}
+
+// --- fit ----------------------------------------------------------------------------------------
+
+//! fix={"R": 2.5} / initial={...} through the CLI's parser (same names, checks and messages).
+void param_values(const Options& o, const std::string& key, identify::ParamArray* out) {
+  std::map<std::string, double> m;
+  if (!o.get(key, &m)) return;
+  for (const auto& [name, v] : m) {
+    const auto [i, value] = io::parse_param_assignment(name + "=" + num_text(v), key);
+    (*out)[static_cast<size_t>(i)] = value;
+  }
+}
+
+identify::FitOptions fit_options(const Options& o, identify::Measurement* m) {
+  identify::FitOptions f;
+  param_values(o, "fix", &f.fixed);
+  param_values(o, "initial", &f.initial);
+  std::map<std::string, std::pair<std::optional<double>, std::optional<double>>> bounds;
+  if (o.get("bounds", &bounds))
+    for (const auto& [name, b] : bounds)
+      io::parse_param_bound(name + "=" + (b.first ? num_text(*b.first) : "") + ":" + (b.second ? num_text(*b.second) : ""),
+                            "bounds", &f);
+  bool b = false;
+  if (o.get("untie_ke", &b)) f.tie_ke_to_kt = !b;
+  o.get("estimate_x0", &f.estimate_x0);
+  o.get("estimate_offsets", &f.estimate_offsets);
+  std::string loss;
+  if (o.get("loss", &loss)) {
+    if (loss == "huber") f.loss = identify::LossKind::Huber;
+    else if (loss == "cauchy") f.loss = identify::LossKind::Cauchy;
+    else if (loss != "squared") {
+      const std::string hint = io::closest_match(loss, {"squared", "huber", "cauchy"});
+      throw InputError("loss", "unknown loss '" + loss + "'" + (hint.empty() ? "" : " (did you mean '" + hint + "'?)") +
+                                   "; use squared, huber or cauchy");
+    }
+  }
+  if (o.get("loss_scale", &f.loss_scale) && f.loss == identify::LossKind::Squared)
+    throw InputError("", "loss_scale applies to a robust loss: add loss=\"huber\" or loss=\"cauchy\" (the squared "
+                         "loss has no scale)");
+  o.get("starts", &f.max_starts);
+  o.get("seed", &f.seed);
+  o.get("gear_ratio", &f.gear_ratio);
+  o.get("max_iterations", &f.max_iterations);
+  o.get("position_noise", &m->position_noise_rad);
+  o.get("velocity_noise", &m->velocity_noise_rad_s);
+  o.get("current_noise", &m->current_noise_A);
+  std::string err;
+  if (!f.IsValid(&err)) throw InputError("fit options", err);
+  return f;
+}
+
+// The checks io::to_measurement makes on a CSV, with the array's name and index as the place.
+void check_record(const identify::Measurement& m) {
+  if (m.size() < 3)
+    throw InputError("t", "only " + std::to_string(m.size()) + " sample(s); a fit needs a record of at least 3 samples");
+  if (!m.has_position() && !m.has_velocity() && !m.has_current())
+    throw InputError("", "no output: give at least one of position, velocity, current");
+  for (size_t k = 1; k < m.size(); ++k)
+    if (!(m.t_s[k] > m.t_s[k - 1]))
+      throw InputError("t[" + std::to_string(k) + "]", std::string(m.t_s[k] == m.t_s[k - 1] ? "duplicate time" : "time goes backwards") +
+                                                           ": " + io::format_double(m.t_s[k]) + " after " +
+                                                           io::format_double(m.t_s[k - 1]) + "; time must be strictly increasing");
+  bool all_zero = true;
+  for (double v : m.voltage_V) all_zero = all_zero && v == 0.0;
+  if (all_zero)
+    throw InputError("voltage", "is 0 in every sample: a constant zero input does not excite the joint; use a step, "
+                                "PRBS or chirp record");
+}
+
+void remove_mean(std::vector<double>* v) {  // as io::to_measurement's data.remove_mean
+  if (v->empty()) return;
+  double mean = 0;
+  for (double x : *v) mean += x;
+  mean /= static_cast<double>(v->size());
+  for (double& x : *v) x -= mean;
+}
+
+py::object fit(const py::object& t, const py::object& voltage, const py::object& position, const py::object& velocity,
+               const py::object& current, const py::kwargs& kw) {
+  const Options o("fit", kw, {"fix", "initial", "bounds", "untie_ke", "estimate_x0", "estimate_offsets", "remove_mean",
+                              "loss", "loss_scale", "starts", "seed", "gear_ratio", "max_iterations", "position_noise",
+                              "velocity_noise", "current_noise", "name", "source"});
+  identify::Measurement m;
+  m.source = "arrays";
+  o.get("source", &m.source);
+  m.t_s = samples("t", t);
+  const long n = static_cast<long>(m.t_s.size());
+  m.voltage_V = samples("voltage", voltage, n);
+  if (!position.is_none()) m.position_rad = samples("position", position, n);
+  if (!velocity.is_none()) m.velocity_rad_s = samples("velocity", velocity, n);
+  if (!current.is_none()) m.current_A = samples("current", current, n);
+  check_record(m);
+  bool demean = false;
+  if (o.get("remove_mean", &demean) && demean) {
+    remove_mean(&m.voltage_V);
+    remove_mean(&m.velocity_rad_s);
+    remove_mean(&m.current_A);
+  }
+  identify::FitRequest req;
+  req.family = identify::ModelFamily::VoltageDriven;
+  req.options = fit_options(o, &m);
+  req.records.push_back(std::move(m));
+  io::FitContext ctx;
+  o.get("name", &ctx.joint_name);
+  ctx.data_files = {req.records[0].source};
+  std::string err;
+  if (!req.IsValid(&err)) throw InputError("fit", err);
+  identify::FitResult r;
+  {
+    py::gil_scoped_release unlocked;
+    r = identify::run_fit(req);
+  }
+  return to_python(Json::parse(io::fit_report(r, ctx, io::ReportFormat::Json)));
+}
+
+// --- design -------------------------------------------------------------------------------------
+
+std::vector<std::string> vary_texts(const py::object& vary) {
+  std::vector<std::string> out;
+  if (py::isinstance<py::str>(vary)) return {py::cast<std::string>(vary)};
+  if (py::isinstance<py::dict>(vary)) {  // {"B": (1e-5, 10)} a log box, {"n": [5, 10, 20]} the values
+    for (auto item : py::cast<py::dict>(vary)) {
+      const std::string name = py::cast<std::string>(item.first);
+      if (py::isinstance<py::tuple>(item.second) && py::len(item.second) == 2) {
+        const auto b = py::cast<std::pair<double, double>>(item.second);
+        out.push_back(name + "=" + num_text(b.first) + ":" + num_text(b.second));
+      } else {
+        std::string v;
+        for (double x : py::cast<std::vector<double>>(item.second)) v += (v.empty() ? "" : ",") + num_text(x);
+        out.push_back(name + "=" + v);
+      }
+    }
+    return out;
+  }
+  return py::cast<std::vector<std::string>>(vary);  // ["B=1e-5:10", "n=1:100"], as --vary
+}
+
+py::object design(const std::string& config, const py::kwargs& kw) {
+  const Options o("design", kw, {"model", "joint", "preset", "vary", "objective", "min_gm", "min_pm", "min_peak",
+                                 "global_algorithm", "local_algorithm", "seed", "global_evals", "local_evals",
+                                 "verify_grid"});
+  std::string model;
+  o.get("model", &model);
+  io::ModelConfig cfg = io::load_model_config(model.empty() ? config : model);
+  if (!model.empty()) cfg.analysis = io::load_model_config(config).analysis;  // as --model
+  io::AnalysisSettings& an = cfg.analysis;
+  const bool gm = o.get("min_gm", &an.min_gm_dB), pm = o.get("min_pm", &an.min_pm_deg);
+  io::DesignSettings ds = io::load_design_settings(config, &cfg);
+  o.get("preset", &ds.constraints.preset);
+  if (ds.constraints.preset != "paper" && ds.constraints.preset != "classic")
+    throw InputError("preset", "unknown preset '" + ds.constraints.preset + "'; use classic or paper");
+  if (o.has("vary"))
+    for (const auto& v : vary_texts(o.raw("vary"))) io::apply_vary(v, &ds, &cfg.sources);
+  o.get("objective", &ds.objective);
+  if (gm) ds.constraints.min_gm_dB = an.min_gm_dB;
+  if (pm) ds.constraints.min_pm_deg = an.min_pm_deg;
+  o.get("min_peak", &ds.constraints.min_peak_dB);
+  std::string alg;
+  if (o.get("global_algorithm", &alg) && !design::parse_global_algorithm(alg, &ds.options.global))
+    throw InputError("global_algorithm", "unknown algorithm '" + alg + "'; use isres, direct or none");
+  if (o.get("local_algorithm", &alg) && !design::parse_local_algorithm(alg, &ds.options.local))
+    throw InputError("local_algorithm", "unknown algorithm '" + alg + "'; use cobyla, slsqp or none");
+  o.get("seed", &ds.options.seed);
+  o.get("global_evals", &ds.options.global_max_evals);
+  o.get("local_evals", &ds.options.local_max_evals);
+  o.get("verify_grid", &ds.options.verify_grid);
+  std::string err;
+  if (!ds.options.IsValid(&err)) throw InputError("design options", err);
+  io::make_design_problem(ds, cfg, 0);  // bad settings fail before the search, as the CLI's
+  std::string joint;
+  o.get("joint", &joint);
+  pipeline::DesignRun run;
+  {
+    py::gil_scoped_release unlocked;
+    run = pipeline::design_joints(ds, cfg, joint);
+  }
+  Json joints = Json::array();
+  for (const auto& r : run.joints) joints.push_back(pipeline::design_json(r, ds));
+  const std::string source = model.empty() ? config : config + " + " + model;
+  return to_python(Json{{"source", source}, {"joints", joints}});
+}
+
+// --- simulate -----------------------------------------------------------------------------------
+
+py::array_t<double> to_array(const std::vector<double>& v) { return py::array_t<double>(v.size(), v.data()); }
+
+py::dict simulate_frf(const model::JointParams& p, const Options& o, unsigned seed) {
+  double f0 = 0.1, f1 = 50.0, noise_db = 0, noise_phase = 0;
+  int points = 60;
+  std::string output = "position";
+  o.get("f0", &f0), o.get("f1", &f1), o.get("points", &points), o.get("frf_output", &output);
+  o.get("noise_db", &noise_db), o.get("noise_phase", &noise_phase);
+  if (!(f0 > 0 && f1 > f0)) throw InputError("f0/f1", "need 0 < f0 < f1 (Hz)");
+  if (points < 3) throw InputError("points", "need at least 3 frequencies");
+  if (output != "position" && output != "velocity" && output != "current")
+    throw InputError("frf_output", "unknown output '" + output + "'; use position, velocity or current");
+  const model::Lumped<double> m = model::lump(p);
+  const model::TransferFunction g = output == "velocity" ? model::voltage_to_velocity(m)
+                                    : output == "current" ? model::voltage_to_current(m)
+                                                          : model::voltage_to_position(m);
+  const auto fr = analysis::frequency_response(
+      g, analysis::log_grid(f0 * units::kRadPerSecPerHz, f1 * units::kRadPerSecPerHz, points));
+  std::mt19937_64 rng(seed);  // the CLI's noise: magnitude then phase, point by point
+  std::normal_distribution<double> gn(0.0, 1.0);
+  std::vector<double> f, mag, ph;
+  for (const auto& pt : fr) {
+    f.push_back(pt.w_rad_s / units::kRadPerSecPerHz);
+    mag.push_back(pt.magnitude_dB + noise_db * gn(rng));
+    ph.push_back(pt.phase_deg + noise_phase * gn(rng));
+  }
+  py::dict d;
+  d["frequency_hz"] = to_array(f), d["magnitude_db"] = to_array(mag), d["phase_deg"] = to_array(ph);
+  return d;
+}
+
+py::dict simulate(const std::string& config, const std::string& input, const py::kwargs& kw) {
+  const Options o("simulate", kw, {"joint", "duration", "dt", "amplitude", "offset", "step_time", "bit", "order", "f0",
+                                   "f1", "points", "frf_output", "noise_position", "noise_velocity", "noise_current",
+                                   "noise_db", "noise_phase", "quantize", "seed", "channels"});
+  const io::ModelConfig cfg = io::load_model_config(config);
+  std::string joint;
+  if (!o.get("joint", &joint) && cfg.joints.size() > 1)
+    throw InputError(config, "an arm has several joints; pick one with joint= (" + cfg.joints[0].name + ", ...)");
+  const model::JointParams p = cfg.joints[joint.empty() ? 0 : cfg.joint_index(joint)];
+  long seed = 1;
+  o.get("seed", &seed);
+  if (input == "frf") return simulate_frf(p, o, static_cast<unsigned>(seed));
+  identify::ExcitationOptions e;
+  if (input == "step") e.kind = identify::InputKind::Step;
+  else if (input == "prbs") e.kind = identify::InputKind::Prbs;
+  else if (input == "chirp") e.kind = identify::InputKind::Chirp;
+  else throw InputError("input", "unknown input '" + input + "'; use step, prbs, chirp or frf");
+  e.duration_s = 1.0, e.dt_s = 1e-4, e.amplitude_V = 1.0, e.offset_V = 0.0, e.step_time_s = 0.0;  // the CLI's defaults
+  e.prbs_bit_s = 0.01, e.prbs_order = 10, e.chirp_f0_hz = 0.1, e.chirp_f1_hz = 50.0;
+  o.get("duration", &e.duration_s), o.get("dt", &e.dt_s), o.get("amplitude", &e.amplitude_V);
+  o.get("offset", &e.offset_V), o.get("step_time", &e.step_time_s), o.get("bit", &e.prbs_bit_s);
+  o.get("order", &e.prbs_order), o.get("f0", &e.chirp_f0_hz), o.get("f1", &e.chirp_f1_hz);
+  std::string err;
+  if (!e.IsValid(&err)) throw InputError("input " + input, err);
+  identify::SensorOptions s;
+  o.get("noise_position", &s.position_noise_rad), o.get("noise_velocity", &s.velocity_noise_rad_s);
+  o.get("noise_current", &s.current_noise_A), o.get("quantize", &s.counts_per_rev);
+  s.seed = static_cast<unsigned>(seed);
+  std::vector<std::string> channels{"position", "current"};
+  if (o.has("channels"))
+    channels = py::isinstance<py::str>(o.raw("channels")) ? io::split(py::cast<std::string>(o.raw("channels")), ',')
+                                                          : py::cast<std::vector<std::string>>(o.raw("channels"));
+  s.position = s.velocity = s.current = false;
+  for (const auto& ch : channels) {
+    if (ch == "position") s.position = true;
+    else if (ch == "velocity") s.velocity = true;
+    else if (ch == "current") s.current = true;
+    else throw InputError("channels", "unknown channel '" + ch + "'; use position, velocity, current");
+  }
+  if (!s.position && !s.velocity && !s.current) throw InputError("channels", "give at least one channel");
+  const std::vector<double> t = identify::time_grid(e.duration_s, e.dt_s);
+  const std::vector<double> V = identify::excitation(t, e);
+  const identify::Measurement m = identify::synthesize(p, t, V, s);
+  py::dict d;
+  d["time_s"] = to_array(t), d["voltage_V"] = to_array(V);
+  if (s.position) d["position_rad"] = to_array(m.position_rad);
+  if (s.velocity) d["velocity_rad_s"] = to_array(m.velocity_rad_s);
+  if (s.current) d["current_A"] = to_array(m.current_A);
+  return d;
+}
+
+}  // namespace
+}  // namespace jointdyn::python
+
+PYBIND11_MODULE(_jointdyn, m) {
+  using namespace jointdyn::python;
+  m.doc() = "jointdyn: margins, fit, design and simulate of DC-motor robot joints (the CLI's JSON as dicts)";
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const jointdyn::InputError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    }
+  });
+  m.def("margins", &margins, py::arg("num"), py::arg("den") = py::none(), py::arg("delay") = 0.0,
+        py::arg("dt") = py::none(),
+        "margins(num, den, delay=0.0, dt=None, **options) -> dict: `jointdyn margins --num --den --delay "
+        "--format json`. margins(CONFIG, joint=...) as `jointdyn margins CONFIG`. Options: joint, band=(lo, hi), "
+        "peak, peak_w_lo, peak_w_hi, min_gm, min_pm.");
+  m.def("fit", &fit, py::arg("t"), py::arg("voltage"), py::arg("position") = py::none(),
+        py::arg("velocity") = py::none(), py::arg("current") = py::none(),
+        "fit(t, voltage, position=None, velocity=None, current=None, **options) -> dict: `jointdyn fit --format "
+        "json` of one record. Options: fix, initial ({name: value}), bounds ({name: (lo, hi)}), untie_ke, "
+        "estimate_x0, estimate_offsets, remove_mean, loss, loss_scale, starts, seed, gear_ratio, max_iterations, "
+        "position_noise, velocity_noise, current_noise, name, source.");
+  m.def("design", &design, py::arg("config"),
+        "design(config, **options) -> dict: `jointdyn design CONFIG --format json`. Options: model, joint, preset, "
+        "vary (\"B=1e-5:10\", a list of those, or {\"B\": (lo, hi), \"n\": [5, 10]}), objective, min_gm, min_pm, "
+        "min_peak, global_algorithm, local_algorithm, seed, global_evals, local_evals, verify_grid.");
+  m.def("simulate", &simulate, py::arg("config"), py::arg("input") = "step",
+        "simulate(config, input='step', **options) -> dict of numpy arrays: the columns of `jointdyn simulate` "
+        "(time_s, voltage_V, position_rad, current_A, ...; frf: frequency_hz, magnitude_db, phase_deg) at full "
+        "precision. Options: joint, duration, dt, amplitude, offset, step_time, bit, order, f0, f1, points, "
+        "frf_output, noise_position, noise_velocity, noise_current, noise_db, noise_phase, quantize, seed, channels.");
+}
