@@ -53,9 +53,13 @@ if(Python3_Interpreter_FOUND)
   set(JOINTDYN_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
       "The folder that the docs' ../shared means (real recordings)")
   set(examples_runner ${CMAKE_CURRENT_SOURCE_DIR}/examples/run_examples.py)
+  set(python_examples "")  # ```python blocks run with the module's python3 (listed as illustrative without it)
+  if(TARGET jointdyn_python)
+    set(python_examples --python ${JOINTDYN_PYTHON_EXECUTABLE} --pythonpath ${JOINTDYN_PYTHON_DIR})
+  endif()
   add_test(NAME docs_examples
            COMMAND ${Python3_EXECUTABLE} ${examples_runner} --bin $<TARGET_FILE:jointdyn>
-                   --source ${PROJECT_SOURCE_DIR} --shared ${JOINTDYN_SHARED_DIR} --jobs 2)
+                   --source ${PROJECT_SOURCE_DIR} --shared ${JOINTDYN_SHARED_DIR} --jobs 2 ${python_examples})
   # Several `jointdyn bench datasets/` runs: about 2 cores' worth of work for a minute or more.
   set_tests_properties(docs_examples PROPERTIES TIMEOUT 900 PROCESSORS 2)
   foreach(case broken passing)

@@ -16,7 +16,12 @@ Which Markdown blocks are commands (everything else is text and is not run)
     followed by such a word. Otherwise (a directory tree, output) it is text.
   - An indented (4-space) block: commands when its first line starts with `jointdyn ` or
     `build/src/jointdyn `; otherwise (output, a formula, error messages) text.
-  - Any other info string (yaml, text, cpp, python, ...) is text.
+  - A fenced block with info string python, py or pycon: Python run with the module's python3
+    (--python, with --pythonpath prepended to PYTHONPATH so `import jointdyn` finds build/python).
+    A block with ">>> " lines is a doctest (`python3 -m doctest`): its output lines must match
+    what the code prints; otherwise the block is a script (`python3 -`) that must exit 0. Without
+    --python the blocks are listed as illustrative (the module is not built, e.g. under ASan).
+  - Any other info string (yaml, text, cpp, ...) is text.
   Within a command block: blank lines and lines starting with "#" are skipped; a line ending in a
   backslash is joined with the next; every remaining line is one command, run with bash.
   --help examples: every line under "Examples:" indented by two spaces is a command (backslash
@@ -44,7 +49,6 @@ How commands run
   it (the first one may be their cause). Blocks run --jobs at a time (default 2). When the shared
   folder is absent, the blocks that read ../shared (directly or through a config they name) are
   skipped and listed with that reason, as the C++ tests on the real recordings skip.
-  ```python blocks are text for now; they are to run under pytest once the Python module exists.
 
 Exit status: 0 when every command exits as expected, 1 when one does not (each failure names the
 file, line, command, exit code and the last lines of its stderr), 2 when the docs cannot be read
@@ -64,6 +68,7 @@ import time
 DEFAULT_MARKDOWN = ["README.md", "configs/README.md", "datasets/README.md", "bench/README.md"]
 SHELL_INFOS = {"sh", "bash", "shell", "zsh"}
 CONSOLE_INFOS = {"console", "shell-session"}
+PYTHON_INFOS = {"python", "py", "pycon"}
 JOINTDYN_WORDS = ("jointdyn", "build/src/jointdyn", "./build/src/jointdyn")
 MARKER_RE = re.compile(r"^\s*<!--\s*example:\s*(.*?)\s*-->\s*$")
 FENCE_RE = re.compile(r"^( {0,3})(`{3,}|~{3,})\s*([^\s`]*)(.*)$")
@@ -233,6 +238,8 @@ def markdown_blocks(path, rel, source):
                 kind = "shell"
             elif info in CONSOLE_INFOS:
                 kind = "console"
+            elif info in PYTHON_INFOS:
+                kind = "python"
             elif info == "":
                 first = next((t for _, t in body if t.strip() and not t.lstrip().startswith("#")), "")
                 if first_word_is_command(first.strip(), source):
@@ -280,12 +287,27 @@ def markdown_blocks(path, rel, source):
     return blocks, text_blocks
 
 
+def python_command(where, lines):
+    """A ```python block as one bash command: a doctest when it has >>> lines, else a script."""
+    code = "\n".join(lines) + "\n"
+    end = "JOINTDYN_PYTHON_EXAMPLE"
+    if any(l.lstrip().startswith(">>> ") for l in lines):
+        text = (f"cat > .python_example.txt <<'{end}'\n{code}{end}\n"
+                '"$JOINTDYN_EXAMPLES_PYTHON" -m doctest .python_example.txt')
+    else:
+        text = f"\"$JOINTDYN_EXAMPLES_PYTHON\" - <<'{end}'\n{code}{end}"
+    return Command(where=where, text=text, skip_reason="" if PYTHON["exe"] else PYTHON["missing"])
+
+
 def add_block(blocks, kind, rel, no, body, marker):
     if kind == "text":
         if marker and marker[0] == "continues":
             raise DocError(f"{rel}:{marker[2]}: 'continues' marker before a block that is not commands")
         return
-    commands = [c for c in (make_command(f"{rel}:{lno}", t) for lno, t in join_lines(body)) if c]
+    if kind == "python":
+        commands = [python_command(f"{rel}:{no}", [t for _, t in body])]
+    else:
+        commands = [c for c in (make_command(f"{rel}:{lno}", t) for lno, t in join_lines(body)) if c]
     if not commands:
         return
     block = Block(where=f"{rel}:{no}", origin=rel, commands=commands)
@@ -419,11 +441,19 @@ def make_copy(source, files, binary, shared):
     return base, repo
 
 
+# The python3 (and the folder holding the jointdyn module) that ```python blocks run with.
+PYTHON = {"exe": "", "path": "", "missing": "no --python given (the Python module is not built)"}
+
+
 def run_group(group, ctx):
     """Runs the blocks of one group in order in one fresh copy; returns [Result]."""
     base, repo = make_copy(ctx.source, ctx.files, ctx.binary, ctx.shared)
     env = dict(os.environ)
     env["PATH"] = os.path.join(base, "bin") + os.pathsep + env.get("PATH", "")
+    if PYTHON["exe"]:
+        env["JOINTDYN_EXAMPLES_PYTHON"] = PYTHON["exe"]
+        env["PYTHONPATH"] = os.pathsep.join(p for p in (PYTHON["path"], env.get("PYTHONPATH", "")) if p)
+        env["PYTHONDONTWRITEBYTECODE"] = "1"
     results, failed = [], None
     try:
         for block in group:
@@ -473,7 +503,12 @@ def main():
     ap.add_argument("--timeout", type=float, default=300, help="seconds per command (default 300)")
     ap.add_argument("--list", action="store_true", help="print the extracted commands, run nothing")
     ap.add_argument("--keep", action="store_true", help="keep the temporary folders")
+    ap.add_argument("--python", help="python3 that runs the ```python blocks (default: they are not run)")
+    ap.add_argument("--pythonpath", help="folder with the jointdyn module (build/python), put first on PYTHONPATH")
     args = ap.parse_args()
+    if args.python:
+        PYTHON["exe"] = args.python
+        PYTHON["path"] = os.path.abspath(args.pythonpath) if args.pythonpath else ""
 
     source = os.path.abspath(args.source)
     binary = os.path.abspath(args.bin)
