@@ -79,7 +79,7 @@ if(TARGET jointdyn_python)
            COMMAND ${JOINTDYN_PYTHON_EXECUTABLE} -m pytest ${CMAKE_CURRENT_SOURCE_DIR}/python -q -p no:cacheprovider
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(python_module PROPERTIES TIMEOUT ${test_timeout} ENVIRONMENT
-    "PYTHONPATH=${JOINTDYN_PYTHON_DIR};PYTHONDONTWRITEBYTECODE=1;JOINTDYN_BIN=$<TARGET_FILE:jointdyn>;JOINTDYN_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+    "PYTHONPATH=${JOINTDYN_PYTHON_DIR};PYTHONDONTWRITEBYTECODE=1;JOINTDYN_BIN=$<TARGET_FILE:jointdyn>;JOINTDYN_SOURCE_DIR=${PROJECT_SOURCE_DIR};JOINTDYN_BUILD_DIR=${PROJECT_BINARY_DIR}")
 endif()
 
 # --- Source checks (tests/checks/) ---------------------------------------------------------

@@ -3,9 +3,9 @@
 # --install` puts the same folder under JOINTDYN_PYTHON_INSTALL_DIR. Built for Debian's python3
 # (/usr/bin/python3, where python3-pybind11, python3-numpy and python3-pytest install) unless
 # Python3_EXECUTABLE names another; a pyenv python3 earlier on PATH is not used.
-if(JOINTDYN_SANITIZE)
-  message(STATUS "jointdyn Python module: not built with JOINTDYN_SANITIZE (an ASan-instrumented extension "
-                 "cannot be loaded by an uninstrumented python3)")
+if(JOINTDYN_SANITIZE OR JOINTDYN_BUILD_FUZZ)
+  message(STATUS "jointdyn Python module: not built with JOINTDYN_SANITIZE or JOINTDYN_BUILD_FUZZ (an "
+                 "ASan-instrumented extension cannot be loaded by an uninstrumented python3)")
   return()
 endif()
 if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
