@@ -91,3 +91,6 @@ target_link_libraries(jointdyn PRIVATE jointdyn::pipeline CLI11::CLI11 Threads::
 target_compile_options(jointdyn PRIVATE -Wall -Wextra)
 # The version `jointdyn report` writes into its page (the project's VERSION).
 target_compile_definitions(jointdyn PRIVATE JOINTDYN_VERSION=${PROJECT_VERSION})  # unquoted: stringified in the code
+
+# The Python module (pybind11): build/python/jointdyn, skipped with a message without pybind11.
+add_subdirectory(python)
