@@ -253,10 +253,8 @@ void add_bench_command(CLI::App& app, int* exit_code) {
       "  jointdyn bench datasets/ --shard 3/3 --out part3.csv\n"
       "  jointdyn bench --merge part1.csv part2.csv part3.csv --out all.csv\n"
       "  jointdyn bench datasets/ --baseline bench/baselines/datasets.csv  # exit 1 on regression\n"
-      "  jointdyn bench datasets/ --shard 1/4 --out night.csv --junit night.xml  # journal + CI report
-"
-      "  jointdyn bench datasets/ --shard 1/4 --resume night.csv --junit night.xml  # after an interruption
-"
+      "  jointdyn bench datasets/ --shard 1/4 --out night.csv --junit night.xml  # journal + CI report\n"
+      "  jointdyn bench datasets/ --shard 1/4 --resume night.csv --junit night.xml  # after an interruption\n"
       "  parallel jointdyn bench datasets/ --shard {}/4 --jobs 1 --quiet --out part{}.csv ::: 1 2 3 4"
       "  # GNU parallel");
   sub->add_option("suite", args->suite, "A folder of datasets or a MANIFEST.yaml");
