@@ -25,6 +25,8 @@ struct BenchArgs {
   std::string shard;                 //!< --shard I/N
   std::string out;                   //!< --out results.csv
   std::string baseline;              //!< --baseline FILE
+  double drift_sigma = std::nan("");  //!< --drift-sigma Z (NaN: the manifest's defaults: or 5)
+  double drift_rel = std::nan("");    //!< --drift-rel FRACTION (NaN: the manifest's defaults: or 0.02)
   std::vector<std::string> merge;    //!< --merge a.csv b.csv ...
   Format format = Format::Table;
   bool list = false;                 //!< --list: show the selected datasets and exit
@@ -96,15 +98,28 @@ std::string table_text(const std::vector<io::SuiteRow>& rows, const io::SuiteSum
 }
 
 std::string comparison_text(const io::BaselineComparison& c, const std::string& path, const pipeline::BaselineTolerances& tol) {
-  std::string out = "baseline " + path + ": " + std::to_string(c.compared) + " dataset(s) compared; tolerances: fit% drop <= " +
-                    io::format_number(tol.fit_pct_drop, 3) + " points, max rel err <= max(" +
-                    io::format_number(tol.rel_error_factor, 3) + " x base, base + " +
-                    io::format_number(tol.rel_error_abs, 3) + "), design objective fall <= " +
-                    io::format_number(tol.design_objective_rel * 100, 3) + " %; times are not compared\n";
-  for (const auto& f : c.regressions)
-    out += "  REGRESSION " + f.id + " " + f.field + ": " + f.baseline + " -> " + f.current + ": " + f.why + "\n";
-  for (const auto& f : c.improvements)
-    out += "  improved   " + f.id + " " + f.field + ": " + f.baseline + " -> " + f.current + "\n";
+  const std::string z = io::format_sig(tol.drift_sigma, 3) + " sigma";
+  std::string out = "baseline " + path + ": " + std::to_string(c.compared) +
+                    " dataset(s) compared; a regression is beyond both limits: estimates (J B R L Kt Ke b0 a1 a0"
+                    " dc_gain tau1 tau2) " + io::format_sig(tol.drift_rel * 100, 3) + " % and " + z +
+                    "; fit% drop " + io::format_sig(tol.fit_pct_drop, 3) + " points and " + z +
+                    " of the noise; max rel err max(" + io::format_sig(tol.rel_error_factor, 3) + " x, +" +
+                    io::format_sig(tol.rel_error_abs, 3) + ") and " + z +
+                    " from the truth; design objective fall " + io::format_sig(tol.design_objective_rel * 100, 3) +
+                    " %; times are not compared\n";
+  const io::DriftEntry* largest = nullptr;
+  for (const auto& d : c.largest_drift)
+    if (!largest || std::abs(d.z) > std::abs(largest->z)) largest = &d;
+  if (largest)
+    out += "  drift: " + std::to_string(c.drift_compared) + " dataset(s); largest change " + largest->id + " " +
+           largest->field + " " + (largest->rel >= 0 ? "+" : "") + io::format_sig(largest->rel * 100, 3) + " %, " +
+           io::format_sig(std::abs(largest->z), 3) + " sigma\n";
+  if (!c.drift_unchecked.empty())
+    out += "  drift not checked for " + std::to_string(c.drift_unchecked.size()) +
+           " dataset(s): no estimate columns (J_std ...) in the baseline or the results (written by an older"
+           " jointdyn; refresh the baseline with --out)\n";
+  for (const auto& f : c.regressions) out += "  REGRESSION " + f.id + " " + f.why + "\n";
+  for (const auto& f : c.improvements) out += "  improved   " + f.id + " " + f.why + "\n";
   for (const auto& id : c.new_ids) out += "  new        " + id + " (not in the baseline)\n";
   for (const auto& id : c.missing_ids)
     out += std::string(c.missing_is_regression ? "  REGRESSION " : "  not run    ") + id +
@@ -163,7 +178,11 @@ std::string json_text(const pipeline::BenchPlan& plan, const pipeline::BenchOutc
 }
 
 int run_bench(const BenchArgs& a) {
-  const pipeline::BenchPlan plan = pipeline::plan_bench({a.suite, a.merge, a.shard, a.jobs, a.baseline});
+  if (a.baseline.empty() && !(std::isnan(a.drift_sigma) && std::isnan(a.drift_rel)))
+    throw InputError(std::isnan(a.drift_sigma) ? "--drift-rel" : "--drift-sigma",
+                     "the drift thresholds apply to a comparison: give --baseline FILE too");
+  const pipeline::BenchPlan plan =
+      pipeline::plan_bench({a.suite, a.merge, a.shard, a.jobs, a.baseline, a.drift_sigma, a.drift_rel});
   io::Json j = io::Json::object();
   if (plan.merging()) {
     j["merged"] = a.merge;
@@ -213,6 +232,19 @@ void add_bench_command(CLI::App& app, int* exit_code) {
       "same for any --jobs, and shards merged with --merge give the table of one run (times aside).\n"
       "Exit code 1 when a dataset fails its truth check, a fit does not converge, a design fails, or\n"
       "--baseline finds an accuracy regression; 2 on bad input (no output file is written then).\n"
+      "--baseline FILE compares each dataset with its row of an earlier --out file. A change is a regression\n"
+      "only when it is beyond BOTH a practical size and a number of standard deviations (Z: --drift-sigma,\n"
+      "default 5), so fresh noise on an unchanged joint raises nothing:\n"
+      "  estimates: every parameter and combination both runs determine (field J B R L Kt Ke b0 a1 a0\n"
+      "    dc_gain tau1 tau2): |change| / sqrt(sigma_now^2 + sigma_base^2) > Z and |change| / |base| >\n"
+      "    --drift-rel (default 0.02); a MANIFEST's defaults: drift_sigma / drift_rel set them for the suite\n"
+      "  fit% per channel: a drop > 0.5 points and > Z noise sigmas, where a run's sigma is\n"
+      "    (100 - fit%) / sqrt(2 samples) (the spread of a residual norm) and the two runs' add in quadrature\n"
+      "  max rel err: grows beyond max(1.25 x base, base + 0.005) and the estimate it names is > Z of its\n"
+      "    own sigma from the truth\n"
+      "  and: truth pass -> fail, converged -> not, identifiable yes -> no, a design that stops succeeding\n"
+      "    or whose objective falls > 0.1 %. Times are never compared. A baseline without the estimate\n"
+      "    columns (an older jointdyn) still loads; drift is then not checked (said once).\n"
       "Examples:\n"
       "  jointdyn bench datasets/                             # the bundled suite, all cores\n"
       "  jointdyn bench datasets/ --jobs 2 --out results.csv  # keep the rows for --merge / --baseline\n"
@@ -230,6 +262,12 @@ void add_bench_command(CLI::App& app, int* exit_code) {
   sub->add_option("--out", args->out, "Write the result rows as CSV (for --merge and --baseline), whole or not at all");
   sub->add_option("--baseline", args->baseline,
                   "A results CSV from an earlier run: exit 1 when accuracy regresses beyond the stated tolerances");
+  sub->add_option("--drift-sigma", args->drift_sigma,
+                  "With --baseline: an estimate's change must exceed this many standard deviations (both runs'\n"
+                  "sigma combined) to be a regression; also the sigma limit of the fit% and truth rules\n"
+                  "(default: the manifest's defaults: drift_sigma, else 5)");
+  sub->add_option("--drift-rel", args->drift_rel,
+                  "With --baseline: ... and this relative size (default: the manifest's drift_rel, else 0.02 = 2 %)");
   sub->add_option("--merge", args->merge, "Join result CSVs of shards into one table (no fitting)")->expected(1, -1);
   const std::map<std::string, Format> fmts{{"table", Format::Table}, {"json", Format::Json}, {"csv", Format::Csv}};
   sub->add_option("--format", args->format, "Output format: table (default), json or csv")

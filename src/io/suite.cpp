@@ -63,6 +63,15 @@ double tolerance_value(MapReader& r, const std::string& key) {
   return t;
 }
 
+//! A drift threshold of defaults: (drift_sigma, drift_rel): a finite number > 0, or NaN when absent.
+double drift_value(MapReader& r, const std::string& key, const std::string& what) {
+  const double v = r.number_or(key, std::numeric_limits<double>::quiet_NaN());
+  if (r.has(key) && !(v > 0 && std::isfinite(v)))
+    throw InputError(r.where(key), "'" + r.prefix() + "." + key + "' = " + format_double(v) +
+                                       " should be a finite number > 0 (" + what + ")");
+  return v;
+}
+
 Suite load_manifest(const std::string& path) {
   Suite s;
   s.source = path;
@@ -74,6 +83,8 @@ Suite load_manifest(const std::string& path) {
     MapReader d(top.map("defaults"), path, "defaults", nullptr);
     if (d.has("config")) default_config = manifest_file(d.node("config"), path, "defaults.config");
     default_tol = tolerance_value(d, "tolerance_rel");
+    s.drift_sigma = drift_value(d, "drift_sigma", "standard deviations, e.g. 5");
+    s.drift_rel = drift_value(d, "drift_rel", "a relative change, e.g. 0.02 for 2 %");
     d.finish();
   } else {
     top.accept("defaults");

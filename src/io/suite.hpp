@@ -5,7 +5,8 @@
 //   folder DIR (no MANIFEST.yaml in it): every DIR/<id>.csv is a dataset; DIR/<id>.truth.yaml is
 //     its truth and DIR/<id>.yaml its config when they exist (else DIR/bench.yaml, when present).
 //   MANIFEST.yaml (or DIR/MANIFEST.yaml):
-//     defaults: {config: common.yaml, tolerance_rel: 0.05}   # optional
+//     defaults: {config: common.yaml, tolerance_rel: 0.05}   # optional; also drift_sigma: 5,
+//                                                            # drift_rel: 0.02 (bench --baseline)
 //     datasets:
 //       - id: step_a                 # optional; default: the first data file's name without .csv
 //         data: step_a.csv           # or a list [a.csv, b.csv] fitted jointly
@@ -45,6 +46,10 @@ struct SuiteDataset {
 struct Suite {
   std::string source;                 //!< the folder or manifest given
   std::vector<SuiteDataset> datasets; //!< sorted by id, ids unique
+  //! defaults: drift_sigma / drift_rel of a manifest (NaN: not stated): the drift thresholds of
+  //! `bench --baseline` (pipeline::BaselineTolerances) unless --drift-sigma / --drift-rel are given.
+  double drift_sigma = std::numeric_limits<double>::quiet_NaN();
+  double drift_rel = std::numeric_limits<double>::quiet_NaN();
 };
 
 //! Find the datasets of a folder or a manifest. Checks that every file named exists (InputError

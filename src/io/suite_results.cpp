@@ -42,6 +42,12 @@ const std::vector<Column>& columns() {
       JD_TEXT(termination),  JD_NUM(J),              JD_NUM(B),                 JD_NUM(R),
       JD_NUM(L),             JD_NUM(Kt),             JD_NUM(Ke),                JD_TEXT(design_status),
       JD_NUM(design_objective), JD_TEXT(design_objective_name), JD_TEXT(design_x), JD_NUM(time_s),
+      // The drift block (issue 16): estimates' sigma, the combinations, what is determined. Keep
+      // these last and together: is_estimate_column() and old files without them rely on it.
+      JD_NUM(J_std), JD_NUM(B_std), JD_NUM(R_std), JD_NUM(L_std), JD_NUM(Kt_std), JD_NUM(Ke_std),
+      JD_NUM(b0), JD_NUM(b0_std), JD_NUM(a1), JD_NUM(a1_std), JD_NUM(a0), JD_NUM(a0_std),
+      JD_NUM(dc_gain), JD_NUM(dc_gain_std), JD_NUM(tau1), JD_NUM(tau1_std), JD_NUM(tau2), JD_NUM(tau2_std),
+      JD_TEXT(determined),
   };
   return c;
 }
@@ -110,6 +116,59 @@ const std::vector<std::string>& suite_columns() {
 
 bool is_timing_column(const std::string& name) { return name == "time_s"; }
 
+bool is_estimate_column(const std::string& name) {
+  static const std::vector<std::string> names = {
+      "J_std", "B_std",       "R_std", "L_std",   "Kt_std", "Ke_std",   "b0",   "b0_std", "a1",   "a1_std",
+      "a0",    "a0_std",      "dc_gain", "dc_gain_std", "tau1", "tau1_std", "tau2", "tau2_std", "determined"};
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+std::vector<RowEstimate> row_estimates(const SuiteRow& r) {
+  const std::pair<const char*, std::pair<double, double>> q[] = {
+      {"J", {r.J, r.J_std}},        {"B", {r.B, r.B_std}},        {"R", {r.R, r.R_std}},
+      {"L", {r.L, r.L_std}},        {"Kt", {r.Kt, r.Kt_std}},     {"Ke", {r.Ke, r.Ke_std}},
+      {"b0", {r.b0, r.b0_std}},     {"a1", {r.a1, r.a1_std}},     {"a0", {r.a0, r.a0_std}},
+      {"dc_gain", {r.dc_gain, r.dc_gain_std}}, {"tau1", {r.tau1, r.tau1_std}}, {"tau2", {r.tau2, r.tau2_std}}};
+  const std::vector<std::string> det = split(r.determined, ' ');
+  std::vector<RowEstimate> out;
+  for (const auto& [name, v] : q) {
+    RowEstimate e;
+    e.name = name;
+    e.value = v.first;
+    e.stddev = v.second;
+    e.determined = std::find(det.begin(), det.end(), e.name) != det.end();
+    out.push_back(e);
+  }
+  return out;
+}
+
+std::string format_sig(double v, int sig) {
+  if (std::isnan(v)) return "-";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[48];
+  const double a = std::abs(v);
+  if (a != 0.0 && (a < 1e-2 || a >= 1e5)) {
+    std::snprintf(buf, sizeof buf, "%.*e", sig - 1, v);
+    // 1.482e-03 -> 1.482e-3, 1.5e+05 -> 1.5e5
+    std::string t = buf;
+    const auto e = t.find('e');
+    std::string mant = t.substr(0, e), ex = t.substr(e + 1);
+    const bool neg = ex[0] == '-';
+    ex = ex.substr(1);
+    while (ex.size() > 1 && ex[0] == '0') ex.erase(0, 1);
+    return mant + "e" + (neg ? "-" : "") + ex;
+  }
+  // Fixed point with sig significant digits (never 2e+04), trailing zeros dropped as %g does.
+  const int decimals = a == 0.0 ? 0 : std::max(0, sig - 1 - static_cast<int>(std::floor(std::log10(a))));
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  std::string t = buf;
+  if (t.find('.') != std::string::npos) {
+    while (t.back() == '0') t.pop_back();
+    if (t.back() == '.') t.pop_back();
+  }
+  return t == "-0" ? "0" : t;
+}
+
 std::vector<std::string> row_cells(const SuiteRow& r) {
   std::vector<std::string> cells;
   for (const auto& c : columns()) cells.push_back(c.get(r));
@@ -143,6 +202,7 @@ std::vector<SuiteRow> parse_results_csv(const std::string& text, const std::stri
   int line_no = 0;
   std::vector<int> col_of;  // column index in file -> index in columns()
   bool have_header = false;
+  bool has_estimates = true;
   std::vector<SuiteRow> rows;
   std::vector<std::string> cells;
   const auto& cols = columns();
@@ -170,8 +230,12 @@ std::vector<SuiteRow> parse_results_csv(const std::string& text, const std::stri
         seen[k] = true;
         col_of.push_back(static_cast<int>(k));
       }
+      // A file written before the drift block (issue 16) lacks all of it: it loads, without estimates.
+      bool any_estimate = false;
+      for (size_t k = 0; k < cols.size(); ++k) any_estimate = any_estimate || (seen[k] && is_estimate_column(cols[k].name));
+      has_estimates = any_estimate;
       for (size_t k = 0; k < cols.size(); ++k)
-        if (!seen[k])
+        if (!seen[k] && (any_estimate || !is_estimate_column(cols[k].name)))
           throw InputError(location(path, line_no), "missing column '" + cols[k].name +
                                                         "' (written by a different jointdyn version?)");
       continue;
@@ -180,6 +244,7 @@ std::vector<SuiteRow> parse_results_csv(const std::string& text, const std::stri
       throw InputError(location(path, line_no), "expected " + std::to_string(col_of.size()) + " cells, found " +
                                                     std::to_string(cells.size()));
     SuiteRow r;
+    r.has_estimates = has_estimates;
     for (size_t i = 0; i < cells.size(); ++i) {
       const Column& c = cols[static_cast<size_t>(col_of[i])];
       const std::string cell = c.kind == Kind::Text ? cells[i] : trim(cells[i]);
@@ -245,16 +310,35 @@ Json comparison_json(const BaselineComparison& c) {
   auto list = [](const std::vector<BaselineFinding>& fs) {
     Json a = Json::array();
     for (const auto& f : fs)
-      a.push_back({{"id", f.id}, {"field", f.field}, {"baseline", f.baseline}, {"current", f.current}, {"why", f.why}});
+      a.push_back({{"id", f.id},
+                   {"field", f.field},
+                   {"baseline", f.baseline},
+                   {"current", f.current},
+                   {"why", f.why},
+                   {"rel", json_number(f.rel)},
+                   {"z", json_number(f.z)}});
     return a;
   };
+  Json drift = Json::array();
+  for (const auto& d : c.largest_drift)
+    drift.push_back({{"id", d.id},
+                     {"field", d.field},
+                     {"baseline", json_number(d.baseline)},
+                     {"current", json_number(d.current)},
+                     {"baseline_std", json_number(d.baseline_std)},
+                     {"current_std", json_number(d.current_std)},
+                     {"rel", json_number(d.rel)},
+                     {"z", json_number(d.z)}});
   return Json{{"compared", c.compared},
               {"regressed", c.regressed()},
               {"regressions", list(c.regressions)},
               {"improvements", list(c.improvements)},
               {"new_ids", c.new_ids},
               {"missing_ids", c.missing_ids},
-              {"missing_is_regression", c.missing_is_regression}};
+              {"missing_is_regression", c.missing_is_regression},
+              {"drift_compared", c.drift_compared},
+              {"drift_unchecked", c.drift_unchecked},
+              {"largest_drift", drift}};
 }
 
 }  // namespace jointdyn::io

@@ -39,6 +39,15 @@ struct SuiteRow {
   std::string design_objective_name;
   std::string design_x;                 //!< "B=0.00123 n=10"
   double time_s = kSuiteNaN;            //!< wall time of this dataset (reported, never compared)
+  // Standard deviations of the estimates and the combinations, for drift between runs (issue 16).
+  // The last columns of the CSV; a file without them still loads (has_estimates false).
+  double J_std = kSuiteNaN, B_std = kSuiteNaN, R_std = kSuiteNaN, L_std = kSuiteNaN;  //!< 1 sigma, SI
+  double Kt_std = kSuiteNaN, Ke_std = kSuiteNaN;
+  double b0 = kSuiteNaN, b0_std = kSuiteNaN, a1 = kSuiteNaN, a1_std = kSuiteNaN;  //!< identify::Combination
+  double a0 = kSuiteNaN, a0_std = kSuiteNaN, dc_gain = kSuiteNaN, dc_gain_std = kSuiteNaN;
+  double tau1 = kSuiteNaN, tau1_std = kSuiteNaN, tau2 = kSuiteNaN, tau2_std = kSuiteNaN;
+  std::string determined;  //!< parameters and combinations the data determine, ' '-separated ("J B ... b0 a1")
+  bool has_estimates = true;  //!< false when read from a results file without the columns above
 
   //! A failed truth check, a fit that did not converge or a failed design.
   bool failed() const;
@@ -51,6 +60,23 @@ bool design_succeeded(const std::string& design_status);
 const std::vector<std::string>& suite_columns();
 //! Columns that are timings: reported, never compared (time_s).
 bool is_timing_column(const std::string& name);
+
+//! Columns holding the estimates' sigma, the combinations and `determined` (the drift block).
+bool is_estimate_column(const std::string& name);
+
+//! One estimated quantity of a row: a parameter (J, B, R, L, Kt, Ke) or a combination (b0, a1,
+//! a0, dc_gain, tau1, tau2), its standard deviation and whether the data determine it.
+struct RowEstimate {
+  std::string name;
+  double value = kSuiteNaN;
+  double stddev = kSuiteNaN;
+  bool determined = false;
+};
+//! The twelve quantities of a row in that order (determined from the row's `determined` list).
+std::vector<RowEstimate> row_estimates(const SuiteRow& r);
+
+//! A number for people: `sig` significant digits, scientific as 1.482e-3 below 0.01 or from 1e5.
+std::string format_sig(double v, int sig = 4);
 
 //! Cells of a row in suite_columns() order (round-trip number formatting; NaN as "").
 std::vector<std::string> row_cells(const SuiteRow& r);
@@ -85,8 +111,19 @@ struct SuiteSummary {
 struct BaselineFinding {
   std::string id;
   std::string field;
-  std::string baseline, current;
-  std::string why;  //!< "fit percent dropped by 2.1 points (> 0.5)"
+  std::string baseline, current;  //!< full precision (JSON)
+  std::string why;  //!< for people: "B: 1.482e-3 -> 1.705e-3 (+15.1 %, 21.3 sigma; limits 2 % and 5 sigma)"
+  double rel = kSuiteNaN;  //!< relative change (current - baseline) / |baseline|, when numeric
+  double z = kSuiteNaN;    //!< the change in standard deviations, when known
+};
+
+//! The change of one estimate between the baseline and this run (pipeline::drift_between).
+struct DriftEntry {
+  std::string id, field;
+  double baseline = kSuiteNaN, current = kSuiteNaN;
+  double baseline_std = kSuiteNaN, current_std = kSuiteNaN;
+  double rel = kSuiteNaN;  //!< (current - baseline) / |baseline|
+  double z = kSuiteNaN;    //!< (current - baseline) / sqrt(current_std^2 + baseline_std^2); inf when no sigma
 };
 
 //! The outcome of pipeline::compare_with_baseline.
@@ -97,6 +134,9 @@ struct BaselineComparison {
   std::vector<std::string> new_ids;        //!< in the run, not in the baseline
   std::vector<std::string> missing_ids;    //!< in the baseline, not in the run
   bool missing_is_regression = false;      //!< true for an unsharded run
+  int drift_compared = 0;                  //!< datasets whose estimates were compared
+  std::vector<std::string> drift_unchecked;  //!< compared ids without estimate columns (older results file)
+  std::vector<DriftEntry> largest_drift;   //!< per dataset compared: the estimate with the largest |z|
   bool regressed() const { return !regressions.empty() || (missing_is_regression && !missing_ids.empty()); }
 };
 

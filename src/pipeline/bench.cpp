@@ -30,8 +30,10 @@ BenchPlan plan_bench(const BenchRequest& request) {
   // Everything the run reads is checked before any dataset is fitted.
   if (!request.shard.empty()) plan.shard = parse_shard(request.shard);
   if (!request.baseline.empty()) plan.baseline = io::read_results_csv(request.baseline);
+  if (merging) plan.tolerances = resolve_tolerances(nullptr, request.drift_sigma, request.drift_rel);
   if (!merging) {
     const io::Suite suite = io::load_suite(request.suite);
+    plan.tolerances = resolve_tolerances(&suite, request.drift_sigma, request.drift_rel);
     plan.suite_size = suite.datasets.size();
     plan.selected = select_shard(suite.datasets, plan.shard);
     SuiteOptions opt;
@@ -51,6 +53,7 @@ BenchOutcome run_bench(const BenchPlan& plan, const ProgressFn& progress) {
     out.rows = run_suite(plan.selected, opt, progress);
   }
   out.summary = summarize(out.rows);
+  out.tolerances = plan.tolerances;
   out.wall_time_s = now_s() - plan.start_s;
   for (const auto& r : out.rows) out.any_design = out.any_design || !r.design_status.empty();
   if (!plan.request.baseline.empty())

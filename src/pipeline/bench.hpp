@@ -3,6 +3,7 @@
 // fit; run_bench fits the planned datasets (or joins --merge shards), summarizes them and compares
 // them with the baseline. The command only parses flags, calls these and prints.
 #pragma once
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -20,12 +21,15 @@ struct BenchRequest {
   std::string shard;               //!< "I/N" ("": the whole suite)
   int jobs = 0;                    //!< worker threads (0: all cores)
   std::string baseline;            //!< results CSV of an earlier run to compare with ("": none)
+  double drift_sigma = std::numeric_limits<double>::quiet_NaN();  //!< --drift-sigma (NaN: manifest or default)
+  double drift_rel = std::numeric_limits<double>::quiet_NaN();    //!< --drift-rel (NaN: manifest or default)
 };
 
 struct BenchPlan {
   BenchRequest request;
   Shard shard;                               //!< parsed request.shard
   std::vector<io::SuiteRow> baseline;        //!< read from request.baseline (empty: none)
+  BaselineTolerances tolerances;             //!< flags over the manifest's defaults: over the built-in ones
   size_t suite_size = 0;                     //!< datasets in the whole suite (0 when merging)
   std::vector<io::SuiteDataset> selected;    //!< the shard's datasets, sorted by id
   int jobs = 0;                              //!< threads the run will use (0 when merging)

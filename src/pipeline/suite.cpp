@@ -61,6 +61,7 @@ void record_fit(const identify::FitSummary& f, io::SuiteRow* row) {
   row->L = f.params[identify::kL];
   row->Kt = f.params[identify::kKt];
   row->Ke = f.params[identify::kKe];
+  record_estimates(f, row);  // sigma, combinations, determined (suite_scoring.hpp)
 }
 
 //! The dataset's design (its config's design: section) on the fitted joint, into the row.

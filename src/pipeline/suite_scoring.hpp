@@ -27,21 +27,50 @@ void score_against_truth(const identify::FitSummary& f, const io::SuiteTruth& tr
 //! Totals over the rows: counts per verdict, the lowest fit percent and the largest error.
 io::SuiteSummary summarize(const std::vector<io::SuiteRow>& rows);
 
-//! Accuracy-regression tolerances for --baseline. Times are never gated.
+//! The drift block of the row from the fit: each parameter's and combination's standard
+//! deviation, the combinations' values, and `determined` (identifiable parameters, then the
+//! combinations the fit reports determined).
+void record_estimates(const identify::FitSummary& f, io::SuiteRow* row);
+
+//! Regression tolerances for --baseline (issue 16). A change is a regression only when it is beyond
+//! both a practical size and `drift_sigma` standard deviations, so fresh noise on an unchanged
+//! joint raises nothing and a significant but tiny change does not either. Times are never gated.
 struct BaselineTolerances {
-  //! A channel's fit percent may drop by at most this many percentage points.
+  //! Drift of an estimate both runs determine (J, B, R, L, Kt, Ke, b0, a1, a0, dc_gain, tau1, tau2):
+  //! a regression when |z| > drift_sigma, z = change / sqrt(sigma_now^2 + sigma_base^2), and
+  //! |change| / |base| > drift_rel. Also the sigma threshold of the fit-percent and truth rules.
+  double drift_sigma = 5.0;
+  double drift_rel = 0.02;
+  //! A channel's fit percent: a regression when it drops by more than fit_pct_drop points and by
+  //! more than drift_sigma times its noise sigma (fit_pct_sigma of both runs combined).
   double fit_pct_drop = 0.5;
-  //! max_rel_error may grow to at most max(rel_error_factor * base, base + rel_error_abs).
+  //! max_rel_error: a regression when it grows beyond max(rel_error_factor * base, base +
+  //! rel_error_abs) and the estimate it names is more than drift_sigma of its own sigma from the truth.
   double rel_error_factor = 1.25;
   double rel_error_abs = 0.005;
   //! A design objective may fall by at most this relative amount (of |base|, floor 1e-9).
   double design_objective_rel = 1e-3;
+  bool IsValid(std::string* error) const;
 };
 
+//! The tolerances of a run: the defaults above, then a manifest's defaults: drift_sigma /
+//! drift_rel (suite may be null: --merge), then the flags (NaN: not given). InputError naming the
+//! flag when a value is not a finite number > 0.
+BaselineTolerances resolve_tolerances(const io::Suite* suite, double flag_drift_sigma, double flag_drift_rel);
+
+//! Every estimate both rows determine, with finite values: rel = (now - base) / |base| and
+//! z = (now - base) / sqrt(sigma_now^2 + sigma_base^2) (a missing sigma counts as 0; z = +-inf
+//! when neither has one, so only the relative change decides). Empty when a row has no estimates.
+std::vector<io::DriftEntry> drift_between(const io::SuiteRow& baseline, const io::SuiteRow& current);
+
+//! Standard deviation of a channel's fit percent from the noise alone: the unexplained part
+//! d = 100 - fit_pct is a residual norm, whose relative spread over N samples is 1/sqrt(2 N).
+double fit_pct_sigma(double fit_pct, long samples);
+
 //! Compare the current rows with the baseline rows dataset by dataset. A regression is: truth
-//! check pass -> fail, converged -> not, identifiable yes -> no, a channel's fit percent dropping
-//! by more than fit_pct_drop, max_rel_error growing beyond its tolerance, a design that stops
-//! succeeding or whose objective falls. sharded: baseline ids outside the run are not regressions.
+//! check pass -> fail, converged -> not, identifiable yes -> no, a channel's fit percent or
+//! max_rel_error or an estimate beyond the tolerances above, a design that stops succeeding or
+//! whose objective falls. sharded: baseline ids outside the run are not regressions.
 io::BaselineComparison compare_with_baseline(const std::vector<io::SuiteRow>& current,
                                              const std::vector<io::SuiteRow>& baseline, const BaselineTolerances& tol,
                                              bool sharded);
