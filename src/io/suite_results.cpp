@@ -159,7 +159,12 @@ std::string format_sig(double v, int sig) {
     return mant + "e" + (neg ? "-" : "") + ex;
   }
   // Fixed point with sig significant digits (never 2e+04), trailing zeros dropped as %g does.
-  const int decimals = a == 0.0 ? 0 : std::max(0, sig - 1 - static_cast<int>(std::floor(std::log10(a))));
+  const int exponent = a == 0.0 ? 0 : static_cast<int>(std::floor(std::log10(a)));
+  const int decimals = std::max(0, sig - 1 - exponent);
+  if (exponent >= sig) {  // 20043.7 at 4 digits: 20040
+    const double scale = std::pow(10.0, exponent - sig + 1);
+    v = std::round(v / scale) * scale;
+  }
   std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
   std::string t = buf;
   if (t.find('.') != std::string::npos) {
