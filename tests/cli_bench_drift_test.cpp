@@ -91,7 +91,7 @@ TEST_F(BenchDriftCli, FlagsAndTheManifestSetTheLimits) {
   const std::string lax = fleet_month(1, {{"m3_1", 1.15}}, "  drift_rel: 0.5\n  drift_sigma: 5\n");
   auto r = run_jointdyn("bench " + lax + " --quiet --baseline " + *base_);
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
-  EXPECT_NE(r.out.find("estimates (J B R L Kt Ke b0 a1 a0 dc_gain tau1 tau2) 50 % and 5 sigma"), std::string::npos)
+  EXPECT_NE(r.out.find("estimates (J B R L Kt Ke b0 a1 a0 dc_gain tau1 tau2): 50 % and 5 sigma;"), std::string::npos)
       << r.out;
   r = run_jointdyn("bench " + lax + " --quiet --baseline " + *base_ + " --drift-rel 0.02");
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;

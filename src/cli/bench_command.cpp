@@ -49,7 +49,7 @@ std::string table_text(const std::vector<io::SuiteRow>& rows, const io::SuiteSum
                                            "truth", "identifiable", "iters", "time s", "status / termination"}};
   if (any_design) t[0].insert(t[0].end() - 1, "design");
   for (const auto& r : rows) {
-    std::string err = std::isnan(r.max_rel_error) ? "-" : io::format_number(r.max_rel_error, 3) + " (" +
+    std::string err = std::isnan(r.max_rel_error) ? "-" : io::format_sig(r.max_rel_error) + " (" +
                                                                r.max_rel_error_param + ")";
     std::string ident = r.identifiable;
     if (!r.undetermined.empty()) ident += " (not: " + r.undetermined + ")";
@@ -100,13 +100,13 @@ std::string table_text(const std::vector<io::SuiteRow>& rows, const io::SuiteSum
 std::string comparison_text(const io::BaselineComparison& c, const std::string& path, const pipeline::BaselineTolerances& tol) {
   const std::string z = io::format_sig(tol.drift_sigma, 3) + " sigma";
   std::string out = "baseline " + path + ": " + std::to_string(c.compared) +
-                    " dataset(s) compared; a regression is beyond both limits: estimates (J B R L Kt Ke b0 a1 a0"
-                    " dc_gain tau1 tau2) " + io::format_sig(tol.drift_rel * 100, 3) + " % and " + z +
-                    "; fit% drop " + io::format_sig(tol.fit_pct_drop, 3) + " points and " + z +
-                    " of the noise; max rel err max(" + io::format_sig(tol.rel_error_factor, 3) + " x, +" +
-                    io::format_sig(tol.rel_error_abs, 3) + ") and " + z +
-                    " from the truth; design objective fall " + io::format_sig(tol.design_objective_rel * 100, 3) +
-                    " %; times are not compared\n";
+                    " dataset(s) compared; a regression is beyond both limits of its rule:\n"
+                    "  estimates (J B R L Kt Ke b0 a1 a0 dc_gain tau1 tau2): " +
+                    io::format_sig(tol.drift_rel * 100, 3) + " % and " + z + "; fit%: a drop of " +
+                    io::format_sig(tol.fit_pct_drop, 3) + " points and " + z + " of the noise;\n"
+                    "  max rel err: max(" + io::format_number(tol.rel_error_factor, 3) + " x, +" +
+                    io::format_number(tol.rel_error_abs, 3) + ") and " + z + " from the truth; design objective: a fall of " +
+                    io::format_sig(tol.design_objective_rel * 100, 3) + " %; times are not compared\n";
   const io::DriftEntry* largest = nullptr;
   for (const auto& d : c.largest_drift)
     if (!largest || std::abs(d.z) > std::abs(largest->z)) largest = &d;
@@ -126,6 +126,27 @@ std::string comparison_text(const io::BaselineComparison& c, const std::string& 
            " (in the baseline, not in this run)\n";
   out += c.regressed() ? "baseline: REGRESSED\n" : "baseline: ok\n";
   return out;
+}
+
+//! The estimates of every dataset at 4 significant digits with their sigma (for people; JSON and CSV
+//! keep full precision). Parameters the data do not determine are named, not printed.
+std::string estimates_text(const std::vector<io::SuiteRow>& rows) {
+  std::vector<std::vector<std::string>> t{{"dataset", "J", "B", "R", "L", "Kt", "Ke"}};
+  bool any = false;
+  for (const auto& r : rows) {
+    if (!r.has_estimates || r.status.empty()) continue;
+    std::vector<std::string> cells{r.id};
+    const auto est = io::row_estimates(r);
+    for (size_t k = 0; k < 6; ++k) {
+      const auto& e = est[k];
+      if (!e.determined || !std::isfinite(e.value)) cells.push_back("undetermined");
+      else cells.push_back(io::format_sig(e.value) + (std::isfinite(e.stddev) ? " +- " + io::format_sig(e.stddev, 2) : ""));
+    }
+    t.push_back(cells);
+    any = true;
+  }
+  if (!any) return "";
+  return "estimates (SI, link side, +- 1 sigma):\n" + io::format_table(t);
 }
 
 //! --list: the datasets the run would take, after --shard.
@@ -208,6 +229,7 @@ int run_bench(const BenchArgs& a) {
     case Format::Json: text = json_text(plan, o, j); break;
     case Format::Table:
       text = table_text(o.rows, o.summary, o.any_design);
+      text += estimates_text(o.rows);
       if (!plan.merging())
         text += "wall time " + io::format_number(o.wall_time_s, 3) + " s over " + std::to_string(plan.jobs) + " job(s)\n";
       if (o.comparison) text += comparison_text(*o.comparison, a.baseline, o.tolerances);
