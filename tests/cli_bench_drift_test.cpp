@@ -68,8 +68,8 @@ TEST_F(BenchDriftCli, ADriftedJointExitsOneWithFieldBAndTheChangeInPercentAndSig
       // JSON keeps full precision; the why is for people.
       EXPECT_GT(f["baseline"].get<std::string>().size(), 8u) << f.dump();
       EXPECT_TRUE(std::regex_search(f["why"].get<std::string>(),
-                                    std::regex(R"(^B: \d\.\d{3}e-\d -> \d\.\d{3}e-\d \(\+1\d\.\d %, \d+(\.\d+)? sigma; )"
-                                               R"(limits 2 % and 5 sigma\)$)")))
+                                    std::regex(R"(^B: \d\.\d{3}e-\d -> \d\.\d{3}e-\d )"
+                                               R"(\(\+1\d\.\d %, \d+(\.\d+)? sigma; limits 2 % and 5 sigma\)$)")))
           << f["why"];
     }
   }

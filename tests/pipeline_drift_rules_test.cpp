@@ -96,8 +96,8 @@ TEST(DriftRules, TruthErrorGrowthWithinTheEstimatesSigmaIsNotARegression) {
   ASSERT_EQ(c.regressions.size(), 1u);
   EXPECT_EQ(c.regressions[0].field, "max_rel_error");
   EXPECT_EQ(c.regressions[0].why,
-            "max_rel_error: 8.200e-4 -> 0.0138 (B, 13.8 sigma from the truth; limits 0.00582 = max(1.25 x, +0.005) and "
-            "5 sigma)");
+            "max_rel_error: 8.200e-4 -> 0.01380 (B, 13.8 sigma from the truth; limits 0.00582 = max(1.25 x, +0.005) "
+            "and 5 sigma)");
   // Without a sigma (an older results file) the size alone decides, as before issue 16.
   now.B_std = io::kSuiteNaN;
   EXPECT_TRUE(compare_with_baseline({now}, {base}, BaselineTolerances{}, false).regressed());
@@ -114,8 +114,8 @@ TEST(DriftRules, FitPercentDropsAreJudgedAgainstTheirNoise) {
   auto c = compare_with_baseline({now}, {base}, BaselineTolerances{}, false);
   ASSERT_EQ(c.regressions.size(), 1u);
   EXPECT_EQ(c.regressions[0].field, "fit_current_pct");
-  EXPECT_NE(c.regressions[0].why.find("fit_current_pct: 80 -> 70 (-10.0 points, 5.55 sigma of the noise; limits 0.5 points and 5 sigma = 9.01 "
-                                        "points)"),
+  EXPECT_NE(c.regressions[0].why.find("fit_current_pct: 80.00 -> 70.00 (-10.0 points, 5.55 sigma of the noise; "
+                                      "limits 0.5 points and 5 sigma = 9.01 points)"),
             std::string::npos)
       << c.regressions[0].why;
   // A clean channel keeps the 0.5-point floor.
@@ -168,13 +168,14 @@ TEST(DriftRules, FlagsOverTheManifestOverTheDefaults) {
 
 TEST(DriftRules, NumbersForPeopleHaveFourSignificantDigits) {
   EXPECT_EQ(io::format_sig(1.48234e-3), "1.482e-3");
-  EXPECT_EQ(io::format_sig(0.0138), "0.0138");
+  EXPECT_EQ(io::format_sig(0.0138), "0.01380");
   EXPECT_EQ(io::format_sig(99.5234), "99.52");
   EXPECT_EQ(io::format_sig(2.5e5), "2.500e5");
   EXPECT_EQ(io::format_sig(-4.0e-7, 2), "-4.0e-7");
   EXPECT_EQ(io::format_sig(2.0e4), "20000");
   EXPECT_EQ(io::format_sig(20043.7), "20040");
-  EXPECT_EQ(io::format_sig(80.0), "80");
+  EXPECT_EQ(io::format_sig(80.0), "80.00");
+  EXPECT_EQ(io::format_sig(0.0), "0.000");
 }
 
 }  // namespace

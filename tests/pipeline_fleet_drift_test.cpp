@@ -131,8 +131,10 @@ TEST_F(FleetDrift, TenFaultFreeMonthsRaiseNoRegression) {
     max_z = std::max(max_z, std::abs(bz->z));
     max_rel = std::max(max_rel, std::abs(br->rel));
     char a[64], b[64];
-    std::snprintf(a, sizeof a, "%s %s %.2f (%+.2f %%)", bz->id.c_str(), bz->field.c_str(), std::abs(bz->z), 100 * bz->rel);
-    std::snprintf(b, sizeof b, "%s %s %+.2f %% (%.2f)", br->id.c_str(), br->field.c_str(), 100 * br->rel, std::abs(br->z));
+    std::snprintf(a, sizeof a, "%s %s %.2f (%+.2f %%)", bz->id.c_str(), bz->field.c_str(), std::abs(bz->z),
+                  100 * bz->rel);
+    std::snprintf(b, sizeof b, "%s %s %+.2f %% (%.2f)", br->id.c_str(), br->field.c_str(), 100 * br->rel,
+                  std::abs(br->z));
     std::printf("  %-6u %-12zu %-24s %-24s\n", month, c.regressions.size(), a, b);
   }
   std::printf("  false alarms over 10 months: %d; largest |z| %.2f, largest |rel| %.2f %%, largest fit%% drop %.3f\n",

@@ -98,15 +98,16 @@ std::string table_text(const std::vector<io::SuiteRow>& rows, const io::SuiteSum
 }
 
 std::string comparison_text(const io::BaselineComparison& c, const std::string& path, const pipeline::BaselineTolerances& tol) {
-  const std::string z = io::format_sig(tol.drift_sigma, 3) + " sigma";
+  const std::string z = io::format_number(tol.drift_sigma, 3) + " sigma";
   std::string out = "baseline " + path + ": " + std::to_string(c.compared) +
                     " dataset(s) compared; a regression is beyond both limits of its rule:\n"
                     "  estimates (J B R L Kt Ke b0 a1 a0 dc_gain tau1 tau2): " +
-                    io::format_sig(tol.drift_rel * 100, 3) + " % and " + z + "; fit%: a drop of " +
-                    io::format_sig(tol.fit_pct_drop, 3) + " points and " + z + " of the noise;\n"
+                    io::format_number(tol.drift_rel * 100, 3) + " % and " + z + "; fit%: a drop of " +
+                    io::format_number(tol.fit_pct_drop, 3) + " points and " + z + " of the noise;\n"
                     "  max rel err: max(" + io::format_number(tol.rel_error_factor, 3) + " x, +" +
-                    io::format_number(tol.rel_error_abs, 3) + ") and " + z + " from the truth; design objective: a fall of " +
-                    io::format_sig(tol.design_objective_rel * 100, 3) + " %; times are not compared\n";
+                    io::format_number(tol.rel_error_abs, 3) + ") and " + z +
+                    " from the truth; design objective: a fall of " +
+                    io::format_number(tol.design_objective_rel * 100, 3) + " %; times are not compared\n";
   const io::DriftEntry* largest = nullptr;
   for (const auto& d : c.largest_drift)
     if (!largest || std::abs(d.z) > std::abs(largest->z)) largest = &d;
@@ -140,7 +141,8 @@ std::string estimates_text(const std::vector<io::SuiteRow>& rows) {
     for (size_t k = 0; k < 6; ++k) {
       const auto& e = est[k];
       if (!e.determined || !std::isfinite(e.value)) cells.push_back("undetermined");
-      else cells.push_back(io::format_sig(e.value) + (std::isfinite(e.stddev) ? " +- " + io::format_sig(e.stddev, 2) : ""));
+      else
+        cells.push_back(io::format_sig(e.value) + (std::isfinite(e.stddev) ? " +- " + io::format_sig(e.stddev, 2) : ""));
     }
     t.push_back(cells);
     any = true;

@@ -158,7 +158,7 @@ std::string format_sig(double v, int sig) {
     while (ex.size() > 1 && ex[0] == '0') ex.erase(0, 1);
     return mant + "e" + (neg ? "-" : "") + ex;
   }
-  // Fixed point with sig significant digits (never 2e+04), trailing zeros dropped as %g does.
+  // Fixed point with sig significant digits, trailing zeros kept (they are digits), never 2e+04.
   const int exponent = a == 0.0 ? 0 : static_cast<int>(std::floor(std::log10(a)));
   const int decimals = std::max(0, sig - 1 - exponent);
   if (exponent >= sig) {  // 20043.7 at 4 digits: 20040
@@ -166,11 +166,7 @@ std::string format_sig(double v, int sig) {
     v = std::round(v / scale) * scale;
   }
   std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  std::string t = buf;
-  if (t.find('.') != std::string::npos) {
-    while (t.back() == '0') t.pop_back();
-    if (t.back() == '.') t.pop_back();
-  }
+  const std::string t = buf;
   return t == "-0" ? "0" : t;
 }
 
@@ -237,7 +233,8 @@ std::vector<SuiteRow> parse_results_csv(const std::string& text, const std::stri
       }
       // A file written before the drift block (issue 16) lacks all of it: it loads, without estimates.
       bool any_estimate = false;
-      for (size_t k = 0; k < cols.size(); ++k) any_estimate = any_estimate || (seen[k] && is_estimate_column(cols[k].name));
+      for (size_t k = 0; k < cols.size(); ++k)
+        any_estimate = any_estimate || (seen[k] && is_estimate_column(cols[k].name));
       has_estimates = any_estimate;
       for (size_t k = 0; k < cols.size(); ++k)
         if (!seen[k] && (any_estimate || !is_estimate_column(cols[k].name)))

@@ -75,7 +75,8 @@ struct RowEstimate {
 //! The twelve quantities of a row in that order (determined from the row's `determined` list).
 std::vector<RowEstimate> row_estimates(const SuiteRow& r);
 
-//! A number for people: `sig` significant digits, scientific as 1.482e-3 below 0.01 or from 1e5.
+//! A number for people: `sig` significant digits (trailing zeros kept: 0.5000), scientific as
+//! 1.482e-3 below 0.01 or from 1e5.
 std::string format_sig(double v, int sig = 4);
 
 //! Cells of a row in suite_columns() order (round-trip number formatting; NaN as "").

@@ -114,9 +114,12 @@ void record_estimates(const identify::FitSummary& f, io::SuiteRow* row) {
 }
 
 bool BaselineTolerances::IsValid(std::string* error) const {
-  const std::pair<const char*, double> v[] = {{"drift_sigma", drift_sigma},       {"drift_rel", drift_rel},
-                                              {"fit_pct_drop", fit_pct_drop},     {"rel_error_factor", rel_error_factor},
-                                              {"rel_error_abs", rel_error_abs},   {"design_objective_rel", design_objective_rel}};
+  const std::pair<const char*, double> v[] = {{"drift_sigma", drift_sigma},
+                                              {"drift_rel", drift_rel},
+                                              {"fit_pct_drop", fit_pct_drop},
+                                              {"rel_error_factor", rel_error_factor},
+                                              {"rel_error_abs", rel_error_abs},
+                                              {"design_objective_rel", design_objective_rel}};
   for (const auto& [name, x] : v)
     if (!(x > 0) || !std::isfinite(x)) {
       if (error) *error = std::string(name) + " = " + io::format_double(x) + " should be a finite number > 0";
@@ -222,7 +225,8 @@ void compare_fit_percent(const io::SuiteRow& b, const io::SuiteRow& r, const Bas
     const double bv = v.first, cv = v.second;
     if (std::isnan(bv)) continue;
     if (std::isnan(cv)) {
-      flag(true, false, name, num(bv), "", std::string(name) + ": " + io::format_sig(bv) + " -> - (channel no longer scored)");
+      flag(true, false, name, num(bv), "",
+           std::string(name) + ": " + io::format_sig(bv) + " -> - (channel no longer scored)");
       continue;
     }
     const double sb = fit_pct_sigma(bv, b.samples), sc = fit_pct_sigma(cv, r.samples);
@@ -233,8 +237,8 @@ void compare_fit_percent(const io::SuiteRow& b, const io::SuiteRow& r, const Bas
     flag(drop > limit, drop < -limit, name, num(bv), num(cv),
          std::string(name) + ": " + io::format_sig(bv) + " -> " + io::format_sig(cv) + " (" + (drop > 0 ? "-" : "+") +
              amount(std::abs(drop)) + " points, " + amount(std::abs(drop) / s) +
-             " sigma of the noise; limits " + io::format_sig(tol.fit_pct_drop) + " points and " +
-             io::format_sig(tol.drift_sigma) + " sigma = " + amount(limit) + " points)",
+             " sigma of the noise; limits " + io::format_number(tol.fit_pct_drop) + " points and " +
+             io::format_number(tol.drift_sigma) + " sigma = " + amount(limit) + " points)",
          (cv - bv) / std::abs(bv), z);
   }
 }
@@ -264,7 +268,7 @@ void compare_truth_error(const io::SuiteRow& b, const io::SuiteRow& r, const Bas
                     " (" + r.max_rel_error_param;
   if (std::isfinite(z)) why += ", " + amount(z) + " sigma from the truth";
   why += "; limits " + io::format_number(allowed, 3) + " = max(" + io::format_number(tol.rel_error_factor, 3) +
-         " x, +" + io::format_number(tol.rel_error_abs, 3) + ") and " + io::format_sig(tol.drift_sigma) + " sigma)";
+         " x, +" + io::format_number(tol.rel_error_abs, 3) + ") and " + io::format_number(tol.drift_sigma) + " sigma)";
   flag(r.max_rel_error > allowed && significant, r.max_rel_error < better_below, "max_rel_error", num(b.max_rel_error),
        num(r.max_rel_error), why, (r.max_rel_error - b.max_rel_error) / std::abs(b.max_rel_error), z);
 }
@@ -280,7 +284,7 @@ void compare_design(const io::SuiteRow& b, const io::SuiteRow& r, const Baseline
   flag(!(fall <= tol.design_objective_rel), fall < -tol.design_objective_rel, "design_objective",
        num(b.design_objective), num(r.design_objective),
        "design_objective: " + io::format_sig(b.design_objective) + " -> " + io::format_sig(r.design_objective) + " (" +
-           signed_pct(-fall) + "; limit " + io::format_sig(tol.design_objective_rel * 100, 3) + " %)",
+           signed_pct(-fall) + "; limit " + io::format_number(tol.design_objective_rel * 100, 3) + " %)",
        -fall);
 }
 
@@ -299,8 +303,8 @@ void compare_drift(const io::SuiteRow& b, const io::SuiteRow& r, const BaselineT
     if (!beyond) continue;
     flag(true, false, d.field, num(d.baseline), num(d.current),
          d.field + ": " + io::format_sig(d.baseline) + " -> " + io::format_sig(d.current) + " (" + signed_pct(d.rel) +
-             ", " + amount(std::abs(d.z)) + " sigma; limits " + io::format_sig(tol.drift_rel * 100, 3) +
-             " % and " + io::format_sig(tol.drift_sigma, 3) + " sigma)",
+             ", " + amount(std::abs(d.z)) + " sigma; limits " + io::format_number(tol.drift_rel * 100, 3) +
+             " % and " + io::format_number(tol.drift_sigma, 3) + " sigma)",
          d.rel, d.z);
   }
   if (largest) c->largest_drift.push_back(*largest);
