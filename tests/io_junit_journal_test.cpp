@@ -73,9 +73,11 @@ TEST(ResultsJournal, ReadsResultsWithoutTheNewColumns) {
     return v;
   }();
   auto drop = [](const std::string& line, int from, int count) {
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    std::vector<std::string> cells(1);  // every cell, trailing empty ones too (getline drops the last)
+    for (char ch : line) {
+      if (ch == ',') cells.emplace_back();
+      else cells.back() += ch;
+    }
     cells.erase(cells.begin() + from, cells.begin() + from + count);
     std::string o;
     for (const auto& c : cells) o += (o.empty() ? "" : ",") + c;

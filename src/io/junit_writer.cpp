@@ -47,27 +47,6 @@ std::string element(const std::string& tag, const std::string& type, const std::
 
 }  // namespace
 
-std::string xml_escape(const std::string& text) {
-  std::string o;
-  for (unsigned char c : text) {
-    switch (c) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      case '\'': o += "&apos;"; break;
-      default:
-        if (c < 0x20 && c != '\t' && c != '\n' && c != '\r') {
-          char b[8];
-          std::snprintf(b, sizeof b, "\\x%02x", c);
-          o += b;
-        } else {
-          o += static_cast<char>(c);
-        }
-    }
-  }
-  return o;
-}
 
 std::string junit_xml(const std::vector<SuiteRow>& rows, const BaselineComparison* cmp, const std::string& suite_name,
                       double wall_time_s, JunitCounts* counts_out) {

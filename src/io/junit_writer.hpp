@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "io/xml_text.hpp"
 #include "io/suite_results.hpp"
 
 namespace jointdyn::io {
@@ -25,8 +26,5 @@ struct JunitCounts {
 std::string junit_xml(const std::vector<SuiteRow>& rows, const BaselineComparison* comparison,
                       const std::string& suite_name, double wall_time_s, JunitCounts* counts = nullptr);
 
-//! Text for XML attribute values and character data: & < > " ' escaped; characters XML 1.0 does
-//! not allow (control characters but tab, line feed, carriage return) as "\xNN" text.
-std::string xml_escape(const std::string& text);
 
 }  // namespace jointdyn::io

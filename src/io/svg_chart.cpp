@@ -166,21 +166,6 @@ std::string ramp(double t) {
 
 }  // namespace
 
-std::string xml_escape(const std::string& text) {
-  std::string o;
-  o.reserve(text.size());
-  for (char c : text) {
-    switch (c) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      case '\'': o += "&#39;"; break;
-      default: o += c;
-    }
-  }
-  return o;
-}
 
 std::vector<double> chart_ticks(double lo, double hi, bool log, int target) {
   std::vector<double> t;

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "io/xml_text.hpp"  // xml_escape
+
 namespace jointdyn::io {
 
 struct ChartAxis {
@@ -83,8 +85,6 @@ struct HeatMap {
 std::string svg_line_chart(const LineChart& chart);
 std::string svg_heat_map(const HeatMap& map);
 
-//! Text escaped for XML/HTML content and attribute values (& < > " ').
-std::string xml_escape(const std::string& text);
 
 //! "Nice" tick positions covering [lo, hi]: linear (1, 2, 5 x 10^k steps, about `target` of them)
 //! or, log, the decades (or every k-th decade when there are many).

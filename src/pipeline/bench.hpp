@@ -3,6 +3,7 @@
 // fit; run_bench fits the planned datasets (or joins --merge shards), summarizes them and compares
 // them with the baseline. The command only parses flags, calls these and prints.
 #pragma once
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -26,12 +27,15 @@ struct BenchRequest {
   //! Results CSV (or journal) of an interrupted run of the same suite and shard: its datasets are
   //! not run again and its rows are kept. out defaults to it.
   std::string resume;
+  double drift_sigma = std::numeric_limits<double>::quiet_NaN();  //!< --drift-sigma (NaN: manifest or default)
+  double drift_rel = std::numeric_limits<double>::quiet_NaN();    //!< --drift-rel (NaN: manifest or default)
 };
 
 struct BenchPlan {
   BenchRequest request;
   Shard shard;                               //!< parsed request.shard
   std::vector<io::SuiteRow> baseline;        //!< read from request.baseline (empty: none)
+  BaselineTolerances tolerances;             //!< flags over the manifest's defaults: over the built-in ones
   size_t suite_size = 0;                     //!< datasets in the whole suite (0 when merging)
   std::vector<io::SuiteDataset> selected;    //!< the shard's datasets, sorted by id
   std::vector<io::SuiteRow> resumed;         //!< rows kept from request.resume (sorted by id)
