@@ -8,9 +8,12 @@
 #include "cli/command_registry.hpp"
 #include "cli/common.hpp"
 #include "core/error.hpp"
+#include "cli/units_option.hpp"
+#include "core/display_units.hpp"
 #include "io/output.hpp"
 #include "io/plot.hpp"
 #include "io/text.hpp"
+#include "io/values.hpp"
 
 namespace jointdyn::cli {
 namespace {
@@ -23,6 +26,7 @@ struct BodeArgs {
   int points = 500;
   std::string frequencies;
   std::string plot;
+  std::string units;  //!< --units: the table's and the plot's frequency unit (rad/s or Hz)
 };
 
 int run_bode(const BodeArgs& a) {
@@ -34,12 +38,18 @@ int run_bode(const BodeArgs& a) {
   }
   if (a.common.out.empty() && a.common.format == Format::Table && a.plot.empty())
     std::cerr << "note: no --out given; printing the data to stdout\n";
+  const units::DisplayUnits shown = units::DisplayUnits::parse(a.units);
+  const units::Quantity hz = units::Quantity::Frequency;
+  const bool table = a.common.format == Format::Table && a.common.out.empty();
   std::vector<std::vector<std::string>> rows{{"joint", "w_rad_s", "magnitude_dB", "phase_deg", "re", "im"}};
+  // The CSV (file, stdout or the plot's data) stays SI; the table on screen shows --units.
+  std::vector<std::vector<std::string>> shown_rows{
+      {"joint", std::string("w ") + shown.label(hz), "magnitude dB", "phase deg", "re", "im"}};
   io::Json jj = io::Json::array();
   for (const auto& s : systems) {
     std::vector<double> w;
     if (!a.frequencies.empty()) {
-      w = io::parse_coefficients(a.frequencies, "--frequencies");
+      w = io::parse_values(a.frequencies, "--frequencies");
       for (double x : w)
         if (!(x > 0)) throw InputError("--frequencies", "frequencies must be > 0 rad/s, got " + io::format_double(x));
     } else {
@@ -55,17 +65,19 @@ int run_bode(const BodeArgs& a) {
     for (const auto& p : fr) {
       rows.push_back({s.name, io::format_double(p.w_rad_s), io::format_double(p.magnitude_dB),
                       io::format_double(p.phase_deg), io::format_double(p.G.real()), io::format_double(p.G.imag())});
-      pts.push_back({{"w_rad_s", p.w_rad_s}, {"magnitude_db", io::json_number(p.magnitude_dB)},
+      if (table) shown_rows.push_back({s.name, io::format_double(shown.show(hz, p.w_rad_s)), rows.back()[2],
+                                       rows.back()[3], rows.back()[4], rows.back()[5]});
+      if (a.common.format == Format::Json) pts.push_back({{"w_rad_s", p.w_rad_s}, {"magnitude_db", io::json_number(p.magnitude_dB)},
                      {"phase_deg", p.phase_deg}});
     }
-    jj.push_back({{"name", s.name}, {"points", pts}});
+    if (a.common.format == Format::Json) jj.push_back({{"name", s.name}, {"points", std::move(pts)}});
   }
   const std::string csv = io::format_csv(rows);
   // Every file of the run is staged and committed together: a failed plot writes none (exit 1).
   io::OutputSet outputs;
   std::string report, wrote;  // stdout; the "wrote" lines only once the files are in place
   if (a.common.format == Format::Json) {
-    const std::string text = io::Json{{"source", a.common.config}, {"joints", jj}}.dump(2) + "\n";
+    const std::string text = io::Json{{"source", a.common.config}, {"units", "SI"}, {"joints", jj}}.dump(2) + "\n";
     if (!a.common.out.empty()) outputs.stage(a.common.out, text);
     else report = text;
   } else {
@@ -74,7 +86,7 @@ int run_bode(const BodeArgs& a) {
       wrote = "wrote " + a.common.out + " (" + std::to_string(rows.size() - 1) +
                " points: w_rad_s, magnitude_dB, phase_deg, re, im)\n";
     } else {
-      report = a.common.format == Format::Csv ? csv : io::format_table(rows);
+      report = a.common.format == Format::Csv ? csv : io::format_table(shown_rows);
     }
   }
   if (!a.plot.empty()) {
@@ -82,17 +94,19 @@ int run_bode(const BodeArgs& a) {
     const std::string data = "bode.csv";
     // Mark each system's crossovers: wp (|G| = 1, where PM is read) and wg (phase -180, GM).
     std::string marks;
+    const double k = shown.show(hz, 1.0);  // plotted frequency = w_rad_s * k
+    const std::string wunit = shown.label(hz);
     for (const auto& s : systems) {
       const auto m = analysis::stability_margins(s.tf);
       if (std::isfinite(m.wp_rad_s))
-        marks += "set arrow from " + io::format_double(m.wp_rad_s) + ", graph 0 to " + io::format_double(m.wp_rad_s) +
-                 ", graph 1 nohead dt 2 lc rgb 'gray40'\nset label 'wp " + s.name + ": PM " +
-                 io::format_number(m.pm_deg, 3) + " deg' at " + io::format_double(m.wp_rad_s) +
+        marks += "set arrow from " + io::format_double(k * m.wp_rad_s) + ", graph 0 to " +
+                 io::format_double(k * m.wp_rad_s) + ", graph 1 nohead dt 2 lc rgb 'gray40'\nset label 'wp " + s.name +
+                 ": PM " + io::format_number(m.pm_deg, 3) + " deg' at " + io::format_double(k * m.wp_rad_s) +
                  ", graph 0.92 rotate by 90 right font ',9'\n";
       if (std::isfinite(m.wg_rad_s) && m.wg_rad_s > 0)
-        marks += "set arrow from " + io::format_double(m.wg_rad_s) + ", graph 0 to " + io::format_double(m.wg_rad_s) +
-                 ", graph 1 nohead dt 3 lc rgb 'gray40'\nset label 'wg " + s.name + ": GM " +
-                 io::format_number(m.gm_dB, 3) + " dB' at " + io::format_double(m.wg_rad_s) +
+        marks += "set arrow from " + io::format_double(k * m.wg_rad_s) + ", graph 0 to " +
+                 io::format_double(k * m.wg_rad_s) + ", graph 1 nohead dt 3 lc rgb 'gray40'\nset label 'wg " + s.name +
+                 ": GM " + io::format_number(m.gm_dB, 3) + " dB' at " + io::format_double(k * m.wg_rad_s) +
                  ", graph 0.92 rotate by 90 right font ',9'\n";
     }
     std::string body = "set datafile separator ','\nset multiplot layout 2,1 title 'Bode: " +
@@ -101,11 +115,12 @@ int run_bode(const BodeArgs& a) {
                        "set ylabel 'magnitude [dB]'\nplot 0 with lines dt 2 lc rgb 'black' notitle, ";
     for (size_t i = 0; i < systems.size(); ++i)
       body += (i ? ", " : "") + std::string("'") + data + "' using (strcol(1) eq '" + systems[i].name +
-              "' ? $2 : NaN):3 with lines lw 2 title '" + systems[i].name + "'";
-    body += "\nunset label\nset ylabel 'phase [deg]'\nset xlabel 'w [rad/s]'\nplot -180 with lines dt 2 lc rgb 'black' notitle, ";
+              "' ? $2 * " + io::format_double(k) + " : NaN):3 with lines lw 2 title '" + systems[i].name + "'";
+    body += "\nunset label\nset ylabel 'phase [deg]'\nset xlabel '" + std::string(k == 1.0 ? "w" : "f") + " [" +
+            wunit + "]'\nplot -180 with lines dt 2 lc rgb 'black' notitle, ";
     for (size_t i = 0; i < systems.size(); ++i)
       body += (i ? ", " : "") + std::string("'") + data + "' using (strcol(1) eq '" + systems[i].name +
-              "' ? $2 : NaN):4 with lines lw 2 title '" + systems[i].name + "'";
+              "' ? $2 * " + io::format_double(k) + " : NaN):4 with lines lw 2 title '" + systems[i].name + "'";
     body += "\nunset multiplot\n";
     std::string err;
     if (!io::draw_plot({body, {{data, csv}}}, a.plot, &outputs, &err)) {
@@ -128,14 +143,18 @@ void add_bode_command(CLI::App& app, int* exit_code) {
       "Default grid: 500 log-spaced points, two decades beyond the outermost pole/zero and crossovers.\n"
       "Examples:\n"
       "  jointdyn bode configs/paper_joint1.yaml --out bode.csv --plot bode.svg\n"
-      "  jointdyn bode --num 1 --den \"1 3 2 0\" --frequencies 0.1,1,10 --format json");
+      "  jointdyn bode --num 1 --den \"1 3 2 0\" --frequencies 0.1,1,10 --format json\n"
+      "  jointdyn bode configs/paper_joint1.yaml --frequencies log:1:1000:7 --units Hz   # table in Hz");
   add_common_options(sub, &args->common, "Write the data here (CSV, or JSON with --format json)");
   add_coefficient_options(sub, &args->coeffs);
   sub->add_option("--joint", args->joint, "Only this joint of an arm config");
   sub->add_option("--w-min", args->w_min, "Lowest frequency [rad/s]")->check(CLI::PositiveNumber);
   sub->add_option("--w-max", args->w_max, "Highest frequency [rad/s]")->check(CLI::PositiveNumber);
   sub->add_option("--points", args->points, "Grid points (log-spaced)")->check(CLI::Range(2, 1000000));
-  sub->add_option("--frequencies", args->frequencies, "Exact frequencies instead of a grid, e.g. 0.1,1,10 [rad/s]");
+  sub->add_option("--frequencies", args->frequencies,
+                  "Exact frequencies instead of the default grid [rad/s]: a list (0.1,1,10) or log:LO:HI:N / "
+                  "lin:LO:HI:N (N points, ends included)");
+  add_units_option(sub, &args->units);
   sub->add_option("--plot", args->plot, plot_option_help("magnitude and phase"));
   sub->callback([args, exit_code]() { *exit_code = run_bode(*args); });
 }

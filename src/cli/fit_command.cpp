@@ -11,12 +11,15 @@
 #include "cli/command_registry.hpp"
 #include "cli/common.hpp"
 #include "cli/fit_presentation.hpp"
+#include "cli/units_option.hpp"
+#include "core/display_units.hpp"
 #include "core/error.hpp"
 #include "identify/fit.hpp"
 #include "identify/fit_request.hpp"
 #include "io/experiment_config.hpp"
 #include "io/fit_config.hpp"
 #include "io/fit_writer.hpp"
+#include "io/fit_units.hpp"
 #include "io/measurement.hpp"
 #include "io/output.hpp"
 #include "io/plot.hpp"
@@ -39,6 +42,7 @@ struct FitArgs {
   long seed = -1;
   double gear_ratio = -1;
   bool quiet = false;
+  std::string units;  //!< --units (table only)
 };
 
 //! The plot of the fit (empty script when there is no time record); data files by bare name.
@@ -273,6 +277,7 @@ bool plot_result(const FitArgs& a, const identify::FitRequest& req, const identi
 int run_fit(const FitArgs& a) {
   const bool mechanical = !a.config.empty() && io::is_mechanical_experiment(a.config);
   const PreparedFit p = mechanical ? prepare_mechanical(a) : prepare_voltage(a);
+  const units::DisplayUnits shown = units::DisplayUnits::parse(a.units);
   if (a.print_config) {
     std::cout << p.sources.to_text();
     return 0;
@@ -284,7 +289,9 @@ int run_fit(const FitArgs& a) {
   const io::ReportFormat fmt = a.format == Format::Json  ? io::ReportFormat::Json
                                : a.format == Format::Csv ? io::ReportFormat::Csv
                                                          : io::ReportFormat::Table;
-  const std::string text = io::fit_report(r, p.context, fmt);
+  std::string text = io::fit_report(r, p.context, fmt);
+  if (fmt == io::ReportFormat::Table && r.family == identify::ModelFamily::VoltageDriven)
+    text = io::with_channel_units(text, r.voltage.totals, shown);
   // All files of the run are committed together: an unwritable path (exit 2) or a failed plot
   // (exit 1) leaves none of them.
   io::OutputSet outputs;
@@ -359,6 +366,7 @@ void add_fit_command(CLI::App& app, int* exit_code) {
       ->transform(CLI::CheckedTransformer(fmts, CLI::ignore_case));
   sub->add_option("--out", a->out, "Write the fitted model as FIT.yaml (a joint config margins/bode/sweep/design/simulate accept)");
   sub->add_option("--report", a->report, "Also write the report (in --format) to this file");
+  add_units_option(sub, &a->units);
   sub->add_option("--plot", a->plot, plot_option_help("measured and fitted traces with residuals"));
   sub->add_flag("--print-config", a->print_config, "Print the effective settings with their origins and exit");
   sub->add_flag("-q,--quiet", a->quiet, "No progress on stderr");

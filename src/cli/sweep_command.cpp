@@ -7,8 +7,11 @@
 #include "cli/common.hpp"
 #include "cli/report.hpp"
 #include "core/error.hpp"
+#include "cli/units_option.hpp"
+#include "core/display_units.hpp"
 #include "io/output.hpp"
 #include "io/text.hpp"
+#include "io/values.hpp"
 #include "model/joint_fields.hpp"
 
 namespace jointdyn::cli {
@@ -20,6 +23,7 @@ struct SweepArgs {
   std::string joint;
   std::string param;
   std::string values;
+  std::string units;  //!< --units (table only)
 };
 
 int run_sweep(const SweepArgs& a) {
@@ -33,8 +37,8 @@ int run_sweep(const SweepArgs& a) {
     cfg.sources.set("sweep.param", param, "cli (--param)");
   }
   if (!a.values.empty()) {
-    values = io::parse_coefficients(a.values, "--values");
-    cfg.sources.set("sweep.values", "[" + a.values + "]", "cli (--values)");
+    values = io::parse_values(a.values, "--values");
+    cfg.sources.set("sweep.values", io::is_grid_spec(a.values) ? a.values : "[" + a.values + "]", "cli (--values)");
   }
   if (values.empty())
     throw InputError(a.common.config, "nothing to sweep: give --values (e.g. --values 10,0.1,0.01) or a "
@@ -56,16 +60,26 @@ int run_sweep(const SweepArgs& a) {
   if (!a.joint.empty()) idx.push_back(cfg.joint_index(a.joint));
   else
     for (size_t j = 0; j < cfg.joints.size(); ++j) idx.push_back(j);
+  const units::DisplayUnits shown = units::DisplayUnits::parse(a.units);
 
-  io::Json jout = {{"source", a.common.config}, {"param", param}, {"peak_definition",
-                          analysis::to_string(cfg.analysis.peak.definition)}};
+  // Each format is written directly: the CSV and the table never build JSON, the JSON never
+  // formats table text; every row costs the same whatever the row count.
+  std::string out;
   io::Json joints = io::Json::array();
-  std::string text, csv;
-  std::vector<std::vector<std::string>> csv_rows{{"joint", param, "gm", "gm_db", "pm_deg", "peak_db", "wg_rad_s",
-                                                  "wp_rad_s", "stable", "paper_rule", "engineering"}};
+  if (a.common.format == Format::Csv) {
+    out.reserve(64 + values.size() * idx.size() * 160);
+    out += "joint," + param + ",gm,gm_db,pm_deg,peak_db,wg_rad_s,wp_rad_s,stable,paper_rule,engineering\n";
+  }
   for (size_t j : idx) {
-    std::vector<std::vector<std::string>> rows{{param, "GM dB", "PM deg", "peak dB", "wg rad/s", "wp rad/s",
-                                                "stable", "paper rule", "engineering"}};
+    const std::string frequency = shown.label(units::Quantity::Frequency);
+    const model::JointField* field = model::find_joint_field(param);
+    const std::string param_head = param + (field && *field->unit ? std::string(" [") + field->unit + "]" : "");
+    std::vector<std::vector<std::string>> rows;
+    if (a.common.format == Format::Table) {
+      rows.reserve(values.size() + 1);
+      rows.push_back({param_head, "GM dB", "PM deg", "peak dB", "wg " + frequency, "wp " + frequency, "stable",
+                      "paper rule", "engineering"});
+    }
     io::Json jrows = io::Json::array();
     std::string peak_desc;
     for (double v : values) {
@@ -78,47 +92,67 @@ int run_sweep(const SweepArgs& a) {
                                          issues.front().expected);
       System s{p.name, io::plant(p, cfg.analysis), p};
       const auto r = analysis::analyze(s.tf, cfg.analysis.margins, cfg.analysis.peak);
-      peak_desc = r.peak.description;
       const bool paper = analysis::paper_rule(r);
       const bool eng = analysis::engineering_rule(r, cfg.analysis.min_gm_dB, cfg.analysis.min_pm_deg);
       const auto& m = r.margins;
-      auto margin = [](double x) { return std::isinf(x) ? std::string("-") : io::format_number(x, 4); };
-      rows.push_back({io::format_number(v, 4), margin(m.gm_dB), margin(m.pm_deg),
-                      io::format_number(r.peak.value_dB, 4), io::format_number(m.wg_rad_s, 4),
-                      io::format_number(m.wp_rad_s, 4), m.closed_loop_stable ? "yes" : "NO", paper ? "pass" : "fail",
-                      eng ? "pass" : "fail"});
-      csv_rows.push_back({p.name, io::format_double(v), io::format_double(m.gm), io::format_double(m.gm_dB),
-                          io::format_double(m.pm_deg), io::format_double(r.peak.value_dB),
-                          io::format_double(m.wg_rad_s), io::format_double(m.wp_rad_s),
-                          m.closed_loop_stable ? "true" : "false", paper ? "true" : "false", eng ? "true" : "false"});
-      io::Json row = loop_json(s, r, cfg.analysis);
-      row[param] = v;
-      row["paper_rule"] = paper;
-      row["engineering"] = eng;
-      jrows.push_back(row);
+      switch (a.common.format) {
+        case Format::Csv: {
+          char buf[40];
+          auto num = [&](double x) {
+            out.append(buf, io::format_double_to(x, buf));
+            out += ',';
+          };
+          out += p.name;
+          out += ',';
+          for (double x : {v, m.gm, m.gm_dB, m.pm_deg, r.peak.value_dB, m.wg_rad_s, m.wp_rad_s}) num(x);
+          out += m.closed_loop_stable ? "true," : "false,";
+          out += paper ? "true," : "false,";
+          out += eng ? "true\n" : "false\n";
+          break;
+        }
+        case Format::Table: {
+          peak_desc = r.peak.description;
+          auto margin = [](double x) { return std::isinf(x) ? std::string("-") : io::format_number(x, 4); };
+          const auto hz = units::Quantity::Frequency;
+          rows.push_back({io::format_number(v, 4), margin(m.gm_dB), margin(m.pm_deg),
+                          io::format_number(r.peak.value_dB, 4), io::format_number(shown.show(hz, m.wg_rad_s), 4),
+                          io::format_number(shown.show(hz, m.wp_rad_s), 4), m.closed_loop_stable ? "yes" : "NO",
+                          paper ? "pass" : "fail", eng ? "pass" : "fail"});
+          break;
+        }
+        case Format::Json: {
+          io::Json row = loop_json(s, r, cfg.analysis);
+          row[param] = v;
+          row["paper_rule"] = paper;
+          row["engineering"] = eng;
+          jrows.push_back(std::move(row));
+          break;
+        }
+      }
     }
-    text += "joint " + cfg.joints[j].name + ": sweep of " + param + " (" + a.common.config + ")\n" +
-            io::format_table(rows) + "peak gain: " + peak_desc + "\n" +
-            "paper rule: peak gain >> 0 (> 20 dB), GM and PM both exist, PM [deg] > GM [dB]  (the paper's rule; "
-            "it compares degrees with decibels)\n"
-            "'-': no crossing (infinite margin)\n"
-            "engineering: closed loop stable, GM >= " + io::format_number(cfg.analysis.min_gm_dB, 3) +
-            " dB, PM >= " + io::format_number(cfg.analysis.min_pm_deg, 3) + " deg\n";
-    if (cfg.analysis.margins.band_lo_rad_s > 0 || std::isfinite(cfg.analysis.margins.band_hi_rad_s))
-      text += "band: crossings outside [" + io::format_number(cfg.analysis.margins.band_lo_rad_s, 3) + ", " +
-              io::format_number(cfg.analysis.margins.band_hi_rad_s, 3) + "] rad/s are not reported ('-')\n";
-    text += "\n";
-    joints.push_back({{"name", cfg.joints[j].name}, {"rows", jrows}});
+    if (a.common.format == Format::Table) {
+      out += "joint " + cfg.joints[j].name + ": sweep of " + param + " (" + a.common.config + ")\n";
+      out += io::format_table(rows);
+      out += "peak gain: " + peak_desc + "\n" +
+             "paper rule: peak gain >> 0 (> 20 dB), GM and PM both exist, PM [deg] > GM [dB]  (the paper's rule; "
+             "it compares degrees with decibels)\n"
+             "'-': no crossing (infinite margin)\n"
+             "engineering: closed loop stable, GM >= " + io::format_number(cfg.analysis.min_gm_dB, 3) +
+             " dB, PM >= " + io::format_number(cfg.analysis.min_pm_deg, 3) + " deg\n";
+      if (cfg.analysis.margins.band_lo_rad_s > 0 || std::isfinite(cfg.analysis.margins.band_hi_rad_s))
+        out += "band: crossings outside [" + io::format_number(cfg.analysis.margins.band_lo_rad_s, 3) + ", " +
+               io::format_number(cfg.analysis.margins.band_hi_rad_s, 3) + "] rad/s are not reported ('-')\n";
+      out += "\n";
+    }
+    if (a.common.format == Format::Json)
+      joints.push_back({{"name", cfg.joints[j].name}, {"rows", std::move(jrows)}});
   }
-  std::string out;
-  switch (a.common.format) {
-    case Format::Json:
-      if (joints.size() == 1) jout["rows"] = joints[0]["rows"];
-      jout["joints"] = joints;
-      out = jout.dump(2) + "\n";
-      break;
-    case Format::Csv: out = io::format_csv(csv_rows); break;
-    case Format::Table: out = text; break;
+  if (a.common.format == Format::Json) {
+    io::Json jout = {{"source", a.common.config}, {"param", param}, {"units", "SI"},
+                     {"peak_definition", analysis::to_string(cfg.analysis.peak.definition)}};
+    if (joints.size() == 1) jout["rows"] = joints[0]["rows"];
+    jout["joints"] = std::move(joints);
+    out = jout.dump(2) + "\n";
   }
   emit(a.common, out);
   return 0;
@@ -134,12 +168,17 @@ void add_sweep_command(CLI::App& app, int* exit_code) {
       "Examples:\n"
       "  jointdyn sweep configs/paper_joint1.yaml                      # Table 3 (values from the config)\n"
       "  jointdyn sweep configs/paper_joint2.yaml --param B --values 10,0.1,0.01,0.001,1e-5   # Table 4\n"
-      "  jointdyn sweep configs/paper_joint1.yaml --band 1e-2:1e5      # as read off the paper's plots");
+      "  jointdyn sweep configs/paper_joint1.yaml --band 1e-2:1e5      # as read off the paper's plots\n"
+      "  jointdyn sweep configs/paper_joint1.yaml --values log:1e-5:10:10000 --format csv > sweep.csv\n"
+      "  jointdyn sweep configs/paper_joint1.yaml --values lin:0.001:0.01:10 --units Hz   # crossovers in Hz");
   add_common_options(sub, &args->common, "Also write the table to this file");
   add_analysis_options(sub, &args->analysis);
   sub->add_option("--param", args->param,
                   "Parameter to sweep: B (default) or another of " + model::joint_field_names_text() + " (or a YAML key)");
-  sub->add_option("--values", args->values, "Comma-separated values, e.g. 10,0.1,0.01,0.001,1e-5");
+  sub->add_option("--values", args->values,
+                  "Comma-separated values (e.g. 10,0.1,0.01,0.001,1e-5) or a grid: log:LO:HI:N (N log-spaced, "
+                  "0 < LO < HI) or lin:LO:HI:N (N evenly spaced), ends included, N >= 2");
+  add_units_option(sub, &args->units);
   sub->add_option("--joint", args->joint, "Only this joint of an arm config");
   sub->callback([args, exit_code]() { *exit_code = run_sweep(*args); });
 }

@@ -336,8 +336,11 @@ std::string mechanical_fit_csv(const identify::IdimSummary& s, const FitContext&
 std::string fit_report(const identify::FitResult& r, const FitContext& c, ReportFormat format) {
   const bool mech = r.family == identify::ModelFamily::Mechanical;
   switch (format) {
-    case ReportFormat::Json:
-      return (mech ? mechanical_fit_json(r.mechanical, c) : fit_json(r.voltage, c)).dump(2) + "\n";
+    case ReportFormat::Json: {
+      Json j = mech ? mechanical_fit_json(r.mechanical, c) : fit_json(r.voltage, c);
+      j["units"] = "SI";  // the report's JSON never follows --units (each unit is in its key or "unit")
+      return j.dump(2) + "\n";
+    }
     case ReportFormat::Csv: return mech ? mechanical_fit_csv(r.mechanical, c) : fit_csv(r.voltage);
     case ReportFormat::Table: return mech ? mechanical_fit_text(r.mechanical, c) : fit_text(r.voltage, c);
   }

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -143,13 +144,13 @@ std::string format_csv(const std::vector<std::vector<std::string>>& rows) {
 std::string format_number(double v, int sig) {
   if (std::isnan(v)) return "-";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  // std::to_chars with a precision prints exactly what "%.*e" / "%.*g" print, several times faster.
   char buf[48];
   const double a = std::abs(v);
-  if (a != 0.0 && (a < 1e-3 || a >= 1e6))
-    std::snprintf(buf, sizeof buf, "%.*e", sig - 1, v);
-  else
-    std::snprintf(buf, sizeof buf, "%.*g", sig, v);
-  return buf;
+  const bool sci = a != 0.0 && (a < 1e-3 || a >= 1e6);
+  const auto r = sci ? std::to_chars(buf, buf + sizeof buf, v, std::chars_format::scientific, sig - 1)
+                     : std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, sig);
+  return std::string(buf, r.ptr);
 }
 
 }  // namespace jointdyn::io

@@ -1,7 +1,10 @@
 // jointdyn/io/text.cpp
 #include "io/text.hpp"
+#include "io/values.hpp"
 
 #include <algorithm>
+#include <charconv>
+#include <cstring>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -96,6 +99,43 @@ std::vector<double> parse_coefficients(const std::string& text, const std::strin
   return out;
 }
 
+bool is_grid_spec(const std::string& text) {
+  const std::string t = trim(text);
+  return t.rfind("log:", 0) == 0 || t.rfind("lin:", 0) == 0;
+}
+
+std::vector<double> parse_values(const std::string& text, const std::string& where) {
+  if (!is_grid_spec(text)) return parse_coefficients(text, where);
+  const std::string t = trim(text);
+  const bool log = t[1] == 'o';
+  const std::string example = log ? "log:1e-5:10:100" : "lin:0.1:1:10";
+  const std::vector<std::string> f = split(t.substr(4), ':');
+  auto bad = [&](const std::string& why) {
+    return InputError(where, "\"" + t + "\": " + why + " (expected " + (log ? "log" : "lin") +
+                                 ":LO:HI:N, e.g. " + example + ")");
+  };
+  if (f.size() != 3) throw bad("needs three fields LO:HI:N");
+  double lo = 0, hi = 0, n = 0;
+  if (!parse_double(f[0], &lo) || !std::isfinite(lo)) throw bad("LO \"" + f[0] + "\" is not a finite number");
+  if (!parse_double(f[1], &hi) || !std::isfinite(hi)) throw bad("HI \"" + f[1] + "\" is not a finite number");
+  if (!parse_double(f[2], &n) || n != std::floor(n)) throw bad("N \"" + f[2] + "\" is not a whole number");
+  if (n < 2) throw bad("N = " + f[2] + ": need N >= 2");
+  if (n > 1e7) throw bad("N = " + f[2] + ": at most 10000000 values");
+  if (!(lo < hi)) throw bad("need LO < HI");
+  if (log && !(lo > 0)) throw bad("a log grid needs LO > 0");
+  const size_t count = static_cast<size_t>(n);
+  std::vector<double> out(count);
+  const double a = log ? std::log10(lo) : lo, b = log ? std::log10(hi) : hi;
+  const double step = (b - a) / static_cast<double>(count - 1);
+  for (size_t i = 0; i < count; ++i) {
+    const double x = a + step * static_cast<double>(i);
+    out[i] = log ? std::pow(10.0, x) : x;
+  }
+  out.front() = lo;  // the ends exactly as given
+  out.back() = hi;
+  return out;
+}
+
 int edit_distance(const std::string& a, const std::string& b) {
   std::vector<int> prev(b.size() + 1), cur(b.size() + 1);
   for (size_t j = 0; j <= b.size(); ++j) prev[j] = static_cast<int>(j);
@@ -128,14 +168,32 @@ std::string closest_match(const std::string& word, const std::vector<std::string
 }
 
 std::string format_double(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
   char buf[40];
-  for (int prec = 6; prec <= 17; ++prec) {
-    std::snprintf(buf, sizeof buf, "%.*g", prec, v);
-    if (std::strtod(buf, nullptr) == v) break;
+  return std::string(buf, format_double_to(v, buf));
+}
+
+size_t format_double_to(double v, char* buf) {
+  if (std::isnan(v)) return std::memcpy(buf, "nan", 3), 3;
+  if (std::isinf(v)) return v > 0 ? (std::memcpy(buf, "inf", 3), 3) : (std::memcpy(buf, "-inf", 4), 4);
+  // The fewest significant digits that read back equal (std::to_chars' shortest form), at least 6,
+  // written as "%.*g" would: one pass instead of printf/strtod at 6, 7, ... 17 digits.
+  char sci[40];
+  const auto r = std::to_chars(sci, sci + sizeof sci, v, std::chars_format::scientific);
+  int digits = 0;
+  for (const char* c = sci; c < r.ptr && *c != 'e'; ++c) digits += (*c >= '0' && *c <= '9');
+  int prec = std::max(6, digits);
+  // At a power of two the rounding interval is lopsided: the nearest prec-digit decimal (what %g
+  // prints) may miss it where the shortest form hits, so check the round trip there.
+  int exp2 = 0;
+  const bool lopsided = std::frexp(std::abs(v), &exp2) == 0.5;
+  for (;; ++prec) {
+    const auto w = std::to_chars(buf, buf + 39, v, std::chars_format::general, prec);
+    const size_t n = static_cast<size_t>(w.ptr - buf);
+    if (!lopsided || prec >= 17) return n;
+    double back = 0;
+    std::from_chars(buf, w.ptr, back);
+    if (back == v) return n;
   }
-  return buf;
 }
 
 }  // namespace jointdyn::io

@@ -1,0 +1,12 @@
+// jointdyn/cli/units_option.cpp
+#include "cli/units_option.hpp"
+
+#include "core/display_units.hpp"
+
+namespace jointdyn::cli {
+void add_units_option(CLI::App* sub, std::string* units) {
+  sub->add_option("--units", *units,
+                  "Units of tables and plots, comma-separated, one per quantity: " + units::accepted_units_text() +
+                      " (e.g. deg,rpm,mA or Hz); JSON and CSV stay SI");
+}
+}  // namespace jointdyn::cli
