@@ -36,8 +36,9 @@ for n in 1000 10000; do
            --values "log:1e-5:10:$n" --format csv >/dev/null; } 2>&1 )
     times+=("$t")
   done
-  read -r wall cpu < <(printf '%s\n' "${times[@]}" | awk '{w[NR]=$1; c[NR]=$2+$3} END {
-      n=asort(w); asort(c); m=int((n+1)/2); printf "%.1f %.1f\n", w[m]*1000, c[m]*1000}')
+  median() { sort -g | awk '{v[NR]=$1} END {printf "%.1f", v[int((NR+1)/2)]*1000}'; }
+  wall=$(printf '%s\n' "${times[@]}" | awk '{print $1}' | median)
+  cpu=$(printf '%s\n' "${times[@]}" | awk '{print $2+$3}' | median)
   octave_ms="-" ratio="-"
   if [ -n "$octave_ms_per_row" ]; then
     octave_ms=$(awk -v p="$octave_ms_per_row" -v n="$n" 'BEGIN {printf "%.0f", p * n}')

@@ -42,11 +42,11 @@ TEST(CliUnits, FitTableShowsRmsInChosenUnitsJsonStaysSi) {
   // Printed with 4 significant digits: the converted value to that precision.
   EXPECT_NEAR(number_after(t.out, "position", "rms "), pos_rms * 180 / M_PI, 1e-3 * pos_rms * 180 / M_PI);
   EXPECT_NEAR(number_after(t.out, "current", "rms "), cur_rms * 1e3, 1e-3 * cur_rms * 1e3);
-  EXPECT_NE(t.out.find(" deg  noise"), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find(" deg noise"), std::string::npos) << t.out;
   EXPECT_NE(t.out.find(" mA"), std::string::npos) << t.out;
   // Default: SI, each figure with its unit.
   const auto si = run_jointdyn(data);
-  EXPECT_NE(si.out.find(" rad  noise"), std::string::npos) << si.out;
+  EXPECT_NE(si.out.find(" rad noise"), std::string::npos) << si.out;
   // JSON does not follow --units.
   const auto ju = run_jointdyn(data + " --format json --units deg,rpm,mA");
   ASSERT_EQ(ju.exit_code, 0) << ju.err;
