@@ -195,6 +195,7 @@ py::object margins(const py::object& num, const py::object& den, double delay_s,
                                 analysis::analyze(g, cfg.analysis.margins, cfg.analysis.peak), cfg.analysis));
   Json j = arr.size() == 1 ? arr[0] : Json{{"joints", arr}};
   j["source"] = source;
+  j["units"] = "SI";  // as `jointdyn margins --format json` says: JSON is SI whatever --units is
   return to_python(j);
 }
 
