@@ -249,8 +249,9 @@ int run_bench(const BenchArgs& a) {
       if (o.comparison) text += comparison_text(*o.comparison, a.baseline, o.tolerances);
       if (o.summary.failed > 0)
         text += std::to_string(o.summary.failed) + " dataset(s) FAILED (" + std::to_string(o.summary.errors) +
-                " could not be read or fitted, " + std::to_string(o.summary.regressed) +
-                " regressed against the baseline; the others: truth check, fit status or design)\n";
+                " could not be read or fitted" +
+                (o.comparison ? ", " + std::to_string(o.summary.regressed) + " regressed against the baseline" : "") +
+                "; the others: truth check, fit status or design)\n";
       break;
   }
   if (!a.junit.empty()) {
