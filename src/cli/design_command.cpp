@@ -45,15 +45,6 @@ std::string unit_of(const std::string& var) {
 
 std::string objective_unit(const std::string& name) { return pipeline::objective_unit(name); }
 
-std::string constraint_text(const std::string& name) {
-  if (name == "paper_rule") return "PM [deg] - GM [dB] (the paper's rule, not sound practice)";
-  if (name == "gm_min_dB") return "gain margin [dB]";
-  if (name == "pm_min_deg") return "phase margin [deg]";
-  if (name == "closed_loop_stable") return "max Re(closed-loop pole) [rad/s]";
-  if (name == "peak_min_dB") return "peak gain [dB]";
-  if (name == "crossover_min_rad_s" || name == "crossover_max_rad_s") return "gain crossover [rad/s]";
-  return name;
-}
 
 std::string num(double v) { return io::format_double(v); }
 std::string short_num(double v) { return format_number(v, 6); }
@@ -102,7 +93,7 @@ std::string summary_text(const JointRun& r, const io::DesignSettings& ds) {
   std::vector<std::vector<std::string>> rows{{"constraint", "value", "sense", "bound", "active", "satisfied", "quantity"}};
   for (const auto& c : s.constraints)
     rows.push_back({c.name, io::format_number(c.value, 8), c.sense, num(c.bound), c.active ? "active" : "-",
-                    c.satisfied ? "yes" : "NO", constraint_text(c.name)});
+                    c.satisfied ? "yes" : "NO", pipeline::constraint_text(c.name)});
   std::string table = io::format_table(rows);
   size_t pos = 0;
   while (pos < table.size()) {

@@ -8,6 +8,16 @@ using io::json_number;
 
 std::string objective_unit(const std::string& name) { return name.rfind("peak:", 0) == 0 ? "dB" : "rad/s"; }
 
+std::string constraint_text(const std::string& name) {
+  if (name == "paper_rule") return "PM [deg] - GM [dB] (the paper's rule, not sound practice)";
+  if (name == "gm_min_dB") return "gain margin [dB]";
+  if (name == "pm_min_deg") return "phase margin [deg]";
+  if (name == "closed_loop_stable") return "max Re(closed-loop pole) [rad/s]";
+  if (name == "peak_min_dB") return "peak gain [dB]";
+  if (name == "crossover_min_rad_s" || name == "crossover_max_rad_s") return "gain crossover [rad/s]";
+  return name;
+}
+
 io::Json design_json(const JointDesign& r, const io::DesignSettings& ds) {
   const auto& s = r.summary;
   io::Json j;

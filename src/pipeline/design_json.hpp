@@ -16,4 +16,7 @@ io::Json design_json(const JointDesign& r, const io::DesignSettings& ds);
 //! "dB" for a peak:* objective, "rad/s" for crossover and bandwidth.
 std::string objective_unit(const std::string& objective_name);
 
+//! What a design constraint measures, with its unit (for tables), e.g. "gain margin [dB]".
+std::string constraint_text(const std::string& constraint_name);
+
 }  // namespace jointdyn::pipeline

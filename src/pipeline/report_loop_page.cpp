@@ -9,6 +9,7 @@
 #include "design/design_problem.hpp"
 #include "io/output.hpp"
 #include "model/joint_fields.hpp"
+#include "pipeline/design_json.hpp"
 #include "pipeline/report.hpp"
 
 namespace jointdyn::pipeline {
@@ -20,22 +21,12 @@ std::string unit_of(const std::string& var) {
   const model::JointField* f = model::find_joint_field_by_name(var);
   return f ? f->unit : "";
 }
-std::string objective_unit(const std::string& name) { return name.rfind("peak:", 0) == 0 ? "dB" : "rad/s"; }
 std::string slug(const std::string& s) {
   std::string o;
   for (char c : s) o += std::isalnum(static_cast<unsigned char>(c)) ? c : '-';
   return o;
 }
 
-std::string constraint_text(const std::string& name) {
-  if (name == "paper_rule") return "PM [deg] - GM [dB] (the paper's rule, not sound practice)";
-  if (name == "gm_min_dB") return "gain margin [dB]";
-  if (name == "pm_min_deg") return "phase margin [deg]";
-  if (name == "closed_loop_stable") return "max Re(closed-loop pole) [rad/s]";
-  if (name == "peak_min_dB") return "peak gain [dB]";
-  if (name == "crossover_min_rad_s" || name == "crossover_max_rad_s") return "gain crossover [rad/s]";
-  return name;
-}
 
 //! Magnitude and phase charts with the margins marked.
 std::vector<io::LineChart> bode_charts(const ReportJoint& j) {
