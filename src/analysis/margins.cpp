@@ -14,6 +14,20 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 bool in_band(double w, const MarginOptions& o) { return w >= o.band_lo_rad_s && w <= o.band_hi_rad_s; }
 
+struct MarginScratch {
+  ImagAxisParts N, D;
+  Poly x{1.0, 0.0}, n2, d2, gain, phase, t1, t2, t3, t4;
+};
+
+// |P(jw)|^2 = E^2 + x O^2 as a polynomial in x = w^2: add(multiply(E, E), multiply(x,
+// multiply(O, O))) in the scratch's storage.
+void squared_magnitude_into(const ImagAxisParts& p, MarginScratch* w, Poly* out) {
+  multiply_into(p.even, p.even, &w->t1);
+  multiply_into(p.odd, p.odd, &w->t2);
+  multiply_into(w->x, w->t2, &w->t3);
+  add_into(w->t1, w->t3, out);
+}
+
 // Characteristic frequencies with the delay's 1/T; {1, 1} when there is none.
 void char_freqs(const model::TransferFunction& g, double* lo, double* hi) {
   const FrequencySpan s = characteristic_frequencies(g, true);
@@ -203,14 +217,21 @@ Margins discrete_margins(const model::TransferFunction& g, const MarginOptions& 
 Margins stability_margins(const model::TransferFunction& g, const MarginOptions& o) {
   if (g.discrete()) return discrete_margins(g, o);
   Margins m;
-  const ImagAxisParts N = imag_axis_parts(g.num), D = imag_axis_parts(g.den);
-  const Poly x{1.0, 0.0};
+  // The polynomials below live in per-thread scratch whose storage is reused from call to call:
+  // a sweep evaluates this 10 000 times, and allocating them was a third of its time.
+  thread_local MarginScratch w;
+  imag_axis_parts_into(g.num, &w.N);
+  imag_axis_parts_into(g.den, &w.D);
+  const ImagAxisParts& N = w.N;
+  const ImagAxisParts& D = w.D;
 
   // Gain crossings: |N|^2 - |D|^2 = En^2 + x On^2 - Ed^2 - x Od^2 = 0, at w > 0 only: |G(0)| = 1
   // is a touch, not a crossing (G(0) is real, no phase change moves it; python-control: w > 0).
-  const Poly n2 = add(multiply(N.even, N.even), multiply(x, multiply(N.odd, N.odd)));
-  const Poly d2 = add(multiply(D.even, D.even), multiply(x, multiply(D.odd, D.odd)));
-  const Poly gain_poly = add(n2, scale(d2, -1.0));
+  squared_magnitude_into(N, &w, &w.n2);
+  squared_magnitude_into(D, &w, &w.d2);
+  scale_into(w.d2, -1.0, &w.t1);
+  add_into(w.n2, w.t1, &w.gain);
+  const Poly& gain_poly = w.gain;
   m.unit_gain_everywhere = degree(gain_poly) < 0;
   auto add_gain_crossing = [&](double w) {
     if (in_band(w, o)) m.gain_crossings.push_back(gain_crossing_at(w, evaluate_at(g, w)));
@@ -227,7 +248,11 @@ Margins stability_margins(const model::TransferFunction& g, const MarginOptions&
   if (d0 != 0.0) add_phase_crossing(0.0, {evaluate(g.num, 0.0) / d0, 0.0});
   if (g.delay_s == 0.0) {
     // Im N conj D = w (On Ed - En Od) = 0.
-    const Poly phase_poly = add(multiply(N.odd, D.even), scale(multiply(N.even, D.odd), -1.0));
+    multiply_into(N.odd, D.even, &w.t1);
+    multiply_into(N.even, D.odd, &w.t2);
+    scale_into(w.t2, -1.0, &w.t3);
+    add_into(w.t1, w.t3, &w.phase);
+    const Poly& phase_poly = w.phase;
     if (degree(phase_poly) > 0) {
       for (double r : real_roots(phase_poly, 0.0, kInf)) {
         const double w = std::sqrt(r);

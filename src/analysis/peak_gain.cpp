@@ -3,7 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
+#include <charconv>
+#include <string>
 
 #include "analysis/discrete.hpp"
 #include "analysis/frequency_response.hpp"
@@ -41,6 +42,14 @@ bool PeakOptions::IsValid(std::string* error) const {
 }
 
 namespace {
+// %g of x (std::to_chars' general format at precision 6 is printf's "%.6g", without its cost:
+// snprintf was a tenth of a sweep row).
+std::string g6(double x) {
+  char b[32];
+  const auto r = std::to_chars(b, b + sizeof b, x, std::chars_format::general, 6);
+  return std::string(b, r.ptr);
+}
+
 // Divide p by (z - 1) (synthetic division; the remainder is dropped).
 Poly deflate_at_one(const Poly& p) {
   Poly q(p.size() > 1 ? p.size() - 1 : 1, 0.0);
@@ -82,7 +91,6 @@ double velocity_constant(const model::TransferFunction& g) {
 PeakGain peak_gain(const model::TransferFunction& g, const PeakOptions& o) {
   PeakGain p;
   p.definition = to_string(o.definition);
-  char buf[160];
   switch (o.definition) {
     case PeakDefinition::Paper: {
       p.w_rad_s = o.w_lo_rad_s;
@@ -98,8 +106,7 @@ PeakGain peak_gain(const model::TransferFunction& g, const PeakOptions& o) {
         const double mag = std::abs(evaluate(g.num, z) / evaluate(d, z)) / std::pow(2.0 * std::sin(0.5 * th), k);
         p.value_dB = units::to_dB(mag);
       }
-      std::snprintf(buf, sizeof buf, "20 log10 |G(jw)| at w = %g rad/s (the paper's peak gain)", o.w_lo_rad_s);
-      p.description = buf;
+      p.description = "20 log10 |G(jw)| at w = " + g6(o.w_lo_rad_s) + " rad/s (the paper's peak gain)";
       break;
     }
     case PeakDefinition::Kv: {
@@ -115,9 +122,8 @@ PeakGain peak_gain(const model::TransferFunction& g, const PeakOptions& o) {
         const PeakGain pw = peak_gain(w_plane(g), ow);
         p.value_dB = pw.value_dB;
         p.w_rad_s = from_w_plane_frequency(pw.w_rad_s, g.dt_s);
-        std::snprintf(buf, sizeof buf, "max 20 log10 |G(e^jw dt)| over w in [%g, %g] rad/s", o.w_lo_rad_s,
-                      std::min(o.w_hi_rad_s, nyquist_rad_s(g.dt_s)));
-        p.description = buf;
+        p.description = "max 20 log10 |G(e^jw dt)| over w in [" + g6(o.w_lo_rad_s) + ", " +
+                        g6(std::min(o.w_hi_rad_s, nyquist_rad_s(g.dt_s))) + "] rad/s";
         break;
       }
       // Stationary points of |N|^2/|D|^2 in x = w^2: (|N|^2)' |D|^2 - |N|^2 (|D|^2)' = 0.
@@ -137,8 +143,7 @@ PeakGain peak_gain(const model::TransferFunction& g, const PeakOptions& o) {
           p.w_rad_s = w;
         }
       }
-      std::snprintf(buf, sizeof buf, "max 20 log10 |G(jw)| over w in [%g, %g] rad/s", o.w_lo_rad_s, o.w_hi_rad_s);
-      p.description = buf;
+      p.description = "max 20 log10 |G(jw)| over w in [" + g6(o.w_lo_rad_s) + ", " + g6(o.w_hi_rad_s) + "] rad/s";
       break;
     }
   }

@@ -19,6 +19,11 @@ Poly multiply(const Poly& a, const Poly& b);
 Poly add(const Poly& a, const Poly& b);
 Poly scale(const Poly& a, double k);
 Poly derivative(const Poly& p);
+//! As multiply, add and scale (the same arithmetic, in the same order), into *out, whose storage
+//! is reused: no allocation once it has grown. out must not alias an argument.
+void multiply_into(const Poly& a, const Poly& b, Poly* out);
+void add_into(const Poly& a, const Poly& b, Poly* out);
+void scale_into(const Poly& a, double k, Poly* out);
 
 //! Even and odd parts on the imaginary axis: p(j w) = E(w^2) + j w O(w^2).
 //! Returns {E, O} as polynomials in x = w^2.
@@ -27,6 +32,8 @@ struct ImagAxisParts {
   Poly odd;   //!< Im p(jw) / w as a polynomial in x = w^2
 };
 ImagAxisParts imag_axis_parts(const Poly& p);
+//! As imag_axis_parts, into *out (its storage reused).
+void imag_axis_parts_into(const Poly& p, ImagAxisParts* out);
 
 //! All distinct real roots of p in the open interval (lo, hi), ascending.
 //! Method: the real roots of p' split the line into monotone pieces; each piece holding a

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cstdint>
 #include <cstring>
 #include <cctype>
 #include <cerrno>
@@ -181,37 +182,47 @@ size_t format_double_to(double v, char* buf) {
   // written as "%.*g" would. Away from powers of two the shortest digits are the correctly rounded
   // ones (the rounding interval is symmetric), so "%.*g" is laid out from them here; one shortest
   // conversion instead of a second, precision-driven one (which cost 3/4 of the time).
-  char sci[40];
-  const auto r = std::to_chars(sci, sci + sizeof sci, v, std::chars_format::scientific);
-  int digits = 0;
-  const char* e = sci;
-  for (; e < r.ptr && *e != 'e'; ++e) digits += (*e >= '0' && *e <= '9');
-  int prec = std::max(6, digits);
-  int exp2 = 0;
-  const bool lopsided = std::frexp(std::abs(v), &exp2) == 0.5;
-  // Subnormals keep the old path too: their ulp is too coarse for 6 digits to round like the shortest.
-  const bool subnormal = v != 0.0 && std::abs(v) < std::numeric_limits<double>::min();
+  std::uint64_t bits;
+  std::memcpy(&bits, &v, sizeof bits);
+  const std::uint64_t exponent_bits = (bits >> 52) & 0x7ff, mantissa_bits = bits & ((std::uint64_t{1} << 52) - 1);
+  // At a power of two (mantissa 0) the rounding interval is lopsided; subnormals' ulp is too
+  // coarse for 6 digits to round like the shortest: both take the round-trip loop below.
+  const bool lopsided = mantissa_bits == 0 && exponent_bits != 0;
+  const bool subnormal = exponent_bits == 0 && mantissa_bits != 0;
+  int prec = 6;
   if (!lopsided && !subnormal) {
+    char sci[40];  // [-]d[.ddd]e(+|-)XX[X]
+    const auto r = std::to_chars(sci, sci + sizeof sci, v, std::chars_format::scientific);
+    const char* d = sci + (sci[0] == '-');
+    const char* e = d + 1;
+    while (*e != 'e') ++e;
+    const char* frac = d + 2;  // the digits after the point (none when e == d + 1)
+    const int nfrac = e > d + 1 ? static_cast<int>(e - frac) : 0;
+    const int n = 1 + nfrac;  // significant digits
+    prec = std::max(6, n);
     int x10 = 0;
-    std::from_chars(e + 1 + (e[1] == '+'), r.ptr, x10);
-    char d[20];  // the significant digits, without sign and point
-    int n = 0;
-    for (const char* c = sci; c < e; ++c)
-      if (*c >= '0' && *c <= '9') d[n++] = *c;
+    for (const char* c = e + 2; c < r.ptr; ++c) x10 = 10 * x10 + (*c - '0');
+    if (e[1] == '-') x10 = -x10;
     char* o = buf;
-    if (v < 0 || (v == 0 && std::signbit(v))) *o++ = '-';
+    if (sci[0] == '-') *o++ = '-';
     if (x10 < -4 || x10 >= prec) {  // %g's scientific style: d.ddd e+XX (the exponent as to_chars wrote it)
-      *o++ = d[0];
-      if (n > 1) *o++ = '.', std::memcpy(o, d + 1, n - 1), o += n - 1;
-      std::memcpy(o, e, static_cast<size_t>(r.ptr - e));
-      o += r.ptr - e;
-    } else if (x10 >= 0) {  // ddd[.ddd]: the digits with the point after x10 + 1 of them
-      for (int i = 0; i <= x10; ++i) *o++ = i < n ? d[i] : '0';
-      if (n > x10 + 1) *o++ = '.', std::memcpy(o, d + x10 + 1, n - x10 - 1), o += n - x10 - 1;
+      const size_t len = static_cast<size_t>(r.ptr - d);
+      std::memcpy(o, d, len);
+      return static_cast<size_t>(o + len - buf);
+    }
+    auto digit = [&](int i) { return i == 0 ? d[0] : frac[i - 1]; };
+    if (x10 >= 0) {  // ddd[.ddd]: the digits with the point after x10 + 1 of them
+      for (int i = 0; i <= x10; ++i) *o++ = i < n ? digit(i) : '0';
+      if (n > x10 + 1) {
+        *o++ = '.';
+        for (int i = x10 + 1; i < n; ++i) *o++ = digit(i);
+      }
     } else {  // 0.000ddd
       *o++ = '0', *o++ = '.';
       for (int i = 0; i < -x10 - 1; ++i) *o++ = '0';
-      std::memcpy(o, d, n), o += n;
+      *o++ = d[0];
+      std::memcpy(o, frac, static_cast<size_t>(nfrac));
+      o += nfrac;
     }
     return static_cast<size_t>(o - buf);
   }
