@@ -68,7 +68,27 @@ endfunction()
 jointdyn_module(core     DEPS Eigen3::Eigen)
 jointdyn_module(model    DEPS jointdyn::core PRIVATE_DEPS ${orocos_kdl_LIBRARIES})
 jointdyn_module(analysis DEPS jointdyn::model PRIVATE_DEPS Boost::headers)
-jointdyn_module(identify DEPS jointdyn::analysis Threads::Threads PRIVATE_DEPS Ceres::ceres)
+# identify reaches Ceres' solver through its plugin (identify/least_squares.hpp): the static
+# library needs Ceres' headers (ceres/jet.h, header-only) and dlopen, not Ceres' libraries.
+jointdyn_module(identify DEPS jointdyn::analysis Threads::Threads PRIVATE_DEPS ${CMAKE_DL_LIBS})
+target_include_directories(jointdyn_identify PRIVATE $<TARGET_PROPERTY:Ceres::ceres,INTERFACE_INCLUDE_DIRECTORIES>)
+# The Ceres plugin libjointdyn_ceres.so, loaded on the first fit (identify/solver_plugin.cpp): in
+# build/lib/jointdyn/ (the build tree's programs find it from their own folder, or from the path
+# compiled in below), installed to <libdir>/jointdyn/ (bin/../<libdir>/jointdyn/).
+add_library(jointdyn_ceres MODULE ${CMAKE_CURRENT_SOURCE_DIR}/identify/ceres_plugin/ceres_backend.cpp)
+target_include_directories(jointdyn_ceres PRIVATE ${JOINTDYN_INCLUDE_ROOTS}/identify)
+target_link_libraries(jointdyn_ceres PRIVATE Ceres::ceres)
+target_compile_features(jointdyn_ceres PRIVATE cxx_std_17)
+target_compile_options(jointdyn_ceres PRIVATE -Wall -Wextra -Wpedantic)
+set_target_properties(jointdyn_ceres PROPERTIES OUTPUT_NAME jointdyn_ceres PREFIX lib
+                      LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib/jointdyn
+                      CXX_VISIBILITY_PRESET hidden POSITION_INDEPENDENT_CODE ON)
+add_dependencies(jointdyn_identify jointdyn_ceres)
+# On the one source file that uses them (not the target: tests/checks/layering.cmake replays the
+# targets' definitions on its own command lines).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/identify/solver_plugin.cpp PROPERTIES COMPILE_DEFINITIONS
+  "JOINTDYN_PLUGIN_BUILD_DIR=\"${PROJECT_BINARY_DIR}/lib/jointdyn\";JOINTDYN_PLUGIN_INSTALL_DIR=\"${CMAKE_INSTALL_FULL_LIBDIR}/jointdyn\";JOINTDYN_PLUGIN_LIBDIR=\"${CMAKE_INSTALL_LIBDIR}\"")
+install(TARGETS jointdyn_ceres LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/jointdyn)
 jointdyn_module(design   DEPS jointdyn::analysis PRIVATE_DEPS NLopt::nlopt)
 jointdyn_module(io       DEPS jointdyn::identify jointdyn::design yaml-cpp::yaml-cpp nlohmann_json::nlohmann_json
                          PRIVATE_DEPS urdfdom::urdfdom_model)

@@ -1,9 +1,8 @@
-// jointdyn/identify/fit_problem.cpp: the Ceres problem of a fit stage: parameter blocks, bounds,
-// manifolds for fixed entries, one residual block per record, the local solver, the Gram matrix
-// and ceres::Covariance. The only identify file that builds a ceres::Problem.
+// jointdyn/identify/fit_problem.cpp: the least-squares problem of a fit stage: parameter blocks,
+// bounds, fixed entries, one residual block per record, the local solver, the Gram matrix and the
+// covariance, through identify/least_squares.hpp (Ceres, in its plugin).
 #include "identify/fit_problem.hpp"
-
-#include <ceres/ceres.h>
+#include "identify/least_squares.hpp"
 
 #include <Eigen/Dense>
 
@@ -15,14 +14,13 @@ namespace jointdyn::identify::internal {
 
 namespace {
 
-//! Hands a cost (RecordCost or FrfCost, owned by FitProblem) to Ceres, forwarding Evaluate.
+//! A cost (RecordCost or FrfCost, owned by FitProblem) as the solver's residual block.
 template <typename Cost>
-class CeresCost final : public ceres::CostFunction {
+class CostBlock final : public ResidualFunction {
  public:
-  explicit CeresCost(const Cost* cost) : cost_(cost) {
-    set_num_residuals(cost->num_residuals());
-    for (int size : cost->block_sizes()) mutable_parameter_block_sizes()->push_back(size);
-  }
+  explicit CostBlock(const Cost* cost) : cost_(cost) {}
+  int num_residuals() const override { return cost_->num_residuals(); }
+  std::vector<int> block_sizes() const override { return cost_->block_sizes(); }
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
     return cost_->Evaluate(parameters, residuals, jacobians);
   }
@@ -46,19 +44,13 @@ std::vector<double> aligned_phase(const FrequencyMeasurement& f, const double* t
   return ph;
 }
 
-ceres::Solver::Options solver_options(const FitOptions& o) {
-  ceres::Solver::Options so;
-  // Normal equations: J^T J is tiny (free parameters x free parameters), so each LM step costs
-  // one pass over the Jacobian instead of a dense QR of a (samples x channels)-row matrix.
-  so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
-  so.max_num_iterations = o.max_iterations;
+SolverSettings solver_settings(const FitOptions& o) {
+  SolverSettings so;
+  so.max_iterations = o.max_iterations;
   so.function_tolerance = o.function_tolerance;
-  so.max_num_consecutive_invalid_steps = 10;
+  so.max_consecutive_invalid_steps = 10;
   so.parameter_tolerance = o.parameter_tolerance;
   so.gradient_tolerance = 1e-14;
-  so.logging_type = ceres::SILENT;
-  so.minimizer_progress_to_stdout = false;
-  so.num_threads = 1;
   return so;
 }
 
@@ -77,15 +69,13 @@ FreeSet free_parameters(const FitOptions& o) {
 }
 
 struct FitProblem::Solver {
-  ceres::Problem problem;
-  ceres::Solver::Options options;
-  static ceres::Problem::Options problem_options() {
-    ceres::Problem::Options po;
-    po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
-    po.manifold_ownership = ceres::TAKE_OWNERSHIP;
-    return po;
+  std::vector<std::unique_ptr<ResidualFunction>> blocks;  //!< the residual blocks handed to problem
+  std::unique_ptr<LeastSquares> problem = make_least_squares();  //!< destroyed before blocks
+  SolverSettings settings;
+  void add(std::unique_ptr<ResidualFunction> f, const std::vector<double*>& params) {
+    problem->add_residual(f.get(), params);
+    blocks.push_back(std::move(f));
   }
-  Solver() : problem(problem_options()) {}
 };
 
 FitProblem::FitProblem(const std::vector<Measurement>& records, const std::vector<FrequencyMeasurement>& frf,
@@ -93,26 +83,26 @@ FitProblem::FitProblem(const std::vector<Measurement>& records, const std::vecto
                        const ParamArray& start)
     : extra_(records.size()), extra0_(records.size()), extra_free_(records.size()),
       free_(fs.free), solver_(std::make_unique<Solver>()) {
-  ceres::Problem& problem = solver_->problem;
+  LeastSquares& problem = *solver_->problem;
   for (int i = 0; i < kNumParams; ++i) theta_[static_cast<size_t>(i)] = std::log(start[static_cast<size_t>(i)]);
   double* theta = theta_.data();
-  problem.AddParameterBlock(theta, kNumParams);
-  if (fs.free.empty()) problem.SetParameterBlockConstant(theta);
+  problem.add_block(theta, kNumParams);
+  if (fs.free.empty()) problem.set_constant(theta);
   else if (!fs.constant_theta.empty())
-    problem.SetManifold(theta, new ceres::SubsetManifold(kNumParams, fs.constant_theta));
+    problem.set_constant_entries(theta, kNumParams, fs.constant_theta);
   for (int i : fs.free) {
-    if (!std::isnan(o.lower[i])) problem.SetParameterLowerBound(theta, i, std::log(o.lower[i]));
-    if (!std::isnan(o.upper[i])) problem.SetParameterUpperBound(theta, i, std::log(o.upper[i]));
+    if (!std::isnan(o.lower[i])) problem.set_lower_bound(theta, i, std::log(o.lower[i]));
+    if (!std::isnan(o.upper[i])) problem.set_upper_bound(theta, i, std::log(o.upper[i]));
   }
   add_motor_terms(o);
   const Robust robust{o.loss, o.loss_scale};
   for (size_t r = 0; r < records.size(); ++r) add_record(r, records[r], noise[r], o, robust);
   for (const auto& f : frf) {
     fcost_.push_back(std::make_unique<FrfCost>(f, aligned_phase(f, theta, o), o.tie_ke_to_kt, o.gear_ratio));
-    problem.AddResidualBlock(new CeresCost<FrfCost>(fcost_.back().get()), nullptr, theta);
+    solver_->add(std::make_unique<CostBlock<FrfCost>>(fcost_.back().get()), {theta});
   }
 
-  solver_->options = solver_options(o);
+  solver_->settings = solver_settings(o);
   for (const auto& c : rcost_) num_residuals_ += static_cast<int>(c->rows());
   for (const auto& c : fcost_) num_residuals_ += c->num_residuals();
   num_free_ = static_cast<int>(fs.free.size());
@@ -133,23 +123,23 @@ void FitProblem::add_motor_terms(const FitOptions& o) {
   motor_.deadzone = used(kDeadzone);
   terms_ = o.motor_terms_given;
   terms0_ = terms_;
-  ceres::Problem& problem = solver_->problem;
-  problem.AddParameterBlock(terms_.data(), kNumMotorTerms);
+  LeastSquares& problem = *solver_->problem;
+  problem.add_block(terms_.data(), kNumMotorTerms);
   std::vector<int> constant;
   for (int t = 0; t < kNumMotorTerms; ++t) {
     if (o.estimate_motor_terms[static_cast<size_t>(t)]) terms_free_.push_back(t);
     else constant.push_back(t);
   }
-  if (terms_free_.empty()) problem.SetParameterBlockConstant(terms_.data());
-  else if (!constant.empty()) problem.SetManifold(terms_.data(), new ceres::SubsetManifold(kNumMotorTerms, constant));
+  if (terms_free_.empty()) problem.set_constant(terms_.data());
+  else if (!constant.empty()) problem.set_constant_entries(terms_.data(), kNumMotorTerms, constant);
   // Fc and the dead zone's half width are >= 0 (a negative one would push the joint along).
   for (int t : terms_free_)
-    if (t != kOffset) problem.SetParameterLowerBound(terms_.data(), t, 0.0);
+    if (t != kOffset) problem.set_lower_bound(terms_.data(), t, 0.0);
 }
 
 void FitProblem::add_record(size_t r, const Measurement& m, const std::array<double, 3>& noise, const FitOptions& o,
                             const Robust& robust) {
-  ceres::Problem& problem = solver_->problem;
+  LeastSquares& problem = *solver_->problem;
   double* theta = theta_.data();
   std::vector<ChannelData> ch;
   auto add = [&](int state, const std::vector<double>& y) {
@@ -172,9 +162,9 @@ void FitProblem::add_record(size_t r, const Measurement& m, const std::array<dou
                                                                           : Residuals::PerSample;
   rcost_.push_back(std::make_unique<RecordCost>(m, ch, o.tie_ke_to_kt, o.gear_ratio, robust, profile, form, motor_));
   if (motor_on_)
-    problem.AddResidualBlock(new CeresCost<RecordCost>(rcost_.back().get()), nullptr, theta, e.data(), terms_.data());
+    solver_->add(std::make_unique<CostBlock<RecordCost>>(rcost_.back().get()), {theta, e.data(), terms_.data()});
   else
-    problem.AddResidualBlock(new CeresCost<RecordCost>(rcost_.back().get()), nullptr, theta, e.data());
+    solver_->add(std::make_unique<CostBlock<RecordCost>>(rcost_.back().get()), {theta, e.data()});
   std::vector<int> constant;
   // q0 is always estimated when position is measured (it enters as a constant, and taking the
   // first noisy sample instead biases the fit); q'0 and i0 on request.
@@ -191,29 +181,22 @@ void FitProblem::add_record(size_t r, const Measurement& m, const std::array<dou
     if (est) extra_free_[r].push_back(3 + i);
     else constant.push_back(3 + i);
   }
-  if (extra_free_[r].empty()) problem.SetParameterBlockConstant(e.data());
-  else if (!constant.empty()) problem.SetManifold(e.data(), new ceres::SubsetManifold(6, constant));
+  if (extra_free_[r].empty()) problem.set_constant(e.data());
+  else if (!constant.empty()) problem.set_constant_entries(e.data(), 6, constant);
 }
 
 LocalSolve FitProblem::solve(double initial_trust_region_radius) {
-  ceres::Solver::Options so = solver_->options;
+  SolverSettings so = solver_->settings;
   so.initial_trust_region_radius = initial_trust_region_radius;
-  ceres::Solver::Summary sum;
-  ceres::Solve(so, &solver_->problem, &sum);
+  const SolverReport sum = solver_->problem->solve(so);
   LocalSolve out;
   out.initial_cost = sum.initial_cost;
   out.final_cost = sum.final_cost;
-  out.iterations = static_cast<int>(sum.iterations.size());
-  out.ok = sum.termination_type != ceres::FAILURE && std::isfinite(sum.final_cost);
-  out.converged = sum.termination_type == ceres::CONVERGENCE;
-  out.termination = ceres::TerminationTypeToString(sum.termination_type);
-  char b[240];
-  std::snprintf(b, sizeof b,
-                "preprocess %.2f, residuals %.2f (%d), jacobians %.2f (%d), linear solver %.2f, total %.2f",
-                1e3 * sum.preprocessor_time_in_seconds, 1e3 * sum.residual_evaluation_time_in_seconds,
-                sum.num_residual_evaluations, 1e3 * sum.jacobian_evaluation_time_in_seconds,
-                sum.num_jacobian_evaluations, 1e3 * sum.linear_solver_time_in_seconds, 1e3 * sum.total_time_in_seconds);
-  out.timing = b;
+  out.iterations = sum.iterations;
+  out.ok = !sum.failure && std::isfinite(sum.final_cost);
+  out.converged = sum.converged;
+  out.termination = sum.termination;
+  out.timing = sum.timing;
   return out;
 }
 
@@ -268,14 +251,7 @@ Eigen::MatrixXd FitProblem::gram(const std::vector<Column>& cols) const {
 }
 
 bool FitProblem::theta_covariance(std::vector<double>* out) {
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::SPARSE_QR;
-  co.min_reciprocal_condition_number = 1e-14;
-  ceres::Covariance cov(co);
-  std::vector<std::pair<const double*, const double*>> blocks{{theta_.data(), theta_.data()}};
-  if (!cov.Compute(blocks, &solver_->problem)) return false;
-  out->assign(free_.size() * free_.size(), 0.0);
-  return cov.GetCovarianceBlockInTangentSpace(theta_.data(), theta_.data(), out->data());
+  return solver_->problem->covariance(theta_.data(), static_cast<int>(free_.size()), 1e-14, out);
 }
 
 }  // namespace jointdyn::identify::internal

@@ -1,7 +1,7 @@
 // jointdyn/identify/fit_problem.hpp: INTERNAL to identify. The least-squares problem of one fit
 // stage: parameter blocks theta = log [J, B, R, L, Kt, Ke] and per record extra = [q0, q'0, i0,
-// offsets], one cost per record (identify/record_cost.hpp), and the local solver over them. Ceres
-// stays behind this header (pimpl): only fit_problem.cpp includes it.
+// offsets], one cost per record (identify/record_cost.hpp), and the local solver over them. The
+// solver (identify/least_squares.hpp, Ceres in a plugin) stays behind this header (pimpl).
 #pragma once
 #include <Eigen/Core>
 
