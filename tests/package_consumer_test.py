@@ -2,7 +2,8 @@
 """The CMake package (issue 14 item 6), used the way a C++ project outside jointdyn uses it.
 
 1. `cmake --install BUILD --prefix T/stage`, then the tree is moved to T/prefix (the package must
-   be relocatable: no path of the source or build tree in its CMake files).
+   be relocatable: no path of the source or build tree in its CMake files). The moved tree's
+   `jointdyn fit` loads the moved tree's Ceres plugin (lib*/jointdyn/libjointdyn_ceres.so).
 2. tests/package_consumer/ is configured with -DCMAKE_PREFIX_PATH=T/prefix (find_package(jointdyn)),
    built with the same compiler and build type, and run on the installed configs/paper_joint1.yaml.
 3. Its margins of the paper's joint I (model built in code, and the config loaded through io) agree
@@ -15,6 +16,7 @@ Exit 0 on success, 1 with the failing step's output otherwise.
 import argparse
 import glob
 import json
+import re
 import os
 import shutil
 import subprocess
@@ -72,6 +74,21 @@ def main():
             check(os.path.isfile(os.path.join(prefix, "include", "jointdyn", h)), f"include/jointdyn/{h} installed")
         libs = sorted(os.path.basename(f) for f in glob.glob(os.path.join(prefix, "lib*", "libjointdyn_*.a")))
         check(len(libs) == 7, f"7 module libraries installed: {' '.join(libs)}")
+
+        plugins = glob.glob(os.path.join(prefix, "lib*", "jointdyn", "libjointdyn_ceres.so"))
+        check(len(plugins) == 1, "the Ceres plugin installed in <libdir>/jointdyn/")
+        # The moved tree's jointdyn fits with its own plugin (found from bin/, not from the build
+        # tree's path compiled in as a fallback): glibc's loader names every file it maps.
+        data = os.path.join(a.source, "datasets", "delayed_prbs.csv")
+        env = dict(os.environ, LD_DEBUG="files")
+        env.pop("JOINTDYN_CERES_PLUGIN", None)
+        p = subprocess.run([os.path.join(prefix, "bin", "jointdyn"), "fit", data, "--format", "json", "-q"],
+                           capture_output=True, text=True, env=env)
+        check(p.returncode == 0, f"installed jointdyn fit exits 0 (got {p.returncode}: {p.stderr[-400:]})")
+        loaded = re.findall(r"file=(\S*libjointdyn_ceres\.so)", p.stderr)
+        check(bool(loaded) and all(os.path.realpath(f) == os.path.realpath(plugins[0]) for f in loaded),
+              f"installed jointdyn fit loaded the installed plugin ({', '.join(loaded) or 'none'})")
+        check("J" in json.loads(p.stdout)["parameters"], "installed jointdyn fit printed the parameters")
 
         consumer = os.path.join(tmp, "consumer")
         run([a.cmake, "-S", os.path.join(a.source, "tests", "package_consumer"), "-B", consumer,
