@@ -174,7 +174,7 @@ void expect_nominal(const Coverage& cv, int n, const char* name, const std::vect
   EXPECT_GE(100.0 * cv.chi2_ok / cv.fits, 90.0) << name << ": chi2 range " << cv.chi2_min << "-" << cv.chi2_max;
 }
 
-constexpr int kRealizations = 200;
+constexpr int kRealizations = 1000;
 
 // Not yet at the nominal rate (issue 11, open): J (and at 2000 counts/rev B, R, L, Kt), whose
 // information comes from the fine structure of the position, where the rounding error of one

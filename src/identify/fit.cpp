@@ -314,7 +314,8 @@ FitSummary fit_stage(const std::vector<Measurement>& records, const std::vector<
   // does not shrink the standard deviations.
   const double cov_scale = w.floor_binds ? std::max(1.0, s.reduced_chi2) : s.reduced_chi2;
   Eigen::MatrixXd C = parameter_covariance(*problem, id, fs, eff, cov_scale, &s.covariance_source);
-  C = run_robust_covariance(*problem, w.levels, id.cols, C, cov_scale, eff);
+  s.covariance_estimator = "classical";
+  C = run_robust_covariance(*problem, w.levels, id.cols, C, cov_scale, eff, &s.covariance_estimator);
   undetermined_directions(&id);
   clock.mark("svd+cov");
   parameter_statistics(id, C, fs, eff, &s);

@@ -262,6 +262,9 @@ struct FitSummary {
   double total_time_s = kNaN;
   std::string termination;                  //!< Ceres's termination of the best start
   std::string covariance_source;            //!< "ceres" (ceres::Covariance) or "qr"
+  //! "classical" ((J^T J)^-1 chi^2, white residuals) or "run-robust" (a quantized channel repeats
+  //! values: the cluster sandwich of identify/noise_levels.hpp); empty when not computed.
+  std::string covariance_estimator;
   //! Solves with residual-based noise levels after the first (0: the levels did not move).
   int noise_refits = 0;
   std::vector<OutlierReport> outliers;

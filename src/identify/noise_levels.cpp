@@ -187,7 +187,7 @@ bool repeats(const std::vector<double>& y) {
 
 Eigen::MatrixXd run_robust_covariance(const FitProblem& problem, const std::vector<RecordLevels>& levels,
                                       const std::vector<Column>& cols, const Eigen::MatrixXd& C, double scale,
-                                      const FitOptions& o) {
+                                      const FitOptions& o, std::string* estimator) {
   const long nf = static_cast<long>(cols.size());
   const auto& costs = problem.record_costs();
   bool any = false;
@@ -195,8 +195,9 @@ Eigen::MatrixXd run_robust_covariance(const FitProblem& problem, const std::vect
     for (const auto& cd : costs[r]->channels())
       any = any || (!std::isnan(levels[r][static_cast<size_t>(cd.state)].step) && repeats(*cd.y));
   if (!any || nf == 0 || C.rows() != nf || !(scale > 0)) return C;
+  const Eigen::MatrixXd Hinv = C / scale;  // (J^T J)^-1 of the weighted rows
   Eigen::MatrixXd S = Eigen::MatrixXd::Zero(nf, nf);
-  Eigen::VectorXd G(nf), g(nf);
+  Eigen::VectorXd G(nf), U(nf), prev(nf), W(nf), g(nf);
   for (size_t r = 0; r < costs.size(); ++r) {
     const RecordCost& rc = *costs[r];
     const Measurement& m = rc.measurement();
@@ -214,11 +215,30 @@ Eigen::MatrixXd run_robust_covariance(const FitProblem& problem, const std::vect
       const bool lattice = !std::isnan(levels[r][static_cast<size_t>(cd.state)].step);
       const std::vector<double>& y = *cd.y;
       G.setZero();
-      for (size_t k = 0; k < n; ++k) {
-        if (k > 0 && !(lattice && y[k] == y[k - 1])) {  // a run of equal samples ends
+      U.setZero();
+      prev.setZero();
+      size_t count = 0;
+      // A run ends: its score G, divided by 1 - h (h the leverage of the run's mean row u / count,
+      // u^T H^-1 u / count: a rest's final position has most of its weight on itself, so its
+      // residual is shrunk by 1 - h, as in the jackknife / CR3 estimator), and Bartlett weights
+      // over neighbouring runs (lag 1: (G_t + G_t-1)(...)^T / 2; the rounding error of a creeping
+      // encoder drifts from one count to the next). A white channel is runs of one: HC3.
+      auto close = [&] {
+        const double h = count > 0 ? std::min(0.95, U.dot(Hinv * U) / static_cast<double>(count)) : 0.0;
+        G /= 1.0 - h;
+        if (lattice) {
+          W = G + prev;
+          S.noalias() += 0.5 * W * W.transpose();
+          prev = G;
+        } else {
           S.noalias() += G * G.transpose();
-          G.setZero();
         }
+        G.setZero();
+        U.setZero();
+        count = 0;
+      };
+      for (size_t k = 0; k < n; ++k) {
+        if (k > 0 && !(lattice && y[k] == y[k - 1])) close();  // a run of equal samples ends
         const size_t row = k * nc + j;
         for (long c = 0; c < nf; ++c) {
           const Column& col = cols[static_cast<size_t>(c)];
@@ -228,11 +248,14 @@ Eigen::MatrixXd run_robust_covariance(const FitProblem& problem, const std::vect
                                                                          : 0.0;
         }
         G.noalias() += res[row] * g;
+        U += g;
+        ++count;
       }
-      S.noalias() += G * G.transpose();
+      close();
+      if (lattice) S.noalias() += 0.5 * prev * prev.transpose();  // the last run's window
     }
   }
-  const Eigen::MatrixXd Hinv = C / scale;
+  *estimator = "run-robust";
   return Hinv * S * Hinv;
 }
 

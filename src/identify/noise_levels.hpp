@@ -64,15 +64,24 @@ void report_outliers(const std::vector<Measurement>& records, const std::vector<
 
 //! The parameters' covariance when a quantized channel holds one value for several samples in a
 //! row (a rest, a slow crawl): those samples share one rounding error, so they are one
-//! observation, not many; the white-noise covariance C (a rest of 150 samples taken as 150
-//! independent ones) was 2-4x too small for J in the tests. Cluster-robust sandwich
-//! H^-1 S H^-1 over the free columns cols, H^-1 = C / scale, S = sum over each channel's runs
-//! of equal samples (a moving sample is a run of one) of G G^T, G the run's sum of
-//! J_k^T r_k (from one per-sample evaluation at the solution). For white residuals S ~ chi^2 H,
-//! i.e. C again. Returns C unchanged when no lattice channel repeats a value.
+//! observation, not many, and the rounding error drifts from one count to the next while the
+//! encoder creeps; the white-noise covariance C (a rest of 150 samples taken as 150 independent
+//! ones) was 2-4x too small for J in the tests. Cluster-robust sandwich H^-1 S H^-1 over the
+//! free columns cols, H^-1 = C / scale, S = sum over each channel's runs of equal samples (a
+//! moving sample is a run of one) of G G^T, G the run's sum of J_k^T r_k (from one per-sample
+//! evaluation at the solution) divided by 1 - h, h = u^T H^-1 u / n the leverage of the run's
+//! mean row (u the sum of its n rows: the jackknife / CR3 correction; without it a rest, which
+//! the fit nearly interpolates, shows a residual near 0), plus Bartlett lag-1 cross terms
+//! (G_t G_t-1^T + G_t-1 G_t^T) / 2 between neighbouring runs of a lattice channel. For white
+//! residuals S ~ chi^2 H, i.e. C again. Returns C unchanged when no lattice channel repeats a
+//! value; else sets *estimator to "run-robust".
+//! Measured on 500 seeded records per case (tests/identify_noise_levels_test.cpp): the plain
+//! cluster sum (no leverage, no lag) gave J 68 % at 2000 counts/rev, with 1 / sqrt(1 - h) (CR2)
+//! 83 %, 1 / (1 - h) 98 %, with the lag 97-98 %; Bartlett lags of 3-100 runs were no better and
+//! long ones worse (residuals are orthogonal to J: long windows sum to ~0).
 Eigen::MatrixXd run_robust_covariance(const FitProblem& problem, const std::vector<RecordLevels>& levels,
                                       const std::vector<Column>& cols, const Eigen::MatrixXd& C, double scale,
-                                      const FitOptions& o);
+                                      const FitOptions& o, std::string* estimator);
 
 //! The levels into s's per-record and total channel figures (source, start, lattice step).
 void report_levels(const std::vector<RecordLevels>& levels, FitSummary* s);

@@ -225,6 +225,7 @@ Json fit_json(const identify::FitSummary& s, const FitContext& c) {
                  {"final_cost", json_number(s.final_cost)},
                  {"reduced_chi2", json_number(s.reduced_chi2)},
                  {"covariance", s.covariance_source},
+                 {"covariance_estimator", s.covariance_estimator},
                  {"num_residuals", s.num_residuals},
                  {"num_free", s.num_free},
                  {"noise_refits", s.noise_refits},
