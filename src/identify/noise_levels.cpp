@@ -197,7 +197,8 @@ Eigen::MatrixXd run_robust_covariance(const FitProblem& problem, const std::vect
   if (!any || nf == 0 || C.rows() != nf || !(scale > 0)) return C;
   const Eigen::MatrixXd Hinv = C / scale;  // (J^T J)^-1 of the weighted rows
   Eigen::MatrixXd S = Eigen::MatrixXd::Zero(nf, nf);
-  Eigen::VectorXd G(nf), U(nf), prev(nf), W(nf), g(nf);
+  Eigen::MatrixXd Gm, Um;
+  Eigen::VectorXd g(nf);
   for (size_t r = 0; r < costs.size(); ++r) {
     const RecordCost& rc = *costs[r];
     const Measurement& m = rc.measurement();
@@ -214,31 +215,17 @@ Eigen::MatrixXd run_robust_covariance(const FitProblem& problem, const std::vect
       const ChannelData& cd = rc.channels()[j];
       const bool lattice = !std::isnan(levels[r][static_cast<size_t>(cd.state)].step);
       const std::vector<double>& y = *cd.y;
-      G.setZero();
-      U.setZero();
-      prev.setZero();
-      size_t count = 0;
-      // A run ends: its score G, divided by 1 - h (h the leverage of the run's mean row u / count,
-      // u^T H^-1 u / count: a rest's final position has most of its weight on itself, so its
-      // residual is shrunk by 1 - h, as in the jackknife / CR3 estimator), and Bartlett weights
-      // over neighbouring runs (lag 1: (G_t + G_t-1)(...)^T / 2; the rounding error of a creeping
-      // encoder drifts from one count to the next). A white channel is runs of one: HC3.
-      auto close = [&] {
-        const double h = count > 0 ? std::min(0.95, U.dot(Hinv * U) / static_cast<double>(count)) : 0.0;
-        G /= 1.0 - h;
-        if (lattice) {
-          W = G + prev;
-          S.noalias() += 0.5 * W * W.transpose();
-          prev = G;
-        } else {
-          S.noalias() += G * G.transpose();
-        }
-        G.setZero();
-        U.setZero();
-        count = 0;
-      };
+      // Each run's score (sum of r_k J_k) and row sum u in a column of Gm, Um.
+      Gm.setZero(nf, static_cast<long>(n) + 1);
+      Um.setZero(nf, static_cast<long>(n));
+      std::vector<double> count;
+      count.reserve(n);
+      long t = -1;
       for (size_t k = 0; k < n; ++k) {
-        if (k > 0 && !(lattice && y[k] == y[k - 1])) close();  // a run of equal samples ends
+        if (k == 0 || !(lattice && y[k] == y[k - 1])) {  // a run of equal samples starts
+          ++t;
+          count.push_back(0.0);
+        }
         const size_t row = k * nc + j;
         for (long c = 0; c < nf; ++c) {
           const Column& col = cols[static_cast<size_t>(c)];
@@ -247,12 +234,28 @@ Eigen::MatrixXd run_robust_covariance(const FitProblem& problem, const std::vect
                  : col.first >= 0 && static_cast<size_t>(col.first) == r ? j1[row * 6 + static_cast<size_t>(col.second)]
                                                                          : 0.0;
         }
-        G.noalias() += res[row] * g;
-        U += g;
-        ++count;
+        Gm.col(t).noalias() += res[row] * g;
+        Um.col(t) += g;
+        count.back() += 1.0;
       }
-      close();
-      if (lattice) S.noalias() += 0.5 * prev * prev.transpose();  // the last run's window
+      const long runs = t + 1;
+      // h = u^T H^-1 u / count, the leverage of the run's mean row: a rest's final position has
+      // most of its weight on itself and the fit nearly interpolates it, so its residual is shrunk
+      // by 1 - h; the score is divided by 1 - h (the jackknife / CR3 correction). A white channel
+      // is runs of one: HC3.
+      const Eigen::MatrixXd HU = Hinv * Um.leftCols(runs);
+      for (long q = 0; q < runs; ++q) {
+        const double h = std::min(0.95, Um.col(q).dot(HU.col(q)) / count[static_cast<size_t>(q)]);
+        Gm.col(q) /= 1.0 - h;
+      }
+      if (!lattice) {
+        S.noalias() += Gm.leftCols(runs) * Gm.leftCols(runs).transpose();
+        continue;
+      }
+      // Bartlett lag 1 over neighbouring runs (the rounding error of a creeping encoder drifts from
+      // one count to the next): S += sum_t (G_t + G_t-1)(G_t + G_t-1)^T / 2, t = 0..runs.
+      for (long q = runs; q > 0; --q) Gm.col(q) += Gm.col(q - 1);
+      S.noalias() += 0.5 * Gm.leftCols(runs + 1) * Gm.leftCols(runs + 1).transpose();
     }
   }
   *estimator = "run-robust";
