@@ -110,6 +110,8 @@ TEST(CliFitSensors, CountsAdcStepsMsAndAGlitchThroughAConfig) {
   EXPECT_NE(w.find("current: 1 outlier(s)"), std::string::npos) << w;
   EXPECT_NE(w.find("0.9 s (line 902)"), std::string::npos) << w;
   EXPECT_TRUE(j["solver"]["robust_refit"].get<bool>());
+  // Encoder counts repeat at the rests: the covariance counts each run of equal samples as one.
+  EXPECT_EQ(j["solver"]["covariance_estimator"], "run-robust");
   ASSERT_EQ(j["outliers"].size(), 1u);
   EXPECT_EQ(j["outliers"][0]["lines"][0].get<int>(), 902);
   EXPECT_NEAR(j["noise"]["position"]["lattice_step"].get<double>(), 2 * M_PI / kCounts, 1e-9);

@@ -168,6 +168,9 @@ TEST(IdentifyFit, CeresCovarianceAndGramPathAgree) {
   const FitSummary ra = fit({m}, a), rb = fit({m}, b);
   EXPECT_EQ(ra.covariance_source, "ceres");
   EXPECT_EQ(rb.covariance_source, "qr");
+  // White (unquantized) noise: the classical (J^T J)^-1 chi^2, whichever factorization.
+  EXPECT_EQ(ra.covariance_estimator, "classical");
+  EXPECT_EQ(rb.covariance_estimator, "classical");
   for (int i = 0; i < kNumParams; ++i) {
     EXPECT_NEAR(ra.stddev[i], rb.stddev[i], 1e-6 * ra.stddev[i]) << param_name(i);
     for (int j = 0; j < kNumParams; ++j)

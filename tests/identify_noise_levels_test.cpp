@@ -2,10 +2,10 @@
 // as an encoder and an ADC give them: integer counts (2000 and 16384 counts/rev) converted to rad,
 // current rounded to ADC steps after analog noise, rests before and after a PRBS. Seeded
 // realizations: the reduced chi^2 within [0.7, 1.4] in >= 90 %, the truth within 2 sigma at the
-// nominal rate (90-97 %) where it is met (see the note above the coverage tests: not yet for J);
-// spikes found and named, the fit unmoved by them.
+// nominal rate (90-97 %) for every parameter (see the note above the coverage tests).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -104,6 +104,7 @@ TEST(NoiseLevels, QuantizedRecordWithRestsReportsHowEachLevelWasFound) {
         << ch.channel << " " << to_string(ch.noise_source);
   }
   EXPECT_TRUE(s.warnings.empty()) << s.warnings.front();
+  EXPECT_EQ(s.covariance_estimator, "run-robust");
   // Given levels are kept and said to be given.
   Measurement g = m;
   g.current_noise_A = 0.004;
@@ -162,40 +163,45 @@ Coverage coverage(const Sensors& c, int n) {
   return cv;
 }
 
-// The truth within 2 sigma in 90-97 % for each parameter named in `asserted` (Ke is tied to Kt);
-// reduced chi^2 within [0.7, 1.4] in >= 90 %. Every parameter's rate is printed.
-void expect_nominal(const Coverage& cv, int n, const char* name, const std::vector<int>& asserted) {
+// The truth within 2 sigma in 90-97 % for every free parameter (Ke is tied to Kt), only >= 90 %
+// for those in `conservative`; reduced chi^2 within [0.7, 1.4] in >= 90 %. Every rate is printed.
+void expect_nominal(const Coverage& cv, int n, const char* name, const std::vector<int>& conservative = {}) {
   EXPECT_EQ(cv.failed, 0) << name;
-  for (int i : asserted) {
+  for (int i = 0; i < kNumParams; ++i) {
+    if (i == kKe) continue;
     const double rate = 100.0 * cv.within[i] / cv.fits;
+    const bool upper = std::find(conservative.begin(), conservative.end(), i) == conservative.end();
     EXPECT_GE(rate, 90.0) << name << ": " << param_name(i) << " truth within 2 sigma in " << rate << " % of " << n;
-    EXPECT_LE(rate, 97.0) << name << ": " << param_name(i) << " truth within 2 sigma in " << rate << " % of " << n;
+    if (upper)
+      EXPECT_LE(rate, 97.0) << name << ": " << param_name(i) << " truth within 2 sigma in " << rate << " % of " << n;
   }
   EXPECT_GE(100.0 * cv.chi2_ok / cv.fits, 90.0) << name << ": chi2 range " << cv.chi2_min << "-" << cv.chi2_max;
 }
 
+// 1000 realizations per case (binomial std of a 93 % rate: 0.8 points); ~2-4 s per case.
 constexpr int kRealizations = 1000;
 
-// Not yet at the nominal rate (issue 11, open): J (and at 2000 counts/rev B, R, L, Kt), whose
-// information comes from the fine structure of the position, where the rounding error of one
-// trajectory is not white: it is shared by the samples of a rest and drifts slowly while the
-// encoder creeps. Without the rests every parameter is at 93-95 % in all three cases; with them,
-// the run-robust covariance (noise_levels.hpp) lifts J from 85 to 88 % here and from 31 to 65 %
-// at 2000 counts/rev. The coarse cases assert the chi^2, that every fit identifies everything,
-// and the rates that are met; all rates are printed.
+// With the rests the rounding error is not white: it is one value over a rest and drifts slowly
+// while the encoder creeps. The classical covariance left J at 86 % (16384 counts/rev), 33 %
+// (2000) and 75 % (20 mA ADC steps); counting each run of equal samples as one observation
+// (cluster sandwich) 89 / 68 / 82 %; with each run's score divided by 1 - h (its leverage: the
+// fit nearly interpolates a rest) and lag-1 terms between neighbouring runs (noise_levels.hpp),
+// every parameter is within 90-97 % in all three cases, except J at 2000 counts/rev, which is
+// conservative (97.2 %: its sigma is estimated from two rests and few long runs, so it is noisy
+// and CR3 errs on the safe side); there only J's lower bound is asserted.
 TEST(NoiseLevels, FineEncoderAndAdcCoverTheTruth) {
   const Sensors c{"16384 counts/rev, ADC 1 mA", 16384, 0.001, 0.01};
-  expect_nominal(coverage(c, kRealizations), kRealizations, c.name, {kB, kR, kL, kKt});
+  expect_nominal(coverage(c, kRealizations), kRealizations, c.name);
 }
 
-TEST(NoiseLevels, CoarseEncoderAndAdcChi2NearOne) {
+TEST(NoiseLevels, CoarseEncoderAndAdcCoverTheTruth) {
   const Sensors c{"2000 counts/rev, ADC 5 mA", 2000, 0.005, 0.01};
-  expect_nominal(coverage(c, kRealizations), kRealizations, c.name, {});
+  expect_nominal(coverage(c, kRealizations), kRealizations, c.name, {kJ});
 }
 
-TEST(NoiseLevels, CoarseAdcStepsAboveTheNoiseChi2NearOne) {
+TEST(NoiseLevels, CoarseAdcStepsAboveTheNoiseCoverTheTruth) {
   const Sensors c{"16384 counts/rev, ADC 20 mA", 16384, 0.02, 0.004};
-  expect_nominal(coverage(c, kRealizations), kRealizations, c.name, {kR, kL});
+  expect_nominal(coverage(c, kRealizations), kRealizations, c.name);
 }
 
 }  // namespace
