@@ -179,3 +179,26 @@ TEST(CliTypos, CommandAndFlagGetADidYouMean) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("unknown command 'sweeep' (did you mean 'sweep'?)"), std::string::npos) << r.err;
 }
+
+// A missing or misnamed argument file and a number out of range say what was expected in one line
+// (CLI11's own text named the positional CONFIG as --config and printed DBL_MAX in 300 digits).
+TEST(CliErrors, ArgumentChecksSayWhatWasExpected) {
+  auto r = run_jointdyn("margins no_such_config.yaml");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("error: CONFIG: no such file: no_such_config.yaml"), std::string::npos) << r.err;
+  r = run_jointdyn("fit --data no_such_record.csv");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--data: no such file: no_such_record.csv"), std::string::npos) << r.err;
+  r = run_jointdyn("margins configs");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("configs is a folder, not a file"), std::string::npos) << r.err;
+  r = run_jointdyn("simulate configs/paper_joint1.yaml --dt 0");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("error: --dt: expected a number > 0, got 0"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("jointdyn simulate --help"), std::string::npos) << r.err;
+  EXPECT_LT(r.err.size(), 200u) << r.err;
+  r = run_jointdyn("margins configs/paper_joint1.yaml --delay -1");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--delay: expected a number >= 0, got -1"), std::string::npos) << r.err;
+  EXPECT_EQ(run_jointdyn("margins configs/paper_joint1.yaml --delay 0").exit_code, 0);
+}

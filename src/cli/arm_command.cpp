@@ -163,7 +163,7 @@ void add_arm_command(CLI::App& app, int* exit_code) {
       "  jointdyn arm configs/puma560.yaml --simulate --q 0,0.3,-0.5 --step joint1=1 --duration 2 --gravity off --loop-gain 150 --format json");
   sub->add_option("config,--config", args->config, "Arm config (YAML with arm.urdf or arm.dh)")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(kExistingFile);
   const std::map<std::string, Format> fmts{{"table", Format::Table}, {"json", Format::Json}};
   sub->add_option("--format", args->format, "Output format: table (default) or json")
       ->transform(CLI::CheckedTransformer(fmts, CLI::ignore_case));

@@ -170,8 +170,8 @@ void add_bode_command(CLI::App& app, int* exit_code) {
   add_common_options(sub, &args->common, "Write the data here (CSV, or JSON with --format json)");
   add_coefficient_options(sub, &args->coeffs);
   sub->add_option("--joint", args->joint, "Only this joint of an arm config");
-  sub->add_option("--w-min", args->w_min, "Lowest frequency [rad/s]")->check(CLI::PositiveNumber);
-  sub->add_option("--w-max", args->w_max, "Highest frequency [rad/s]")->check(CLI::PositiveNumber);
+  sub->add_option("--w-min", args->w_min, "Lowest frequency [rad/s]")->check(kPositive);
+  sub->add_option("--w-max", args->w_max, "Highest frequency [rad/s]")->check(kPositive);
   sub->add_option("--points", args->points, "Grid points (log-spaced)")->check(CLI::Range(2, 1000000));
   sub->add_option("--frequencies", args->frequencies,
                   "Exact frequencies instead of the default grid [rad/s]: a list (0.1,1,10) or log:LO:HI:N / "

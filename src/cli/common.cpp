@@ -1,6 +1,8 @@
 // jointdyn/cli/common.cpp
 #include "cli/common.hpp"
 
+#include <sys/stat.h>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -14,9 +16,34 @@
 
 namespace jointdyn::cli {
 
+namespace {
+CLI::Validator number_check(bool allow_zero) {
+  return CLI::Validator(
+      [allow_zero](std::string& s) -> std::string {
+        double v = 0.0;
+        const std::string expected = allow_zero ? "a number >= 0" : "a number > 0";
+        if (!CLI::detail::lexical_cast(s, v) || !std::isfinite(v)) return "expected " + expected + ", got '" + s + "'";
+        if (allow_zero ? v < 0.0 : v <= 0.0) return "expected " + expected + ", got " + s;
+        return std::string();
+      },
+      allow_zero ? "NUMBER >= 0" : "NUMBER > 0");
+}
+}  // namespace
+
+const CLI::Validator kPositive = number_check(false);
+const CLI::Validator kNonNegative = number_check(true);
+const CLI::Validator kExistingFile = CLI::Validator(
+    [](std::string& s) -> std::string {
+      struct stat st {};
+      if (::stat(s.c_str(), &st) != 0) return "no such file: " + s;
+      if (S_ISDIR(st.st_mode)) return s + " is a folder, not a file";
+      return std::string();
+    },
+    "FILE");
+
 void add_common_options(CLI::App* sub, CommonArgs* a, const std::string& out_help) {
   sub->add_option("config,--config", a->config, "Joint or arm config (YAML), or a fit result from `jointdyn fit --out`")
-      ->check(CLI::ExistingFile);
+      ->check(kExistingFile);
   const std::map<std::string, Format> fmts{{"table", Format::Table}, {"json", Format::Json}, {"csv", Format::Csv}};
   sub->add_option("--format", a->format, "Output format: table (default), json or csv")
       ->transform(CLI::CheckedTransformer(fmts, CLI::ignore_case));
@@ -39,7 +66,7 @@ void add_rate_options(CLI::App* sub, RateArgs* r) {
                   "Analyse the loop as a digital one sampled at HZ (analysis.sample_rate_hz; 0 = continuous): "
                   "the plant through a zero-order hold (exact ZOH discretisation), margins exact on the unit "
                   "circle up to the Nyquist frequency pi/dt, dt = 1/HZ. E.g. --rate 1000")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegative);
   sub->add_flag("--computation-delay", r->computation_delay,
                 "With --rate: one sample of computation delay, an extra z^-1 (the output computed from a "
                 "measurement is applied at the next sample; analysis.computation_delay_samples: 1)");
@@ -66,12 +93,12 @@ void add_coefficient_options(CLI::App* sub, CoefficientArgs* c) {
                   "Numerator coefficients, descending powers of s (or of z with --dt), e.g. \"0.1\"");
   sub->add_option("--den", c->den,
                   "Denominator coefficients, descending powers of s (or of z with --dt), e.g. \"4e-6 0.002504 0.0125 0\"");
-  sub->add_option("--delay", c->delay_s, "Dead time T in seconds: G(s) e^(-sT)")->check(CLI::NonNegativeNumber);
+  sub->add_option("--delay", c->delay_s, "Dead time T in seconds: G(s) e^(-sT)")->check(kNonNegative);
   sub->add_option("--dt", c->dt_s,
                   "Sample time [s]: --num/--den are a discrete G(z) in descending powers of z (python-control's "
                   "TransferFunction(num, den, dt)); margins on |z| = 1, frequencies in rad/s up to pi/dt. "
                   "E.g. --num \"0.0484 0.0468\" --den \"1 -1.905 0.905\" --dt 0.1")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   add_rate_options(sub, &c->rate);
 }
 
@@ -266,8 +293,8 @@ void add_analysis_options(CLI::App* sub, AnalysisArgs* a) {
                   "Peak-gain definition: paper (|G| at w_lo = 1e-20 rad/s, the paper's number), kv (velocity "
                   "constant lim s G), band (max |G| over [w_lo, w_hi])")
       ->check(CLI::IsMember({"paper", "kv", "band"}));
-  sub->add_option("--peak-w-lo", a->peak_w_lo, "w_lo for --peak paper/band [rad/s]")->check(CLI::PositiveNumber);
-  sub->add_option("--peak-w-hi", a->peak_w_hi, "w_hi for --peak band [rad/s]")->check(CLI::PositiveNumber);
+  sub->add_option("--peak-w-lo", a->peak_w_lo, "w_lo for --peak paper/band [rad/s]")->check(kPositive);
+  sub->add_option("--peak-w-hi", a->peak_w_hi, "w_hi for --peak band [rad/s]")->check(kPositive);
   sub->add_option("--min-gm", a->min_gm_dB, "Engineering verdict: required gain margin [dB] (default 6)");
   sub->add_option("--min-pm", a->min_pm_deg, "Engineering verdict: required phase margin [deg] (default 45)");
 }

@@ -12,6 +12,12 @@
 
 namespace jointdyn::cli {
 
+//! Checks with messages a user can act on (CLI11's own print "Value 0 not in range 0.000000 to
+//! 1797...[300 digits]" and "File does not exist"): "expected a number > 0, got 0".
+extern const CLI::Validator kPositive;     //!< a number > 0
+extern const CLI::Validator kNonNegative;  //!< a number >= 0
+extern const CLI::Validator kExistingFile;  //!< a file that exists (not a folder)
+
 enum class Format { Table, Json, Csv };
 
 struct CommonArgs {

@@ -481,7 +481,7 @@ void add_design_command(CLI::App& app, int* exit_code) {
   add_analysis_options(sub, &args->analysis);
   add_rate_options(sub, &args->rate);
   sub->add_option("--model", args->model, "Start from a fitted model (FIT.yaml from `jointdyn fit --out`)")
-      ->check(CLI::ExistingFile);
+      ->check(kExistingFile);
   sub->add_option("--joint", args->joint, "Only this joint of an arm config (base, shoulder, elbow)");
   sub->add_option("--preset", args->preset, "Constraint preset: classic (default) or paper")
       ->check(CLI::IsMember({"paper", "classic"}));
@@ -496,14 +496,14 @@ void add_design_command(CLI::App& app, int* exit_code) {
       ->check(CLI::IsMember({"isres", "direct", "none"}));
   sub->add_option("--local", args->local, "Local refine: cobyla (default), slsqp, none")
       ->check(CLI::IsMember({"cobyla", "slsqp", "none"}));
-  sub->add_option("--seed", args->seed, "Seed for the global stage (default 1)")->check(CLI::NonNegativeNumber);
+  sub->add_option("--seed", args->seed, "Seed for the global stage (default 1)")->check(kNonNegative);
   sub->add_option("--global-evals", args->global_evals, "Global budget in model evaluations (0 = 40 d^2)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegative);
   sub->add_option("--local-evals", args->local_evals, "Local budget in model evaluations (0 = 100 d)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegative);
   sub->add_option("--verify-grid", args->verify_grid,
                   "Proof mode: also evaluate an N x N (log) grid over the box and print its best feasible point")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegative);
   add_units_option(sub, &args->units);
   sub->add_option("--range", args->ranges,
                   "Robust design: joint parameter NAME=LO:HI [its SI unit] takes every value in the range and every "
@@ -516,7 +516,7 @@ void add_design_command(CLI::App& app, int* exit_code) {
                   "check at --check-points random points beside it");
   sub->add_option("--check-points", args->check_points,
                   "Robust design: random points of the independent dense check (default 1000; 0 = none)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegative);
   sub->add_option("--plot", args->plot,
                   plot_option_help("the objective over the (B, n) box with the feasible boundary and the optimum") +
                       " (*.png: a PNG)");

@@ -456,9 +456,9 @@ void add_fit_command(CLI::App& app, int* exit_code) {
   sub->add_option("config,--config", a->config,
                   "Fit config (YAML with data:/identify: sections; optional), or a record CSV as --data takes it "
                   "(jointdyn fit RECORD.csv)")
-      ->check(CLI::ExistingFile);
+      ->check(kExistingFile);
   sub->add_option("--data", a->data, "Measurement CSV (repeatable: records are fitted jointly, shared parameters)")
-      ->check(CLI::ExistingFile);
+      ->check(kExistingFile);
   sub->add_option("--fix", a->fix, "Hold a parameter at a value, NAME=VALUE (repeatable), e.g. --fix R=2.5");
   sub->add_option("--initial", a->initial, "Start value, NAME=VALUE (repeatable); default: derived from the data");
   sub->add_option("--bound", a->bound, "Bounds, NAME=LO:HI (repeatable; either side may be empty), e.g. B=1e-6:1");
@@ -479,12 +479,12 @@ void add_fit_command(CLI::App& app, int* exit_code) {
   sub->add_flag("--remove-mean", a->remove_mean, "Subtract the mean of voltage, speed and current (operating point)");
   sub->add_option("--loss", a->loss, "Residual loss: squared (default), huber or cauchy (robust to outliers)")
       ->check(CLI::IsMember({"squared", "huber", "cauchy"}));
-  sub->add_option("--loss-scale", a->loss_scale, "Robust loss scale in noise sigmas (default 3)")->check(CLI::PositiveNumber);
+  sub->add_option("--loss-scale", a->loss_scale, "Robust loss scale in noise sigmas (default 3)")->check(kPositive);
   sub->add_option("--starts", a->starts, "Local solves at most (default 8; the first from the data-derived start)")
       ->check(CLI::Range(1, 1000));
-  sub->add_option("--seed", a->seed, "Seed of the random restarts (default 1)")->check(CLI::NonNegativeNumber);
+  sub->add_option("--seed", a->seed, "Seed of the random restarts (default 1)")->check(kNonNegative);
   sub->add_option("--gear-ratio", a->gear_ratio, "Gear ratio n (back-EMF on link speed is n Ke; default 1)")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   const std::map<std::string, Format> fmts{{"table", Format::Table}, {"json", Format::Json}, {"csv", Format::Csv}};
   sub->add_option("--format", a->format, "Report format on stdout: table (default), json or csv")
       ->transform(CLI::CheckedTransformer(fmts, CLI::ignore_case));

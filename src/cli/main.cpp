@@ -69,6 +69,17 @@ int main(int argc, char** argv) {
     const bool misplaced = dynamic_cast<const CLI::ExtrasError*>(&e) != nullptr;
     if (misplaced || (app.get_subcommands().empty() && argc >= 2 && argv[1][0] != '-'))
       std::cerr << cli::parse_hints(app, argc, argv);
+    if (dynamic_cast<const CLI::ValidationError*>(&e) != nullptr) {
+      // A positional CONFIG is reported by CLI11 under its alias --config: name it as typed.
+      std::string msg = e.what();
+      const bool flag_given = std::any_of(argv + 1, argv + argc, [](const char* a) {
+        return std::string(a) == "--config" || std::string(a).rfind("--config=", 0) == 0;
+      });
+      if (msg.rfind("--config: ", 0) == 0 && !flag_given) msg = "CONFIG: " + msg.substr(10);
+      const std::string sub = app.get_subcommands().empty() ? "" : " " + app.get_subcommands().back()->get_name();
+      std::cerr << "error: " << msg << "\nRun `jointdyn" << sub << " --help` for more information.\n";
+      return 2;
+    }
     const int rc = app.exit(e);
     return rc == 0 ? 0 : 2;
   } catch (const InputError& e) {

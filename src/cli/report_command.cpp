@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "cli/command_registry.hpp"
+#include "cli/common.hpp"
 #include "core/error.hpp"
 #include "io/output.hpp"
 #include "pipeline/report.hpp"
@@ -97,8 +98,8 @@ void add_report_command(CLI::App& app, int* exit_code) {
       "  jointdyn report configs/design_arm.yaml --out arm_report.html");
   sub->add_option("config,--config", a->config,
                   "Fit config (data:/identify: sections), or a joint/arm config for margins and design only")
-      ->check(CLI::ExistingFile);
-  sub->add_option("--data", a->data, "Measurement CSV (repeatable: records are fitted jointly)")->check(CLI::ExistingFile);
+      ->check(kExistingFile);
+  sub->add_option("--data", a->data, "Measurement CSV (repeatable: records are fitted jointly)")->check(kExistingFile);
   sub->add_option("--out", a->out, "The HTML page to write (written whole or not at all)")->required();
   sub->add_option("--preset", a->preset, "Design constraint preset: classic (default) or paper")
       ->check(CLI::IsMember({"paper", "classic"}));

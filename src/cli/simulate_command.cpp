@@ -76,31 +76,31 @@ void add_simulate_command(CLI::App& app, int* exit_code) {
       "  jointdyn fit --data datasets/servo_prbs.csv --out FIT.yaml\n"
       "  jointdyn simulate FIT.yaml --input chirp --f0 0.5 --f1 100 --quantize 4096 --out chirp.csv\n"
       "  jointdyn simulate configs/paper_joint1.yaml --input frf --f0 0.1 --f1 500 --points 80 --out frf.csv");
-  sub->add_option("config,--config", a->common.config, "Joint config or FIT.yaml")->check(CLI::ExistingFile);
+  sub->add_option("config,--config", a->common.config, "Joint config or FIT.yaml")->check(kExistingFile);
   sub->add_option("--set", a->common.set, "Override a joint parameter, KEY=VALUE (repeatable)");
   sub->add_flag("--print-config", a->common.print_config, "Print the effective model with origins and exit");
   sub->add_option("--joint", a->joint, "Joint of an arm config");
   sub->add_option("--input", a->request.input, "step, prbs, chirp, frf, or a CSV with time_s and voltage_V columns");
-  sub->add_option("--duration", a->request.duration_s, "Record length [s] (default 1)")->check(CLI::PositiveNumber);
-  sub->add_option("--dt", a->request.dt_s, "Sample period [s] (default 1e-4)")->check(CLI::PositiveNumber);
+  sub->add_option("--duration", a->request.duration_s, "Record length [s] (default 1)")->check(kPositive);
+  sub->add_option("--dt", a->request.dt_s, "Sample period [s] (default 1e-4)")->check(kPositive);
   sub->add_option("--amplitude", a->request.amplitude_V, "Step height / PRBS +-level / chirp amplitude [V] (default 1)");
   sub->add_option("--offset", a->request.offset_V, "Added to the input [V] (default 0)");
-  sub->add_option("--step-time", a->request.step_time_s, "Step instant [s] (default 0)")->check(CLI::NonNegativeNumber);
-  sub->add_option("--bit", a->request.prbs_bit_s, "PRBS bit duration [s] (default 0.01)")->check(CLI::PositiveNumber);
+  sub->add_option("--step-time", a->request.step_time_s, "Step instant [s] (default 0)")->check(kNonNegative);
+  sub->add_option("--bit", a->request.prbs_bit_s, "PRBS bit duration [s] (default 0.01)")->check(kPositive);
   sub->add_option("--order", a->request.prbs_order, "PRBS LFSR order, period 2^order - 1 bits (default 10)")->check(CLI::Range(2, 16));
-  sub->add_option("--f0", a->request.f0_hz, "Chirp / FRF start frequency [Hz] (default 0.1)")->check(CLI::PositiveNumber);
-  sub->add_option("--f1", a->request.f1_hz, "Chirp / FRF end frequency [Hz] (default 50)")->check(CLI::PositiveNumber);
+  sub->add_option("--f0", a->request.f0_hz, "Chirp / FRF start frequency [Hz] (default 0.1)")->check(kPositive);
+  sub->add_option("--f1", a->request.f1_hz, "Chirp / FRF end frequency [Hz] (default 50)")->check(kPositive);
   sub->add_option("--points", a->request.frf_points, "FRF points, log-spaced (default 60)");
   sub->add_option("--frf-output", a->request.frf_output, "FRF output: position (default), velocity, current")
       ->check(CLI::IsMember({"position", "velocity", "current"}));
-  sub->add_option("--noise-position", a->request.noise_position_rad, "Position noise std [rad]")->check(CLI::NonNegativeNumber);
-  sub->add_option("--noise-velocity", a->request.noise_velocity_rad_s, "Velocity noise std [rad/s]")->check(CLI::NonNegativeNumber);
-  sub->add_option("--noise-current", a->request.noise_current_A, "Current noise std [A]")->check(CLI::NonNegativeNumber);
-  sub->add_option("--noise-db", a->request.noise_magnitude_dB, "FRF magnitude noise std [dB]")->check(CLI::NonNegativeNumber);
-  sub->add_option("--noise-phase", a->request.noise_phase_deg, "FRF phase noise std [deg]")->check(CLI::NonNegativeNumber);
+  sub->add_option("--noise-position", a->request.noise_position_rad, "Position noise std [rad]")->check(kNonNegative);
+  sub->add_option("--noise-velocity", a->request.noise_velocity_rad_s, "Velocity noise std [rad/s]")->check(kNonNegative);
+  sub->add_option("--noise-current", a->request.noise_current_A, "Current noise std [A]")->check(kNonNegative);
+  sub->add_option("--noise-db", a->request.noise_magnitude_dB, "FRF magnitude noise std [dB]")->check(kNonNegative);
+  sub->add_option("--noise-phase", a->request.noise_phase_deg, "FRF phase noise std [deg]")->check(kNonNegative);
   sub->add_option("--quantize", a->request.counts_per_rev, "Encoder counts per revolution (position quantised to 2 pi / counts)")
-      ->check(CLI::NonNegativeNumber);
-  sub->add_option("--seed", a->request.seed, "Noise seed (default 1)")->check(CLI::NonNegativeNumber);
+      ->check(kNonNegative);
+  sub->add_option("--seed", a->request.seed, "Noise seed (default 1)")->check(kNonNegative);
   sub->add_option("--rest", a->request.rest_s, "Input 0 V for this long at each end of the record [s] (default 0)");
   sub->add_option("--quantize-current", a->request.current_step_A, "Current in ADC steps of this size [A], e.g. 0.01 (default: none)");
   sub->add_option("--spikes", a->request.spikes, "Glitches: this many samples get +-(spike size) (default 0)");

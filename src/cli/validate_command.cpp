@@ -156,9 +156,9 @@ void add_validate_command(CLI::App& app, int* exit_code) {
       "  jointdyn validate servo_fit.yaml --data datasets/servo_step.csv --units deg,rpm,mA   # rms errors in deg, rpm, mA");
   sub->add_option("fit,--fit", args->fit, "Fit result (YAML) written by `jointdyn fit --out`")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(kExistingFile);
   sub->add_option("--data", args->data, "Record(s) to validate on (CSV with the experiment's columns); repeatable")
-      ->check(CLI::ExistingFile);
+      ->check(kExistingFile);
   const std::map<std::string, Format> fmts{{"table", Format::Table}, {"json", Format::Json}, {"csv", Format::Csv}};
   sub->add_option("--format", args->format, "Output format: table (default), json or csv")
       ->transform(CLI::CheckedTransformer(fmts, CLI::ignore_case));
@@ -170,13 +170,13 @@ void add_validate_command(CLI::App& app, int* exit_code) {
                 "Print the fit's settings with where each came from and exit");
   sub->add_option("--max-error", args->max_error_pct,
                   "Fail (exit 1) when a record's force relative error exceeds this [%], e.g. 6.5")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegative);
   add_units_option(sub, &args->units);
   sub->add_flag("--no-closed-loop", args->no_closed_loop, "Skip the closed-loop simulation");
   sub->add_option("--config", args->config,
                   "Voltage-driven models only: a fit config whose data: block maps the record's column names "
                   "and units (default: time_s, voltage_V, position_rad, velocity_rad_s, current_A)")
-      ->check(CLI::ExistingFile);
+      ->check(kExistingFile);
   sub->callback([args, exit_code]() { *exit_code = run_validate(*args); });
 }
 
