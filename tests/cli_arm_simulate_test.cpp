@@ -137,5 +137,34 @@ TEST(CliArmSimulate, CoulombFrictionFromTheConfigHoldsTheShoulder) {
   EXPECT_NE(bad.err.find(".yaml:"), std::string::npos) << bad.err;
 }
 
+// A trajectory that overshoots past a joint's range, and a reference outside it, are warned about
+// (the simulation has no end stops): on stderr and in JSON `warnings`, never in the exit code.
+TEST(CliArmSimulate, LeavingTheJointRangeIsWarnedAbout) {
+  const std::string base = std::string("arm ") + kPuma + " --simulate --duration 2 --format json";
+  // joint2's range is +-1.91986 rad (+-110 deg); from 1.8 a 0.1 rad step at Kp = 20 V/rad overshoots.
+  RunResult r = run_jointdyn(base + " --q 0,1.8,0 --step joint2=0.1 --loop-gain joint2=20");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  const double overshoot = j["joints"][1]["coupled"]["overshoot_pct"];
+  const double peak = 1.8 + 0.1 * (1.0 + overshoot / 100.0);
+  ASSERT_GT(peak, 1.91986);  // the figures themselves say the range is left
+  ASSERT_EQ(j["warnings"].size(), 1u) << j["warnings"].dump();
+  const std::string w = j["warnings"][0];
+  EXPECT_NE(w.find("joint 'joint2' leaves its range [-1.91986, 1.91986] rad at t = "), std::string::npos) << w;
+  EXPECT_NE(r.err.find("warning: joint 'joint2' leaves its range"), std::string::npos) << r.err;
+  // Kp = 100: 12.5 % overshoot peaks at 1.9125 rad, inside: no warning.
+  r = run_jointdyn(base + " --q 0,1.8,0 --step joint2=0.1 --loop-gain joint2=100");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_LT(1.8 + 0.1 * (1.0 + j["joints"][1]["coupled"]["overshoot_pct"].get<double>() / 100.0), 1.91986);
+  EXPECT_TRUE(j["warnings"].empty()) << j["warnings"].dump();
+  r = run_jointdyn(base + " --step joint2=2.5");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  j = nlohmann::json::parse(r.out);
+  ASSERT_FALSE(j["warnings"].empty());
+  EXPECT_NE(j["warnings"][0].get<std::string>().find("the reference q_ref = 2.5 rad is outside its range"), std::string::npos)
+      << j["warnings"].dump();
+}
+
 }  // namespace
 }  // namespace jointdyn::test

@@ -95,6 +95,7 @@ int run_simulate(const ArmArgs& a, const io::ArmConfig& cfg) {
   req.q0_rad = a.q;
   req.gravity = a.gravity == "on";
   const pipeline::ArmSimulateResult r = pipeline::simulate_arm(cfg, req);
+  for (const auto& w : r.warnings) std::cerr << "warning: " << w << "\n";
   const std::string text = a.format == Format::Json ? pipeline::arm_simulation_json(r).dump(2) + "\n"
                                                     : pipeline::arm_simulation_text(r);
   if (!r.ok()) {

@@ -159,12 +159,33 @@ ArmSimulateResult simulate_arm(const io::ArmConfig& cfg, const ArmSimulateReques
     d.loop_gain_V_per_rad = m.loop_gain_V_per_rad;  // the joint key loop_gain_V_per_rad (default 1); --loop-gain overrides
     drives.push_back(d);
   }
-  return simulate_arm(dynamics, std::move(drives), request);
+  ArmSimulateResult r = simulate_arm(dynamics, std::move(drives), request);
+  const auto moving = cfg.arm.moving();
+  const auto& c = r.coupled;
+  for (size_t j = 0; j < moving.size() && static_cast<Eigen::Index>(j) < c.q_rad.cols(); ++j) {
+    const double lo = moving[j]->min_rad, hi = moving[j]->max_rad;
+    const double ref = r.joints[j].q_ref_rad;
+    if (ref < lo || ref > hi)
+      r.warnings.push_back("joint '" + moving[j]->joint_name + "': the reference q_ref = " + io::format_number(ref, 6) +
+                           " rad is outside its range [" + io::format_number(lo, 6) + ", " + io::format_number(hi, 6) +
+                           "] rad");
+    for (Eigen::Index k = 0; k < static_cast<Eigen::Index>(c.samples()); ++k) {
+      const double q = c.q_rad(k, static_cast<Eigen::Index>(j));
+      if (q >= lo && q <= hi) continue;
+      r.warnings.push_back("joint '" + moving[j]->joint_name + "' leaves its range [" + io::format_number(lo, 6) + ", " +
+                           io::format_number(hi, 6) + "] rad at t = " + io::format_number(c.t_s[static_cast<size_t>(k)], 6) +
+                           " s (q = " + io::format_number(q, 6) +
+                           " rad): the simulation has no end stops, so from there on it is not the real arm");
+      break;
+    }
+  }
+  return r;
 }
 
 io::Json arm_simulation_json(const ArmSimulateResult& r) {
   io::Json out;
   out["units"] = "SI";
+  out["warnings"] = r.warnings;
   out["duration_s"] = r.options.duration_s;
   out["sample_rate_hz"] = r.options.sample_rate_hz;
   out["record_interval_s"] = r.options.interval_s();

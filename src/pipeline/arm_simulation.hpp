@@ -42,6 +42,9 @@ struct ArmSimulateResult {
   std::vector<ArmJointSummary> joints;
   bool ok() const { return coupled.status == analysis::OdeStatus::Ok; }
   std::string message;  //!< why the coupled run stopped early ("" when ok)
+  //! Plausibility notes, never errors: a joint whose coupled trajectory leaves its limits (the
+  //! simulation has no end stops, so what follows that moment is not the real arm's).
+  std::vector<std::string> warnings;
 };
 
 //! Simulate. InputError ("--step elbow=0.5: unknown joint 'elbow'; the arm's joints: ...") for an
@@ -52,10 +55,11 @@ ArmSimulateResult simulate_arm(const model::RigidBodyDynamics& arm, std::vector<
 
 //! The arm of a config (io::load_arm_config): its KDL dynamics (model::ArmDynamics) and its
 //! joints' motor data, Coulomb friction 0 and loop gain 1 V/rad (the paper's unity feedback)
-//! unless --loop-gain says otherwise. An out-of-range start (--q) is the caller's warning to give.
+//! unless --loop-gain says otherwise. An out-of-range start (--q) is the caller's warning to give;
+//! a trajectory that leaves the config's joint limits is in warnings.
 ArmSimulateResult simulate_arm(const io::ArmConfig& cfg, const ArmSimulateRequest& request);
 
-//! {"units": "SI", "duration_s", "sample_rate_hz", "gravity", "integrator": {...}, "joints":
+//! {"units": "SI", "warnings": [...], "duration_s", "sample_rate_hz", "gravity", "integrator": {...}, "joints":
 //! [{"name", "q0_rad", "q_ref_rad", "coupled": {"max_error_rad", "overshoot_pct", "settling_s"},
 //! "independent": {...}, "coupling_torque_ratio_max", "prediction_error_rad"}]}.
 io::Json arm_simulation_json(const ArmSimulateResult& r);
