@@ -1,7 +1,10 @@
 // jointdyn/io/csv_table.cpp
 #include "io/csv_table.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string_view>
 #include <fstream>
 #include <sstream>
 
@@ -39,78 +42,94 @@ std::string printable(const std::string& s) {
 }
 }  // namespace
 
+namespace {
+//! The header row's names (unquoted, checked), into t.
+void read_header(std::string_view tl, char delim, const std::string& path, int line, CsvTable* t) {
+  const std::string row(tl);
+  for (std::string h : split(row, delim)) {
+    if (h.size() >= 2 && h.front() == '"' && h.back() == '"') h = h.substr(1, h.size() - 2);
+    for (unsigned char c : h)
+      if (c < 32 || c == 127)
+        throw InputError(location(path, line), "header has a control character; expected column names like "
+                                               "time_s,voltage_V,position_rad");
+    if (h.empty()) throw InputError(location(path, line), "header has an empty column name");
+    double dummy;
+    if (parse_double(h, &dummy))
+      throw InputError(location(path, line), "the first line \"" + printable(row) +
+                                                 "\" looks like data; expected a header row of column names "
+                                                 "(e.g. time_s,voltage_V,position_rad)");
+    for (const auto& prev : t->header)
+      if (prev == h) throw InputError(location(path, line), "column '" + h + "' appears twice in the header");
+    t->header.push_back(h);
+  }
+}
+}  // namespace
+
 CsvTable parse_csv(const std::string& text_in, const std::string& path, const CsvOptions& o) {
   CsvTable t;
   t.path = path;
-  std::string text = text_in;
+  // Views into the text throughout: a row, its fields and the numbers are never copied.
+  std::string_view text(text_in);
   if (text.size() >= 3 && static_cast<unsigned char>(text[0]) == 0xEF && static_cast<unsigned char>(text[1]) == 0xBB &&
       static_cast<unsigned char>(text[2]) == 0xBF)
-    text = text.substr(3);
-  if (text.find('\0') != std::string::npos) throw InputError(path, "not a text CSV file (contains NUL bytes)");
+    text.remove_prefix(3);
+  if (text.find('\0') != std::string_view::npos) throw InputError(path, "not a text CSV file (contains NUL bytes)");
+  // Rows are at most the line breaks (+1): room for them up front, so the columns never regrow.
+  const size_t max_lines = std::min<size_t>(static_cast<size_t>(std::count(text.begin(), text.end(), '\n')) + 1,
+                                            o.max_rows + 1);
   size_t pos = 0;
   int line = 0;
   bool have_header = false;
   char delim = o.delimiter;
   while (pos < text.size()) {
     size_t end = text.find('\n', pos);
-    const bool terminated = end != std::string::npos;  // false: the file's last line, without a line break
+    const bool terminated = end != std::string_view::npos;  // false: the file's last line, without a line break
     if (!terminated) end = text.size();
-    std::string ln = text.substr(pos, end - pos);
+    std::string_view ln = text.substr(pos, end - pos);
     pos = end + 1;
     ++line;
-    if (!ln.empty() && ln.back() == '\r') ln.pop_back();
-    const std::string tl = trim(ln);
+    if (!ln.empty() && ln.back() == '\r') ln.remove_suffix(1);
+    const std::string_view tl = trim_view(ln);
     if (tl.empty() || tl[0] == '#') continue;
     if (!have_header) {
-      if (!delim) delim = tl.find(',') != std::string::npos ? ',' : tl.find(';') != std::string::npos ? ';'
-                          : tl.find('\t') != std::string::npos ? '\t' : ',';
-      for (std::string h : split(tl, delim)) {
-        if (h.size() >= 2 && h.front() == '"' && h.back() == '"') h = h.substr(1, h.size() - 2);
-        for (unsigned char c : h)
-          if (c < 32 || c == 127)
-            throw InputError(location(path, line), "header has a control character; expected column names like "
-                                                   "time_s,voltage_V,position_rad");
-        if (h.empty()) throw InputError(location(path, line), "header has an empty column name");
-        double dummy;
-        if (parse_double(h, &dummy))
-          throw InputError(location(path, line), "the first line \"" + printable(tl) +
-                                                     "\" looks like data; expected a header row of column names "
-                                                     "(e.g. time_s,voltage_V,position_rad)");
-        for (const auto& prev : t.header)
-          if (prev == h) throw InputError(location(path, line), "column '" + h + "' appears twice in the header");
-        t.header.push_back(h);
-      }
+      if (!delim) delim = tl.find(',') != std::string_view::npos ? ',' : tl.find(';') != std::string_view::npos ? ';'
+                          : tl.find('\t') != std::string_view::npos ? '\t' : ',';
+      read_header(tl, delim, path, line, &t);
       t.columns.assign(t.header.size(), {});
+      for (auto& c : t.columns) c.reserve(max_lines);
+      t.line_of_row.reserve(max_lines);
       t.header_line = line;
       have_header = true;
       continue;
     }
-    const auto cells = split(tl, delim);
+    const size_t fields = static_cast<size_t>(std::count(tl.begin(), tl.end(), delim)) + 1;
     // The truncated-line rule (issue 16): a data row must end with a line break. A last row
     // without one may have been cut anywhere, even inside a number ("0.00" of "0.0021"), so it is
     // refused whether or not its fields parse; and a last row with too few fields says so.
     if (!terminated)
       throw InputError(location(path, line), "the last row has no line break: the file looks truncated (was it "
                                              "still being written?); a complete CSV ends each row with a newline");
-    const bool last = pos >= text.size() || text.find_first_not_of(" \t\r\n", pos) == std::string::npos;
-    const std::string truncated = last && cells.size() < t.header.size() ? "; the last row is short: the file looks truncated" : "";
-    if (cells.size() != t.header.size())
-      throw InputError(location(path, line), "row has " + std::to_string(cells.size()) + " fields; the header has " +
-                                                 std::to_string(t.header.size()) + " (" +
-                                                 [&] {
-                                                   std::string s;
-                                                   for (const auto& h : t.header) s += (s.empty() ? "" : ",") + h;
-                                                   return s;
-                                                 }() + ")" + truncated);
+    if (fields != t.header.size()) {
+      const bool last = pos >= text.size() || text.find_first_not_of(" \t\r\n", pos) == std::string_view::npos;
+      const std::string truncated = last && fields < t.header.size() ? "; the last row is short: the file looks truncated" : "";
+      std::string names;
+      for (const auto& h : t.header) names += (names.empty() ? "" : ",") + h;
+      throw InputError(location(path, line), "row has " + std::to_string(fields) + " fields; the header has " +
+                                                 std::to_string(t.header.size()) + " (" + names + ")" + truncated);
+    }
     if (t.rows() >= o.max_rows)
       throw InputError(location(path, line), "more than " + std::to_string(o.max_rows) + " rows; refusing to read");
-    for (size_t c = 0; c < cells.size(); ++c) {
+    size_t start = 0;
+    for (size_t c = 0; c < fields; ++c) {
+      size_t stop = c + 1 == fields ? tl.size() : tl.find(delim, start);
+      const std::string_view cell = trim_view(tl.substr(start, stop - start));
+      start = stop + 1;
       double v;
-      if (!parse_double(cells[c], &v))
-        throw InputError(location(path, line), "column '" + t.header[c] + "': cannot parse \"" + printable(cells[c]) +
-                                                   "\" as a number");
+      if (!parse_double(cell, &v))
+        throw InputError(location(path, line), "column '" + t.header[c] + "': cannot parse \"" +
+                                                   printable(std::string(cell)) + "\" as a number");
       if (!o.allow_nan && !std::isfinite(v))
-        throw InputError(location(path, line), "column '" + t.header[c] + "': " + printable(cells[c]) +
+        throw InputError(location(path, line), "column '" + t.header[c] + "': " + printable(std::string(cell)) +
                                                    " is not a finite number");
       t.columns[c].push_back(v);
     }
@@ -123,12 +142,28 @@ CsvTable parse_csv(const std::string& text_in, const std::string& path, const Cs
   return t;
 }
 
-CsvTable read_csv(const std::string& path, const CsvOptions& o) {
+std::string read_text_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "cannot open data file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_csv(ss.str(), path, o);
+  std::string text;
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  in.seekg(0, std::ios::beg);
+  if (size > 0) {  // a regular file: one read of its size
+    text.resize(static_cast<size_t>(size));
+    in.read(text.data(), size);
+    text.resize(static_cast<size_t>(in.gcount()));
+  }
+  // Whatever is left (a pipe or a growing file has no size, or more than it said).
+  std::ostringstream rest;
+  if (in.good() || size <= 0) {
+    in.clear();
+    rest << in.rdbuf();
+    text += rest.str();
+  }
+  return text;
 }
+
+CsvTable read_csv(const std::string& path, const CsvOptions& o) { return parse_csv(read_text_file(path), path, o); }
 
 }  // namespace jointdyn::io

@@ -3,8 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <iterator>
 
 #include "core/error.hpp"
 #include "core/units.hpp"
@@ -134,7 +132,8 @@ identify::Measurement to_measurement(const CsvTable& t, const DataMapping& map) 
   auto column = [&](int k) {
     std::vector<double> v = t.columns[static_cast<size_t>(col[k])];
     const double f = factor(kChannels[static_cast<size_t>(k)]);
-    for (double& x : v) x *= f;
+    if (f != 1.0)
+      for (double& x : v) x *= f;
     return v;
   };
   m.t_s = column(0);
@@ -226,18 +225,15 @@ LoadedData read_measurements(const std::vector<std::string>& paths, const DataMa
   LoadedData d;
   if (paths.empty()) throw InputError("", "no data: give --data FILE.csv (repeatable) or data.files in the config");
   for (const auto& p : paths) {
-    {  // binary garbage: name the line of the first NUL byte (parse_csv only names the file)
-      std::ifstream in(p, std::ios::binary);
-      if (!in) throw InputError(p, "cannot open data file");
-      std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-      const auto nul = text.find('\0');
-      if (nul != std::string::npos) {
-        const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(nul), '\n'));
-        throw InputError(location(p, line), "not a text CSV file (NUL byte at line " + std::to_string(line) +
-                                                "); expected a header row (time_s,voltage_V,...) and rows of numbers");
-      }
+    // Read once: binary garbage names the line of the first NUL byte (parse_csv only names the file).
+    const std::string text = read_text_file(p);
+    const auto nul = text.find('\0');
+    if (nul != std::string::npos) {
+      const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(nul), '\n'));
+      throw InputError(location(p, line), "not a text CSV file (NUL byte at line " + std::to_string(line) +
+                                              "); expected a header row (time_s,voltage_V,...) and rows of numbers");
     }
-    const CsvTable t = read_csv(p);
+    const CsvTable t = parse_csv(text, p);
     if (is_frequency_header(t.header)) d.frequency.push_back(to_frequency_measurement(t, map));
     else d.time.push_back(to_measurement(t, map));
   }

@@ -16,57 +16,83 @@
 
 namespace jointdyn::io {
 
-std::string trim(const std::string& s) {
+namespace {
+//! std::isspace in the "C" locale (the program never sets another): ' ', \t, \n, \v, \f, \r.
+constexpr bool is_blank(char c) { return c == ' ' || (c >= '\t' && c <= '\r'); }
+constexpr bool is_digit(char c) { return c >= '0' && c <= '9'; }
+}  // namespace
+
+std::string_view trim_view(std::string_view s) {
   size_t a = 0, b = s.size();
-  while (a < b && std::isspace(static_cast<unsigned char>(s[a]))) ++a;
-  while (b > a && std::isspace(static_cast<unsigned char>(s[b - 1]))) --b;
+  while (a < b && is_blank(s[a])) ++a;
+  while (b > a && is_blank(s[b - 1])) --b;
   return s.substr(a, b - a);
 }
 
+std::string trim(const std::string& s) { return std::string(trim_view(s)); }
+
 std::vector<std::string> split(const std::string& s, char delim) {
   std::vector<std::string> out;
+  const std::string_view v(s);
   size_t start = 0;
-  for (size_t i = 0; i <= s.size(); ++i) {
-    if (i == s.size() || s[i] == delim) {
-      out.push_back(trim(s.substr(start, i - start)));
+  for (size_t i = 0; i <= v.size(); ++i) {
+    if (i == v.size() || v[i] == delim) {
+      out.emplace_back(trim_view(v.substr(start, i - start)));
       start = i + 1;
     }
   }
   return out;
 }
 
-bool parse_double(const std::string& text, double* out) {
-  std::string t = trim(text);
+bool parse_double(std::string_view text, double* out) {
+  const std::string_view t = trim_view(text);
   if (t.empty() || t.size() > 64) return false;
-  std::string low;
-  for (char c : t) low += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  const double inf = std::numeric_limits<double>::infinity();
-  if (low == "inf" || low == "+inf" || low == ".inf" || low == "+.inf" || low == "infinity") return *out = inf, true;
-  if (low == "-inf" || low == "-.inf" || low == "-infinity") return *out = -inf, true;
-  if (low == "nan" || low == ".nan") return *out = std::numeric_limits<double>::quiet_NaN(), true;
   // Grammar check first: strtod alone would accept hex floats and "infinity" spellings.
   size_t i = 0;
   if (t[i] == '+' || t[i] == '-') ++i;
   size_t digits = 0;
-  while (i < t.size() && std::isdigit(static_cast<unsigned char>(t[i]))) ++i, ++digits;
+  while (i < t.size() && is_digit(t[i])) ++i, ++digits;
   if (i < t.size() && t[i] == '.') {
     ++i;
-    while (i < t.size() && std::isdigit(static_cast<unsigned char>(t[i]))) ++i, ++digits;
+    while (i < t.size() && is_digit(t[i])) ++i, ++digits;
   }
-  if (digits == 0) return false;
-  if (i < t.size() && (t[i] == 'e' || t[i] == 'E')) {
+  bool number = digits > 0;
+  if (number && i < t.size() && (t[i] == 'e' || t[i] == 'E')) {
     ++i;
     if (i < t.size() && (t[i] == '+' || t[i] == '-')) ++i;
     size_t ed = 0;
-    while (i < t.size() && std::isdigit(static_cast<unsigned char>(t[i]))) ++i, ++ed;
-    if (ed == 0) return false;
+    while (i < t.size() && is_digit(t[i])) ++i, ++ed;
+    number = ed > 0;
   }
-  if (i != t.size()) return false;
+  number = number && i == t.size();
+  if (!number) {
+    // The spelled-out values (no digits, so never a number above).
+    char low[16];
+    if (t.size() >= sizeof low) return false;
+    for (size_t k = 0; k < t.size(); ++k) low[k] = static_cast<char>(std::tolower(static_cast<unsigned char>(t[k])));
+    const std::string_view l(low, t.size());
+    const double inf = std::numeric_limits<double>::infinity();
+    if (l == "inf" || l == "+inf" || l == ".inf" || l == "+.inf" || l == "infinity") return *out = inf, true;
+    if (l == "-inf" || l == "-.inf" || l == "-infinity") return *out = -inf, true;
+    if (l == "nan" || l == ".nan") return *out = std::numeric_limits<double>::quiet_NaN(), true;
+    return false;
+  }
+  // std::from_chars rounds correctly, as glibc's strtod does, so the value is the same to the
+  // bit; it takes no '+'. Out of range (overflow, underflow to a subnormal or 0) goes to strtod,
+  // whose results there (+-inf, which validation then rejects by name; subnormals) are kept.
+  const char* first = t.data() + (t[0] == '+' ? 1 : 0);
+  const char* last = t.data() + t.size();
+  double v = 0.0;
+  const auto res = std::from_chars(first, last, v, std::chars_format::general);
+  if (res.ec == std::errc() && res.ptr == last) return *out = v, true;
+  char buf[72];
+  std::memcpy(buf, t.data(), t.size());
+  buf[t.size()] = '\0';
   errno = 0;
   char* end = nullptr;
-  const double v = std::strtod(t.c_str(), &end);
-  if (end != t.c_str() + t.size()) return false;
-  *out = v;  // overflow gives +-inf, which validation then rejects by name
+  v = std::strtod(buf, &end);
+  if (end != buf + t.size()) return false;
+  *out = v;
   return true;
 }
 

@@ -1,6 +1,7 @@
 // jointdyn/io/text.hpp: strict number parsing and small text helpers shared by the readers.
 #pragma once
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace jointdyn::io {
@@ -8,11 +9,13 @@ namespace jointdyn::io {
 //! Parse a whole token as a double: optional sign, digits, '.', exponent; also "inf", "-inf",
 //! "nan" and YAML's ".inf", "-.inf", ".nan" (any case). Surrounding blanks are ignored.
 //! Returns false on anything else ("1.2.3", "", "12abc", "0x10").
-bool parse_double(const std::string& text, double* out);
+bool parse_double(std::string_view text, double* out);
 
 //! Split on a delimiter (no quoting); trims blanks around each field.
 std::vector<std::string> split(const std::string& s, char delim);
 std::string trim(const std::string& s);
+//! trim() without the copy: a view into s.
+std::string_view trim_view(std::string_view s);
 
 //! "0.1 0.002 0" or "0.1, 0.002, 0" or "[0.1, 0.002]": a coefficient list, descending powers.
 //! Throws InputError(where, ...) naming the bad token and its position.
