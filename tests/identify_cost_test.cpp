@@ -154,6 +154,60 @@ void check_compressed(bool profile, unsigned seed, double q_offset) {
   EXPECT_NEAR(cost, r.squaredNorm(), 1e-10 * r.squaredNorm());
 }
 
+// set_sigma after an evaluation: asked again at the same parameters, the compressed form
+// reweights its kept per-channel matrices instead of simulating; the result must be what a cost
+// built with the new levels gives (and the cost-only pass must see the new levels too).
+TEST(IdentifyCost, CompressedFormReweightedBySetSigmaEqualsAFreshCost) {
+  const Measurement m = small_record(true, 11, 1.0);
+  std::vector<internal::ChannelData> ch{{0, &m.position_rad, 1e-3}, {1, &m.velocity_rad_s, 0.01},
+                                        {2, &m.current_A, 0.01}};
+  internal::RecordCost kept(m, ch, true, 1.0, internal::Robust{}, true, internal::Residuals::Compressed);
+  ch[0].sigma = 3e-3;  // position and current levels change, velocity keeps its own
+  ch[2].sigma = 0.004;
+  internal::RecordCost fresh(m, ch, true, 1.0, internal::Robust{}, true, internal::Residuals::Compressed);
+  double theta[6] = {std::log(0.0013), std::log(0.0008), std::log(2.0), std::log(0.005), std::log(0.09), 0.0};
+  double extra[6] = {0.01, 0.2, 0.05, 0.0, -0.01, 0.002};
+  const double* par[2] = {theta, extra};
+  constexpr int nr = internal::RecordCost::kCompressedRows;
+  auto normal = [&](const internal::RecordCost& c, Eigen::MatrixXd* N, Eigen::VectorXd* g, double* cost) {
+    std::vector<double> res(nr), j0(nr * 6), j1(nr * 6);
+    double* jac[2] = {j0.data(), j1.data()};
+    ASSERT_TRUE(c.Evaluate(par, res.data(), jac));
+    Eigen::MatrixXd J(nr, 12);
+    Eigen::VectorXd r(nr);
+    for (int k = 0; k < nr; ++k) {
+      r(k) = res[static_cast<size_t>(k)];
+      for (int i = 0; i < 6; ++i) {
+        J(k, i) = j0[static_cast<size_t>(k * 6 + i)];
+        J(k, 6 + i) = j1[static_cast<size_t>(k * 6 + i)];
+      }
+    }
+    *N = J.transpose() * J;
+    *g = J.transpose() * r;
+    *cost = r.squaredNorm();
+  };
+  Eigen::MatrixXd N0, N1, Nf;
+  Eigen::VectorXd g0, g1, gf;
+  double c0 = 0, c1 = 0, cf = 0;
+  normal(kept, &N0, &g0, &c0);
+  kept.set_sigma(0, 3e-3);
+  kept.set_sigma(2, 0.004);
+  normal(kept, &N1, &g1, &c1);
+  normal(fresh, &Nf, &gf, &cf);
+  EXPECT_GT(std::abs(c1 - c0), 0.1 * c0);  // the levels did change the cost
+  EXPECT_NEAR(c1, cf, 1e-12 * cf);
+  for (int a = 0; a < 12; ++a) {
+    for (int b = 0; b < 12; ++b)
+      EXPECT_NEAR(N1(a, b), Nf(a, b), 1e-12 * std::sqrt(Nf(a, a) * Nf(b, b)) + 1e-300) << "J^T J (" << a << ", " << b << ")";
+    EXPECT_NEAR(g1(a), gf(a), 1e-12 * std::sqrt(Nf(a, a) * cf) + 1e-300) << "J^T r (" << a << ")";
+  }
+  std::vector<double> res(nr);
+  ASSERT_TRUE(kept.Evaluate(par, res.data(), nullptr));
+  double cost = 0;
+  for (double v : res) cost += v * v;
+  EXPECT_NEAR(cost, cf, 1e-12 * cf);
+}
+
 TEST(IdentifyCost, CompressedFormCarriesTheSameCostNormalMatrixAndGradient) { check_compressed(false, 7, 0.0); }
 TEST(IdentifyCost, CompressedFormProfiledQ0) { check_compressed(true, 8, 0.0); }
 TEST(IdentifyCost, CompressedFormProfiledQ0LargeOffset) { check_compressed(true, 9, 1000.0); }

@@ -226,13 +226,24 @@ void weigh_by_residuals(const std::vector<Measurement>& records, const std::vect
     w->levels = scan.levels;
     w->floor_binds = scan.floor_binds;
     if (robust_now) w->options.loss = LossKind::Cauchy, s->robust_refit = true;
-    problem->reset();
-    *problem = std::make_unique<FitProblem>(records, frf, level_values(w->levels), w->options, fs, params_of(best->theta));
-    // The rebuilt frequency records start unweighted: give them their residual levels again, as
-    // reweight_frequency_records did on the first problem.
-    if (o.estimate_frf_noise)
-      for (const auto& fc : (*problem)->frf_costs())
-        if (!fc->has_weights()) fc->set_noise_from_residuals(best->theta.data());
+    if (robust_now || !frf.empty()) {
+      problem->reset();
+      *problem = std::make_unique<FitProblem>(records, frf, level_values(w->levels), w->options, fs, params_of(best->theta));
+      // The rebuilt frequency records start unweighted: give them their residual levels again, as
+      // reweight_frequency_records did on the first problem.
+      if (o.estimate_frf_noise)
+        for (const auto& fc : (*problem)->frf_costs())
+          if (!fc->has_weights()) fc->set_noise_from_residuals(best->theta.data());
+    } else {
+      // Only the levels change: the same problem, reweighted. Each record keeps its last
+      // evaluation, so the refit's first Jacobian (at best->theta, where the solve ended) is a
+      // rescaling of it instead of a simulation.
+      const auto values = level_values(w->levels);
+      for (size_t r = 0; r < (*problem)->record_costs().size(); ++r)
+        for (int st = 0; st < 3; ++st)
+          if (!std::isnan(values[r][static_cast<size_t>(st)]))
+            (*problem)->record_costs()[r]->set_sigma(st, values[r][static_cast<size_t>(st)]);
+    }
     std::copy(best->theta.begin(), best->theta.end(), (*problem)->theta());
     (*problem)->extra() = best->extra;
     (*problem)->terms() = best->terms;

@@ -241,7 +241,44 @@ namespace {
 // Columns [d r/d theta (6), d r/d motor terms (0 or 3), d r/d extra (6), r].
 constexpr Eigen::Index kBlockRows = 256;
 
-//! Sum of the outer products of rows (lower triangle), block by block.
+//! The columns of a block of rows that vary, and the value of each constant one (0 for the
+//! many that are identically zero: Ke when tied, the offsets of the other channels, d i / d q0).
+//! Only the varying ones enter the block's matrix product: the constant ones' entries are
+//! their value times the varying columns' sums (8 of 13 columns vary in a position + current
+//! record, so the products cost 36 instead of 91 entries per row).
+template <int kCols>
+struct ColumnSplit {
+  int nv = 0, nk = 0;
+  int var[kCols], con[kCols];
+  double value[kCols];
+  template <typename Block>
+  ColumnSplit(const Block& blk, Eigen::Index used) {
+    for (int c = 0; c < kCols; ++c) {
+      const double* col = blk.col(c).data();
+      const double v0 = col[0];
+      Eigen::Index k = 1;
+      while (k < used && col[k] == v0) ++k;
+      if (k < used) var[nv++] = c;
+      else con[nk] = c, value[nk++] = v0;
+    }
+  }
+};
+
+//! G(var, var) += the products of the varying columns of X (used rows; dot products, which
+//! Eigen vectorizes: at 8 columns this beat its general matrix product 3x).
+template <int kCols, typename Block, typename Gram>
+void add_products(const Block& X, Eigen::Index used, const ColumnSplit<kCols>& sp, Gram* G) {
+  for (int i = 0; i < sp.nv; ++i) {
+    const auto ci = X.col(sp.var[i]).head(used);
+    for (int j = 0; j <= i; ++j) {
+      const double p = ci.dot(X.col(sp.var[j]).head(used));
+      (*G)(sp.var[i], sp.var[j]) += p;
+      if (j != i) (*G)(sp.var[j], sp.var[i]) += p;
+    }
+  }
+}
+
+//! Sum of the outer products of rows, block by block.
 template <int kCols>
 struct PlainAccumulator {
   using Gram = Eigen::Matrix<double, kCols, kCols>;
@@ -251,17 +288,32 @@ struct PlainAccumulator {
   Gram G = Gram::Zero();
   void flush() {
     if (used == 0) return;
-    G.template selfadjointView<Eigen::Lower>().rankUpdate(blk.topRows(used).transpose());
+    const ColumnSplit<kCols> sp(blk, used);
+    add_products(blk, used, sp, &G);
+    double sum[kCols];
+    for (int j = 0; j < sp.nv; ++j) sum[j] = blk.col(sp.var[j]).head(used).sum();
+    const double nb = static_cast<double>(used);
+    for (int k = 0; k < sp.nk; ++k) {
+      const double c = sp.value[k];
+      if (c == 0.0) continue;
+      for (int j = 0; j < sp.nv; ++j) {
+        G(sp.con[k], sp.var[j]) += c * sum[j];
+        G(sp.var[j], sp.con[k]) += c * sum[j];
+      }
+      for (int l = 0; l < sp.nk; ++l) G(sp.con[k], sp.con[l]) += nb * c * sp.value[l];
+    }
     used = 0;
   }
 };
 //! Mean and centred sum of outer products of rows (Chan et al.'s pairwise update per block), so
-//! centring a position record with a large offset loses nothing to cancellation.
+//! centring a position record with a large offset loses nothing to cancellation. A constant
+//! column's mean is its value and its centred entries are 0, exactly.
 template <int kCols>
 struct CentredAccumulator {
   using Gram = Eigen::Matrix<double, kCols, kCols>;
   using RowBlock = Eigen::Matrix<double, Eigen::Dynamic, kCols>;
   RowBlock blk = RowBlock(kBlockRows, kCols);
+  RowBlock cblk = RowBlock(kBlockRows, kCols);  //!< the varying columns, centred
   Eigen::Index used = 0;
   double count = 0;
   Eigen::Matrix<double, 1, kCols> mean = Eigen::Matrix<double, 1, kCols>::Zero();
@@ -269,13 +321,17 @@ struct CentredAccumulator {
   void flush() {
     if (used == 0) return;
     const double nb = static_cast<double>(used);
-    const Eigen::Matrix<double, 1, kCols> mb = blk.topRows(used).colwise().mean();
-    const RowBlock c = blk.topRows(used).rowwise() - mb;
-    Gram Cb = Gram::Zero();
-    Cb.template selfadjointView<Eigen::Lower>().rankUpdate(c.transpose());
+    const ColumnSplit<kCols> sp(blk, used);
+    Eigen::Matrix<double, 1, kCols> mb;
+    for (int k = 0; k < sp.nk; ++k) mb(sp.con[k]) = sp.value[k];
+    for (int i = 0; i < sp.nv; ++i) {
+      const int c = sp.var[i];
+      mb(c) = blk.col(c).head(used).mean();
+      cblk.col(c).head(used) = blk.col(c).head(used).array() - mb(c);
+    }
+    add_products(cblk, used, sp, &M);
     const Eigen::Matrix<double, 1, kCols> delta = mb - mean;
     const double n = count + nb;
-    M += Cb.template selfadjointView<Eigen::Lower>() * Gram::Identity();
     M += (count * nb / n) * (delta.transpose() * delta);
     mean += (nb / n) * delta;
     count = n;
@@ -306,17 +362,16 @@ bool RecordCost::eval_compressed_cost(const double* th, const double* tm, const 
 }
 
 template <int ND>
-bool RecordCost::eval_compressed(const double* th_d, const double* tm_d, const double* ex, double* residuals,
-                                 double** jacobians) const {
-  // ND derivatives: theta (6) and the motor terms (3) when on.
+bool RecordCost::accumulate_compressed(const double* th_d, const double* tm_d, const double* ex) const {
+  // ND derivatives: theta (6) and the motor terms (3) when on. One accumulator per channel, so
+  // a channel's share can be reweighted later (set_sigma) without simulating again.
   constexpr int kCols = ND + 6 + 1;
-  using Gram = Eigen::Matrix<double, kCols, kCols>;
   using JN = ceres::Jet<double, ND>;
   JN th[kNumParams], tm[kNumMotorTerms];
   for (int i = 0; i < kNumParams; ++i) th[i] = JN(th_d[i], i);
   if constexpr (ND > kNumParams)
     for (int i = 0; i < kNumMotorTerms; ++i) tm[i] = JN(tm_d[i], kNumParams + i);
-  PlainAccumulator<kCols> plain;
+  std::vector<PlainAccumulator<kCols>> plain(ch_.size());
   CentredAccumulator<kCols> centred;
   const JN* tmp = ND > kNumParams ? tm : nullptr;
   const bool ok = for_each_row(th, tmp, ex, true, [&](size_t, size_t j, const JN& r, const double* S) {
@@ -329,9 +384,10 @@ bool RecordCost::eval_compressed(const double* th_d, const double* tm_d, const d
       blk = &centred.blk;
       row = centred.used++;
     } else {
-      if (plain.used == kBlockRows) plain.flush();
-      blk = &plain.blk;
-      row = plain.used++;
+      PlainAccumulator<kCols>& pa = plain[j];
+      if (pa.used == kBlockRows) pa.flush();
+      blk = &pa.blk;
+      row = pa.used++;
     }
     auto a = blk->row(row);
     for (int i = 0; i < ND; ++i) a(i) = r.v[i];
@@ -342,10 +398,27 @@ bool RecordCost::eval_compressed(const double* th_d, const double* tm_d, const d
     a(kCols - 1) = r.a;
   });
   if (!ok) return false;
-  plain.flush();
-  centred.flush();
-  Gram G = plain.G.template selfadjointView<Eigen::Lower>() * Gram::Identity();
-  G += centred.M;
+  for (size_t j = 0; j < ch_.size(); ++j) {
+    const bool profiled = profile_q0_ && static_cast<int>(j) == pos_channel_;
+    Eigen::Map<Eigen::Matrix<double, kCols, kCols>> G(cache_gram_[j].data());
+    if (profiled) {
+      centred.flush();
+      G = centred.M;
+    } else {
+      plain[j].flush();
+      G = plain[j].G;
+    }
+    cache_sigma_[j] = ch_[j].sigma;
+  }
+  return true;
+}
+
+template <int ND>
+bool RecordCost::factor_compressed(double* residuals, double** jacobians) const {
+  constexpr int kCols = ND + 6 + 1;
+  using Gram = Eigen::Matrix<double, kCols, kCols>;
+  Gram G = Gram::Zero();
+  for (size_t j = 0; j < ch_.size(); ++j) G += Eigen::Map<const Gram>(cache_gram_[j].data());
   constexpr int np = kCols - 1;
   const Eigen::Matrix<double, np, np> N = G.template topLeftCorner<np, np>();
   const Eigen::Matrix<double, np, 1> b = G.col(np).template head<np>();
@@ -373,20 +446,23 @@ bool RecordCost::eval_compressed(const double* th_d, const double* tm_d, const d
     zz += residuals[k] * residuals[k];
   }
   residuals[np] = std::sqrt(std::max(0.0, G(np, np) - zz));
-  if (jacobians) {
-    for (int k = 0; k < kCols; ++k) {
-      if (jacobians[0])
-        for (int i = 0; i < kNumParams; ++i) jacobians[0][k * kNumParams + i] = k < np ? R(k, i) : 0.0;
-      if (jacobians[1])
-        for (int i = 0; i < 6; ++i) jacobians[1][k * 6 + i] = k < np ? R(k, ND + i) : 0.0;
-      if (ND > kNumParams && jacobians[2])
-        for (int i = 0; i < kNumMotorTerms; ++i)
-          jacobians[2][k * kNumMotorTerms + i] = k < np ? R(k, kNumParams + i) : 0.0;
-    }
+  for (int k = 0; k < kCols; ++k) {
+    if (jacobians[0])
+      for (int i = 0; i < kNumParams; ++i) jacobians[0][k * kNumParams + i] = k < np ? R(k, i) : 0.0;
+    if (jacobians[1])
+      for (int i = 0; i < 6; ++i) jacobians[1][k * 6 + i] = k < np ? R(k, ND + i) : 0.0;
+    if (ND > kNumParams && jacobians[2])
+      for (int i = 0; i < kNumMotorTerms; ++i)
+        jacobians[2][k * kNumMotorTerms + i] = k < np ? R(k, kNumParams + i) : 0.0;
   }
   for (int k = 0; k < kCols; ++k)
     if (!std::isfinite(residuals[k])) return false;
   return true;
+}
+
+void RecordCost::set_sigma(int state, double sigma) {
+  for (auto& cd : ch_)
+    if (cd.state == state) cd.sigma = sigma;
 }
 
 double RecordCost::profiled_q0(const std::vector<std::vector<double>>& outputs) const {
@@ -408,16 +484,35 @@ bool RecordCost::Evaluate(double const* const* par, double* residuals, double** 
                      std::equal(par[1], par[1] + 6, cache_par_.begin() + kNumParams) &&
                      (!mm_.on || std::equal(tm, tm + nt, cache_par_.begin() + kNumParams + 6));
     const size_t rows = static_cast<size_t>(num_residuals_);
+    double* jac[3] = {cache_j0_.data(), cache_j1_.data(), cache_j2_.data()};
+    auto factor = [&] {
+      return mm_.on ? factor_compressed<kNumParams + kNumMotorTerms>(cache_res_.data(), jac)
+                    : factor_compressed<kNumParams>(cache_res_.data(), jac);
+    };
     if (!hit) {
       cache_valid_ = false;
-      double* jac[3] = {cache_j0_.data(), cache_j1_.data(), cache_j2_.data()};
-      const bool ok = mm_.on ? eval_compressed<kNumParams + kNumMotorTerms>(par[0], tm, par[1], cache_res_.data(), jac)
-                             : eval_compressed<kNumParams>(par[0], nullptr, par[1], cache_res_.data(), jac);
-      if (!ok) return false;
+      const bool ok = mm_.on ? accumulate_compressed<kNumParams + kNumMotorTerms>(par[0], tm, par[1])
+                             : accumulate_compressed<kNumParams>(par[0], nullptr, par[1]);
+      if (!ok || !factor()) return false;
       std::copy(par[0], par[0] + kNumParams, cache_par_.begin());
       std::copy(par[1], par[1] + 6, cache_par_.begin() + kNumParams);
       if (mm_.on) std::copy(tm, tm + nt, cache_par_.begin() + kNumParams + 6);
       cache_valid_ = true;
+    } else {
+      // The same parameters with new noise levels (set_sigma): every entry of a channel's rows
+      // is proportional to 1/sigma, so its matrix scales by (old / new)^2; no simulation.
+      bool rescaled = false;
+      for (size_t j = 0; j < ch_.size(); ++j) {
+        if (cache_sigma_[j] == ch_[j].sigma) continue;
+        const double f = (cache_sigma_[j] / ch_[j].sigma) * (cache_sigma_[j] / ch_[j].sigma);
+        for (double& g : cache_gram_[j]) g *= f;
+        cache_sigma_[j] = ch_[j].sigma;
+        rescaled = true;
+      }
+      if (rescaled && !factor()) {
+        cache_valid_ = false;
+        return false;
+      }
     }
     std::copy(cache_res_.begin(), cache_res_.begin() + static_cast<std::ptrdiff_t>(rows), residuals);
     auto out = [&](const double* src, size_t width, double* dst) {

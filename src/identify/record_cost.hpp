@@ -116,6 +116,10 @@ class RecordCost {
   const MotorModel& motor() const { return mm_; }
   const std::vector<ChannelData>& channels() const { return ch_; }
   const Measurement& measurement() const { return m_; }
+  //! A new noise level for the channel of this state (0 position, 1 velocity, 2 current), as if
+  //! the cost had been built with it. The compressed form's last evaluation is kept: asked
+  //! again at the same parameters, it is reweighted instead of simulated again.
+  void set_sigma(int state, double sigma);
 
  private:
   //! tm: the motor terms (nullptr when off). Jacobian block 0 takes derivatives 0..5 of the
@@ -123,9 +127,12 @@ class RecordCost {
   template <typename T>
   bool eval(const T* th, const T* tm, const double* ex, double* residuals, double** jacobians) const;
   bool eval_compressed_cost(const double* th, const double* tm, const double* ex, double* residuals) const;
+  //! The compressed form's per-channel matrices [J r]^T [J r] at these parameters into cache_gram_.
   template <int N>
-  bool eval_compressed(const double* th, const double* tm, const double* ex, double* residuals,
-                       double** jacobians) const;
+  bool accumulate_compressed(const double* th, const double* tm, const double* ex) const;
+  //! The compressed residuals and Jacobians (into the cache) from cache_gram_.
+  template <int N>
+  bool factor_compressed(double* residuals, double** jacobians) const;
   //! Simulates the record and calls row(k, channel index, r, S) for every sample k and channel, with
   //! the normalized residual r = (yhat - y) / sigma (T: double or Jet) and S the row of
   //! d x_k / d x0 for that channel's state (nullptr unless want_S). False if r is not finite.
@@ -157,6 +164,10 @@ class RecordCost {
   mutable std::array<double, kCompressedRowsMotor * kNumParams> cache_j0_{};
   mutable std::array<double, kCompressedRowsMotor * 6> cache_j1_{};
   mutable std::array<double, kCompressedRowsMotor * kNumMotorTerms> cache_j2_{};
+  //! Per channel: [J r]^T [J r] of its rows (column-major, kCols x kCols of the form in use) at
+  //! cache_par_, weighted by cache_sigma_.
+  mutable std::array<std::array<double, kCompressedRowsMotor * kCompressedRowsMotor>, 3> cache_gram_{};
+  mutable std::array<double, 3> cache_sigma_{};
 };
 
 class FrfCost {
