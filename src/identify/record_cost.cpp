@@ -108,8 +108,10 @@ bool RecordCost::for_each_row(const T* th, const T* tm, const double* ex, bool w
   for (size_t k = 0; k < n; ++k) {
     for (size_t j = 0; j < nc; ++j) {
       const ChannelData& cd = ch_[j];
-      const T err = cd.state == 0 ? x[0] : x[cd.state] - T((*cd.y)[k]);
-      const T r = (err + T(ex[3 + cd.state])) * T(1.0 / cd.sigma);
+      // Measured values, offsets and weights are plain doubles: Jet-scalar operations, not Jets
+      // with zero derivatives (the same values, without their multiplications by zero).
+      const T err = cd.state == 0 ? x[0] : x[cd.state] - (*cd.y)[k];
+      const T r = (err + ex[3 + cd.state]) * (1.0 / cd.sigma);
       if (!std::isfinite(JetInfo<T>::value(r))) return false;
       row(k, j, r, want_S ? S[cd.state] : nullptr);
     }
@@ -121,11 +123,21 @@ bool RecordCost::for_each_row(const T* th, const T* tm, const double* ex, bool w
       d = model::discretize_zoh(c, dt);
       dt_cached = dt;
     }
-    const T u = input(k, tm);
     // Ad's first column is e1 (exactly, in exact arithmetic; expm returns it to the last bit too).
-    T dq = d.Ad(0, 1) * x[1] + d.Ad(0, 2) * x[2] + d.bd(0) * u;
-    T nx1 = d.Ad(1, 1) * x[1] + d.Ad(1, 2) * x[2] + d.bd(1) * u;
-    T nx2 = d.Ad(2, 1) * x[1] + d.Ad(2, 2) * x[2] + d.bd(2) * u;
+    T dq = d.Ad(0, 1) * x[1] + d.Ad(0, 2) * x[2];
+    T nx1 = d.Ad(1, 1) * x[1] + d.Ad(1, 2) * x[2];
+    T nx2 = d.Ad(2, 1) * x[1] + d.Ad(2, 2) * x[2];
+    if (tm) {  // the input depends on the motor terms
+      const T u = input(k, tm);
+      dq += d.bd(0) * u;
+      nx1 += d.bd(1) * u;
+      nx2 += d.bd(2) * u;
+    } else {  // the measured voltage: a scalar
+      const double u = m_.voltage_V[k >= static_cast<size_t>(mm_.delay_samples) ? k - static_cast<size_t>(mm_.delay_samples) : 0];
+      dq += d.bd(0) * u;
+      nx1 += d.bd(1) * u;
+      nx2 += d.bd(2) * u;
+    }
     // Coulomb friction as a load torque held over the sample (model/motor_terms.hpp): stuck,
     // the sample ends at rest exactly.
     bool stuck = false;
@@ -135,7 +147,7 @@ bool RecordCost::for_each_row(const T* th, const T* tm, const double* ex, bool w
       nx2 += d.ed(2) * f;
       nx1 = stuck ? T(0.0) : nx1 + d.ed(1) * f;
     }
-    x[0] = ypos ? x[0] + (dq - T((*ypos)[k + 1] - (*ypos)[k])) : x[0] + dq;
+    x[0] = ypos ? x[0] + (dq - ((*ypos)[k + 1] - (*ypos)[k])) : x[0] + dq;
     x[1] = nx1;
     x[2] = nx2;
     if (want_S) {
