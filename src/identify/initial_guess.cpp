@@ -46,25 +46,25 @@ std::vector<double> cumzoh(const std::vector<double>& t, const std::vector<doubl
   return out;
 }
 // Least squares y ~ X b (columns of X given as vectors), by the column-scaled normal equations
-// accumulated in one pass (no tall copies: this is only a start value).
+// from dot products of the columns (no tall copies: this is only a start value; the dot
+// products are vectorized, where a rank-one update per row cost ~400 instructions a row).
 Eigen::VectorXd lstsq(const std::vector<std::vector<double>>& cols, const std::vector<double>& y) {
   const long p = static_cast<long>(cols.size());
-  const size_t n = y.size();
+  const long n = static_cast<long>(y.size());
+  using Col = Eigen::Map<const Eigen::VectorXd>;
+  auto col = [&](long c) { return Col(cols[static_cast<size_t>(c)].data(), n); };
   Eigen::VectorXd scale(p);
   for (long c = 0; c < p; ++c) {
-    double ss = 0;
-    for (double v : cols[static_cast<size_t>(c)]) ss += v * v;
+    const double ss = col(c).squaredNorm();
     scale(c) = ss > 0 ? 1.0 / std::sqrt(ss) : 1.0;
   }
-  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(p, p);
-  Eigen::VectorXd g = Eigen::VectorXd::Zero(p);
-  Eigen::VectorXd row(p);
-  for (size_t r = 0; r < n; ++r) {
-    for (long c = 0; c < p; ++c) row(c) = cols[static_cast<size_t>(c)][r] * scale(c);
-    G.selfadjointView<Eigen::Lower>().rankUpdate(row);
-    g += row * y[r];
+  Eigen::MatrixXd G(p, p);
+  Eigen::VectorXd g(p);
+  const Col yv(y.data(), n);
+  for (long a = 0; a < p; ++a) {
+    for (long b = 0; b <= a; ++b) G(a, b) = G(b, a) = col(a).dot(col(b)) * (scale(a) * scale(b));
+    g(a) = col(a).dot(yv) * scale(a);
   }
-  G = G.selfadjointView<Eigen::Lower>();
   const Eigen::VectorXd b = G.colPivHouseholderQr().solve(g);
   return b.cwiseProduct(scale);
 }
