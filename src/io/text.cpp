@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cstdint>
 #include <cstring>
 #include <cctype>
 #include <cerrno>
@@ -17,17 +18,8 @@
 namespace jointdyn::io {
 
 namespace {
-//! std::isspace in the "C" locale (the program never sets another): ' ', \t, \n, \v, \f, \r.
-constexpr bool is_blank(char c) { return c == ' ' || (c >= '\t' && c <= '\r'); }
 constexpr bool is_digit(char c) { return c >= '0' && c <= '9'; }
 }  // namespace
-
-std::string_view trim_view(std::string_view s) {
-  size_t a = 0, b = s.size();
-  while (a < b && is_blank(s[a])) ++a;
-  while (b > a && is_blank(s[b - 1])) --b;
-  return s.substr(a, b - a);
-}
 
 std::string trim(const std::string& s) { return std::string(trim_view(s)); }
 
@@ -47,22 +39,42 @@ std::vector<std::string> split(const std::string& s, char delim) {
 bool parse_double(std::string_view text, double* out) {
   const std::string_view t = trim_view(text);
   if (t.empty() || t.size() > 64) return false;
-  // Grammar check first: strtod alone would accept hex floats and "infinity" spellings.
+  // Grammar check first: strtod alone would accept hex floats and "infinity" spellings. The
+  // digits are gathered on the way for the exact fast path below.
   size_t i = 0;
+  const bool negative = t[0] == '-';
   if (t[i] == '+' || t[i] == '-') ++i;
-  size_t digits = 0;
-  while (i < t.size() && is_digit(t[i])) ++i, ++digits;
+  size_t digits = 0, significant = 0;
+  uint64_t mantissa = 0;
+  long exponent = 0;  // of the last digit gathered
+  auto gather = [&](char c, bool fraction) {
+    if (significant == 0 && c == '0') {
+      if (fraction) --exponent;
+      return;
+    }
+    if (significant < 19) {
+      mantissa = 10 * mantissa + static_cast<uint64_t>(c - '0');
+      if (fraction) --exponent;
+    } else if (!fraction) {
+      ++exponent;
+    }
+    ++significant;
+  };
+  while (i < t.size() && is_digit(t[i])) gather(t[i++], false), ++digits;
   if (i < t.size() && t[i] == '.') {
     ++i;
-    while (i < t.size() && is_digit(t[i])) ++i, ++digits;
+    while (i < t.size() && is_digit(t[i])) gather(t[i++], true), ++digits;
   }
   bool number = digits > 0;
   if (number && i < t.size() && (t[i] == 'e' || t[i] == 'E')) {
     ++i;
-    if (i < t.size() && (t[i] == '+' || t[i] == '-')) ++i;
+    bool eneg = false;
+    if (i < t.size() && (t[i] == '+' || t[i] == '-')) eneg = t[i++] == '-';
     size_t ed = 0;
-    while (i < t.size() && is_digit(t[i])) ++i, ++ed;
+    long e = 0;
+    while (i < t.size() && is_digit(t[i])) e = std::min(10 * e + (t[i++] - '0'), 100000L), ++ed;
     number = ed > 0;
+    exponent += eneg ? -e : e;
   }
   number = number && i == t.size();
   if (!number) {
@@ -76,6 +88,17 @@ bool parse_double(std::string_view text, double* out) {
     if (l == "-inf" || l == "-.inf" || l == "-infinity") return *out = -inf, true;
     if (l == "nan" || l == ".nan") return *out = std::numeric_limits<double>::quiet_NaN(), true;
     return false;
+  }
+  // Clinger's fast path: at most 15 significant digits are an exact integer below 2^53 and
+  // 10^k is exact for k <= 22, so one multiplication or division, rounded once, is the correctly
+  // rounded value: the same bits as strtod and from_chars, for nearly every number a CSV holds.
+  static constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                      1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+  if (significant <= 15 && exponent >= -22 && exponent <= 22) {
+    const double m = static_cast<double>(mantissa);
+    const double v = exponent >= 0 ? m * kPow10[exponent] : m / kPow10[-exponent];
+    *out = negative ? -v : v;
+    return true;
   }
   // std::from_chars rounds correctly, as glibc's strtod does, so the value is the same to the
   // bit; it takes no '+'. Out of range (overflow, underflow to a subnormal or 0) goes to strtod,

@@ -14,8 +14,15 @@ bool parse_double(std::string_view text, double* out);
 //! Split on a delimiter (no quoting); trims blanks around each field.
 std::vector<std::string> split(const std::string& s, char delim);
 std::string trim(const std::string& s);
-//! trim() without the copy: a view into s.
-std::string_view trim_view(std::string_view s);
+//! trim() without the copy: a view into s. Blanks as std::isspace in the "C" locale (the
+//! program never sets another): ' ', \t, \n, \v, \f, \r. Inline: the CSV reader calls it per field.
+inline std::string_view trim_view(std::string_view s) {
+  auto blank = [](char c) { return c == ' ' || (c >= '\t' && c <= '\r'); };
+  size_t a = 0, b = s.size();
+  while (a < b && blank(s[a])) ++a;
+  while (b > a && blank(s[b - 1])) --b;
+  return s.substr(a, b - a);
+}
 
 //! "0.1 0.002 0" or "0.1, 0.002, 0" or "[0.1, 0.002]": a coefficient list, descending powers.
 //! Throws InputError(where, ...) naming the bad token and its position.
