@@ -127,17 +127,10 @@ bool RecordCost::for_each_row(const T* th, const T* tm, const double* ex, bool w
     T dq = d.Ad(0, 1) * x[1] + d.Ad(0, 2) * x[2];
     T nx1 = d.Ad(1, 1) * x[1] + d.Ad(1, 2) * x[2];
     T nx2 = d.Ad(2, 1) * x[1] + d.Ad(2, 2) * x[2];
-    if (tm) {  // the input depends on the motor terms
-      const T u = input(k, tm);
-      dq += d.bd(0) * u;
-      nx1 += d.bd(1) * u;
-      nx2 += d.bd(2) * u;
-    } else {  // the measured voltage: a scalar
-      const double u = m_.voltage_V[k >= static_cast<size_t>(mm_.delay_samples) ? k - static_cast<size_t>(mm_.delay_samples) : 0];
-      dq += d.bd(0) * u;
-      nx1 += d.bd(1) * u;
-      nx2 += d.bd(2) * u;
-    }
+    auto drive = [&](const auto& u) { dq += d.bd(0) * u, nx1 += d.bd(1) * u, nx2 += d.bd(2) * u; };
+    const size_t delay = static_cast<size_t>(mm_.delay_samples);
+    if (tm) drive(input(k, tm));                             // the input depends on the motor terms
+    else drive(m_.voltage_V[k >= delay ? k - delay : 0]);  // the measured voltage: a scalar
     // Coulomb friction as a load torque held over the sample (model/motor_terms.hpp): stuck,
     // the sample ends at rest exactly.
     bool stuck = false;
