@@ -73,8 +73,8 @@ jointdyn_module(analysis DEPS jointdyn::model PRIVATE_DEPS Boost::headers)
 jointdyn_module(identify DEPS jointdyn::analysis Threads::Threads PRIVATE_DEPS ${CMAKE_DL_LIBS})
 target_include_directories(jointdyn_identify PRIVATE $<TARGET_PROPERTY:Ceres::ceres,INTERFACE_INCLUDE_DIRECTORIES>)
 # The Ceres plugin libjointdyn_ceres.so, loaded on the first fit (identify/solver_plugin.cpp): in
-# build/lib/jointdyn/ (the build tree's programs find it from their own folder, or from the path
-# compiled in below), installed to <libdir>/jointdyn/ (bin/../<libdir>/jointdyn/).
+# build/lib/jointdyn/ (the build tree's programs find it from their own folder), installed to
+# <libdir>/jointdyn/ (bin/../<libdir>/jointdyn/) and beside the installed Python module.
 add_library(jointdyn_ceres MODULE ${CMAKE_CURRENT_SOURCE_DIR}/identify/ceres_plugin/ceres_backend.cpp)
 target_include_directories(jointdyn_ceres PRIVATE ${JOINTDYN_INCLUDE_ROOTS}/identify)
 target_link_libraries(jointdyn_ceres PRIVATE Ceres::ceres)
@@ -87,7 +87,7 @@ add_dependencies(jointdyn_identify jointdyn_ceres)
 # On the one source file that uses them (not the target: tests/checks/layering.cmake replays the
 # targets' definitions on its own command lines).
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/identify/solver_plugin.cpp PROPERTIES COMPILE_DEFINITIONS
-  "JOINTDYN_PLUGIN_BUILD_DIR=\"${PROJECT_BINARY_DIR}/lib/jointdyn\";JOINTDYN_PLUGIN_INSTALL_DIR=\"${CMAKE_INSTALL_FULL_LIBDIR}/jointdyn\";JOINTDYN_PLUGIN_LIBDIR=\"${CMAKE_INSTALL_LIBDIR}\"")
+  "JOINTDYN_PLUGIN_INSTALL_DIR=\"${CMAKE_INSTALL_FULL_LIBDIR}/jointdyn\";JOINTDYN_PLUGIN_LIBDIR=\"${CMAKE_INSTALL_LIBDIR}\"")
 install(TARGETS jointdyn_ceres LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/jointdyn)
 jointdyn_module(design   DEPS jointdyn::analysis PRIVATE_DEPS NLopt::nlopt)
 jointdyn_module(io       DEPS jointdyn::identify jointdyn::design yaml-cpp::yaml-cpp nlohmann_json::nlohmann_json

@@ -166,5 +166,30 @@ TEST(CliArmSimulate, LeavingTheJointRangeIsWarnedAbout) {
       << j["warnings"].dump();
 }
 
+// A joint without a range (no range_rad in its DH row: a continuous joint) has no stops to leave:
+// the same 4 rad step of the base is warned about with the range and not without it.
+TEST(CliArmSimulate, AJointWithoutARangeIsNeverOutOfIt) {
+  std::ifstream in("configs/paper_arm_dh.yaml");
+  ASSERT_TRUE(in.good());
+  std::string text, line;
+  while (std::getline(in, line)) {
+    const size_t at = line.find(" range_rad: [-3.14159, 3.14159],");
+    if (at != std::string::npos) line.erase(at, std::string(" range_rad: [-3.14159, 3.14159],").size());
+    text += line + "\n";
+  }
+  ASSERT_EQ(text.find("[-3.14159, 3.14159]"), std::string::npos) << "the base's range is in the config as expected";
+  const std::string cfg = write_temp("arm_unlimited_base.yaml", text);
+  const std::string step = " --simulate --step base=4 --duration 0.3 --format json";
+  RunResult r = run_jointdyn("arm configs/paper_arm_dh.yaml" + step);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["warnings"].size(), 1u) << j["warnings"].dump();
+  EXPECT_NE(j["warnings"][0].get<std::string>().find("joint 'base': the reference q_ref = 4 rad"), std::string::npos);
+  r = run_jointdyn("arm " + cfg + step);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["warnings"].empty()) << j["warnings"].dump();
+}
+
 }  // namespace
 }  // namespace jointdyn::test

@@ -89,6 +89,19 @@ def main():
         check(bool(loaded) and all(os.path.realpath(f) == os.path.realpath(plugins[0]) for f in loaded),
               f"installed jointdyn fit loaded the installed plugin ({', '.join(loaded) or 'none'})")
         check("J" in json.loads(p.stdout)["parameters"], "installed jointdyn fit printed the parameters")
+        # The installed Python module (when built) fits with its own copy of the plugin, too.
+        mods = glob.glob(os.path.join(prefix, "lib*", "python3*", "*-packages", "jointdyn", "_jointdyn*.so"))
+        if mods:
+            code = ("import numpy as np, jointdyn; d = np.genfromtxt(%r, delimiter=',', names=True); "
+                    "f = jointdyn.fit(d['time_s'], d['voltage_V'], position=d['position_rad'], current=d['current_A']); "
+                    "print(f['status'])") % os.path.join(a.source, "datasets", "paper_joint1_step.csv")
+            env_py = dict(env, PYTHONPATH=os.path.dirname(os.path.dirname(mods[0])))
+            p = subprocess.run(["/usr/bin/python3", "-c", code], capture_output=True, text=True, env=env_py)
+            check(p.returncode == 0 and p.stdout.strip() == "converged",
+                  f"installed Python module fits ({p.returncode}: {p.stdout.strip()} {p.stderr[-300:] if p.returncode else ''})")
+            loaded = re.findall(r"file=(\S*libjointdyn_ceres\.so)", p.stderr)
+            check(bool(loaded) and all(os.path.realpath(f).startswith(os.path.realpath(prefix)) for f in loaded),
+                  f"installed Python module loaded the installed plugin ({', '.join(loaded) or 'none'})")
 
         consumer = os.path.join(tmp, "consumer")
         run([a.cmake, "-S", os.path.join(a.source, "tests", "package_consumer"), "-B", consumer,

@@ -1,5 +1,6 @@
 // jointdyn/cli/main.cpp: one try, exit codes 0 ok, 1 numerical/criteria failure, 2 bad input.
 #include <algorithm>
+#include <cctype>
 #include <iostream>
 
 #include "cli/command_registry.hpp"
@@ -70,12 +71,22 @@ int main(int argc, char** argv) {
     if (misplaced || (app.get_subcommands().empty() && argc >= 2 && argv[1][0] != '-'))
       std::cerr << cli::parse_hints(app, argc, argv);
     if (dynamic_cast<const CLI::ValidationError*>(&e) != nullptr) {
-      // A positional CONFIG is reported by CLI11 under its alias --config: name it as typed.
+      // A positional (CONFIG, FIT) is reported by CLI11 under its alias (--config): name it as typed.
       std::string msg = e.what();
-      const bool flag_given = std::any_of(argv + 1, argv + argc, [](const char* a) {
-        return std::string(a) == "--config" || std::string(a).rfind("--config=", 0) == 0;
-      });
-      if (msg.rfind("--config: ", 0) == 0 && !flag_given) msg = "CONFIG: " + msg.substr(10);
+      const size_t colon = msg.find(": ");
+      if (!app.get_subcommands().empty() && colon != std::string::npos && msg.rfind("--", 0) == 0) {
+        const std::string flag = msg.substr(0, colon);
+        const CLI::Option* o = app.get_subcommands().back()->get_option_no_throw(flag);
+        const bool flag_given = std::any_of(argv + 1, argv + argc, [&](const char* a) {
+          const std::string s(a);
+          return s == flag || s.rfind(flag + "=", 0) == 0;
+        });
+        if (o && o->get_positional() && !flag_given) {
+          std::string name = o->get_name(true, false);
+          for (char& c : name) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+          msg = name + msg.substr(colon);
+        }
+      }
       const std::string sub = app.get_subcommands().empty() ? "" : " " + app.get_subcommands().back()->get_name();
       std::cerr << "error: " << msg << "\nRun `jointdyn" << sub << " --help` for more information.\n";
       return 2;

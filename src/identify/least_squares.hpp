@@ -6,6 +6,7 @@
 // identify/solver_plugin.cpp loads on the first fit: a command that fits nothing (margins, sweep,
 // bode, design, arm) no longer pays for loading Ceres' 20 shared libraries at start-up, half of it.
 #pragma once
+#include <cstddef>
 #include <memory>
 #include <string>
 #include <vector>
@@ -63,9 +64,11 @@ class LeastSquares {
 //! where it looked when the plugin cannot be loaded.
 std::unique_ptr<LeastSquares> make_least_squares();
 
-//! The plugin's entry point: returns a new problem, or null when interface_version differs.
+//! The plugin's entry point: returns a new problem, or null when the interface version or the
+//! sizes of the structs passed across differ from the plugin's (a plugin of another build).
 constexpr int kLeastSquaresInterfaceVersion = 1;
-using LeastSquaresFactory = LeastSquares* (*)(int interface_version);
+using LeastSquaresFactory = LeastSquares* (*)(int interface_version, std::size_t settings_size,
+                                              std::size_t report_size);
 constexpr const char* kLeastSquaresFactorySymbol = "jointdyn_ceres_least_squares";
 
 }  // namespace jointdyn::identify::internal

@@ -2,11 +2,14 @@
 // identify/least_squares.hpp) on the first fit; the only file that uses dlopen.
 // Where it looks, first hit wins:
 //   1. $JOINTDYN_CERES_PLUGIN (a file path), when set: there and nowhere else;
-//   2. beside the running program or the shared object holding this code (the Python module):
-//      DIR/, DIR/../lib/jointdyn/, DIR/../<libdir>/jointdyn/, DIR/../../lib/jointdyn/
-//      (bin/jointdyn -> lib/jointdyn/ in an installed tree, also a moved one; build/src/ ->
-//      build/lib/jointdyn/ in the build tree);
-//   3. the build tree's and the install prefix's lib/jointdyn/ as configured.
+//   2. beside the shared object or program holding this code (dladdr: the Python module's own
+//      folder first, then the running program's): DIR/, DIR/../lib/jointdyn/,
+//      DIR/../<libdir>/jointdyn/, DIR/../../lib/jointdyn/ (bin/jointdyn -> lib/jointdyn/ in an
+//      installed tree, also a moved one; build/src/ and build/tests/ -> build/lib/jointdyn/;
+//      build/python/jointdyn/ -> build/lib/jointdyn/; an installed Python module carries a copy);
+//   3. the install prefix's <libdir>/jointdyn/ as configured (programs outside this project that
+//      link the installed libraries). No build-tree path is compiled in: an installed library
+//      never loads a plugin from where it was built.
 #include <dlfcn.h>
 #include <unistd.h>
 
@@ -19,9 +22,6 @@
 
 #include "identify/least_squares.hpp"
 
-#ifndef JOINTDYN_PLUGIN_BUILD_DIR
-#define JOINTDYN_PLUGIN_BUILD_DIR ""
-#endif
 #ifndef JOINTDYN_PLUGIN_INSTALL_DIR
 #define JOINTDYN_PLUGIN_INSTALL_DIR ""
 #endif
@@ -41,20 +41,22 @@ std::string dir_of(const std::string& path) {
 
 std::vector<std::string> candidates() {
   std::vector<std::string> dirs;
-  char exe[PATH_MAX];
-  const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
-  if (n > 0) dirs.push_back(dir_of(std::string(exe, static_cast<size_t>(n))));
   Dl_info info;
   if (dladdr(reinterpret_cast<void*>(&candidates), &info) != 0 && info.dli_fname && info.dli_fname[0] == '/')
     dirs.push_back(dir_of(info.dli_fname));
+  char exe[PATH_MAX];
+  const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+  if (n > 0) {
+    const std::string d = dir_of(std::string(exe, static_cast<size_t>(n)));
+    if (dirs.empty() || dirs.front() != d) dirs.push_back(d);
+  }
   std::vector<std::string> out;
   for (const auto& d : dirs)
     for (const std::string& rel : {std::string(), std::string("/../lib/jointdyn"),
-                                  std::string("/../") + JOINTDYN_PLUGIN_LIBDIR + "/jointdyn",
-                                  std::string("/../../lib/jointdyn")})
+                                   std::string("/../") + JOINTDYN_PLUGIN_LIBDIR + "/jointdyn",
+                                   std::string("/../../lib/jointdyn")})
       out.push_back(d + rel + "/" + kPluginFile);
-  for (const char* d : {JOINTDYN_PLUGIN_BUILD_DIR, JOINTDYN_PLUGIN_INSTALL_DIR})
-    if (*d) out.push_back(std::string(d) + "/" + kPluginFile);
+  if (*JOINTDYN_PLUGIN_INSTALL_DIR) out.push_back(std::string(JOINTDYN_PLUGIN_INSTALL_DIR) + "/" + kPluginFile);
   return out;
 }
 
@@ -95,7 +97,7 @@ std::unique_ptr<LeastSquares> make_least_squares() {
     }
   });
   if (!factory) throw std::runtime_error(error);
-  LeastSquares* p = factory(kLeastSquaresInterfaceVersion);
+  LeastSquares* p = factory(kLeastSquaresInterfaceVersion, sizeof(SolverSettings), sizeof(SolverReport));
   if (!p) throw std::runtime_error(std::string(kPluginFile) + " was built for another version of jointdyn");
   return std::unique_ptr<LeastSquares>(p);
 }

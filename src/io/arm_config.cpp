@@ -56,6 +56,7 @@ model::DhRow read_dh_row(MapReader& r, size_t i, std::string* where) {
       throw InputError(r.where("range_rad"), "'" + r.prefix() + ".range_rad' should be [lo, hi] with lo <= hi (rad)");
     row.min_rad = rg[0];
     row.max_rad = rg[1];
+    row.limited = true;
   } else {
     r.accept("range_rad");
   }

@@ -76,6 +76,7 @@ model::ArmSegment segment_of(const urdf::Link& link, const urdf::Joint& j, const
       if (!j.limits) throw InputError(file, what + ": a revolute joint needs <limit lower upper>");
       s.min_rad = j.limits->lower;
       s.max_rad = j.limits->upper;
+      s.limited = true;
       if (!(s.min_rad <= s.max_rad) || !std::isfinite(s.min_rad) || !std::isfinite(s.max_rad))
         throw InputError(file, what + ": <limit> should have finite lower <= upper");
     }

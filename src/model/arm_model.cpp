@@ -49,6 +49,7 @@ ArmSegment segment_of(const DhRow& r) {
   s.link_name = r.link_name;
   s.min_rad = r.min_rad;
   s.max_rad = r.max_rad;
+  s.limited = r.limited;
   s.mass_kg = r.mass_kg;
   s.axis = Eigen::Vector3d::UnitZ();
   return s;

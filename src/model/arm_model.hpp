@@ -29,6 +29,7 @@ struct ArmSegment {
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();                //!< unit rotation axis, joint frame
   double min_rad = -3.14159265358979323846;  //!< joint range [rad] (continuous joints: [-pi, pi])
   double max_rad = 3.14159265358979323846;
+  bool limited = false;  //!< the range is the joint's (URDF revolute <limit>, DH range_rad), not the default
   double mass_kg = 0.0;                                             //!< m [kg]
   Eigen::Vector3d com_m = Eigen::Vector3d::Zero();                  //!< [m] centre of mass, link frame
   Eigen::Matrix3d inertia_kg_m2 = Eigen::Matrix3d::Zero();          //!< [kg m^2] about the CoM, link-frame axes
@@ -63,6 +64,7 @@ struct DhRow {
   std::string link_name = "link";
   double d_m = 0.0, a_m = 0.0, alpha_rad = 0.0, theta_rad = 0.0;
   double min_rad = -3.14159265358979323846, max_rad = 3.14159265358979323846;
+  bool limited = false;  //!< range_rad was given
   double mass_kg = 0.0;
   Eigen::Vector3d com_m = Eigen::Vector3d::Zero();
   Eigen::Matrix3d inertia_kg_m2 = Eigen::Matrix3d::Zero();  //!< about the CoM, frame i axes

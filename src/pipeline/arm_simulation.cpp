@@ -163,13 +163,15 @@ ArmSimulateResult simulate_arm(const io::ArmConfig& cfg, const ArmSimulateReques
   const auto moving = cfg.arm.moving();
   const auto& c = r.coupled;
   for (size_t j = 0; j < moving.size() && static_cast<Eigen::Index>(j) < c.q_rad.cols(); ++j) {
+    if (!moving[j]->limited) continue;  // a continuous joint, or no range given: no stops to leave for
     const double lo = moving[j]->min_rad, hi = moving[j]->max_rad;
     const double ref = r.joints[j].q_ref_rad;
     if (ref < lo || ref > hi)
       r.warnings.push_back("joint '" + moving[j]->joint_name + "': the reference q_ref = " + io::format_number(ref, 6) +
                            " rad is outside its range [" + io::format_number(lo, 6) + ", " + io::format_number(hi, 6) +
                            "] rad");
-    for (Eigen::Index k = 0; k < static_cast<Eigen::Index>(c.samples()); ++k) {
+    const double q0 = r.joints[j].q0_rad;
+    for (Eigen::Index k = 0; q0 >= lo && q0 <= hi && k < static_cast<Eigen::Index>(c.samples()); ++k) {
       const double q = c.q_rad(k, static_cast<Eigen::Index>(j));
       if (q >= lo && q <= hi) continue;
       r.warnings.push_back("joint '" + moving[j]->joint_name + "' leaves its range [" + io::format_number(lo, 6) + ", " +

@@ -45,4 +45,7 @@ set(JOINTDYN_PYTHON_INSTALL_DIR
     "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages" CACHE STRING
     "Where `cmake --install` puts the jointdyn Python package (relative to the prefix)")
 install(TARGETS jointdyn_python LIBRARY DESTINATION ${JOINTDYN_PYTHON_INSTALL_DIR}/jointdyn)
+# Its copy of the Ceres plugin (identify/solver_plugin.cpp looks beside the module first), so an
+# installed or moved module fits without the build tree.
+install(TARGETS jointdyn_ceres LIBRARY DESTINATION ${JOINTDYN_PYTHON_INSTALL_DIR}/jointdyn)
 install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/jointdyn/__init__.py DESTINATION ${JOINTDYN_PYTHON_INSTALL_DIR}/jointdyn)

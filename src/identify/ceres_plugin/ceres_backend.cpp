@@ -99,8 +99,10 @@ class CeresLeastSquares final : public LeastSquares {
 }  // namespace jointdyn::identify::internal
 
 extern "C" __attribute__((visibility("default"))) jointdyn::identify::internal::LeastSquares*
-jointdyn_ceres_least_squares(int interface_version) {
+jointdyn_ceres_least_squares(int interface_version, std::size_t settings_size, std::size_t report_size) {
   using namespace jointdyn::identify::internal;
-  if (interface_version != kLeastSquaresInterfaceVersion) return nullptr;
+  if (interface_version != kLeastSquaresInterfaceVersion || settings_size != sizeof(SolverSettings) ||
+      report_size != sizeof(SolverReport))
+    return nullptr;
   return new CeresLeastSquares();
 }
