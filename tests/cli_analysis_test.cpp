@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -201,4 +202,24 @@ TEST(CliErrors, ArgumentChecksSayWhatWasExpected) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--delay: expected a number >= 0, got -1"), std::string::npos) << r.err;
   EXPECT_EQ(run_jointdyn("margins configs/paper_joint1.yaml --delay 0").exit_code, 0);
+  // A value list with an empty entry is a typo, not two values; a bad entry is called a value.
+  r = run_jointdyn("sweep configs/paper_joint1.yaml --values 1,,2");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--values: value 2 of \"1,,2\" is empty"), std::string::npos) << r.err;
+  r = run_jointdyn("sweep configs/paper_joint1.yaml --values 1,x");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--values: value 2 \"x\" is not a finite number"), std::string::npos) << r.err;
+  r = run_jointdyn("sweep configs/paper_joint1.yaml --values \"0.01 0.1, 1\" --format csv");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 4) << r.out;  // header + 3 rows
+}
+
+// `jointdyn report RECORD.csv` takes the record as --data, as `jointdyn fit RECORD.csv` does.
+TEST(CliErrors, ReportTakesARecordWhereTheConfigStands) {
+  const std::string out = write_temp("report_positional.html", "");
+  std::filesystem::remove(out);
+  const auto r = run_jointdyn("report datasets/paper_joint1_step.csv --quiet --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("Recommended design B = 0.001369 N m s/rad"), std::string::npos) << r.out;
+  EXPECT_TRUE(std::filesystem::exists(out));
 }

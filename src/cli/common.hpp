@@ -18,6 +18,11 @@ extern const CLI::Validator kPositive;     //!< a number > 0
 extern const CLI::Validator kNonNegative;  //!< a number >= 0
 extern const CLI::Validator kExistingFile;  //!< a file that exists (not a folder)
 
+//! A CSV file where a config stands (`jointdyn fit RECORD.csv`, `jointdyn report RECORD.csv`): a
+//! record, as --data takes it. Told by its name (.csv, .tsv, .txt) or, for any other name, by a
+//! first line with a comma or tab and no YAML "key:".
+bool looks_like_record(const std::string& path);
+
 enum class Format { Table, Json, Csv };
 
 struct CommonArgs {

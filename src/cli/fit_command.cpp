@@ -340,26 +340,6 @@ bool plot_result(const FitArgs& a, const identify::FitRequest& req, const identi
   return false;
 }
 
-//! A CSV file where the config stands (`jointdyn fit RECORD.csv`): a record, as --data takes it.
-//! Told by its name (.csv, .tsv, .txt) or, for any other name, by a first line with a comma or
-//! tab and no YAML "key:".
-bool looks_like_record(const std::string& path) {
-  auto ends = [&](const char* ext) {
-    const std::string e(ext);
-    if (path.size() < e.size()) return false;
-    std::string tail = path.substr(path.size() - e.size());
-    for (char& ch : tail) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-    return tail == e;
-  };
-  if (ends(".csv") || ends(".tsv") || ends(".txt")) return true;
-  if (ends(".yaml") || ends(".yml")) return false;
-  std::ifstream f(path);
-  std::string line;
-  while (std::getline(f, line) && line.find_first_not_of(" \t\r") == std::string::npos) {}
-  return (line.find(',') != std::string::npos || line.find('\t') != std::string::npos) &&
-         line.find(':') == std::string::npos && line.rfind('#', 0) != 0;
-}
-
 int run_fit(FitArgs a) {
   if (!a.config.empty() && looks_like_record(a.config)) {
     a.data.insert(a.data.begin(), a.config);

@@ -60,6 +60,10 @@ int run_report(const ReportArgs& a) {
   pipeline::ReportRequest q;
   q.config = a.config;
   q.data = a.data;
+  if (!q.config.empty() && looks_like_record(q.config)) {  // `jointdyn report RECORD.csv`, as fit takes it
+    q.data.insert(q.data.begin(), q.config);
+    q.config.clear();
+  }
   q.preset = a.preset;
   q.vary = a.vary;
   q.command_line = command_line(a);
@@ -97,7 +101,8 @@ void add_report_command(CLI::App& app, int* exit_code) {
       "  jointdyn report --data datasets/paper_joint1_prbs.csv --vary B=1e-5:10 --vary n=1:100 --out report.html\n"
       "  jointdyn report configs/design_arm.yaml --out arm_report.html");
   sub->add_option("config,--config", a->config,
-                  "Fit config (data:/identify: sections), or a joint/arm config for margins and design only")
+                  "Fit config (data:/identify: sections), a record CSV (as --data takes it), or a joint/arm config for "
+                  "margins and design only")
       ->check(kExistingFile);
   sub->add_option("--data", a->data, "Measurement CSV (repeatable: records are fitted jointly)")->check(kExistingFile);
   sub->add_option("--out", a->out, "The HTML page to write (written whole or not at all)")->required();

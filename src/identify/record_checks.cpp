@@ -216,7 +216,8 @@ void residual_warnings(const FitSummary& s, std::vector<std::string>* w) {
     if (c.noise_source != NoiseSource::Residual || !(c.noise_start > 0) || !(c.noise > 3 * c.noise_start)) continue;
     w->push_back(c.channel + " residuals (level " + g4(c.noise) + ") are " + g4(c.noise / c.noise_start) +
                  "x the sample-to-sample noise (" + g4(c.noise_start) + "): they are not white noise; the model "
-                 "misses something (a wrongly fixed parameter, friction, a delay, a saturation?)");
+                 "misses something: a wrongly fixed parameter, friction (--coulomb), an input delay (--estimate-delay 5), a "
+                 "voltage offset or dead zone (--voltage-offset, --dead-zone), a saturation?");
   }
 }
 

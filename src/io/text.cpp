@@ -153,8 +153,48 @@ bool is_grid_spec(const std::string& text) {
   return t.rfind("log:", 0) == 0 || t.rfind("lin:", 0) == 0;
 }
 
+namespace {
+// A list of values: "10,0.1,0.01" (commas, semicolons, tabs or spaces between; [..] around allowed).
+// An empty entry ("1,,2") is an error, not skipped: it is a typo more often than not.
+std::vector<double> parse_value_list(const std::string& text, const std::string& where) {
+  std::string t = trim(text);
+  const std::string example = " (expected numbers such as 10,0.1,0.01, or a grid log:1e-5:10:100 / lin:0.1:1:10)";
+  if (!t.empty() && t.front() == '[') {
+    if (t.back() != ']') throw InputError(where, "value list \"" + text + "\" opens '[' but does not close it");
+    t = t.substr(1, t.size() - 2);
+  }
+  for (char& c : t)
+    if (c == ';' || c == '\t') c = ',';
+  std::vector<double> out;
+  int index = 0;
+  const std::vector<std::string> fields = split(t, ',');
+  for (const std::string& field : fields) {
+    const std::string f = trim(field);
+    if (f.empty()) {
+      if (fields.size() == 1) break;
+      throw InputError(where, "value " + std::to_string(index + 1) + " of \"" + text + "\" is empty" + example);
+    }
+    size_t i = 0;
+    while (i < f.size()) {  // "1 2 3" within a field
+      size_t j = i;
+      while (j < f.size() && f[j] != ' ') ++j;
+      const std::string tok = f.substr(i, j - i);
+      double v;
+      if (!parse_double(tok, &v) || !std::isfinite(v))
+        throw InputError(where, "value " + std::to_string(index + 1) + " \"" + tok + "\" is not a finite number" + example);
+      out.push_back(v);
+      ++index;
+      i = j;
+      while (i < f.size() && f[i] == ' ') ++i;
+    }
+  }
+  if (out.empty()) throw InputError(where, "no values" + example);
+  return out;
+}
+}  // namespace
+
 std::vector<double> parse_values(const std::string& text, const std::string& where) {
-  if (!is_grid_spec(text)) return parse_coefficients(text, where);
+  if (!is_grid_spec(text)) return parse_value_list(text, where);
   const std::string t = trim(text);
   const bool log = t[1] == 'o';
   const std::string example = log ? "log:1e-5:10:100" : "lin:0.1:1:10";
