@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <map>
+#include <iterator>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
 
@@ -87,6 +89,28 @@ TEST(CliReport, BadInputExitsTwoAndWritesNothing) {
   r = run_jointdyn("report --data datasets/paper_joint1_step.csv --vary X=1:2 --out " + dir + "/r.html");
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_FALSE(std::ifstream(dir + "/r.html").good());
+}
+
+// A design of a fit that leaves parameters undetermined is flagged in its headline (the position-only
+// record fixes only combinations of J, B, R, L, Kt; `fit` says which, and the page says so too).
+TEST(CliReport, DesignOfAnUndeterminedFitIsNotRecommendedAsIs) {
+  const std::string page = write_temp("report_undetermined.html", "");
+  const RunResult fit = run_jointdyn("fit --data datasets/heavy_position_only_prbs.csv --format json -q");
+  ASSERT_EQ(fit.exit_code, 0) << fit.err;
+  const Json f = parse(fit);
+  ASSERT_FALSE(f["undetermined"].empty()) << fit.out.substr(0, 400);
+  const RunResult r = run_jointdyn("report --data datasets/heavy_position_only_prbs.csv --quiet --out " + page);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("(not to be trusted)"), std::string::npos) << r.out;
+  std::ifstream in(page);
+  const std::string html((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string names;
+  for (const auto& n : f["undetermined"]) names += (names.empty() ? "" : ", ") + n.get<std::string>();
+  EXPECT_NE(html.find("The fit leaves " + names + " undetermined"), std::string::npos) << names;
+  // A determined fit's design carries no such note.
+  const RunResult ok = run_jointdyn("report --data datasets/paper_joint1_step.csv --quiet --out " + page);
+  ASSERT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_EQ(ok.out.find("not to be trusted"), std::string::npos) << ok.out;
 }
 
 }  // namespace

@@ -246,6 +246,15 @@ io::ReportVerdict design_verdict(const ReportRun& run) {
                           (run.joints.size() > 1 ? "; joint " + j.name + ", every joint below." : ".")
                     : s.message;
   if (!s.ok()) return v;
+  if (run.fitted && !run.fit.undetermined.empty()) {
+    // A design of a plant the data do not fix: its numbers rest on values the fit could not find.
+    std::string names;
+    for (const auto& n : run.fit.undetermined) names += (names.empty() ? "" : ", ") + n;
+    v.tone = io::ReportVerdict::Tone::Warn;
+    v.answer += " (not to be trusted)";
+    v.detail = "The fit leaves " + names + " undetermined (see Warnings), so this design rests on values the data "
+               "do not fix; fix them from a datasheet (--fix) or record more excitation. " + v.detail;
+  }
   const std::string k = "design." + j.name + ".";
   v.figures = {{k + "objective.value", s.objective, ou, 4},
                {"", s.start_objective, ou, 4},
