@@ -202,6 +202,10 @@ TEST(CliErrors, ArgumentChecksSayWhatWasExpected) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--delay: expected a number >= 0, got -1"), std::string::npos) << r.err;
   EXPECT_EQ(run_jointdyn("margins configs/paper_joint1.yaml --delay 0").exit_code, 0);
+  r = run_jointdyn("margins configs/paper_joint1.yaml --format xml");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("error: --format: expected one of csv, json, table; got 'xml'"), std::string::npos) << r.err;
+  EXPECT_EQ(run_jointdyn("margins configs/paper_joint1.yaml --format JSON").exit_code, 0);
   // A value list with an empty entry is a typo, not two values; a bad entry is called a value.
   r = run_jointdyn("sweep configs/paper_joint1.yaml --values 1,,2");
   EXPECT_EQ(r.exit_code, 2);

@@ -167,7 +167,7 @@ void add_arm_command(CLI::App& app, int* exit_code) {
       ->check(kExistingFile);
   const std::map<std::string, Format> fmts{{"table", Format::Table}, {"json", Format::Json}};
   sub->add_option("--format", args->format, "Output format: table (default) or json")
-      ->transform(CLI::CheckedTransformer(fmts, CLI::ignore_case));
+      ->transform(choice_of(fmts));
   sub->add_option("--out", args->out, "Also write the report to this file; with --simulate: the CSV (e.g. --out sim.csv)");
   sub->add_flag("--print-config", args->print_config,
                 "Print the effective settings with where each came from (default, file:line) and exit");

@@ -336,7 +336,7 @@ void add_bench_command(CLI::App& app, int* exit_code) {
   sub->add_option("--merge", args->merge, "Join result CSVs of shards into one table (no fitting)")->expected(1, -1);
   const std::map<std::string, Format> fmts{{"table", Format::Table}, {"json", Format::Json}, {"csv", Format::Csv}};
   sub->add_option("--format", args->format, "Output format: table (default), json or csv")
-      ->transform(CLI::CheckedTransformer(fmts, CLI::ignore_case));
+      ->transform(choice_of(fmts));
   sub->add_flag("--list", args->list, "List the datasets the run would take (after --shard) and exit");
   sub->add_flag("--quiet,-q", args->quiet, "No progress on stderr");
   sub->callback([args, exit_code]() { *exit_code = run_bench(*args); });

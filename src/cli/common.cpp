@@ -47,7 +47,7 @@ void add_common_options(CLI::App* sub, CommonArgs* a, const std::string& out_hel
       ->check(kExistingFile);
   const std::map<std::string, Format> fmts{{"table", Format::Table}, {"json", Format::Json}, {"csv", Format::Csv}};
   sub->add_option("--format", a->format, "Output format: table (default), json or csv")
-      ->transform(CLI::CheckedTransformer(fmts, CLI::ignore_case));
+      ->transform(choice_of(fmts));
   sub->add_option("--out", a->out, out_help);
   sub->add_flag("--print-config", a->print_config,
                 "Print the effective settings with where each came from (default, file:line, cli) and exit");

@@ -3,6 +3,8 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <cctype>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -17,6 +19,29 @@ namespace jointdyn::cli {
 extern const CLI::Validator kPositive;     //!< a number > 0
 extern const CLI::Validator kNonNegative;  //!< a number >= 0
 extern const CLI::Validator kExistingFile;  //!< a file that exists (not a folder)
+
+//! One of the names of an enum option (--format table|json|csv), case-insensitive, with a message
+//! that lists them ("expected one of table, json, csv; got 'xml'") where CLI11's CheckedTransformer
+//! printed its internal mapping.
+template <typename E>
+CLI::Validator choice_of(const std::map<std::string, E>& names) {
+  std::string list, desc;
+  for (const auto& [k, v] : names) {
+    (void)v;
+    list += (list.empty() ? "" : ", ") + k;
+    desc += (desc.empty() ? "" : "|") + k;
+  }
+  return CLI::Validator(
+      [names, list](std::string& s) -> std::string {
+        std::string low = s;
+        for (char& c : low) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+        const auto it = names.find(low);
+        if (it == names.end()) return "expected one of " + list + "; got '" + s + "'";
+        s = std::to_string(static_cast<int>(it->second));
+        return std::string();
+      },
+      desc);
+}
 
 //! A CSV file where a config stands (`jointdyn fit RECORD.csv`, `jointdyn report RECORD.csv`): a
 //! record, as --data takes it. Told by its name (.csv, .tsv, .txt) or, for any other name, by a

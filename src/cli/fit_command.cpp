@@ -467,7 +467,7 @@ void add_fit_command(CLI::App& app, int* exit_code) {
       ->check(kPositive);
   const std::map<std::string, Format> fmts{{"table", Format::Table}, {"json", Format::Json}, {"csv", Format::Csv}};
   sub->add_option("--format", a->format, "Report format on stdout: table (default), json or csv")
-      ->transform(CLI::CheckedTransformer(fmts, CLI::ignore_case));
+      ->transform(choice_of(fmts));
   sub->add_option("--out", a->out, "Write the fitted model as FIT.yaml (a joint config margins/bode/sweep/design/simulate accept)");
   sub->add_option("--report", a->report, "Also write the report (in --format) to this file");
   add_units_option(sub, &a->units);

@@ -161,7 +161,7 @@ void add_validate_command(CLI::App& app, int* exit_code) {
       ->check(kExistingFile);
   const std::map<std::string, Format> fmts{{"table", Format::Table}, {"json", Format::Json}, {"csv", Format::Csv}};
   sub->add_option("--format", args->format, "Output format: table (default), json or csv")
-      ->transform(CLI::CheckedTransformer(fmts, CLI::ignore_case));
+      ->transform(choice_of(fmts));
   sub->add_option("--out", args->out, "Also write the report to this file (written whole or not at all)");
   sub->add_option("--plot", args->plot,
                   plot_option_help("measured vs model (force and error, or every channel)") +
