@@ -119,6 +119,23 @@ bool parse_double(std::string_view text, double* out) {
   return true;
 }
 
+namespace {
+// The space-separated words of s (runs of spaces between them; none at the ends).
+std::vector<std::string> words(const std::string& s) {
+  std::vector<std::string> out;
+  size_t i = 0;
+  while (i < s.size()) {
+    while (i < s.size() && s[i] == ' ') ++i;
+    if (i >= s.size()) break;
+    size_t j = i;
+    while (j < s.size() && s[j] != ' ') ++j;
+    out.push_back(s.substr(i, j - i));
+    i = j;
+  }
+  return out;
+}
+}  // namespace
+
 std::vector<double> parse_coefficients(const std::string& text, const std::string& where) {
   std::string t = trim(text);
   if (!t.empty() && t.front() == '[') {
@@ -128,21 +145,12 @@ std::vector<double> parse_coefficients(const std::string& text, const std::strin
   for (char& c : t)
     if (c == ',' || c == ';' || c == '\t') c = ' ';
   std::vector<double> out;
-  size_t i = 0;
-  int index = 0;
-  while (i < t.size()) {
-    while (i < t.size() && t[i] == ' ') ++i;
-    if (i >= t.size()) break;
-    size_t j = i;
-    while (j < t.size() && t[j] != ' ') ++j;
-    const std::string tok = t.substr(i, j - i);
+  for (const std::string& tok : words(t)) {
     double v;
     if (!parse_double(tok, &v) || !std::isfinite(v))
-      throw InputError(where, "coefficient " + std::to_string(index + 1) + " \"" + tok +
+      throw InputError(where, "coefficient " + std::to_string(out.size() + 1) + " \"" + tok +
                                   "\" is not a finite number (expected e.g. \"4e-6 0.002504 0.0125 0\")");
     out.push_back(v);
-    ++index;
-    i = j;
   }
   if (out.empty()) throw InputError(where, "empty coefficient list (expected numbers in descending powers of s)");
   return out;
@@ -174,18 +182,12 @@ std::vector<double> parse_value_list(const std::string& text, const std::string&
       if (fields.size() == 1) break;
       throw InputError(where, "value " + std::to_string(index + 1) + " of \"" + text + "\" is empty" + example);
     }
-    size_t i = 0;
-    while (i < f.size()) {  // "1 2 3" within a field
-      size_t j = i;
-      while (j < f.size() && f[j] != ' ') ++j;
-      const std::string tok = f.substr(i, j - i);
+    for (const std::string& tok : words(f)) {  // "1 2 3" within a field
       double v;
       if (!parse_double(tok, &v) || !std::isfinite(v))
         throw InputError(where, "value " + std::to_string(index + 1) + " \"" + tok + "\" is not a finite number" + example);
       out.push_back(v);
       ++index;
-      i = j;
-      while (i < f.size() && f[i] == ' ') ++i;
     }
   }
   if (out.empty()) throw InputError(where, "no values" + example);
