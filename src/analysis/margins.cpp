@@ -16,7 +16,7 @@ bool in_band(double w, const MarginOptions& o) { return w >= o.band_lo_rad_s && 
 
 struct MarginScratch {
   ImagAxisParts N, D;
-  Poly x{1.0, 0.0}, n2, d2, gain, phase, t1, t2, t3, t4;
+  Poly x{1.0, 0.0}, n2, d2, gain, phase, t1, t2, t3;
 };
 
 // |P(jw)|^2 = E^2 + x O^2 as a polynomial in x = w^2: add(multiply(E, E), multiply(x,

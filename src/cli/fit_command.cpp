@@ -1,9 +1,7 @@
 // jointdyn/cli/fit_command.cpp: `jointdyn fit` - identify J, B, R, L, Kt, Ke from recorded data.
 #include <unistd.h>
 
-#include <cctype>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <optional>

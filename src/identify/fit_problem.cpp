@@ -8,7 +8,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
 namespace jointdyn::identify::internal {
 
@@ -48,9 +47,7 @@ SolverSettings solver_settings(const FitOptions& o) {
   SolverSettings so;
   so.max_iterations = o.max_iterations;
   so.function_tolerance = o.function_tolerance;
-  so.max_consecutive_invalid_steps = 10;
   so.parameter_tolerance = o.parameter_tolerance;
-  so.gradient_tolerance = 1e-14;
   return so;
 }
 
