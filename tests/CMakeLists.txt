@@ -48,8 +48,14 @@ endforeach()
 
 # Every example a reader can copy (README.md, configs/, datasets/, bench/README.md and each
 # subcommand's --help "Examples:") runs from a clean copy of the repository: tests/examples/.
+# These (and the page in Chromium below) check the docs and the page, which are the same in both
+# builds, so they run in the Release build only: under ASan the docs' commands (several
+# `jointdyn bench datasets/` runs) took ~280 s on both cores (15 s in Release), the longest test of
+# that stage, and the code paths they take are the Cli*/Bench*/Report* suites', which run there.
 find_package(Python3 COMPONENTS Interpreter)
-if(Python3_Interpreter_FOUND)
+if(Python3_Interpreter_FOUND AND JOINTDYN_SANITIZE)
+  message(STATUS "docs_examples, report_browser: run in the Release build, not under JOINTDYN_SANITIZE")
+elseif(Python3_Interpreter_FOUND)
   set(JOINTDYN_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
       "The folder that the docs' ../shared means (real recordings)")
   set(examples_runner ${CMAKE_CURRENT_SOURCE_DIR}/examples/run_examples.py)
