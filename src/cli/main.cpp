@@ -68,8 +68,16 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const bool misplaced = dynamic_cast<const CLI::ExtrasError*>(&e) != nullptr;
-    if (misplaced || (app.get_subcommands().empty() && argc >= 2 && argv[1][0] != '-'))
-      std::cerr << cli::parse_hints(app, argc, argv);
+    if (misplaced || (app.get_subcommands().empty() && argc >= 2 && argv[1][0] != '-')) {
+      // A mistyped command or --flag gets one message, the did-you-mean, instead of CLI11's
+      // "A subcommand is required" / "The following arguments were not expected" after it.
+      const std::string hints = cli::parse_hints(app, argc, argv);
+      if (!hints.empty()) {
+        const std::string sub = app.get_subcommands().empty() ? "" : " " + app.get_subcommands().back()->get_name();
+        std::cerr << hints << "Run `jointdyn" << sub << " --help` for more information.\n";
+        return 2;
+      }
+    }
     if (dynamic_cast<const CLI::ValidationError*>(&e) != nullptr) {
       // A positional (CONFIG, FIT) is reported by CLI11 under its alias (--config): name it as typed.
       std::string msg = e.what();
