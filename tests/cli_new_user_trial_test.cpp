@@ -50,5 +50,39 @@ TEST(CliTypoMessage, OneMessageAndExitTwo) {
   EXPECT_NE(extra.err.find("not expected: configs/paper_joint2.yaml"), std::string::npos) << extra.err;
 }
 
+// --w-min/--w-max/--frequencies take rad/s with or without --units Hz; the Hz table's column is
+// f Hz = w / (2 pi) (not "w Hz"), and --help says which unit each flag takes.
+TEST(CliBodeUnits, GridFlagsAreRadPerSecondAndTheHzColumnIsF) {
+  const RunResult hz = run_jointdyn("bode configs/paper_joint1.yaml --w-min 6.283185307179586 --w-max 628.3185307179586 "
+                                    "--points 3 --units Hz");
+  ASSERT_EQ(hz.exit_code, 0) << hz.err;
+  std::istringstream in(hz.out);
+  std::string header, rule, row;
+  std::getline(in, header);
+  std::getline(in, rule);
+  EXPECT_EQ(header.rfind("joint  f Hz ", 0), 0u) << header;
+  EXPECT_EQ(header.find("w Hz"), std::string::npos) << header;
+  for (double f_expected : {1.0, 10.0, 100.0}) {  // 2 pi, 20 pi, 200 pi rad/s, log-spaced
+    ASSERT_TRUE(std::getline(in, row)) << hz.out;
+    std::istringstream cells(row);
+    std::string joint;
+    double f = 0;
+    cells >> joint >> f;
+    EXPECT_NEAR(f, f_expected, 1e-12 * f_expected) << row;
+  }
+  const RunResult si = run_jointdyn("bode configs/paper_joint1.yaml --frequencies 1 --units rad/s");
+  ASSERT_EQ(si.exit_code, 0) << si.err;
+  EXPECT_EQ(si.out.rfind("joint  w rad/s", 0), 0u) << si.out;
+  const RunResult h = run_jointdyn("bode --help");
+  ASSERT_EQ(h.exit_code, 0);
+  for (const char* flag : {"--w-min", "--w-max", "--frequencies"}) {
+    const size_t at = h.out.find(std::string("  ") + flag);
+    ASSERT_NE(at, std::string::npos) << flag;
+    const std::string line = h.out.substr(at, h.out.find("\n  -", at + 3) - at);
+    EXPECT_NE(line.find("rad/s, also with --units Hz"), std::string::npos) << line;
+  }
+  EXPECT_NE(h.out.find("'f Hz' = w / (2 pi)"), std::string::npos) << h.out;
+}
+
 }  // namespace
 }  // namespace jointdyn::test

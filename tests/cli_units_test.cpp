@@ -68,7 +68,7 @@ TEST(CliUnits, BodeTableInHzIsRadPerSecondOverTwoPi) {
   const auto hz = run_jointdyn("bode configs/paper_joint1.yaml --frequencies log:1:1000:4 --units Hz");
   ASSERT_EQ(si.exit_code, 0) << si.err;
   ASSERT_EQ(hz.exit_code, 0) << hz.err;
-  EXPECT_NE(hz.out.find("w Hz"), std::string::npos) << hz.out;
+  EXPECT_NE(hz.out.find("f Hz"), std::string::npos) << hz.out;
   std::istringstream a(si.out), b(hz.out);
   std::string la, lb;
   std::getline(a, la);

@@ -47,7 +47,8 @@ int run_bode(const BodeArgs& a) {
   std::string csv = "joint,w_rad_s,magnitude_dB,phase_deg,re,im\n";
   size_t points = 0;
   std::vector<std::vector<std::string>> shown_rows{
-      {"joint", std::string("w ") + shown.label(hz), "magnitude dB", "phase deg", "re", "im"}};
+      {"joint", std::string(shown.show(hz, 1.0) == 1.0 ? "w " : "f ") + shown.label(hz), "magnitude dB", "phase deg",
+       "re", "im"}};  // w rad/s or f Hz: the grid flags stay rad/s either way
   io::Json jj = io::Json::array();
   for (const auto& s : systems) {
     std::vector<double> w;
@@ -161,21 +162,24 @@ void add_bode_command(CLI::App& app, int* exit_code) {
       "continuous phase [deg], real and imaginary parts. Default grid: 500 log-spaced points, two decades\n"
       "beyond the outermost pole/zero and crossovers. A digital loop (--rate HZ, or --dt with z-domain\n"
       "coefficients) is G(e^(jwT)), its grid ending at the Nyquist frequency pi/T.\n"
+      "Units: --w-min, --w-max and --frequencies always take angular frequency w in rad/s, also with\n"
+      "--units Hz, which changes only what the table and plot show: the column 'f Hz' = w / (2 pi)\n"
+      "(--frequencies 6.283 is 1 Hz). CSV and JSON stay SI (w_rad_s).\n"
       "Examples:\n"
       "  jointdyn bode configs/paper_joint1.yaml --set Kp=4 --frequencies 1,10,100\n"
       "  jointdyn bode configs/paper_joint1.yaml --rate 1000 --frequencies 10,100,1000,3141.59\n"
       "  jointdyn bode configs/paper_joint1.yaml --out bode.csv --plot bode.svg\n"
       "  jointdyn bode --num 1 --den \"1 3 2 0\" --frequencies 0.1,1,10 --format json\n"
-      "  jointdyn bode configs/paper_joint1.yaml --frequencies log:1:1000:7 --units Hz   # table in Hz");
+      "  jointdyn bode configs/paper_joint1.yaml --frequencies log:6.283:6283:7 --units Hz   # 1 Hz to 1 kHz");
   add_common_options(sub, &args->common, "Write the data here (CSV, or JSON with --format json)");
   add_coefficient_options(sub, &args->coeffs);
   sub->add_option("--joint", args->joint, "Only this joint of an arm config");
-  sub->add_option("--w-min", args->w_min, "Lowest frequency [rad/s]")->check(kPositive);
-  sub->add_option("--w-max", args->w_max, "Highest frequency [rad/s]")->check(kPositive);
+  sub->add_option("--w-min", args->w_min, "Lowest frequency w [rad/s, also with --units Hz]")->check(kPositive);
+  sub->add_option("--w-max", args->w_max, "Highest frequency w [rad/s, also with --units Hz]")->check(kPositive);
   sub->add_option("--points", args->points, "Grid points (log-spaced)")->check(CLI::Range(2, 1000000));
   sub->add_option("--frequencies", args->frequencies,
-                  "Exact frequencies instead of the default grid [rad/s]: a list (0.1,1,10) or log:LO:HI:N / "
-                  "lin:LO:HI:N (N points, ends included)");
+                  "Exact frequencies w instead of the default grid [rad/s, also with --units Hz]: a list "
+                  "(0.1,1,10) or log:LO:HI:N / lin:LO:HI:N (N points, ends included)");
   add_units_option(sub, &args->units);
   sub->add_option("--plot", args->plot, plot_option_help("magnitude and phase"));
   sub->callback([args, exit_code]() { *exit_code = run_bode(*args); });
