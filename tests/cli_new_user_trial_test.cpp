@@ -84,5 +84,25 @@ TEST(CliBodeUnits, GridFlagsAreRadPerSecondAndTheHzColumnIsF) {
   EXPECT_NE(h.out.find("'f Hz' = w / (2 pi)"), std::string::npos) << h.out;
 }
 
+// The swept column names its unit like the others do (w_rad_s, pm_deg), by the joint field table.
+TEST(CliSweepCsvHeader, SweptColumnNamesItsUnit) {
+  struct Case {
+    const char* param;
+    const char* values;
+    const char* column;
+  };
+  for (const Case& c : {Case{"B", "0.001,0.01", "B_Nms_per_rad"}, Case{"damping_Nms_per_rad", "0.001", "B_Nms_per_rad"},
+                        Case{"J", "0.002", "J_kg_m2"}, Case{"Kp", "2", "Kp_V_per_rad"}, Case{"n", "2", "n"}}) {
+    const RunResult r = run_jointdyn(std::string("sweep configs/paper_joint1.yaml --param ") + c.param + " --values " +
+                                     c.values + " --format csv");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(r.out.substr(0, r.out.find('\n')),
+              std::string("joint,") + c.column + ",gm,gm_db,pm_deg,peak_db,wg_rad_s,wp_rad_s,stable,paper_rule,engineering")
+        << c.param;
+  }
+  const RunResult h = run_jointdyn("sweep --help");
+  EXPECT_NE(h.out.find("B_Nms_per_rad"), std::string::npos) << h.out;
+}
+
 }  // namespace
 }  // namespace jointdyn::test

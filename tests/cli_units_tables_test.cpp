@@ -186,7 +186,7 @@ TEST(CliSweepFastPath, CsvAndTableEqualTheFullAnalysisToEveryPrintedDigit) {
   std::istringstream in(csv.out);
   std::string line;
   std::getline(in, line);
-  EXPECT_EQ(line, "joint,B,gm,gm_db,pm_deg,peak_db,wg_rad_s,wp_rad_s,stable,paper_rule,engineering");
+  EXPECT_EQ(line, "joint,B_Nms_per_rad,gm,gm_db,pm_deg,peak_db,wg_rad_s,wp_rad_s,stable,paper_rule,engineering");
   auto num = [](const json& v) { return v.is_null() ? NAN : v.get<double>(); };
   for (size_t i = 0; i < n; ++i) {
     ASSERT_TRUE(std::getline(in, line));

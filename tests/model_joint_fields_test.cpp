@@ -125,3 +125,19 @@ TEST(ModelJointFields, BackEmfConventionWords) {
   BackEmfConvention c;
   EXPECT_FALSE(parse_back_emf_convention("eq21", &c));
 }
+
+// A field's CSV column name is its short name and the unit its YAML key ends in (one vocabulary):
+// sweep's swept column B_Nms_per_rad beside w_rad_s and pm_deg; the dimensionless n has none.
+TEST(JointFields, ColumnNameIsTheShortNameAndTheKeysUnit) {
+  for (const JointField& f : joint_fields()) {
+    const std::string tag = f.unit_tag, key = f.key;
+    EXPECT_EQ(tag.empty(), std::string(f.unit).empty()) << f.name << ": a unit has a tag and only a unit has one";
+    if (tag.empty()) continue;
+    ASSERT_GT(key.size(), tag.size() + 1) << f.name;
+    EXPECT_EQ(key.substr(key.size() - tag.size() - 1), "_" + tag) << f.name << ": the key ends in its unit";
+  }
+  EXPECT_EQ(column_name(*find_joint_field("B")), "B_Nms_per_rad");
+  EXPECT_EQ(column_name(*find_joint_field("inertia_kg_m2")), "J_kg_m2");
+  EXPECT_EQ(column_name(*find_joint_field("Kp")), "Kp_V_per_rad");
+  EXPECT_EQ(column_name(*find_joint_field("n")), "n");
+}

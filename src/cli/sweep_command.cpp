@@ -70,7 +70,9 @@ int run_sweep(const SweepArgs& a) {
   io::Json joints = io::Json::array();
   if (a.common.format == Format::Csv) {
     out.reserve(64 + values.size() * idx.size() * 160);
-    out += "joint," + param + ",gm,gm_db,pm_deg,peak_db,wg_rad_s,wp_rad_s,stable,paper_rule,engineering\n";
+    // The swept column names its unit like the others (B_Nms_per_rad, J_kg_m2; n has none).
+    out += "joint," + model::column_name(*model::find_joint_field(param)) +
+           ",gm,gm_db,pm_deg,peak_db,wg_rad_s,wp_rad_s,stable,paper_rule,engineering\n";
   }
   for (size_t j : idx) {
     const std::string frequency = shown.label(units::Quantity::Frequency);
@@ -172,6 +174,8 @@ void add_sweep_command(CLI::App& app, int* exit_code) {
       "Sweep one joint parameter and tabulate GM, PM, peak gain, crossovers and two verdicts:\n"
       "the paper's rule (peak gain >> 0, both margins exist, PM deg > GM dB) and an engineering one\n"
       "(stable, GM >= 6 dB, PM >= 45 deg by default).\n"
+      "CSV columns: joint, the swept parameter named with its SI unit (B_Nms_per_rad, J_kg_m2,\n"
+      "Kp_V_per_rad; n has none), gm, gm_db, pm_deg, peak_db, wg_rad_s, wp_rad_s, stable, paper_rule, engineering.\n"
       "Examples:\n"
       "  jointdyn sweep configs/paper_joint1.yaml                      # Table 3 (values from the config)\n"
       "  jointdyn sweep configs/paper_joint2.yaml --param B --values 10,0.1,0.01,0.001,1e-5   # Table 4\n"

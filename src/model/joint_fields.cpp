@@ -6,27 +6,28 @@ namespace jointdyn::model {
 const std::vector<JointField>& joint_fields() {
   using B = FieldBound;
   static const std::vector<JointField> k = {
-      {"J", "inertia_kg_m2", "kg m^2", "link-side inertia J", &JointParams::total_inertia_kg_m2, B::Positive, false,
-       true},
-      {"Jm", "motor_inertia_kg_m2", "kg m^2", "rotor inertia Jm", &JointParams::motor_inertia_kg_m2, B::NonNegative,
-       false, false},
-      {"Jl", "link_inertia_kg_m2", "kg m^2", "link inertia Jl", &JointParams::link_inertia_kg_m2, B::NonNegative, false,
-       false},
-      {"B", "damping_Nms_per_rad", "N m s/rad", "link-side damping B", &JointParams::total_damping_Nms_per_rad,
-       B::NonNegative, false, true},
-      {"Bm", "motor_damping_Nms_per_rad", "N m s/rad", "motor viscous friction Bm",
+      {"J", "inertia_kg_m2", "kg m^2", "kg_m2", "link-side inertia J", &JointParams::total_inertia_kg_m2,
+       B::Positive, false, true},
+      {"Jm", "motor_inertia_kg_m2", "kg m^2", "kg_m2", "rotor inertia Jm", &JointParams::motor_inertia_kg_m2,
+       B::NonNegative, false, false},
+      {"Jl", "link_inertia_kg_m2", "kg m^2", "kg_m2", "link inertia Jl", &JointParams::link_inertia_kg_m2,
+       B::NonNegative, false, false},
+      {"B", "damping_Nms_per_rad", "N m s/rad", "Nms_per_rad", "link-side damping B",
+       &JointParams::total_damping_Nms_per_rad, B::NonNegative, false, true},
+      {"Bm", "motor_damping_Nms_per_rad", "N m s/rad", "Nms_per_rad", "motor viscous friction Bm",
        &JointParams::motor_damping_Nms_per_rad, B::NonNegative, false, false},
-      {"Bl", "link_damping_Nms_per_rad", "N m s/rad", "link-side viscous friction Bl",
+      {"Bl", "link_damping_Nms_per_rad", "N m s/rad", "Nms_per_rad", "link-side viscous friction Bl",
        &JointParams::link_damping_Nms_per_rad, B::NonNegative, false, false},
-      {"R", "resistance_ohm", "ohm", "armature resistance R", &JointParams::resistance_ohm, B::Positive, true, false},
-      {"L", "inductance_H", "H", "armature inductance L", &JointParams::inductance_H, B::Positive, true, false},
-      {"Kt", "torque_constant_Nm_per_A", "N m/A", "torque constant Kt", &JointParams::torque_constant_Nm_per_A,
-       B::Positive, true, false},
-      {"Ke", "back_emf_V_s_per_rad", "V s/rad", "back-EMF constant Ke", &JointParams::back_emf_V_s_per_rad,
-       B::Positive, true, false},
-      {"n", "gear_ratio", "", "gear ratio n", &JointParams::gear_ratio, B::Positive, false, false},
-      {"Kp", "loop_gain_V_per_rad", "V/rad", "proportional loop gain Kp", &JointParams::loop_gain_V_per_rad,
-       B::Positive, false, false},
+      {"R", "resistance_ohm", "ohm", "ohm", "armature resistance R", &JointParams::resistance_ohm, B::Positive, true,
+       false},
+      {"L", "inductance_H", "H", "H", "armature inductance L", &JointParams::inductance_H, B::Positive, true, false},
+      {"Kt", "torque_constant_Nm_per_A", "N m/A", "Nm_per_A", "torque constant Kt",
+       &JointParams::torque_constant_Nm_per_A, B::Positive, true, false},
+      {"Ke", "back_emf_V_s_per_rad", "V s/rad", "V_s_per_rad", "back-EMF constant Ke",
+       &JointParams::back_emf_V_s_per_rad, B::Positive, true, false},
+      {"n", "gear_ratio", "", "", "gear ratio n", &JointParams::gear_ratio, B::Positive, false, false},
+      {"Kp", "loop_gain_V_per_rad", "V/rad", "V_per_rad", "proportional loop gain Kp",
+       &JointParams::loop_gain_V_per_rad, B::Positive, false, false},
   };
   return k;
 }
@@ -35,6 +36,10 @@ const JointField* find_joint_field(const std::string& s) {
   for (const auto& f : joint_fields())
     if (s == f.name || s == f.key) return &f;
   return nullptr;
+}
+
+std::string column_name(const JointField& f) {
+  return *f.unit_tag ? std::string(f.name) + "_" + f.unit_tag : std::string(f.name);
 }
 
 const JointField* find_joint_field_by_name(const std::string& s) {

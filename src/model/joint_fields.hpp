@@ -22,6 +22,7 @@ struct JointField {
   const char* name;         //!< short name: --set, sweep.param, design variables ("B", "Jm", "n")
   const char* key;          //!< YAML key in a joint: section ("damping_Nms_per_rad")
   const char* unit;         //!< "N m s/rad"; "" for the dimensionless gear ratio
+  const char* unit_tag;     //!< "Nms_per_rad": the unit as the key (and CSV column names) end in it; ""
   const char* description;  //!< "link-side damping B", for messages and help
   double JointParams::*member;  //!< the field it reads and writes
   FieldBound bound;
@@ -39,6 +40,9 @@ const std::vector<JointField>& joint_fields();
 
 //! The field with this short name or YAML key; nullptr when there is none.
 const JointField* find_joint_field(const std::string& name_or_key);
+//! The CSV column name of a field's value: the short name and its unit tag ("B_Nms_per_rad",
+//! "J_kg_m2"; "n" for the dimensionless gear ratio), after the CSV convention `w_rad_s`, `pm_deg`.
+std::string column_name(const JointField& f);
 //! The field with this short name only (design variables take short names); nullptr otherwise.
 const JointField* find_joint_field_by_name(const std::string& name);
 
