@@ -104,5 +104,40 @@ TEST(CliSweepCsvHeader, SweptColumnNamesItsUnit) {
   EXPECT_NE(h.out.find("B_Nms_per_rad"), std::string::npos) << h.out;
 }
 
+// A 0.5 rad step of the PUMA's shoulder at Kp = 250 V/rad has not settled after 0.2 s: the table says
+// so instead of `inf`; JSON has settling_s null with "settled": false (no "inf" string); a run long
+// enough to settle reports the time and "settled": true; a joint not stepped has both null.
+TEST(CliArmSettling, NotSettledIsSaidInTheTableAndNullInJson) {
+  const std::string base = "arm configs/puma560.yaml --simulate --step joint2=0.5 --loop-gain 250 --duration ";
+  const RunResult t = run_jointdyn(base + "0.2");
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  EXPECT_EQ(t.out.find("inf"), std::string::npos) << t.out;
+  EXPECT_EQ(count_of(t.out, "not settled within 0.2 s  "), 2u) << "coupled and independent:\n" << t.out;
+  EXPECT_NE(t.out.find("(--duration)"), std::string::npos) << t.out;
+  const RunResult j = run_jointdyn(base + "0.2 --format json");
+  ASSERT_EQ(j.exit_code, 0) << j.err;
+  EXPECT_EQ(j.out.find("\"inf\""), std::string::npos) << j.out;
+  const json js = json::parse(j.out);
+  for (const char* run : {"coupled", "independent"}) {
+    const json& f = js["joints"][1][run];
+    EXPECT_TRUE(f["settling_s"].is_null()) << f.dump();
+    EXPECT_EQ(f["settled"], false) << f.dump();
+    EXPECT_NEAR(f["max_error_rad"].get<double>(), 0.5, 1e-9) << "still short of the band: the step itself";
+    EXPECT_TRUE(js["joints"][0][run]["settled"].is_null()) << "not stepped";
+  }
+  const RunResult l = run_jointdyn(base + "2 --format json");
+  ASSERT_EQ(l.exit_code, 0) << l.err;
+  const json ls = json::parse(l.out);
+  for (const char* run : {"coupled", "independent"}) {
+    const json& f = ls["joints"][1][run];
+    ASSERT_TRUE(f["settling_s"].is_number()) << f.dump();
+    EXPECT_GT(f["settling_s"].get<double>(), 0.2) << "it had not settled by 0.2 s";
+    EXPECT_LT(f["settling_s"].get<double>(), 2.0);
+    EXPECT_EQ(f["settled"], true) << f.dump();
+  }
+  const RunResult lt = run_jointdyn(base + "2");
+  EXPECT_EQ(lt.out.find("not settled"), std::string::npos) << lt.out;
+}
+
 }  // namespace
 }  // namespace jointdyn::test

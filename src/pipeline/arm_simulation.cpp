@@ -80,8 +80,18 @@ io::Json figures_json(const analysis::StepFigures& f) {
   io::Json j;
   j["max_error_rad"] = io::json_number(f.max_error_rad);
   j["overshoot_pct"] = io::json_number(f.overshoot_pct);
-  j["settling_s"] = io::json_number(f.settling_s);
+  // Not settled by the end of the run (settling_s = inf): null with "settled": false, never "inf"
+  // (a time that did not happen); a zero step has neither (null, null).
+  const bool defined = !std::isnan(f.settling_s);
+  j["settling_s"] = std::isfinite(f.settling_s) ? io::Json(f.settling_s) : io::Json(nullptr);
+  j["settled"] = defined ? io::Json(std::isfinite(f.settling_s)) : io::Json(nullptr);
   return j;
+}
+
+// A settling cell: the time, "-" for a zero step, or what an inf means.
+std::string settling_cell(double settling_s, double duration_s) {
+  if (std::isinf(settling_s)) return "not settled within " + io::format_number(duration_s, 4) + " s";
+  return io::format_number(settling_s, 4);
 }
 
 std::string status_text(analysis::OdeStatus s) {
@@ -221,15 +231,23 @@ std::string arm_simulation_text(const ArmSimulateResult& r) {
                                                  "ind_max_err_rad", "ind_overshoot_%", "ind_settling_s",
                                                  "coupling_ratio", "pred_err_rad"}};
   const auto f = [](double v) { return io::format_number(v, 4); };
-  for (const auto& s : r.joints)
+  const double d = r.options.duration_s;
+  bool unsettled = false;
+  for (const auto& s : r.joints) {
     rows.push_back({s.name, f(s.q_ref_rad - s.q0_rad), f(s.coupled.max_error_rad), f(s.coupled.overshoot_pct),
-                    f(s.coupled.settling_s), f(s.independent.max_error_rad), f(s.independent.overshoot_pct),
-                    f(s.independent.settling_s), f(s.coupling_torque_ratio_max), f(s.prediction_error_rad)});
+                    settling_cell(s.coupled.settling_s, d), f(s.independent.max_error_rad),
+                    f(s.independent.overshoot_pct), settling_cell(s.independent.settling_s, d),
+                    f(s.coupling_torque_ratio_max), f(s.prediction_error_rad)});
+    unsettled = unsettled || std::isinf(s.coupled.settling_s) || std::isinf(s.independent.settling_s);
+  }
   std::ostringstream o;
   o << "coupled arm (dopri5, " << r.coupled.steps << " steps) vs independent joints, " << r.options.duration_s << " s, "
     << (r.options.sample_rate_hz > 0 ? io::format_number(r.options.sample_rate_hz) + " Hz loop" : std::string("continuous loop"))
     << ", gravity " << (r.options.gravity ? "on" : "off") << "\n"
     << io::format_table(rows);
+  if (unsettled)
+    o << "not settled within " << io::format_number(d, 4) << " s: still outside the 2 % band at the end of the run "
+      << "(--duration); a longer --duration shows when it settles\n";
   if (!r.ok()) o << "stopped early: " << r.message << "\n";
   return o.str();
 }

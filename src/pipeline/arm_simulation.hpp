@@ -60,8 +60,10 @@ ArmSimulateResult simulate_arm(const model::RigidBodyDynamics& arm, std::vector<
 ArmSimulateResult simulate_arm(const io::ArmConfig& cfg, const ArmSimulateRequest& request);
 
 //! {"units": "SI", "warnings": [...], "duration_s", "sample_rate_hz", "gravity", "integrator": {...}, "joints":
-//! [{"name", "q0_rad", "q_ref_rad", "coupled": {"max_error_rad", "overshoot_pct", "settling_s"},
-//! "independent": {...}, "coupling_torque_ratio_max", "prediction_error_rad"}]}.
+//! [{"name", "q0_rad", "q_ref_rad", "coupled": {"max_error_rad", "overshoot_pct", "settling_s", "settled"},
+//! "independent": {...}, "coupling_torque_ratio_max", "prediction_error_rad"}]}. "settled": false
+//! with "settling_s": null when the step had not settled by the end of the run; both null for a
+//! joint not stepped.
 io::Json arm_simulation_json(const ArmSimulateResult& r);
 
 //! The per-joint table for a terminal.
