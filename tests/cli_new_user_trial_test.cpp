@@ -139,5 +139,22 @@ TEST(CliArmSettling, NotSettledIsSaidInTheTableAndNullInJson) {
   EXPECT_EQ(lt.out.find("not settled"), std::string::npos) << lt.out;
 }
 
+// fit's positional takes a config or a record: a missing *.csv is a missing RECORD, a missing
+// *.yaml a missing CONFIG; both exit 2 and write nothing.
+TEST(CliFitRecordArg, MissingCsvIsCalledRecord) {
+  RunResult r = run_jointdyn("fit nosuch.csv");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("error: RECORD: no such file: nosuch.csv"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("CONFIG"), std::string::npos) << r.err;
+  r = run_jointdyn("fit nosuch.yaml");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("error: CONFIG: no such file: nosuch.yaml"), std::string::npos) << r.err;
+  r = run_jointdyn("fit datasets");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("datasets is a folder, not a file"), std::string::npos) << r.err;
+  r = run_jointdyn("fit datasets/paper_joint1_step.csv --format json");  // an existing record still fits
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
 }  // namespace
 }  // namespace jointdyn::test

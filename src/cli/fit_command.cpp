@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -27,6 +28,16 @@
 
 namespace jointdyn::cli {
 namespace {
+
+// The positional of fit stands for a config or a record: a missing *.csv (.tsv, .txt) is a missing
+// RECORD (run_fit says so), not CLI11's "CONFIG: no such file"; anything else is checked as a file.
+const CLI::Validator kConfigOrRecord = CLI::Validator(
+    [](std::string& s) -> std::string {
+      std::error_code ec;
+      if (!std::filesystem::exists(s, ec) && looks_like_record(s)) return std::string();
+      return kExistingFile(s);
+    },
+    "FILE");
 
 struct FitArgs {
   std::string config;
@@ -340,6 +351,10 @@ bool plot_result(const FitArgs& a, const identify::FitRequest& req, const identi
 
 int run_fit(FitArgs a) {
   if (!a.config.empty() && looks_like_record(a.config)) {
+    std::error_code ec;
+    if (!std::filesystem::exists(a.config, ec))
+      throw InputError("RECORD", "no such file: " + a.config +
+                                     " (`jointdyn fit RECORD.csv` fits a record; a fit config is YAML)");
     a.data.insert(a.data.begin(), a.config);
     a.config.clear();
   }
@@ -434,7 +449,7 @@ void add_fit_command(CLI::App& app, int* exit_code) {
   sub->add_option("config,--config", a->config,
                   "Fit config (YAML with data:/identify: sections; optional), or a record CSV as --data takes it "
                   "(jointdyn fit RECORD.csv)")
-      ->check(kExistingFile);
+      ->check(kConfigOrRecord);
   sub->add_option("--data", a->data, "Measurement CSV (repeatable: records are fitted jointly, shared parameters)")
       ->check(kExistingFile);
   sub->add_option("--fix", a->fix, "Hold a parameter at a value, NAME=VALUE (repeatable), e.g. --fix R=2.5");
