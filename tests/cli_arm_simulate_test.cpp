@@ -137,6 +137,15 @@ TEST(CliArmSimulate, CoulombFrictionFromTheConfigHoldsTheShoulder) {
   EXPECT_NE(bad.err.find(".yaml:"), std::string::npos) << bad.err;
 }
 
+// The run's own warnings: JSON `warnings` without the PUMA config's two load notes (its
+// non-physical link inertias, which lead the list; tests/cli_new_user_trial_test.cpp).
+nlohmann::json run_warnings(const nlohmann::json& j) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& w : j["warnings"])
+    if (w.get<std::string>().rfind(kPuma, 0) != 0) out.push_back(w);
+  return out;
+}
+
 // A trajectory that overshoots past a joint's range, and a reference outside it, are warned about
 // (the simulation has no end stops): on stderr and in JSON `warnings`, never in the exit code.
 TEST(CliArmSimulate, LeavingTheJointRangeIsWarnedAbout) {
@@ -148,8 +157,8 @@ TEST(CliArmSimulate, LeavingTheJointRangeIsWarnedAbout) {
   const double overshoot = j["joints"][1]["coupled"]["overshoot_pct"];
   const double peak = 1.8 + 0.1 * (1.0 + overshoot / 100.0);
   ASSERT_GT(peak, 1.91986);  // the figures themselves say the range is left
-  ASSERT_EQ(j["warnings"].size(), 1u) << j["warnings"].dump();
-  const std::string w = j["warnings"][0];
+  ASSERT_EQ(run_warnings(j).size(), 1u) << j["warnings"].dump();
+  const std::string w = run_warnings(j)[0];
   EXPECT_NE(w.find("joint 'joint2' leaves its range [-1.91986, 1.91986] rad at t = "), std::string::npos) << w;
   EXPECT_NE(r.err.find("warning: joint 'joint2' leaves its range"), std::string::npos) << r.err;
   // Kp = 100: 12.5 % overshoot peaks at 1.9125 rad, inside: no warning.
@@ -157,12 +166,12 @@ TEST(CliArmSimulate, LeavingTheJointRangeIsWarnedAbout) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   j = nlohmann::json::parse(r.out);
   EXPECT_LT(1.8 + 0.1 * (1.0 + j["joints"][1]["coupled"]["overshoot_pct"].get<double>() / 100.0), 1.91986);
-  EXPECT_TRUE(j["warnings"].empty()) << j["warnings"].dump();
+  EXPECT_TRUE(run_warnings(j).empty()) << j["warnings"].dump();
   r = run_jointdyn(base + " --step joint2=2.5");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   j = nlohmann::json::parse(r.out);
-  ASSERT_FALSE(j["warnings"].empty());
-  EXPECT_NE(j["warnings"][0].get<std::string>().find("the reference q_ref = 2.5 rad is outside its range"), std::string::npos)
+  ASSERT_FALSE(run_warnings(j).empty());
+  EXPECT_NE(run_warnings(j)[0].get<std::string>().find("the reference q_ref = 2.5 rad is outside its range"), std::string::npos)
       << j["warnings"].dump();
 }
 

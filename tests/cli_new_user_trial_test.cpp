@@ -156,5 +156,31 @@ TEST(CliFitRecordArg, MissingCsvIsCalledRecord) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
 }
 
+// The PUMA's two non-physical link inertias are warned about on stderr and listed in the JSON
+// `warnings` of every arm mode (once each), a --q outside a range after them.
+TEST(CliArmWarningsJson, ConfigWarningsAreInEveryModesJson) {
+  for (const char* mode : {"--q 0,0.5,-1", "--workspace --grid 9", "--simulate --duration 0.05"}) {
+    const RunResult r = run_jointdyn(std::string("arm configs/puma560.yaml --format json ") + mode);
+    ASSERT_EQ(r.exit_code, 0) << mode << "\n" << r.err;
+    const json w = json::parse(r.out)["warnings"];
+    ASSERT_EQ(w.size(), 2u) << mode << ": " << w.dump();
+    EXPECT_NE(w[0].get<std::string>().find("puma560.yaml:23:55: link 'link1'"), std::string::npos) << w.dump();
+    EXPECT_NE(w[1].get<std::string>().find("link 'link3'"), std::string::npos) << w.dump();
+    EXPECT_NE(w[1].get<std::string>().find("triangle inequality"), std::string::npos) << w.dump();
+    EXPECT_EQ(count_of(r.err, "warning: "), 2u) << mode << ": printed once each\n" << r.err;
+    EXPECT_NE(r.err.find("warning: " + w[1].get<std::string>()), std::string::npos) << r.err;
+  }
+  for (const char* mode : {"--q 0,5,-1", "--simulate --q 0,5,0 --duration 0.05"}) {
+    const RunResult r = run_jointdyn(std::string("arm configs/puma560.yaml --format json ") + mode);
+    ASSERT_EQ(r.exit_code, 0) << mode << "\n" << r.err;
+    const json w = json::parse(r.out)["warnings"];
+    ASSERT_GE(w.size(), 3u) << w.dump();
+    EXPECT_EQ(w[2], "q[2] = 5 rad is outside joint 'joint2''s range [-1.91986, 1.91986]") << w.dump();
+    EXPECT_EQ(count_of(r.err, "q[2] = 5 rad is outside"), 1u) << r.err;
+  }
+  const json dh = json::parse(run_jointdyn("arm configs/paper_arm_dh.yaml --q 0,0.3,0.5 --format json").out);
+  EXPECT_TRUE(dh["warnings"].is_array() && dh["warnings"].empty()) << dh["warnings"].dump();
+}
+
 }  // namespace
 }  // namespace jointdyn::test

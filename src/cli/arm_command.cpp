@@ -87,15 +87,11 @@ int run_workspace(const ArmArgs& a, const io::ArmConfig& cfg) {
 }
 
 int run_simulate(const ArmArgs& a, const io::ArmConfig& cfg) {
-  if (!a.q.empty() && static_cast<int>(a.q.size()) == cfg.arm.dof()) {
-    const Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(a.q.data(), static_cast<Eigen::Index>(a.q.size()));
-    for (const auto& w : pipeline::out_of_range(cfg, q)) std::cerr << "warning: " << w << "\n";
-  }
   pipeline::ArmSimulateRequest req = a.sim;
   req.q0_rad = a.q;
   req.gravity = a.gravity == "on";
   const pipeline::ArmSimulateResult r = pipeline::simulate_arm(cfg, req);
-  for (const auto& w : r.warnings) std::cerr << "warning: " << w << "\n";
+  for (const auto& w : r.warnings) std::cerr << "warning: " << w << "\n";  // the config's and --q's too
   const std::string text = a.format == Format::Json ? pipeline::arm_simulation_json(r).dump(2) + "\n"
                                                     : pipeline::arm_simulation_text(r);
   if (!r.ok()) {
@@ -123,7 +119,9 @@ int run_simulate(const ArmArgs& a, const io::ArmConfig& cfg) {
 int run_arm(const ArmArgs& a) {
   check_combination(a);
   const io::ArmConfig cfg = io::load_arm_config(a.config);
-  for (const auto& w : cfg.warnings) std::cerr << "warning: " << w << "\n";
+  // A simulation's warnings (r.warnings) include the config's: printed once, after the run.
+  if (!a.simulate || a.print_config)
+    for (const auto& w : cfg.warnings) std::cerr << "warning: " << w << "\n";
   if (a.print_config) {
     std::cout << cfg.sources.to_text();
     return 0;

@@ -88,6 +88,9 @@ io::Json arm_state_json(const io::ArmConfig& cfg, const ArmState& s) {
   io::Json j;
   j["source"] = cfg.path;
   j["units"] = "SI";  // link side: rad, rad/s, rad/s^2, kg m^2, N m
+  std::vector<std::string> warnings = cfg.warnings;  // as on stderr: the config's, then --q's
+  for (auto& w : out_of_range(cfg, s.q)) warnings.push_back(std::move(w));
+  j["warnings"] = warnings;
   j["joints"] = joint_names(cfg);
   j["q"] = json_vector(s.q);
   j["qd"] = json_vector(s.qd);
@@ -132,6 +135,7 @@ io::Json workspace_json(const io::ArmConfig& cfg, const analysis::WorkspaceSumma
   io::Json j;
   j["source"] = cfg.path;
   j["units"] = "SI";
+  j["warnings"] = cfg.warnings;
   j["grid"] = grid;
   const auto names = joint_names(cfg);
   io::Json gj = io::Json::array();

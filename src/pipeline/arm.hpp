@@ -25,14 +25,15 @@ struct ArmState {
 ArmState arm_state(const io::ArmConfig& cfg, const std::vector<double>& q, const std::vector<double>& qd,
                    const std::vector<double>& qdd);
 
-//! {"source", "units", "joints": [names], "q", "qd", "qdd", "M", "M_link", "coriolis", "gravity", "torque"}.
+//! {"source", "units", "warnings", "joints": [names], "q", "qd", "qdd", "M", "M_link", "coriolis", "gravity",
+//! "torque"}; warnings: the config's (io::ArmConfig::warnings), then out_of_range(cfg, s.q).
 io::Json arm_state_json(const io::ArmConfig& cfg, const ArmState& s);
 std::string arm_state_text(const io::ArmConfig& cfg, const ArmState& s);
 
 //! "q[2] = 3 rad is outside joint 'joint3''s range [-2.356, 2.356]" for each such value.
 std::vector<std::string> out_of_range(const io::ArmConfig& cfg, const Eigen::VectorXd& q);
 
-//! {"source", "units", "grid", "grid_joints", "evaluations", "joints": [{"name",
+//! {"source", "units", "warnings" (the config's), "grid", "grid_joints", "evaluations", "joints": [{"name",
 //! "link_inertia_min_kg_m2", "link_inertia_max_kg_m2", "q_at_min", "q_at_max",
 //! "reflected_inertia_min_kg_m2", "reflected_inertia_max_kg_m2", "gravity_max_abs_Nm",
 //! "q_at_gravity_max", "coupling_max", "q_at_coupling_max"}]}.

@@ -9,6 +9,7 @@
 #include "core/error.hpp"
 #include "io/text.hpp"
 #include "model/arm_dynamics.hpp"
+#include "pipeline/arm.hpp"
 
 namespace jointdyn::pipeline {
 namespace {
@@ -191,6 +192,16 @@ ArmSimulateResult simulate_arm(const io::ArmConfig& cfg, const ArmSimulateReques
       break;
     }
   }
+  // The config's load notes (a non-physical inertia) and a --q outside the ranges come first, as on
+  // stderr, so the JSON's warnings hold every note the run printed.
+  std::vector<std::string> notes = cfg.warnings;
+  if (!request.q0_rad.empty()) {
+    Eigen::VectorXd q0(static_cast<Eigen::Index>(r.joints.size()));
+    for (size_t j = 0; j < r.joints.size(); ++j) q0[static_cast<Eigen::Index>(j)] = r.joints[j].q0_rad;
+    for (auto& w : out_of_range(cfg, q0)) notes.push_back(std::move(w));
+  }
+  notes.insert(notes.end(), r.warnings.begin(), r.warnings.end());
+  r.warnings = std::move(notes);
   return r;
 }
 

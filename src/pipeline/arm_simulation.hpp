@@ -42,8 +42,10 @@ struct ArmSimulateResult {
   std::vector<ArmJointSummary> joints;
   bool ok() const { return coupled.status == analysis::OdeStatus::Ok; }
   std::string message;  //!< why the coupled run stopped early ("" when ok)
-  //! Plausibility notes, never errors: a joint whose coupled trajectory leaves its limits (the
-  //! simulation has no end stops, so what follows that moment is not the real arm's).
+  //! Plausibility notes, never errors: from simulate_arm(cfg, ...) first the config's (a link
+  //! inertia that is not a physical body, io::ArmConfig::warnings) and a --q outside a range, then
+  //! a joint whose coupled trajectory leaves its limits (the simulation has no end stops, so what
+  //! follows that moment is not the real arm's).
   std::vector<std::string> warnings;
 };
 
