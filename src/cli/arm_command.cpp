@@ -87,15 +87,11 @@ int run_workspace(const ArmArgs& a, const io::ArmConfig& cfg) {
 }
 
 int run_simulate(const ArmArgs& a, const io::ArmConfig& cfg) {
-  if (!a.q.empty() && static_cast<int>(a.q.size()) == cfg.arm.dof()) {
-    const Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(a.q.data(), static_cast<Eigen::Index>(a.q.size()));
-    for (const auto& w : pipeline::out_of_range(cfg, q)) std::cerr << "warning: " << w << "\n";
-  }
   pipeline::ArmSimulateRequest req = a.sim;
   req.q0_rad = a.q;
   req.gravity = a.gravity == "on";
   const pipeline::ArmSimulateResult r = pipeline::simulate_arm(cfg, req);
-  for (const auto& w : r.warnings) std::cerr << "warning: " << w << "\n";
+  for (const auto& w : r.warnings) std::cerr << "warning: " << w << "\n";  // the config's and --q's too
   const std::string text = a.format == Format::Json ? pipeline::arm_simulation_json(r).dump(2) + "\n"
                                                     : pipeline::arm_simulation_text(r);
   if (!r.ok()) {
@@ -123,7 +119,9 @@ int run_simulate(const ArmArgs& a, const io::ArmConfig& cfg) {
 int run_arm(const ArmArgs& a) {
   check_combination(a);
   const io::ArmConfig cfg = io::load_arm_config(a.config);
-  for (const auto& w : cfg.warnings) std::cerr << "warning: " << w << "\n";
+  // A simulation's warnings (r.warnings) include the config's: printed once, after the run.
+  if (!a.simulate || a.print_config)
+    for (const auto& w : cfg.warnings) std::cerr << "warning: " << w << "\n";
   if (a.print_config) {
     std::cout << cfg.sources.to_text();
     return 0;
@@ -150,7 +148,9 @@ void add_arm_command(CLI::App& app, int* exit_code) {
       "dopri5 (Boost.Odeint, error control 1e-8), one integration per loop period (--sample-rate: the voltage\n"
       "is held over the period) or per --dt record interval (continuous loop). Beside it the independent-joint\n"
       "prediction: each joint alone, its linear third-order model at J = n Jm + M_ii(q0) / n, no coupling, no\n"
-      "gravity. Per joint: max_error_rad = max |q_ref - q|, overshoot_pct, settling_s (2 % band) of both;\n"
+      "gravity. Per joint: max_error_rad = max |q_ref - q|, overshoot_pct, settling_s (2 % band) of both\n"
+      "('not settled within D s' when still outside the band at --duration D; JSON: settling_s null,\n"
+      "settled false);\n"
       "coupling_torque_ratio_max = max_t |sum_{j!=i} M_ij q''_j + (C q')_i + g_i| / max_t |(M_ii + n^2 Jm) q''_i|,\n"
       "the torque the joint's own model leaves out against the torque its own inertia takes;\n"
       "prediction_error_rad = max_t |q_independent - q_coupled|. --out: CSV of time_s and per joint position,\n"
