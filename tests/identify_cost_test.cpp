@@ -212,6 +212,57 @@ TEST(IdentifyCost, CompressedFormCarriesTheSameCostNormalMatrixAndGradient) { ch
 TEST(IdentifyCost, CompressedFormProfiledQ0) { check_compressed(true, 8, 0.0); }
 TEST(IdentifyCost, CompressedFormProfiledQ0LargeOffset) { check_compressed(true, 9, 1000.0); }
 
+// for_each_weighted_row hands over, one at a time and in row order, exactly the rows Evaluate
+// writes (EXPECT_EQ: the same operations, so the same bits), for the blocks asked for only;
+// with the position profiled (two simulations), a robust loss and the motor terms.
+void check_streamed_rows(LossKind loss, bool profile, bool motor, internal::RowWants want) {
+  const Measurement m = small_record(true, 12, 0.3);
+  std::vector<internal::ChannelData> ch{{0, &m.position_rad, 1e-3}, {2, &m.current_A, 0.01}};
+  internal::MotorModel mm;
+  mm.on = motor;
+  mm.coulomb = motor;
+  mm.deadzone = motor;
+  mm.delay_samples = motor ? 2 : 0;
+  const internal::RecordCost cost(m, ch, true, 1.0, internal::Robust{loss, 2.0}, profile,
+                                  internal::Residuals::PerSample, mm);
+  double theta[6] = {std::log(0.0013), std::log(0.0008), std::log(2.0), std::log(0.005), std::log(0.09), 0.0};
+  double extra[6] = {0.01, 0.2, 0.05, 0.001, -0.01, 0.002};
+  double terms[3] = {0.004, 0.1, 0.2};
+  const double* par[3] = {theta, extra, terms};
+  const size_t nr = static_cast<size_t>(cost.num_residuals());
+  std::vector<double> r(nr), j0(nr * 6), j1(nr * 6), j2(nr * 3);
+  double* jac[3] = {j0.data(), j1.data(), j2.data()};
+  ASSERT_TRUE(cost.Evaluate(par, r.data(), jac));
+  size_t row = 0;
+  int bad = 0;
+  auto same = [&](const double* got, const std::vector<double>& J, size_t w, const char* what) {
+    for (size_t i = 0; i < w; ++i)
+      if (got[i] != J[row * w + i] && ++bad <= 5) ADD_FAILURE() << what << " row " << row << " entry " << i;
+  };
+  ASSERT_TRUE(cost.for_each_weighted_row(par, want, [&](const internal::WeightedRow& w) {
+    ASSERT_EQ(w.k * ch.size() + w.channel, row);
+    EXPECT_EQ(w.r, r[row]) << "row " << row;
+    ASSERT_EQ(w.d_theta != nullptr, want.theta);
+    ASSERT_EQ(w.d_extra != nullptr, want.extra);
+    ASSERT_EQ(w.d_terms != nullptr, want.terms && motor);
+    if (w.d_theta) same(w.d_theta, j0, 6, "d theta");
+    if (w.d_extra) same(w.d_extra, j1, 6, "d extra");
+    if (w.d_terms) same(w.d_terms, j2, 3, "d terms");
+    ++row;
+  }));
+  EXPECT_EQ(row, nr);
+  EXPECT_EQ(bad, 0);
+}
+
+TEST(IdentifyCost, StreamedRowsAreTheEvaluatedRows) { check_streamed_rows(LossKind::Squared, false, false, {}); }
+TEST(IdentifyCost, StreamedRowsProfiledQ0) { check_streamed_rows(LossKind::Squared, true, false, {}); }
+TEST(IdentifyCost, StreamedRowsProfiledCauchyMotorTerms) { check_streamed_rows(LossKind::Cauchy, true, true, {}); }
+TEST(IdentifyCost, StreamedRowsOnlyTheBlocksAskedFor) {
+  check_streamed_rows(LossKind::Huber, true, false, {true, false, false});
+  check_streamed_rows(LossKind::Squared, true, true, {false, true, true});
+  check_streamed_rows(LossKind::Squared, true, true, {false, true, false});
+}
+
 TEST(IdentifyCost, ResidualIsZeroAtTheTruthForNoiselessData) {
   const model::JointParams p = model::paper_joint1();
   const auto t = time_grid(0.1, 1e-3);

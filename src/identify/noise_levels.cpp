@@ -3,6 +3,7 @@
 #include "identify/noise_levels.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 
@@ -183,6 +184,75 @@ bool repeats(const std::vector<double>& y) {
     if (y[k] == y[k - 1]) return true;
   return false;
 }
+
+//! One channel's runs of equal samples as its rows stream in (run_robust_covariance): each run's
+//! score G (the sum of r_k J_k) and row sum U, a column each in a block of kBlock runs; a full
+//! block is finished into S (the leverage correction, the Bartlett pairs), so the memory is
+//! nf x kBlock whatever the samples (n columns each of G and U were 1 MB for 10 000 samples).
+class RunScores {
+ public:
+  static constexpr long kBlock = 64;
+  RunScores(const Eigen::MatrixXd& Hinv, bool lattice, Eigen::MatrixXd* S)
+      : Hinv_(Hinv), lattice_(lattice), S_(S), G_(Hinv.rows(), kBlock), U_(Hinv.rows(), kBlock),
+        prev_(Eigen::VectorXd::Zero(Hinv.rows())) {}
+  bool lattice() const { return lattice_; }
+  //! A row r, J (g) of the channel; new_run: it starts a run.
+  void add(bool new_run, double r, const Eigen::VectorXd& g) {
+    if (new_run) {
+      if (used_ == kBlock) flush();
+      G_.col(used_).setZero();
+      U_.col(used_).setZero();
+      count_[static_cast<size_t>(used_)] = 0.0;
+      ++used_;
+    }
+    const long t = used_ - 1;
+    G_.col(t).noalias() += r * g;
+    U_.col(t) += g;
+    count_[static_cast<size_t>(t)] += 1.0;
+  }
+  //! The channel's last rows are in: its share of S complete.
+  void finish() {
+    flush();
+    // The pair after the last run (G_runs = 0).
+    if (lattice_) S_->noalias() += 0.5 * prev_ * prev_.transpose();
+  }
+
+ private:
+  //! The block's runs, all complete, into S.
+  void flush() {
+    const long m = used_;
+    used_ = 0;
+    if (m == 0) return;
+    // h = u^T H^-1 u / count, the leverage of the run's mean row: a rest's final position has
+    // most of its weight on itself and the fit nearly interpolates it, so its residual is shrunk
+    // by 1 - h; the score is divided by 1 - h (the jackknife / CR3 correction). A white channel
+    // is runs of one: HC3.
+    HU_.noalias() = Hinv_ * U_.leftCols(m);
+    for (long q = 0; q < m; ++q) {
+      const double h = std::min(0.95, U_.col(q).dot(HU_.col(q)) / count_[static_cast<size_t>(q)]);
+      G_.col(q) /= 1.0 - h;
+    }
+    if (!lattice_) {
+      S_->noalias() += G_.leftCols(m) * G_.leftCols(m).transpose();
+      return;
+    }
+    // Bartlett lag 1 over neighbouring runs (the rounding error of a creeping encoder drifts from
+    // one count to the next): S += sum_t (G_t + G_t-1)(G_t + G_t-1)^T / 2, t = 0..runs, G_-1 = 0;
+    // the previous block's last run pairs with this block's first.
+    const Eigen::VectorXd last = G_.col(m - 1);
+    for (long q = m - 1; q > 0; --q) G_.col(q) += G_.col(q - 1);
+    G_.col(0) += prev_;
+    prev_ = last;
+    S_->noalias() += 0.5 * G_.leftCols(m) * G_.leftCols(m).transpose();
+  }
+  const Eigen::MatrixXd& Hinv_;
+  bool lattice_;
+  Eigen::MatrixXd* S_;
+  Eigen::MatrixXd G_, U_, HU_;
+  std::array<double, kBlock> count_{};
+  long used_ = 0;           //!< columns of G_, U_ in use (the last one the open run)
+  Eigen::VectorXd prev_;    //!< the last finished run's corrected score (0 before the first)
+};
 }  // namespace
 
 Eigen::MatrixXd run_robust_covariance(const FitProblem& problem, const std::vector<RecordLevels>& levels,
@@ -197,66 +267,41 @@ Eigen::MatrixXd run_robust_covariance(const FitProblem& problem, const std::vect
   if (!any || nf == 0 || C.rows() != nf || !(scale > 0)) return C;
   const Eigen::MatrixXd Hinv = C / scale;  // (J^T J)^-1 of the weighted rows
   Eigen::MatrixXd S = Eigen::MatrixXd::Zero(nf, nf);
-  Eigen::MatrixXd Gm, Um;
   Eigen::VectorXd g(nf);
   for (size_t r = 0; r < costs.size(); ++r) {
     const RecordCost& rc = *costs[r];
     const Measurement& m = rc.measurement();
-    const size_t n = m.size(), nc = rc.channels().size();
-    // The per-sample rows (the compressed form hands Ceres none): one evaluation at the solution.
-    // Same model as the fit's (motor terms and input delay included: rc.motor()).
+    // The per-sample rows (the compressed form hands Ceres none), streamed at the solution: one
+    // evaluation, nothing stored per sample. Same model as the fit's (motor terms and input
+    // delay included: rc.motor()).
     const RecordCost rows(m, rc.channels(), o.tie_ke_to_kt, o.gear_ratio, Robust{o.loss, o.loss_scale},
                           m.has_position() && !o.estimate_x0, Residuals::PerSample, rc.motor());
-    std::vector<double> res(n * nc), j0(n * nc * kNumParams), j1(n * nc * 6), j2(n * nc * kNumMotorTerms);
-    const double* par[3] = {problem.theta(), problem.extra()[r].data(), problem.terms().data()};
-    double* jac[3] = {j0.data(), j1.data(), j2.data()};
-    if (!rows.Evaluate(par, res.data(), jac)) return C;
-    for (size_t j = 0; j < nc; ++j) {
-      const ChannelData& cd = rc.channels()[j];
-      const bool lattice = !std::isnan(levels[r][static_cast<size_t>(cd.state)].step);
-      const std::vector<double>& y = *cd.y;
-      // Each run's score (sum of r_k J_k) and row sum u in a column of Gm, Um.
-      Gm.setZero(nf, static_cast<long>(n) + 1);
-      Um.setZero(nf, static_cast<long>(n));
-      std::vector<double> count;
-      count.reserve(n);
-      long t = -1;
-      for (size_t k = 0; k < n; ++k) {
-        if (k == 0 || !(lattice && y[k] == y[k - 1])) {  // a run of equal samples starts
-          ++t;
-          count.push_back(0.0);
-        }
-        const size_t row = k * nc + j;
-        for (long c = 0; c < nf; ++c) {
-          const Column& col = cols[static_cast<size_t>(c)];
-          g(c) = col.first == -1           ? j0[row * kNumParams + static_cast<size_t>(col.second)]
-                 : col.first == kMotorBlock ? j2[row * kNumMotorTerms + static_cast<size_t>(col.second)]
-                 : col.first >= 0 && static_cast<size_t>(col.first) == r ? j1[row * 6 + static_cast<size_t>(col.second)]
-                                                                         : 0.0;
-        }
-        Gm.col(t).noalias() += res[row] * g;
-        Um.col(t) += g;
-        count.back() += 1.0;
-      }
-      const long runs = t + 1;
-      // h = u^T H^-1 u / count, the leverage of the run's mean row: a rest's final position has
-      // most of its weight on itself and the fit nearly interpolates it, so its residual is shrunk
-      // by 1 - h; the score is divided by 1 - h (the jackknife / CR3 correction). A white channel
-      // is runs of one: HC3.
-      const Eigen::MatrixXd HU = Hinv * Um.leftCols(runs);
-      for (long q = 0; q < runs; ++q) {
-        const double h = std::min(0.95, Um.col(q).dot(HU.col(q)) / count[static_cast<size_t>(q)]);
-        Gm.col(q) /= 1.0 - h;
-      }
-      if (!lattice) {
-        S.noalias() += Gm.leftCols(runs) * Gm.leftCols(runs).transpose();
-        continue;
-      }
-      // Bartlett lag 1 over neighbouring runs (the rounding error of a creeping encoder drifts from
-      // one count to the next): S += sum_t (G_t + G_t-1)(G_t + G_t-1)^T / 2, t = 0..runs.
-      for (long q = runs; q > 0; --q) Gm.col(q) += Gm.col(q - 1);
-      S.noalias() += 0.5 * Gm.leftCols(runs + 1) * Gm.leftCols(runs + 1).transpose();
+    RowWants want{false, false, false};
+    for (const Column& col : cols) {
+      want.theta = want.theta || col.first == -1;
+      want.terms = want.terms || col.first == kMotorBlock;
+      want.extra = want.extra || (col.first >= 0 && static_cast<size_t>(col.first) == r);
     }
+    std::vector<RunScores> runs;
+    runs.reserve(rc.channels().size());
+    for (const ChannelData& cd : rc.channels())
+      runs.emplace_back(Hinv, !std::isnan(levels[r][static_cast<size_t>(cd.state)].step), &S);
+    const double* par[3] = {problem.theta(), problem.extra()[r].data(), problem.terms().data()};
+    const bool ok = rows.for_each_weighted_row(par, want, [&](const WeightedRow& w) {
+      RunScores& rs = runs[w.channel];
+      const std::vector<double>& y = *rc.channels()[w.channel].y;
+      for (long c = 0; c < nf; ++c) {
+        const Column& col = cols[static_cast<size_t>(c)];
+        g(c) = col.first == -1           ? w.d_theta[col.second]
+               : col.first == kMotorBlock ? (w.d_terms ? w.d_terms[col.second] : 0.0)
+               : col.first >= 0 && static_cast<size_t>(col.first) == r ? w.d_extra[col.second]
+                                                                       : 0.0;
+      }
+      // A run of equal samples starts (every sample of a channel off the lattice).
+      rs.add(w.k == 0 || !(rs.lattice() && y[w.k] == y[w.k - 1]), w.r, g);
+    });
+    if (!ok) return C;
+    for (RunScores& rs : runs) rs.finish();
   }
   *estimator = "run-robust";
   return Hinv * S * Hinv;

@@ -168,10 +168,52 @@ bool RecordCost::for_each_row(const T* th, const T* tm, const double* ex, bool w
 }
 
 template <typename T>
+bool RecordCost::weigh_row(const T& r, const double* x0_row, const RowOut& o) const {
+  // One weighted row: the robust loss maps r to sign(r) sqrt(rho(r^2)), whose derivative is
+  // rho'(r^2) r / sqrt(rho(r^2)) times dr (checked against numeric differences in the tests).
+  // x0_row: d r / d [q0, q'0, i0, offsets] before that factor (read only when o.d_extra is set).
+  const double rv = JetInfo<T>::value(r);
+  double scale = 1.0, out = rv;
+  if (robust_.kind != LossKind::Squared) {
+    double rho = 0.0, drho = 1.0;
+    robust_.eval(rv * rv, &rho, &drho);
+    out = std::copysign(std::sqrt(rho), rv);
+    scale = out != 0.0 ? drho * rv / out : 1.0;
+  }
+  if (!std::isfinite(out)) return false;
+  *o.r = out;
+  if (o.d_theta)
+    for (int i = 0; i < kNumParams; ++i) o.d_theta[i] = scale * JetInfo<T>::deriv(r, i);
+  if (o.d_terms)
+    for (int i = 0; i < kNumMotorTerms; ++i) o.d_terms[i] = scale * JetInfo<T>::deriv(r, kNumParams + i);
+  if (o.d_extra)
+    for (int i = 0; i < 6; ++i) o.d_extra[i] = scale * x0_row[i];
+  return true;
+}
+
+namespace {
+//! d r / d [q0, q'0, i0, offsets] of an unprofiled row, before the loss: S / sigma and the
+//! channel's offset.
+void x0_row_of(const double* S, const ChannelData& cd, double* x0_row) {
+  for (int i = 0; i < 3; ++i) x0_row[i] = S[i] / cd.sigma;
+  x0_row[3 + cd.state] = 1.0 / cd.sigma;
+}
+}  // namespace
+
+template <typename T>
 bool RecordCost::eval(const T* th, const T* tm, const double* ex, double* residuals, double** jacobians) const {
   const size_t n = m_.size(), nc = ch_.size();
   const bool want_x0 = jacobians && jacobians[1];
   const bool want_tm = mm_.on && jacobians && jacobians[2];
+  // Where row `row` goes in the caller's arrays.
+  auto dest = [&](size_t row) {
+    RowOut o;
+    o.r = residuals + row;
+    if (jacobians && jacobians[0]) o.d_theta = jacobians[0] + row * kNumParams;
+    if (want_tm) o.d_terms = jacobians[2] + row * kNumMotorTerms;
+    if (want_x0) o.d_extra = jacobians[1] + row * 6;
+    return o;
+  };
   std::vector<T>* buf = nullptr;
   if constexpr (std::is_same_v<T, double>) buf = &buf_d_;
   else if constexpr (std::is_same_v<T, J9>) buf = &buf_j_->rows_motor;
@@ -180,29 +222,6 @@ bool RecordCost::eval(const T* th, const T* tm, const double* ex, double* residu
   if (profile_q0_ && want_x0) buf_s_.resize(2 * n);
   T sum_r(0.0);
   double sum_s1 = 0.0, sum_s2 = 0.0;
-  // One weighted row: the robust loss maps r to sign(r) sqrt(rho(r^2)), whose derivative is
-  // rho'(r^2) r / sqrt(rho(r^2)) times dr (checked against numeric differences in the tests).
-  // x0_row: d r / d [q0, q'0, i0, offsets] before that factor (nullptr: no extra Jacobian).
-  auto write_row = [&](size_t row, const T& r, const double* x0_row) {
-    const double rv = JetInfo<T>::value(r);
-    double scale = 1.0, out = rv;
-    if (robust_.kind != LossKind::Squared) {
-      double rho = 0.0, drho = 1.0;
-      robust_.eval(rv * rv, &rho, &drho);
-      out = std::copysign(std::sqrt(rho), rv);
-      scale = out != 0.0 ? drho * rv / out : 1.0;
-    }
-    if (!std::isfinite(out)) return false;
-    residuals[row] = out;
-    if (jacobians && jacobians[0])
-      for (int i = 0; i < kNumParams; ++i) jacobians[0][row * kNumParams + i] = scale * JetInfo<T>::deriv(r, i);
-    if (want_tm)
-      for (int i = 0; i < kNumMotorTerms; ++i)
-        jacobians[2][row * kNumMotorTerms + i] = scale * JetInfo<T>::deriv(r, kNumParams + i);
-    if (want_x0)
-      for (int i = 0; i < 6; ++i) jacobians[1][row * 6 + i] = scale * x0_row[i];
-    return true;
-  };
   bool finite = true;
   const bool ok = for_each_row(th, tm, ex, want_x0, [&](size_t k, size_t j, const T& r, const double* S) {
     const ChannelData& cd = ch_[j];
@@ -218,11 +237,8 @@ bool RecordCost::eval(const T* th, const T* tm, const double* ex, double* residu
       return;
     }
     double x0_row[6] = {0, 0, 0, 0, 0, 0};
-    if (want_x0) {
-      for (int i = 0; i < 3; ++i) x0_row[i] = S[i] / cd.sigma;
-      x0_row[3 + cd.state] = 1.0 / cd.sigma;
-    }
-    finite = write_row(k * nc + j, r, x0_row) && finite;
+    if (want_x0) x0_row_of(S, cd, x0_row);
+    finite = weigh_row(r, x0_row, dest(k * nc + j)) && finite;
   });
   if (!ok || !finite) return false;
   if (profile_q0_) {
@@ -236,10 +252,75 @@ bool RecordCost::eval(const T* th, const T* tm, const double* ex, double* residu
         x0_row[1] = (buf_s_[2 * k] - sum_s1 / nn) / cd.sigma;
         x0_row[2] = (buf_s_[2 * k + 1] - sum_s2 / nn) / cd.sigma;
       }
-      if (!write_row(k * nc + static_cast<size_t>(pos_channel_), (*buf)[k] - mean, x0_row)) return false;
+      if (!weigh_row((*buf)[k] - mean, x0_row, dest(k * nc + static_cast<size_t>(pos_channel_)))) return false;
     }
   }
   return true;
+}
+
+template <typename T>
+bool RecordCost::stream(const T* th, const T* tm, const double* ex, const RowWants& want, const RowSink& sink) const {
+  const size_t n = m_.size();
+  const bool want_x0 = want.extra;
+  // The profiled position rows are centred by their mean: a first pass sums them (the same sums
+  // in the same order as eval's, so the rows are eval's to the last bit), the second centres
+  // each row as it comes instead of keeping n of them.
+  T sum_r(0.0);
+  double sum_s1 = 0.0, sum_s2 = 0.0;
+  if (profile_q0_) {
+    const bool ok = for_each_row(th, tm, ex, want_x0, [&](size_t, size_t j, const T& r, const double* S) {
+      if (static_cast<int>(j) != pos_channel_) return;
+      sum_r += r;
+      if (want_x0) sum_s1 += S[1], sum_s2 += S[2];
+    });
+    if (!ok) return false;
+  }
+  const double nn = static_cast<double>(n);
+  const T mean = sum_r * T(1.0 / nn);
+  double d_theta[kNumParams], d_extra[6], d_terms[kNumMotorTerms];
+  WeightedRow w;
+  RowOut o;
+  o.r = &w.r;
+  o.d_theta = want.theta ? d_theta : nullptr;
+  o.d_extra = want_x0 ? d_extra : nullptr;
+  o.d_terms = mm_.on && want.terms ? d_terms : nullptr;
+  w.d_theta = o.d_theta, w.d_extra = o.d_extra, w.d_terms = o.d_terms;
+  bool finite = true;
+  const bool ok = for_each_row(th, tm, ex, want_x0, [&](size_t k, size_t j, const T& r, const double* S) {
+    if (!finite) return;
+    const ChannelData& cd = ch_[j];
+    double x0_row[6] = {0, 0, 0, 0, 0, 0};
+    const bool profiled = profile_q0_ && static_cast<int>(j) == pos_channel_;
+    if (profiled && want_x0) {
+      x0_row[1] = (S[1] - sum_s1 / nn) / cd.sigma;
+      x0_row[2] = (S[2] - sum_s2 / nn) / cd.sigma;
+    } else if (want_x0) {
+      x0_row_of(S, cd, x0_row);
+    }
+    finite = profiled ? weigh_row(r - mean, x0_row, o) : weigh_row(r, x0_row, o);
+    if (!finite) return;
+    w.k = k;
+    w.channel = j;
+    sink(w);
+  });
+  return ok && finite;
+}
+
+bool RecordCost::for_each_weighted_row(double const* const* par, const RowWants& want, const RowSink& sink) const {
+  // The scalar type Evaluate takes for these blocks (Jets whenever a derivative is wanted: their
+  // values are not always the doubles' to the last bit).
+  const double* tm = mm_.on ? par[2] : nullptr;
+  if (!(want.theta || want.extra || (mm_.on && want.terms))) return stream<double>(par[0], tm, par[1], want, sink);
+  if (mm_.on) {
+    J9 th[kNumParams], t9[kNumMotorTerms];
+    for (int i = 0; i < kNumParams; ++i) th[i] = J9(par[0][i], i);
+    for (int i = 0; i < kNumMotorTerms; ++i) t9[i] = J9(tm[i], kNumParams + i);
+    return stream<J9>(th, t9, par[1], want, sink);
+  }
+  using J6 = ceres::Jet<double, kNumParams>;
+  J6 th[kNumParams];
+  for (int i = 0; i < kNumParams; ++i) th[i] = J6(par[0][i], i);
+  return stream<J6>(th, nullptr, par[1], want, sink);
 }
 
 namespace {

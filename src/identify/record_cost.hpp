@@ -11,6 +11,7 @@
 #pragma once
 #include <array>
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -80,6 +81,25 @@ enum class Residuals {
   Compressed,
 };
 
+//! One weighted row of a record's per-sample form (RecordCost::for_each_weighted_row): row
+//! k * channels + channel of what Evaluate writes, and its derivatives by each parameter block
+//! (nullptr where not asked for; d_terms also when the motor terms are off).
+struct WeightedRow {
+  size_t k = 0;        //!< the sample
+  size_t channel = 0;  //!< index into RecordCost::channels()
+  double r = 0.0;
+  const double* d_theta = nullptr;  //!< kNumParams entries
+  const double* d_extra = nullptr;  //!< 6 entries
+  const double* d_terms = nullptr;  //!< kNumMotorTerms entries
+};
+//! Which derivatives a row stream carries.
+struct RowWants {
+  bool theta = true;
+  bool extra = true;
+  bool terms = true;
+};
+using RowSink = std::function<void(const WeightedRow&)>;
+
 class RecordCost {
  public:
   //! Rows of the compressed form: one per column of [theta (6), extra (6)] and one for the rest
@@ -100,7 +120,8 @@ class RecordCost {
   RecordCost(const RecordCost&) = delete;
   RecordCost& operator=(const RecordCost&) = delete;
   //! Residuals handed to the solver: rows() per sample, or kCompressedRows.
-  int num_residuals() const { return num_residuals_; }  //! Weighted residual rows of the record (samples x channels), whatever the form handed to Ceres.
+  int num_residuals() const { return num_residuals_; }
+  //! Weighted residual rows of the record (samples x channels), whatever the form handed to Ceres.
   size_t rows() const { return m_.size() * ch_.size(); }
   Residuals form() const { return form_; }
   //! The optimal q0 shift mean(y - yhat) of the position channel (0 without profiling), given
@@ -109,6 +130,11 @@ class RecordCost {
   //! As ceres::CostFunction::Evaluate: parameters {theta, extra} (and the motor terms when on);
   //! jacobians (row-major, per block) may be null, as may each block's.
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const;
+  //! The rows Evaluate would write in the per-sample form (whatever form() is), to the last bit,
+  //! handed to sink one at a time in row order instead of stored: memory independent of the
+  //! samples. A profiled position channel costs a second simulation (the first sums its rows for
+  //! the mean that centres them). False where Evaluate would fail (sink may have seen some rows).
+  bool for_each_weighted_row(double const* const* parameters, const RowWants& want, const RowSink& sink) const;
   //! Simulated output of each channel (channels() order) at every sample, sensor offset included,
   //! for given theta, extra and motor terms (no derivatives; terms ignored when off).
   std::vector<std::vector<double>> simulate_channels(const double* theta, const double* extra,
@@ -126,6 +152,20 @@ class RecordCost {
   //! Jets, block 2 derivatives 6..8.
   template <typename T>
   bool eval(const T* th, const T* tm, const double* ex, double* residuals, double** jacobians) const;
+  //! Where weigh_row puts a row: the residual and each block's derivatives (nullptr: not wanted).
+  struct RowOut {
+    double* r = nullptr;
+    double* d_theta = nullptr;
+    double* d_extra = nullptr;
+    double* d_terms = nullptr;
+  };
+  //! The weighted, robustified row of the normalized residual r (x0_row: d r / d extra before the
+  //! loss). False if not finite.
+  template <typename T>
+  bool weigh_row(const T& r, const double* x0_row, const RowOut& out) const;
+  //! for_each_weighted_row with the parameters as T (Jets for the derivatives wanted).
+  template <typename T>
+  bool stream(const T* th, const T* tm, const double* ex, const RowWants& want, const RowSink& sink) const;
   bool eval_compressed_cost(const double* th, const double* tm, const double* ex, double* residuals) const;
   //! The compressed form's per-channel matrices [J r]^T [J r] at these parameters into cache_gram_.
   template <int N>
