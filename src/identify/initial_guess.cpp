@@ -45,14 +45,27 @@ std::vector<double> cumzoh(const std::vector<double>& t, const std::vector<doubl
   for (size_t k = 1; k < u.size(); ++k) out[k] = out[k - 1] + u[k - 1] * (t[k] - t[k - 1]);
   return out;
 }
-// Least squares y ~ X b (columns of X given as vectors), by the column-scaled normal equations
+// The same integrals appended to out (n = t.size() values of y): the guesses build their
+// regression columns in place, with no per-record copies (each column of a 10 000-sample record is
+// 80 kB of first-touched pages, ~13 us a page on a paravirtualized VM).
+void append_cumtrapz(const std::vector<double>& t, const double* y, std::vector<double>* out) {
+  if (t.empty()) return;
+  out->push_back(0.0);
+  for (size_t k = 1; k < t.size(); ++k) out->push_back(out->back() + 0.5 * (y[k] + y[k - 1]) * (t[k] - t[k - 1]));
+}
+void append_cumzoh(const std::vector<double>& t, const std::vector<double>& u, std::vector<double>* out) {
+  if (t.empty()) return;
+  out->push_back(0.0);
+  for (size_t k = 1; k < t.size(); ++k) out->push_back(out->back() + u[k - 1] * (t[k] - t[k - 1]));
+}
+// Least squares y ~ X b (columns of X given as vectors, which may repeat), by the column-scaled normal equations
 // from dot products of the columns (no tall copies: this is only a start value; the dot
 // products are vectorized, where a rank-one update per row cost ~400 instructions a row).
-Eigen::VectorXd lstsq(const std::vector<std::vector<double>>& cols, const std::vector<double>& y) {
+Eigen::VectorXd lstsq(const std::vector<const std::vector<double>*>& cols, const std::vector<double>& y) {
   const long p = static_cast<long>(cols.size());
   const long n = static_cast<long>(y.size());
   using Col = Eigen::Map<const Eigen::VectorXd>;
-  auto col = [&](long c) { return Col(cols[static_cast<size_t>(c)].data(), n); };
+  auto col = [&](long c) { return Col(cols[static_cast<size_t>(c)]->data(), n); };
   Eigen::VectorXd scale(p);
   for (long c = 0; c < p; ++c) {
     const double ss = col(c).squaredNorm();
@@ -67,6 +80,22 @@ Eigen::VectorXd lstsq(const std::vector<std::vector<double>>& cols, const std::v
   }
   const Eigen::VectorXd b = G.colPivHouseholderQr().solve(g);
   return b.cwiseProduct(scale);
+}
+
+Eigen::VectorXd lstsq(const std::vector<std::vector<double>>& cols, const std::vector<double>& y) {
+  std::vector<const std::vector<double>*> ptr;
+  for (const auto& c : cols) ptr.push_back(&c);
+  return lstsq(ptr, y);
+}
+
+// Appends the position of a record (measured, or the integral of the measured speed), from 0.
+void append_position(const Measurement& m, std::vector<double>* out) {
+  if (m.has_position()) {
+    const double q0 = m.position_rad[0];
+    for (double v : m.position_rad) out->push_back(v - q0);
+  } else if (m.has_velocity()) {
+    append_cumtrapz(m.t_s, m.velocity_rad_s.data(), out);
+  }
 }
 
 // Position of a record (measured, or the integral of the measured speed), from 0.
@@ -131,30 +160,29 @@ double guess_score(const std::vector<Measurement>& recs, const ParamArray& p, co
 //   Kt int int i = J (q - q0) + B int (q - q0) + c1 t + c0              (mechanical)
 void guess_with_current(const std::vector<Measurement>& recs, const FitOptions& o, ParamArray* out) {
   ParamArray& p = *out;
-  std::vector<std::vector<double>> ecols(4), mcols(4);
-  std::vector<double> ey, my;
+  auto used = [](const Measurement& m) { return m.has_current() && (m.has_position() || m.has_velocity()); };
+  size_t total = 0;
+  for (const auto& m : recs) total += used(m) ? m.size() : 0;
+  // The two regressions' columns over all records, each built in place once (q and the ones
+  // serve both): iV = int V, ii = int i, di = i - i0, iii = int int i, iq = int q, tt = t - t0.
+  std::vector<double> iV, ii, di, q, iii, iq, tt;
+  for (auto* v : {&iV, &ii, &di, &q, &iii, &iq, &tt}) v->reserve(total);
   for (const auto& m : recs) {
-    if (!m.has_current() || (!m.has_position() && !m.has_velocity())) continue;
-    const std::vector<double> q = position_of(m);
-    const std::vector<double> iV = cumzoh(m.t_s, m.voltage_V);
-    const std::vector<double> ii = cumtrapz(m.t_s, m.current_A);
-    const std::vector<double> iii = cumtrapz(m.t_s, ii);
-    const std::vector<double> iq = cumtrapz(m.t_s, q);
+    if (!used(m)) continue;
+    const size_t at = q.size();
+    append_position(m, &q);
+    append_cumzoh(m.t_s, m.voltage_V, &iV);
+    append_cumtrapz(m.t_s, m.current_A.data(), &ii);
+    append_cumtrapz(m.t_s, ii.data() + at, &iii);
+    append_cumtrapz(m.t_s, q.data() + at, &iq);
     for (size_t k = 0; k < m.size(); ++k) {
-      ey.push_back(iV[k]);
-      ecols[0].push_back(ii[k]);
-      ecols[1].push_back(m.current_A[k] - m.current_A[0]);
-      ecols[2].push_back(q[k]);
-      ecols[3].push_back(1.0);
-      my.push_back(iii[k]);
-      mcols[0].push_back(q[k]);
-      mcols[1].push_back(iq[k]);
-      mcols[2].push_back(m.t_s[k] - m.t_s[0]);
-      mcols[3].push_back(1.0);
+      di.push_back(m.current_A[k] - m.current_A[0]);
+      tt.push_back(m.t_s[k] - m.t_s[0]);
     }
   }
-  if (ey.size() <= 8) return;
-  const Eigen::VectorXd e = lstsq(ecols, ey);
+  if (iV.size() <= 8) return;
+  const std::vector<double> ones(total, 1.0);
+  const Eigen::VectorXd e = lstsq({&ii, &di, &q, &ones}, iV);
   p[kR] = e(0);
   p[kL] = e(1);
   const double Kb = e(2);
@@ -162,7 +190,7 @@ void guess_with_current(const std::vector<Measurement>& recs, const FitOptions& 
   p[kKt] = std::isnan(o.fixed[kKt]) ? p[kKe] : o.fixed[kKt];
   if (!o.tie_ke_to_kt && !std::isnan(o.fixed[kKe])) p[kKt] = o.fixed[kKe];
   // J q + B int q + c1 t + c0 = Kt int int i  -> regress int int i on q, int q, t, 1; scale by Kt.
-  const Eigen::VectorXd mm = lstsq(mcols, my);  // int int i = (J/Kt) q + (B/Kt) int q + ...
+  const Eigen::VectorXd mm = lstsq({&q, &iq, &tt, &ones}, iii);  // int int i = (J/Kt) q + (B/Kt) int q + ...
   p[kJ] = mm(0) * p[kKt];
   p[kB] = mm(1) * p[kKt];
 }
