@@ -93,7 +93,7 @@ bool is_frequency_header(const std::vector<std::string>& h) {
   return false;
 }
 
-identify::Measurement to_measurement(const CsvTable& t, const DataMapping& map) {
+identify::Measurement to_measurement(CsvTable t, const DataMapping& map) {
   identify::Measurement m;
   m.source = t.path;
   const std::string hw = header_where(t);
@@ -129,36 +129,47 @@ identify::Measurement to_measurement(const CsvTable& t, const DataMapping& map) 
     auto w = map.where_key.find("units." + ch);
     return unit_factor(ch, it->second, map.counts_per_rev, w == map.where_key.end() ? map.where : w->second);
   };
-  auto column = [&](int k) {
-    std::vector<double> v = t.columns[static_cast<size_t>(col[k])];
-    const double f = factor(kChannels[static_cast<size_t>(k)]);
-    if (f != 1.0)
-      for (double& x : v) x *= f;
+  // Each present channel's unit factor first (in channel order, so a bad unit is the first error
+  // as before), then the time check on the scaled times, then the columns.
+  double f[5] = {1, 1, 1, 1, 1};
+  for (size_t k = 0; k < kChannels.size(); ++k)
+    if (col[k] >= 0) f[k] = factor(kChannels[k]);
+  const std::vector<double>& raw_t = t.columns[static_cast<size_t>(col[0])];
+  const std::string tname = t.header[static_cast<size_t>(col[0])];
+  for (size_t k = 1; k < n; ++k) {
+    const double tk = raw_t[k] * f[0], tp = raw_t[k - 1] * f[0];  // the times column() returns
+    if (!(tk > tp)) {
+      const std::string what = tk == tp ? "duplicate time" : "time goes backwards";
+      throw InputError(t.where(k), "column '" + tname + "': " + what + ": " + format_double(raw_t[k]) + " after " +
+                                       format_double(raw_t[k - 1]) + " (line " + std::to_string(t.line_of_row[k - 1]) +
+                                       "); time must be strictly increasing");
+    }
+  }
+  // The table's own column, moved out unless another channel reads it too (a copy of a
+  // 10 000-row column is 20 more first-touched pages).
+  auto column = [&](size_t k) {
+    const size_t c = static_cast<size_t>(col[k]);
+    bool shared = false;
+    for (size_t j = 0; j < kChannels.size(); ++j) shared = shared || (j != k && col[j] == col[k]);
+    std::vector<double> v = shared ? t.columns[c] : std::move(t.columns[c]);
+    if (f[k] != 1.0)
+      for (double& x : v) x *= f[k];
     return v;
   };
+  const std::string vname = t.header[static_cast<size_t>(col[1])];
   m.t_s = column(0);
   m.voltage_V = column(1);
   if (col[2] >= 0) m.position_rad = column(2);
   if (col[3] >= 0) m.velocity_rad_s = column(3);
   if (col[4] >= 0) m.current_A = column(4);
-  m.line = t.line_of_row;
-  const std::string tname = t.header[static_cast<size_t>(col[0])];
-  for (size_t k = 1; k < n; ++k) {
-    if (!(m.t_s[k] > m.t_s[k - 1])) {
-      const std::string what = m.t_s[k] == m.t_s[k - 1] ? "duplicate time" : "time goes backwards";
-      throw InputError(t.where(k), "column '" + tname + "': " + what + ": " + format_double(t.columns[static_cast<size_t>(col[0])][k]) +
-                                       " after " + format_double(t.columns[static_cast<size_t>(col[0])][k - 1]) +
-                                       " (line " + std::to_string(t.line_of_row[k - 1]) +
-                                       "); time must be strictly increasing");
-    }
-  }
   const auto [vlo, vhi] = std::minmax_element(m.voltage_V.begin(), m.voltage_V.end());
   // A constant non-zero input is a step from rest (the record starts at the step); a constant
   // zero input excites nothing.
   if (*vlo == *vhi && *vlo == 0.0)
-    throw InputError(t.where(0), "column '" + t.header[static_cast<size_t>(col[1])] +
+    throw InputError(t.where(0), "column '" + vname +
                                      "' is 0 in every row: a constant zero input does not excite the joint; use a "
                                      "step, PRBS or chirp record");
+  m.line = std::move(t.line_of_row);
   if (map.remove_mean) {
     auto demean = [](std::vector<double>* v) {
       if (v->empty()) return;
@@ -233,9 +244,9 @@ LoadedData read_measurements(const std::vector<std::string>& paths, const DataMa
       throw InputError(location(p, line), "not a text CSV file (NUL byte at line " + std::to_string(line) +
                                               "); expected a header row (time_s,voltage_V,...) and rows of numbers");
     }
-    const CsvTable t = parse_csv(text, p);
+    CsvTable t = parse_csv(text, p);
     if (is_frequency_header(t.header)) d.frequency.push_back(to_frequency_measurement(t, map));
-    else d.time.push_back(to_measurement(t, map));
+    else d.time.push_back(to_measurement(std::move(t), map));
   }
   return d;
 }

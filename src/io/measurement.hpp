@@ -45,8 +45,9 @@ struct LoadedData {
   std::vector<identify::FrequencyMeasurement> frequency;
 };
 
-//! Read one time-domain CSV (text already parsed as a table).
-identify::Measurement to_measurement(const CsvTable& t, const DataMapping& map);
+//! Read one time-domain CSV (text already parsed as a table; by value: read_measurements moves
+//! its table in, and the columns move on into the measurement instead of being copied).
+identify::Measurement to_measurement(CsvTable t, const DataMapping& map);
 //! Read one frequency-response CSV.
 identify::FrequencyMeasurement to_frequency_measurement(const CsvTable& t, const DataMapping& map);
 //! Read files, each as time or frequency data according to its header.
