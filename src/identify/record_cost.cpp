@@ -1,6 +1,7 @@
 // jointdyn/identify/record_cost.cpp: whole-record residuals with forward-mode autodiff (Jets).
 #include "identify/record_cost.hpp"
 
+#include "identify/gram_blocks.hpp"
 #include "model/motor_terms.hpp"
 
 #include <ceres/jet.h>
@@ -168,10 +169,52 @@ bool RecordCost::for_each_row(const T* th, const T* tm, const double* ex, bool w
 }
 
 template <typename T>
+bool RecordCost::weigh_row(const T& r, const double* x0_row, const RowOut& o) const {
+  // One weighted row: the robust loss maps r to sign(r) sqrt(rho(r^2)), whose derivative is
+  // rho'(r^2) r / sqrt(rho(r^2)) times dr (checked against numeric differences in the tests).
+  // x0_row: d r / d [q0, q'0, i0, offsets] before that factor (read only when o.d_extra is set).
+  const double rv = JetInfo<T>::value(r);
+  double scale = 1.0, out = rv;
+  if (robust_.kind != LossKind::Squared) {
+    double rho = 0.0, drho = 1.0;
+    robust_.eval(rv * rv, &rho, &drho);
+    out = std::copysign(std::sqrt(rho), rv);
+    scale = out != 0.0 ? drho * rv / out : 1.0;
+  }
+  if (!std::isfinite(out)) return false;
+  *o.r = out;
+  if (o.d_theta)
+    for (int i = 0; i < kNumParams; ++i) o.d_theta[i] = scale * JetInfo<T>::deriv(r, i);
+  if (o.d_terms)
+    for (int i = 0; i < kNumMotorTerms; ++i) o.d_terms[i] = scale * JetInfo<T>::deriv(r, kNumParams + i);
+  if (o.d_extra)
+    for (int i = 0; i < 6; ++i) o.d_extra[i] = scale * x0_row[i];
+  return true;
+}
+
+namespace {
+//! d r / d [q0, q'0, i0, offsets] of an unprofiled row, before the loss: S / sigma and the
+//! channel's offset.
+void x0_row_of(const double* S, const ChannelData& cd, double* x0_row) {
+  for (int i = 0; i < 3; ++i) x0_row[i] = S[i] / cd.sigma;
+  x0_row[3 + cd.state] = 1.0 / cd.sigma;
+}
+}  // namespace
+
+template <typename T>
 bool RecordCost::eval(const T* th, const T* tm, const double* ex, double* residuals, double** jacobians) const {
   const size_t n = m_.size(), nc = ch_.size();
   const bool want_x0 = jacobians && jacobians[1];
   const bool want_tm = mm_.on && jacobians && jacobians[2];
+  // Where row `row` goes in the caller's arrays.
+  auto dest = [&](size_t row) {
+    RowOut o;
+    o.r = residuals + row;
+    if (jacobians && jacobians[0]) o.d_theta = jacobians[0] + row * kNumParams;
+    if (want_tm) o.d_terms = jacobians[2] + row * kNumMotorTerms;
+    if (want_x0) o.d_extra = jacobians[1] + row * 6;
+    return o;
+  };
   std::vector<T>* buf = nullptr;
   if constexpr (std::is_same_v<T, double>) buf = &buf_d_;
   else if constexpr (std::is_same_v<T, J9>) buf = &buf_j_->rows_motor;
@@ -180,29 +223,6 @@ bool RecordCost::eval(const T* th, const T* tm, const double* ex, double* residu
   if (profile_q0_ && want_x0) buf_s_.resize(2 * n);
   T sum_r(0.0);
   double sum_s1 = 0.0, sum_s2 = 0.0;
-  // One weighted row: the robust loss maps r to sign(r) sqrt(rho(r^2)), whose derivative is
-  // rho'(r^2) r / sqrt(rho(r^2)) times dr (checked against numeric differences in the tests).
-  // x0_row: d r / d [q0, q'0, i0, offsets] before that factor (nullptr: no extra Jacobian).
-  auto write_row = [&](size_t row, const T& r, const double* x0_row) {
-    const double rv = JetInfo<T>::value(r);
-    double scale = 1.0, out = rv;
-    if (robust_.kind != LossKind::Squared) {
-      double rho = 0.0, drho = 1.0;
-      robust_.eval(rv * rv, &rho, &drho);
-      out = std::copysign(std::sqrt(rho), rv);
-      scale = out != 0.0 ? drho * rv / out : 1.0;
-    }
-    if (!std::isfinite(out)) return false;
-    residuals[row] = out;
-    if (jacobians && jacobians[0])
-      for (int i = 0; i < kNumParams; ++i) jacobians[0][row * kNumParams + i] = scale * JetInfo<T>::deriv(r, i);
-    if (want_tm)
-      for (int i = 0; i < kNumMotorTerms; ++i)
-        jacobians[2][row * kNumMotorTerms + i] = scale * JetInfo<T>::deriv(r, kNumParams + i);
-    if (want_x0)
-      for (int i = 0; i < 6; ++i) jacobians[1][row * 6 + i] = scale * x0_row[i];
-    return true;
-  };
   bool finite = true;
   const bool ok = for_each_row(th, tm, ex, want_x0, [&](size_t k, size_t j, const T& r, const double* S) {
     const ChannelData& cd = ch_[j];
@@ -218,11 +238,8 @@ bool RecordCost::eval(const T* th, const T* tm, const double* ex, double* residu
       return;
     }
     double x0_row[6] = {0, 0, 0, 0, 0, 0};
-    if (want_x0) {
-      for (int i = 0; i < 3; ++i) x0_row[i] = S[i] / cd.sigma;
-      x0_row[3 + cd.state] = 1.0 / cd.sigma;
-    }
-    finite = write_row(k * nc + j, r, x0_row) && finite;
+    if (want_x0) x0_row_of(S, cd, x0_row);
+    finite = weigh_row(r, x0_row, dest(k * nc + j)) && finite;
   });
   if (!ok || !finite) return false;
   if (profile_q0_) {
@@ -236,114 +253,80 @@ bool RecordCost::eval(const T* th, const T* tm, const double* ex, double* residu
         x0_row[1] = (buf_s_[2 * k] - sum_s1 / nn) / cd.sigma;
         x0_row[2] = (buf_s_[2 * k + 1] - sum_s2 / nn) / cd.sigma;
       }
-      if (!write_row(k * nc + static_cast<size_t>(pos_channel_), (*buf)[k] - mean, x0_row)) return false;
+      if (!weigh_row((*buf)[k] - mean, x0_row, dest(k * nc + static_cast<size_t>(pos_channel_)))) return false;
     }
   }
   return true;
 }
 
-namespace {
-// Columns [d r/d theta (6), d r/d motor terms (0 or 3), d r/d extra (6), r].
-constexpr Eigen::Index kBlockRows = 256;
-
-//! The columns of a block of rows that vary, and the value of each constant one (0 for the
-//! many that are identically zero: Ke when tied, the offsets of the other channels, d i / d q0).
-//! Only the varying ones enter the block's matrix product: the constant ones' entries are
-//! their value times the varying columns' sums (8 of 13 columns vary in a position + current
-//! record, so the products cost 36 instead of 91 entries per row).
-template <int kCols>
-struct ColumnSplit {
-  int nv = 0, nk = 0;
-  int var[kCols], con[kCols];
-  double value[kCols];
-  template <typename Block>
-  ColumnSplit(const Block& blk, Eigen::Index used) {
-    for (int c = 0; c < kCols; ++c) {
-      const double* col = blk.col(c).data();
-      const double v0 = col[0];
-      Eigen::Index k = 1;
-      while (k < used && col[k] == v0) ++k;
-      if (k < used) var[nv++] = c;
-      else con[nk] = c, value[nk++] = v0;
-    }
+template <typename T>
+bool RecordCost::stream(const T* th, const T* tm, const double* ex, const RowWants& want, const RowSink& sink) const {
+  const size_t n = m_.size();
+  const bool want_x0 = want.extra;
+  // The profiled position rows are centred by their mean: a first pass sums them (the same sums
+  // in the same order as eval's, so the rows are eval's to the last bit), the second centres
+  // each row as it comes instead of keeping n of them.
+  T sum_r(0.0);
+  double sum_s1 = 0.0, sum_s2 = 0.0;
+  if (profile_q0_) {
+    const bool ok = for_each_row(th, tm, ex, want_x0, [&](size_t, size_t j, const T& r, const double* S) {
+      if (static_cast<int>(j) != pos_channel_) return;
+      sum_r += r;
+      if (want_x0) sum_s1 += S[1], sum_s2 += S[2];
+    });
+    if (!ok) return false;
   }
-};
-
-//! G(var, var) += the products of the varying columns of X (used rows; dot products, which
-//! Eigen vectorizes: at 8 columns this beat its general matrix product 3x).
-template <int kCols, typename Block, typename Gram>
-void add_products(const Block& X, Eigen::Index used, const ColumnSplit<kCols>& sp, Gram* G) {
-  for (int i = 0; i < sp.nv; ++i) {
-    const auto ci = X.col(sp.var[i]).head(used);
-    for (int j = 0; j <= i; ++j) {
-      const double p = ci.dot(X.col(sp.var[j]).head(used));
-      (*G)(sp.var[i], sp.var[j]) += p;
-      if (j != i) (*G)(sp.var[j], sp.var[i]) += p;
+  const double nn = static_cast<double>(n);
+  const T mean = sum_r * T(1.0 / nn);
+  double d_theta[kNumParams], d_extra[6], d_terms[kNumMotorTerms];
+  WeightedRow w;
+  RowOut o;
+  o.r = &w.r;
+  o.d_theta = want.theta ? d_theta : nullptr;
+  o.d_extra = want_x0 ? d_extra : nullptr;
+  o.d_terms = mm_.on && want.terms ? d_terms : nullptr;
+  w.d_theta = o.d_theta, w.d_extra = o.d_extra, w.d_terms = o.d_terms;
+  bool finite = true;
+  const bool ok = for_each_row(th, tm, ex, want_x0, [&](size_t k, size_t j, const T& r, const double* S) {
+    if (!finite) return;
+    const ChannelData& cd = ch_[j];
+    double x0_row[6] = {0, 0, 0, 0, 0, 0};
+    const bool profiled = profile_q0_ && static_cast<int>(j) == pos_channel_;
+    if (profiled && want_x0) {
+      x0_row[1] = (S[1] - sum_s1 / nn) / cd.sigma;
+      x0_row[2] = (S[2] - sum_s2 / nn) / cd.sigma;
+    } else if (want_x0) {
+      x0_row_of(S, cd, x0_row);
     }
-  }
+    finite = profiled ? weigh_row(r - mean, x0_row, o) : weigh_row(r, x0_row, o);
+    if (!finite) return;
+    w.k = k;
+    w.channel = j;
+    sink(w);
+  });
+  return ok && finite;
 }
 
-//! Sum of the outer products of rows, block by block.
-template <int kCols>
-struct PlainAccumulator {
-  using Gram = Eigen::Matrix<double, kCols, kCols>;
-  using RowBlock = Eigen::Matrix<double, Eigen::Dynamic, kCols>;
-  RowBlock blk = RowBlock(kBlockRows, kCols);
-  Eigen::Index used = 0;
-  Gram G = Gram::Zero();
-  void flush() {
-    if (used == 0) return;
-    const ColumnSplit<kCols> sp(blk, used);
-    add_products(blk, used, sp, &G);
-    double sum[kCols];
-    for (int j = 0; j < sp.nv; ++j) sum[j] = blk.col(sp.var[j]).head(used).sum();
-    const double nb = static_cast<double>(used);
-    for (int k = 0; k < sp.nk; ++k) {
-      const double c = sp.value[k];
-      if (c == 0.0) continue;
-      for (int j = 0; j < sp.nv; ++j) {
-        G(sp.con[k], sp.var[j]) += c * sum[j];
-        G(sp.var[j], sp.con[k]) += c * sum[j];
-      }
-      for (int l = 0; l < sp.nk; ++l) G(sp.con[k], sp.con[l]) += nb * c * sp.value[l];
-    }
-    used = 0;
+bool RecordCost::for_each_weighted_row(double const* const* par, const RowWants& want, const RowSink& sink) const {
+  // The scalar type Evaluate takes for these blocks (Jets whenever a derivative is wanted: their
+  // values are not always the doubles' to the last bit).
+  const double* tm = mm_.on ? par[2] : nullptr;
+  if (!(want.theta || want.extra || (mm_.on && want.terms))) return stream<double>(par[0], tm, par[1], want, sink);
+  if (mm_.on) {
+    J9 th[kNumParams], t9[kNumMotorTerms];
+    for (int i = 0; i < kNumParams; ++i) th[i] = J9(par[0][i], i);
+    for (int i = 0; i < kNumMotorTerms; ++i) t9[i] = J9(tm[i], kNumParams + i);
+    return stream<J9>(th, t9, par[1], want, sink);
   }
-};
-//! Mean and centred sum of outer products of rows (Chan et al.'s pairwise update per block), so
-//! centring a position record with a large offset loses nothing to cancellation. A constant
-//! column's mean is its value and its centred entries are 0, exactly.
-template <int kCols>
-struct CentredAccumulator {
-  using Gram = Eigen::Matrix<double, kCols, kCols>;
-  using RowBlock = Eigen::Matrix<double, Eigen::Dynamic, kCols>;
-  RowBlock blk = RowBlock(kBlockRows, kCols);
-  RowBlock cblk = RowBlock(kBlockRows, kCols);  //!< the varying columns, centred
-  Eigen::Index used = 0;
-  double count = 0;
-  Eigen::Matrix<double, 1, kCols> mean = Eigen::Matrix<double, 1, kCols>::Zero();
-  Gram M = Gram::Zero();
-  void flush() {
-    if (used == 0) return;
-    const double nb = static_cast<double>(used);
-    const ColumnSplit<kCols> sp(blk, used);
-    Eigen::Matrix<double, 1, kCols> mb;
-    for (int k = 0; k < sp.nk; ++k) mb(sp.con[k]) = sp.value[k];
-    for (int i = 0; i < sp.nv; ++i) {
-      const int c = sp.var[i];
-      mb(c) = blk.col(c).head(used).mean();
-      cblk.col(c).head(used) = blk.col(c).head(used).array() - mb(c);
-    }
-    add_products(cblk, used, sp, &M);
-    const Eigen::Matrix<double, 1, kCols> delta = mb - mean;
-    const double n = count + nb;
-    M += (count * nb / n) * (delta.transpose() * delta);
-    mean += (nb / n) * delta;
-    count = n;
-    used = 0;
-  }
-};
-}  // namespace
+  using J6 = ceres::Jet<double, kNumParams>;
+  J6 th[kNumParams];
+  for (int i = 0; i < kNumParams; ++i) th[i] = J6(par[0][i], i);
+  return stream<J6>(th, nullptr, par[1], want, sink);
+}
+
+using gram::CentredAccumulator;
+using gram::kBlockRows;
+using gram::PlainAccumulator;
 
 bool RecordCost::eval_compressed_cost(const double* th, const double* tm, const double* ex, double* residuals) const {
   // ||r||^2 without derivatives: plain rows summed, the profiled position channel by Welford's
