@@ -2,6 +2,9 @@
 #include <algorithm>
 #include <cctype>
 #include <iostream>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 #include "cli/command_registry.hpp"
 #include "core/error.hpp"
@@ -49,6 +52,13 @@ std::string parse_hints(CLI::App& app, int argc, char** argv) {
 
 int main(int argc, char** argv) {
   using namespace jointdyn;
+#ifdef __GLIBC__
+  // A run is short: freed memory stays in the process for the next allocation (the CSV text's
+  // pages for the fit's buffers) instead of going back to the kernel and faulting in again, as
+  // FitOptions::retain_freed_memory does for a fit, but from the first allocation on.
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+#endif
   CLI::App app{
       "jointdyn: model, analyse, identify and design DC-motor-driven robot joints.\n"
       "Exact Bode data and margins from polynomial roots; see `jointdyn <command> --help`.\n"
