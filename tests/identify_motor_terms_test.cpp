@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "identify/excitation.hpp"
 #include "identify/fit.hpp"
@@ -88,6 +89,38 @@ TEST(IdentifyMotorTerms, FrictionOffsetAndDelayRecoveredFromSensorLikeRecord) {
   const FitSummary lin = fit({m}, FitOptions{});
   EXPECT_GT(lin.reduced_chi2, 5 * s.reduced_chi2);
   EXPECT_LT(s.reduced_chi2, 2.0);
+}
+
+// The residual noise levels (levels not given) come from the fitted model, offset included: they
+// were once taken from a simulation without the motor terms, so a 0.3 V offset made the current
+// residuals look 0.3 V / R off (a level 50x the noise, reduced chi^2 1e-4, the first samples called
+// outliers; the UNDCMotor record without its means removed showed it).
+TEST(IdentifyMotorTerms, ResidualNoiseLevelsIncludeTheFittedOffset) {
+  analysis::SimulateOptions plant;
+  plant.voltage_offset_V = 0.3;
+  Measurement m = sensor_record(plant, 5);
+  m.position_noise_rad = std::numeric_limits<double>::quiet_NaN();  // from the residuals
+  m.current_noise_A = std::numeric_limits<double>::quiet_NaN();
+  FitOptions o;
+  o.estimate_motor_terms = {false, true, false};
+  const FitSummary s = fit({m}, o);
+  ASSERT_NE(s.status, FitStatus::NumericalFailure) << s.message;
+  const MotorTermFit* off = term(s, "offset");
+  ASSERT_TRUE(off && off->identifiable);
+  expect_recovered(off->value, off->stddev, 0.3, "offset");
+  EXPECT_TRUE(s.outliers.empty()) << s.outliers.size() << " channel(s) with outliers";
+  EXPECT_GT(s.reduced_chi2, 0.7);
+  EXPECT_LT(s.reduced_chi2, 1.4);
+  ASSERT_EQ(s.records.size(), 1u);
+  const double current_level = std::sqrt(4e-6 + 25e-6 / 12.0);  // 2 mA noise on a 5 mA ADC step
+  bool seen = false;
+  for (const auto& cf : s.records[0].channels)
+    if (cf.channel == "current") {
+      seen = true;
+      EXPECT_EQ(cf.noise_source, NoiseSource::Residual);
+      EXPECT_NEAR(cf.noise, current_level, 0.1 * current_level);
+    }
+  EXPECT_TRUE(seen);
 }
 
 TEST(IdentifyMotorTerms, DeadZoneRecoveredWithGivenDelay) {

@@ -134,7 +134,8 @@ ResidualScan scan_residuals(const FitProblem& problem, const std::vector<RecordL
   const double dof_factor = rows / std::max(1.0, rows - problem.num_free());
   for (size_t r = 0; r < costs.size(); ++r) {
     const RecordCost& rc = *costs[r];
-    std::vector<std::vector<double>> sims = rc.simulate_channels(problem.theta(), problem.extra()[r].data());
+    std::vector<std::vector<double>> sims =
+        rc.simulate_channels(problem.theta(), problem.extra()[r].data(), problem.terms().data());
     const double dq0 = rc.profiled_q0(sims);
     for (size_t j = 0; j < rc.channels().size(); ++j) {
       const ChannelData& cd = rc.channels()[j];

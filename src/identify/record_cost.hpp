@@ -136,9 +136,10 @@ class RecordCost {
   //! the mean that centres them). False where Evaluate would fail (sink may have seen some rows).
   bool for_each_weighted_row(double const* const* parameters, const RowWants& want, const RowSink& sink) const;
   //! Simulated output of each channel (channels() order) at every sample, sensor offset included,
-  //! for given theta, extra and motor terms (no derivatives; terms ignored when off).
+  //! for given theta, extra and motor terms (no derivatives; terms ignored when off). No default
+  //! for terms: the residual noise levels were once taken without the fitted offset/friction.
   std::vector<std::vector<double>> simulate_channels(const double* theta, const double* extra,
-                                                     const double* terms = nullptr) const;
+                                                     const double* terms) const;
   const MotorModel& motor() const { return mm_; }
   const std::vector<ChannelData>& channels() const { return ch_; }
   const Measurement& measurement() const { return m_; }
