@@ -50,6 +50,33 @@ TEST(CliTypoMessage, OneMessageAndExitTwo) {
   EXPECT_NE(extra.err.find("not expected: configs/paper_joint2.yaml"), std::string::npos) << extra.err;
 }
 
+// Without a positional CONFIG, CLI11 takes the mistyped flag's value for CONFIG ("CONFIG: no such
+// file: json"): the unknown flag is reported instead, as when CONFIG is given.
+TEST(CliTypoMessage, UnknownFlagWithoutConfigIsNotTakenForConfig) {
+  struct Case {
+    const char* args;
+    const char* hint;
+  };
+  for (const Case& c :
+       {Case{"fit --data datasets/paper_joint1_step.csv --fromat json",
+             "unknown option '--fromat' for `jointdyn fit` (did you mean '--format'?)"},
+        Case{"margins --num 1 --den '1 1 0' --fromat json",
+             "unknown option '--fromat' for `jointdyn margins` (did you mean '--format'?)"},
+        Case{"bode --num 1 --den '1 1 0' --unts Hz", "unknown option '--unts' for `jointdyn bode` (did you mean '--units'?)"},
+        Case{"design --model x.yaml --fromat json", "unknown option '--fromat' for `jointdyn design`"}}) {
+    const RunResult r = run_jointdyn(c.args);
+    EXPECT_EQ(r.exit_code, 2) << c.args;
+    EXPECT_NE(r.err.find(c.hint), std::string::npos) << c.args << "\n" << r.err;
+    EXPECT_EQ(r.err.find("no such file"), std::string::npos) << r.err;
+    EXPECT_EQ(count_of(r.err, "error: "), 1u) << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+  }
+  // A real missing CONFIG is still named as such.
+  const RunResult missing = run_jointdyn("margins no_such_config.yaml --format json");
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("error: CONFIG: no such file: no_such_config.yaml"), std::string::npos) << missing.err;
+}
+
 // --w-min/--w-max/--frequencies take rad/s with or without --units Hz; the Hz table's column is
 // f Hz = w / (2 pi) (not "w Hz"), and --help says which unit each flag takes.
 TEST(CliBodeUnits, GridFlagsAreRadPerSecondAndTheHzColumnIsF) {

@@ -77,7 +77,10 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const bool misplaced = dynamic_cast<const CLI::ExtrasError*>(&e) != nullptr;
+    // A mistyped --flag without a positional CONFIG has its value taken as CONFIG (`margins --num 1
+    // --fromat json` -> "CONFIG: no such file: json"): the unknown flag is the error to report.
+    const bool misplaced = dynamic_cast<const CLI::ExtrasError*>(&e) != nullptr ||
+                           dynamic_cast<const CLI::ValidationError*>(&e) != nullptr;
     if (misplaced || (app.get_subcommands().empty() && argc >= 2 && argv[1][0] != '-')) {
       // A mistyped command or --flag gets one message, the did-you-mean, instead of CLI11's
       // "A subcommand is required" / "The following arguments were not expected" after it.
