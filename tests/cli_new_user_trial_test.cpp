@@ -1,11 +1,14 @@
 // tests/cli_new_user_trial_test.cpp: gaps a new user met in the CLI, each pinned down: one message
 // for a mistyped command or flag; bode's frequency flags (rad/s) against its Hz column; sweep's
 // swept CSV column naming its unit; `not settled` instead of `inf` in arm step tables (null and
-// "settled": false in JSON); a missing record CSV called RECORD; the arm config's warnings in JSON.
+// "settled": false in JSON); a missing record CSV called RECORD; the arm config's warnings in JSON;
+// CSV columns in other units (time_ms) and records without voltage told how to declare them.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <sstream>
 #include <string>
 
@@ -14,6 +17,12 @@
 namespace jointdyn::test {
 namespace {
 using nlohmann::json;
+
+std::string format_ms(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
 
 size_t count_of(const std::string& text, const std::string& what) {
   size_t n = 0;
@@ -75,6 +84,95 @@ TEST(CliTypoMessage, UnknownFlagWithoutConfigIsNotTakenForConfig) {
   const RunResult missing = run_jointdyn("margins no_such_config.yaml --format json");
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_NE(missing.err.find("error: CONFIG: no such file: no_such_config.yaml"), std::string::npos) << missing.err;
+}
+
+// A column whose name carries another unit (time_ms, position_deg, current_mA) is not hinted to the
+// SI name (renaming time_ms to time_s reads ms as s): the message quotes the config line declaring
+// the unit, and that line, put in a config, fits the record to the paper's joint 1.
+TEST(CliCsvColumnHint, UnitSuffixQuotesTheUnitsConfigLine) {
+  std::ifstream in(source_dir() + "/datasets/paper_joint1_step.csv");
+  std::string line, csv;
+  std::getline(in, line);
+  ASSERT_EQ(line, "time_s,voltage_V,position_rad,current_A");
+  csv = "time_ms,voltage_V,position_rad,current_A\n";
+  while (std::getline(in, line)) {
+    const size_t comma = line.find(',');
+    csv += format_ms(std::stod(line.substr(0, comma)) * 1000.0) + line.substr(comma) + "\n";
+  }
+  const std::string rec = write_temp("step_ms.csv", csv);
+  const RunResult bare = run_jointdyn("fit --data '" + rec + "'");
+  EXPECT_EQ(bare.exit_code, 2);
+  EXPECT_NE(bare.err.find("unknown column 'time_ms'"), std::string::npos) << bare.err;
+  EXPECT_EQ(bare.err.find("did you mean"), std::string::npos) << bare.err;
+  const std::string yaml = "data: {columns: {time: time_ms}, units: {time: ms}}";
+  ASSERT_NE(bare.err.find("`" + yaml + "`"), std::string::npos) << bare.err;
+  const RunResult fit = run_jointdyn("fit '" + write_temp("ms.yaml", yaml + "\n") + "' --data '" + rec + "' --format json");
+  ASSERT_EQ(fit.exit_code, 0) << fit.err;
+  const json p = json::parse(fit.out)["parameters"];
+  EXPECT_NEAR(p["J"]["value"].get<double>(), 0.001, 1e-5);  // truth: datasets/README.md
+  EXPECT_NEAR(p["R"]["value"].get<double>(), 2.5, 0.025);
+  EXPECT_NEAR(p["L"]["value"].get<double>(), 0.004, 4e-5);
+  for (const char* c : {"position_deg", "current_mA"}) {
+    const std::string ch = std::string(c).substr(0, std::string(c).find('_'));
+    const std::string unit = std::string(c).substr(ch.size() + 1);
+    const std::string head = std::string("time_s,voltage_V,") + c + "\n";
+    const RunResult r = run_jointdyn("fit --data '" + write_temp("u.csv", head + "0,0,0\n1,1,1\n2,1,2\n") + "'");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("`data: {columns: {" + ch + ": " + c + "}, units: {" + ch + ": " + unit + "}}`"),
+              std::string::npos)
+        << r.err;
+    EXPECT_EQ(r.err.find("did you mean"), std::string::npos) << r.err;
+  }
+}
+
+// A record in ms (or mA) under the SI header trips the plausibility warnings; each quotes the config
+// line declaring the unit, and that line, put in a config, fits the record to the paper's joint 1.
+TEST(CliCsvColumnHint, UnitWarningsQuoteAWorkingConfigLine) {
+  struct Case {
+    double time_scale, current_scale;
+    const char* yaml;
+  };
+  for (const Case& c : {Case{1000.0, 1.0, "data: {units: {time: ms}}"}, Case{1.0, 1000.0, "data: {units: {current: mA}}"}}) {
+    std::ifstream in(source_dir() + "/datasets/paper_joint1_step.csv");
+    std::string line, csv;
+    std::getline(in, line);
+    csv = line + "\n";
+    while (std::getline(in, line)) {
+      const size_t a = line.find(','), b = line.rfind(',');
+      csv += format_ms(std::stod(line.substr(0, a)) * c.time_scale) + line.substr(a, b - a) + "," +
+             format_ms(std::stod(line.substr(b + 1)) * c.current_scale) + "\n";
+    }
+    const std::string rec = write_temp("scaled.csv", csv);
+    const RunResult warned = run_jointdyn("fit --data '" + rec + "' --format json");
+    ASSERT_EQ(warned.exit_code, 0) << warned.err;
+    const std::string quoted = std::string("say so in a config: `") + c.yaml + "`";
+    EXPECT_NE(json::parse(warned.out)["warnings"].dump().find(quoted), std::string::npos) << warned.out;
+    const RunResult fit = run_jointdyn("fit '" + write_temp("u.yaml", std::string(c.yaml) + "\n") + "' --data '" + rec +
+                                       "' --format json");
+    ASSERT_EQ(fit.exit_code, 0) << fit.err;
+    const json j = json::parse(fit.out);
+    EXPECT_TRUE(j["warnings"].empty()) << j["warnings"].dump();
+    EXPECT_NEAR(j["parameters"]["J"]["value"].get<double>(), 0.001, 1e-5) << c.yaml;  // datasets/README.md
+    EXPECT_NEAR(j["parameters"]["R"]["value"].get<double>(), 2.5, 0.025) << c.yaml;
+  }
+}
+
+// A record with no voltage column (a force- or current-driven rig such as EMPS) is fitted through an
+// experiment: config: the message says so and names configs/emps.yaml, which is such a config.
+TEST(CliCsvColumnHint, NoVoltageColumnPointsAtTheExperimentConfig) {
+  ASSERT_NE(slurp(source_dir() + "/configs/emps.yaml").find("\nexperiment:\n"), std::string::npos);
+  const std::string emps = "t_s,qm_m,qg_m,vir_V\n0,0,0,0\n0.001,0,0,1\n0.002,0,0,1\n";
+  const std::string no_v = "time_s,position_rad\n0,0\n1,1\n2,2\n";
+  for (const std::string& text : {emps, no_v}) {
+    const RunResult r = run_jointdyn("fit '" + write_temp("r.csv", text) + "'");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("needs an `experiment:` config, see configs/emps.yaml"), std::string::npos) << r.err;
+  }
+  // With a voltage column, an unknown column is not sent to experiment configs.
+  const RunResult v = run_jointdyn("fit '" + write_temp("v.csv", "time_s,voltage_V,pos\n0,0,0\n1,1,1\n2,1,2\n") + "'");
+  EXPECT_EQ(v.exit_code, 2);
+  EXPECT_NE(v.err.find("unknown column 'pos'"), std::string::npos) << v.err;
+  EXPECT_EQ(v.err.find("experiment:"), std::string::npos) << v.err;
 }
 
 // --w-min/--w-max/--frequencies take rad/s with or without --units Hz; the Hz table's column is

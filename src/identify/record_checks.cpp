@@ -160,7 +160,7 @@ void time_warnings(const std::vector<Measurement>& records, const FitSummary& s,
   const double tau = slow_time_constant(s);
   const bool ident_RL = s.identifiable[kR] && s.identifiable[kL];
   const double tau_e = ident_RL ? s.params[kL] / s.params[kR] : kNaN;
-  const std::string hint = "; if the time column is in ms, say so in a config (data: {units: {time: ms}})";
+  const std::string hint = "; if the time column is in ms, say so in a config: `data: {units: {time: ms}}`";
   double longest = 0;
   for (const auto& m : records) {
     if (m.t_s.size() > 1) longest = std::max(longest, m.t_s.back() - m.t_s.front());
@@ -168,7 +168,8 @@ void time_warnings(const std::vector<Measurement>& records, const FitSummary& s,
     if (std::isfinite(tau) && dt >= 0.3 * tau) {
       w->push_back(m.source + ": the sampling interval (" + g4(dt) + " s) is " + g4(dt / tau) +
                    " of the slow time constant the fit found (" + g4(tau) +
-                   " s): the samples hardly resolve the dynamics; is the time unit ms?");
+                   " s): the samples hardly resolve the dynamics; is the time unit ms? If so, say so in a config: "
+                   "`data: {units: {time: ms}}`");
       break;
     }
   }
@@ -184,7 +185,7 @@ void time_warnings(const std::vector<Measurement>& records, const FitSummary& s,
 }
 
 void parameter_warnings(const std::vector<Measurement>& records, const FitSummary& s, std::vector<std::string>* w) {
-  const std::string mA = " (is the current in mA? say so in a config: data: {units: {current: mA}})";
+  const std::string mA = " (is the current in mA? say so in a config: `data: {units: {current: mA}}`)";
   if (s.identifiable[kR] && s.params[kR] < 0.01)
     w->push_back("R = " + g4(s.params[kR]) + " ohm is below any DC motor winding (about 0.01-1000 ohm)" + mA);
   if (s.identifiable[kR] && s.params[kR] > 1000)

@@ -48,6 +48,49 @@ int find_channel(const CsvTable& t, const DataMapping& map, const std::string& c
   return c;
 }
 
+// The unit spelt in a column name ("time_ms" -> "ms", "velocity_deg_s" -> "deg/s") when the name is
+// a channel with a known unit other than the SI one; "" otherwise. Renaming such a column to the SI
+// name, as a did-you-mean would suggest, would read ms as s: the unit is declared in a config instead.
+std::string unit_in_name(const std::string& name, std::string* channel) {
+  const size_t us = name.find('_');
+  if (us == std::string::npos) return "";
+  *channel = name.substr(0, us);
+  if (!kCanonical.count(*channel) || name == kCanonical.at(*channel)) return "";
+  std::string unit = name.substr(us + 1);
+  std::replace(unit.begin(), unit.end(), '_', '/');
+  auto low = [](std::string x) {
+    for (char& ch : x) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    return x;
+  };
+  for (const auto& u : allowed_units(*channel))
+    if (low(u) == low(unit)) return u;
+  return "";
+}
+
+std::string unknown_column_message(const std::string& name, bool has_voltage) {
+  std::string ch;
+  const std::string unit = unit_in_name(name, &ch);
+  std::string msg = "unknown column '" + name + "'";
+  if (!unit.empty()) {
+    msg += ": a " + ch + " column in " + unit + " is read when a config declares it (do not rename it to " +
+           kCanonical.at(ch) + ", which would read " + unit + " as " + allowed_units(ch).front() +
+           "): put `data: {columns: {" + ch + ": " + name + "}, units: {" + ch + ": " + unit +
+           "}}` in a config and run `jointdyn fit CONFIG --data FILE`";
+  } else {
+    std::vector<std::string> names;
+    for (const auto& kv : kCanonical) names.push_back(kv.second);
+    for (const auto& c : kChannels) names.push_back(c);
+    const std::string hint = closest_match(name, names);
+    msg += (hint.empty() ? "" : " (did you mean '" + hint + "'?)") +
+           std::string("; expected time_s, voltage_V and any of position_rad, velocity_rad_s, current_A, or "
+                       "map names with a data: block (data: {columns: {velocity: y}})");
+  }
+  if (!has_voltage)
+    msg += "; the header has no voltage column: a record driven by force or current (no voltage) needs an "
+           "`experiment:` config, see configs/emps.yaml";
+  return msg;
+}
+
 }  // namespace
 
 const std::vector<std::string>& allowed_units(const std::string& channel) {
@@ -106,16 +149,12 @@ identify::Measurement to_measurement(CsvTable t, const DataMapping& map) {
   }
   for (size_t c = 0; c < t.header.size(); ++c) {
     if (used[c]) continue;
-    std::vector<std::string> names;
-    for (const auto& kv : kCanonical) names.push_back(kv.second);
-    for (const auto& ch : kChannels) names.push_back(ch);
-    const std::string hint = closest_match(t.header[c], names);
-    throw InputError(hw, "unknown column '" + t.header[c] + "'" + (hint.empty() ? "" : " (did you mean '" + hint + "'?)") +
-                             "; expected time_s, voltage_V and any of position_rad, velocity_rad_s, current_A, or "
-                             "map names with a data: block (data: {columns: {velocity: y}})");
+    throw InputError(hw, unknown_column_message(t.header[c], col[1] >= 0));
   }
   if (col[0] < 0) throw InputError(hw, "missing column 'time_s' (or 'time'); header is: " + join(t.header));
-  if (col[1] < 0) throw InputError(hw, "missing column 'voltage_V' (or 'voltage'); header is: " + join(t.header));
+  if (col[1] < 0) throw InputError(hw, "missing column 'voltage_V' (or 'voltage'); header is: " + join(t.header) +
+                                   "; a record driven by force or current (no voltage) needs an `experiment:` "
+                                   "config, see configs/emps.yaml");
   if (col[2] < 0 && col[3] < 0 && col[4] < 0)
     throw InputError(hw, "no output column: give at least one of position_rad, velocity_rad_s, current_A; header is: " +
                              join(t.header));
