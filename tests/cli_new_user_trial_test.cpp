@@ -86,6 +86,31 @@ TEST(CliTypoMessage, UnknownFlagWithoutConfigIsNotTakenForConfig) {
   EXPECT_NE(missing.err.find("error: CONFIG: no such file: no_such_config.yaml"), std::string::npos) << missing.err;
 }
 
+// Every parse error is one `error:` line and a pointer at --help: no command, `help COMMAND` (which
+// CLI11 ran into the command's own errors), a stray argument; a did-you-mean only for a near miss.
+TEST(CliTypoMessage, CommandErrorsSayErrorAndPointAtHelp) {
+  struct Case {
+    const char* args;
+    const char* says;
+    const char* help;
+  };
+  for (const Case& c : {Case{"", "error: no command given; commands: margins, ", "`jointdyn --help`"},
+                        Case{"help margins", "error: `jointdyn help` is not a command", "`jointdyn margins --help`"},
+                        Case{"margins configs/paper_joint1.yaml extra", "error: The following argument was not expected: extra",
+                             "`jointdyn margins --help`"},
+                        Case{"xyz", "error: unknown command 'xyz'; commands: ", "`jointdyn --help`"},
+                        Case{"bod configs/paper_joint1.yaml", "error: unknown command 'bod' (did you mean 'bode'?)",
+                             "`jointdyn --help`"}}) {
+    const RunResult r = run_jointdyn(c.args);
+    EXPECT_EQ(r.exit_code, 2) << c.args;
+    EXPECT_EQ(r.err.rfind(c.says, 0), 0u) << c.args << "\n" << r.err;
+    EXPECT_NE(r.err.find("Run " + std::string(c.help) + " for more information."), std::string::npos) << r.err;
+    EXPECT_EQ(count_of(r.err, "\n"), 2u) << r.err;
+    EXPECT_EQ(r.err.find("did you mean 'arm'"), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+  }
+}
+
 // A column whose name carries another unit (time_ms, position_deg, current_mA) is not hinted to the
 // SI name (renaming time_ms to time_s reads ms as s): the message quotes the config line declaring
 // the unit, and that line, put in a config, fits the record to the paper's joint 1.

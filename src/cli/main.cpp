@@ -17,19 +17,29 @@ std::vector<CommandEntry>& command_registry() {
 }
 
 namespace {
-// Did-you-mean lines for what CLI11 could not place: an unknown subcommand (closest command name)
-// or unknown --flags (closest option of the subcommand in use). Empty when there is nothing to add.
+// Did-you-mean lines for what CLI11 could not place: no command, an unknown command (the closest
+// command name, if near) or unknown --flags (closest option of the subcommand in use). Empty when
+// there is nothing to add.
 std::string parse_hints(CLI::App& app, int argc, char** argv) {
   std::vector<std::string> commands;
   for (const CLI::App* c : app.get_subcommands([](const CLI::App*) { return true; })) commands.push_back(c->get_name());
-  if (app.get_subcommands().empty()) {
-    if (argc < 2 || argv[1][0] == '-') return "";
-    const std::string hint = io::closest_match(argv[1], commands);
-    std::string list;
-    for (const auto& c : commands) list += (list.empty() ? "" : ", ") + c;
-    return "error: unknown command '" + std::string(argv[1]) + "'" +
-           (hint.empty() ? "" : " (did you mean '" + hint + "'?)") + "; commands: " + list + "\n";
+  std::string list;
+  for (const auto& c : commands) list += (list.empty() ? "" : ", ") + c;
+  if (argc < 2) return "error: no command given; commands: " + list + "\n";
+  const std::string first = argv[1];
+  if (first[0] != '-' && std::find(commands.begin(), commands.end(), first) == commands.end()) {
+    // CLI11 takes a later word for the command (`help margins` runs into margins): the first word
+    // is what is wrong. A did-you-mean only for a near miss: 'xyz' is 3 edits from 'arm' too.
+    if (first == "help")
+      return "error: `jointdyn help` is not a command: use `jointdyn --help` or `jointdyn COMMAND --help`; commands: " +
+             list + "\n";
+    std::string hint = io::closest_match(first, commands);
+    if (!hint.empty() && io::edit_distance(first, hint) > std::max<int>(1, static_cast<int>(first.size()) / 3))
+      hint.clear();
+    return "error: unknown command '" + first + "'" + (hint.empty() ? "" : " (did you mean '" + hint + "'?)") +
+           "; commands: " + list + "\n";
   }
+  if (app.get_subcommands().empty()) return "";
   CLI::App* sub = app.get_subcommands().back();
   std::vector<std::string> names;
   for (const CLI::Option* o : sub->get_options())
@@ -77,19 +87,16 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    // A mistyped --flag without a positional CONFIG has its value taken as CONFIG (`margins --num 1
-    // --fromat json` -> "CONFIG: no such file: json"): the unknown flag is the error to report.
-    const bool misplaced = dynamic_cast<const CLI::ExtrasError*>(&e) != nullptr ||
-                           dynamic_cast<const CLI::ValidationError*>(&e) != nullptr;
-    if (misplaced || (app.get_subcommands().empty() && argc >= 2 && argv[1][0] != '-')) {
-      // A mistyped command or --flag gets one message, the did-you-mean, instead of CLI11's
-      // "A subcommand is required" / "The following arguments were not expected" after it.
-      const std::string hints = cli::parse_hints(app, argc, argv);
-      if (!hints.empty()) {
-        const std::string sub = app.get_subcommands().empty() ? "" : " " + app.get_subcommands().back()->get_name();
-        std::cerr << hints << "Run `jointdyn" << sub << " --help` for more information.\n";
-        return 2;
-      }
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    const std::string sub = app.get_subcommands().empty() ? "" : " " + app.get_subcommands().back()->get_name();
+    // A mistyped command or --flag gets one message, the did-you-mean, instead of CLI11's "A
+    // subcommand is required" / "The following arguments were not expected" after it. A mistyped
+    // --flag without a positional CONFIG has its value taken as CONFIG (`margins --num 1 --fromat
+    // json` -> "CONFIG: no such file: json"): the unknown flag is the error to report.
+    const std::string hints = cli::parse_hints(app, argc, argv);
+    if (!hints.empty()) {
+      std::cerr << hints << "Run `jointdyn" << sub << " --help` for more information.\n";
+      return 2;
     }
     if (dynamic_cast<const CLI::ValidationError*>(&e) != nullptr) {
       // A positional (CONFIG, FIT) is reported by CLI11 under its alias (--config): name it as typed.
@@ -108,12 +115,11 @@ int main(int argc, char** argv) {
           msg = name + msg.substr(colon);
         }
       }
-      const std::string sub = app.get_subcommands().empty() ? "" : " " + app.get_subcommands().back()->get_name();
       std::cerr << "error: " << msg << "\nRun `jointdyn" << sub << " --help` for more information.\n";
       return 2;
     }
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : 2;
+    std::cerr << "error: " << e.what() << "\nRun `jointdyn" << sub << " --help` for more information.\n";
+    return 2;
   } catch (const InputError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;
