@@ -189,8 +189,9 @@ void parameter_warnings(const std::vector<Measurement>& records, const FitSummar
   if (s.identifiable[kR] && s.params[kR] < 0.01)
     w->push_back("R = " + g4(s.params[kR]) + " ohm is below any DC motor winding (about 0.01-1000 ohm)" + mA);
   if (s.identifiable[kR] && s.params[kR] > 1000)
-    w->push_back("R = " + g4(s.params[kR]) + " ohm is above any DC motor winding (about 0.01-1000 ohm): is the "
-                 "current in A where the column is in mA or uA?");
+    w->push_back("R = " + g4(s.params[kR]) + " ohm is above any DC motor winding (about 0.01-1000 ohm): are the "
+                 "currents 1000x too small (a column in A declared as mA, `data: {units: {current: mA}}`), "
+                 "or the voltage in mV?");
   if (s.identifiable[kKt] && (s.params[kKt] < 1e-4 || s.params[kKt] > 50))
     w->push_back("Kt = " + g4(s.params[kKt]) + " N m/A is outside any DC motor (about 1e-4-50 N m/A): check the "
                  "units of time, current, voltage and position");
