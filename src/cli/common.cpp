@@ -116,16 +116,20 @@ const model::JointField* total_of(const model::JointField& f) {
 }  // namespace
 
 void refuse_shadowed_component(const std::string& flag, const std::string& name, const io::ModelConfig& cfg,
-                               const std::string& joint) {
+                               const std::string& joint, const std::string& example) {
   const model::JointField* f = model::find_joint_field(name);
   if (!f) return;
   const model::JointField* total = total_of(*f);
   if (!total) return;
+  std::string e = example;
+  for (size_t at = e.find('%'); at != std::string::npos; at = e.find('%', at + 1)) e.replace(at, 1, total->name);
+  const std::string file = cfg.path.empty() ? std::string("config") : "config " + cfg.path;
   for (const model::JointParams& p : cfg.joints)
     if ((joint.empty() || p.name == joint) && !std::isnan(model::field_value(p, *total)))
-      throw InputError(flag, "'" + name + "' would change nothing: joint " + p.name + "'s config gives the total '" +
-                                 total->key + "' (" + total->name + "), which replaces the components; use " +
-                                 total->name + " instead (e.g. --range " + total->name + "=LO:HI)");
+      throw InputError(flag, "'" + name + "' would change nothing: joint " + p.name + "'s " + file +
+                                 " gives the total '" + total->key + "' (" + total->name +
+                                 "), which replaces the components; use " + total->name + " instead (e.g. " + e +
+                                 ")");
 }
 
 namespace {

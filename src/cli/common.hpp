@@ -83,9 +83,10 @@ void add_rate_options(CLI::App* sub, RateArgs* r);
 void apply_rate_args(const RateArgs& r, io::ModelConfig* cfg);
 //! Refuses (InputError naming flag) a joint parameter that would change nothing: a component
 //! (Jm, Jl, Bm, Bl) of a joint whose config gives the total (J or B) that replaces it.
-//! Only the joint named `joint` is checked when it is not empty (design --joint).
+//! Only the joint named `joint` is checked when it is not empty (design --joint). The message names
+//! cfg.path and suggests `example` with each '%' replaced by the total's name (e.g. "--param %").
 void refuse_shadowed_component(const std::string& flag, const std::string& name, const io::ModelConfig& cfg,
-                               const std::string& joint = "");
+                               const std::string& joint = "", const std::string& example = "--range %=LO:HI");
 
 struct CoefficientArgs {
   std::string num, den;  //!< --num, --den (descending powers of s, or of z with --dt)

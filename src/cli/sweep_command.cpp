@@ -27,6 +27,27 @@ struct SweepArgs {
   std::string units;  //!< --units (table only)
 };
 
+// For --param n on a joint whose config gives the total J and/or B: what n still moves (the
+// back-EMF term n Ke Kt, a J or B given as components) and which totals stay as given; "" when
+// neither total is given (n then moves J = n Jm + Jl/n and B = n Bm + Bl/n as well).
+std::string gear_note(const model::JointParams& p, const std::string& path) {
+  const bool J = !std::isnan(p.total_inertia_kg_m2), B = !std::isnan(p.total_damping_Nms_per_rad);
+  if (!J && !B) return "";
+  std::vector<std::string> moves;
+  if (p.back_emf_convention == model::BackEmfConvention::Physical) moves.push_back("the back-EMF term n Ke Kt");
+  if (!J) moves.push_back("J = n Jm + Jl/n");
+  if (!B) moves.push_back("B = n Bm + Bl/n");
+  std::string moved = moves.empty() ? std::string("nothing in the loop") : "only " + moves[0];
+  if (moves.size() > 1) moved += " and " + moves[1];
+  const std::string totals = J && B ? "the totals J (inertia_kg_m2) and B (damping_Nms_per_rad), which stay"
+                                 : J ? "the total J (inertia_kg_m2), which stays"
+                                     : "the total B (damping_Nms_per_rad), which stays";
+  const std::string parts = std::string(J ? "motor_inertia_kg_m2 and link_inertia_kg_m2" : "") + (J && B ? ", " : "") +
+                            (B ? "motor_damping_Nms_per_rad and link_damping_Nms_per_rad" : "");
+  return "joint " + p.name + ": n moves " + moved + ": " + path + " gives " + totals +
+         " as given whatever n; give " + parts + " instead for n to move them (J = n Jm + Jl/n, B = n Bm + Bl/n)";
+}
+
 int run_sweep(const SweepArgs& a) {
   if (a.common.config.empty()) throw InputError("", "sweep needs a CONFIG (e.g. configs/paper_joint1.yaml)");
   io::ModelConfig cfg = load_with_overrides(a.common);
@@ -54,6 +75,9 @@ int run_sweep(const SweepArgs& a) {
                                                "; use one of " + model::joint_field_names_text() + " or a YAML key");
     }
   }
+  // A component (Jm, Jl, Bm, Bl) of a joint whose config gives the total would sweep nothing.
+  refuse_shadowed_component(a.param.empty() ? a.common.config + ": sweep.param" : "--param " + param, param, cfg,
+                            a.joint, "--param %");
   if (a.common.print_config) {
     std::cout << cfg.sources.to_text();
     return 0;
@@ -68,6 +92,8 @@ int run_sweep(const SweepArgs& a) {
   // formats table text; every row costs the same whatever the row count.
   std::string out;
   io::Json joints = io::Json::array();
+  std::vector<std::string> warnings;  // JSON "warnings" (always there), table lines, stderr for CSV
+  const model::JointField* swept = model::find_joint_field(param);
   if (a.common.format == Format::Csv) {
     out.reserve(64 + values.size() * idx.size() * 160);
     // The swept column names its unit like the others (B_Nms_per_rad, J_kg_m2; n has none).
@@ -86,6 +112,9 @@ int run_sweep(const SweepArgs& a) {
     }
     io::Json jrows = io::Json::array();
     std::string peak_desc;
+    const std::string note =
+        swept && swept->member == &model::JointParams::gear_ratio ? gear_note(cfg.joints[j], a.common.config) : "";
+    if (!note.empty()) warnings.push_back(note);
     for (double v : values) {
       model::JointParams p = cfg.joints[j];
       io::set_joint_param(&p, param, v);
@@ -151,6 +180,7 @@ int run_sweep(const SweepArgs& a) {
       if (cfg.analysis.margins.band_lo_rad_s > 0 || std::isfinite(cfg.analysis.margins.band_hi_rad_s))
         out += "band: crossings outside [" + io::format_number(cfg.analysis.margins.band_lo_rad_s, 3) + ", " +
                io::format_number(cfg.analysis.margins.band_hi_rad_s, 3) + "] rad/s are not reported ('-')\n";
+      if (!note.empty()) out += "note: " + note + "\n";
       out += "\n";
     }
     if (a.common.format == Format::Json)
@@ -161,8 +191,11 @@ int run_sweep(const SweepArgs& a) {
                      {"peak_definition", analysis::to_string(cfg.analysis.peak.definition)}};
     if (joints.size() == 1) jout["rows"] = joints[0]["rows"];
     jout["joints"] = std::move(joints);
+    jout["warnings"] = warnings;
     out = jout.dump(2) + "\n";
   }
+  if (a.common.format == Format::Csv)
+    for (const auto& w : warnings) std::cerr << "warning: " << w << "\n";
   emit(a.common, out);
   return 0;
 }
@@ -188,7 +221,10 @@ void add_sweep_command(CLI::App& app, int* exit_code) {
   add_analysis_options(sub, &args->analysis);
   add_rate_options(sub, &args->rate);
   sub->add_option("--param", args->param,
-                  "Parameter to sweep: B (default) or another of " + model::joint_field_names_text() + " (or a YAML key)");
+                  "Parameter to sweep: B (default) or another of " + model::joint_field_names_text() +
+                      " (or a YAML key). A component (Jm, Jl, Bm, Bl) is refused when the config gives the total J "
+                      "or B; then n moves only the back-EMF term n Ke Kt (a note says so; JSON warnings), e.g. "
+                      "--param n --values 1,10,100");
   sub->add_option("--values", args->values,
                   "Comma-separated values (e.g. 10,0.1,0.01,0.001,1e-5) or a grid: log:LO:HI:N (N log-spaced, "
                   "0 < LO < HI) or lin:LO:HI:N (N evenly spaced), ends included, N >= 2");

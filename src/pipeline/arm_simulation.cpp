@@ -95,6 +95,13 @@ std::string settling_cell(double settling_s, double duration_s) {
   return io::format_number(settling_s, 4);
 }
 
+// An overshoot cell: the figure, marked "(not settled)" when the step was still moving at the end
+// of the run (the overshoot so far, not the step's: a later peak may be higher).
+std::string overshoot_cell(const analysis::StepFigures& f) {
+  const std::string v = io::format_number(f.overshoot_pct, 4);
+  return std::isinf(f.settling_s) ? v + " (not settled)" : v;
+}
+
 std::string status_text(analysis::OdeStatus s) {
   switch (s) {
     case analysis::OdeStatus::Ok: return "";
@@ -245,9 +252,9 @@ std::string arm_simulation_text(const ArmSimulateResult& r) {
   const double d = r.options.duration_s;
   bool unsettled = false;
   for (const auto& s : r.joints) {
-    rows.push_back({s.name, f(s.q_ref_rad - s.q0_rad), f(s.coupled.max_error_rad), f(s.coupled.overshoot_pct),
+    rows.push_back({s.name, f(s.q_ref_rad - s.q0_rad), f(s.coupled.max_error_rad), overshoot_cell(s.coupled),
                     settling_cell(s.coupled.settling_s, d), f(s.independent.max_error_rad),
-                    f(s.independent.overshoot_pct), settling_cell(s.independent.settling_s, d),
+                    overshoot_cell(s.independent), settling_cell(s.independent.settling_s, d),
                     f(s.coupling_torque_ratio_max), f(s.prediction_error_rad)});
     unsettled = unsettled || std::isinf(s.coupled.settling_s) || std::isinf(s.independent.settling_s);
   }
@@ -258,7 +265,7 @@ std::string arm_simulation_text(const ArmSimulateResult& r) {
     << io::format_table(rows);
   if (unsettled)
     o << "not settled within " << io::format_number(d, 4) << " s: still outside the 2 % band at the end of the run "
-      << "(--duration); a longer --duration shows when it settles\n";
+      << "(--duration), its overshoot is the overshoot so far; a longer --duration shows when it settles\n";
   if (!r.ok()) o << "stopped early: " << r.message << "\n";
   return o.str();
 }
