@@ -48,6 +48,20 @@ std::string gear_note(const model::JointParams& p, const std::string& path) {
          " as given whatever n; give " + parts + " instead for n to move them (J = n Jm + Jl/n, B = n Bm + Bl/n)";
 }
 
+// InputError for a param that is no joint parameter, or a component (Jm, Jl, Bm, Bl) of a joint
+// whose config gives the total that replaces it (the sweep would print identical rows).
+void check_param(const SweepArgs& a, const io::ModelConfig& cfg, const std::string& param) {
+  model::JointParams probe;
+  if (!io::set_joint_param(&probe, param, 1.0)) {
+    const std::string hint = io::closest_joint_param(param);
+    throw InputError("--param " + param, "not a joint parameter" +
+                                             (hint.empty() ? std::string() : " (did you mean '" + hint + "'?)") +
+                                             "; use one of " + model::joint_field_names_text() + " or a YAML key");
+  }
+  refuse_shadowed_component(a.param.empty() ? a.common.config + ": sweep.param" : "--param " + param, param, cfg,
+                            a.joint, "--param %");
+}
+
 int run_sweep(const SweepArgs& a) {
   if (a.common.config.empty()) throw InputError("", "sweep needs a CONFIG (e.g. configs/paper_joint1.yaml)");
   io::ModelConfig cfg = load_with_overrides(a.common);
@@ -66,18 +80,7 @@ int run_sweep(const SweepArgs& a) {
   if (values.empty())
     throw InputError(a.common.config, "nothing to sweep: give --values (e.g. --values 10,0.1,0.01) or a "
                                       "'sweep:' section with 'values:'");
-  {
-    model::JointParams probe;
-    if (!io::set_joint_param(&probe, param, 1.0)) {
-      const std::string hint = io::closest_joint_param(param);
-      throw InputError("--param " + param, "not a joint parameter" +
-                                               (hint.empty() ? std::string() : " (did you mean '" + hint + "'?)") +
-                                               "; use one of " + model::joint_field_names_text() + " or a YAML key");
-    }
-  }
-  // A component (Jm, Jl, Bm, Bl) of a joint whose config gives the total would sweep nothing.
-  refuse_shadowed_component(a.param.empty() ? a.common.config + ": sweep.param" : "--param " + param, param, cfg,
-                            a.joint, "--param %");
+  check_param(a, cfg, param);
   if (a.common.print_config) {
     std::cout << cfg.sources.to_text();
     return 0;
