@@ -3,6 +3,9 @@
 // and gains applied, and the JSON / CSV it states.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
 #include "core/error.hpp"
 #include "pipeline/arm_simulation.hpp"
 #include "two_link_closed_form.hpp"
@@ -104,6 +107,35 @@ TEST(PipelineArmSimulation, StepsGainsAndOutputs) {
   const io::PlotJob p = arm_simulation_plot(s);
   EXPECT_NE(p.script.find("using 1:2 "), std::string::npos);
   EXPECT_NE(p.script.find("using 1:10 "), std::string::npos) << "shoulder's independent column";
+}
+
+// A coupled run that stopped early (the integrator gave up at 0.02 s of 0.5 s) did not run to
+// --duration: an unsettled step is "not settled within 0.02 s", and JSON's settled is null, not
+// false (whether it would have settled by 0.5 s is unknown).
+TEST(PipelineArmSimulation, AStepInARunThatStoppedEarlyIsNotCalledUnsettledAtDuration) {
+  const test::TwoLinkClosedForm arm(test::TwoLinkParams{});
+  ArmSimulateRequest r;
+  r.steps = {"shoulder=0.4"};
+  r.duration_s = 0.5;
+  r.sample_rate_hz = 1000.0;
+  r.gravity = false;
+  r.loop_gains = {"200"};
+  ArmSimulateResult s = simulate_arm(arm, drives(), r);
+  ASSERT_TRUE(s.ok()) << s.message;
+  ASSERT_TRUE(std::isfinite(s.joints[0].coupled.settling_s));
+  // As the integrator leaves it after giving up at t = 0.02 s.
+  s.coupled.status = analysis::OdeStatus::TooManySteps;
+  s.coupled.t_s.resize(21);
+  s.message = "the coupled integration stopped at t = 0.02 s";
+  s.joints[0].coupled.settling_s = std::numeric_limits<double>::infinity();
+  const std::string text = arm_simulation_text(s);
+  EXPECT_NE(text.find("not settled within 0.02 s"), std::string::npos) << text;
+  EXPECT_EQ(text.find("not settled within 0.5 s"), std::string::npos) << text;
+  EXPECT_NE(text.find("the coupled run at 0.02 s"), std::string::npos) << text;
+  const io::Json j = arm_simulation_json(s);
+  EXPECT_EQ(j["status"], "stopped");
+  EXPECT_TRUE(j["joints"][0]["coupled"]["settled"].is_null()) << j["joints"][0].dump();
+  EXPECT_EQ(j["joints"][0]["independent"]["settled"], true) << "the independent run is complete";
 }
 
 }  // namespace

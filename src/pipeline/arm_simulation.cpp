@@ -77,7 +77,9 @@ double max_abs_difference(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, in
   return (a.col(col).head(rows) - b.col(col).head(rows)).cwiseAbs().maxCoeff();
 }
 
-io::Json figures_json(const analysis::StepFigures& f) {
+//! run_complete false (a coupled run that stopped early): "settled" is null, not false, since the
+//! run never reached --duration.
+io::Json figures_json(const analysis::StepFigures& f, bool run_complete = true) {
   io::Json j;
   j["max_error_rad"] = io::json_number(f.max_error_rad);
   j["overshoot_pct"] = io::json_number(f.overshoot_pct);
@@ -85,7 +87,8 @@ io::Json figures_json(const analysis::StepFigures& f) {
   // (a time that did not happen); a zero step has neither (null, null).
   const bool defined = !std::isnan(f.settling_s);
   j["settling_s"] = std::isfinite(f.settling_s) ? io::Json(f.settling_s) : io::Json(nullptr);
-  j["settled"] = defined ? io::Json(std::isfinite(f.settling_s)) : io::Json(nullptr);
+  const bool known = defined && (run_complete || std::isfinite(f.settling_s));
+  j["settled"] = known ? io::Json(std::isfinite(f.settling_s)) : io::Json(nullptr);
   return j;
 }
 
@@ -234,7 +237,7 @@ io::Json arm_simulation_json(const ArmSimulateResult& r) {
     o["q_ref_rad"] = s.q_ref_rad;
     o["loop_gain_V_per_rad"] = r.drives[j].loop_gain_V_per_rad;
     o["coulomb_friction_Nm"] = r.drives[j].coulomb_friction_Nm;
-    o["coupled"] = figures_json(s.coupled);
+    o["coupled"] = figures_json(s.coupled, r.ok());
     o["independent"] = figures_json(s.independent);
     o["coupling_torque_ratio_max"] = io::json_number(s.coupling_torque_ratio_max);
     o["prediction_error_rad"] = io::json_number(s.prediction_error_rad);
@@ -250,10 +253,12 @@ std::string arm_simulation_text(const ArmSimulateResult& r) {
                                                  "coupling_ratio", "pred_err_rad"}};
   const auto f = [](double v) { return io::format_number(v, 4); };
   const double d = r.options.duration_s;
+  // A coupled run that stopped early was not settled by where it stopped, not by --duration.
+  const double dc = r.ok() || r.coupled.t_s.empty() ? d : r.coupled.t_s.back();
   bool unsettled = false;
   for (const auto& s : r.joints) {
     rows.push_back({s.name, f(s.q_ref_rad - s.q0_rad), f(s.coupled.max_error_rad), overshoot_cell(s.coupled),
-                    settling_cell(s.coupled.settling_s, d), f(s.independent.max_error_rad),
+                    settling_cell(s.coupled.settling_s, dc), f(s.independent.max_error_rad),
                     overshoot_cell(s.independent), settling_cell(s.independent.settling_s, d),
                     f(s.coupling_torque_ratio_max), f(s.prediction_error_rad)});
     unsettled = unsettled || std::isinf(s.coupled.settling_s) || std::isinf(s.independent.settling_s);
@@ -263,9 +268,12 @@ std::string arm_simulation_text(const ArmSimulateResult& r) {
     << (r.options.sample_rate_hz > 0 ? io::format_number(r.options.sample_rate_hz) + " Hz loop" : std::string("continuous loop"))
     << ", gravity " << (r.options.gravity ? "on" : "off") << "\n"
     << io::format_table(rows);
-  if (unsettled)
+  if (unsettled && r.ok())
     o << "not settled within " << io::format_number(d, 4) << " s: still outside the 2 % band at the end of the run "
       << "(--duration), its overshoot is the overshoot so far; a longer --duration shows when it settles\n";
+  else if (unsettled)
+    o << "not settled: still outside the 2 % band where the run ended (the coupled run at " << io::format_number(dc, 4)
+      << " s, the independent one at --duration " << io::format_number(d, 4) << " s); overshoot is the overshoot so far\n";
   if (!r.ok()) o << "stopped early: " << r.message << "\n";
   return o.str();
 }
