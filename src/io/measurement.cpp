@@ -48,6 +48,11 @@ int find_channel(const CsvTable& t, const DataMapping& map, const std::string& c
   return c;
 }
 
+std::string lower(std::string x) {
+  for (char& ch : x) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  return x;
+}
+
 // The unit spelt in a column name ("time_ms" -> "ms", "velocity_deg_s" -> "deg/s") when the name is
 // a channel with a known unit other than the SI one; "" otherwise. Renaming such a column to the SI
 // name, as a did-you-mean would suggest, would read ms as s: the unit is declared in a config instead.
@@ -58,36 +63,114 @@ std::string unit_in_name(const std::string& name, std::string* channel) {
   if (!kCanonical.count(*channel) || name == kCanonical.at(*channel)) return "";
   std::string unit = name.substr(us + 1);
   std::replace(unit.begin(), unit.end(), '_', '/');
-  auto low = [](std::string x) {
-    for (char& ch : x) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-    return x;
-  };
   for (const auto& u : allowed_units(*channel))
-    if (low(u) == low(unit)) return u;
+    if (lower(u) == lower(unit)) return u;
   return "";
 }
 
-std::string unknown_column_message(const std::string& name, bool has_voltage) {
-  std::string ch;
-  const std::string unit = unit_in_name(name, &ch);
-  std::string msg = "unknown column '" + name + "'";
-  if (!unit.empty()) {
-    msg += ": a " + ch + " column in " + unit + " is read when a config declares it (do not rename it to " +
-           kCanonical.at(ch) + ", which would read " + unit + " as " + allowed_units(ch).front() +
-           "): put `data: {columns: {" + ch + ": " + name + "}, units: {" + ch + ": " + unit +
-           "}}` in a config and run `jointdyn fit CONFIG --data FILE`";
-  } else {
-    std::vector<std::string> names;
-    for (const auto& kv : kCanonical) names.push_back(kv.second);
-    for (const auto& c : kChannels) names.push_back(c);
-    const std::string hint = closest_match(name, names);
-    msg += (hint.empty() ? "" : " (did you mean '" + hint + "'?)") +
-           std::string("; expected time_s, voltage_V and any of position_rad, velocity_rad_s, current_A, or "
-                       "map names with a data: block (data: {columns: {velocity: y}})");
+// The unit of a channel that a column name ends in ("theta_deg" -> "deg", "w_deg_s" -> "deg/s" for
+// velocity), the longest match of the channel's unit table; "" when the name ends in none.
+std::string unit_suffix(const std::string& name, const std::string& channel) {
+  std::string best;
+  for (const auto& u : allowed_units(channel)) {
+    std::string s = "_" + u;
+    std::replace(s.begin(), s.end(), '/', '_');
+    if (name.size() > s.size() && lower(name.substr(name.size() - s.size())) == lower(s) && u.size() > best.size())
+      best = u;
+  }
+  return best;
+}
+
+// `data: {columns: {...}, units: {...}}` with the mapping's own entries and the extra ones, channel
+// order: one line to paste, with no key twice.
+std::string data_line(const DataMapping& map, const std::map<std::string, std::string>& more_columns,
+                      const std::map<std::string, std::string>& more_units) {
+  auto block = [](std::map<std::string, std::string> a, const std::map<std::string, std::string>& b) {
+    for (const auto& kv : b) a[kv.first] = kv.second;
+    std::string s;
+    for (const auto& ch : kChannels)
+      if (a.count(ch)) s += (s.empty() ? "" : ", ") + ch + ": " + a.at(ch);
+    return s;
+  };
+  const std::string c = block(map.columns, more_columns), u = block(map.units, more_units);
+  return "`data: {" + (c.empty() ? "" : "columns: {" + c + "}") + (c.empty() || u.empty() ? "" : ", ") +
+         (u.empty() ? "" : "units: {" + u + "}") + "}`";
+}
+
+// A column mapped by data.columns whose name says another unit than the one it is read in
+// (position: position_deg read as rad because units.position was forgotten) would fit silently
+// wrong; every such column is named, with one data: line declaring the units its names say.
+void check_mapped_units(const CsvTable& t, const DataMapping& map, const int* col) {
+  std::string msg, where;
+  std::map<std::string, std::string> fix;
+  for (size_t k = 0; k < kChannels.size(); ++k) {
+    const std::string& ch = kChannels[k];
+    auto it = map.columns.find(ch);
+    if (it == map.columns.end() || col[k] < 0) continue;
+    const std::string said = unit_suffix(it->second, ch);
+    auto declared = map.units.find(ch);
+    const bool has = declared != map.units.end();
+    const std::string in_effect = has ? declared->second : allowed_units(ch).front();
+    if (said.empty() || said == in_effect) continue;
+    auto w = map.where_key.find("columns." + ch);
+    if (where.empty() && w != map.where_key.end()) where = w->second;
+    msg += std::string(msg.empty() ? "" : "; ") + "column '" + it->second + "' (data.columns." + ch + ") is named in " +
+           said + " but read in " + in_effect +
+           (has ? " (data.units." + ch + ")" : " (the SI default: no data.units." + ch + ")");
+    fix[ch] = said;
+  }
+  if (msg.empty()) return;
+  if (where.empty()) where = header_where(t);
+  else msg += " (header: " + header_where(t) + ")";
+  std::string keys;
+  for (const auto& kv : fix) keys += (keys.empty() ? "" : ", ") + kv.first + ": " + kv.second;
+  throw InputError(where, msg + "; if the names are right, add " + keys + " to data.units: " + data_line(map, {}, fix));
+}
+
+std::string unknown_column_message(const std::vector<std::string>& names, const DataMapping& map, bool has_voltage) {
+  // Every unknown column whose name spells a channel's unit, each channel once, in one data: line.
+  std::map<std::string, std::string> cols, units;
+  std::vector<std::string> said, other;
+  for (const auto& name : names) {
+    std::string ch;
+    const std::string unit = unit_in_name(name, &ch);
+    if (unit.empty() || cols.count(ch)) {
+      other.push_back(name);
+      continue;
+    }
+    cols[ch] = name;
+    units[ch] = unit;
+    said.push_back("'" + name + "' (" + ch + " in " + unit + ")");
+  }
+  std::string msg;
+  if (said.size() == 1) {
+    const std::string& ch = cols.begin()->first;
+    const std::string& unit = units.begin()->second;
+    msg = "unknown column '" + cols.begin()->second + "': a " + ch + " column in " + unit +
+          " is read when a config declares it (do not rename it to " + kCanonical.at(ch) + ", which would read " +
+          unit + " as " + allowed_units(ch).front() + "): put " + data_line(map, cols, units) +
+          " in a config and run `jointdyn fit CONFIG --data FILE`";
+  } else if (!said.empty()) {
+    msg = std::to_string(said.size()) + " unknown columns named in other units: " + join(said) +
+          "; they are read when a config declares them (do not rename them to the SI names, which would read "
+          "their values as SI): put the one line " +
+          data_line(map, cols, units) + " in a config and run `jointdyn fit CONFIG --data FILE`";
+  }
+  if (!other.empty() && !said.empty()) {
+    msg += "; also unknown: " + join(other) + " (map them in the same columns: block)";
+  } else if (!other.empty()) {
+    std::vector<std::string> known;
+    for (const auto& kv : kCanonical) known.push_back(kv.second);
+    for (const auto& c : kChannels) known.push_back(c);
+    const std::string hint = closest_match(other.front(), known);
+    msg = "unknown column '" + other.front() + "'" + (hint.empty() ? "" : " (did you mean '" + hint + "'?)") +
+          std::string("; expected time_s, voltage_V and any of position_rad, velocity_rad_s, current_A, or "
+                      "map names with a data: block (data: {columns: {velocity: y}})");
   }
   if (!has_voltage)
-    msg += "; the header has no voltage column: a record driven by force or current (no voltage) needs an "
-           "`experiment:` config, see configs/emps.yaml";
+    msg += "; the header has no voltage column: if one of its columns is the voltage, map the columns in a "
+           "config, e.g. `data: {columns: {time: t, voltage: u, velocity: y}}` as configs/undcmotor_prbs.yaml does; "
+           "a record driven by force or current (no voltage) needs an `experiment:` config, see configs/emps.yaml";
   return msg;
 }
 
@@ -147,10 +230,11 @@ identify::Measurement to_measurement(CsvTable t, const DataMapping& map) {
     col[k] = find_channel(t, map, kChannels[k], &mapped);
     if (col[k] >= 0) used[static_cast<size_t>(col[k])] = true;
   }
-  for (size_t c = 0; c < t.header.size(); ++c) {
-    if (used[c]) continue;
-    throw InputError(hw, unknown_column_message(t.header[c], col[1] >= 0));
-  }
+  check_mapped_units(t, map, col);
+  std::vector<std::string> unknown;
+  for (size_t c = 0; c < t.header.size(); ++c)
+    if (!used[c]) unknown.push_back(t.header[c]);
+  if (!unknown.empty()) throw InputError(hw, unknown_column_message(unknown, map, col[1] >= 0));
   if (col[0] < 0) throw InputError(hw, "missing column 'time_s' (or 'time'); header is: " + join(t.header));
   if (col[1] < 0) throw InputError(hw, "missing column 'voltage_V' (or 'voltage'); header is: " + join(t.header) +
                                    "; a record driven by force or current (no voltage) needs an `experiment:` "
