@@ -11,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include "cli_util.hpp"
 
@@ -86,6 +87,21 @@ TEST(CliTypoMessage, UnknownFlagWithoutConfigIsNotTakenForConfig) {
   EXPECT_NE(missing.err.find("error: CONFIG: no such file: no_such_config.yaml"), std::string::npos) << missing.err;
 }
 
+// A flag hint only for a near miss, as for commands: '--xyz' is 3 edits from '--out' (no hint);
+// '--fromat' and '--unts' are near '--format' and '--units'.
+TEST(CliTypoMessage, FlagHintsOnlyForANearMiss) {
+  const RunResult far = run_jointdyn("margins configs/paper_joint1.yaml --xyz 3");
+  EXPECT_EQ(far.exit_code, 2);
+  EXPECT_NE(far.err.find("error: unknown option '--xyz' for `jointdyn margins`\n"), std::string::npos) << far.err;
+  EXPECT_EQ(far.err.find("did you mean"), std::string::npos) << far.err;
+  for (const auto& [typed, meant] : {std::pair<std::string, std::string>{"--fromat json", "--format"},
+                                     {"--unts Hz", "--units"}}) {
+    const RunResult near = run_jointdyn("margins configs/paper_joint1.yaml " + typed);
+    EXPECT_EQ(near.exit_code, 2);
+    EXPECT_NE(near.err.find("(did you mean '" + meant + "'?)"), std::string::npos) << near.err;
+  }
+}
+
 // Every parse error is one `error:` line and a pointer at --help: no command, `help COMMAND` (which
 // CLI11 ran into the command's own errors), a stray argument; a did-you-mean only for a near miss.
 TEST(CliTypoMessage, CommandErrorsSayErrorAndPointAtHelp) {
@@ -99,6 +115,8 @@ TEST(CliTypoMessage, CommandErrorsSayErrorAndPointAtHelp) {
                         Case{"margins configs/paper_joint1.yaml extra", "error: The following argument was not expected: extra",
                              "`jointdyn margins --help`"},
                         Case{"xyz", "error: unknown command 'xyz'; commands: ", "`jointdyn --help`"},
+                        // CLI11 takes the later word for the command: the pointer is not at it.
+                        Case{"xyz margins", "error: unknown command 'xyz'; commands: ", "`jointdyn --help`"},
                         Case{"bod configs/paper_joint1.yaml", "error: unknown command 'bod' (did you mean 'bode'?)",
                              "`jointdyn --help`"}}) {
     const RunResult r = run_jointdyn(c.args);

@@ -2,12 +2,10 @@
 #include <algorithm>
 #include <cctype>
 #include <iostream>
-#ifdef __GLIBC__
-#include <malloc.h>
-#endif
 
 #include "cli/command_registry.hpp"
 #include "core/error.hpp"
+#include "core/memory.hpp"
 #include "io/text.hpp"
 
 namespace jointdyn::cli {
@@ -33,9 +31,7 @@ std::string parse_hints(CLI::App& app, int argc, char** argv) {
     if (first == "help")
       return "error: `jointdyn help` is not a command: use `jointdyn --help` or `jointdyn COMMAND --help`; commands: " +
              list + "\n";
-    std::string hint = io::closest_match(first, commands);
-    if (!hint.empty() && io::edit_distance(first, hint) > std::max<int>(1, static_cast<int>(first.size()) / 3))
-      hint.clear();
+    const std::string hint = io::near_match(first, commands);
     return "error: unknown command '" + first + "'" + (hint.empty() ? "" : " (did you mean '" + hint + "'?)") +
            "; commands: " + list + "\n";
   }
@@ -51,7 +47,7 @@ std::string parse_hints(CLI::App& app, int argc, char** argv) {
     if (a.rfind("--", 0) != 0) continue;
     a = a.substr(0, a.find('='));
     if (std::find(names.begin(), names.end(), a) != names.end()) continue;
-    const std::string hint = io::closest_match(a, names);
+    const std::string hint = io::near_match(a, names);
     out += "error: unknown option '" + a + "' for `jointdyn " + sub->get_name() + "`" +
            (hint.empty() ? "" : " (did you mean '" + hint + "'?)") + "\n";
   }
@@ -62,13 +58,8 @@ std::string parse_hints(CLI::App& app, int argc, char** argv) {
 
 int main(int argc, char** argv) {
   using namespace jointdyn;
-#ifdef __GLIBC__
-  // A run is short: freed memory stays in the process for the next allocation (the CSV text's
-  // pages for the fit's buffers) instead of going back to the kernel and faulting in again, as
-  // FitOptions::retain_freed_memory does for a fit, but from the first allocation on.
-  mallopt(M_MMAP_THRESHOLD, 256 << 20);
-  mallopt(M_TRIM_THRESHOLD, 512 << 20);
-#endif
+  // A run is short: from the first allocation on (the CSV text's pages then serve the fit).
+  retain_freed_memory();
   CLI::App app{
       "jointdyn: model, analyse, identify and design DC-motor-driven robot joints.\n"
       "Exact Bode data and margins from polynomial roots; see `jointdyn <command> --help`.\n"
@@ -88,7 +79,11 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
-    const std::string sub = app.get_subcommands().empty() ? "" : " " + app.get_subcommands().back()->get_name();
+    // The command whose --help to point at: the one typed first, or the one `help` asks about
+    // (CLI11 takes a later word for the command in `jointdyn xyz margins`: not what was asked for).
+    const std::string cmd = app.get_subcommands().empty() ? "" : app.get_subcommands().back()->get_name();
+    const bool typed = argc >= 2 && (cmd == argv[1] || (argc >= 3 && std::string(argv[1]) == "help" && cmd == argv[2]));
+    const std::string sub = typed ? " " + cmd : "";
     // A mistyped command or --flag gets one message, the did-you-mean, instead of CLI11's "A
     // subcommand is required" / "The following arguments were not expected" after it. A mistyped
     // --flag without a positional CONFIG has its value taken as CONFIG (`margins --num 1 --fromat

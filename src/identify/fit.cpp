@@ -10,11 +10,8 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
-#include <mutex>
-#ifdef __GLIBC__
-#include <malloc.h>
-#endif
 
+#include "core/memory.hpp"
 #include "identify/fit_figures.hpp"
 #include "identify/fit_problem.hpp"
 #include "identify/fit_stages.hpp"
@@ -89,19 +86,9 @@ class Progress {
   std::chrono::steady_clock::time_point t0_;
 };
 
-//! FitOptions::retain_freed_memory: glibc's thresholds, set once per process.
+//! FitOptions::retain_freed_memory (core/memory.hpp).
 void retain_freed_memory(const FitOptions& o) {
-#ifdef __GLIBC__
-  if (o.retain_freed_memory) {
-    static std::once_flag once;
-    std::call_once(once, [] {
-      mallopt(M_MMAP_THRESHOLD, 256 << 20);
-      mallopt(M_TRIM_THRESHOLD, 512 << 20);
-    });
-  }
-#else
-  (void)o;
-#endif
+  if (o.retain_freed_memory) jointdyn::retain_freed_memory();
 }
 
 //! Valid options and some data; otherwise s says why (NumericalFailure).

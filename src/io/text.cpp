@@ -260,6 +260,18 @@ std::string closest_match(const std::string& word, const std::vector<std::string
   return best;
 }
 
+std::string near_match(const std::string& word, const std::vector<std::string>& candidates) {
+  const std::string hint = closest_match(word, candidates);
+  if (hint.empty()) return hint;
+  const size_t dashes = std::min(word.find_first_not_of('-'), word.size());
+  const int allowed = std::max<int>(1, static_cast<int>(word.size() - dashes) / 3);
+  size_t p = 0;
+  auto low = [](char x) { return std::tolower(static_cast<unsigned char>(x)); };
+  while (p < word.size() && p < hint.size() && low(word[p]) == low(hint[p])) ++p;
+  const bool prefix = p >= dashes + 6;
+  return edit_distance(word, hint) <= allowed || prefix ? hint : std::string();
+}
+
 std::string format_double(double v) {
   char buf[40];
   return std::string(buf, format_double_to(v, buf));

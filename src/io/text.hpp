@@ -32,6 +32,10 @@ std::vector<double> parse_coefficients(const std::string& text, const std::strin
 int edit_distance(const std::string& a, const std::string& b);
 //! The closest candidate within distance 3 (or sharing a long prefix), "" if none.
 std::string closest_match(const std::string& word, const std::vector<std::string>& candidates);
+//! closest_match for a typed command or --flag, only when it is a near miss: at most
+//! max(1, len/3) edits (len without leading dashes) or a shared prefix of 6+ characters ('xyz' is
+//! 3 edits from 'arm' and from '--out' too, which is no hint). Empty otherwise.
+std::string near_match(const std::string& word, const std::vector<std::string>& candidates);
 
 //! Shortest round-trip formatting ("%.17g" trimmed to the fewest digits that read back equal).
 std::string format_double(double v);
