@@ -146,13 +146,9 @@ void apply_set(const std::string& kv, io::ModelConfig* cfg) {
     throw InputError("--set " + kv, "unknown joint parameter '" + key + "'" +
                                         (hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
   }
+  refuse_shadowed_component("--set " + kv, key, *cfg, "", "--set %=...");
   for (size_t j = 0; j < cfg->joints.size(); ++j) {
     model::JointParams& p = cfg->joints[j];
-    const model::JointField* total = total_of(*f);
-    if (total && !std::isnan(model::field_value(p, *total)))
-      throw InputError("--set " + kv, "'" + key + "' would have no effect: the config gives the total '" +
-                                          total->key + "' (" + total->name + "), which replaces the components; "
-                                          "use --set " + total->name + "=...");
     model::set_field(&p, *f, v);
     const std::string prefix = cfg->arm ? "arm.joints." + p.name : std::string("joint");
     cfg->sources.set(prefix + "." + f->key, io::format_double(v), "cli (--set)");
