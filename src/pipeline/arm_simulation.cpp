@@ -77,8 +77,8 @@ double max_abs_difference(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, in
   return (a.col(col).head(rows) - b.col(col).head(rows)).cwiseAbs().maxCoeff();
 }
 
-//! run_complete false (a coupled run that stopped early): "settled" is null, not false, since the
-//! run never reached --duration.
+//! run_complete false (a coupled run that stopped early): "settled" is null, not true or false,
+//! since the run never reached --duration.
 io::Json figures_json(const analysis::StepFigures& f, bool run_complete = true) {
   io::Json j;
   j["max_error_rad"] = io::json_number(f.max_error_rad);
@@ -87,7 +87,7 @@ io::Json figures_json(const analysis::StepFigures& f, bool run_complete = true) 
   // (a time that did not happen); a zero step has neither (null, null).
   const bool defined = !std::isnan(f.settling_s);
   j["settling_s"] = std::isfinite(f.settling_s) ? io::Json(f.settling_s) : io::Json(nullptr);
-  const bool known = defined && (run_complete || std::isfinite(f.settling_s));
+  const bool known = defined && run_complete;  // settled before a stop: it may have left the band after
   j["settled"] = known ? io::Json(std::isfinite(f.settling_s)) : io::Json(nullptr);
   return j;
 }
@@ -256,7 +256,16 @@ std::string arm_simulation_text(const ArmSimulateResult& r) {
   // A coupled run that stopped early was not settled by where it stopped, not by --duration.
   const double dc = r.ok() || r.coupled.t_s.empty() ? d : r.coupled.t_s.back();
   bool unsettled = false;
+  std::string away;  // joints whose error grew past the step: they will not settle
   for (const auto& s : r.joints) {
+    const double step = std::abs(s.q_ref_rad - s.q0_rad);
+    // An error past the step without an overshoot past the reference: the joint went back beyond
+    // its start, away from the reference.
+    if (std::isinf(s.coupled.settling_s) && step > 0 && s.coupled.max_error_rad > 1.01 * step &&
+        !(s.coupled.overshoot_pct > 100.0))
+      away += "joint " + s.name + ": its error grew to " + f(s.coupled.max_error_rad) + " rad, past the " + f(step) +
+              " rad step: it moved away from its reference, back past its start (gravity beats the loop gain, or "
+              "the loop is unstable); a longer --duration may not help: raise --loop-gain or check the margins\n";
     rows.push_back({s.name, f(s.q_ref_rad - s.q0_rad), f(s.coupled.max_error_rad), overshoot_cell(s.coupled),
                     settling_cell(s.coupled.settling_s, dc), f(s.independent.max_error_rad),
                     overshoot_cell(s.independent), settling_cell(s.independent.settling_s, d),
@@ -270,10 +279,12 @@ std::string arm_simulation_text(const ArmSimulateResult& r) {
     << io::format_table(rows);
   if (unsettled && r.ok())
     o << "not settled within " << io::format_number(d, 4) << " s: still outside the 2 % band at the end of the run "
-      << "(--duration), its overshoot is the overshoot so far; a longer --duration shows when it settles\n";
+      << "(--duration), its overshoot is the overshoot so far"
+      << (away.empty() ? "; a longer --duration shows when it settles" : "") << "\n";
   else if (unsettled)
     o << "not settled: still outside the 2 % band where the run ended (the coupled run at " << io::format_number(dc, 4)
       << " s, the independent one at --duration " << io::format_number(d, 4) << " s); overshoot is the overshoot so far\n";
+  o << away;
   if (!r.ok()) o << "stopped early: " << r.message << "\n";
   return o.str();
 }

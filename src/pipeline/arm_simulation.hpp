@@ -65,7 +65,7 @@ ArmSimulateResult simulate_arm(const io::ArmConfig& cfg, const ArmSimulateReques
 //! [{"name", "q0_rad", "q_ref_rad", "coupled": {"max_error_rad", "overshoot_pct", "settling_s", "settled"},
 //! "independent": {...}, "coupling_torque_ratio_max", "prediction_error_rad"}]}. "settled": false
 //! with "settling_s": null when the step had not settled by the end of the run; both null for a
-//! joint not stepped.
+//! joint not stepped; "settled" null in the coupled run when it stopped early (unknown).
 io::Json arm_simulation_json(const ArmSimulateResult& r);
 
 //! The per-joint table for a terminal.
