@@ -117,5 +117,20 @@ TEST(CliCsvColumnUnits, NoVoltageHeaderOffersMappingAndExperiment) {
   EXPECT_NE(q.err.find("configs/emps.yaml"), std::string::npos) << q.err;
 }
 
+// The channel part of a name is read in any case ("Current_mA" is a current in mA, not a typo of
+// current_A to rename), and the SI unit in another case ("current_a") is a typo of the SI name.
+TEST(CliCsvColumnUnits, TheChannelInAnyCaseAndTheSiUnitInAnotherCase) {
+  const std::string mixed = step_in_ms_deg_ma("time_s,voltage_V,position_rad,Current_mA");
+  const RunResult m = run_jointdyn("fit --data '" + mixed + "' --format json");
+  EXPECT_EQ(m.exit_code, 2) << m.out;
+  EXPECT_NE(m.err.find("current: mA"), std::string::npos) << "declare the unit:\n" << m.err;
+  EXPECT_EQ(m.err.find("did you mean 'current_A'"), std::string::npos) << "not a rename:\n" << m.err;
+  const std::string lower_a = write_temp("lower_a.csv", "time_s,voltage_V,position_rad,current_a\n0,1,0,0\n0.001,1,0,0.1\n");
+  const RunResult l = run_jointdyn("fit --data '" + lower_a + "' --format json");
+  EXPECT_EQ(l.exit_code, 2) << l.out;
+  EXPECT_NE(l.err.find("did you mean 'current_A'"), std::string::npos) << l.err;
+  EXPECT_EQ(l.err.find("A as A"), std::string::npos) << l.err;
+}
+
 }  // namespace
 }  // namespace jointdyn::test

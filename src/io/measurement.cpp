@@ -59,12 +59,13 @@ std::string lower(std::string x) {
 std::string unit_in_name(const std::string& name, std::string* channel) {
   const size_t us = name.find('_');
   if (us == std::string::npos) return "";
-  *channel = name.substr(0, us);
+  *channel = lower(name.substr(0, us));  // "Current_mA" is a current in mA too
   if (!kCanonical.count(*channel) || name == kCanonical.at(*channel)) return "";
   std::string unit = name.substr(us + 1);
   std::replace(unit.begin(), unit.end(), '_', '/');
-  for (const auto& u : allowed_units(*channel))
-    if (lower(u) == lower(unit)) return u;
+  const std::vector<std::string>& units = allowed_units(*channel);
+  for (const auto& u : units)  // the SI unit in another case ("current_a") is a typo of the SI name
+    if (lower(u) == lower(unit)) return u == units.front() ? "" : u;
   return "";
 }
 
