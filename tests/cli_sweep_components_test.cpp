@@ -42,6 +42,23 @@ TEST(CliArmSettling, UnsettledOvershootIsTheOvershootSoFar) {
   EXPECT_NE(h.out.find("overshoot, like settling, is over --duration only"), std::string::npos) << h.out;
 }
 
+// The DH arm's shoulder at the default loop gain sags under gravity: its error grows past the
+// 0.5 rad step (1.12 rad by 0.3 s), so it is said to move away, without the 'longer --duration'
+// hint; the PUMA's joint 2 at 250 V/rad is only slow (error at most the step): the hint stays.
+TEST(CliArmSettling, AJointMovingAwayIsNotCalledSlow) {
+  const RunResult away = run_jointdyn("arm configs/paper_arm_dh.yaml --simulate --step shoulder=0.5 --duration 0.3");
+  ASSERT_EQ(away.exit_code, 0) << away.err;
+  EXPECT_NE(away.out.find("joint shoulder: its error grew to 1.121 rad, past the 0.5 rad step: it moved away"),
+            std::string::npos)
+      << away.out;
+  EXPECT_EQ(away.out.find("a longer --duration shows when it settles"), std::string::npos) << away.out;
+  const RunResult slow =
+      run_jointdyn("arm configs/puma560.yaml --simulate --step joint2=0.5 --loop-gain 250 --duration 0.2");
+  ASSERT_EQ(slow.exit_code, 0) << slow.err;
+  EXPECT_EQ(slow.out.find("moved away"), std::string::npos) << slow.out;
+  EXPECT_NE(slow.out.find("a longer --duration shows when it settles"), std::string::npos) << slow.out;
+}
+
 // paper_joint1.yaml gives the totals J and B: sweeping a component would print identical rows, so it
 // is refused (exit 2, nothing on stdout) like `margins --set Jm=` and `design --vary Jm=`, naming the
 // config and the total to sweep instead; an arm config (components given) sweeps Jm and the rows move.
