@@ -102,6 +102,22 @@ TEST(CliTypoMessage, FlagHintsOnlyForANearMiss) {
   }
 }
 
+// The motor terms and the input delay are time-record terms: asked of a frequency-response record
+// they are an input error (exit 2, naming the flags) before any fitting, not a "numerical_failure"
+// summary with exit 1 and an empty table.
+TEST(CliFitFrequencyRecord, MotorTermsAndDelayAreRefusedAsInput) {
+  for (const char* flag : {"--coulomb", "--voltage-offset", "--estimate-delay 2", "--input-delay 1"}) {
+    const RunResult r = run_jointdyn(std::string("fit --data datasets/heavy_frf.csv --format json ") + flag);
+    EXPECT_EQ(r.exit_code, 2) << flag << "\n" << r.out;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+    EXPECT_NE(r.err.find("apply to time records only, not to frequency-response records"), std::string::npos)
+        << r.err;
+    EXPECT_NE(r.err.find(std::string(flag).substr(0, std::string(flag).find(' '))), std::string::npos) << r.err;
+  }
+  const RunResult plain = run_jointdyn("fit --data datasets/heavy_frf.csv --format json");
+  EXPECT_EQ(plain.exit_code, 0) << plain.err;
+}
+
 // Every parse error is one `error:` line and a pointer at --help: no command, `help COMMAND` (which
 // CLI11 ran into the command's own errors), a stray argument; a did-you-mean only for a near miss.
 TEST(CliTypoMessage, CommandErrorsSayErrorAndPointAtHelp) {

@@ -100,10 +100,9 @@ bool check_request(const std::vector<Measurement>& records, const std::vector<Fr
     s->message = "invalid options: " + err;
     return false;
   }
-  if (!frf.empty() && (o.motor_terms_on() || o.input_delay_samples != 0 || o.max_input_delay_samples >= 0)) {
+  if (const std::string e = frequency_record_error(o, !frf.empty()); !e.empty()) {
     s->status = FitStatus::NumericalFailure;
-    s->message = "invalid options: the motor terms (Fc, offset, deadzone) and the input delay apply to time records "
-                 "only, not to frequency-response records";
+    s->message = "invalid options: " + e;
     return false;
   }
   if (records.empty() && frf.empty()) {
@@ -334,6 +333,13 @@ FitSummary fit_stage(const std::vector<Measurement>& records, const std::vector<
 }
 
 }  // namespace
+
+std::string frequency_record_error(const FitOptions& o, bool has_frequency_records) {
+  if (!has_frequency_records || !(o.motor_terms_on() || o.input_delay_samples != 0 || o.max_input_delay_samples >= 0))
+    return "";
+  return "the motor terms (Fc, offset, deadzone: --coulomb, --voltage-offset, --dead-zone) and the input delay "
+         "(--input-delay, --estimate-delay) apply to time records only, not to frequency-response records";
+}
 
 FitSummary fit(const std::vector<Measurement>& records, const FitOptions& options) {
   return fit(records, {}, options);

@@ -283,6 +283,10 @@ struct FitSummary {
 //! Fit time-domain records (and optionally frequency-response records) jointly, with shared
 //! parameters. Numerical outcomes are statuses; bad data (no output channel, mismatched
 //! lengths, non-increasing time) are API misuse here: io validates files before this.
+//! Why options cannot fit frequency-response records ("" when they can, or when there are none):
+//! the motor terms and the input delay are time-record terms. Checked by fit() (a NumericalFailure
+//! summary) and by FitRequest::IsValid (an input error before any fitting).
+std::string frequency_record_error(const FitOptions& options, bool has_frequency_records);
 FitSummary fit(const std::vector<Measurement>& records, const FitOptions& options);
 FitSummary fit(const std::vector<Measurement>& records, const std::vector<FrequencyMeasurement>& frf,
                const FitOptions& options);

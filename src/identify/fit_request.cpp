@@ -69,6 +69,7 @@ bool FitRequest::IsValid(std::string* error) const {
   if (family == ModelFamily::VoltageDriven) {
     if (!mechanical_records.empty()) return fail("a voltage-driven fit takes Measurement records, not mechanical ones");
     if (records.empty() && frequency_records.empty()) return fail("no record to fit");
+    if (const std::string e = frequency_record_error(options, !frequency_records.empty()); !e.empty()) return fail(e);
     return options.IsValid(error);
   }
   if (!records.empty() || !frequency_records.empty())
