@@ -22,6 +22,24 @@ namespace jointdyn::identify::internal {
 
 using J9 = ceres::Jet<double, kNumParams + kNumMotorTerms>;
 
+// Calls f(theta, terms) with the scalar type Evaluate and for_each_weighted_row take: the doubles
+// when no derivative is wanted, else Jets seeded with theta's derivative directions 0..kNumParams-1
+// and, with the motor terms on, the terms' kNumParams.. (where JetInfo<T>::deriv reads them).
+template <class F>
+bool with_scalars(const double* theta, const double* terms, bool derivatives, bool motor_on, F&& f) {
+  if (!derivatives) return f(theta, terms);
+  if (motor_on) {
+    J9 th[kNumParams], t9[kNumMotorTerms];
+    for (int i = 0; i < kNumParams; ++i) th[i] = J9(theta[i], i);
+    for (int i = 0; i < kNumMotorTerms; ++i) t9[i] = J9(terms[i], kNumParams + i);
+    return f(static_cast<const J9*>(th), static_cast<const J9*>(t9));
+  }
+  using J6 = ceres::Jet<double, kNumParams>;
+  J6 th[kNumParams];
+  for (int i = 0; i < kNumParams; ++i) th[i] = J6(theta[i], i);
+  return f(static_cast<const J6*>(th), static_cast<const J6*>(nullptr));
+}
+
 struct RecordCost::JetBuffer {
   std::vector<ceres::Jet<double, kNumParams>> rows;
   std::vector<J9> rows_motor;  //!< the same with the motor terms' derivatives
@@ -311,17 +329,9 @@ bool RecordCost::for_each_weighted_row(double const* const* par, const RowWants&
   // The scalar type Evaluate takes for these blocks (Jets whenever a derivative is wanted: their
   // values are not always the doubles' to the last bit).
   const double* tm = mm_.on ? par[2] : nullptr;
-  if (!(want.theta || want.extra || (mm_.on && want.terms))) return stream<double>(par[0], tm, par[1], want, sink);
-  if (mm_.on) {
-    J9 th[kNumParams], t9[kNumMotorTerms];
-    for (int i = 0; i < kNumParams; ++i) th[i] = J9(par[0][i], i);
-    for (int i = 0; i < kNumMotorTerms; ++i) t9[i] = J9(tm[i], kNumParams + i);
-    return stream<J9>(th, t9, par[1], want, sink);
-  }
-  using J6 = ceres::Jet<double, kNumParams>;
-  J6 th[kNumParams];
-  for (int i = 0; i < kNumParams; ++i) th[i] = J6(par[0][i], i);
-  return stream<J6>(th, nullptr, par[1], want, sink);
+  const bool derivatives = want.theta || want.extra || (mm_.on && want.terms);
+  return with_scalars(par[0], tm, derivatives, mm_.on,
+                      [&](const auto* th, const auto* t) { return stream(th, t, par[1], want, sink); });
 }
 
 using gram::CentredAccumulator;
@@ -511,17 +521,9 @@ bool RecordCost::Evaluate(double const* const* par, double* residuals, double** 
     if (mm_.on) out(cache_j2_.data(), kNumMotorTerms, jacobians[2]);
     return true;
   }
-  if (!any_jac) return eval<double>(par[0], tm, par[1], residuals, nullptr);
-  if (mm_.on) {
-    J9 th[kNumParams], t9[kNumMotorTerms];
-    for (int i = 0; i < kNumParams; ++i) th[i] = J9(par[0][i], i);
-    for (int i = 0; i < kNumMotorTerms; ++i) t9[i] = J9(tm[i], kNumParams + i);
-    return eval<J9>(th, t9, par[1], residuals, jacobians);
-  }
-  using J6 = ceres::Jet<double, kNumParams>;
-  J6 th[kNumParams];
-  for (int i = 0; i < kNumParams; ++i) th[i] = J6(par[0][i], i);
-  return eval<J6>(th, nullptr, par[1], residuals, jacobians);
+  return with_scalars(par[0], tm, any_jac, mm_.on, [&](const auto* th, const auto* t) {
+    return eval(th, t, par[1], residuals, any_jac ? jacobians : nullptr);
+  });
 }
 
 std::vector<std::vector<double>> RecordCost::simulate_channels(const double* theta, const double* extra,
