@@ -96,11 +96,11 @@ int run_sweep(const SweepArgs& a) {
   std::string out;
   io::Json joints = io::Json::array();
   std::vector<std::string> warnings;  // JSON "warnings" (always there), table lines, stderr for CSV
-  const model::JointField* swept = model::find_joint_field(param);
+  const model::JointField* swept = model::find_joint_field(param);  // not null: check_param passed
   if (a.common.format == Format::Csv) {
     out.reserve(64 + values.size() * idx.size() * 160);
     // The swept column names its unit like the others (B_Nms_per_rad, J_kg_m2; n has none).
-    out += "joint," + model::column_name(*model::find_joint_field(param)) +
+    out += "joint," + model::column_name(*swept) +
            ",gm,gm_db,pm_deg,peak_db,wg_rad_s,wp_rad_s,stable,paper_rule,engineering\n";
   }
   for (size_t j : idx) {

@@ -242,15 +242,23 @@ int edit_distance(const std::string& a, const std::string& b) {
   return prev[b.size()];
 }
 
+namespace {
+//! The length of the prefix a and b share, ignoring case.
+size_t shared_prefix(const std::string& a, const std::string& b) {
+  auto low = [](char x) { return std::tolower(static_cast<unsigned char>(x)); };
+  size_t p = 0;
+  while (p < a.size() && p < b.size() && low(a[p]) == low(b[p])) ++p;
+  return p;
+}
+}  // namespace
+
 std::string closest_match(const std::string& word, const std::vector<std::string>& candidates) {
   std::string best;
   int bestd = 4;
   for (const auto& c : candidates) {
     int d = edit_distance(word, c);
     // A long shared prefix ("resistance" for "resistance_ohm") is a strong hint too.
-    size_t p = 0;
-    auto low = [](char x) { return std::tolower(static_cast<unsigned char>(x)); };
-    while (p < word.size() && p < c.size() && low(word[p]) == low(c[p])) ++p;
+    const size_t p = shared_prefix(word, c);
     if (p >= 6 && p >= word.size() / 2) d = std::min(d, 2);
     if (d < bestd) {
       bestd = d;
@@ -265,10 +273,7 @@ std::string near_match(const std::string& word, const std::vector<std::string>& 
   if (hint.empty()) return hint;
   const size_t dashes = std::min(word.find_first_not_of('-'), word.size());
   const int allowed = std::max<int>(1, static_cast<int>(word.size() - dashes) / 3);
-  size_t p = 0;
-  auto low = [](char x) { return std::tolower(static_cast<unsigned char>(x)); };
-  while (p < word.size() && p < hint.size() && low(word[p]) == low(hint[p])) ++p;
-  const bool prefix = p >= dashes + 6;
+  const bool prefix = shared_prefix(word, hint) >= dashes + 6;
   return edit_distance(word, hint) <= allowed || prefix ? hint : std::string();
 }
 
