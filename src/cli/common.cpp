@@ -73,22 +73,6 @@ void add_rate_options(CLI::App* sub, RateArgs* r) {
                 "measurement is applied at the next sample; analysis.computation_delay_samples: 1)");
 }
 
-void apply_rate_args(const RateArgs& r, io::ModelConfig* cfg) {
-  auto& an = cfg->analysis;
-  if (r.rate_hz >= 0.0) {
-    an.sample_rate_hz = r.rate_hz;
-    cfg->sources.set("analysis.sample_rate_hz", io::format_double(r.rate_hz), "cli (--rate)");
-  }
-  if (r.computation_delay) {
-    an.computation_delay_samples = 1;
-    cfg->sources.set("analysis.computation_delay_samples", "1", "cli (--computation-delay)");
-  }
-  if (an.computation_delay_samples > 0 && !(an.sample_rate_hz > 0.0))
-    throw InputError("--computation-delay", "a computation delay needs a digital loop: give --rate HZ "
-                                            "(or analysis.sample_rate_hz)");
-  io::check_sampling(an, r.rate_hz >= 0.0 ? "--rate" : "--delay");
-}
-
 void add_coefficient_options(CLI::App* sub, CoefficientArgs* c) {
   sub->add_option("--num", c->num,
                   "Numerator coefficients, descending powers of s (or of z with --dt), e.g. \"0.1\"");
@@ -103,68 +87,7 @@ void add_coefficient_options(CLI::App* sub, CoefficientArgs* c) {
   add_rate_options(sub, &c->rate);
 }
 
-namespace {
-// The total (J or B) that replaces a component field, or nullptr for any other field.
-const model::JointField* total_of(const model::JointField& f) {
-  using P = model::JointParams;
-  if (f.member == &P::motor_inertia_kg_m2 || f.member == &P::link_inertia_kg_m2) return model::find_joint_field("J");
-  if (f.member == &P::motor_damping_Nms_per_rad || f.member == &P::link_damping_Nms_per_rad)
-    return model::find_joint_field("B");
-  return nullptr;
-}
-
-}  // namespace
-
-void refuse_shadowed_component(const std::string& flag, const std::string& name, const io::ModelConfig& cfg,
-                               const std::string& joint, const std::string& example) {
-  const model::JointField* f = model::find_joint_field(name);
-  if (!f) return;
-  const model::JointField* total = total_of(*f);
-  if (!total) return;
-  std::string e = example;
-  for (size_t at = e.find('%'); at != std::string::npos; at = e.find('%', at + 1)) e.replace(at, 1, total->name);
-  const std::string file = cfg.path.empty() ? std::string("config") : "config " + cfg.path;
-  for (const model::JointParams& p : cfg.joints)
-    if ((joint.empty() || p.name == joint) && !std::isnan(model::field_value(p, *total)))
-      throw InputError(flag, "'" + name + "' would change nothing: joint " + p.name + "'s " + file +
-                                 " gives the total '" + total->key + "' (" + total->name +
-                                 "), which replaces the components; use " + total->name + " instead (e.g. " + e +
-                                 ")");
-}
-
-namespace {
-// One --set KEY=VALUE applied to every joint of cfg, recorded under the field's YAML key.
-void apply_set(const std::string& kv, io::ModelConfig* cfg) {
-  const auto eq = kv.find('=');
-  double v;
-  if (eq == std::string::npos || !io::parse_double(kv.substr(eq + 1), &v))
-    throw InputError("--set " + kv, "expected KEY=NUMBER, e.g. --set B=0.001");
-  const std::string key = io::trim(kv.substr(0, eq));
-  const model::JointField* f = model::find_joint_field(key);
-  if (!f) {
-    const std::string hint = io::closest_joint_param(key);
-    throw InputError("--set " + kv, "unknown joint parameter '" + key + "'" +
-                                        (hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
-  }
-  refuse_shadowed_component("--set " + kv, key, *cfg, "", "--set %=...");
-  for (size_t j = 0; j < cfg->joints.size(); ++j) {
-    model::JointParams& p = cfg->joints[j];
-    model::set_field(&p, *f, v);
-    const std::string prefix = cfg->arm ? "arm.joints." + p.name : std::string("joint");
-    cfg->sources.set(prefix + "." + f->key, io::format_double(v), "cli (--set)");
-    const auto issues = model::validate(p);
-    if (!issues.empty())
-      throw InputError("--set " + kv, "'" + issues.front().field + "' = " + io::format_double(issues.front().value) +
-                                          " should be " + issues.front().expected);
-  }
-}
-}  // namespace
-
-io::ModelConfig load_with_overrides(const CommonArgs& a) {
-  io::ModelConfig cfg = io::load_model_config(a.config);
-  for (const auto& kv : a.set) apply_set(kv, &cfg);
-  return cfg;
-}
+io::ModelConfig load_with_overrides(const CommonArgs& a) { return pipeline::load_with_overrides(a.config, a.set); }
 
 std::vector<System> systems_from(const CommonArgs& a, const CoefficientArgs& c, const std::string& joint,
                                  io::ModelConfig* cfg_out) {
@@ -236,16 +159,6 @@ std::vector<System> systems_from(const CommonArgs& a, const CoefficientArgs& c, 
   return out;
 }
 
-void parse_band(const std::string& text, const std::string& flag, analysis::MarginOptions* m) {
-  const auto parts = io::split(text, ':');
-  double lo, hi;
-  if (parts.size() != 2 || !io::parse_double(parts[0], &lo) || !io::parse_double(parts[1], &hi) || !(lo >= 0.0) ||
-      !(hi > lo))
-    throw InputError(flag + " " + text, "expected LO:HI in rad/s with 0 <= LO < HI, e.g. 1e-2:1e5");
-  m->band_lo_rad_s = lo;
-  m->band_hi_rad_s = hi;
-}
-
 namespace {
 std::string poly_text(const Poly& p, const char* var) {
   const Poly q = trim(p);
@@ -300,35 +213,6 @@ void add_analysis_options(CLI::App* sub, AnalysisArgs* a) {
   sub->add_option("--min-pm", a->min_pm_deg, "Engineering verdict: required phase margin [deg] (default 45)");
 }
 
-void apply_analysis_args(const AnalysisArgs& a, io::ModelConfig* cfg) {
-  auto& an = cfg->analysis;
-  if (!a.band.empty()) {
-    parse_band(a.band, "--band", &an.margins);
-    cfg->sources.set("analysis.band_rad_s", "[" + a.band + "]", "cli (--band)");
-  }
-  if (!a.peak.empty()) {
-    analysis::parse_peak_definition(a.peak, &an.peak.definition);
-    cfg->sources.set("analysis.peak_definition", a.peak, "cli (--peak)");
-  }
-  if (a.peak_w_lo > 0) {
-    an.peak.w_lo_rad_s = a.peak_w_lo;
-    cfg->sources.set("analysis.peak_w_lo_rad_s", io::format_double(a.peak_w_lo), "cli (--peak-w-lo)");
-  }
-  if (a.peak_w_hi > 0) {
-    an.peak.w_hi_rad_s = a.peak_w_hi;
-    cfg->sources.set("analysis.peak_w_hi_rad_s", io::format_double(a.peak_w_hi), "cli (--peak-w-hi)");
-  }
-  if (a.min_gm_dB > -1e299) {
-    an.min_gm_dB = a.min_gm_dB;
-    cfg->sources.set("analysis.min_gm_dB", io::format_double(a.min_gm_dB), "cli (--min-gm)");
-  }
-  if (a.min_pm_deg > -1e299) {
-    an.min_pm_deg = a.min_pm_deg;
-    cfg->sources.set("analysis.min_pm_deg", io::format_double(a.min_pm_deg), "cli (--min-pm)");
-  }
-  std::string err;
-  if (!an.peak.IsValid(&err)) throw InputError("--peak-w-lo/--peak-w-hi", err);
-}
 //! A CSV file where the config stands (`jointdyn fit RECORD.csv`): a record, as --data takes it.
 //! Told by its name (.csv, .tsv, .txt) or, for any other name, by a first line with a comma or
 //! tab and no YAML "key:".

@@ -11,6 +11,7 @@
 
 #include "io/model_config.hpp"
 #include "io/output.hpp"
+#include "pipeline/config_overrides.hpp"
 
 namespace jointdyn::cli {
 
@@ -71,22 +72,11 @@ struct System {
   std::optional<model::JointParams> joint;  //!< when it came from a joint config
 };
 
-//! The digital-loop flags: --rate HZ and --computation-delay (analysis.sample_rate_hz and
-//! analysis.computation_delay_samples).
-struct RateArgs {
-  double rate_hz = -1.0;          //!< --rate; < 0: not given
-  bool computation_delay = false;  //!< --computation-delay
-};
+//! The digital-loop flags: --rate HZ and --computation-delay (pipeline/config_overrides.hpp applies them).
+using pipeline::RateArgs;
 void add_rate_options(CLI::App* sub, RateArgs* r);
-//! Apply the flags that were given to cfg->analysis (origin "cli (--rate)"); InputError for
-//! --computation-delay without a rate.
-void apply_rate_args(const RateArgs& r, io::ModelConfig* cfg);
-//! Refuses (InputError naming flag) a joint parameter that would change nothing: a component
-//! (Jm, Jl, Bm, Bl) of a joint whose config gives the total (J or B) that replaces it.
-//! Only the joint named `joint` is checked when it is not empty (design --joint). The message names
-//! cfg.path and suggests `example` with each '%' replaced by the total's name (e.g. "--param %").
-void refuse_shadowed_component(const std::string& flag, const std::string& name, const io::ModelConfig& cfg,
-                               const std::string& joint = "", const std::string& example = "--range %=LO:HI");
+using pipeline::apply_rate_args;
+using pipeline::refuse_shadowed_component;
 
 struct CoefficientArgs {
   std::string num, den;  //!< --num, --den (descending powers of s, or of z with --dt)
@@ -105,8 +95,7 @@ io::ModelConfig load_with_overrides(const CommonArgs& a);
 std::vector<System> systems_from(const CommonArgs& a, const CoefficientArgs& c, const std::string& joint,
                                  io::ModelConfig* cfg_out);
 
-//! Parse "LO:HI" (rad/s) into the margins band; InputError naming the flag on failure.
-void parse_band(const std::string& text, const std::string& flag, analysis::MarginOptions* m);
+using pipeline::parse_band;
 
 //! "0.1 / (4e-06 s^3 + 0.002504 s^2 + 0.0125 s)"
 std::string format_tf(const model::TransferFunction& g);
@@ -121,16 +110,8 @@ std::string plot_option_help(const std::string& what);
 }  // namespace jointdyn::cli
 
 namespace jointdyn::cli {
-//! CLI overrides of the config's analysis: section (CLI > YAML > defaults).
-struct AnalysisArgs {
-  std::string band;        //!< --band LO:HI
-  std::string peak;        //!< --peak paper|kv|band
-  double peak_w_lo = -1;   //!< --peak-w-lo
-  double peak_w_hi = -1;   //!< --peak-w-hi
-  double min_gm_dB = -1e300;   //!< --min-gm
-  double min_pm_deg = -1e300;  //!< --min-pm
-};
+//! CLI overrides of the config's analysis: section (CLI > YAML > defaults; pipeline applies them).
+using pipeline::AnalysisArgs;
 void add_analysis_options(CLI::App* sub, AnalysisArgs* a);
-//! Apply the flags that were given to cfg->analysis, recording "cli (--flag)" as origin.
-void apply_analysis_args(const AnalysisArgs& a, io::ModelConfig* cfg);
+using pipeline::apply_analysis_args;
 }  // namespace jointdyn::cli

@@ -21,55 +21,19 @@
 #include "pipeline/design_joints.hpp"
 #include "pipeline/design_json.hpp"
 #include "pipeline/design_map.hpp"
+#include "pipeline/design_prep.hpp"
 #include "pipeline/robust_design.hpp"
 
 namespace jointdyn::cli {
 namespace {
 using io::format_number;
 
+//! The design settings (pipeline::DesignSettingsArgs, bound to the flags) and what only the CLI has.
 struct DesignArgs {
-  CommonArgs common;
-  AnalysisArgs analysis;
-  RateArgs rate;           //!< --rate / --computation-delay
-  std::string model;        //!< --model FIT.yaml
-  std::string joint;        //!< --joint NAME
-  std::string preset;       //!< --preset paper|classic
-  std::vector<std::string> vary;
-  std::string objective;
-  double min_peak_dB = std::numeric_limits<double>::quiet_NaN();
-  std::string crossover_band;
-  std::string global, local;
-  long seed = -1;
-  int global_evals = -1, local_evals = -1;
-  int verify_grid = -1;
+  CommonArgs common;  //!< CONFIG, --format, --out, --print-config, --set (copied into d)
+  pipeline::DesignSettingsArgs d;
   std::string plot;
   std::string units;  //!< --units (table only): frequencies in rad/s or Hz
-  std::vector<std::string> ranges;  //!< --range NAME=LO:HI
-  std::string robust;               //!< --robust workspace[,fit:K]
-  int check_points = -1;            //!< --check-points N
-};
-
-//! --vary n on a fit with --set Jm: J split into Jm and Jl = n0 (J - n0 Jm) (and B with Bm).
-struct GearFromFit {
-  double n0 = 1.0, J = 0.0, Jm = 0.0, Jl = 0.0;
-  double B = 0.0;
-  double Bm = std::numeric_limits<double>::quiet_NaN(), Bl = std::numeric_limits<double>::quiet_NaN();
-  bool B_designed = false;  //!< B is a design variable (its fitted value is only the start)
-  std::string text() const {
-    std::string t = "  gear from fit: J = " + format_number(J, 6) + " kg m^2 fitted at n = " + format_number(n0, 6) +
-                    ", Jm = " + format_number(Jm, 6) + " (--set): Jl = n (J - n Jm) = " + format_number(Jl, 6) +
-                    " kg m^2, so J(n) = n Jm + Jl/n; ";
-    t += B_designed && std::isnan(Bm) ? "B is designed (the fitted " + format_number(B, 6) + " N m s/rad is the start)\n"
-         : std::isnan(Bm) ? "B kept as the fitted link-side total " + format_number(B, 6) +
-                              " N m s/rad at every n (--set Bm= splits it)\n"
-                        : "Bm = " + format_number(Bm, 6) + ": Bl = n (B - n Bm) = " + format_number(Bl, 6) +
-                              " N m s/rad, so B(n) = n Bm + Bl/n\n";
-    return t;
-  }
-  io::Json json() const {
-    return {{"n_fit", n0}, {"J_fit", io::json_number(J)}, {"Jm", io::json_number(Jm)}, {"Jl", io::json_number(Jl)},
-            {"B_fit", io::json_number(B)}, {"Bm", io::json_number(Bm)}, {"Bl", io::json_number(Bl)}};
-  }
 };
 
 std::string unit_of(const std::string& var) {
@@ -150,207 +114,6 @@ bool draw_map(const std::vector<JointRun>& runs, const std::string& path, io::Ou
   return io::draw_plot(job, path, outputs, error);
 }
 
-//! --set Jm= / Bm= given with --model (NaN: not given).
-struct MotorParts {
-  double Jm = std::numeric_limits<double>::quiet_NaN();
-  double Bm = std::numeric_limits<double>::quiet_NaN();
-  std::string Jm_text, Bm_text;
-};
-
-std::vector<std::string> take_motor_parts(const std::vector<std::string>& set, MotorParts* m) {
-  std::vector<std::string> rest;
-  for (const auto& kv : set) {
-    const auto eq = kv.find('=');
-    const model::JointField* f = model::find_joint_field(io::trim(kv.substr(0, eq == std::string::npos ? 0 : eq)));
-    double v = 0.0;
-    const bool jm = f && std::string(f->name) == "Jm", bm = f && std::string(f->name) == "Bm";
-    if ((jm || bm) && io::parse_double(kv.substr(eq + 1), &v)) {
-      if (!(v >= 0.0) || !std::isfinite(v) || (jm && !(v > 0.0)))
-        throw InputError("--set " + kv, std::string("'") + f->name + "' should be a finite number " + (jm ? "> 0" : ">= 0"));
-      (jm ? m->Jm : m->Bm) = v;
-      (jm ? m->Jm_text : m->Bm_text) = kv;
-    } else {
-      rest.push_back(kv);
-    }
-  }
-  return rest;
-}
-
-bool n_is_varied(const io::DesignSettings& ds) {
-  for (const auto& v : ds.variables)
-    if (v.name == "n" && (v.discrete() ? v.choices.size() > 1 : v.hi > v.lo)) return true;
-  return false;
-}
-
-// A design on a fit needs every parameter it does not vary; those the data did not determine
-// make the answer depend on arbitrary values: exit 2 and name them.
-void refuse_undetermined(const std::optional<io::FitResultInfo>& fit, const io::DesignSettings& ds,
-                         const std::vector<std::string>& set, const std::string& path) {
-  if (!fit || fit->undetermined.empty()) return;
-  std::string missing;
-  for (const auto& u : fit->undetermined) {
-    bool given = false;
-    for (const auto& v : ds.variables) given = given || v.name == u;
-    for (const auto& kv : set) {
-      const model::JointField* f = model::find_joint_field(io::trim(kv.substr(0, kv.find('='))));
-      given = given || (f && f->name == u);
-    }
-    if (!given) missing += (missing.empty() ? "" : ", ") + u;
-  }
-  if (missing.empty()) return;
-  throw InputError(fit->undetermined_where.empty() ? path : fit->undetermined_where,
-                   "this design needs " + missing + " individually, which the fit could not determine (" + path +
-                       " fit.undetermined): its values are one of many that fit the data equally well, so a design "
-                       "on them would be arbitrary. margins, bode and sweep of " + path +
-                       " still work (they need only the determined combinations b0, a1, a0). Give datasheet "
-                       "values with --set NAME=VALUE, or fit data that determine them (e.g. with a current channel)");
-}
-
-// Varying n on a fit: the fit knows J = n0 Jm + Jl/n0 only at its own n0; split it with Jm.
-std::optional<GearFromFit> gear_from_fit(const std::string& path, const MotorParts& m, const io::DesignSettings& ds,
-                                         io::ModelConfig* cfg) {
-  const bool varied = n_is_varied(ds);
-  if (!varied) {
-    if (!m.Jm_text.empty() || !m.Bm_text.empty())
-      throw InputError("--set " + (m.Jm_text.empty() ? m.Bm_text : m.Jm_text),
-                       "the motor part of " + path + "'s fitted totals has no effect unless the gear ratio is varied "
-                       "(--vary n=LO:HI or n=V1,V2,...)");
-    return std::nullopt;
-  }
-  model::JointParams& j = cfg->joints.at(0);
-  if (std::isnan(m.Jm))
-    throw InputError(path, "--vary n on a fitted model needs the motor inertia Jm: the fit knows only the lumped J = "
-                           "n Jm + Jl/n = " + io::format_number(model::lump(j).J, 6) + " kg m^2 at its gear ratio n = " +
-                           io::format_number(j.gear_ratio, 6) + ", so without Jm a new n would change only the "
-                           "back-EMF term. Give it from the motor's datasheet: --set Jm=KG_M2 (rotor + gear, motor "
-                           "side); --set Bm=NMS_PER_RAD splits the damping the same way");
-  GearFromFit g;
-  const model::Lumped<double> l = model::lump(j);
-  g.n0 = j.gear_ratio;
-  g.J = l.J;
-  g.B = l.B;
-  g.Jm = m.Jm;
-  g.Bm = m.Bm;
-  for (const auto& v : ds.variables) g.B_designed = g.B_designed || v.name == "B";
-  std::string why;
-  model::JointParams split;
-  if (!model::split_at_gear(j, m.Jm, m.Bm, &split, &why)) throw InputError("--set " + m.Jm_text, why);
-  g.Jl = split.link_inertia_kg_m2;
-  g.Bl = std::isnan(m.Bm) ? std::numeric_limits<double>::quiet_NaN() : split.link_damping_Nms_per_rad;
-  j = split;
-  cfg->sources.set("joint.link_inertia_kg_m2", io::format_double(g.Jl), "derived: Jl = n (J - n Jm) from --set Jm");
-  return g;
-}
-
-//! The effective config and design settings: CLI > YAML > defaults, each value's origin recorded.
-struct DesignInputs {
-  io::ModelConfig cfg;
-  io::DesignSettings ds;
-  std::optional<io::FitResultInfo> fit;  //!< --model's fit: section
-  std::optional<GearFromFit> gear;       //!< n varied on a fit: the motor/link split
-  std::optional<std::vector<pipeline::JointWorkspace>> workspaces;  //!< a rigid-body arm config (DH / URDF)
-};
-
-// A rigid-body arm config (arm.dh / arm.urdf, read by `jointdyn arm`): its motors as the joints,
-// Jl at the nominal pose, and each joint's link inertia over the workspace for --robust workspace.
-io::ModelConfig load_rigid_arm(const CommonArgs& a, std::optional<std::vector<pipeline::JointWorkspace>>* ws) {
-  if (!a.set.empty())
-    throw InputError("--set " + a.set.front(), "--set is not applied to a rigid-body arm config (" + a.config +
-                                                   "); change its arm.joints motor keys instead");
-  const io::ArmConfig arm = io::load_arm_config(a.config);
-  *ws = pipeline::rigid_arm_workspaces(arm.arm);
-  return pipeline::rigid_arm_model_config(arm, **ws);
-}
-
-DesignInputs design_inputs(const DesignArgs& a) {
-  if (a.common.config.empty() && a.model.empty())
-    throw InputError("", "design needs a CONFIG (e.g. configs/paper_joint1.yaml) or --model FIT.yaml");
-  CommonArgs ca = a.common;
-  if (!a.model.empty()) ca.config = a.model;  // joints from the fitted model
-  // On a fit (link-side totals), the motor parts Jm / Bm are not --set on the joint: they split it.
-  MotorParts motor;
-  if (!a.model.empty()) ca.set = take_motor_parts(ca.set, &motor);
-  DesignInputs in;
-  const bool rigid = a.model.empty() && !a.common.config.empty() && io::is_rigid_body_arm_config(a.common.config);
-  const std::string& o = a.common.out;
-  if (rigid && !o.empty() && !(o.size() >= 5 && o.substr(o.size() - 5) == ".json"))
-    throw InputError("--out " + o, "a rigid-body arm config is designed to a JSON report only (--out DESIGN.json)");
-  in.cfg = rigid ? load_rigid_arm(ca, &in.workspaces) : load_with_overrides(ca);
-  if (!a.model.empty()) in.fit = io::load_fit_result_info(a.model);
-  io::ModelConfig& cfg = in.cfg;
-  const std::string settings_file = a.common.config.empty() ? a.model : a.common.config;
-  if (!a.model.empty() && !a.common.config.empty()) {
-    const io::ModelConfig base = io::load_model_config(a.common.config);
-    cfg.analysis = base.analysis;  // analysis and design settings from CONFIG, joints from --model
-    cfg.sources.set("joints", a.model, "cli (--model)");
-  }
-  apply_analysis_args(a.analysis, &cfg);
-  apply_rate_args(a.rate, &cfg);
-  in.ds = io::load_design_settings(settings_file, &cfg);
-  io::DesignSettings& ds = in.ds;
-  // CLI > YAML > defaults.
-  if (!a.preset.empty()) {
-    ds.constraints.preset = a.preset;
-    cfg.sources.set("design.preset", a.preset, "cli (--preset)");
-  }
-  for (const auto& v : a.vary) io::apply_vary(v, &ds, &cfg.sources);
-  if (!a.objective.empty()) {
-    ds.objective = a.objective;
-    cfg.sources.set("design.objective", a.objective, "cli (--objective)");
-  }
-  if (a.analysis.min_gm_dB > -1e299) ds.constraints.min_gm_dB = a.analysis.min_gm_dB;
-  if (a.analysis.min_pm_deg > -1e299) ds.constraints.min_pm_deg = a.analysis.min_pm_deg;
-  if (!std::isnan(a.min_peak_dB)) ds.constraints.min_peak_dB = a.min_peak_dB;
-  if (!a.crossover_band.empty()) {
-    analysis::MarginOptions band;
-    parse_band(a.crossover_band, "--crossover-band", &band);
-    if (!(band.band_lo_rad_s > 0.0) || !std::isfinite(band.band_hi_rad_s))
-      throw InputError("--crossover-band " + a.crossover_band, "expected LO:HI with 0 < LO < HI < inf [rad/s]");
-    ds.constraints.crossover_min_rad_s = band.band_lo_rad_s;
-    ds.constraints.crossover_max_rad_s = band.band_hi_rad_s;
-  }
-  if (!a.global.empty()) design::parse_global_algorithm(a.global, &ds.options.global);
-  if (!a.local.empty()) design::parse_local_algorithm(a.local, &ds.options.local);
-  if (a.seed >= 0) ds.options.seed = static_cast<unsigned>(a.seed);
-  if (a.global_evals >= 0) ds.options.global_max_evals = a.global_evals;
-  if (a.local_evals >= 0) ds.options.local_max_evals = a.local_evals;
-  if (a.verify_grid >= 0) ds.options.verify_grid = a.verify_grid;
-  for (const auto& r : a.ranges) io::apply_range(r, &ds, &cfg.sources);
-  if (!a.robust.empty()) io::apply_robust(a.robust, &ds, &cfg.sources);
-  if (a.check_points >= 0) ds.robust.check_points = a.check_points;
-  if (!a.model.empty()) {
-    refuse_undetermined(in.fit, ds, a.common.set, a.model);
-    in.gear = gear_from_fit(a.model, motor, ds, &cfg);
-  }
-  for (size_t i = 0; i < ds.variables.size(); ++i) {
-    const std::string& v = ds.variables[i].name;
-    const std::string where = i < ds.variable_where.size() && ds.variable_where[i] != "cli (--vary)"
-                                  ? ds.variable_where[i] + ": design.vary." + v
-                                  : "--vary " + v;
-    refuse_shadowed_component(where, v, cfg, a.joint);
-  }
-  for (const auto& r : ds.ranges) {
-    refuse_shadowed_component("--range " + r.name, r.name, cfg, a.joint);
-    const model::JointField* f = model::find_joint_field(r.name);
-    if (ds.robust_workspace && f && f->member == &model::JointParams::link_inertia_kg_m2)
-      throw InputError("--range " + r.name, "--robust workspace already gives each joint its link inertia over the "
-                                            "workspace; a --range of Jl as well would replace it: give one of them");
-  }
-  {
-    std::string err;
-    if (!ds.options.IsValid(&err)) throw InputError("design options", err);
-  }
-  // Built once up front so bad settings fail before any output (exit 2).
-  const design::DesignProblem probe = io::make_design_problem(ds, cfg, 0);
-  cfg.sources.set("design.constraints", [&] {
-    std::string t;
-    for (const auto& c : probe.constraints)
-      t += (t.empty() ? "" : ", ") + std::string(design::to_string(c.kind)) + " " + num(c.bound);
-    return t;
-  }(), "preset " + ds.constraints.preset + " + overrides");
-  return in;
-}
-
 //! --out: the designed model as a config (loadable by margins) or, for *.json, the JSON report.
 void write_design(const std::string& o, const io::ModelConfig& cfg, const io::DesignSettings& ds,
                   const pipeline::DesignRun& run, const std::string& source, const std::string& json_text,
@@ -383,62 +146,47 @@ std::string csv_text(const pipeline::DesignRun& run) {
   return io::format_csv(csv_rows);
 }
 
-int run_design(const DesignArgs& a) {
-  const DesignInputs in = design_inputs(a);
+int run_design(const DesignArgs& args) {
+  pipeline::DesignSettingsArgs d = args.d;
+  d.config = args.common.config;
+  d.set = args.common.set;
+  d.out = args.common.out;
+  const pipeline::DesignInputs in = pipeline::design_inputs(d);
   const io::ModelConfig& cfg = in.cfg;
   const io::DesignSettings& ds = in.ds;
-  if (a.common.print_config) {
+  if (args.common.print_config) {
     std::cout << cfg.sources.to_text();
     return 0;
   }
-  if (ds.is_robust() && !a.plot.empty())
+  if (ds.is_robust() && !args.plot.empty())
     throw InputError("--plot", "the objective map is drawn for a nominal design only (drop --range/--robust)");
-  const std::string source = a.model.empty() ? a.common.config
-                                             : (a.common.config.empty() ? a.model : a.common.config + " + " + a.model);
-  const units::DisplayUnits shown = units::DisplayUnits::parse(a.units);
-  io::Json joints = io::Json::array();
-  std::string text = "jointdyn design: " + source + "\n" + (in.gear ? in.gear->text() : "");
-  pipeline::DesignRun run;
-  bool all_ok = true;
-  if (ds.is_robust()) {
-    // Robust: every constraint over the set; exit 1 unless each joint is certified.
-    for (auto& r : pipeline::robust_design_joints(ds, cfg, a.joint, in.fit, in.workspaces ? &*in.workspaces : nullptr)) {
-      joints.push_back(pipeline::robust_json(r, ds));
-      text += robust_text(r, ds, shown);
-      all_ok = all_ok && r.summary.ok();
-      if (!r.summary.ok())
-        std::cerr << "design: joint " << r.problem.name << ": " << (r.summary.design.ok() ? "not certified over the set" : r.summary.design.message) << "\n";
-      run.joints.push_back({r.joint_index, r.problem, r.summary.design});
-    }
-  } else {
-    run = pipeline::design_joints(ds, cfg, a.joint, [](const std::string& note) { std::cerr << "design: " << note << "\n"; });
-    all_ok = run.all_ok();
-    for (const auto& r : run.joints) {
-      joints.push_back(pipeline::design_json(r, ds));
-      text += summary_text(r, ds, shown);
-    }
-  }
-  io::Json top{{"source", source}, {"units", "SI"}, {"joints", joints}};
-  if (in.gear) top["gear_from_fit"] = in.gear->json();
-  const std::string json_text = top.dump(2) + "\n";
-  std::cout << (a.common.format == Format::Json  ? json_text
-                : a.common.format == Format::Csv ? csv_text(run)
-                                                 : text);
+  const units::DisplayUnits shown = units::DisplayUnits::parse(args.units);
+  const pipeline::DesignOutcome o =
+      pipeline::run_design(in, [](const std::string& note) { std::cerr << "design: " << note << "\n"; });
+  std::string text = "jointdyn design: " + in.source + "\n" + (in.gear ? in.gear->text() : "");
+  if (ds.is_robust())
+    for (const auto& r : o.robust) text += robust_text(r, ds, shown);
+  else
+    for (const auto& r : o.run.joints) text += summary_text(r, ds, shown);
+  const std::string json_text = o.json.dump(2) + "\n";
+  const Format format = args.common.format;
+  std::cout << (format == Format::Json ? json_text : format == Format::Csv ? csv_text(o.run) : text);
   std::cout.flush();
   // --out and --plot are committed together: a failed plot (exit 1) writes neither.
   io::OutputSet outputs;
-  if (!a.common.out.empty() && all_ok) write_design(a.common.out, cfg, ds, run, source, json_text, &outputs);
-  else if (!a.common.out.empty())
-    std::cerr << "design: " << a.common.out << " not written (no feasible design for every joint)\n";
-  if (!a.plot.empty() && all_ok) {
+  const std::string& out = args.common.out;
+  if (!out.empty() && o.all_ok) write_design(out, cfg, ds, o.run, in.source, json_text, &outputs);
+  else if (!out.empty())
+    std::cerr << "design: " << out << " not written (no feasible design for every joint)\n";
+  if (!args.plot.empty() && o.all_ok) {
     std::string err;
-    if (!draw_map(run.joints, a.plot, &outputs, &err)) {
+    if (!draw_map(o.run.joints, args.plot, &outputs, &err)) {
       std::cerr << "design: " << err << "\ndesign: no output file written\n";
       return 1;
     }
   }
   outputs.commit();
-  return all_ok ? 0 : 1;
+  return o.all_ok ? 0 : 1;
 }
 
 void add_design_command(CLI::App& app, int* exit_code) {
@@ -478,43 +226,43 @@ void add_design_command(CLI::App& app, int* exit_code) {
   add_common_options(sub, &args->common,
                      "Write the designed model as a config (DESIGN.yaml, loadable by margins) or, for *.json, the "
                      "JSON report; not written when a joint has no feasible design");
-  add_analysis_options(sub, &args->analysis);
-  add_rate_options(sub, &args->rate);
-  sub->add_option("--model", args->model, "Start from a fitted model (FIT.yaml from `jointdyn fit --out`)")
+  add_analysis_options(sub, &args->d.analysis);
+  add_rate_options(sub, &args->d.rate);
+  sub->add_option("--model", args->d.model, "Start from a fitted model (FIT.yaml from `jointdyn fit --out`)")
       ->check(kExistingFile);
-  sub->add_option("--joint", args->joint, "Only this joint of an arm config (base, shoulder, elbow)");
-  sub->add_option("--preset", args->preset, "Constraint preset: classic (default) or paper")
+  sub->add_option("--joint", args->d.joint, "Only this joint of an arm config (base, shoulder, elbow)");
+  sub->add_option("--preset", args->d.preset, "Constraint preset: classic (default) or paper")
       ->check(CLI::IsMember({"paper", "classic"}));
-  sub->add_option("--vary", args->vary,
+  sub->add_option("--vary", args->d.vary,
                   "Decision variable NAME=LO:HI (log box) or NAME=V1,V2,... (available values), repeatable; "
                   "NAME: " + model::joint_field_names_text() + ". Replaces the config's bounds for NAME");
-  sub->add_option("--objective", args->objective, "peak:paper, peak:kv, peak:band, crossover or bandwidth")
+  sub->add_option("--objective", args->d.objective, "peak:paper, peak:kv, peak:band, crossover or bandwidth")
       ->check(CLI::IsMember(design::objective_names()));
-  sub->add_option("--min-peak", args->min_peak_dB, "Constraint: peak gain >= this [dB] (paper preset: 20)");
-  sub->add_option("--crossover-band", args->crossover_band, "Constraint: gain crossover in LO:HI [rad/s]");
-  sub->add_option("--global", args->global, "Global stage: isres (default, GN_ISRES), direct (GN_ORIG_DIRECT_L), none")
+  sub->add_option("--min-peak", args->d.min_peak_dB, "Constraint: peak gain >= this [dB] (paper preset: 20)");
+  sub->add_option("--crossover-band", args->d.crossover_band, "Constraint: gain crossover in LO:HI [rad/s]");
+  sub->add_option("--global", args->d.global, "Global stage: isres (default, GN_ISRES), direct (GN_ORIG_DIRECT_L), none")
       ->check(CLI::IsMember({"isres", "direct", "none"}));
-  sub->add_option("--local", args->local, "Local refine: cobyla (default), slsqp, none")
+  sub->add_option("--local", args->d.local, "Local refine: cobyla (default), slsqp, none")
       ->check(CLI::IsMember({"cobyla", "slsqp", "none"}));
-  sub->add_option("--seed", args->seed, "Seed for the global stage (default 1)")->check(kNonNegative);
-  sub->add_option("--global-evals", args->global_evals, "Global budget in model evaluations (0 = 40 d^2)")
+  sub->add_option("--seed", args->d.seed, "Seed for the global stage (default 1)")->check(kNonNegative);
+  sub->add_option("--global-evals", args->d.global_evals, "Global budget in model evaluations (0 = 40 d^2)")
       ->check(kNonNegative);
-  sub->add_option("--local-evals", args->local_evals, "Local budget in model evaluations (0 = 100 d)")
+  sub->add_option("--local-evals", args->d.local_evals, "Local budget in model evaluations (0 = 100 d)")
       ->check(kNonNegative);
-  sub->add_option("--verify-grid", args->verify_grid,
+  sub->add_option("--verify-grid", args->d.verify_grid,
                   "Proof mode: also evaluate an N x N (log) grid over the box and print its best feasible point")
       ->check(kNonNegative);
   add_units_option(sub, &args->units);
-  sub->add_option("--range", args->ranges,
+  sub->add_option("--range", args->d.ranges,
                   "Robust design: joint parameter NAME=LO:HI [its SI unit] takes every value in the range and every "
                   "constraint must hold at all of them (the objective is the worst too), repeatable; NAME: " +
                       model::joint_field_names_text() + ". e.g. --range Jl=0.05:0.4 (link inertia, kg m^2)");
-  sub->add_option("--robust", args->robust,
+  sub->add_option("--robust", args->d.robust,
                   "Robust design over workspace (an arm config: each joint over its link-inertia range over every "
                   "configuration) and/or fit:K (--model FIT.yaml: the fit's K-sigma box), e.g. --robust workspace or "
                   "--robust fit:2. The report is a certificate: per constraint its worst value and where, and a dense "
                   "check at --check-points random points beside it");
-  sub->add_option("--check-points", args->check_points,
+  sub->add_option("--check-points", args->d.check_points,
                   "Robust design: random points of the independent dense check (default 1000; 0 = none)")
       ->check(kNonNegative);
   sub->add_option("--plot", args->plot,

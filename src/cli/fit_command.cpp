@@ -16,7 +16,6 @@
 #include "core/error.hpp"
 #include "identify/fit.hpp"
 #include "identify/fit_request.hpp"
-#include "identify/record_checks.hpp"
 #include "io/experiment_config.hpp"
 #include "io/fit_config.hpp"
 #include "io/fit_writer.hpp"
@@ -25,6 +24,7 @@
 #include "io/output.hpp"
 #include "io/plot.hpp"
 #include "io/text.hpp"
+#include "pipeline/fit_prep.hpp"
 
 namespace jointdyn::cli {
 namespace {
@@ -39,21 +39,12 @@ const CLI::Validator kConfigOrRecord = CLI::Validator(
     },
     "FILE");
 
+//! The fit settings (pipeline::FitSettings, bound to the flags) and what only the CLI has.
 struct FitArgs {
-  std::string config;
-  std::vector<std::string> data;
-  std::vector<std::string> fix, initial, bound;
+  pipeline::FitSettings fit;
   Format format = Format::Table;
   std::string out, plot, report;
   bool print_config = false;
-  bool untie_ke = false, estimate_x0 = false, estimate_offsets = false, remove_mean = false;
-  bool coulomb = false, voltage_offset = false, dead_zone = false;
-  int input_delay = -1, estimate_delay = -1;
-  std::string loss;
-  double loss_scale = -1;
-  int starts = -1;
-  long seed = -1;
-  double gear_ratio = -1;
   bool quiet = false;
   std::string units;  //!< --units (table only)
 };
@@ -110,223 +101,6 @@ io::PlotJob plot_job(const identify::FitSummary& s, const std::vector<identify::
   return job;
 }
 
-// The flags of the voltage-driven path that mean nothing to IDIM-LS: refused, with the reason.
-void refuse_inapplicable(const FitArgs& a, const io::ExperimentConfig& cfg) {
-  struct Flag {
-    const char* name;
-    bool given;
-    const char* why;
-  };
-  const Flag flags[] = {
-      {"--initial", !a.initial.empty(),
-       "IDIM-LS is linear least squares, solved in one step: it has no start value (hold a parameter at a value "
-       "with --fix NAME=VALUE)"},
-      {"--bound", !a.bound.empty(),
-       "IDIM-LS is unconstrained linear least squares (hold a parameter at a value with --fix NAME=VALUE)"},
-      {"--untie-ke", a.untie_ke,
-       "the record carries no back-EMF: R, L and Ke never enter a current-, torque- or force-driven record"},
-      {"--estimate-x0", a.estimate_x0,
-       "IDIM-LS differentiates the measured position; it does not simulate from an initial state"},
-      {"--estimate-offsets", a.estimate_offsets,
-       "a constant force or torque is the model's offset term (experiment.friction.offset); a position offset "
-       "does not enter the derivatives"},
-      {"--remove-mean", a.remove_mean,
-       "the record is used as logged: removing the mean would change the Coulomb friction and offset terms"},
-      {"--starts", a.starts > 0, "linear least squares has one solution: there are no restarts"},
-      {"--seed", a.seed >= 0, "linear least squares has no random restarts to seed"},
-      {"--coulomb", a.coulomb,
-       "Coulomb friction is a term of the IDIM-LS model already: experiment.friction.coulomb (true by default)"},
-      {"--voltage-offset", a.voltage_offset,
-       "the input is a current, torque or force command: its offset is the model's offset term "
-       "(experiment.friction.offset)"},
-      {"--dead-zone", a.dead_zone, "a dead zone acts on a voltage; the logged input here drives the force directly"},
-      {"--input-delay", a.input_delay >= 0,
-       "IDIM-LS differentiates the measured position and filters it with zero phase: a whole-sample delay of the "
-       "input is not part of its model (the voltage-driven simulation has it)"},
-      {"--estimate-delay", a.estimate_delay >= 0,
-       "IDIM-LS differentiates the measured position and filters it with zero phase: a whole-sample delay of the "
-       "input is not part of its model (the voltage-driven simulation has it)"},
-      {"--gear-ratio", a.gear_ratio > 0,
-       "the transmission is in experiment.drive_gain (force or torque per unit of the logged input), and J, B, Fc "
-       "are those the input sees"},
-  };
-  for (const auto& f : flags)
-    if (f.given)
-      throw InputError("", std::string(f.name) + " does not apply to a " + io::to_string(cfg.input) +
-                               "-driven (IDIM-LS) fit: " + f.why);
-}
-
-// --coulomb, --voltage-offset, --dead-zone, --input-delay, --estimate-delay over the config.
-void apply_motor_flags(const FitArgs& a, identify::FitOptions* o, io::ConfigSources* src) {
-  const std::pair<bool, int> terms[] = {{a.coulomb, identify::kFc}, {a.voltage_offset, identify::kOffset},
-                                        {a.dead_zone, identify::kDeadzone}};
-  const char* keys[] = {"coulomb", "voltage_offset", "dead_zone"};
-  const char* flags[] = {"--coulomb", "--voltage-offset", "--dead-zone"};
-  for (const auto& [on, t] : terms) {
-    if (!on) continue;
-    if (o->motor_terms_given[static_cast<size_t>(t)] != 0.0 && !o->estimate_motor_terms[static_cast<size_t>(t)])
-      throw InputError(std::string(flags[t]), std::string("estimates ") + identify::motor_term_name(t) +
-                                                  ", which --fix holds at a value: give one of the two");
-    o->estimate_motor_terms[static_cast<size_t>(t)] = true;
-    src->set(std::string("identify.") + keys[t], "true", std::string("cli (") + flags[t] + ")");
-  }
-  if (a.input_delay >= 0 && a.estimate_delay >= 0)
-    throw InputError("--input-delay", "gives the delay and --estimate-delay estimates it: give one of the two");
-  if (a.input_delay >= 0) {
-    o->input_delay_samples = a.input_delay;
-    o->max_input_delay_samples = -1;
-    src->set("identify.input_delay_samples", std::to_string(a.input_delay), "cli (--input-delay)");
-  }
-  if (a.estimate_delay >= 0) {
-    o->max_input_delay_samples = a.estimate_delay;
-    o->input_delay_samples = 0;
-    src->set("identify.max_input_delay_samples", std::to_string(a.estimate_delay), "cli (--estimate-delay)");
-  }
-}
-
-identify::LossKind loss_of(const std::string& name) {
-  return name == "huber" ? identify::LossKind::Huber
-         : name == "cauchy" ? identify::LossKind::Cauchy
-                            : identify::LossKind::Squared;
-}
-
-//! A request ready to run, what its reports need, and the settings with their origins.
-struct PreparedFit {
-  identify::FitRequest request;
-  io::FitContext context;
-  io::ConfigSources sources;
-  std::string where;  //!< the config (or "command line") for errors about the request
-};
-
-// Voltage-driven: the config's data:/identify: sections, the flags over them, the records.
-PreparedFit prepare_voltage(const FitArgs& a) {
-  io::FitConfig cfg = io::load_fit_config(a.config);
-  auto& o = cfg.options;
-  for (const auto& f : a.fix) {
-    int t = -1;
-    double tv = 0;
-    if (io::parse_motor_term_assignment(f, "--fix", &t, &tv)) {
-      o.motor_terms_given[static_cast<size_t>(t)] = tv;
-      o.estimate_motor_terms[static_cast<size_t>(t)] = false;
-      cfg.sources.set(std::string("identify.fix.") + identify::motor_term_name(t), io::format_double(tv), "cli (--fix)");
-      continue;
-    }
-    const auto [i, v] = io::parse_param_assignment(f, "--fix");
-    o.fixed[static_cast<size_t>(i)] = v;
-    cfg.sources.set(std::string("identify.fix.") + identify::param_name(i), io::format_double(v), "cli (--fix)");
-  }
-  for (const auto& f : a.initial) {
-    const auto [i, v] = io::parse_param_assignment(f, "--initial");
-    o.initial[static_cast<size_t>(i)] = v;
-    cfg.sources.set(std::string("identify.initial.") + identify::param_name(i), io::format_double(v), "cli (--initial)");
-  }
-  for (const auto& b : a.bound) {
-    io::parse_param_bound(b, "--bound", &o);
-    cfg.sources.set("identify.bounds", b, "cli (--bound)");
-  }
-  if (a.untie_ke) o.tie_ke_to_kt = false, cfg.sources.set("identify.untie_ke", "true", "cli (--untie-ke)");
-  if (a.estimate_x0) o.estimate_x0 = true, cfg.sources.set("identify.estimate_x0", "true", "cli (--estimate-x0)");
-  if (a.estimate_offsets)
-    o.estimate_offsets = true, cfg.sources.set("identify.estimate_offsets", "true", "cli (--estimate-offsets)");
-  if (a.remove_mean) cfg.data.remove_mean = true, cfg.sources.set("data.remove_mean", "true", "cli (--remove-mean)");
-  if (!a.loss.empty()) o.loss = loss_of(a.loss), cfg.sources.set("identify.loss", a.loss, "cli (--loss)");
-  if (a.loss_scale > 0) {
-    if (o.loss == identify::LossKind::Squared)
-      throw InputError("", "--loss-scale applies to a robust loss: add --loss huber or --loss cauchy (the squared "
-                           "loss has no scale)");
-    o.loss_scale = a.loss_scale, cfg.sources.set("identify.loss_scale", io::format_double(a.loss_scale), "cli (--loss-scale)");
-  }
-  apply_motor_flags(a, &o, &cfg.sources);
-  if (a.starts > 0) o.max_starts = a.starts, cfg.sources.set("identify.starts", std::to_string(a.starts), "cli (--starts)");
-  if (a.seed >= 0) o.seed = static_cast<unsigned>(a.seed), cfg.sources.set("identify.seed", std::to_string(a.seed), "cli (--seed)");
-  if (a.gear_ratio > 0) o.gear_ratio = a.gear_ratio, cfg.sources.set("identify.gear_ratio", io::format_double(a.gear_ratio), "cli (--gear-ratio)");
-  const std::vector<std::string> files = a.data.empty() ? cfg.files : a.data;
-  if (!a.data.empty()) {
-    std::string t;
-    for (const auto& f : a.data) t += (t.empty() ? "" : ", ") + f;
-    cfg.sources.set("data.files", "[" + t + "]", "cli (--data)");
-  }
-  PreparedFit p;
-  p.where = a.config.empty() ? "command line" : a.config;
-  std::string err;
-  if (!o.IsValid(&err)) throw InputError(p.where, err);
-  o.verbose = !a.quiet;
-  p.sources = cfg.sources;
-  p.context.joint_name = cfg.joint_name;
-  p.context.data_files = files;
-  p.context.config = a.config;
-  p.request.family = identify::ModelFamily::VoltageDriven;
-  p.request.options = o;
-  if (a.print_config) return p;
-  if (files.empty())
-    throw InputError(p.where, "no data: give --data FILE.csv (repeatable) or data.files in the config");
-  io::LoadedData d = io::read_measurements(files, cfg.data);
-  for (auto& m : d.time) {
-    m.position_noise_rad = cfg.position_noise_rad;
-    m.velocity_noise_rad_s = cfg.velocity_noise_rad_s;
-    m.current_noise_A = cfg.current_noise_A;
-  }
-  // Channels that hold one value carry no information: dropped with a warning, or an error when
-  // one was a record's only output (the same check and words as `jointdyn bench`).
-  const identify::RecordScreen screen = identify::screen_records(d.time);
-  if (!screen.ok()) throw InputError("", screen.error);
-  p.context.warnings = screen.warnings();
-  d.time = identify::apply_screen(std::move(d.time), screen);
-  if (!a.quiet) {
-    size_t n = 0;
-    for (const auto& m : d.time) n += m.size();
-    std::fprintf(stderr, "fit: %zu time record(s) (%zu samples), %zu frequency record(s)\n", d.time.size(), n,
-                 d.frequency.size());
-  }
-  p.request.records = std::move(d.time);
-  p.request.frequency_records = std::move(d.frequency);
-  return p;
-}
-
-// Current-, torque- or force-driven (an experiment: section): IDIM-LS of one record.
-PreparedFit prepare_mechanical(const FitArgs& a) {
-  std::optional<io::ExperimentConfig> loaded = io::load_experiment_config(a.config);
-  if (!loaded) throw InputError(a.config, "no current-, torque- or force-driven experiment: section");
-  io::ExperimentConfig& cfg = *loaded;
-  refuse_inapplicable(a, cfg);
-  for (const auto& f : a.fix) {
-    const auto [name, v] = io::parse_mechanical_assignment(f, "--fix", cfg.idim.terms);
-    cfg.idim.fixed.push_back({name, v});
-    cfg.sources.set("fix." + name, io::format_double(v), "cli (--fix)");
-  }
-  if (!a.loss.empty()) cfg.idim.loss = loss_of(a.loss), cfg.sources.set("loss", a.loss, "cli (--loss)");
-  if (a.loss_scale > 0) {
-    if (cfg.idim.loss == identify::LossKind::Squared)
-      throw InputError("", "--loss-scale applies to a robust loss: add --loss huber or --loss cauchy (the squared "
-                           "loss has no scale)");
-    cfg.idim.loss_scale = a.loss_scale;
-    cfg.sources.set("loss_scale", io::format_double(a.loss_scale), "cli (--loss-scale)");
-  }
-  PreparedFit p;
-  p.where = a.config;
-  p.sources = cfg.sources;
-  p.context.config = a.config;
-  p.context.data_files = a.data;
-  p.context.method = "IDIM-LS";
-  p.context.experiment = cfg;
-  p.request.family = identify::ModelFamily::Mechanical;
-  p.request.idim = cfg.idim;
-  p.request.prismatic = cfg.prismatic;
-  if (a.print_config) return p;
-  if (a.data.empty())
-    throw InputError(a.config, "no record given: pass --data REC.csv (e.g. --data "
-                               "../shared/data/real/emps/emps_train.csv)");
-  if (a.data.size() > 1)
-    throw InputError("--data " + a.data[1], "the mechanical (IDIM-LS) fit takes one record; check the model on "
-                                            "others with `jointdyn validate FIT.yaml --data OTHER.csv`");
-  io::MechanicalData d = io::read_mechanical_data(cfg, a.data[0]);
-  if (!a.quiet)
-    std::fprintf(stderr, "fit: 1 %s-driven record (%zu samples), IDIM-LS, %s loss\n", io::to_string(cfg.input),
-                 d.record.t_s.size(), identify::to_string(cfg.idim.loss));
-  p.request.mechanical_records.push_back(std::move(d.record));
-  return p;
-}
-
 // Draws --plot into *outputs; false (with the message printed) when it could not be drawn.
 bool plot_result(const FitArgs& a, const identify::FitRequest& req, const identify::FitResult& r,
                  const io::FitContext& ctx, const units::DisplayUnits& shown, io::OutputSet* outputs) {
@@ -350,24 +124,25 @@ bool plot_result(const FitArgs& a, const identify::FitRequest& req, const identi
 }
 
 int run_fit(FitArgs a) {
-  if (!a.config.empty() && looks_like_record(a.config)) {
+  pipeline::FitSettings& f = a.fit;
+  if (!f.config.empty() && looks_like_record(f.config)) {
     std::error_code ec;
-    if (!std::filesystem::exists(a.config, ec))
-      throw InputError("RECORD", "no such file: " + a.config +
+    if (!std::filesystem::exists(f.config, ec))
+      throw InputError("RECORD", "no such file: " + f.config +
                                      " (`jointdyn fit RECORD.csv` fits a record; a fit config is YAML)");
-    a.data.insert(a.data.begin(), a.config);
-    a.config.clear();
+    f.data.insert(f.data.begin(), f.config);
+    f.config.clear();
   }
-  const bool mechanical = !a.config.empty() && io::is_mechanical_experiment(a.config);
-  const PreparedFit p = mechanical ? prepare_mechanical(a) : prepare_voltage(a);
+  f.verbose = !a.quiet;
+  const pipeline::PreparedFit p = pipeline::prepare_fit(
+      f, a.print_config, a.quiet ? pipeline::FitNoteFn() : [](const std::string& n) { std::cerr << n << "\n"; });
+  const bool mechanical = p.mechanical();
   const units::DisplayUnits shown = units::DisplayUnits::parse(a.units);
   if (a.print_config) {
     std::cout << p.sources.to_text();
     return 0;
   }
-  std::string err;
-  if (!p.request.IsValid(&err)) throw InputError(p.where, err);
-  const identify::FitResult r = identify::run_fit(p.request);
+  const identify::FitResult r = pipeline::run_fit(p);
   // Warnings are part of the report (JSON "warnings", the table's first lines); with another
   // format on stdout they are also on stderr (-q too: they are not progress). They never change
   // the exit code.
@@ -446,37 +221,37 @@ void add_fit_command(CLI::App& app, int* exit_code) {
       "  jointdyn fit datasets/friction_delay_prbs.yaml --coulomb --voltage-offset --estimate-delay 5\n"
       "  jointdyn fit configs/emps.yaml --data ../shared/data/real/emps/emps_train.csv --out emps_fit.yaml\n"
       "  jointdyn margins FIT.yaml");
-  sub->add_option("config,--config", a->config,
+  sub->add_option("config,--config", a->fit.config,
                   "Fit config (YAML with data:/identify: sections; optional), or a record CSV as --data takes it "
                   "(jointdyn fit RECORD.csv)")
       ->check(kConfigOrRecord);
-  sub->add_option("--data", a->data, "Measurement CSV (repeatable: records are fitted jointly, shared parameters)")
+  sub->add_option("--data", a->fit.data, "Measurement CSV (repeatable: records are fitted jointly, shared parameters)")
       ->check(kExistingFile);
-  sub->add_option("--fix", a->fix, "Hold a parameter at a value, NAME=VALUE (repeatable), e.g. --fix R=2.5");
-  sub->add_option("--initial", a->initial, "Start value, NAME=VALUE (repeatable); default: derived from the data");
-  sub->add_option("--bound", a->bound, "Bounds, NAME=LO:HI (repeatable; either side may be empty), e.g. B=1e-6:1");
-  sub->add_flag("--untie-ke", a->untie_ke, "Fit Ke separately from Kt (default: Kt = Ke, SI units)");
-  sub->add_flag("--estimate-x0", a->estimate_x0, "Also fit each record's initial speed and current (q0 always is)");
-  sub->add_flag("--estimate-offsets", a->estimate_offsets, "Also fit a constant offset of the speed and current sensors");
-  sub->add_flag("--coulomb", a->coulomb,
+  sub->add_option("--fix", a->fit.fix, "Hold a parameter at a value, NAME=VALUE (repeatable), e.g. --fix R=2.5");
+  sub->add_option("--initial", a->fit.initial, "Start value, NAME=VALUE (repeatable); default: derived from the data");
+  sub->add_option("--bound", a->fit.bound, "Bounds, NAME=LO:HI (repeatable; either side may be empty), e.g. B=1e-6:1");
+  sub->add_flag("--untie-ke", a->fit.untie_ke, "Fit Ke separately from Kt (default: Kt = Ke, SI units)");
+  sub->add_flag("--estimate-x0", a->fit.estimate_x0, "Also fit each record's initial speed and current (q0 always is)");
+  sub->add_flag("--estimate-offsets", a->fit.estimate_offsets, "Also fit a constant offset of the speed and current sensors");
+  sub->add_flag("--coulomb", a->fit.coulomb,
                 "Fit Coulomb friction Fc [N m] (load torque Fc sign(q'), held per sample; default: none)");
-  sub->add_flag("--voltage-offset", a->voltage_offset, "Fit a voltage offset [V] the motor adds to V (default: none)");
-  sub->add_flag("--dead-zone", a->dead_zone,
+  sub->add_flag("--voltage-offset", a->fit.voltage_offset, "Fit a voltage offset [V] the motor adds to V (default: none)");
+  sub->add_flag("--dead-zone", a->fit.dead_zone,
                 "Fit a voltage dead zone [V] (half width: |V| below it moves nothing; default: none)");
-  sub->add_option("--input-delay", a->input_delay,
+  sub->add_option("--input-delay", a->fit.input_delay,
                   "Input delay in samples, given: the joint sees V[k - N] (default 0), e.g. --input-delay 2")
       ->check(CLI::Range(0, identify::kMaxInputDelaySamples));
-  sub->add_option("--estimate-delay", a->estimate_delay,
+  sub->add_option("--estimate-delay", a->fit.estimate_delay,
                   "Estimate the input delay by fits at 0..MAX samples (e.g. --estimate-delay 5; MAX <= 50)")
       ->check(CLI::Range(0, identify::kMaxInputDelaySamples));
-  sub->add_flag("--remove-mean", a->remove_mean, "Subtract the mean of voltage, speed and current (operating point)");
-  sub->add_option("--loss", a->loss, "Residual loss: squared (default), huber or cauchy (robust to outliers)")
-      ->check(CLI::IsMember({"squared", "huber", "cauchy"}));
-  sub->add_option("--loss-scale", a->loss_scale, "Robust loss scale in noise sigmas (default 3)")->check(kPositive);
-  sub->add_option("--starts", a->starts, "Local solves at most (default 8; the first from the data-derived start)")
+  sub->add_flag("--remove-mean", a->fit.remove_mean, "Subtract the mean of voltage, speed and current (operating point)");
+  sub->add_option("--loss", a->fit.loss, "Residual loss: squared (default), huber or cauchy (robust to outliers)")
+      ->check(CLI::IsMember(identify::loss_names()));
+  sub->add_option("--loss-scale", a->fit.loss_scale, "Robust loss scale in noise sigmas (default 3)")->check(kPositive);
+  sub->add_option("--starts", a->fit.starts, "Local solves at most (default 8; the first from the data-derived start)")
       ->check(CLI::Range(1, 1000));
-  sub->add_option("--seed", a->seed, "Seed of the random restarts (default 1)")->check(kNonNegative);
-  sub->add_option("--gear-ratio", a->gear_ratio, "Gear ratio n (back-EMF on link speed is n Ke; default 1)")
+  sub->add_option("--seed", a->fit.seed, "Seed of the random restarts (default 1)")->check(kNonNegative);
+  sub->add_option("--gear-ratio", a->fit.gear_ratio, "Gear ratio n (back-EMF on link speed is n Ke; default 1)")
       ->check(kPositive);
   const std::map<std::string, Format> fmts{{"table", Format::Table}, {"json", Format::Json}, {"csv", Format::Csv}};
   sub->add_option("--format", a->format, "Report format on stdout: table (default), json or csv")

@@ -26,6 +26,10 @@ int param_index(const std::string& name);
 
 enum class LossKind { Squared, Huber, Cauchy };
 const char* to_string(LossKind k);
+//! The inverse of to_string ("squared", "huber", "cauchy"); false when the word is none of them.
+bool parse_loss(const std::string& word, LossKind* out);
+//! The words parse_loss takes, in enum order.
+const std::vector<std::string>& loss_names();
 
 //! How a channel's noise level was obtained (issue 11).
 enum class NoiseSource {

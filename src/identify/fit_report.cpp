@@ -43,6 +43,16 @@ const char* to_string(LossKind k) {
   }
   return "?";
 }
+bool parse_loss(const std::string& word, LossKind* out) {
+  for (LossKind k : {LossKind::Squared, LossKind::Huber, LossKind::Cauchy})
+    if (word == to_string(k)) return *out = k, true;
+  return false;
+}
+const std::vector<std::string>& loss_names() {
+  static const std::vector<std::string> k{to_string(LossKind::Squared), to_string(LossKind::Huber),
+                                          to_string(LossKind::Cauchy)};
+  return k;
+}
 const char* to_string(FitStatus s) {
   switch (s) {
     case FitStatus::NotRun: return "not_run";

@@ -312,7 +312,7 @@ std::optional<MechanicalFit> load_mechanical_fit(const std::string& path) {
   r.accept("relative_error_pct");
   r.accept("condition_number");
   r.accept("not_identifiable");
-  fit.loss = r.choice_or("loss", "squared", {"squared", "huber", "cauchy"});
+  fit.loss = r.choice_or("loss", "squared", identify::loss_names());
   // `parameters:` as the voltage-driven FIT.yaml has it; files written before 0.2 say `params:`.
   const std::string key = r.has("params") && !r.has("parameters") ? "params" : "parameters";
   if (!r.has(key)) throw InputError(r.where(), "missing key 'fit.parameters' (the fitted values)");

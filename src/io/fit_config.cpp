@@ -170,9 +170,7 @@ FitConfig load_fit_config(const std::string& path) {
     };
     o.input_delay_samples = whole("input_delay_samples", 0);
     o.max_input_delay_samples = whole("max_input_delay_samples", -1);
-    const std::string loss = r.choice_or("loss", "squared", {"squared", "huber", "cauchy"});
-    o.loss = loss == "huber" ? identify::LossKind::Huber : loss == "cauchy" ? identify::LossKind::Cauchy
-                                                                            : identify::LossKind::Squared;
+    identify::parse_loss(r.choice_or("loss", "squared", identify::loss_names()), &o.loss);
     o.loss_scale = r.number_or("loss_scale", o.loss_scale);
     o.max_starts = static_cast<int>(r.number_or("starts", o.max_starts));
     o.seed = static_cast<unsigned>(r.number_or("seed", o.seed));

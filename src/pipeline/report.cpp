@@ -10,6 +10,7 @@
 #include "io/measurement.hpp"
 #include "io/text.hpp"
 #include "model/joint_fields.hpp"
+#include "pipeline/fit_prep.hpp"
 
 namespace jointdyn::pipeline {
 namespace {
@@ -24,46 +25,22 @@ void say(const ReportNoteFn& note, const std::string& text) {
   if (note) note(text);
 }
 
-//! The fit, as `jointdyn fit` runs it on a voltage-driven config (or none) and --data.
+//! The fit, as `jointdyn fit` runs it on a voltage-driven config (or none) and --data: the same
+//! preparation (pipeline::prepare_fit: records screened, noise levels, settings), the same solver.
 void run_fit_step(const ReportRequest& q, ReportRun* run, const ReportNoteFn& note) {
-  io::FitConfig cfg = io::load_fit_config(q.config);
-  const std::vector<std::string> files = q.data.empty() ? cfg.files : q.data;
-  const std::string where = q.config.empty() ? "command line" : q.config;
-  std::string err;
-  if (!cfg.options.IsValid(&err)) throw InputError(where, err);
-  cfg.options.verbose = false;
-  io::LoadedData d = io::read_measurements(files, cfg.data);
-  for (auto& m : d.time) {
-    m.position_noise_rad = cfg.position_noise_rad;
-    m.velocity_noise_rad_s = cfg.velocity_noise_rad_s;
-    m.current_noise_A = cfg.current_noise_A;
-  }
-  identify::FitRequest req;
-  req.family = identify::ModelFamily::VoltageDriven;
-  req.options = cfg.options;
-  req.records = d.time;
-  req.frequency_records = std::move(d.frequency);
-  if (!req.IsValid(&err)) throw InputError(where, err);
-  size_t n = 0;
-  for (const auto& m : d.time) n += m.size();
-  say(note, "fit: " + std::to_string(d.time.size()) + " time record(s) (" + std::to_string(n) + " samples), " +
-                std::to_string(req.frequency_records.size()) + " frequency record(s)");
+  FitSettings fs;
+  fs.config = q.config;
+  fs.data = q.data;
+  fs.verbose = false;
+  const PreparedFit p = prepare_fit(fs, false, note);
   run->fitted = true;
-  run->context.joint_name = cfg.joint_name;
-  run->context.data_files = files;
-  run->context.config = q.config;
-  run->fit = identify::run_fit(req);
-  run->records = std::move(d.time);
+  run->context = p.context;
+  run->fit = pipeline::run_fit(p);
+  run->records = p.request.records;
   say(note, "fit: " + run->fit.BriefReport());
   // The fitted joint as FIT.yaml states it: link-side totals with R, L, Kt, Ke and n.
-  const identify::FitSummary& s = run->fit.voltage;
-  model::JointParams joint;
-  joint.name = cfg.joint_name;
-  for (int i = 0; i < identify::kNumParams; ++i)
-    model::set_field(&joint, *model::find_joint_field(identify::param_name(i)), s.params[static_cast<size_t>(i)]);
-  joint.gear_ratio = s.gear_ratio;
-  run->model.path = files.empty() ? "" : files[0];
-  run->model.joints = {joint};
+  run->model.path = p.context.data_files.empty() ? "" : p.context.data_files[0];
+  run->model.joints = {identify::fitted_joint(run->fit.voltage, p.context.joint_name)};
   run->design_settings = io::default_design_settings(run->model);
 }
 
@@ -135,6 +112,7 @@ ReportRun run_report(const ReportRequest& q, const ReportNoteFn& note) {
 std::vector<std::string> report_warnings(const ReportRun& run) {
   std::vector<std::string> w;
   if (run.fitted) {
+    w = io::fit_warnings(run.fit, run.context);  // what `jointdyn fit` warns of (screen, outliers, units)
     const auto& f = run.fit;
     const auto& s = f.voltage;
     if (f.outcome == identify::FitOutcome::Failed) w.push_back("The fit failed: " + f.message);

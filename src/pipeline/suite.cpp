@@ -17,6 +17,7 @@
 #include "io/model_config.hpp"
 #include "io/suite_measurement.hpp"
 #include "io/text.hpp"
+#include "pipeline/fit_prep.hpp"
 #include "pipeline/suite_scoring.hpp"
 #include "pipeline/thread_pool.hpp"
 
@@ -123,8 +124,17 @@ void add_warning(io::SuiteRow* row, const std::string& w) {
 //! run_dataset's work; InputError on bad input (run_dataset turns it into an error row).
 void fit_dataset(const io::SuiteDataset& d, const SuiteOptions& options, io::SuiteRow* out) {
   io::SuiteRow& row = *out;
-  // Inputs first (all of them), so a bad file fails before any time is spent fitting.
-  io::SuiteInputs in = io::load_suite_inputs(d.data, d.config);
+  // Inputs first (all of them), so a bad file fails before any time is spent fitting. The records
+  // are prepared as `jointdyn fit` prepares them (pipeline::prepare_fit: read, noise levels, screen).
+  FitSettings fs;
+  fs.config = d.config;
+  fs.data = d.data;
+  fs.verbose = false;
+  const PreparedFit p = prepare_fit(fs);
+  if (p.mechanical())
+    throw InputError(d.config, "a suite scores voltage-driven fits; a current-, torque- or force-driven experiment "
+                               "is fitted with `jointdyn fit CONFIG --data REC.csv`");
+  const io::SuiteInputs in = io::load_suite_inputs(d.config);
   io::SuiteTruth truth;
   if (!d.truth.empty()) truth = io::load_truth(d.truth);
   std::optional<io::DesignSettings> design_settings;
@@ -136,17 +146,15 @@ void fit_dataset(const io::SuiteDataset& d, const SuiteOptions& options, io::Sui
     design_settings = io::load_design_settings(d.config, &design_cfg);
   }
 
-  for (const auto& m : in.records) row.samples += static_cast<long>(m.size());
-  for (const auto& m : in.frf) row.samples += static_cast<long>(m.size());
+  const auto& records = p.request.records;
+  for (const auto& m : records) row.samples += static_cast<long>(m.size());
+  for (const auto& m : p.request.frequency_records) row.samples += static_cast<long>(m.size());
   // A channel that holds one value carries no information: dropped (a warning), or the dataset
   // is an error when it was a record's only output (identify/record_checks.hpp).
-  const identify::RecordScreen screen = identify::screen_records(in.records);
-  if (!screen.ok()) throw InputError("", screen.error);
-  for (const auto& w : screen.warnings()) add_warning(&row, w);
-  in.records = identify::apply_screen(std::move(in.records), screen);
-  const identify::FitSummary f = identify::fit(in.records, in.frf, in.fit);
+  for (const auto& w : p.context.warnings) add_warning(&row, w);
+  const identify::FitSummary f = identify::fit(records, p.request.frequency_records, p.request.options);
   record_fit(f, &row);
-  for (const auto& o : identify::find_outliers(in.records, f)) add_warning(&row, o.text);
+  for (const auto& o : identify::find_outliers(records, f)) add_warning(&row, o.text);
 
   if (d.truth.empty()) {
     row.truth_check = "none";

@@ -30,6 +30,8 @@
 #include "io/model_config.hpp"
 #include "io/text.hpp"
 #include "pipeline/design_joints.hpp"
+#include "pipeline/design_prep.hpp"
+#include "pipeline/fit_prep.hpp"
 #include "pipeline/design_json.hpp"
 
 namespace py = pybind11;
@@ -212,52 +214,49 @@ py::object margins(const py::object& num, const py::object& den, double delay_s,
 
 // --- fit ----------------------------------------------------------------------------------------
 
-//! fix={"R": 2.5} / initial={...} through the CLI's parser (same names, checks and messages).
-void param_values(const Options& o, const std::string& key, identify::ParamArray* out) {
+//! fix={"R": 2.5} / initial={...} as the CLI's NAME=VALUE texts (the same parser, checks and messages).
+std::vector<std::string> assignments(const Options& o, const std::string& key) {
+  std::vector<std::string> out;
   std::map<std::string, double> m;
-  if (!o.get(key, &m)) return;
-  for (const auto& [name, v] : m) {
-    const auto [i, value] = io::parse_param_assignment(name + "=" + num_text(v), key);
-    (*out)[static_cast<size_t>(i)] = value;
-  }
+  if (o.get(key, &m))
+    for (const auto& [name, v] : m) out.push_back(name + "=" + num_text(v));
+  return out;
 }
 
-identify::FitOptions fit_options(const Options& o, identify::Measurement* m) {
-  identify::FitOptions f;
-  param_values(o, "fix", &f.fixed);
-  param_values(o, "initial", &f.initial);
+//! The keywords as the CLI's flags (pipeline::FitSettings), applied to a default fit config by the
+//! function `jointdyn fit` uses; what only Python has (max_iterations, noise levels) on top.
+io::FitConfig fit_config(const Options& o) {
+  pipeline::FitSettings f;
+  f.fix = assignments(o, "fix");
+  f.initial = assignments(o, "initial");
   std::map<std::string, std::pair<std::optional<double>, std::optional<double>>> bounds;
   if (o.get("bounds", &bounds))
     for (const auto& [name, b] : bounds)
-      io::parse_param_bound(name + "=" + (b.first ? num_text(*b.first) : "") + ":" + (b.second ? num_text(*b.second) : ""),
-                            "bounds", &f);
-  bool b = false;
-  if (o.get("untie_ke", &b)) f.tie_ke_to_kt = !b;
+      f.bound.push_back(name + "=" + (b.first ? num_text(*b.first) : "") + ":" + (b.second ? num_text(*b.second) : ""));
+  o.get("untie_ke", &f.untie_ke);
   o.get("estimate_x0", &f.estimate_x0);
   o.get("estimate_offsets", &f.estimate_offsets);
-  std::string loss;
-  if (o.get("loss", &loss)) {
-    if (loss == "huber") f.loss = identify::LossKind::Huber;
-    else if (loss == "cauchy") f.loss = identify::LossKind::Cauchy;
-    else if (loss != "squared") {
-      const std::string hint = io::closest_match(loss, {"squared", "huber", "cauchy"});
-      throw InputError("loss", "unknown loss '" + loss + "'" + (hint.empty() ? "" : " (did you mean '" + hint + "'?)") +
-                                   "; use squared, huber or cauchy");
-    }
-  }
-  if (o.get("loss_scale", &f.loss_scale) && f.loss == identify::LossKind::Squared)
-    throw InputError("", "loss_scale applies to a robust loss: add loss=\"huber\" or loss=\"cauchy\" (the squared "
-                         "loss has no scale)");
-  o.get("starts", &f.max_starts);
-  o.get("seed", &f.seed);
-  o.get("gear_ratio", &f.gear_ratio);
-  o.get("max_iterations", &f.max_iterations);
-  o.get("position_noise", &m->position_noise_rad);
-  o.get("velocity_noise", &m->velocity_noise_rad_s);
-  o.get("current_noise", &m->current_noise_A);
+  o.get("remove_mean", &f.remove_mean);
+  o.get("loss", &f.loss);
+  if (o.get("loss_scale", &f.loss_scale) && !(f.loss_scale > 0.0))
+    throw InputError("loss_scale", "expected a number > 0, got " + num_text(f.loss_scale));
+  int starts = -1;
+  if (o.get("starts", &starts) && starts < 1) throw InputError("starts", "expected a whole number >= 1");
+  f.starts = starts;
+  unsigned seed = 0;
+  if (o.get("seed", &seed)) f.seed = seed;
+  if (o.get("gear_ratio", &f.gear_ratio) && !(f.gear_ratio > 0.0))
+    throw InputError("gear_ratio", "expected a number > 0, got " + num_text(f.gear_ratio));
+  io::FitConfig cfg = io::load_fit_config("");
+  pipeline::apply_fit_settings(f, &cfg);
+  o.get("max_iterations", &cfg.options.max_iterations);
+  o.get("position_noise", &cfg.position_noise_rad);
+  o.get("velocity_noise", &cfg.velocity_noise_rad_s);
+  o.get("current_noise", &cfg.current_noise_A);
+  cfg.options.verbose = false;
   std::string err;
-  if (!f.IsValid(&err)) throw InputError("fit options", err);
-  return f;
+  if (!cfg.options.IsValid(&err)) throw InputError("fit options", err);
+  return cfg;
 }
 
 // The checks io::to_measurement makes on a CSV, with the array's name and index as the place.
@@ -307,21 +306,21 @@ py::object fit(const py::object& t, const py::object& voltage, const py::object&
     remove_mean(&m.velocity_rad_s);
     remove_mean(&m.current_A);
   }
-  identify::FitRequest req;
-  req.family = identify::ModelFamily::VoltageDriven;
-  req.options = fit_options(o, &m);
-  req.records.push_back(std::move(m));
+  const io::FitConfig cfg = fit_config(o);
   io::FitContext ctx;
   o.get("name", &ctx.joint_name);
-  ctx.data_files = {req.records[0].source};
+  ctx.data_files = {m.source};
+  std::vector<identify::Measurement> records;
+  records.push_back(std::move(m));
+  const pipeline::PreparedFit p = pipeline::prepare_fit_records(cfg, std::move(records), ctx);
   std::string err;
-  if (!req.IsValid(&err)) throw InputError("fit", err);
+  if (!p.request.IsValid(&err)) throw InputError("fit", err);
   identify::FitResult r;
   {
     py::gil_scoped_release unlocked;
-    r = identify::run_fit(req);
+    r = pipeline::run_fit(p);
   }
-  return to_python(Json::parse(io::fit_report(r, ctx, io::ReportFormat::Json)));
+  return to_python(Json::parse(io::fit_report(r, p.context, io::ReportFormat::Json)));
 }
 
 // --- design -------------------------------------------------------------------------------------
@@ -346,49 +345,59 @@ std::vector<std::string> vary_texts(const py::object& vary) {
   return py::cast<std::vector<std::string>>(vary);  // ["B=1e-5:10", "n=1:100"], as --vary
 }
 
+//! set={"Jm": 2e-4} or ["Jm=2e-4"], as --set KEY=VALUE.
+std::vector<std::string> set_texts(const py::object& set) {
+  if (py::isinstance<py::dict>(set)) {
+    std::vector<std::string> out;
+    for (auto item : py::cast<py::dict>(set))
+      out.push_back(py::cast<std::string>(item.first) + "=" + num_text(py::cast<double>(item.second)));
+    return out;
+  }
+  if (py::isinstance<py::str>(set)) return {py::cast<std::string>(set)};
+  return py::cast<std::vector<std::string>>(set);
+}
+
 py::object design(const std::string& config, const py::kwargs& kw) {
   const Options o("design", kw, {"model", "joint", "preset", "vary", "objective", "min_gm", "min_pm", "min_peak",
                                  "global_algorithm", "local_algorithm", "seed", "global_evals", "local_evals",
-                                 "verify_grid"});
-  std::string model;
-  o.get("model", &model);
-  io::ModelConfig cfg = io::load_model_config(model.empty() ? config : model);
-  if (!model.empty()) cfg.analysis = io::load_model_config(config).analysis;  // as --model
-  io::AnalysisSettings& an = cfg.analysis;
-  const bool gm = o.get("min_gm", &an.min_gm_dB), pm = o.get("min_pm", &an.min_pm_deg);
-  io::DesignSettings ds = io::load_design_settings(config, &cfg);
-  o.get("preset", &ds.constraints.preset);
-  if (ds.constraints.preset != "paper" && ds.constraints.preset != "classic")
-    throw InputError("preset", "unknown preset '" + ds.constraints.preset + "'; use classic or paper");
-  if (o.has("vary"))
-    for (const auto& v : vary_texts(o.raw("vary"))) io::apply_vary(v, &ds, &cfg.sources);
-  o.get("objective", &ds.objective);
-  if (gm) ds.constraints.min_gm_dB = an.min_gm_dB;
-  if (pm) ds.constraints.min_pm_deg = an.min_pm_deg;
-  o.get("min_peak", &ds.constraints.min_peak_dB);
-  std::string alg;
-  if (o.get("global_algorithm", &alg) && !design::parse_global_algorithm(alg, &ds.options.global))
-    throw InputError("global_algorithm", "unknown algorithm '" + alg + "'; use isres, direct or none");
-  if (o.get("local_algorithm", &alg) && !design::parse_local_algorithm(alg, &ds.options.local))
-    throw InputError("local_algorithm", "unknown algorithm '" + alg + "'; use cobyla, slsqp or none");
-  o.get("seed", &ds.options.seed);
-  o.get("global_evals", &ds.options.global_max_evals);
-  o.get("local_evals", &ds.options.local_max_evals);
-  o.get("verify_grid", &ds.options.verify_grid);
-  std::string err;
-  if (!ds.options.IsValid(&err)) throw InputError("design options", err);
-  io::make_design_problem(ds, cfg, 0);  // bad settings fail before the search, as the CLI's
-  std::string joint;
-  o.get("joint", &joint);
-  pipeline::DesignRun run;
+                                 "verify_grid", "robust", "range", "rate", "computation_delay", "set",
+                                 "check_points"});
+  // The keywords as `jointdyn design`'s flags, through the same preparation and run.
+  pipeline::DesignSettingsArgs d;
+  d.config = config;
+  o.get("model", &d.model);
+  o.get("joint", &d.joint);
+  o.get("preset", &d.preset);
+  if (o.has("vary")) d.vary = vary_texts(o.raw("vary"));
+  if (o.has("range")) d.ranges = vary_texts(o.raw("range"));
+  if (o.has("set")) d.set = set_texts(o.raw("set"));
+  o.get("objective", &d.objective);
+  o.get("min_gm", &d.analysis.min_gm_dB);
+  o.get("min_pm", &d.analysis.min_pm_deg);
+  o.get("min_peak", &d.min_peak_dB);
+  o.get("global_algorithm", &d.global);
+  o.get("local_algorithm", &d.local);
+  unsigned seed = 0;
+  if (o.get("seed", &seed)) d.seed = seed;
+  o.get("global_evals", &d.global_evals);
+  o.get("local_evals", &d.local_evals);
+  o.get("verify_grid", &d.verify_grid);
+  o.get("robust", &d.robust);
+  o.get("check_points", &d.check_points);
+  if (o.get("rate", &d.rate.rate_hz) && !(d.rate.rate_hz >= 0.0))
+    throw InputError("rate", "expected a number >= 0 [Hz], got " + num_text(d.rate.rate_hz));
+  o.get("computation_delay", &d.rate.computation_delay);
+  for (const auto& [name, v] : {std::pair<const char*, int>{"global_evals", d.global_evals},
+                                {"local_evals", d.local_evals}, {"verify_grid", d.verify_grid},
+                                {"check_points", d.check_points}})
+    if (o.has(name) && v < 0) throw InputError(name, "expected a whole number >= 0");
+  const pipeline::DesignInputs in = pipeline::design_inputs(d);
+  pipeline::DesignOutcome out;
   {
     py::gil_scoped_release unlocked;
-    run = pipeline::design_joints(ds, cfg, joint);
+    out = pipeline::run_design(in);
   }
-  Json joints = Json::array();
-  for (const auto& r : run.joints) joints.push_back(pipeline::design_json(r, ds));
-  const std::string source = model.empty() ? config : config + " + " + model;
-  return to_python(Json{{"source", source}, {"units", "SI"}, {"joints", joints}});
+  return to_python(out.json);
 }
 
 // --- simulate -----------------------------------------------------------------------------------
@@ -504,7 +513,9 @@ PYBIND11_MODULE(_jointdyn, m) {
   m.def("design", &design, py::arg("config"),
         "design(config, **options) -> dict: `jointdyn design CONFIG --format json`. Options: model, joint, preset, "
         "vary (\"B=1e-5:10\", a list of those, or {\"B\": (lo, hi), \"n\": [5, 10]}), objective, min_gm, min_pm, "
-        "min_peak, global_algorithm, local_algorithm, seed, global_evals, local_evals, verify_grid.");
+        "min_peak, global_algorithm, local_algorithm, seed, global_evals, local_evals, verify_grid, robust "
+        "(\"workspace\", \"fit:2\"), range (as vary), rate [Hz], computation_delay, set ({\"Jm\": 2e-4} or "
+        "[\"Jm=2e-4\"]), check_points. The same preparation and refusals as the CLI (pipeline::design_inputs).");
   m.def("simulate", &simulate, py::arg("config"), py::arg("input") = "step",
         "simulate(config, input='step', **options) -> dict of numpy arrays: the columns of `jointdyn simulate` "
         "(time_s, voltage_V, position_rad, current_A, ...; frf: frequency_hz, magnitude_db, phase_deg) at full "

@@ -1,0 +1,50 @@
+// jointdyn/pipeline/config_overrides.hpp: the overrides every front end applies to a loaded config
+// (CLI flags, Python keywords): analysis settings, the digital loop, --set of joint fields. CLI >
+// YAML > defaults, each value's origin recorded in the config's sources. The CLI binds its flags to
+// these structs; Python fills them from keywords; both then call the same functions.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "io/model_config.hpp"
+
+namespace jointdyn::pipeline {
+
+//! Overrides of the config's analysis: section (--band, --peak, --peak-w-lo/hi, --min-gm/-pm).
+struct AnalysisArgs {
+  std::string band;            //!< LO:HI [rad/s]; "" = not given
+  std::string peak;            //!< paper|kv|band; "" = not given
+  double peak_w_lo = -1;       //!< [rad/s]; <= 0 = not given
+  double peak_w_hi = -1;       //!< [rad/s]; <= 0 = not given
+  double min_gm_dB = -1e300;   //!< < -1e299 = not given
+  double min_pm_deg = -1e300;  //!< < -1e299 = not given
+};
+//! Apply the overrides that were given to cfg->analysis, recording "cli (--flag)" as origin.
+void apply_analysis_args(const AnalysisArgs& a, io::ModelConfig* cfg);
+
+//! The digital loop: analysis.sample_rate_hz and analysis.computation_delay_samples.
+struct RateArgs {
+  double rate_hz = -1.0;           //!< < 0: not given
+  bool computation_delay = false;  //!< one sample of computation delay
+};
+//! Apply the given overrides to cfg->analysis (origin "cli (--rate)"); InputError for a computation
+//! delay without a rate, or a delay that is not a whole number of samples.
+void apply_rate_args(const RateArgs& r, io::ModelConfig* cfg);
+
+//! Parse "LO:HI" (rad/s) into the margins band; InputError naming the flag on failure.
+void parse_band(const std::string& text, const std::string& flag, analysis::MarginOptions* m);
+
+//! Refuses (InputError naming flag) a joint parameter that would change nothing: a component
+//! (Jm, Jl, Bm, Bl) of a joint whose config gives the total (J or B) that replaces it.
+//! Only the joint named `joint` is checked when it is not empty (design --joint). The message names
+//! cfg.path and suggests `example` with each '%' replaced by the total's name (e.g. "--param %").
+void refuse_shadowed_component(const std::string& flag, const std::string& name, const io::ModelConfig& cfg,
+                               const std::string& joint = "", const std::string& example = "--range %=LO:HI");
+
+//! One --set KEY=VALUE applied to every joint of cfg (validated), recorded under the field's key.
+void apply_set(const std::string& kv, io::ModelConfig* cfg);
+
+//! Load a joint or arm config and apply each --set KEY=VALUE to it.
+io::ModelConfig load_with_overrides(const std::string& config, const std::vector<std::string>& set);
+
+}  // namespace jointdyn::pipeline

@@ -1,0 +1,277 @@
+// jointdyn/pipeline/design_prep.cpp: config + settings (+ a fit's gear split) -> the design inputs,
+// and the nominal or robust run over them.
+#include "pipeline/design_prep.hpp"
+
+#include <cmath>
+
+#include "core/error.hpp"
+#include "design/optimize.hpp"
+#include "io/arm_config.hpp"
+#include "io/text.hpp"
+#include "model/joint_fields.hpp"
+#include "pipeline/design_json.hpp"
+
+namespace jointdyn::pipeline {
+using io::format_number;
+
+std::string GearFromFit::text() const {
+  std::string t = "  gear from fit: J = " + format_number(J, 6) + " kg m^2 fitted at n = " + format_number(n0, 6) +
+                  ", Jm = " + format_number(Jm, 6) + " (--set): Jl = n (J - n Jm) = " + format_number(Jl, 6) +
+                  " kg m^2, so J(n) = n Jm + Jl/n; ";
+  t += B_designed && std::isnan(Bm) ? "B is designed (the fitted " + format_number(B, 6) + " N m s/rad is the start)\n"
+       : std::isnan(Bm) ? "B kept as the fitted link-side total " + format_number(B, 6) +
+                            " N m s/rad at every n (--set Bm= splits it)\n"
+                      : "Bm = " + format_number(Bm, 6) + ": Bl = n (B - n Bm) = " + format_number(Bl, 6) +
+                            " N m s/rad, so B(n) = n Bm + Bl/n\n";
+  return t;
+}
+
+io::Json GearFromFit::json() const {
+  return {{"n_fit", n0}, {"J_fit", io::json_number(J)}, {"Jm", io::json_number(Jm)}, {"Jl", io::json_number(Jl)},
+          {"B_fit", io::json_number(B)}, {"Bm", io::json_number(Bm)}, {"Bl", io::json_number(Bl)}};
+}
+
+namespace {
+
+std::string num(double v) { return io::format_double(v); }
+
+// InputError at flag unless word is one of names: "unknown preset 'papr' (did you mean 'paper'?); use ...".
+void refuse_unknown(const std::string& word, const std::vector<std::string>& names, const std::string& flag,
+                    const std::string& what) {
+  for (const auto& n : names)
+    if (n == word) return;
+  const std::string hint = io::closest_match(word, names);
+  std::string list;
+  for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+  throw InputError(flag, "unknown " + what + " '" + word + "'" + (hint.empty() ? "" : " (did you mean '" + hint + "'?)") +
+                             "; use one of " + list);
+}
+
+//! --set Jm= / Bm= given with --model (NaN: not given).
+struct MotorParts {
+  double Jm = std::numeric_limits<double>::quiet_NaN();
+  double Bm = std::numeric_limits<double>::quiet_NaN();
+  std::string Jm_text, Bm_text;
+};
+
+std::vector<std::string> take_motor_parts(const std::vector<std::string>& set, MotorParts* m) {
+  std::vector<std::string> rest;
+  for (const auto& kv : set) {
+    const auto eq = kv.find('=');
+    const model::JointField* f = model::find_joint_field(io::trim(kv.substr(0, eq == std::string::npos ? 0 : eq)));
+    double v = 0.0;
+    const bool jm = f && std::string(f->name) == "Jm", bm = f && std::string(f->name) == "Bm";
+    if ((jm || bm) && io::parse_double(kv.substr(eq + 1), &v)) {
+      if (!(v >= 0.0) || !std::isfinite(v) || (jm && !(v > 0.0)))
+        throw InputError("--set " + kv, std::string("'") + f->name + "' should be a finite number " + (jm ? "> 0" : ">= 0"));
+      (jm ? m->Jm : m->Bm) = v;
+      (jm ? m->Jm_text : m->Bm_text) = kv;
+    } else {
+      rest.push_back(kv);
+    }
+  }
+  return rest;
+}
+
+bool n_is_varied(const io::DesignSettings& ds) {
+  for (const auto& v : ds.variables)
+    if (v.name == "n" && (v.discrete() ? v.choices.size() > 1 : v.hi > v.lo)) return true;
+  return false;
+}
+
+// A design on a fit needs every parameter it does not vary; those the data did not determine
+// make the answer depend on arbitrary values: exit 2 and name them.
+void refuse_undetermined(const std::optional<io::FitResultInfo>& fit, const io::DesignSettings& ds,
+                         const std::vector<std::string>& set, const std::string& path) {
+  if (!fit || fit->undetermined.empty()) return;
+  std::string missing;
+  for (const auto& u : fit->undetermined) {
+    bool given = false;
+    for (const auto& v : ds.variables) given = given || v.name == u;
+    for (const auto& kv : set) {
+      const model::JointField* f = model::find_joint_field(io::trim(kv.substr(0, kv.find('='))));
+      given = given || (f && f->name == u);
+    }
+    if (!given) missing += (missing.empty() ? "" : ", ") + u;
+  }
+  if (missing.empty()) return;
+  throw InputError(fit->undetermined_where.empty() ? path : fit->undetermined_where,
+                   "this design needs " + missing + " individually, which the fit could not determine (" + path +
+                       " fit.undetermined): its values are one of many that fit the data equally well, so a design "
+                       "on them would be arbitrary. margins, bode and sweep of " + path +
+                       " still work (they need only the determined combinations b0, a1, a0). Give datasheet "
+                       "values with --set NAME=VALUE, or fit data that determine them (e.g. with a current channel)");
+}
+
+// Varying n on a fit: the fit knows J = n0 Jm + Jl/n0 only at its own n0; split it with Jm.
+std::optional<GearFromFit> gear_from_fit(const std::string& path, const MotorParts& m, const io::DesignSettings& ds,
+                                         io::ModelConfig* cfg) {
+  const bool varied = n_is_varied(ds);
+  if (!varied) {
+    if (!m.Jm_text.empty() || !m.Bm_text.empty())
+      throw InputError("--set " + (m.Jm_text.empty() ? m.Bm_text : m.Jm_text),
+                       "the motor part of " + path + "'s fitted totals has no effect unless the gear ratio is varied "
+                       "(--vary n=LO:HI or n=V1,V2,...)");
+    return std::nullopt;
+  }
+  model::JointParams& j = cfg->joints.at(0);
+  if (std::isnan(m.Jm))
+    throw InputError(path, "--vary n on a fitted model needs the motor inertia Jm: the fit knows only the lumped J = "
+                           "n Jm + Jl/n = " + io::format_number(model::lump(j).J, 6) + " kg m^2 at its gear ratio n = " +
+                           io::format_number(j.gear_ratio, 6) + ", so without Jm a new n would change only the "
+                           "back-EMF term. Give it from the motor's datasheet: --set Jm=KG_M2 (rotor + gear, motor "
+                           "side); --set Bm=NMS_PER_RAD splits the damping the same way");
+  GearFromFit g;
+  const model::Lumped<double> l = model::lump(j);
+  g.n0 = j.gear_ratio;
+  g.J = l.J;
+  g.B = l.B;
+  g.Jm = m.Jm;
+  g.Bm = m.Bm;
+  for (const auto& v : ds.variables) g.B_designed = g.B_designed || v.name == "B";
+  std::string why;
+  model::JointParams split;
+  if (!model::split_at_gear(j, m.Jm, m.Bm, &split, &why)) throw InputError("--set " + m.Jm_text, why);
+  g.Jl = split.link_inertia_kg_m2;
+  g.Bl = std::isnan(m.Bm) ? std::numeric_limits<double>::quiet_NaN() : split.link_damping_Nms_per_rad;
+  j = split;
+  cfg->sources.set("joint.link_inertia_kg_m2", io::format_double(g.Jl), "derived: Jl = n (J - n Jm) from --set Jm");
+  return g;
+}
+
+// A rigid-body arm config (arm.dh / arm.urdf, read by `jointdyn arm`): its motors as the joints,
+// Jl at the nominal pose, and each joint's link inertia over the workspace for --robust workspace.
+io::ModelConfig load_rigid_arm(const std::string& config, const std::vector<std::string>& set,
+                               std::optional<std::vector<JointWorkspace>>* ws) {
+  if (!set.empty())
+    throw InputError("--set " + set.front(), "--set is not applied to a rigid-body arm config (" + config +
+                                                 "); change its arm.joints motor keys instead");
+  const io::ArmConfig arm = io::load_arm_config(config);
+  *ws = rigid_arm_workspaces(arm.arm);
+  return rigid_arm_model_config(arm, **ws);
+}
+
+}  // namespace
+
+DesignInputs design_inputs(const DesignSettingsArgs& a) {
+  if (a.config.empty() && a.model.empty())
+    throw InputError("", "design needs a CONFIG (e.g. configs/paper_joint1.yaml) or --model FIT.yaml");
+  const std::string joints_from = a.model.empty() ? a.config : a.model;  // joints from the fitted model
+  // On a fit (link-side totals), the motor parts Jm / Bm are not --set on the joint: they split it.
+  MotorParts motor;
+  const std::vector<std::string> set = a.model.empty() ? a.set : take_motor_parts(a.set, &motor);
+  DesignInputs in;
+  in.joint = a.joint;
+  in.source = a.model.empty() ? a.config : (a.config.empty() ? a.model : a.config + " + " + a.model);
+  const bool rigid = a.model.empty() && !a.config.empty() && io::is_rigid_body_arm_config(a.config);
+  const std::string& o = a.out;
+  if (rigid && !o.empty() && !(o.size() >= 5 && o.substr(o.size() - 5) == ".json"))
+    throw InputError("--out " + o, "a rigid-body arm config is designed to a JSON report only (--out DESIGN.json)");
+  in.cfg = rigid ? load_rigid_arm(a.config, set, &in.workspaces) : load_with_overrides(joints_from, set);
+  if (!a.model.empty()) in.fit = io::load_fit_result_info(a.model);
+  io::ModelConfig& cfg = in.cfg;
+  const std::string settings_file = a.config.empty() ? a.model : a.config;
+  if (!a.model.empty() && !a.config.empty()) {
+    const io::ModelConfig base = io::load_model_config(a.config);
+    cfg.analysis = base.analysis;  // analysis and design settings from CONFIG, joints from --model
+    cfg.sources.set("joints", a.model, "cli (--model)");
+  }
+  apply_analysis_args(a.analysis, &cfg);
+  apply_rate_args(a.rate, &cfg);
+  in.ds = io::load_design_settings(settings_file, &cfg);
+  io::DesignSettings& ds = in.ds;
+  // CLI > YAML > defaults.
+  if (!a.preset.empty()) {
+    refuse_unknown(a.preset, design::preset_names(), "--preset", "preset");
+    ds.constraints.preset = a.preset;
+    cfg.sources.set("design.preset", a.preset, "cli (--preset)");
+  }
+  for (const auto& v : a.vary) io::apply_vary(v, &ds, &cfg.sources);
+  if (!a.objective.empty()) {
+    refuse_unknown(a.objective, design::objective_names(), "--objective", "objective");
+    ds.objective = a.objective;
+    cfg.sources.set("design.objective", a.objective, "cli (--objective)");
+  }
+  if (a.analysis.min_gm_dB > -1e299) ds.constraints.min_gm_dB = a.analysis.min_gm_dB;
+  if (a.analysis.min_pm_deg > -1e299) ds.constraints.min_pm_deg = a.analysis.min_pm_deg;
+  if (!std::isnan(a.min_peak_dB)) ds.constraints.min_peak_dB = a.min_peak_dB;
+  if (!a.crossover_band.empty()) {
+    analysis::MarginOptions band;
+    parse_band(a.crossover_band, "--crossover-band", &band);
+    if (!(band.band_lo_rad_s > 0.0) || !std::isfinite(band.band_hi_rad_s))
+      throw InputError("--crossover-band " + a.crossover_band, "expected LO:HI with 0 < LO < HI < inf [rad/s]");
+    ds.constraints.crossover_min_rad_s = band.band_lo_rad_s;
+    ds.constraints.crossover_max_rad_s = band.band_hi_rad_s;
+  }
+  if (!a.global.empty() && !design::parse_global_algorithm(a.global, &ds.options.global))
+    refuse_unknown(a.global, {"isres", "direct", "none"}, "--global", "global algorithm");
+  if (!a.local.empty() && !design::parse_local_algorithm(a.local, &ds.options.local))
+    refuse_unknown(a.local, {"cobyla", "slsqp", "none"}, "--local", "local algorithm");
+  if (a.seed >= 0) ds.options.seed = static_cast<unsigned>(a.seed);
+  if (a.global_evals >= 0) ds.options.global_max_evals = a.global_evals;
+  if (a.local_evals >= 0) ds.options.local_max_evals = a.local_evals;
+  if (a.verify_grid >= 0) ds.options.verify_grid = a.verify_grid;
+  for (const auto& r : a.ranges) io::apply_range(r, &ds, &cfg.sources);
+  if (!a.robust.empty()) io::apply_robust(a.robust, &ds, &cfg.sources);
+  if (a.check_points >= 0) ds.robust.check_points = a.check_points;
+  if (!a.model.empty()) {
+    refuse_undetermined(in.fit, ds, a.set, a.model);
+    in.gear = gear_from_fit(a.model, motor, ds, &cfg);
+  }
+  for (size_t i = 0; i < ds.variables.size(); ++i) {
+    const std::string& v = ds.variables[i].name;
+    const std::string where = i < ds.variable_where.size() && ds.variable_where[i] != "cli (--vary)"
+                                  ? ds.variable_where[i] + ": design.vary." + v
+                                  : "--vary " + v;
+    refuse_shadowed_component(where, v, cfg, a.joint);
+  }
+  for (const auto& r : ds.ranges) {
+    refuse_shadowed_component("--range " + r.name, r.name, cfg, a.joint);
+    const model::JointField* f = model::find_joint_field(r.name);
+    if (ds.robust_workspace && f && f->member == &model::JointParams::link_inertia_kg_m2)
+      throw InputError("--range " + r.name, "--robust workspace already gives each joint its link inertia over the "
+                                            "workspace; a --range of Jl as well would replace it: give one of them");
+  }
+  {
+    std::string err;
+    if (!ds.options.IsValid(&err)) throw InputError("design options", err);
+  }
+  // Built once up front so bad settings fail before any output (exit 2).
+  const design::DesignProblem probe = io::make_design_problem(ds, cfg, 0);
+  cfg.sources.set("design.constraints", [&] {
+    std::string t;
+    for (const auto& c : probe.constraints)
+      t += (t.empty() ? "" : ", ") + std::string(design::to_string(c.kind)) + " " + num(c.bound);
+    return t;
+  }(), "preset " + ds.constraints.preset + " + overrides");
+  return in;
+}
+
+DesignOutcome run_design(const DesignInputs& in, const DesignNoteFn& note) {
+  const io::ModelConfig& cfg = in.cfg;
+  const io::DesignSettings& ds = in.ds;
+  DesignOutcome o;
+  io::Json joints = io::Json::array();
+  if (ds.is_robust()) {
+    // Robust: every constraint over the set; all_ok only when each joint is certified.
+    o.robust = robust_design_joints(ds, cfg, in.joint, in.fit, in.workspaces ? &*in.workspaces : nullptr);
+    o.all_ok = true;
+    for (const auto& r : o.robust) {
+      joints.push_back(robust_json(r, ds));
+      o.all_ok = o.all_ok && r.summary.ok();
+      if (!r.summary.ok() && note)
+        note("joint " + r.problem.name + ": " +
+             (r.summary.design.ok() ? "not certified over the set" : r.summary.design.message));
+      o.run.joints.push_back({r.joint_index, r.problem, r.summary.design});
+    }
+  } else {
+    o.run = design_joints(ds, cfg, in.joint, note);
+    o.all_ok = o.run.all_ok();
+    for (const auto& r : o.run.joints) joints.push_back(design_json(r, ds));
+  }
+  o.json = io::Json{{"source", in.source}, {"units", "SI"}, {"joints", joints}};
+  if (in.gear) o.json["gear_from_fit"] = in.gear->json();
+  return o;
+}
+
+}  // namespace jointdyn::pipeline

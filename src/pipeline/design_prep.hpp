@@ -1,0 +1,83 @@
+// jointdyn/pipeline/design_prep.hpp: the one preparation of a design, for every front end (`jointdyn
+// design`, the Python module): the config (a joint, arm or rigid-body arm config, or a fit's FIT.yaml),
+// the front end's settings over its design: section (CLI > YAML > defaults, each value's origin in
+// the config's sources), the gear split of a fit, the refusal of what a fit did not determine, and
+// the run (nominal or robust) with its JSON report.
+#pragma once
+#include <functional>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "io/design_config.hpp"
+#include "io/fit_result_info.hpp"
+#include "io/model_config.hpp"
+#include "io/values.hpp"
+#include "pipeline/config_overrides.hpp"
+#include "pipeline/design_joints.hpp"
+#include "pipeline/robust_design.hpp"
+
+namespace jointdyn::pipeline {
+
+//! A front end's design settings (the CLI's flags; Python's keywords). Empty / negative / NaN:
+//! not given, the config's value (or the default) stays.
+struct DesignSettingsArgs {
+  std::string config;               //!< CONFIG: joint, arm or rigid-body arm config (or "" with model)
+  std::string model;                //!< --model FIT.yaml: the joints from a fit
+  std::string joint;                //!< --joint NAME: only this joint
+  std::vector<std::string> set;     //!< --set KEY=VALUE
+  std::string out;                  //!< --out (a rigid-body arm config is designed to JSON only)
+  AnalysisArgs analysis;            //!< --band, --peak, --min-gm, --min-pm ...
+  RateArgs rate;                    //!< --rate, --computation-delay
+  std::string preset;               //!< paper|classic
+  std::vector<std::string> vary;    //!< NAME=LO:HI or NAME=V1,V2,...
+  std::string objective;
+  double min_peak_dB = std::numeric_limits<double>::quiet_NaN();
+  std::string crossover_band;       //!< LO:HI [rad/s]
+  std::string global, local;        //!< algorithm names
+  long seed = -1;
+  int global_evals = -1, local_evals = -1;
+  int verify_grid = -1;
+  std::vector<std::string> ranges;  //!< --range NAME=LO:HI
+  std::string robust;               //!< --robust workspace[,fit:K]
+  int check_points = -1;            //!< --check-points N
+};
+
+//! --vary n on a fit with --set Jm: J split into Jm and Jl = n0 (J - n0 Jm) (and B with Bm).
+struct GearFromFit {
+  double n0 = 1.0, J = 0.0, Jm = 0.0, Jl = 0.0;
+  double B = 0.0;
+  double Bm = std::numeric_limits<double>::quiet_NaN(), Bl = std::numeric_limits<double>::quiet_NaN();
+  bool B_designed = false;  //!< B is a design variable (its fitted value is only the start)
+  std::string text() const;
+  io::Json json() const;
+};
+
+//! The effective config and design settings, ready to run.
+struct DesignInputs {
+  io::ModelConfig cfg;
+  io::DesignSettings ds;
+  std::optional<io::FitResultInfo> fit;  //!< --model's fit: section
+  std::optional<GearFromFit> gear;       //!< n varied on a fit: the motor/link split
+  std::optional<std::vector<JointWorkspace>> workspaces;  //!< a rigid-body arm config (DH / URDF)
+  std::string joint;   //!< only this joint ("" = all)
+  std::string source;  //!< "CONFIG", "FIT.yaml" or "CONFIG + FIT.yaml", as the reports name it
+};
+
+//! Load and check everything a design needs; InputError (exit 2) for every bad setting, before any
+//! search (the design problem is built once as a probe).
+DesignInputs design_inputs(const DesignSettingsArgs& a);
+
+//! A run: the nominal designs, or the robust ones (each with its certificate).
+struct DesignOutcome {
+  DesignRun run;                          //!< every joint's problem and (nominal or robust) optimum
+  std::vector<RobustJointDesign> robust;  //!< robust designs only
+  bool all_ok = false;                    //!< every joint designed (and certified, when robust)
+  io::Json json;                          //!< the report `--format json` prints
+};
+
+//! Design every joint (or in.joint) of in; note (may be empty) gets progress and refusals.
+DesignOutcome run_design(const DesignInputs& in, const DesignNoteFn& note = {});
+
+}  // namespace jointdyn::pipeline
