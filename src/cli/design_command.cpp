@@ -231,19 +231,15 @@ void add_design_command(CLI::App& app, int* exit_code) {
   sub->add_option("--model", args->d.model, "Start from a fitted model (FIT.yaml from `jointdyn fit --out`)")
       ->check(kExistingFile);
   sub->add_option("--joint", args->d.joint, "Only this joint of an arm config (base, shoulder, elbow)");
-  sub->add_option("--preset", args->d.preset, "Constraint preset: classic (default) or paper")
-      ->check(CLI::IsMember({"paper", "classic"}));
+  sub->add_option("--preset", args->d.preset, "Constraint preset: classic (default) or paper");
   sub->add_option("--vary", args->d.vary,
                   "Decision variable NAME=LO:HI (log box) or NAME=V1,V2,... (available values), repeatable; "
                   "NAME: " + model::joint_field_names_text() + ". Replaces the config's bounds for NAME");
-  sub->add_option("--objective", args->d.objective, "peak:paper, peak:kv, peak:band, crossover or bandwidth")
-      ->check(CLI::IsMember(design::objective_names()));
+  sub->add_option("--objective", args->d.objective, "peak:paper, peak:kv, peak:band, crossover or bandwidth");
   sub->add_option("--min-peak", args->d.min_peak_dB, "Constraint: peak gain >= this [dB] (paper preset: 20)");
   sub->add_option("--crossover-band", args->d.crossover_band, "Constraint: gain crossover in LO:HI [rad/s]");
-  sub->add_option("--global", args->d.global, "Global stage: isres (default, GN_ISRES), direct (GN_ORIG_DIRECT_L), none")
-      ->check(CLI::IsMember({"isres", "direct", "none"}));
-  sub->add_option("--local", args->d.local, "Local refine: cobyla (default), slsqp, none")
-      ->check(CLI::IsMember({"cobyla", "slsqp", "none"}));
+  sub->add_option("--global", args->d.global, "Global stage: isres (default, GN_ISRES), direct (GN_ORIG_DIRECT_L), none");
+  sub->add_option("--local", args->d.local, "Local refine: cobyla (default), slsqp, none");
   sub->add_option("--seed", args->d.seed, "Seed for the global stage (default 1)")->check(kNonNegative);
   sub->add_option("--global-evals", args->d.global_evals, "Global budget in model evaluations (0 = 40 d^2)")
       ->check(kNonNegative);

@@ -30,6 +30,7 @@ struct ReportArgs {
   std::string preset;
   std::vector<std::string> vary;
   bool quiet = false;
+  Format format = Format::Table;
 };
 
 //! The command as parsed (quoted where needed), for the page's header.
@@ -75,6 +76,10 @@ int run_report(const ReportArgs& a) {
   io::OutputSet outputs;
   outputs.stage(a.out, run.html);
   outputs.commit();
+  if (a.format == Format::Json) {
+    std::cout << pipeline::report_json(run, a.out).dump(2) << "\n";
+    return run.exit_code();
+  }
   std::string line = "report: wrote " + a.out;
   for (const auto& v : run.page.verdicts) line += "; " + v.title + " " + v.answer;
   std::cout << line << "\n";
@@ -99,17 +104,22 @@ void add_report_command(CLI::App& app, int* exit_code) {
       "Examples:\n"
       "  jointdyn report --data datasets/paper_joint1_step.csv --out report.html\n"
       "  jointdyn report --data datasets/paper_joint1_prbs.csv --vary B=1e-5:10 --vary n=1:100 --out report.html\n"
-      "  jointdyn report configs/design_arm.yaml --out arm_report.html");
+      "  jointdyn report configs/design_arm.yaml --out arm_report.html\n"
+      "  jointdyn report configs/puma560.yaml --out puma_report.html --format json   # a rigid-body arm config");
   sub->add_option("config,--config", a->config,
                   "Fit config (data:/identify: sections), a record CSV (as --data takes it), or a joint/arm config for "
                   "margins and design only")
       ->check(kExistingFile);
   sub->add_option("--data", a->data, "Measurement CSV (repeatable: records are fitted jointly)")->check(kExistingFile);
   sub->add_option("--out", a->out, "The HTML page to write (written whole or not at all)")->required();
-  sub->add_option("--preset", a->preset, "Design constraint preset: classic (default) or paper")
-      ->check(CLI::IsMember({"paper", "classic"}));
+  sub->add_option("--preset", a->preset, "Design constraint preset: classic (default) or paper");
   sub->add_option("--vary", a->vary, "Design variable NAME=LO:HI or NAME=V1,V2,... (repeatable), as `jointdyn design`");
   sub->add_flag("-q,--quiet", a->quiet, "No progress on stderr");
+  const std::map<std::string, Format> fmts{{"table", Format::Table}, {"json", Format::Json}};
+  sub->add_option("--format", a->format,
+                  "What stdout says: table (default: one line, the page's verdicts) or json (verdicts, warnings and "
+                  "per joint the margins and design; the page is written either way)")
+      ->transform(choice_of(fmts));
   sub->callback([a, exit_code]() { *exit_code = run_report(*a); });
 }
 

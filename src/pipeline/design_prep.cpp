@@ -153,33 +153,9 @@ io::ModelConfig load_rigid_arm(const std::string& config, const std::vector<std:
 
 }  // namespace
 
-DesignInputs design_inputs(const DesignSettingsArgs& a) {
-  if (a.config.empty() && a.model.empty())
-    throw InputError("", "design needs a CONFIG (e.g. configs/paper_joint1.yaml) or --model FIT.yaml");
-  const std::string joints_from = a.model.empty() ? a.config : a.model;  // joints from the fitted model
-  // On a fit (link-side totals), the motor parts Jm / Bm are not --set on the joint: they split it.
-  MotorParts motor;
-  const std::vector<std::string> set = a.model.empty() ? a.set : take_motor_parts(a.set, &motor);
-  DesignInputs in;
-  in.joint = a.joint;
-  in.source = a.model.empty() ? a.config : (a.config.empty() ? a.model : a.config + " + " + a.model);
-  const bool rigid = a.model.empty() && !a.config.empty() && io::is_rigid_body_arm_config(a.config);
-  const std::string& o = a.out;
-  if (rigid && !o.empty() && !(o.size() >= 5 && o.substr(o.size() - 5) == ".json"))
-    throw InputError("--out " + o, "a rigid-body arm config is designed to a JSON report only (--out DESIGN.json)");
-  in.cfg = rigid ? load_rigid_arm(a.config, set, &in.workspaces) : load_with_overrides(joints_from, set);
-  if (!a.model.empty()) in.fit = io::load_fit_result_info(a.model);
-  io::ModelConfig& cfg = in.cfg;
-  const std::string settings_file = a.config.empty() ? a.model : a.config;
-  if (!a.model.empty() && !a.config.empty()) {
-    const io::ModelConfig base = io::load_model_config(a.config);
-    cfg.analysis = base.analysis;  // analysis and design settings from CONFIG, joints from --model
-    cfg.sources.set("joints", a.model, "cli (--model)");
-  }
-  apply_analysis_args(a.analysis, &cfg);
-  apply_rate_args(a.rate, &cfg);
-  in.ds = io::load_design_settings(settings_file, &cfg);
-  io::DesignSettings& ds = in.ds;
+void apply_design_args(const DesignSettingsArgs& a, DesignInputs* in) {
+  io::ModelConfig& cfg = in->cfg;
+  io::DesignSettings& ds = in->ds;
   // CLI > YAML > defaults.
   if (!a.preset.empty()) {
     refuse_unknown(a.preset, design::preset_names(), "--preset", "preset");
@@ -214,19 +190,20 @@ DesignInputs design_inputs(const DesignSettingsArgs& a) {
   for (const auto& r : a.ranges) io::apply_range(r, &ds, &cfg.sources);
   if (!a.robust.empty()) io::apply_robust(a.robust, &ds, &cfg.sources);
   if (a.check_points >= 0) ds.robust.check_points = a.check_points;
-  if (!a.model.empty()) {
-    refuse_undetermined(in.fit, ds, a.set, a.model);
-    in.gear = gear_from_fit(a.model, motor, ds, &cfg);
-  }
+}
+
+void check_design_inputs(DesignInputs* in) {
+  io::ModelConfig& cfg = in->cfg;
+  const io::DesignSettings& ds = in->ds;
   for (size_t i = 0; i < ds.variables.size(); ++i) {
     const std::string& v = ds.variables[i].name;
     const std::string where = i < ds.variable_where.size() && ds.variable_where[i] != "cli (--vary)"
                                   ? ds.variable_where[i] + ": design.vary." + v
                                   : "--vary " + v;
-    refuse_shadowed_component(where, v, cfg, a.joint);
+    refuse_shadowed_component(where, v, cfg, in->joint);
   }
   for (const auto& r : ds.ranges) {
-    refuse_shadowed_component("--range " + r.name, r.name, cfg, a.joint);
+    refuse_shadowed_component("--range " + r.name, r.name, cfg, in->joint);
     const model::JointField* f = model::find_joint_field(r.name);
     if (ds.robust_workspace && f && f->member == &model::JointParams::link_inertia_kg_m2)
       throw InputError("--range " + r.name, "--robust workspace already gives each joint its link inertia over the "
@@ -244,6 +221,40 @@ DesignInputs design_inputs(const DesignSettingsArgs& a) {
       t += (t.empty() ? "" : ", ") + std::string(design::to_string(c.kind)) + " " + num(c.bound);
     return t;
   }(), "preset " + ds.constraints.preset + " + overrides");
+}
+
+DesignInputs design_inputs(const DesignSettingsArgs& a) {
+  if (a.config.empty() && a.model.empty())
+    throw InputError("", "design needs a CONFIG (e.g. configs/paper_joint1.yaml) or --model FIT.yaml");
+  const std::string joints_from = a.model.empty() ? a.config : a.model;  // joints from the fitted model
+  // On a fit (link-side totals), the motor parts Jm / Bm are not --set on the joint: they split it.
+  MotorParts motor;
+  const std::vector<std::string> set = a.model.empty() ? a.set : take_motor_parts(a.set, &motor);
+  DesignInputs in;
+  in.joint = a.joint;
+  in.source = a.model.empty() ? a.config : (a.config.empty() ? a.model : a.config + " + " + a.model);
+  const bool rigid = a.model.empty() && !a.config.empty() && io::is_rigid_body_arm_config(a.config);
+  const std::string& o = a.out;
+  if (rigid && !o.empty() && !(o.size() >= 5 && o.substr(o.size() - 5) == ".json"))
+    throw InputError("--out " + o, "a rigid-body arm config is designed to a JSON report only (--out DESIGN.json)");
+  in.cfg = rigid ? load_rigid_arm(a.config, set, &in.workspaces) : load_with_overrides(joints_from, set);
+  if (!a.model.empty()) in.fit = io::load_fit_result_info(a.model);
+  io::ModelConfig& cfg = in.cfg;
+  const std::string settings_file = a.config.empty() ? a.model : a.config;
+  if (!a.model.empty() && !a.config.empty()) {
+    const io::ModelConfig base = io::load_model_config(a.config);
+    cfg.analysis = base.analysis;  // analysis and design settings from CONFIG, joints from --model
+    cfg.sources.set("joints", a.model, "cli (--model)");
+  }
+  apply_analysis_args(a.analysis, &cfg);
+  apply_rate_args(a.rate, &cfg);
+  in.ds = io::load_design_settings(settings_file, &cfg);
+  apply_design_args(a, &in);
+  if (!a.model.empty()) {
+    refuse_undetermined(in.fit, in.ds, a.set, a.model);
+    in.gear = gear_from_fit(a.model, motor, in.ds, &cfg);
+  }
+  check_design_inputs(&in);
   return in;
 }
 

@@ -69,6 +69,15 @@ struct DesignInputs {
 //! search (the design problem is built once as a probe).
 DesignInputs design_inputs(const DesignSettingsArgs& a);
 
+//! The settings of a (CLI > the config's design: section > defaults) applied to in->ds, each origin
+//! recorded in in->cfg.sources; for a front end whose joints are already in memory (the report's
+//! fitted joint). InputError for an unknown name or a bad value.
+void apply_design_args(const DesignSettingsArgs& a, DesignInputs* in);
+//! The checks design_inputs ends with: no variable or range that the config's totals shadow, valid
+//! options, and the design problem buildable (it is built once as a probe; the constraints it states
+//! are recorded in the sources). InputError otherwise.
+void check_design_inputs(DesignInputs* in);
+
 //! A run: the nominal designs, or the robust ones (each with its certificate).
 struct DesignOutcome {
   DesignRun run;                          //!< every joint's problem and (nominal or robust) optimum

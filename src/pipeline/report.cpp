@@ -10,6 +10,8 @@
 #include "io/measurement.hpp"
 #include "io/text.hpp"
 #include "model/joint_fields.hpp"
+#include "pipeline/design_json.hpp"
+#include "pipeline/design_prep.hpp"
 #include "pipeline/fit_prep.hpp"
 
 namespace jointdyn::pipeline {
@@ -46,12 +48,7 @@ void run_fit_step(const ReportRequest& q, ReportRun* run, const ReportNoteFn& no
 
 //! Margins, Bode data and design of every joint of run->model.
 void run_loops(const ReportRequest& q, ReportRun* run, const ReportNoteFn& note) {
-  io::DesignSettings& ds = run->design_settings;
-  if (!q.preset.empty()) ds.constraints.preset = q.preset, run->model.sources.set("design.preset", q.preset, "cli (--preset)");
-  for (const auto& v : q.vary) io::apply_vary(v, &ds, &run->model.sources);
-  std::string err;
-  if (!ds.options.IsValid(&err)) throw InputError("design options", err);
-  (void)io::make_design_problem(ds, run->model, 0);  // bad settings fail before any work (exit 2)
+  const io::DesignSettings& ds = run->design_settings;
   const auto& a = run->model.analysis;
   for (const auto& j : run->model.joints) {
     ReportJoint r;
@@ -93,16 +90,31 @@ ReportRun run_report(const ReportRequest& q, const ReportNoteFn& note) {
       has_data = false;  // not a fit config: a joint or arm config (loaded below, with its own errors)
     }
   }
+  // The design settings as `jointdyn design` takes them (pipeline/design_prep.hpp): over the fitted
+  // joint with the defaults, or from the config (a joint, arm or rigid-body arm config).
+  DesignSettingsArgs args;
+  args.preset = q.preset;
+  args.vary = q.vary;
+  DesignInputs in;
   if (has_data) {
     run_fit_step(q, &run, note);
+    in.cfg = run.model;
+    in.ds = run.design_settings;
+    in.source = run.model.path;
+    if (run.fit.outcome != identify::FitOutcome::Failed) {  // a failed fit's page has no design
+      apply_design_args(args, &in);
+      check_design_inputs(&in);
+    }
   } else if (!q.config.empty()) {
-    run.model = io::load_model_config(q.config);
-    for (size_t j = 0; j < run.model.joints.size(); ++j) io::validate_joint(run.model, j);
-    run.design_settings = io::load_design_settings(q.config, &run.model);
+    args.config = q.config;
+    in = design_inputs(args);
+    for (size_t j = 0; j < in.cfg.joints.size() && !in.workspaces; ++j) io::validate_joint(in.cfg, j);
   } else {
     throw InputError("command line", "no data: give --data FILE.csv (repeatable), a fit config with data.files, or "
                                      "a joint/arm config (margins and design only)");
   }
+  run.model = std::move(in.cfg);
+  run.design_settings = std::move(in.ds);
   if (!run.fitted || run.fit.outcome != identify::FitOutcome::Failed) run_loops(q, &run, note);
   run.page = report_page(run, q);
   run.html = io::html_report(run.page);
@@ -137,6 +149,25 @@ std::vector<std::string> report_warnings(const ReportRun& run) {
       w.push_back("Joint " + j.name + ": no design: " + std::string(design::to_string(s.status)) + ": " + s.message);
   }
   return w;
+}
+
+io::Json report_json(const ReportRun& run, const std::string& out) {
+  io::Json verdicts = io::Json::array();
+  for (const auto& v : run.page.verdicts)
+    verdicts.push_back({{"id", v.id}, {"title", v.title}, {"answer", v.answer}, {"detail", v.detail}});
+  io::Json joints = io::Json::array();
+  for (const auto& j : run.joints) {
+    io::Json d = io::Json::object();
+    if (j.design.summary.status != design::DesignStatus::NotRun) d = design_json(j.design, run.design_settings);
+    joints.push_back({{"name", j.name},
+                      {"gm_db", io::json_number(j.margins.margins.gm_dB)},
+                      {"pm_deg", io::json_number(j.margins.margins.pm_deg)},
+                      {"closed_loop_stable", j.margins.margins.closed_loop_stable},
+                      {"margins_met", j.margins_met},
+                      {"design", d}});
+  }
+  return {{"out", out}, {"exit_code", run.exit_code()}, {"fitted", run.fitted}, {"verdicts", verdicts},
+          {"warnings", report_warnings(run)}, {"joints", joints}, {"units", "SI"}};
 }
 
 io::HtmlReport report_page(const ReportRun& run, const ReportRequest& q) {

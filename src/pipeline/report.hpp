@@ -16,6 +16,7 @@
 #include "io/fit_writer.hpp"
 #include "io/html_report.hpp"
 #include "io/model_config.hpp"
+#include "io/values.hpp"
 #include "pipeline/design_joints.hpp"
 #include "pipeline/design_map.hpp"
 
@@ -75,7 +76,12 @@ std::vector<io::ReportSection> joint_sections(const ReportRun& run, const Report
 //! The margins and design verdicts (of the first joint; an arm: over all joints).
 io::ReportVerdict margins_verdict(const ReportRun& run);
 io::ReportVerdict design_verdict(const ReportRun& run);
-//! Warnings of the run (fit advice, undetermined parameters, bounds, infeasible designs).
+//! Warnings of the run: what `jointdyn fit` warns of (record screen, outliers, units), then fit
+//! advice, undetermined parameters, bounds, unstable loops and infeasible designs.
 std::vector<std::string> report_warnings(const ReportRun& run);
+//! The run in short, as `jointdyn report --format json` prints it and Python's report() returns it:
+//! {"out", "exit_code", "verdicts": [{"id", "title", "answer", "detail"}], "warnings": [...],
+//!  "joints": [{"name", "gm_db", "pm_deg", "design": {...}}]}.
+io::Json report_json(const ReportRun& run, const std::string& out);
 
 }  // namespace jointdyn::pipeline

@@ -28,10 +28,12 @@
 #include "io/fit_writer.hpp"
 #include "io/loop_json.hpp"
 #include "io/model_config.hpp"
+#include "io/output.hpp"
 #include "io/text.hpp"
 #include "pipeline/design_joints.hpp"
 #include "pipeline/design_prep.hpp"
 #include "pipeline/fit_prep.hpp"
+#include "pipeline/report.hpp"
 #include "pipeline/design_json.hpp"
 
 namespace py = pybind11;
@@ -400,6 +402,32 @@ py::object design(const std::string& config, const py::kwargs& kw) {
   return to_python(out.json);
 }
 
+// --- report -------------------------------------------------------------------------------------
+
+py::object report(const std::string& config, const py::kwargs& kw) {
+  const Options o("report", kw, {"data", "out", "preset", "vary"});
+  pipeline::ReportRequest q;
+  q.config = config;
+  if (o.has("data")) {
+    const py::object d = o.raw("data");
+    q.data = py::isinstance<py::str>(d) ? std::vector<std::string>{py::cast<std::string>(d)}
+                                        : py::cast<std::vector<std::string>>(d);
+  }
+  o.get("preset", &q.preset);
+  if (o.has("vary")) q.vary = vary_texts(o.raw("vary"));
+  std::string out;
+  o.get("out", &out);
+  q.command_line = "jointdyn.report(" + config + ")";
+  q.version = "jointdyn (Python)";
+  pipeline::ReportRun run;
+  {
+    py::gil_scoped_release unlocked;
+    run = pipeline::run_report(q);
+  }
+  if (!out.empty()) io::write_file_atomic(out, run.html);
+  return to_python(pipeline::report_json(run, out));
+}
+
 // --- simulate -----------------------------------------------------------------------------------
 
 py::array_t<double> to_array(const std::vector<double>& v) { return py::array_t<double>(v.size(), v.data()); }
@@ -516,6 +544,10 @@ PYBIND11_MODULE(_jointdyn, m) {
         "min_peak, global_algorithm, local_algorithm, seed, global_evals, local_evals, verify_grid, robust "
         "(\"workspace\", \"fit:2\"), range (as vary), rate [Hz], computation_delay, set ({\"Jm\": 2e-4} or "
         "[\"Jm=2e-4\"]), check_points. The same preparation and refusals as the CLI (pipeline::design_inputs).");
+  m.def("report", &report, py::arg("config") = "",
+        "report(config='', **options) -> dict: `jointdyn report CONFIG --format json` (verdicts, warnings, per joint "
+        "margins and design), the HTML page written to out= when given. Options: data (a CSV or a list), out, preset, "
+        "vary. The same fit preparation, screen and design settings as `jointdyn fit` and `jointdyn design`.");
   m.def("simulate", &simulate, py::arg("config"), py::arg("input") = "step",
         "simulate(config, input='step', **options) -> dict of numpy arrays: the columns of `jointdyn simulate` "
         "(time_s, voltage_V, position_rad, current_A, ...; frf: frequency_hz, magnitude_db, phase_deg) at full "

@@ -5,10 +5,11 @@
     fit(t, voltage, position=None, velocity=None, current=None, **options)   # jointdyn fit --format json
     design("configs/paper_joint1.yaml", preset="paper") # jointdyn design CONFIG --format json
     simulate("configs/paper_joint1.yaml", input="step", duration=1.0, dt=1e-4)  # CSV columns as arrays
+    report("", data="datasets/spiky_prbs.csv", out="r.html")   # jointdyn report --format json
 
 Dicts carry the CLI's keys and values: "inf"/"-inf" strings where the JSON has them, None for null.
 Bad input raises ValueError with the CLI's message; an unknown option raises TypeError.
 """
-from ._jointdyn import design, fit, margins, simulate
+from ._jointdyn import design, fit, margins, report, simulate
 
-__all__ = ["margins", "fit", "design", "simulate"]
+__all__ = ["margins", "fit", "design", "report", "simulate"]
