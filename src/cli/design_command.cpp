@@ -114,21 +114,32 @@ bool draw_map(const std::vector<JointRun>& runs, const std::string& path, io::Ou
   return io::draw_plot(job, path, outputs, error);
 }
 
-//! --out: the designed model as a config (loadable by margins) or, for *.json, the JSON report.
-void write_design(const std::string& o, const io::ModelConfig& cfg, const io::DesignSettings& ds,
-                  const pipeline::DesignRun& run, const std::string& source, const std::string& json_text,
-                  io::OutputSet* outputs) {
+//! --out: the designed model as a config (loadable by margins; a rigid-body arm config that `arm
+//! --simulate` reads) or, for *.json, the JSON report.
+void write_design(const std::string& o, const pipeline::DesignInputs& in, const pipeline::DesignRun& run,
+                  const std::string& json_text, io::OutputSet* outputs) {
   if (o.size() >= 5 && o.substr(o.size() - 5) == ".json") {
     outputs->stage(o, json_text);
     return;
   }
+  const io::ModelConfig& cfg = in.cfg;
+  const io::DesignSettings& ds = in.ds;
   std::vector<model::JointParams> designed = cfg.joints;
-  std::vector<std::string> header{"Designed by `jointdyn design` from " + source + " (preset " +
+  std::vector<std::string> header{"Designed by `jointdyn design` from " + in.source + " (preset " +
                                   ds.constraints.preset + ", objective " + ds.objective + ").",
-                                  "Check it with: jointdyn margins " + o};
+                                  in.workspaces ? "Check it with: jointdyn arm " + o + " --simulate --step JOINT=0.1"
+                                                : "Check it with: jointdyn margins " + o};
   for (const auto& r : run.joints) {
     designed[r.joint_index] = r.summary.joint;
     header.push_back(r.summary.BriefReport());
+  }
+  if (in.workspaces) {  // a rigid-body arm: its own file with the designed motor keys
+    std::vector<std::string> fields;
+    for (const auto& v : ds.variables) fields.push_back(v.name);
+    std::vector<model::JointParams> done;
+    for (const auto& r : run.joints) done.push_back(designed[r.joint_index]);
+    outputs->stage(o, io::designed_arm_config_yaml(cfg.path, o, done, fields, header));
+    return;
   }
   outputs->stage(o, io::designed_config_yaml(cfg, designed, header));
 }
@@ -150,7 +161,6 @@ int run_design(const DesignArgs& args) {
   pipeline::DesignSettingsArgs d = args.d;
   d.config = args.common.config;
   d.set = args.common.set;
-  d.out = args.common.out;
   const pipeline::DesignInputs in = pipeline::design_inputs(d);
   const io::ModelConfig& cfg = in.cfg;
   const io::DesignSettings& ds = in.ds;
@@ -175,7 +185,7 @@ int run_design(const DesignArgs& args) {
   // --out and --plot are committed together: a failed plot (exit 1) writes neither.
   io::OutputSet outputs;
   const std::string& out = args.common.out;
-  if (!out.empty() && o.all_ok) write_design(out, cfg, ds, o.run, in.source, json_text, &outputs);
+  if (!out.empty() && o.all_ok) write_design(out, in, o.run, json_text, &outputs);
   else if (!out.empty())
     std::cerr << "design: " << out << " not written (no feasible design for every joint)\n";
   if (!args.plot.empty() && o.all_ok) {

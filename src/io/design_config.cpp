@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 #include "core/error.hpp"
 #include "io/joint_writer.hpp"
@@ -284,6 +285,38 @@ design::DesignProblem make_design_problem(const DesignSettings& s, const ModelCo
   p.plant = [an](const model::JointParams& j) { return plant(j, an); };
   if (!p.IsValid(&err)) throw InputError(s.where, err);
   return p;
+}
+
+std::string designed_arm_config_yaml(const std::string& source_path, const std::string& out_path,
+                                     const std::vector<model::JointParams>& joints,
+                                     const std::vector<std::string>& fields, const std::vector<std::string>& header) {
+  YAML::Node root = load_yaml_file(source_path);
+  YAML::Node arm = root["arm"];
+  YAML::Node motors = arm["joints"];
+  for (const model::JointParams& j : joints)
+    for (const std::string& name : fields) {
+      const model::JointField* f = model::find_joint_field(name);
+      if (!f) continue;
+      YAML::Node entry = motors[j.name];
+      entry[f->key] = format_double(model::field_value(j, *f));
+      // The total B replaces its components: drop them, so the file says one thing.
+      if (f->member == &model::JointParams::total_damping_Nms_per_rad)
+        for (const char* c : {"motor_damping_Nms_per_rad", "link_damping_Nms_per_rad"}) entry.remove(c);
+    }
+  if (arm["urdf"].IsDefined()) {
+    namespace fs = std::filesystem;
+    fs::path urdf = arm["urdf"].as<std::string>();
+    if (urdf.is_relative()) {
+      const fs::path from = fs::absolute(fs::path(source_path).parent_path() / urdf).lexically_normal();
+      const fs::path dir = fs::absolute(fs::path(out_path)).parent_path();
+      arm["urdf"] = from.lexically_relative(dir).string();
+    }
+  }
+  YAML::Emitter e;
+  e << root;
+  std::string y;
+  for (const auto& h : header) y += "# " + h + "\n";
+  return y + e.c_str() + "\n";
 }
 
 std::string designed_config_yaml(const ModelConfig& cfg, const std::vector<model::JointParams>& joints,

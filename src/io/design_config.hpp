@@ -67,6 +67,15 @@ void apply_robust(const std::string& text, DesignSettings* s, ConfigSources* sou
 //! output included). Throws InputError(s.where, ...) for an unknown objective or bad constraints.
 design::DesignProblem make_design_problem(const DesignSettings& s, const ModelConfig& cfg, size_t joint);
 
+//! A rigid-body arm config (arm.urdf / arm.dh, read by load_arm_config) with the designed values:
+//! the source file's YAML with each designed joint's `fields` (short names, model::joint_fields())
+//! set in its arm.joints entry, and a relative arm.urdf path rewritten relative to out_path, so that
+//! `jointdyn arm OUT --simulate`, `arm OUT --workspace` and `design OUT` read the designed arm back.
+//! header: comment lines without '#'.
+std::string designed_arm_config_yaml(const std::string& source_path, const std::string& out_path,
+                                     const std::vector<model::JointParams>& joints,
+                                     const std::vector<std::string>& fields, const std::vector<std::string>& header);
+
 //! The config with the designed joints, as YAML that load_model_config reads back (so
 //! `jointdyn margins DESIGN.yaml` checks the design). header: comment lines without '#'.
 std::string designed_config_yaml(const ModelConfig& cfg, const std::vector<model::JointParams>& joints,

@@ -1,6 +1,7 @@
 // jointdyn/pipeline/config_overrides.cpp
 #include "pipeline/config_overrides.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.hpp"
@@ -93,29 +94,50 @@ void refuse_shadowed_component(const std::string& flag, const std::string& name,
                                  ")");
 }
 
-void apply_set(const std::string& kv, io::ModelConfig* cfg) {
+void apply_set(const std::string& kv, std::vector<model::JointParams>* joints, io::ConfigSources* sources,
+               const std::string& prefix, const io::ModelConfig* shadow_check) {
   const auto eq = kv.find('=');
   double v;
   if (eq == std::string::npos || !io::parse_double(kv.substr(eq + 1), &v))
-    throw InputError("--set " + kv, "expected KEY=NUMBER, e.g. --set B=0.001");
-  const std::string key = io::trim(kv.substr(0, eq));
+    throw InputError("--set " + kv, "expected KEY=NUMBER or JOINT.KEY=NUMBER, e.g. --set B=0.001 or --set "
+                                    "joint2.gear_ratio=80");
+  std::string key = io::trim(kv.substr(0, eq));
+  // JOINT.KEY: one joint of an arm; KEY alone: every joint.
+  std::string only;
+  const auto dot = key.find('.');
+  if (dot != std::string::npos) {
+    only = key.substr(0, dot);
+    key = key.substr(dot + 1);
+    std::vector<std::string> names;
+    std::string list;
+    for (const auto& p : *joints) names.push_back(p.name), list += (list.empty() ? "" : ", ") + p.name;
+    if (std::find(names.begin(), names.end(), only) == names.end()) {
+      const std::string hint = io::closest_match(only, names);
+      throw InputError("--set " + kv, "no joint named '" + only + "'" +
+                                          (hint.empty() ? "" : " (did you mean '" + hint + "'?)") + "; joints: " + list);
+    }
+  }
   const model::JointField* f = model::find_joint_field(key);
   if (!f) {
     const std::string hint = io::closest_joint_param(key);
     throw InputError("--set " + kv, "unknown joint parameter '" + key + "'" +
                                         (hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
   }
-  refuse_shadowed_component("--set " + kv, key, *cfg, "", "--set %=...");
-  for (size_t j = 0; j < cfg->joints.size(); ++j) {
-    model::JointParams& p = cfg->joints[j];
+  if (shadow_check) refuse_shadowed_component("--set " + kv, key, *shadow_check, only, "--set %=...");
+  for (model::JointParams& p : *joints) {
+    if (!only.empty() && p.name != only) continue;
     model::set_field(&p, *f, v);
-    const std::string prefix = cfg->arm ? "arm.joints." + p.name : std::string("joint");
-    cfg->sources.set(prefix + "." + f->key, io::format_double(v), "cli (--set)");
+    sources->set(prefix.empty() ? std::string("joint.") + f->key : prefix + p.name + "." + f->key,
+                 io::format_double(v), "cli (--set)");
     const auto issues = model::validate(p);
     if (!issues.empty())
       throw InputError("--set " + kv, "'" + issues.front().field + "' = " + io::format_double(issues.front().value) +
                                           " should be " + issues.front().expected);
   }
+}
+
+void apply_set(const std::string& kv, io::ModelConfig* cfg) {
+  apply_set(kv, &cfg->joints, &cfg->sources, cfg->arm ? "arm.joints." : "", cfg);
 }
 
 io::ModelConfig load_with_overrides(const std::string& config, const std::vector<std::string>& set) {

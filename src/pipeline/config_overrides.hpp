@@ -41,8 +41,14 @@ void parse_band(const std::string& text, const std::string& flag, analysis::Marg
 void refuse_shadowed_component(const std::string& flag, const std::string& name, const io::ModelConfig& cfg,
                                const std::string& joint = "", const std::string& example = "--range %=LO:HI");
 
-//! One --set KEY=VALUE applied to every joint of cfg (validated), recorded under the field's key.
+//! One --set KEY=VALUE applied to every joint of cfg, or JOINT.KEY=VALUE (e.g. joint2.gear_ratio=80)
+//! to the one joint named so; validated, recorded under the field's key.
 void apply_set(const std::string& kv, io::ModelConfig* cfg);
+//! The same on a list of joints (a rigid-body arm's motors); sources keys are prefix + joint name +
+//! "." + key ("arm.joints.joint2.gear_ratio"; "" = "joint.KEY"); shadow_check: the config whose
+//! totals shadow components (nullptr = no check).
+void apply_set(const std::string& kv, std::vector<model::JointParams>* joints, io::ConfigSources* sources,
+               const std::string& prefix, const io::ModelConfig* shadow_check);
 
 //! Load a joint or arm config and apply each --set KEY=VALUE to it.
 io::ModelConfig load_with_overrides(const std::string& config, const std::vector<std::string>& set);

@@ -143,10 +143,8 @@ std::optional<GearFromFit> gear_from_fit(const std::string& path, const MotorPar
 // Jl at the nominal pose, and each joint's link inertia over the workspace for --robust workspace.
 io::ModelConfig load_rigid_arm(const std::string& config, const std::vector<std::string>& set,
                                std::optional<std::vector<JointWorkspace>>* ws) {
-  if (!set.empty())
-    throw InputError("--set " + set.front(), "--set is not applied to a rigid-body arm config (" + config +
-                                                 "); change its arm.joints motor keys instead");
-  const io::ArmConfig arm = io::load_arm_config(config);
+  io::ArmConfig arm = io::load_arm_config(config);
+  for (const auto& kv : set) apply_set(kv, &arm.arm.motors, &arm.sources, "arm.joints.", nullptr);
   *ws = rigid_arm_workspaces(arm.arm);
   return rigid_arm_model_config(arm, **ws);
 }
@@ -234,9 +232,6 @@ DesignInputs design_inputs(const DesignSettingsArgs& a) {
   in.joint = a.joint;
   in.source = a.model.empty() ? a.config : (a.config.empty() ? a.model : a.config + " + " + a.model);
   const bool rigid = a.model.empty() && !a.config.empty() && io::is_rigid_body_arm_config(a.config);
-  const std::string& o = a.out;
-  if (rigid && !o.empty() && !(o.size() >= 5 && o.substr(o.size() - 5) == ".json"))
-    throw InputError("--out " + o, "a rigid-body arm config is designed to a JSON report only (--out DESIGN.json)");
   in.cfg = rigid ? load_rigid_arm(a.config, set, &in.workspaces) : load_with_overrides(joints_from, set);
   if (!a.model.empty()) in.fit = io::load_fit_result_info(a.model);
   io::ModelConfig& cfg = in.cfg;

@@ -27,7 +27,6 @@ struct DesignSettingsArgs {
   std::string model;                //!< --model FIT.yaml: the joints from a fit
   std::string joint;                //!< --joint NAME: only this joint
   std::vector<std::string> set;     //!< --set KEY=VALUE
-  std::string out;                  //!< --out (a rigid-body arm config is designed to JSON only)
   AnalysisArgs analysis;            //!< --band, --peak, --min-gm, --min-pm ...
   RateArgs rate;                    //!< --rate, --computation-delay
   std::string preset;               //!< paper|classic

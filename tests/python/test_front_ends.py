@@ -40,8 +40,8 @@ REFUSED = [
      ("design", ["configs/paper_joint1.yaml"], {"global_algorithm": "isrs"}), "unknown global algorithm 'isrs'"),
     (["design", "configs/paper_joint1.yaml", "--vary", "Q=1:2"],
      ("design", ["configs/paper_joint1.yaml"], {"vary": "Q=1:2"}), "Q"),
-    (["design", "configs/puma560.yaml", "--set", "n=50"],
-     ("design", ["configs/puma560.yaml"], {"set": {"n": 50}}), "--set is not applied to a rigid-body arm config"),
+    (["design", "configs/puma560.yaml", "--set", "joint9.n=50"],
+     ("design", ["configs/puma560.yaml"], {"set": ["joint9.n=50"]}), "no joint named 'joint9'"),
     (["design", "configs/paper_joint1.yaml", "--computation-delay"],
      ("design", ["configs/paper_joint1.yaml"], {"computation_delay": True}), "a computation delay needs a digital loop"),
     (["report", "configs/paper_joint1.yaml", "--preset", "papr", "--out", "/dev/null"],
@@ -88,6 +88,8 @@ DESIGNS = [
      {"vary": "B=1e-5:10", "range": {"J": (0.0005, 0.004)}}),
     (["configs/paper_arm.yaml", "--joint", "shoulder", "--set", "Kp=4", "--rate", "1000", "--computation-delay"],
      {"joint": "shoulder", "set": {"Kp": 4}, "rate": 1000, "computation_delay": True}),
+    (["configs/puma560.yaml", "--set", "joint2.gear_ratio=80", "--vary", "Kp=1:1000", "--objective", "crossover"],
+     {"set": ["joint2.gear_ratio=80"], "vary": "Kp=1:1000", "objective": "crossover"}),
 ]
 
 
