@@ -115,8 +115,8 @@ TEST(CliFit, PlotDrawsEveryRecord) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string s = slurp(svg);
   EXPECT_NE(s.find("<svg"), std::string::npos);
-  EXPECT_NE(s.find("measured (datasets/paper_joint1_step.csv)"), std::string::npos);
-  EXPECT_NE(s.find("measured (datasets/paper_joint1_prbs.csv)"), std::string::npos);
+  EXPECT_NE(s.find("measured and fitted (datasets/paper_joint1_step.csv)"), std::string::npos);
+  EXPECT_NE(s.find("measured and fitted (datasets/paper_joint1_prbs.csv)"), std::string::npos);
   EXPECT_NE(s.find("residual [A]"), std::string::npos);
 }
 

@@ -138,9 +138,10 @@ TEST(CliUnitsTables, ValidateRmsErrorInDegAndMaIsTheSensorNoise) {
 }
 
 TEST(CliUnitsTables, FitPlotAxesAndDataInTheChosenUnits) {
-  // A stand-in gnuplot that keeps the script and the first channel's data (position).
+  // A stand-in gnuplot that keeps the script and the first panel's data (position: the measured
+  // trace is its first index block, ended by a blank line).
   const std::string rec = temp_dir(), prog = temp_dir() + "/fake-gnuplot";
-  std::ofstream(prog) << "#!/bin/sh\ncp \"$1\" '" << rec << "/script'\ncp channel0.dat '" << rec << "/'\n"
+  std::ofstream(prog) << "#!/bin/sh\ncp \"$1\" '" << rec << "/script'\ncp panel0.dat '" << rec << "/'\n"
                       << "out=$(sed -n \"s/^set output '\\(.*\\)'\\$/\\1/p\" \"$1\" | head -n 1)\n"
                       << "printf '<svg xmlns=\"http://www.w3.org/2000/svg\">fake</svg>\\n' > \"$out\"\n";
   ::chmod(prog.c_str(), 0755);
@@ -150,9 +151,9 @@ TEST(CliUnitsTables, FitPlotAxesAndDataInTheChosenUnits) {
     jointdyn::test::ScopedEnv gp("JOINTDYN_GNUPLOT", prog);
     const auto r = run_jointdyn(fit + units);
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    std::istringstream in(jointdyn::test::slurp(rec + "/channel0.dat"));
+    std::istringstream in(jointdyn::test::slurp(rec + "/panel0.dat"));
     (*units ? deg : rad).clear();
-    for (std::string line; std::getline(in, line);) (*units ? deg : rad).push_back(line);
+    for (std::string line; std::getline(in, line) && !line.empty();) (*units ? deg : rad).push_back(line);
   }
   const std::string script = jointdyn::test::slurp(rec + "/script");
   EXPECT_NE(script.find("position [deg]"), std::string::npos) << script;

@@ -22,6 +22,7 @@
 #include "pipeline/design_json.hpp"
 #include "pipeline/design_map.hpp"
 #include "pipeline/design_prep.hpp"
+#include "pipeline/figures.hpp"
 #include "pipeline/robust_design.hpp"
 
 namespace jointdyn::cli {
@@ -36,82 +37,19 @@ struct DesignArgs {
   std::string units;  //!< --units (table only): frequencies in rad/s or Hz
 };
 
-std::string unit_of(const std::string& var) {
-  const model::JointField* f = model::find_joint_field_by_name(var);
-  return f ? f->unit : "";
-}
-
-std::string objective_unit(const std::string& name) { return pipeline::objective_unit(name); }
-
-
 std::string num(double v) { return io::format_double(v); }
 
 using JointRun = pipeline::JointDesign;
 
-// --plot: the objective over the (B, n) log box (or over one variable), feasible region's
-// boundary and the optimum marked (pipeline::design_map computes them). One panel per joint.
-std::string map_panel(const pipeline::DesignMap& m, const std::string& b) {
-  using io::format_double;
-  std::string body;
-  const std::string unit = objective_unit(m.objective_name);
-  if (m.two_variables()) {
-    const size_t nx = m.xs.size();
-    body += "$map" + b + " << EOD\n";
-    for (size_t j = 0; j < m.ys.size(); ++j) {
-      for (size_t i = 0; i < nx; ++i) {
-        const size_t k = j * nx + i;
-        body += format_double(std::log10(m.xs[i])) + " " + format_double(std::log10(m.ys[j])) + " " +
-                (m.feasible[k] && std::isfinite(m.objective[k]) ? format_double(m.objective[k]) : "NaN") + "\n";
-      }
-      body += "\n";
-    }
-    body += "EOD\n$edge" + b + " << EOD\n";
-    for (const auto& e : m.boundary_log10) body += format_double(e[0]) + " " + format_double(e[1]) + "\n";
-    body += "EOD\n";
-    body += "set title \"joint " + m.joint + ": " + m.objective_name + " (" + unit +
-            ") over the feasible region (white: infeasible)\"\n";
-    body += "set xlabel 'log10 " + m.x_name + " [" + unit_of(m.x_name) + "]'\n";
-    body += "set ylabel 'log10 " + m.y_name + "'\nset key below\n";
-    body += "set xrange [" + format_double(std::log10(m.xs.front())) + ":" + format_double(std::log10(m.xs.back())) +
-            "]\nset yrange [" + format_double(std::log10(m.ys.front())) + ":" + format_double(std::log10(m.ys.back())) +
-            "]\n";
-    body += "set palette rgb 33,13,10\n";
-    body += "plot $map" + b + " using 1:2:3 with image notitle, $edge" + b +
-            " using 1:2 with points pt 7 ps 0.25 lc rgb 'black' title 'feasible boundary', '-' using 1:2 with "
-            "points pt 8 ps 2.5 lw 3 lc rgb 'black' title 'optimum'\n" +
-            format_double(std::log10(m.optimum_x)) + " " + format_double(std::log10(m.optimum_y)) + "\ne\n";
-    return body;
-  }
-  body += "$line" + b + " << EOD\n";
-  for (size_t i = 0; i < m.xs.size(); ++i)
-    body += format_double(m.xs[i]) + " " + format_double(m.objective[i]) + " " + (m.feasible[i] ? "1" : "0") + "\n";
-  body += "EOD\n";
-  body += "set title \"joint " + m.joint + ": " + m.objective_name + " against " + m.x_name +
-          " (thick: feasible)\"\nset logscale x\nset format x '10^{%L}'\nset xlabel '" + m.x_name + " [" +
-          unit_of(m.x_name) + "]'\nset ylabel '" + m.objective_name + " [" + unit + "]'\nset key below\n";
-  body += "plot $line" + b + " using 1:2 with lines lw 1 lc rgb 'gray' title 'objective', $line" + b +
-          " using 1:($3 > 0 ? $2 : NaN) with lines lw 4 lc rgb 'blue' title 'feasible', '-' using 1:2 with points "
-          "pt 7 ps 1.5 lc rgb 'red' title 'optimum'\n" +
-          format_double(m.optimum_x) + " " + format_double(m.optimum_objective) +
-          "\ne\nunset logscale x\nset format x '% h'\n";
-  return body;
-}
-
-// Staged in *outputs; false with *error when gnuplot is missing or fails.
+// --plot: per joint the report's design map (pipeline/figures.hpp: the objective over the (B, n) log
+// box or along one variable, feasible region and optimum marked), drawn by gnuplot. Staged in
+// *outputs; false with *error when gnuplot is missing or fails.
 bool draw_map(const std::vector<JointRun>& runs, const std::string& path, io::OutputSet* outputs, std::string* error) {
-  const size_t np = runs.size();
-  std::string body = "set multiplot layout " + std::to_string(np) + ",1\n";
-  int block = 0;
+  std::vector<io::ChartPanel> panels;
   for (const auto& r : runs)
-    if (const auto m = pipeline::design_map(r.problem, r.summary)) body += map_panel(*m, std::to_string(++block));
-  body += "unset multiplot\n";
-  // Taller canvas for several joints.
+    if (const auto m = pipeline::design_map(r.problem, r.summary)) panels.push_back(pipeline::design_map_figure(*m));
   const bool png = path.size() >= 4 && path.substr(path.size() - 4) == ".png";
-  io::PlotJob job;
-  job.terminal = std::string(png ? "pngcairo size 900," : "svg size 900,") + std::to_string(420 * std::max<size_t>(1, np)) +
-                 (png ? " enhanced font 'Helvetica,10'" : " dynamic enhanced font 'Helvetica,11'");
-  job.script = body;
-  return io::draw_plot(job, path, outputs, error);
+  return io::draw_plot(io::gnuplot_job(panels, "jointdyn design", png), path, outputs, error);
 }
 
 //! --out: the designed model as a config (loadable by margins; a rigid-body arm config that `arm

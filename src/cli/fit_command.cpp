@@ -24,6 +24,7 @@
 #include "io/output.hpp"
 #include "io/plot.hpp"
 #include "io/text.hpp"
+#include "pipeline/figures.hpp"
 #include "pipeline/fit_prep.hpp"
 
 namespace jointdyn::cli {
@@ -49,56 +50,16 @@ struct FitArgs {
   std::string units;  //!< --units (table only)
 };
 
-//! The plot of the fit (empty script when there is no time record); data files by bare name.
-//! Traces and residuals in shown's units (the axes say which).
+//! The plot of the fit: the report's trace and residual charts (pipeline/figures.hpp) drawn by
+//! gnuplot, in shown's units; an empty script when there is no time record.
 io::PlotJob plot_job(const identify::FitSummary& s, const std::vector<identify::Measurement>& recs,
-                     const units::DisplayUnits& shown) {
-  io::PlotJob job;
-  if (recs.empty() || s.records.empty()) return job;
-  struct Ch {
-    const identify::Measurement* m;
-    const char* name;
-    units::Quantity q;
-    const std::vector<double>* y;
-    const std::vector<double>* yh;
-  };
-  // Every record, every measured channel: a trace panel and a residual panel each.
-  std::vector<Ch> chs;
-  for (size_t r = 0; r < recs.size() && r < s.records.size(); ++r) {
-    const auto& m = recs[r];
-    const auto& rf = s.records[r];
-    using units::Quantity;
-    if (m.has_position()) chs.push_back({&m, "position", Quantity::Angle, &m.position_rad, &rf.position_rad});
-    if (m.has_velocity())
-      chs.push_back({&m, "velocity", Quantity::AngularVelocity, &m.velocity_rad_s, &rf.velocity_rad_s});
-    if (m.has_current()) chs.push_back({&m, "current", Quantity::Current, &m.current_A, &rf.current_A});
-  }
-  const bool several = recs.size() > 1;
-  std::string title = "jointdyn fit: " + recs[0].source + (several ? " and " + std::to_string(recs.size() - 1) + " more" : "");
-  // The terminal is 900 x 640; past 3 channels, the panels would be too thin: grow the canvas.
-  std::string body;
-  if (chs.size() > 3) body += "set terminal svg size 900," + std::to_string(220 * chs.size()) + " dynamic noenhanced font 'Helvetica,12'\n";
-  body += "set multiplot layout " + std::to_string(2 * chs.size()) + ",1 title '" + title + "'\nset grid\nset key top left\n";
-  for (const auto& c : chs) {
-    const std::string tmpl = "channel" + std::to_string(job.data.size()) + ".dat";
-    std::ostringstream f;
-    const auto& m = *c.m;
-    const size_t step = std::max<size_t>(1, m.size() / 5000);
-    const double u = shown.show(c.q, 1.0);  // plotted = SI * u
-    const double ut = shown.show(units::Quantity::Time, 1.0);
-    for (size_t k = 0; k < m.size(); k += step)
-      f << ut * m.t_s[k] << " " << u * (*c.y)[k] << " " << u * (*c.yh)[k] << " " << u * ((*c.y)[k] - (*c.yh)[k]) << "\n";
-    const std::string who = several ? " (" + m.source + ")" : "";
-    const std::string unit = shown.label(c.q);
-    body += "set ylabel '" + std::string(c.name) + " [" + unit + "]'\nunset xlabel\n";
-    body += "plot '" + std::string(tmpl) + "' using 1:2 with lines lw 1 title 'measured" + who +
-            "', '' using 1:3 with lines lw 2 title 'fitted'\n";
-    body += "set ylabel 'residual [" + unit + "]'\nset xlabel 'time [" + shown.label(units::Quantity::Time) + "]'\n";
-    body += "plot '" + std::string(tmpl) + "' using 1:4 with lines lw 1 notitle\n";
-    job.data.emplace_back(tmpl, f.str());
-  }
-  job.script = body + "unset multiplot\n";
-  return job;
+                     const units::DisplayUnits& shown, bool png) {
+  if (recs.empty() || s.records.empty()) return {};
+  std::vector<io::ChartPanel> panels;
+  for (auto& c : pipeline::fit_trace_charts(s, recs, shown)) panels.emplace_back(std::move(c));
+  const std::string title = "jointdyn fit: " + recs[0].source +
+                            (recs.size() > 1 ? " and " + std::to_string(recs.size() - 1) + " more" : "");
+  return io::gnuplot_job(panels, title, png);
 }
 
 // Draws --plot into *outputs; false (with the message printed) when it could not be drawn.
@@ -113,7 +74,8 @@ bool plot_result(const FitArgs& a, const identify::FitRequest& req, const identi
     std::cerr << "jointdyn fit: " << perr << "\n";
     return false;
   }
-  const io::PlotJob job = plot_job(r.voltage, req.records, shown);
+  const bool png = a.plot.size() >= 4 && a.plot.substr(a.plot.size() - 4) == ".png";
+  const io::PlotJob job = plot_job(r.voltage, req.records, shown, png);
   if (job.script.empty()) {
     std::cerr << "fit: --plot draws time records only; nothing drawn\n";
     return true;

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "io/output.hpp"
+#include "pipeline/figures.hpp"
 #include "pipeline/report.hpp"
 
 namespace jointdyn::pipeline {
@@ -13,52 +14,10 @@ using identify::kNumParams;
 using io::ReportCell;
 using io::ReportFigure;
 
-constexpr const char* kMeasured = "#4c72b0";
-constexpr const char* kModel = "#dd8452";
-constexpr const char* kResidual = "#c44e52";
 
 bool tied(const identify::FitSummary& s, int i) { return s.tied_ke && i == identify::kKe; }
 bool shown(const identify::FitSummary& s, int i) {
   return s.fixed[static_cast<size_t>(i)] || s.identifiable[static_cast<size_t>(i)];
-}
-
-struct Channel {
-  const char* name;
-  const char* unit;
-  const std::vector<double>* y;
-  const std::vector<double>* yh;
-};
-
-std::vector<Channel> channels_of(const identify::Measurement& m, const identify::RecordFit& r) {
-  std::vector<Channel> c;
-  if (m.has_position()) c.push_back({"position", "rad", &m.position_rad, &r.position_rad});
-  if (m.has_velocity()) c.push_back({"velocity", "rad/s", &m.velocity_rad_s, &r.velocity_rad_s});
-  if (m.has_current()) c.push_back({"current", "A", &m.current_A, &r.current_A});
-  return c;
-}
-
-//! Measured and fitted traces of one channel, then its residual.
-void channel_charts(const identify::Measurement& m, const Channel& c, size_t rec, std::vector<io::LineChart>* out) {
-  const std::string id = "fit-" + std::to_string(rec) + "-" + c.name;
-  io::LineChart tr;
-  tr.id = id;
-  tr.title = std::string(c.name) + ": measured and fitted (" + m.source + ")";
-  tr.x = {"time", "s"};
-  tr.y = {c.name, c.unit};
-  tr.series.push_back({"measured", m.t_s, *c.y, kMeasured, 1.2, false});
-  tr.series.push_back({"fitted model", m.t_s, *c.yh, kModel, 2.2, false});
-  out->push_back(tr);
-  io::LineChart res;
-  res.id = id + "-residual";
-  res.title = std::string(c.name) + " residual, measured - fitted";
-  res.x = {"time", "s"};
-  res.y = {"residual", c.unit};
-  res.height_px = 200;
-  std::vector<double> r(m.t_s.size(), std::nan(""));
-  for (size_t k = 0; k < r.size() && k < c.y->size() && k < c.yh->size(); ++k) r[k] = (*c.y)[k] - (*c.yh)[k];
-  res.series.push_back({"residual", m.t_s, r, kResidual, 1.0, false});
-  res.rules.push_back({false, 0.0, "", "#555555"});
-  out->push_back(res);
 }
 
 io::ReportSection data_section(const ReportRun& run) {
@@ -85,8 +44,7 @@ io::ReportSection data_section(const ReportRun& run) {
                       io::figure_cell({"", ch.fit_percent, "", 5}), io::figure_cell({"", ch.rms, "", 4}),
                       io::figure_cell({"", ch.noise, "", 3}), io::text_cell(std::to_string(ch.samples))});
   sec.tables.push_back(t);
-  for (size_t r = 0; r < run.records.size() && r < s.records.size(); ++r)
-    for (const auto& c : channels_of(run.records[r], s.records[r])) channel_charts(run.records[r], c, r, &sec.charts);
+  sec.charts = fit_trace_charts(s, run.records);
   if (!s.frf_channels.empty())
     sec.paragraphs.push_back("Frequency-response records are in the table (their curves are in the Bode plot's band).");
   return sec;

@@ -10,6 +10,7 @@
 #include "io/output.hpp"
 #include "model/joint_fields.hpp"
 #include "pipeline/design_json.hpp"
+#include "pipeline/figures.hpp"
 #include "pipeline/report.hpp"
 
 namespace jointdyn::pipeline {
@@ -21,59 +22,13 @@ std::string unit_of(const std::string& var) {
   const model::JointField* f = model::find_joint_field_by_name(var);
   return f ? f->unit : "";
 }
-std::string slug(const std::string& s) {
-  std::string o;
-  for (char c : s) o += std::isalnum(static_cast<unsigned char>(c)) ? c : '-';
-  return o;
-}
-
-
-//! Magnitude and phase charts with the margins marked.
-std::vector<io::LineChart> bode_charts(const ReportJoint& j) {
-  const auto& m = j.margins.margins;
-  io::LineChart mag, ph;
-  mag.id = "bode-magnitude-" + slug(j.name);
-  ph.id = "bode-phase-" + slug(j.name);
-  mag.title = "Bode magnitude of joint " + j.name + "'s open loop";
-  ph.title = "Bode phase of joint " + j.name + "'s open loop";
-  mag.x = ph.x = {"frequency", "rad/s", true};
-  mag.y = {"magnitude", "dB"};
-  ph.y = {"phase", "deg"};
-  io::ChartSeries sm{"|G(jw)|", {}, {}, "#1f4e99", 2.0, false}, sp{"arg G(jw)", {}, {}, "#1f4e99", 2.0, false};
-  for (const auto& p : j.bode) {
-    sm.x.push_back(p.w_rad_s), sm.y.push_back(p.magnitude_dB);
-    sp.x.push_back(p.w_rad_s), sp.y.push_back(p.phase_deg);
-  }
-  mag.series.push_back(sm);
-  ph.series.push_back(sp);
-  mag.rules.push_back({false, 0.0, "0 dB", "#555555"});
-  const bool has_gm = std::isfinite(m.gm_dB) && std::isfinite(m.wg_rad_s);
-  const bool has_pm = std::isfinite(m.pm_deg) && std::isfinite(m.wp_rad_s);
-  if (has_gm) {
-    mag.segments.push_back({m.wg_rad_s, -m.gm_dB, m.wg_rad_s, 0.0, "GM = " + format_number(m.gm_dB, 4) + " dB", "#c0392b"});
-    mag.rules.push_back({true, m.wg_rad_s, "wg = " + format_number(m.wg_rad_s, 4) + " rad/s", "#c0392b"});
-    ph.rules.push_back({true, m.wg_rad_s, "phase crossover wg", "#c0392b"});
-    const auto at = analysis::frequency_response(j.loop, {m.wg_rad_s});
-    ph.points.push_back({m.wg_rad_s, at[0].phase_deg, "", "#c0392b"});
-  }
-  if (has_pm) {
-    const auto at = analysis::frequency_response(j.loop, {m.wp_rad_s});
-    const double phase = at[0].phase_deg, ref = phase - m.pm_deg;
-    ph.rules.push_back({false, ref, format_number(ref, 4) + " deg", "#555555"});
-    ph.segments.push_back({m.wp_rad_s, ref, m.wp_rad_s, phase, "PM = " + format_number(m.pm_deg, 4) + " deg", "#1a7f37"});
-    ph.rules.push_back({true, m.wp_rad_s, "wp = " + format_number(m.wp_rad_s, 4) + " rad/s", "#1a7f37"});
-    mag.rules.push_back({true, m.wp_rad_s, "gain crossover wp", "#1a7f37"});
-    mag.points.push_back({m.wp_rad_s, 0.0, "", "#1a7f37"});
-  }
-  return {mag, ph};
-}
 
 io::ReportTable margins_table(const ReportRun& run, const ReportJoint& j) {
   const auto& m = j.margins.margins;
   const auto& a = run.model.analysis;
   const std::string k = "margins." + j.name + ".";
   io::ReportTable t;
-  t.id = "margins-" + slug(j.name);
+  t.id = "margins-" + figure_slug(j.name);
   t.caption = "Exact margins (polynomial roots, never a grid); inf: no crossover in the band.";
   t.header = {"figure", "value", "where", "criterion", "met"};
   const bool gm_ok = m.gm_dB >= a.min_gm_dB, pm_ok = m.pm_deg >= a.min_pm_deg;
@@ -96,56 +51,18 @@ io::ReportTable margins_table(const ReportRun& run, const ReportJoint& j) {
   return t;
 }
 
-//! The design map: a heat map over two variables, or the objective along one.
-//! " N m s/rad" for B, "" for a unitless variable (the gear ratio n).
-std::string with_unit(const std::string& var) { return unit_of(var).empty() ? "" : " " + unit_of(var); }
-
-void map_figure(const DesignMap& m, io::ReportSection* sec) {
-  const std::string unit = objective_unit(m.objective_name);
-  if (m.two_variables()) {
-    io::HeatMap h;
-    h.id = "design-map-" + slug(m.joint);
-    h.title = "joint " + m.joint + ": " + m.objective_name + " over the (" + m.x_name + ", " + m.y_name + ") box";
-    h.x = {m.x_name, unit_of(m.x_name), true};
-    h.y = {m.y_name, unit_of(m.y_name), true};
-    h.value_label = m.objective_name + " [" + unit + "]";
-    h.xs = m.xs, h.ys = m.ys, h.values = m.objective, h.mask = m.feasible;
-    for (const auto& b : m.boundary_log10) h.boundary.push_back({std::pow(10.0, b[0]), std::pow(10.0, b[1])});
-    h.has_marker = std::isfinite(m.optimum_x) && std::isfinite(m.optimum_y);
-    h.marker = {m.optimum_x, m.optimum_y,
-                "optimum " + m.x_name + " = " + format_number(m.optimum_x, 4) + with_unit(m.x_name) + ", " + m.y_name +
-                    " = " + format_number(m.optimum_y, 4) + with_unit(m.y_name),
-                "#d62728"};
-    sec->maps.push_back(h);
-    return;
-  }
-  io::LineChart c;
-  c.id = "design-map-" + slug(m.joint);
-  c.title = "joint " + m.joint + ": " + m.objective_name + " against " + m.x_name + " (thick: feasible)";
-  c.x = {m.x_name, unit_of(m.x_name), true};
-  c.y = {m.objective_name, unit};
-  io::ChartSeries all{"objective", m.xs, m.objective, "#9aa0a6", 1.2, false};
-  io::ChartSeries ok{"feasible", m.xs, m.objective, "#1f4e99", 4.0, false};
-  for (size_t i = 0; i < ok.y.size(); ++i)
-    if (i >= m.feasible.size() || !m.feasible[i]) ok.y[i] = std::nan("");
-  c.series = {all, ok};
-  c.points.push_back({m.optimum_x, m.optimum_objective,
-                      "optimum " + m.x_name + " = " + format_number(m.optimum_x, 4) + " " + unit_of(m.x_name), "#d62728"});
-  sec->charts.push_back(c);
-}
-
 io::ReportSection design_section(const ReportRun& run, const ReportJoint& j) {
   const auto& s = j.design.summary;
   const auto& p = j.design.problem;
   const std::string k = "design." + j.name + ".";
   io::ReportSection sec;
-  sec.id = "design-" + slug(j.name);
+  sec.id = "design-" + figure_slug(j.name);
   sec.heading = "Design of joint " + j.name + ": maximise " + s.objective_name;
   sec.page_break_before = true;
   sec.paragraphs.push_back("Preset " + run.design_settings.constraints.preset + ", status " + design::to_string(s.status) +
                            ": " + s.message + " (" + std::to_string(s.evaluations) + " model evaluations).");
   io::ReportTable v;
-  v.id = "design-variables-" + slug(j.name);
+  v.id = "design-variables-" + figure_slug(j.name);
   v.caption = "Decision variables: the start (the joint as given) and the optimum.";
   v.header = {"variable", "start", "optimum", "box", "unit"};
   for (size_t i = 0; i < p.variables.size(); ++i) {
@@ -163,7 +80,7 @@ io::ReportSection design_section(const ReportRun& run, const ReportJoint& j) {
                     io::text_cell(ou)});
   sec.tables.push_back(v);
   io::ReportTable c;
-  c.id = "constraints-" + slug(j.name);
+  c.id = "constraints-" + figure_slug(j.name);
   c.caption = "Constraints at the optimum (NLopt inequality constraints, never penalties).";
   c.header = {"constraint", "value", "sense", "bound", "active", "satisfied", "quantity"};
   for (size_t i = 0; i < s.constraints.size(); ++i) {
@@ -174,7 +91,11 @@ io::ReportSection design_section(const ReportRun& run, const ReportJoint& j) {
                       io::text_cell(constraint_text(q.name))});
   }
   sec.tables.push_back(c);
-  if (j.map) map_figure(*j.map, &sec);
+  if (j.map) {
+    const io::ChartPanel f = design_map_figure(*j.map);
+    if (std::holds_alternative<io::HeatMap>(f)) sec.maps.push_back(std::get<io::HeatMap>(f));
+    else sec.charts.push_back(std::get<io::LineChart>(f));
+  }
   else sec.paragraphs.push_back("No design map: the search found no design.");
   return sec;
 }
@@ -192,14 +113,14 @@ std::string design_text(const JointDesign& d) {
 
 std::vector<io::ReportSection> joint_sections(const ReportRun& run, const ReportJoint& j) {
   io::ReportSection b;
-  b.id = "bode-" + slug(j.name);
+  b.id = "bode-" + figure_slug(j.name);
   b.heading = "Loop of joint " + j.name + ": Bode with the margins";
   b.page_break_before = true;
   b.paragraphs.push_back("Open loop V -> " + std::string(io::to_string(run.model.analysis.output)) +
                          (j.loop.delay_s > 0 ? ", delay " + format_number(j.loop.delay_s, 4) + " s" : "") +
                          ". GM is marked at the phase crossover wg (red), PM at the gain crossover wp (green).");
   b.tables.push_back(margins_table(run, j));
-  b.charts = bode_charts(j);
+  b.charts = bode_charts(j.name, j.loop, j.margins.margins, j.bode);
   return {b, design_section(run, j)};
 }
 

@@ -1,0 +1,166 @@
+// jointdyn/pipeline/figures.cpp: the figures as data; see figures.hpp.
+#include "pipeline/figures.hpp"
+
+#include <cctype>
+#include <cmath>
+
+#include "model/joint_fields.hpp"
+#include "pipeline/design_json.hpp"
+
+namespace jointdyn::pipeline {
+using io::format_number;
+namespace {
+
+constexpr const char* kMeasured = "#4c72b0";
+constexpr const char* kModel = "#dd8452";
+constexpr const char* kResidual = "#c44e52";
+
+std::string unit_of(const std::string& var) {
+  const model::JointField* f = model::find_joint_field_by_name(var);
+  return f ? f->unit : "";
+}
+//! " N m s/rad" for B, "" for a unitless variable (the gear ratio n).
+std::string with_unit(const std::string& var) { return unit_of(var).empty() ? "" : " " + unit_of(var); }
+
+struct Channel {
+  const char* name;
+  units::Quantity q;
+  const std::vector<double>* y;
+  const std::vector<double>* yh;
+};
+
+std::vector<Channel> channels_of(const identify::Measurement& m, const identify::RecordFit& r) {
+  std::vector<Channel> c;
+  using units::Quantity;
+  if (m.has_position()) c.push_back({"position", Quantity::Angle, &m.position_rad, &r.position_rad});
+  if (m.has_velocity()) c.push_back({"velocity", Quantity::AngularVelocity, &m.velocity_rad_s, &r.velocity_rad_s});
+  if (m.has_current()) c.push_back({"current", Quantity::Current, &m.current_A, &r.current_A});
+  return c;
+}
+
+//! Measured and fitted traces of one channel, then its residual.
+void channel_charts(const identify::Measurement& m, const Channel& c, size_t rec, const units::DisplayUnits& shown,
+                    std::vector<io::LineChart>* out) {
+  const double u = shown.show(c.q, 1.0), ut = shown.show(units::Quantity::Time, 1.0);  // shown = SI * u
+  const char* unit = shown.label(c.q);
+  auto scaled = [](const std::vector<double>& v, double k) {
+    std::vector<double> o(v);
+    for (double& x : o) x *= k;
+    return o;
+  };
+  const std::vector<double> t = scaled(m.t_s, ut);
+  const std::string id = "fit-" + std::to_string(rec) + "-" + c.name;
+  io::LineChart tr;
+  tr.id = id;
+  tr.title = std::string(c.name) + ": measured and fitted (" + m.source + ")";
+  tr.x = {"time", shown.label(units::Quantity::Time)};
+  tr.y = {c.name, unit};
+  tr.series.push_back({"measured", t, scaled(*c.y, u), kMeasured, 1.2, false});
+  tr.series.push_back({"fitted model", t, scaled(*c.yh, u), kModel, 2.2, false});
+  out->push_back(tr);
+  io::LineChart res;
+  res.id = id + "-residual";
+  res.title = std::string(c.name) + " residual, measured - fitted";
+  res.x = {"time", shown.label(units::Quantity::Time)};
+  res.y = {"residual", unit};
+  res.height_px = 200;
+  std::vector<double> r(m.t_s.size(), std::nan(""));
+  for (size_t k = 0; k < r.size() && k < c.y->size() && k < c.yh->size(); ++k) r[k] = u * ((*c.y)[k] - (*c.yh)[k]);
+  res.series.push_back({"residual", t, r, kResidual, 1.0, false});
+  res.rules.push_back({false, 0.0, "", "#555555"});
+  out->push_back(res);
+}
+
+}  // namespace
+
+std::string figure_slug(const std::string& s) {
+  std::string o;
+  for (char c : s) o += std::isalnum(static_cast<unsigned char>(c)) ? c : '-';
+  return o;
+}
+
+std::vector<io::LineChart> fit_trace_charts(const identify::FitSummary& s, const std::vector<identify::Measurement>& recs,
+                                            const units::DisplayUnits& shown) {
+  std::vector<io::LineChart> out;
+  for (size_t r = 0; r < recs.size() && r < s.records.size(); ++r)
+    for (const auto& c : channels_of(recs[r], s.records[r])) channel_charts(recs[r], c, r, shown, &out);
+  return out;
+}
+
+//! Magnitude and phase charts with the margins marked.
+std::vector<io::LineChart> bode_charts(const std::string& name, const model::TransferFunction& loop,
+                                     const analysis::Margins& m,
+                                     const std::vector<analysis::FrequencyPoint>& bode) {
+  io::LineChart mag, ph;
+  mag.id = "bode-magnitude-" + figure_slug(name);
+  ph.id = "bode-phase-" + figure_slug(name);
+  mag.title = "Bode magnitude of joint " + name + "'s open loop";
+  ph.title = "Bode phase of joint " + name + "'s open loop";
+  mag.x = ph.x = {"frequency", "rad/s", true};
+  mag.y = {"magnitude", "dB"};
+  ph.y = {"phase", "deg"};
+  io::ChartSeries sm{"|G(jw)|", {}, {}, "#1f4e99", 2.0, false}, sp{"arg G(jw)", {}, {}, "#1f4e99", 2.0, false};
+  for (const auto& p : bode) {
+    sm.x.push_back(p.w_rad_s), sm.y.push_back(p.magnitude_dB);
+    sp.x.push_back(p.w_rad_s), sp.y.push_back(p.phase_deg);
+  }
+  mag.series.push_back(sm);
+  ph.series.push_back(sp);
+  mag.rules.push_back({false, 0.0, "0 dB", "#555555"});
+  const bool has_gm = std::isfinite(m.gm_dB) && std::isfinite(m.wg_rad_s);
+  const bool has_pm = std::isfinite(m.pm_deg) && std::isfinite(m.wp_rad_s);
+  if (has_gm) {
+    mag.segments.push_back({m.wg_rad_s, -m.gm_dB, m.wg_rad_s, 0.0, "GM = " + format_number(m.gm_dB, 4) + " dB", "#c0392b"});
+    mag.rules.push_back({true, m.wg_rad_s, "wg = " + format_number(m.wg_rad_s, 4) + " rad/s", "#c0392b"});
+    ph.rules.push_back({true, m.wg_rad_s, "phase crossover wg", "#c0392b"});
+    const auto at = analysis::frequency_response(loop, {m.wg_rad_s});
+    ph.points.push_back({m.wg_rad_s, at[0].phase_deg, "", "#c0392b"});
+  }
+  if (has_pm) {
+    const auto at = analysis::frequency_response(loop, {m.wp_rad_s});
+    const double phase = at[0].phase_deg, ref = phase - m.pm_deg;
+    ph.rules.push_back({false, ref, format_number(ref, 4) + " deg", "#555555"});
+    ph.segments.push_back({m.wp_rad_s, ref, m.wp_rad_s, phase, "PM = " + format_number(m.pm_deg, 4) + " deg", "#1a7f37"});
+    ph.rules.push_back({true, m.wp_rad_s, "wp = " + format_number(m.wp_rad_s, 4) + " rad/s", "#1a7f37"});
+    mag.rules.push_back({true, m.wp_rad_s, "gain crossover wp", "#1a7f37"});
+    mag.points.push_back({m.wp_rad_s, 0.0, "", "#1a7f37"});
+  }
+  return {mag, ph};
+}
+
+//! The design map: a heat map over two variables, or the objective along one.
+io::ChartPanel design_map_figure(const DesignMap& m) {
+  const std::string unit = objective_unit(m.objective_name);
+  if (m.two_variables()) {
+    io::HeatMap h;
+    h.id = "design-map-" + figure_slug(m.joint);
+    h.title = "joint " + m.joint + ": " + m.objective_name + " over the (" + m.x_name + ", " + m.y_name + ") box";
+    h.x = {m.x_name, unit_of(m.x_name), true};
+    h.y = {m.y_name, unit_of(m.y_name), true};
+    h.value_label = m.objective_name + " [" + unit + "]";
+    h.xs = m.xs, h.ys = m.ys, h.values = m.objective, h.mask = m.feasible;
+    for (const auto& b : m.boundary_log10) h.boundary.push_back({std::pow(10.0, b[0]), std::pow(10.0, b[1])});
+    h.has_marker = std::isfinite(m.optimum_x) && std::isfinite(m.optimum_y);
+    h.marker = {m.optimum_x, m.optimum_y,
+                "optimum " + m.x_name + " = " + format_number(m.optimum_x, 4) + with_unit(m.x_name) + ", " + m.y_name +
+                    " = " + format_number(m.optimum_y, 4) + with_unit(m.y_name),
+                "#d62728"};
+    return h;
+  }
+  io::LineChart c;
+  c.id = "design-map-" + figure_slug(m.joint);
+  c.title = "joint " + m.joint + ": " + m.objective_name + " against " + m.x_name + " (thick: feasible)";
+  c.x = {m.x_name, unit_of(m.x_name), true};
+  c.y = {m.objective_name, unit};
+  io::ChartSeries all{"objective", m.xs, m.objective, "#9aa0a6", 1.2, false};
+  io::ChartSeries ok{"feasible", m.xs, m.objective, "#1f4e99", 4.0, false};
+  for (size_t i = 0; i < ok.y.size(); ++i)
+    if (i >= m.feasible.size() || !m.feasible[i]) ok.y[i] = std::nan("");
+  c.series = {all, ok};
+  c.points.push_back({m.optimum_x, m.optimum_objective,
+                      "optimum " + m.x_name + " = " + format_number(m.optimum_x, 4) + " " + unit_of(m.x_name), "#d62728"});
+  return c;
+}
+
+
+}  // namespace jointdyn::pipeline

@@ -1,0 +1,37 @@
+// jointdyn/pipeline/figures.hpp: the figures of a fit, a loop and a design, built once as data
+// (io/svg_chart.hpp's chart types) and drawn by either renderer: the report's inline SVG
+// (io/svg_chart.hpp) or gnuplot for --plot (io/gnuplot_chart.hpp). Nothing here draws.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "analysis/frequency_response.hpp"
+#include "analysis/margins.hpp"
+#include "core/display_units.hpp"
+#include "identify/fit.hpp"
+#include "io/gnuplot_chart.hpp"
+#include "io/svg_chart.hpp"
+#include "model/transfer_function.hpp"
+#include "pipeline/design_map.hpp"
+
+namespace jointdyn::pipeline {
+
+//! Per record and measured channel: the measured and fitted traces, then the residual (measured -
+//! fitted), in shown's units (the axes say which). Chart ids "fit-<record>-<channel>[-residual]".
+std::vector<io::LineChart> fit_trace_charts(const identify::FitSummary& s, const std::vector<identify::Measurement>& recs,
+                                            const units::DisplayUnits& shown = {});
+
+//! Bode magnitude and phase of an open loop with GM marked at the phase crossover and PM at the gain
+//! crossover (m: the loop's margins; bode: its response on a grid).
+std::vector<io::LineChart> bode_charts(const std::string& name, const model::TransferFunction& loop,
+                                       const analysis::Margins& m,
+                                       const std::vector<analysis::FrequencyPoint>& bode);
+
+//! The design map: a heat map over two variables (feasible region, boundary, optimum), or the
+//! objective along one variable (feasible part thick, optimum marked).
+io::ChartPanel design_map_figure(const DesignMap& m);
+
+//! A name as an id: every character but letters and digits becomes '-'.
+std::string figure_slug(const std::string& s);
+
+}  // namespace jointdyn::pipeline
