@@ -3,6 +3,7 @@
 #include "analysis/arm_simulation.hpp"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 
@@ -23,6 +24,8 @@ struct LinkSideDrive {
   Eigen::VectorXd Fc;     //!< [N m]
   Eigen::VectorXd wc;     //!< [rad/s]
   Eigen::VectorXd Kp;     //!< [V/rad]
+  std::vector<model::DriveLimits> limits;  //!< the amplifiers
+  Eigen::VectorXd i_max;  //!< peak_current_A, inf when not given [A]
 };
 
 LinkSideDrive link_side(const std::vector<JointServo>& drives) {
@@ -41,26 +44,38 @@ LinkSideDrive link_side(const std::vector<JointServo>& drives) {
     d.Fc[j] = drives[j].coulomb_friction_Nm;
     d.wc[j] = drives[j].coulomb_smoothing_rad_s;
     d.Kp[j] = drives[j].loop_gain_V_per_rad;
+    d.limits.push_back(drives[j].drive);
   }
+  d.i_max = Eigen::VectorXd::Constant(n, std::numeric_limits<double>::infinity());
+  for (int j = 0; j < n; ++j)
+    if (model::DriveLimits::given(d.limits[j].peak_current_A)) d.i_max[j] = d.limits[j].peak_current_A;
   return d;
 }
 
 // The coupled right-hand side with its work buffers (allocated once: f runs ~10^5 times a run).
 class CoupledRhs {
  public:
-  CoupledRhs(const model::RigidBodyDynamics& arm, const LinkSideDrive& d, const Eigen::VectorXd& q_ref,
+  CoupledRhs(const model::RigidBodyDynamics& arm, const LinkSideDrive& d, const ArmReference& ref,
              const ArmSimulationOptions& o)
-      : arm_(arm), d_(d), q_ref_(q_ref), o_(o), n_(arm.dof()), q_(n_), qd_(n_), c_(n_), g_(n_), tau_(n_),
-        qdd_(n_), V_(n_), friction_(n_), M_(n_, n_), llt_(n_) {
+      : arm_(arm), d_(d), ref_(ref), o_(o), n_(arm.dof()), q_(n_), qd_(n_), c_(n_), g_(n_), tau_(n_),
+        qdd_(n_), V_(n_), V_cmd_(n_), friction_(n_), i_(n_), M_(n_, n_), llt_(n_) {
     g_.setZero();
+    V_.setZero();
+    V_cmd_.setZero();
   }
 
-  //! Hold the voltage (sampled loop) for the interval starting at state x.
-  void hold(const Eigen::VectorXd& x) {
-    if (o_.sample_rate_hz > 0.0) V_ = d_.Kp.cwiseProduct(q_ref_ - x.head(n_));
+  //! Hold the commanded voltage (sampled loop) for the interval starting at state x, time t.
+  void hold(const Eigen::VectorXd& x, double t) {
+    if (o_.sample_rate_hz <= 0.0) return;
+    ref_.sample(t, &q_ref_, &qd_ref_, &qdd_ref_);
+    V_cmd_ = d_.Kp.cwiseProduct(q_ref_ - x.head(n_));
   }
 
-  void operator()(const Eigen::VectorXd& x, Eigen::VectorXd& dxdt, double /*t*/) {
+  //! The reference at the last hold() or evaluation.
+  const Eigen::VectorXd& q_ref() const { return q_ref_; }
+
+  void operator()(const Eigen::VectorXd& x, Eigen::VectorXd& dxdt, double t) {
+    if (o_.sample_rate_hz <= 0.0) ref_.sample(t, &q_ref_, &qd_ref_, &qdd_ref_);
     accelerations(x);
     dxdt.head(n_) = qd_;
     dxdt.segment(n_, n_) = qdd_;
@@ -75,13 +90,15 @@ class CoupledRhs {
   void accelerations(const Eigen::VectorXd& x) {
     q_ = x.head(n_);
     qd_ = x.segment(n_, n_);
-    if (o_.sample_rate_hz <= 0.0) V_ = d_.Kp.cwiseProduct(q_ref_ - q_);
+    if (o_.sample_rate_hz <= 0.0) V_cmd_ = d_.Kp.cwiseProduct(q_ref_ - q_);
+    i_ = x.tail(n_).cwiseMax(-d_.i_max).cwiseMin(d_.i_max);  // the limiter's current (see the header)
+    for (int j = 0; j < n_; ++j) V_[j] = applied_voltage(V_cmd_[j], x[2 * n_ + j], qd_[j], d_.R[j], d_.Kb[j], d_.limits[j]);
     arm_.mass_matrix(q_, M_);
     arm_.coriolis(q_, qd_, c_);
     if (o_.gravity) arm_.gravity(q_, g_);
     friction_ = d_.Fc.cwiseProduct(qd_.cwiseQuotient(d_.wc).array().tanh().matrix());
     tau_ = -d_.Bv.cwiseProduct(qd_) - friction_ - c_ - g_;
-    if (!o_.open_circuit) tau_ += d_.nKt.cwiseProduct(x.tail(n_));
+    if (!o_.open_circuit) tau_ += d_.nKt.cwiseProduct(i_);
     M_.diagonal() += d_.D;
     llt_.compute(M_);
     qdd_ = llt_.solve(tau_);
@@ -95,6 +112,8 @@ class CoupledRhs {
     tr->qd_rad_s.row(k) = qd_.transpose();
     tr->i_A.row(k) = x.tail(n_).transpose();
     tr->V_V.row(k) = V_.transpose();
+    tr->V_command_V.row(k) = V_cmd_.transpose();
+    tr->q_ref_rad.row(k) = q_ref_.transpose();
     tr->qdd_rad_s2.row(k) = qdd_.transpose();
     for (int j = 0; j < n_; ++j) {
       const double own = M_(j, j) * qdd_[j];  // M_ holds M + D here
@@ -106,10 +125,11 @@ class CoupledRhs {
  private:
   const model::RigidBodyDynamics& arm_;
   const LinkSideDrive& d_;
-  const Eigen::VectorXd& q_ref_;
+  const ArmReference& ref_;
   const ArmSimulationOptions& o_;
   int n_;
-  Eigen::VectorXd q_, qd_, c_, g_, tau_, qdd_, V_, friction_;
+  Eigen::VectorXd q_ref_, qd_ref_, qdd_ref_;  //!< the reference at the held instant (sampled) or at t
+  Eigen::VectorXd q_, qd_, c_, g_, tau_, qdd_, V_, V_cmd_, friction_, i_;
   Eigen::MatrixXd M_;
   Eigen::LLT<Eigen::MatrixXd> llt_;
 };
@@ -124,15 +144,16 @@ std::vector<double> record_times(const ArmSimulationOptions& o) {
 }
 
 void size_rows(ArmTrajectory* tr, int rows, int n, bool coupled) {
-  for (Eigen::MatrixXd* m : {&tr->q_rad, &tr->qd_rad_s, &tr->i_A, &tr->V_V}) m->setZero(rows, n);
+  for (Eigen::MatrixXd* m : {&tr->q_rad, &tr->qd_rad_s, &tr->i_A, &tr->V_V, &tr->q_ref_rad, &tr->V_command_V})
+    m->setZero(rows, n);
   if (coupled)
     for (Eigen::MatrixXd* m : {&tr->qdd_rad_s2, &tr->coupling_Nm, &tr->own_inertia_Nm}) m->setZero(rows, n);
 }
 
 void truncate_rows(ArmTrajectory* tr, int rows) {
   tr->t_s.resize(static_cast<size_t>(rows));
-  for (Eigen::MatrixXd* m : {&tr->q_rad, &tr->qd_rad_s, &tr->i_A, &tr->V_V, &tr->qdd_rad_s2, &tr->coupling_Nm,
-                             &tr->own_inertia_Nm})
+  for (Eigen::MatrixXd* m : {&tr->q_rad, &tr->qd_rad_s, &tr->i_A, &tr->V_V, &tr->q_ref_rad, &tr->V_command_V,
+                             &tr->qdd_rad_s2, &tr->coupling_Nm, &tr->own_inertia_Nm})
     if (m->rows() > rows) m->conservativeResize(rows, Eigen::NoChange);
 }
 
@@ -170,14 +191,37 @@ std::vector<std::string> validate_servos(const std::vector<JointServo>& drives) 
   return out;
 }
 
+double applied_voltage(double V, double i, double qd, double R, double Kb, const model::DriveLimits& lim) {
+  const double Vs = model::DriveLimits::given(lim.supply_voltage_V) ? lim.supply_voltage_V
+                                                                     : std::numeric_limits<double>::infinity();
+  V = std::clamp(V, -Vs, Vs);
+  if (!model::DriveLimits::given(lim.peak_current_A)) return V;
+  const double hold = R * i + Kb * qd;  // the voltage of di/dt = 0
+  if (i >= lim.peak_current_A && V > hold) return std::max(hold, -Vs);
+  if (i <= -lim.peak_current_A && V < hold) return std::min(hold, Vs);
+  return V;
+}
+
 ArmTrajectory simulate_coupled(const model::RigidBodyDynamics& arm, const std::vector<JointServo>& drives,
                                const ArmStart& start, const Eigen::VectorXd& q_ref_rad,
                                const ArmSimulationOptions& options) {
+  return simulate_coupled(arm, drives, start, step_reference(start.q_rad, q_ref_rad), options);
+}
+
+ArmTrajectory predict_independent(const model::RigidBodyDynamics& arm, const std::vector<JointServo>& drives,
+                                  const ArmStart& start, const Eigen::VectorXd& q_ref_rad,
+                                  const ArmSimulationOptions& options) {
+  return predict_independent(arm, drives, start, step_reference(start.q_rad, q_ref_rad), options);
+}
+
+ArmTrajectory simulate_coupled(const model::RigidBodyDynamics& arm, const std::vector<JointServo>& drives,
+                               const ArmStart& start, const ArmReference& reference,
+                               const ArmSimulationOptions& options) {
   const int n = arm.dof();
-  assert(static_cast<int>(drives.size()) == n && start.q_rad.size() == n && q_ref_rad.size() == n);
+  assert(static_cast<int>(drives.size()) == n && start.q_rad.size() == n && reference.dof() == n);
   assert(options.IsValid(nullptr));
   const LinkSideDrive d = link_side(drives);
-  CoupledRhs rhs(arm, d, q_ref_rad, options);
+  CoupledRhs rhs(arm, d, reference, options);
   ArmTrajectory tr;
   tr.t_s = record_times(options);
   const int rows = static_cast<int>(tr.t_s.size());
@@ -189,7 +233,8 @@ ArmTrajectory simulate_coupled(const model::RigidBodyDynamics& arm, const std::v
   Eigen::VectorXd dxdt(3 * n);
   const OdeRhs f = [&rhs](const Eigen::VectorXd& xs, Eigen::VectorXd& dxdt, double t) { rhs(xs, dxdt, t); };
   for (int k = 0; k < rows; ++k) {
-    rhs.hold(x);
+    x.tail(n) = x.tail(n).cwiseMax(-d.i_max).cwiseMin(d.i_max);  // the ideal limiter (see the header)
+    rhs.hold(x, tr.t_s[k]);
     rhs.record(x, k, &tr, &dxdt);
     if (k + 1 == rows) break;
     tr.status = ode.integrate(f, x, tr.t_s[k], tr.t_s[k + 1], &dxdt);
@@ -204,10 +249,10 @@ ArmTrajectory simulate_coupled(const model::RigidBodyDynamics& arm, const std::v
 }
 
 ArmTrajectory predict_independent(const model::RigidBodyDynamics& arm, const std::vector<JointServo>& drives,
-                                  const ArmStart& start, const Eigen::VectorXd& q_ref_rad,
+                                  const ArmStart& start, const ArmReference& reference,
                                   const ArmSimulationOptions& options) {
   const int n = arm.dof();
-  assert(static_cast<int>(drives.size()) == n && start.q_rad.size() == n && q_ref_rad.size() == n);
+  assert(static_cast<int>(drives.size()) == n && start.q_rad.size() == n && reference.dof() == n);
   Eigen::MatrixXd M0;
   arm.mass_matrix(start.q_rad, M0);
   ArmTrajectory tr;
@@ -224,7 +269,8 @@ ArmTrajectory predict_independent(const model::RigidBodyDynamics& arm, const std
       c.A.row(2).setZero();
       c.b.setZero();
     }
-    const double Kp = drives[j].loop_gain_V_per_rad, ref = q_ref_rad[j];
+    const double Kp = drives[j].loop_gain_V_per_rad;
+    const JointProfile& profile = reference.joints[static_cast<size_t>(j)];
     if (!sampled) {  // V = Kp (q_ref - q) inside the loop: input q_ref, A - Kp b e1^T
       c.A.col(0) -= Kp * c.b;
       c.b *= Kp;
@@ -233,11 +279,14 @@ ArmTrajectory predict_independent(const model::RigidBodyDynamics& arm, const std
     const double qd0 = start.qd_rad_s.size() == n ? start.qd_rad_s[j] : 0.0;
     model::Vec3<double> x(start.q_rad[j], qd0, 0.0);
     for (int k = 0; k < rows; ++k) {
+      const double ref = profile.at(tr.t_s[static_cast<size_t>(k)]).q_rad;
       const double V = options.open_circuit ? 0.0 : Kp * (ref - x(0));
       tr.q_rad(k, j) = x(0);
       tr.qd_rad_s(k, j) = x(1);
       tr.i_A(k, j) = x(2);
       tr.V_V(k, j) = V;
+      tr.V_command_V(k, j) = V;
+      tr.q_ref_rad(k, j) = ref;
       x = z.Ad * x + z.bd * (sampled ? V : ref);
     }
   }
@@ -262,6 +311,53 @@ StepFigures step_figures(const std::vector<double>& t_s, const Eigen::VectorXd& 
     }
   if (last_out == N - 1) f.settling_s = std::numeric_limits<double>::infinity();
   else f.settling_s = last_out < 0 ? t_s.front() : t_s[static_cast<size_t>(last_out + 1)];
+  return f;
+}
+
+TrackingFigures tracking_figures(const ArmTrajectory& tr, int j, const JointProfile& profile) {
+  TrackingFigures f;
+  f.move_rad = profile.move_size_rad();
+  if (tr.samples() == 0) return f;
+  const Eigen::VectorXd e = (tr.q_ref_rad.col(j) - tr.q_rad.col(j)).cwiseAbs();
+  f.max_error_rad = e.maxCoeff();
+  f.end_error_rad = e[e.size() - 1];
+  if (f.move_rad > 0.0) {
+    f.max_error_pct = 100.0 * f.max_error_rad / f.move_rad;
+    f.end_error_pct = 100.0 * f.end_error_rad / f.move_rad;
+  }
+  return f;
+}
+
+DriveFigures drive_figures(const ArmTrajectory& tr, int j, double gear, const model::DriveLimits& lim) {
+  DriveFigures f;
+  const size_t N = tr.samples();
+  if (N == 0) return f;
+  f.peak_voltage_V = tr.V_V.col(j).cwiseAbs().maxCoeff();
+  f.peak_command_V = tr.V_command_V.col(j).cwiseAbs().maxCoeff();
+  f.peak_current_A = tr.i_A.col(j).cwiseAbs().maxCoeff();
+  f.peak_motor_speed_rad_s = std::abs(gear) * tr.qd_rad_s.col(j).cwiseAbs().maxCoeff();
+  const double T = tr.t_s.back() - tr.t_s.front();
+  std::vector<double> i2dt(N, 0.0);  // int_0^t_k i^2 dt, trapezoidal
+  for (size_t k = 1; k < N; ++k) {
+    const double a = tr.i_A(static_cast<Eigen::Index>(k - 1), j), b = tr.i_A(static_cast<Eigen::Index>(k), j);
+    i2dt[k] = i2dt[k - 1] + 0.5 * (a * a + b * b) * (tr.t_s[k] - tr.t_s[k - 1]);
+  }
+  f.rms_current_A = T > 0.0 ? std::sqrt(i2dt.back() / T) : f.peak_current_A;
+  long saturated = 0;
+  for (size_t k = 0; k < N; ++k) {
+    const auto r = static_cast<Eigen::Index>(k);
+    const double Vc = tr.V_command_V(r, j);
+    if (std::abs(tr.V_V(r, j) - Vc) > 1e-9 * (1.0 + std::abs(Vc))) {
+      if (saturated++ == 0) f.first_saturated_s = tr.t_s[k];
+    }
+    const double Ic = lim.continuous_current_A;
+    if (std::isnan(f.rms_budget_spent_s) && model::DriveLimits::given(Ic) && i2dt[k] > Ic * Ic * T && T > 0.0)
+      f.rms_budget_spent_s = tr.t_s[k];
+    const double w = std::abs(gear * tr.qd_rad_s(r, j));
+    if (std::isnan(f.speed_exceeded_s) && model::DriveLimits::given(lim.max_motor_speed_rad_s) && w > lim.max_motor_speed_rad_s)
+      f.speed_exceeded_s = tr.t_s[k];
+  }
+  f.saturated_fraction = static_cast<double>(saturated) / static_cast<double>(N);
   return f;
 }
 

@@ -14,15 +14,24 @@
 //       the right-hand side smooth for the error-controlled dopri5, does not depend on the loop
 //       rate, and sticks to within a creep of w_c atanh(|tau| / Fc). Its cost: stiffness, time
 //       constant J w_c / Fc (J the joint's link-side inertia); dopri5 shortens its steps there.
-//   V: each joint's position loop, the paper's unity feedback V = Kp (q_ref - q) (Kp = 1 V/rad
-//       by default). sample_rate_hz > 0: V is computed from q(t_k) and held over the period
-//       (one integration per period, so the held voltage is exact); 0: continuous V(t).
-//   The references step at t = 0 from the start q0, q'0 (default at rest), with no current.
+//   V: each joint's position loop, the paper's unity feedback V_c = Kp (q_ref(t) - q) (Kp = 1 V/rad
+//       by default). sample_rate_hz > 0: V_c is computed from q(t_k), q_ref(t_k) and held over the
+//       period (one integration per period, so the held command is exact); 0: continuous V_c(t).
+//   The amplifier (JointServo::drive, issue 22 item 2) between V_c and the motor: the applied
+//       voltage is V_c clamped to +-supply, then an ideal current limiter: at |i| >= peak with V
+//       pushing |i| further, V is the one that keeps di/dt = 0 (V = R i + Kb q', itself kept
+//       within +-supply): applied_voltage() below. The torque uses i clamped to +-peak, and the
+//       state's i is projected onto [-peak, peak] at every record instant, so an integrator step
+//       that crosses the limit (dopri5 sees a kink there) leaves no trace in torque or record.
+//       A limit not given (NaN) is not applied.
+//   References (analysis/reference.hpp): steps, rest-to-rest moves or a table, all from t = 0,
+//   from the start q0, q'0 (default at rest), with no current.
 //
 // Independent prediction: joint i alone, the linear third-order model of model/state_space.hpp
 // at J = lump(motor).J + M_ii(q0)/n (the arm's link inertia at the start, reflected as eq. 19
 // does), no coupling, no gravity, no Coulomb friction (the linear model has none), under the
-// same loop: exact (matrix exponential) at the same instants.
+// same loop: exact (matrix exponential) at the same instants (a moving reference held over each
+// record interval when the loop is continuous), without the amplifier's limits (it is linear).
 #pragma once
 #include <Eigen/Core>
 #include <limits>
@@ -30,6 +39,8 @@
 #include <vector>
 
 #include "analysis/ode_integrator.hpp"
+#include "analysis/reference.hpp"
+#include "model/drive.hpp"
 #include "model/joint.hpp"
 #include "model/rigid_body.hpp"
 
@@ -41,7 +52,15 @@ struct JointServo {
   double coulomb_friction_Nm = 0.0;  //!< Fc [N m], link side, >= 0
   double coulomb_smoothing_rad_s = 0.01;  //!< w_c [rad/s] of Fc tanh(q' / w_c), > 0
   double loop_gain_V_per_rad = 1.0;  //!< Kp [V/rad] of V = Kp (q_ref - q)
+  model::DriveLimits drive;          //!< the amplifier's supply and peak current (NaN: unlimited), the ratings
 };
+
+//! The amplifier: the voltage applied for a commanded V_command at current i and link speed qd,
+//! V_command clamped to +-supply_voltage_V, then, at i >= peak_current_A with the voltage raising
+//! i (V > R i + Kb qd), V = max(R i + Kb qd, -supply) (di/dt = 0 unless the supply cannot hold it,
+//! when di/dt < 0); mirrored at i <= -peak. Kb = the back-EMF term on the link speed (lump().Kb).
+double applied_voltage(double V_command, double i_A, double qd_rad_s, double R_ohm, double Kb_V_s_per_rad,
+                       const model::DriveLimits& limits);
 
 struct ArmSimulationOptions {
   double duration_s = 1.0;      //!< simulated time [s]
@@ -65,6 +84,9 @@ struct ArmStart {
 struct ArmTrajectory {
   std::vector<double> t_s;
   Eigen::MatrixXd q_rad, qd_rad_s, i_A, V_V;
+  //! The reference at each instant, and the loop's commanded voltage before the amplifier (V_V is
+  //! the applied one; they differ where the amplifier limits).
+  Eigen::MatrixXd q_ref_rad, V_command_V;
   //! Coupled runs only: the link acceleration and the torque joint j's own model does not have,
   //! sum_{k != j} M_jk q''_k + (C q')_j + g_j [N m] (gravity only when on).
   Eigen::MatrixXd qdd_rad_s2, coupling_Nm;
@@ -76,13 +98,20 @@ struct ArmTrajectory {
   size_t samples() const { return t_s.size(); }
 };
 
-//! The coupled simulation. drives.size() == arm.dof() == start.q_rad.size() == q_ref.size() (asserted);
+//! The coupled simulation. drives.size() == arm.dof() == start.q_rad.size() == reference.dof() (asserted);
 //! options.IsValid() and drives valid (validate_servos()) are preconditions.
+ArmTrajectory simulate_coupled(const model::RigidBodyDynamics& arm, const std::vector<JointServo>& drives,
+                               const ArmStart& start, const ArmReference& reference,
+                               const ArmSimulationOptions& options);
+//! Steps to q_ref_rad at t = 0 (step_reference(start.q_rad, q_ref_rad)).
 ArmTrajectory simulate_coupled(const model::RigidBodyDynamics& arm, const std::vector<JointServo>& drives,
                                const ArmStart& start, const Eigen::VectorXd& q_ref_rad,
                                const ArmSimulationOptions& options);
 
 //! The independent-joint prediction at the same instants (the coupled-only matrices stay empty).
+ArmTrajectory predict_independent(const model::RigidBodyDynamics& arm, const std::vector<JointServo>& drives,
+                                  const ArmStart& start, const ArmReference& reference,
+                                  const ArmSimulationOptions& options);
 ArmTrajectory predict_independent(const model::RigidBodyDynamics& arm, const std::vector<JointServo>& drives,
                                   const ArmStart& start, const Eigen::VectorXd& q_ref_rad,
                                   const ArmSimulationOptions& options);
@@ -103,6 +132,36 @@ struct StepFigures {
   double settling_s = std::numeric_limits<double>::quiet_NaN();
 };
 StepFigures step_figures(const std::vector<double>& t_s, const Eigen::VectorXd& q_rad, double q0_rad, double q_ref_rad);
+
+//! Tracking figures of one joint against its reference at every record instant (NaN = not defined).
+struct TrackingFigures {
+  double max_error_rad = std::numeric_limits<double>::quiet_NaN();  //!< max_t |q_ref(t) - q(t)|
+  double end_error_rad = std::numeric_limits<double>::quiet_NaN();  //!< |q_ref - q| at the last instant
+  double move_rad = 0.0;  //!< the move's size, JointProfile::move_size_rad()
+  double max_error_pct = std::numeric_limits<double>::quiet_NaN();  //!< 100 max_error / move; NaN for no move
+  double end_error_pct = std::numeric_limits<double>::quiet_NaN();  //!< 100 end_error / move; NaN for no move
+};
+TrackingFigures tracking_figures(const ArmTrajectory& tr, int joint, const JointProfile& profile);
+
+//! What a run asked of joint j's drive, over its record instants (figures at the instants; the
+//! rms by the trapezoidal rule over time). Times are NaN when the rating was not passed or not given.
+struct DriveFigures {
+  double peak_voltage_V = 0.0;          //!< max |V applied|
+  double peak_command_V = 0.0;          //!< max |V commanded| (before the amplifier)
+  double peak_current_A = 0.0;          //!< max |i|
+  double rms_current_A = 0.0;           //!< sqrt(1/T int i^2 dt)
+  double peak_motor_speed_rad_s = 0.0;  //!< max n |q'|
+  //! Record instants where the amplifier limits (|V applied - V commanded| > 1e-9 (1 + |V_c|)),
+  //! over all instants.
+  double saturated_fraction = 0.0;
+  double first_saturated_s = std::numeric_limits<double>::quiet_NaN();  //!< first such instant
+  //! With continuous_current_A = Ic: the instant where int_0^t i^2 dt first passes Ic^2 T (the
+  //! run's thermal budget spent; the rms over the run exceeds Ic exactly when this exists).
+  double rms_budget_spent_s = std::numeric_limits<double>::quiet_NaN();
+  //! With max_motor_speed_rad_s: the first instant n |q'| passes it.
+  double speed_exceeded_s = std::numeric_limits<double>::quiet_NaN();
+};
+DriveFigures drive_figures(const ArmTrajectory& tr, int joint, double gear_ratio, const model::DriveLimits& limits);
 
 //! Coupling torque ratio of joint j: max_t |coupling_Nm(t, j)| / max_t |own_inertia_Nm(t, j)|,
 //! the largest torque the independent model leaves out against the largest torque its own

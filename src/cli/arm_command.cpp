@@ -6,12 +6,15 @@
 
 #include "cli/command_registry.hpp"
 #include "cli/common.hpp"
+#include "cli/units_option.hpp"
+#include "core/display_units.hpp"
 #include "core/error.hpp"
 #include "io/arm_config.hpp"
 #include "io/output.hpp"
 #include "io/plot.hpp"
 #include "pipeline/arm.hpp"
 #include "pipeline/arm_simulation.hpp"
+#include "pipeline/drive_design.hpp"
 
 namespace jointdyn::cli {
 namespace {
@@ -30,10 +33,40 @@ struct ArmArgs {
   pipeline::ArmSimulateRequest sim;  //!< --step, --duration, --gravity, --sample-rate, --dt, --loop-gain
   std::string gravity = "on";      //!< --gravity on|off
   std::vector<std::string> sim_flags_given;  //!< simulation flags seen (refused without --simulate)
+  std::string units;               //!< --units (with --simulate: speeds and currents of the tables)
+  bool gear_range = false;         //!< --gear-range: the gear ratios each drive can execute the task with
+  double voltage_headroom = 0.1;   //!< --voltage-headroom (with --gear-range)
+  std::string holding = "workspace";  //!< --holding workspace|task (with --gear-range)
+  std::vector<std::string> gear_flags_given;  //!< --voltage-headroom / --holding seen
 };
+
+// Flags of the simulation that also shape a --gear-range task.
+bool task_flag(const std::string& name) {
+  return name == "--move" || name == "--profile" || name == "--trajectory" || name == "--gravity";
+}
+
+// --units for the simulation's tables: speeds and currents; angles, times and frequencies stay SI there.
+units::DisplayUnits simulation_units(const std::string& text) {
+  const units::DisplayUnits u = units::DisplayUnits::parse(text);
+  for (const units::Quantity q : {units::Quantity::Angle, units::Quantity::Frequency, units::Quantity::Time})
+    if (u.of(q).per_si != 1.0)
+      throw InputError("--units " + text, std::string("arm --simulate shows speeds (rpm, deg/s) and currents (mA) in other "
+                                                      "units; its angles, times and frequencies stay SI (drop '") +
+                                              u.label(q) + "')");
+  return u;
+}
 
 void check_combination(const ArmArgs& a) {
   if (a.format == Format::Csv) throw InputError("--format", "arm writes table or json");
+  if (!a.gear_range && !a.gear_flags_given.empty()) throw InputError(a.gear_flags_given.front(), "belongs to --gear-range");
+  if (a.gear_range) {
+    if (a.simulate || a.workspace) throw InputError("--gear-range", "give it without --simulate/--workspace");
+    for (const auto& f : a.sim_flags_given)
+      if (!task_flag(f)) throw InputError(f, "belongs to --simulate (--gear-range takes --q, --move, --profile, --trajectory, --gravity)");
+    if (!a.qd.empty() || !a.qdd.empty()) throw InputError(a.qd.empty() ? "--qdd" : "--qd", "the task starts at rest from --q");
+    if (a.grid_given || !a.plot.empty()) throw InputError(a.grid_given ? "--grid" : "--plot", "belongs to --workspace or --simulate");
+    return;
+  }
   if (!a.simulate && !a.sim_flags_given.empty())
     throw InputError(a.sim_flags_given.front(), "belongs to --simulate");
   if (a.simulate && a.workspace) throw InputError("--simulate", "give either --simulate or --workspace");
@@ -46,7 +79,7 @@ void check_combination(const ArmArgs& a) {
   if (!a.workspace && (a.grid_given || !a.plot.empty()))
     throw InputError(a.grid_given ? "--grid" : "--plot", "belongs to --workspace");
   if (!a.workspace && a.q.empty() && !a.print_config)
-    throw InputError("arm", "give --q Q1,Q2,... (dynamics at a state) or --workspace (see jointdyn arm --help)");
+    throw InputError("arm", "give --q Q1,Q2,... (dynamics at a state), --workspace, --simulate or --gear-range (see jointdyn arm --help)");
 }
 
 int run_state(const ArmArgs& a, const io::ArmConfig& cfg) {
@@ -90,10 +123,11 @@ int run_simulate(const ArmArgs& a, const io::ArmConfig& cfg) {
   pipeline::ArmSimulateRequest req = a.sim;
   req.q0_rad = a.q;
   req.gravity = a.gravity == "on";
+  const units::DisplayUnits shown = simulation_units(a.units);
   const pipeline::ArmSimulateResult r = pipeline::simulate_arm(cfg, req);
   for (const auto& w : r.warnings) std::cerr << "warning: " << w << "\n";  // the config's and --q's too
   const std::string text = a.format == Format::Json ? pipeline::arm_simulation_json(r).dump(2) + "\n"
-                                                    : pipeline::arm_simulation_text(r);
+                                                    : pipeline::arm_simulation_text(r, shown);
   if (!r.ok()) {
     std::cout << text;
     std::cerr << "error: the coupled simulation stopped at t = " << r.coupled.t_s.back() << " s: " << r.message
@@ -116,6 +150,28 @@ int run_simulate(const ArmArgs& a, const io::ArmConfig& cfg) {
   return 0;
 }
 
+int run_gear_range(const ArmArgs& a, const io::ArmConfig& cfg) {
+  pipeline::DriveDesignRequest req;
+  req.task.moves = a.sim.moves;
+  req.task.profile = a.sim.profile;
+  req.task.trajectory = a.sim.trajectory;
+  req.task.q0_rad = a.q;
+  req.gravity = a.gravity == "on";
+  req.holding = a.holding;
+  req.search.voltage_headroom = a.voltage_headroom;
+  const pipeline::DriveDesignResult r = pipeline::drive_gear_intervals(cfg, req);
+  for (const auto& w : r.warnings) std::cerr << "warning: " << w << "\n";
+  const std::string text = a.format == Format::Json ? pipeline::drive_design_json(r).dump(2) + "\n" : pipeline::drive_design_text(r);
+  io::OutputSet outputs;
+  if (!a.out.empty()) outputs.stage(a.out, text);
+  outputs.commit();
+  std::cout << text;
+  if (r.feasible()) return 0;
+  for (const auto& j : r.joints)
+    if (!j.interval.feasible) std::cerr << "error: joint " << j.name << ": " << j.interval.message << "\n";
+  return 1;
+}
+
 int run_arm(const ArmArgs& a) {
   check_combination(a);
   const io::ArmConfig cfg = io::load_arm_config(a.config);
@@ -127,6 +183,7 @@ int run_arm(const ArmArgs& a) {
     return 0;
   }
   if (a.simulate) return run_simulate(a, cfg);
+  if (a.gear_range) return run_gear_range(a, cfg);
   return a.workspace ? run_workspace(a, cfg) : run_state(a, cfg);
 }
 
@@ -144,7 +201,20 @@ void add_arm_command(CLI::App& app, int* exit_code) {
       "max |M_ij| / M_ii; a grid of --grid points per joint (default 73), each extreme refined past it.\n"
       "--simulate: the coupled arm, every motor with L di/dt = V - R i - n Ke q', gear, rotor n^2 Jm, viscous\n"
       "friction, under each joint's position loop V = Kp (q_ref - q) (the paper's unity feedback, Kp = 1 V/rad\n"
-      "unless the joint sets loop_gain_V_per_rad or --loop-gain does), from rest at --q (default 0) with the --step references applied at t = 0;\n"
+      "unless the joint sets loop_gain_V_per_rad or --loop-gain does), from rest at --q (default 0) with the --step references applied at t = 0,\n"
+      "or --move JOINT=DELTA_RAD:DURATION_S rest-to-rest moves from t = 0 (--profile minimum-jerk, the quintic\n"
+      "q0 + D (10 s^3 - 15 s^4 + 6 s^5), s = t/T, or trapezoid: accelerate T/3, cruise, decelerate T/3), or a\n"
+      "--trajectory FILE.csv (time_s, <joint>_position_rad; a natural cubic spline; joints not named held at --q);\n"
+      "the amplifier of each joint with drive keys (supply_voltage_V, peak_current_A; configs/README.md): the\n"
+      "voltage clamped to +-supply and an ideal current limiter at +-peak; per joint the peak applied and\n"
+      "commanded voltage, peak and rms current, peak motor speed n |q'| and the fraction of loop instants at a\n"
+      "limit, with a warning for each rating exceeded (rms over continuous_current_A, speed over\n"
+      "max_motor_speed_rad_s); moves also get max and end tracking errors (% of the move);\n"
+      "--gear-range: per joint the gear ratios n at which its drive executes the --move/--trajectory task with ideal\n"
+      "tracking (inverse dynamics along it): peak current <= peak_current_A, rms current <= continuous_current_A,\n"
+      "R i + L di/dt + n Ke q' <= (1 - --voltage-headroom) supply_voltage_V, n |q'| <= max_motor_speed_rad_s, and\n"
+      "holding the worst gravity torque (--holding workspace|task) within continuous_current_A; which limit binds at\n"
+      "each end, and the task's demand at the config's n; no ratio: exit 1 naming the limits that conflict;\n"
       "dopri5 (Boost.Odeint, error control 1e-8), one integration per loop period (--sample-rate: the voltage\n"
       "is held over the period) or per --dt record interval (continuous loop). Beside it the independent-joint\n"
       "prediction: each joint alone, its linear third-order model at J = n Jm + M_ii(q0) / n, no coupling, no\n"
@@ -163,7 +233,10 @@ void add_arm_command(CLI::App& app, int* exit_code) {
       "  jointdyn arm configs/puma560.yaml --workspace --grid 37 --format json\n"
       "  jointdyn arm configs/paper_arm_urdf.yaml --workspace --plot inertia.svg\n"
       "  jointdyn arm configs/puma560.yaml --simulate --step joint2=0.5 --step joint3=-0.5 --duration 1 --loop-gain 250 --sample-rate 1000 --out sim.csv\n"
-      "  jointdyn arm configs/puma560.yaml --simulate --q 0,0.3,-0.5 --step joint1=1 --duration 2 --gravity off --loop-gain 150 --format json");
+      "  jointdyn arm configs/puma560.yaml --simulate --q 0,0.3,-0.5 --step joint1=1 --duration 2 --gravity off --loop-gain 150 --format json\n"
+      "  jointdyn arm configs/puma560_re40.yaml --simulate --move joint2=1:1 --move joint3=-0.5:1 --duration 1.5 --loop-gain 100 --sample-rate 1000 --units rpm\n"
+      "  jointdyn arm configs/puma560_re40.yaml --simulate --trajectory task.csv --duration 2 --loop-gain 100 --format json\n"
+      "  jointdyn arm configs/puma560_re40.yaml --gear-range --move joint1=1:1 --move joint2=1:1 --move joint3=1:1 --format json");
   sub->add_option("config,--config", args->config, "Arm config (YAML with arm.urdf or arm.dh)")
       ->required()
       ->check(kExistingFile);
@@ -185,11 +258,22 @@ void add_arm_command(CLI::App& app, int* exit_code) {
                   plot_option_help("maps of each M_ii over the joints that change it (with --workspace), or each joint's coupled "
                                    "and independent position against time (with --simulate)"));
   sub->add_flag("--simulate", args->simulate,
-                "Coupled simulation of --step references from rest at --q, beside the independent-joint prediction");
+                "Coupled simulation of --step/--move/--trajectory references from rest at --q, with the amplifiers' limits, beside the independent-joint prediction");
   std::vector<CLI::Option*> sim;
   sim.push_back(sub->add_option("--step", args->sim.steps,
                                 "With --simulate: JOINT=RAD, that joint's reference steps by RAD at t = 0 (repeatable), "
                                 "e.g. --step joint2=0.5"));
+  sim.push_back(sub->add_option("--move", args->sim.moves,
+                                "With --simulate: JOINT=DELTA_RAD:DURATION_S, a rest-to-rest move of that joint starting "
+                                "at t = 0 (repeatable), e.g. --move joint2=1:1"));
+  sim.push_back(sub->add_option("--profile", args->sim.profile,
+                                "With --move: minimum-jerk (default, quintic) or trapezoid (velocity trapezoid, T/3 "
+                                "ramps), e.g. --profile trapezoid")
+                    ->check(CLI::IsMember({"minimum-jerk", "trapezoid"})));
+  sim.push_back(sub->add_option("--trajectory", args->sim.trajectory,
+                                "With --simulate: a reference CSV, columns time_s and <joint>_position_rad, e.g. "
+                                "--trajectory task.csv")
+                    ->check(kExistingFile));
   sim.push_back(sub->add_option("--duration", args->sim.duration_s, "With --simulate: simulated time [s] (default 1), e.g. --duration 2"));
   sim.push_back(sub->add_option("--gravity", args->gravity, "With --simulate: on (default) or off")
                     ->check(CLI::IsMember({"on", "off"})));
@@ -201,8 +285,23 @@ void add_arm_command(CLI::App& app, int* exit_code) {
   sim.push_back(sub->add_option("--loop-gain", args->sim.loop_gains,
                                 "With --simulate: Kp [V/rad] of V = Kp (q_ref - q), for all joints (--loop-gain 250) or "
                                 "one (--loop-gain joint2=400; repeatable, later wins); default: each joint's loop_gain_V_per_rad key (1, unity feedback, unless set)"));
-  sub->callback([args, exit_code, grid, sim]() {
+  sub->add_flag("--gear-range", args->gear_range,
+                "The gear ratios each joint's drive can execute the --move/--trajectory task with (ideal tracking; "
+                "exit 1 naming the conflicting limits when a joint has none)");
+  std::vector<CLI::Option*> gear;
+  gear.push_back(sub->add_option("--voltage-headroom", args->voltage_headroom,
+                                 "With --gear-range: fraction of the supply kept for the loop (default 0.1), e.g. --voltage-headroom 0.2")
+                     ->check(CLI::Range(0.0, 0.99)));
+  gear.push_back(sub->add_option("--holding", args->holding,
+                                 "With --gear-range: the gravity torque each joint must hold with its continuous current: "
+                                 "workspace (default, the worst pose over the joint limits) or task")
+                     ->check(CLI::IsMember({"workspace", "task"})));
+  add_units_option(sub, &args->units);
+  sim.push_back(sub->get_option("--units"));
+  sub->callback([args, exit_code, grid, sim, gear]() {
     args->grid_given = grid->count() > 0;
+    for (CLI::Option* o : gear)
+      if (o->count() > 0) args->gear_flags_given.push_back(o->get_name());
     for (CLI::Option* o : sim)
       if (o->count() > 0) args->sim_flags_given.push_back(o->get_name());
     *exit_code = run_arm(*args);

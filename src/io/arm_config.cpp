@@ -155,6 +155,7 @@ void read_motors(MapReader& ar, ArmConfig* cfg) {
     bool given = false;
     model::JointParams p = read_joint(r, name, true, &given, &where);
     p.name = name;
+    cfg->drives.push_back(read_drive(r, p, &cfg->warnings));
     r.finish();
     const auto issues = model::validate(p);
     if (!issues.empty())

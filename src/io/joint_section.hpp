@@ -4,8 +4,10 @@
 #pragma once
 #include <map>
 #include <string>
+#include <vector>
 
 #include "io/yaml_reader.hpp"
+#include "model/drive.hpp"
 #include "model/joint.hpp"
 
 namespace jointdyn::io {
@@ -15,5 +17,15 @@ namespace jointdyn::io {
 //! link_inertia_kg_m2 was written. Each key's location goes to (*where)[prefix.key].
 model::JointParams read_joint(MapReader& r, const std::string& default_name, bool in_arm, bool* link_inertia_given,
                               std::map<std::string, std::string>* where);
+
+}  // namespace jointdyn::io
+
+namespace jointdyn::io {
+
+//! Reads the drive keys of one joint map (model::drive_fields(); all optional, absent = NaN) and
+//! marks them known, so a misspelt one gets "did you mean". A given value that is not a finite
+//! number > 0 is an InputError at its line. Plausibility notes (model::drive_plausibility_warnings)
+//! go to *warnings as "file:line: 'PREFIX.key' = ...", when warnings is not null.
+model::DriveLimits read_drive(MapReader& r, const model::JointParams& motor, std::vector<std::string>* warnings);
 
 }  // namespace jointdyn::io

@@ -206,6 +206,7 @@ ModelConfig load_model_config(const std::string& path) {
   if (has_joint) {
     MapReader r(top.map("joint"), path, "joint", &cfg.sources);
     cfg.joints.push_back(read_joint(r, "joint", false, nullptr, &cfg.where));
+    cfg.drives.push_back(read_drive(r, cfg.joints.back(), &cfg.warnings));
     r.finish();
   } else {
     MapReader ar(top.map("arm"), path, "arm", &cfg.sources);
@@ -236,6 +237,7 @@ ModelConfig load_model_config(const std::string& path) {
       MapReader r(jr.map(names[k]), path, std::string("arm.joints.") + names[k], &cfg.sources);
       model::ArmJoint& aj = arm.joints[static_cast<size_t>(k)];
       aj.motor = read_joint(r, names[k], true, &aj.link_inertia_given, &cfg.where);
+      cfg.drives.push_back(read_drive(r, aj.motor, &cfg.warnings));
       aj.nominal_rad = r.number_or("nominal_rad", 0.0);
       if (r.has("range_rad")) {
         const auto rg = r.numbers("range_rad", 2);

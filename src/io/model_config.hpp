@@ -11,6 +11,7 @@
 #include "analysis/peak_gain.hpp"
 #include "io/config_sources.hpp"
 #include "model/arm.hpp"
+#include "model/drive.hpp"
 #include "model/joint.hpp"
 #include "model/transfer_function.hpp"
 
@@ -45,6 +46,12 @@ struct SweepSettings {
 struct ModelConfig {
   std::string path;
   std::vector<model::JointParams> joints;  //!< one for a joint config; three for an arm
+  //! Per joint (parallel to joints): the drive's limits (supply_voltage_V, peak_current_A,
+  //! continuous_current_A, max_motor_speed_rad_s), NaN where not given (unchecked);
+  //! empty for a ModelConfig built in code (all unchecked).
+  std::vector<model::DriveLimits> drives;
+  //! Plausibility notes about the loaded values, never errors ("file:line: 'joint.peak_current_A' = ...").
+  std::vector<std::string> warnings;
   std::optional<model::Arm> arm;
   AnalysisSettings analysis;
   std::optional<SweepSettings> sweep;

@@ -9,7 +9,9 @@
 #include "core/error.hpp"
 #include "io/text.hpp"
 #include "model/arm_dynamics.hpp"
+#include "model/drive.hpp"
 #include "pipeline/arm.hpp"
+#include "pipeline/arm_task.hpp"
 
 namespace jointdyn::pipeline {
 namespace {
@@ -26,16 +28,6 @@ std::string listed(const std::vector<std::string>& names) {
   return s;
 }
 
-// The joint index of `name` in a "--flag NAME=VALUE" argument, or an InputError naming the
-// argument, the known joints and the closest one.
-size_t joint_index(const std::vector<std::string>& names, const std::string& name, const std::string& arg) {
-  for (size_t j = 0; j < names.size(); ++j)
-    if (names[j] == name) return j;
-  const std::string hint = io::closest_match(name, names);
-  throw InputError("", arg + ": unknown joint '" + name + "'" + (hint.empty() ? "" : " (did you mean '" + hint + "'?)") +
-                           "; the arm's joints: " + listed(names));
-}
-
 // "JOINT=VALUE" (or, with allow_bare, "VALUE" for every joint) -> (index or -1, value).
 std::pair<long, double> joint_value(const std::vector<std::string>& names, const std::string& text,
                                     const std::string& flag, const char* unit, bool allow_bare) {
@@ -48,7 +40,7 @@ std::pair<long, double> joint_value(const std::vector<std::string>& names, const
   if (!io::parse_double(number, &v) || !std::isfinite(v))
     throw InputError("", arg + ": '" + number + "' is not a finite number (" + unit + ")");
   if (eq == std::string::npos) return {-1, v};
-  return {static_cast<long>(joint_index(names, io::trim(text.substr(0, eq)), arg)), v};
+  return {static_cast<long>(joint_index_in(names, io::trim(text.substr(0, eq)), arg)), v};
 }
 
 analysis::ArmSimulationOptions options_of(const ArmSimulateRequest& r) {
@@ -115,6 +107,99 @@ std::string status_text(analysis::OdeStatus s) {
   return "";
 }
 
+std::string g4(double v) { return io::format_number(v, 4); }
+
+// A rating a run exceeds, and the amplifier limiting the loop: the joint, the rating, the time.
+std::vector<std::string> drive_warnings(const ArmJointSummary& s, const model::DriveLimits& lim, double run_s) {
+  std::vector<std::string> w;
+  const analysis::DriveFigures& f = s.drive;
+  const std::string who = "joint '" + s.name + "': ";
+  if (!std::isnan(f.rms_budget_spent_s))
+    w.push_back(who + "rms current " + g4(f.rms_current_A) + " A over the " + g4(run_s) +
+                " s run exceeds continuous_current_A = " + g4(lim.continuous_current_A) +
+                " A (the motor's thermal rating; the run's budget Ic^2 T is spent at t = " + g4(f.rms_budget_spent_s) + " s)");
+  if (!std::isnan(f.speed_exceeded_s))
+    w.push_back(who + "motor speed " + g4(f.peak_motor_speed_rad_s) + " rad/s exceeds max_motor_speed_rad_s = " +
+                g4(lim.max_motor_speed_rad_s) + " rad/s, first at t = " + g4(f.speed_exceeded_s) + " s");
+  if (f.saturated_fraction > 0.0) {
+    std::string what;
+    if (model::DriveLimits::given(lim.supply_voltage_V) && f.peak_command_V > lim.supply_voltage_V)
+      what = "the loop commands up to " + g4(f.peak_command_V) + " V against supply_voltage_V = " + g4(lim.supply_voltage_V) + " V";
+    if (model::DriveLimits::given(lim.peak_current_A) && f.peak_current_A >= lim.peak_current_A * (1.0 - 1e-9))
+      what += (what.empty() ? "" : "; ") + std::string("the current is held at peak_current_A = ") + g4(lim.peak_current_A) + " A";
+    w.push_back(who + "the amplifier limits the loop at " + g4(100.0 * f.saturated_fraction) + " % of the loop instants, first at t = " +
+                g4(f.first_saturated_s) + " s (" + what + "): the loop is not the linear one its margins describe there");
+  }
+  return w;
+}
+
+io::Json limit_json(double v) { return model::DriveLimits::given(v) ? io::Json(v) : io::Json(nullptr); }
+
+io::Json drive_json(const analysis::DriveFigures& f, const model::DriveLimits& lim) {
+  io::Json d;
+  io::Json limits, unchecked = io::Json::array(), exceeded = io::Json::array();
+  for (const model::DriveField& fld : model::drive_fields()) {
+    limits[fld.key] = limit_json(lim.*fld.member);
+    if (!model::DriveLimits::given(lim.*fld.member)) unchecked.push_back(fld.key);
+  }
+  if (!std::isnan(f.rms_budget_spent_s)) exceeded.push_back("continuous_current_A");
+  if (!std::isnan(f.speed_exceeded_s)) exceeded.push_back("max_motor_speed_rad_s");
+  d["limits"] = limits;
+  d["unchecked"] = unchecked;
+  d["exceeded"] = exceeded;
+  d["peak_voltage_V"] = f.peak_voltage_V;
+  d["peak_command_V"] = f.peak_command_V;
+  d["peak_current_A"] = f.peak_current_A;
+  d["rms_current_A"] = f.rms_current_A;
+  d["peak_motor_speed_rad_s"] = f.peak_motor_speed_rad_s;
+  d["saturated_fraction"] = f.saturated_fraction;
+  d["first_saturated_s"] = io::json_number(f.first_saturated_s);
+  return d;
+}
+
+io::Json tracking_json(const analysis::TrackingFigures& t) {
+  return {{"max_error_rad", io::json_number(t.max_error_rad)}, {"end_error_rad", io::json_number(t.end_error_rad)},
+          {"max_error_pct", io::json_number(t.max_error_pct)}, {"end_error_pct", io::json_number(t.end_error_pct)}};
+}
+
+io::Json reference_json(const analysis::JointProfile& p) {
+  return {{"profile", analysis::to_string(p.shape)}, {"move_rad", p.final_rad() - p.q0_rad}, {"duration_s", p.duration_s}};
+}
+
+// The drive table: per joint what the run asked and the ratings, speeds and currents in `u`.
+std::string drive_text(const ArmSimulateResult& r, const units::DisplayUnits& u) {
+  using units::Quantity;
+  const std::string A = u.label(Quantity::Current), W = u.label(Quantity::AngularVelocity);
+  std::vector<std::vector<std::string>> rows = {{"joint", "peak_V", "supply_V", "peak_" + A, "peak_limit_" + A, "rms_" + A,
+                                                 "continuous_" + A, "motor_speed_" + W, "max_speed_" + W, "saturated_%"}};
+  const auto lim = [](double v, double shown) { return model::DriveLimits::given(v) ? g4(shown) : std::string("-"); };
+  std::string unchecked;
+  for (size_t j = 0; j < r.joints.size(); ++j) {
+    const auto& f = r.joints[j].drive;
+    const model::DriveLimits& d = r.drives[j].drive;
+    const auto I = [&u](double a) { return u.show(Quantity::Current, a); };
+    const auto w = [&u](double v) { return u.show(Quantity::AngularVelocity, v); };
+    rows.push_back({r.joints[j].name, g4(f.peak_voltage_V), lim(d.supply_voltage_V, d.supply_voltage_V), g4(I(f.peak_current_A)),
+                    lim(d.peak_current_A, I(d.peak_current_A)), g4(I(f.rms_current_A)),
+                    lim(d.continuous_current_A, I(d.continuous_current_A)), g4(w(f.peak_motor_speed_rad_s)),
+                    lim(d.max_motor_speed_rad_s, w(d.max_motor_speed_rad_s)), g4(100.0 * f.saturated_fraction)});
+    const std::string missing = model::missing_drive_fields(d);
+    if (!missing.empty()) unchecked += "joint " + r.joints[j].name + ": " + missing + " not given, unchecked\n";
+  }
+  return "drive (applied voltage, current, motor speed = n |q'|; '-': no rating given):\n" + io::format_table(rows) + unchecked;
+}
+
+std::string tracking_text(const ArmSimulateResult& r) {
+  std::vector<std::vector<std::string>> rows = {{"joint", "profile", "move_rad", "T_s", "max_err_rad", "max_err_%", "end_err_rad", "end_err_%"}};
+  for (size_t j = 0; j < r.joints.size(); ++j) {
+    const auto& p = r.reference.joints[j];
+    const auto& t = r.joints[j].tracking;
+    rows.push_back({r.joints[j].name, analysis::to_string(p.shape), g4(p.final_rad() - p.q0_rad), g4(p.duration_s),
+                    g4(t.max_error_rad), g4(t.max_error_pct), g4(t.end_error_rad), g4(t.end_error_pct)});
+  }
+  return "tracking (error against the reference at each instant, % of the move):\n" + io::format_table(rows);
+}
+
 }  // namespace
 
 ArmSimulateResult simulate_arm(const model::RigidBodyDynamics& arm, std::vector<analysis::JointServo> drives,
@@ -125,22 +210,21 @@ ArmSimulateResult simulate_arm(const model::RigidBodyDynamics& arm, std::vector<
   const std::vector<std::string> names = joint_names(drives);
   ArmSimulateResult r;
   r.options = options_of(request);
+  ArmTaskRequest treq;
+  treq.steps = request.steps;
+  treq.moves = request.moves;
+  treq.profile = request.profile;
+  treq.trajectory = request.trajectory;
+  treq.q0_rad = request.q0_rad;
+  ArmTask task = arm_task(names, treq);
   analysis::ArmStart start;
-  start.q_rad = Eigen::VectorXd::Zero(n);
-  if (!request.q0_rad.empty()) {
-    if (static_cast<int>(request.q0_rad.size()) != n)
-      throw InputError("", "--q: " + std::to_string(request.q0_rad.size()) + " angles for an arm of " + std::to_string(n) +
-                               " joints (" + listed(names) + ")");
-    for (int j = 0; j < n; ++j) start.q_rad[j] = request.q0_rad[static_cast<size_t>(j)];
-  }
-  Eigen::VectorXd q_ref = start.q_rad;
-  std::vector<bool> stepped(static_cast<size_t>(n), false);
-  for (const std::string& s : request.steps) {
-    const auto [j, v] = joint_value(names, s, "--step", "RAD", false);
-    if (stepped[static_cast<size_t>(j)]) throw InputError("", "--step " + s + ": joint " + names[static_cast<size_t>(j)] + " is stepped twice");
-    stepped[static_cast<size_t>(j)] = true;
-    q_ref[j] += v;
-  }
+  start.q_rad = task.q0_rad;
+  const Eigen::VectorXd q_ref = task.reference.final_rad();
+  r.reference = std::move(task.reference);
+  r.warnings = std::move(task.warnings);
+  if (task.duration_s > r.options.duration_s)
+    r.warnings.push_back("the task lasts " + io::format_number(task.duration_s, 6) + " s but the run --duration " +
+                         io::format_number(r.options.duration_s, 6) + " s: the figures are of the run, not of the whole task");
   for (const std::string& s : request.loop_gains) {
     const auto [j, v] = joint_value(names, s, "--loop-gain", "V/rad", true);
     if (!(v > 0.0))
@@ -151,8 +235,8 @@ ArmSimulateResult simulate_arm(const model::RigidBodyDynamics& arm, std::vector<
   }
   const std::vector<std::string> issues = analysis::validate_servos(drives);
   if (!issues.empty()) throw InputError("", "motor data: " + issues.front());
-  r.coupled = analysis::simulate_coupled(arm, drives, start, q_ref, r.options);
-  r.independent = analysis::predict_independent(arm, drives, start, q_ref, r.options);
+  r.coupled = analysis::simulate_coupled(arm, drives, start, r.reference, r.options);
+  r.independent = analysis::predict_independent(arm, drives, start, r.reference, r.options);
   r.message = status_text(r.coupled.status);
   for (int j = 0; j < n; ++j) {
     ArmJointSummary s;
@@ -163,6 +247,10 @@ ArmSimulateResult simulate_arm(const model::RigidBodyDynamics& arm, std::vector<
     s.independent = analysis::step_figures(r.independent.t_s, r.independent.q_rad.col(j), s.q0_rad, s.q_ref_rad);
     s.coupling_torque_ratio_max = analysis::coupling_torque_ratio_max(r.coupled, j);
     s.prediction_error_rad = max_abs_difference(r.independent.q_rad, r.coupled.q_rad, j);
+    const analysis::JointServo& dj = drives[static_cast<size_t>(j)];
+    s.tracking = analysis::tracking_figures(r.coupled, j, r.reference.joints[static_cast<size_t>(j)]);
+    s.drive = analysis::drive_figures(r.coupled, j, dj.motor.gear_ratio, dj.drive);
+    for (auto& w : drive_warnings(s, dj.drive, r.coupled.t_s.empty() ? 0.0 : r.coupled.t_s.back())) r.warnings.push_back(w);
     r.joints.push_back(s);
   }
   r.drives = std::move(drives);
@@ -178,6 +266,7 @@ ArmSimulateResult simulate_arm(const io::ArmConfig& cfg, const ArmSimulateReques
     d.motor = m;
     if (j < cfg.arm.coulomb_friction_Nm.size()) d.coulomb_friction_Nm = cfg.arm.coulomb_friction_Nm[j];
     d.loop_gain_V_per_rad = m.loop_gain_V_per_rad;  // the joint key loop_gain_V_per_rad (default 1); --loop-gain overrides
+    if (j < cfg.drives.size()) d.drive = cfg.drives[j];
     drives.push_back(d);
   }
   ArmSimulateResult r = simulate_arm(dynamics, std::move(drives), request);
@@ -241,13 +330,16 @@ io::Json arm_simulation_json(const ArmSimulateResult& r) {
     o["independent"] = figures_json(s.independent);
     o["coupling_torque_ratio_max"] = io::json_number(s.coupling_torque_ratio_max);
     o["prediction_error_rad"] = io::json_number(s.prediction_error_rad);
+    o["reference"] = reference_json(r.reference.joints[j]);
+    o["tracking"] = tracking_json(s.tracking);
+    o["drive"] = drive_json(s.drive, r.drives[j].drive);
     joints.push_back(o);
   }
   out["joints"] = joints;
   return out;
 }
 
-std::string arm_simulation_text(const ArmSimulateResult& r) {
+std::string arm_simulation_text(const ArmSimulateResult& r, const units::DisplayUnits& units) {
   std::vector<std::vector<std::string>> rows = {{"joint", "step_rad", "max_err_rad", "overshoot_%", "settling_s",
                                                  "ind_max_err_rad", "ind_overshoot_%", "ind_settling_s",
                                                  "coupling_ratio", "pred_err_rad"}};
@@ -285,6 +377,8 @@ std::string arm_simulation_text(const ArmSimulateResult& r) {
     o << "not settled: still outside the 2 % band where the run ended (the coupled run at " << io::format_number(dc, 4)
       << " s, the independent one at --duration " << io::format_number(d, 4) << " s); overshoot is the overshoot so far\n";
   o << away;
+  if (!r.reference.steps_only()) o << tracking_text(r);
+  o << drive_text(r, units);
   if (!r.ok()) o << "stopped early: " << r.message << "\n";
   return o.str();
 }
@@ -295,6 +389,7 @@ std::string arm_simulation_csv(const ArmSimulateResult& r) {
   for (const auto& s : r.joints)
     o << "," << s.name << "_position_rad," << s.name << "_velocity_rad_s," << s.name << "_current_A," << s.name << "_voltage_V";
   for (const auto& s : r.joints) o << "," << s.name << "_independent_position_rad";
+  for (const auto& s : r.joints) o << "," << s.name << "_reference_rad," << s.name << "_command_V";
   o << "\n";
   const auto& c = r.coupled;
   char buf[32];
@@ -307,6 +402,7 @@ std::string arm_simulation_csv(const ArmSimulateResult& r) {
     for (Eigen::Index j = 0; j < c.q_rad.cols(); ++j)
       o << "," << num(c.q_rad(k, j)) << "," << num(c.qd_rad_s(k, j)) << "," << num(c.i_A(k, j)) << "," << num(c.V_V(k, j));
     for (Eigen::Index j = 0; j < c.q_rad.cols(); ++j) o << "," << num(r.independent.q_rad(k, j));
+    for (Eigen::Index j = 0; j < c.q_rad.cols(); ++j) o << "," << num(c.q_ref_rad(k, j)) << "," << num(c.V_command_V(k, j));
     o << "\n";
   }
   return o.str();
@@ -326,7 +422,7 @@ io::PlotJob arm_simulation_plot(const ArmSimulateResult& r) {
     s << "set title '" << js.name << "'\n"
       << "plot 'sim.csv' every ::1 using 1:" << 2 + 4 * j << " with lines lw 2 lc rgb 'blue' title 'coupled', "
       << "'sim.csv' every ::1 using 1:" << 2 + 4 * n + j << " with lines lw 2 dt 2 lc rgb 'red' title 'independent', "
-      << io::format_double(js.q_ref_rad) << " with lines lc rgb 'gray' title 'reference'\n";
+      << "'sim.csv' every ::1 using 1:" << 2 + 5 * n + 2 * j << " with lines lc rgb 'gray' title 'reference'\n";
   }
   s << "unset multiplot\n";
   job.script = s.str();

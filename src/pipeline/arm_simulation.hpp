@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "analysis/arm_simulation.hpp"
+#include "core/display_units.hpp"
 #include "io/arm_config.hpp"
 #include "io/output.hpp"
 #include "io/plot.hpp"
@@ -24,6 +25,9 @@ struct ArmSimulateRequest {
   double sample_rate_hz = 0.0;     //!< --sample-rate [Hz]: held-voltage loop; 0 = continuous
   double dt_s = std::numeric_limits<double>::quiet_NaN();  //!< --dt: record interval of a continuous loop [s]; NaN: 1e-3
   std::vector<std::string> loop_gains;  //!< --loop-gain [JOINT=]V_PER_RAD: Kp of all joints or one
+  std::vector<std::string> moves;  //!< --move JOINT=DELTA_RAD:DURATION_S (repeatable): a rest-to-rest move from t = 0
+  std::string profile;             //!< --profile minimum-jerk|trapezoid ("" = minimum-jerk)
+  std::string trajectory;          //!< --trajectory FILE.csv (time_s, <joint>_position_rad)
 };
 
 //! Per joint: step figures of both runs and how far apart they are.
@@ -33,11 +37,14 @@ struct ArmJointSummary {
   analysis::StepFigures coupled, independent;
   double coupling_torque_ratio_max = 0.0;  //!< analysis::coupling_torque_ratio_max
   double prediction_error_rad = 0.0;       //!< max_t |q_independent(t) - q_coupled(t)|
+  analysis::TrackingFigures tracking;      //!< the coupled run against its reference at each instant
+  analysis::DriveFigures drive;            //!< what the coupled run asked of the drive
 };
 
 struct ArmSimulateResult {
   analysis::ArmSimulationOptions options;
   std::vector<analysis::JointServo> drives;  //!< as simulated (loop gains applied)
+  analysis::ArmReference reference;          //!< the task (steps, moves or a trajectory)
   analysis::ArmTrajectory coupled, independent;
   std::vector<ArmJointSummary> joints;
   bool ok() const { return coupled.status == analysis::OdeStatus::Ok; }
@@ -45,7 +52,9 @@ struct ArmSimulateResult {
   //! Plausibility notes, never errors: from simulate_arm(cfg, ...) first the config's (a link
   //! inertia that is not a physical body, io::ArmConfig::warnings) and a --q outside a range, then
   //! a joint whose coupled trajectory leaves its limits (the simulation has no end stops, so what
-  //! follows that moment is not the real arm's).
+  //! follows that moment is not the real arm's); then the drive's: per joint a rating the run
+  //! exceeds (rms current over continuous_current_A, motor speed over max_motor_speed_rad_s, with
+  //! the time) and the amplifier limiting the loop (supply or peak current, from when).
   std::vector<std::string> warnings;
 };
 
@@ -63,16 +72,23 @@ ArmSimulateResult simulate_arm(const io::ArmConfig& cfg, const ArmSimulateReques
 
 //! {"units": "SI", "warnings": [...], "duration_s", "sample_rate_hz", "gravity", "integrator": {...}, "joints":
 //! [{"name", "q0_rad", "q_ref_rad", "coupled": {"max_error_rad", "overshoot_pct", "settling_s", "settled"},
-//! "independent": {...}, "coupling_torque_ratio_max", "prediction_error_rad"}]}. "settled": false
+//! "independent": {...}, "coupling_torque_ratio_max", "prediction_error_rad",
+//! "reference": {"profile", "move_rad", "duration_s"}, "tracking": {"max_error_rad", "end_error_rad",
+//! "max_error_pct", "end_error_pct"}, "drive": {"limits": {supply_voltage_V, peak_current_A,
+//! continuous_current_A, max_motor_speed_rad_s: number or null}, "unchecked": [keys not given],
+//! "exceeded": [keys of the ratings the run passed], "peak_voltage_V", "peak_command_V",
+//! "peak_current_A", "rms_current_A", "peak_motor_speed_rad_s", "saturated_fraction"}}]}. "settled": false
 //! with "settling_s": null when the step had not settled by the end of the run; both null for a
 //! joint not stepped; "settled" null in the coupled run when it stopped early (unknown).
 io::Json arm_simulation_json(const ArmSimulateResult& r);
 
-//! The per-joint table for a terminal.
-std::string arm_simulation_text(const ArmSimulateResult& r);
+//! The per-joint tables for a terminal: the step figures, then (moves and trajectories) the
+//! tracking, then the drive; speeds and currents in `units` (--units rpm, mA).
+std::string arm_simulation_text(const ArmSimulateResult& r, const units::DisplayUnits& units = units::DisplayUnits());
 
 //! time_s, then per joint <name>_position_rad, <name>_velocity_rad_s, <name>_current_A,
-//! <name>_voltage_V (the coupled run), then per joint <name>_independent_position_rad.
+//! <name>_voltage_V (the coupled run, applied), then per joint <name>_independent_position_rad,
+//! then per joint <name>_reference_rad and <name>_command_V (before the amplifier).
 std::string arm_simulation_csv(const ArmSimulateResult& r);
 
 //! One panel per joint: coupled and independent position against time, and the reference.

@@ -128,6 +128,7 @@ io::ModelConfig rigid_arm_model_config(const io::ArmConfig& a, const std::vector
     j.total_inertia_kg_m2 = std::numeric_limits<double>::quiet_NaN();
     cfg.joints.push_back(j);
   }
+  cfg.drives = a.drives;
   return cfg;
 }
 

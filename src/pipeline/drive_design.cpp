@@ -1,0 +1,132 @@
+// jointdyn/pipeline/drive_design.cpp: task -> inverse dynamics -> gear interval per joint.
+#include "pipeline/drive_design.hpp"
+
+#include <cmath>
+
+#include "analysis/arm_workspace.hpp"
+#include "core/error.hpp"
+#include "io/text.hpp"
+#include "model/arm_dynamics.hpp"
+
+namespace jointdyn::pipeline {
+namespace {
+
+std::string g4(double v) { return io::format_number(v, 4); }
+
+io::Json num_or_null(double v) { return std::isfinite(v) ? io::Json(v) : io::Json(nullptr); }
+
+}  // namespace
+
+bool DriveDesignResult::feasible() const {
+  for (const auto& j : joints)
+    if (!j.interval.feasible) return false;
+  return true;
+}
+
+DriveDesignResult drive_gear_intervals(const io::ArmConfig& cfg, const DriveDesignRequest& req) {
+  std::vector<std::string> names;
+  for (const auto& m : cfg.arm.motors) names.push_back(m.name);
+  if (!req.task.steps.empty())
+    throw InputError("--step " + req.task.steps.front(),
+                     "a step asks an infinite acceleration of ideal tracking: give the task as --move or --trajectory");
+  if (req.task.moves.empty() && req.task.trajectory.empty())
+    throw InputError("--move", "the drive check needs a task: --move JOINT=DELTA_RAD:DURATION_S or --trajectory FILE.csv");
+  if (!(req.dt_s > 0.0 && std::isfinite(req.dt_s))) throw InputError("--dt", "the task's sampling should be > 0 s");
+  if (!(req.duration_s >= 0.0 && std::isfinite(req.duration_s))) throw InputError("--duration", "should be >= 0 s (0: the task's length)");
+  if (req.holding != "workspace" && req.holding != "task")
+    throw InputError("--holding " + req.holding, "expected workspace (the worst gravity pose over the joint limits) or task");
+  std::string err;
+  if (!req.search.IsValid(&err)) throw InputError("--voltage-headroom", err);
+  const ArmTask task = arm_task(names, req.task);
+  DriveDesignResult r;
+  r.duration_s = req.duration_s > 0.0 ? req.duration_s : task.duration_s;
+  r.dt_s = req.dt_s;
+  r.holding = req.holding;
+  r.voltage_headroom = req.search.voltage_headroom;
+  r.warnings = task.warnings;
+  if (r.duration_s / r.dt_s > 1e7) throw InputError("--dt", "more than 1e7 task samples: a coarser --dt");
+  const model::ArmDynamics dyn(cfg.arm);
+  std::vector<double> holding;
+  if (req.holding == "workspace" && req.gravity) {
+    analysis::WorkspaceOptions wo;
+    wo.grid = 37;
+    for (const auto& w : analysis::arm_workspace(cfg.arm, wo).joints) holding.push_back(w.gravity_max_abs_Nm);
+  }
+  const std::vector<design::JointTask> tasks = design::task_link_torques(dyn, task.reference, r.duration_s, r.dt_s, req.gravity, holding);
+  for (size_t j = 0; j < names.size(); ++j) {
+    JointDriveDesign d;
+    d.name = names[j];
+    d.limits = j < cfg.drives.size() ? cfg.drives[j] : model::DriveLimits{};
+    const double Fc = j < cfg.arm.coulomb_friction_Nm.size() ? cfg.arm.coulomb_friction_Nm[j] : 0.0;
+    const design::DriveMotor motor = design::drive_motor(cfg.arm.motors[j], Fc);
+    d.interval = design::gear_interval(motor, d.limits, tasks[j], req.search);
+    d.config_gear_ratio = cfg.arm.motors[j].gear_ratio;
+    d.at_config = design::task_demand(motor, tasks[j], d.config_gear_ratio);
+    d.holding_torque_Nm = tasks[j].holding_torque_Nm;
+    r.joints.push_back(d);
+  }
+  return r;
+}
+
+io::Json drive_design_json(const DriveDesignResult& r) {
+  io::Json out;
+  out["voltage_headroom"] = r.voltage_headroom;
+  out["holding"] = r.holding;
+  out["duration_s"] = r.duration_s;
+  out["dt_s"] = r.dt_s;
+  out["feasible"] = r.feasible();
+  out["warnings"] = r.warnings;
+  io::Json joints = io::Json::array();
+  for (const auto& d : r.joints) {
+    io::Json o, limits, unchecked = io::Json::array(), violations = io::Json::array();
+    o["name"] = d.name;
+    for (const model::DriveField& f : model::drive_fields()) {
+      limits[f.key] = num_or_null(d.limits.*f.member);
+      if (!model::DriveLimits::given(d.limits.*f.member)) unchecked.push_back(f.key);
+    }
+    o["limits"] = limits;
+    o["unchecked"] = unchecked;
+    const design::GearInterval& g = d.interval;
+    o["feasible"] = g.feasible;
+    o["gear_ratio_min"] = num_or_null(g.n_min);
+    o["gear_ratio_max"] = num_or_null(g.n_max);
+    o["binding_min"] = g.feasible ? io::Json(g.binding_min) : io::Json(nullptr);
+    o["binding_max"] = g.feasible ? io::Json(g.binding_max) : io::Json(nullptr);
+    o["message"] = g.message;
+    o["closest_gear_ratio"] = num_or_null(g.closest_n);
+    for (const auto& c : g.at_closest)
+      if (c.excess > 0.0) violations.push_back({{"limit", c.limit}, {"value", c.value}, {"allowed", c.allowed}, {"excess", c.excess}});
+    o["violations"] = violations;
+    o["gear_ratio"] = d.config_gear_ratio;
+    o["peak_current_A"] = d.at_config.peak_current_A;
+    o["rms_current_A"] = d.at_config.rms_current_A;
+    o["peak_voltage_V"] = d.at_config.peak_voltage_V;
+    o["peak_motor_speed_rad_s"] = d.at_config.peak_motor_speed_rad_s;
+    o["holding_current_A"] = d.at_config.holding_current_A;
+    o["holding_torque_Nm"] = d.holding_torque_Nm;
+    joints.push_back(o);
+  }
+  out["joints"] = joints;
+  return out;
+}
+
+std::string drive_design_text(const DriveDesignResult& r) {
+  std::vector<std::vector<std::string>> rows = {{"joint", "n_min", "binding_min", "n_max", "binding_max", "n", "peak_A", "rms_A",
+                                                 "peak_V", "motor_speed_rad_s", "holding_A"}};
+  std::string notes;
+  for (const auto& d : r.joints) {
+    const auto& g = d.interval;
+    rows.push_back({d.name, g.feasible ? g4(g.n_min) : "none", g.feasible ? g.binding_min : "-", g.feasible ? g4(g.n_max) : "none",
+                    g.feasible ? g.binding_max : "-", g4(d.config_gear_ratio), g4(d.at_config.peak_current_A),
+                    g4(d.at_config.rms_current_A), g4(d.at_config.peak_voltage_V), g4(d.at_config.peak_motor_speed_rad_s),
+                    g4(d.at_config.holding_current_A)});
+    if (!g.feasible) notes += "joint " + d.name + ": " + g.message + "\n";
+    const std::string missing = model::missing_drive_fields(d.limits);
+    if (!missing.empty()) notes += "joint " + d.name + ": " + missing + " not given, unchecked\n";
+  }
+  return "gear ratios the drives can execute the task with (ideal tracking, " + g4(r.duration_s) + " s, voltage headroom " +
+         g4(100.0 * r.voltage_headroom) + " %, holding at the " + r.holding + "'s worst gravity); the task at the config's n:\n" +
+         io::format_table(rows) + notes;
+}
+
+}  // namespace jointdyn::pipeline

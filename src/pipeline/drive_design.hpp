@@ -1,0 +1,58 @@
+// jointdyn/pipeline/drive_design.hpp: the gear ratios each joint's drive can execute a task with
+// (issue 22 item 5): the task from --q / --move / --trajectory (pipeline/arm_task.hpp), the arm's
+// inverse dynamics along it (ideal tracking), the holding torque at the workspace's worst gravity
+// pose, and design::gear_interval() per joint (design/drive_limits.hpp states the limits). A
+// front end (design, arm) calls drive_gear_intervals() and prints drive_design_json/_text.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "design/drive_limits.hpp"
+#include "io/arm_config.hpp"
+#include "io/output.hpp"
+#include "pipeline/arm_task.hpp"
+
+namespace jointdyn::pipeline {
+
+struct DriveDesignRequest {
+  ArmTaskRequest task;            //!< the task; steps are refused (a step has no finite current)
+  double dt_s = 1e-3;             //!< task sampling [s], > 0
+  double duration_s = 0.0;        //!< over [0, duration]; 0 = the task's own length
+  bool gravity = true;            //!< g(q) in the task's torques (and the holding check)
+  //! "workspace" (default): hold the worst |g_i| over the joint limits (analysis::arm_workspace);
+  //! "task": the worst along the task only.
+  std::string holding = "workspace";
+  design::GearSearchOptions search;  //!< voltage_headroom (--voltage-headroom), n search range
+};
+
+struct JointDriveDesign {
+  std::string name;
+  model::DriveLimits limits;
+  design::GearInterval interval;
+  double config_gear_ratio = 0.0;  //!< n of the config
+  design::TaskDemand at_config;    //!< the task's demand at the config's n
+  double holding_torque_Nm = 0.0;
+};
+
+struct DriveDesignResult {
+  std::vector<JointDriveDesign> joints;
+  double duration_s = 0.0, dt_s = 0.0;
+  std::string holding;
+  double voltage_headroom = 0.1;
+  bool feasible() const;  //!< every joint has an interval
+  std::vector<std::string> warnings;
+};
+
+//! InputError for a bad task (arm_task()), steps, a dt or duration <= 0, an unknown holding mode,
+//! a search option out of range (--voltage-headroom).
+DriveDesignResult drive_gear_intervals(const io::ArmConfig& cfg, const DriveDesignRequest& request);
+
+//! {"voltage_headroom", "holding", "duration_s", "feasible", "joints": [{"name", "limits": {...},
+//! "unchecked": [...], "feasible", "gear_ratio_min", "gear_ratio_max", "binding_min", "binding_max",
+//! "message", "closest_gear_ratio", "violations": [{"limit", "value", "allowed", "excess"}],
+//! "gear_ratio": n of the config, "peak_current_A", "rms_current_A", "peak_voltage_V",
+//! "peak_motor_speed_rad_s", "holding_current_A" (the task at that n), "holding_torque_Nm"}]}
+io::Json drive_design_json(const DriveDesignResult& r);
+std::string drive_design_text(const DriveDesignResult& r);
+
+}  // namespace jointdyn::pipeline

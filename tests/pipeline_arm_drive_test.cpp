@@ -1,0 +1,176 @@
+// tests/pipeline_arm_drive_test.cpp: the issue-22 trial config (configs/puma560_re40.yaml: PUMA
+// 560 links 1-3, a maxon RE 40 class motor per joint, 48 V / 10 A amplifiers) through
+// `arm --simulate` (amplifier limits, drive figures and warnings, moves, a trajectory file) and
+// through the gear-ratio check (pipeline/drive_design.hpp), plus the drive keys' config errors.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+
+#include "core/error.hpp"
+#include "io/arm_config.hpp"
+#include "pipeline/arm_simulation.hpp"
+#include "pipeline/drive_design.hpp"
+
+namespace jointdyn::pipeline {
+namespace {
+
+const char* kTrial = "configs/puma560_re40.yaml";
+
+std::string write_file(const std::string& name, const std::string& text) {
+  const std::string p = ::testing::TempDir() + "/" + name;
+  std::ofstream(p, std::ios::binary) << text;
+  return p;
+}
+
+bool contains_any(const std::vector<std::string>& v, const std::string& a, const std::string& b) {
+  for (const auto& s : v)
+    if (s.find(a) != std::string::npos && s.find(b) != std::string::npos) return true;
+  return false;
+}
+
+TEST(ArmDrive, TrialConfigLoadsTheDriveOfEveryJoint) {
+  const io::ArmConfig cfg = io::load_arm_config(kTrial);
+  ASSERT_EQ(cfg.drives.size(), 3u);
+  for (const auto& d : cfg.drives) {
+    EXPECT_EQ(d.supply_voltage_V, 48.0);
+    EXPECT_EQ(d.peak_current_A, 10.0);
+    EXPECT_EQ(d.continuous_current_A, 3.0);
+    EXPECT_NEAR(d.max_motor_speed_rad_s, 12000.0 * 2.0 * 3.14159265358979 / 60.0, 0.1);
+  }
+  EXPECT_TRUE(cfg.warnings.empty()) << cfg.warnings.front();
+}
+
+// The README's step with Kp 250 asks 125 V of a 48 V supply: the coupled run stays within the
+// supply (1e-9) and the 10 A limit on every joint, and says the amplifier limited it.
+TEST(ArmDrive, StepAskingFor125VStaysWithinTheAmplifier) {
+  const io::ArmConfig cfg = io::load_arm_config(kTrial);
+  ArmSimulateRequest req;
+  req.steps = {"joint2=0.5", "joint3=-0.5"};
+  req.loop_gains = {"250"};
+  req.sample_rate_hz = 1000.0;
+  req.duration_s = 0.5;
+  req.gravity = false;
+  const ArmSimulateResult r = simulate_arm(cfg, req);
+  ASSERT_TRUE(r.ok()) << r.message;
+  for (int j = 1; j < 3; ++j) {
+    const auto& f = r.joints[static_cast<size_t>(j)].drive;
+    EXPECT_NEAR(f.peak_command_V, 125.0, 1e-9) << j;
+    EXPECT_LE(f.peak_voltage_V, 48.0 + 1e-9) << j;
+    EXPECT_LE(r.coupled.V_V.col(j).cwiseAbs().maxCoeff(), 48.0 + 1e-9) << j;
+    EXPECT_LE(f.peak_current_A, 10.0 + 1e-9) << j;
+    EXPECT_GT(f.saturated_fraction, 0.0) << j;
+  }
+  EXPECT_TRUE(contains_any(r.warnings, "joint 'joint2'", "the amplifier limits the loop")) << r.warnings.size();
+  const io::Json j = arm_simulation_json(r);
+  const io::Json& d = j["joints"][1]["drive"];
+  for (const char* k : {"peak_voltage_V", "peak_current_A", "rms_current_A", "peak_motor_speed_rad_s", "saturated_fraction"})
+    EXPECT_TRUE(d.contains(k)) << k;
+  EXPECT_EQ(d["limits"]["supply_voltage_V"], 48.0);
+  EXPECT_TRUE(d["unchecked"].empty());
+  const std::string text = arm_simulation_text(r, units::DisplayUnits::parse("rpm"));
+  EXPECT_NE(text.find("motor_speed_rpm"), std::string::npos) << text;
+  EXPECT_NE(text.find("12000"), std::string::npos) << text;  // the rating, shown in rpm
+}
+
+// Minimum-jerk moves of 1 rad in 1 s on the trial arm: tracked, with the figures per joint; the
+// reference recorded is the quintic's.
+TEST(ArmDrive, MovesAreTrackedAndReported) {
+  const io::ArmConfig cfg = io::load_arm_config(kTrial);
+  ArmSimulateRequest req;
+  req.moves = {"joint1=1:1", "joint3=-0.5:1"};
+  req.sample_rate_hz = 1000.0;
+  req.duration_s = 1.5;
+  req.gravity = false;
+  const ArmSimulateResult r = simulate_arm(cfg, req);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_NEAR(r.coupled.q_ref_rad(500, 0), 0.5, 1e-12);
+  EXPECT_NEAR(r.coupled.q_ref_rad(500, 2), -0.25, 1e-12);
+  EXPECT_EQ(r.joints[0].tracking.move_rad, 1.0);
+  EXPECT_LT(r.joints[0].tracking.end_error_pct, 5.0);
+  EXPECT_GT(r.joints[0].tracking.max_error_rad, 0.0);
+  EXPECT_TRUE(std::isnan(r.joints[1].tracking.max_error_pct));  // held, no move
+  const io::Json j = arm_simulation_json(r);
+  EXPECT_EQ(j["joints"][0]["reference"]["profile"], "minimum-jerk");
+  EXPECT_EQ(j["joints"][0]["reference"]["duration_s"], 1.0);
+  EXPECT_TRUE(j["joints"][0]["tracking"].contains("end_error_pct"));
+  EXPECT_NE(arm_simulation_text(r).find("tracking"), std::string::npos);
+  req.profile = "trapezoid";
+  const ArmSimulateResult t = simulate_arm(cfg, req);
+  EXPECT_NEAR(t.coupled.q_ref_rad(500, 0), 0.5, 1e-12);  // symmetric: half way at T/2 too
+  EXPECT_NEAR(t.coupled.q_ref_rad(250, 0), 0.5 * 4.5 * 0.25 * 0.25, 1e-12);  // a = 1.5 / (T/3) on the first ramp
+}
+
+TEST(ArmDrive, TrajectoryFileIsTheReferenceAndItsErrorsNameTheLine) {
+  const io::ArmConfig cfg = io::load_arm_config(kTrial);
+  ArmSimulateRequest req;
+  req.trajectory = write_file("traj_ok.csv", "time_s,joint2_position_rad\n0,0\n0.5,0.2\n1,0.4\n");
+  req.duration_s = 1.0;
+  req.sample_rate_hz = 1000.0;
+  req.gravity = false;
+  const ArmSimulateResult r = simulate_arm(cfg, req);
+  EXPECT_NEAR(r.coupled.q_ref_rad(500, 1), 0.2, 1e-12);
+  EXPECT_NEAR(r.coupled.q_ref_rad(250, 1), 0.1, 1e-12);  // a line stays a line
+  EXPECT_EQ(r.coupled.q_ref_rad(500, 0), 0.0);           // joints not named are held
+  const auto error_of = [&](const std::string& name, const std::string& text) {
+    ArmSimulateRequest bad = req;
+    bad.trajectory = write_file(name, text);
+    try {
+      simulate_arm(cfg, bad);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  std::string e = error_of("traj_back.csv", "time_s,joint2_position_rad\n0,0\n0.5,0.2\n0.4,0.4\n");
+  EXPECT_NE(e.find("traj_back.csv:4"), std::string::npos) << e;
+  EXPECT_NE(e.find("does not increase"), std::string::npos) << e;
+  e = error_of("traj_name.csv", "time_s,jiont2_position_rad\n0,0\n1,0.4\n");
+  EXPECT_NE(e.find("traj_name.csv:1"), std::string::npos) << e;
+  EXPECT_NE(e.find("did you mean 'joint2_position_rad'"), std::string::npos) << e;
+  e = error_of("traj_time.csv", "t,joint2_position_rad\n0,0\n1,0.4\n");
+  EXPECT_NE(e.find("no 'time_s' column"), std::string::npos) << e;
+  ArmSimulateRequest both = req;
+  both.moves = {"joint1=1:1"};
+  try {
+    simulate_arm(cfg, both);
+    ADD_FAILURE() << "a trajectory with --move was accepted";
+  } catch (const InputError& ex) {
+    EXPECT_NE(std::string(ex.what()).find("without --step/--move"), std::string::npos) << ex.what();
+  }
+}
+
+// The issue's task no ratio can do: 1 rad in 0.1 s on the shoulder with the RE 40 and 48 V / 10 A.
+TEST(ArmDrive, GearRangeOfATaskNoRatioCanDoNamesTheLimit) {
+  const io::ArmConfig cfg = io::load_arm_config(kTrial);
+  DriveDesignRequest req;
+  req.task.moves = {"joint2=1:0.1"};
+  req.holding = "task";
+  const DriveDesignResult r = drive_gear_intervals(cfg, req);
+  EXPECT_FALSE(r.feasible());
+  const auto& g = r.joints[1].interval;
+  EXPECT_FALSE(g.feasible);
+  EXPECT_NE(g.message.find("peak_current"), std::string::npos) << g.message;
+  const io::Json j = drive_design_json(r);
+  EXPECT_EQ(j["feasible"], false);
+  EXPECT_FALSE(j["joints"][1]["violations"].empty());
+  EXPECT_TRUE(j["joints"][1]["gear_ratio_min"].is_null());
+}
+
+TEST(ArmDrive, GearRangeOfTheTrialMovesContainsTheConfigRatios) {
+  const io::ArmConfig cfg = io::load_arm_config(kTrial);
+  DriveDesignRequest req;
+  req.task.moves = {"joint1=1:1", "joint2=1:1", "joint3=1:1"};
+  req.task.q0_rad = {0.0, 0.0, 0.0};
+  const DriveDesignResult r = drive_gear_intervals(cfg, req);
+  std::cout << drive_design_text(r);
+  for (const auto& d : r.joints) {
+    ASSERT_TRUE(d.interval.feasible) << d.name << ": " << d.interval.message;
+    EXPECT_LE(d.interval.n_min, d.config_gear_ratio) << d.name;
+    EXPECT_GE(d.interval.n_max, d.config_gear_ratio) << d.name;
+    EXPECT_LE(d.at_config.holding_current_A, 3.0) << d.name;
+  }
+}
+
+}  // namespace
+}  // namespace jointdyn::pipeline
