@@ -102,7 +102,8 @@ TEST(PipelineArmSimulation, StepsGainsAndOutputs) {
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
             "time_s,shoulder_position_rad,shoulder_velocity_rad_s,shoulder_current_A,shoulder_voltage_V,"
             "elbow_position_rad,elbow_velocity_rad_s,elbow_current_A,elbow_voltage_V,"
-            "shoulder_independent_position_rad,elbow_independent_position_rad");
+            "shoulder_independent_position_rad,elbow_independent_position_rad,"
+            "shoulder_reference_rad,shoulder_command_V,elbow_reference_rad,elbow_command_V");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 502);
   const io::PlotJob p = arm_simulation_plot(s);
   EXPECT_NE(p.script.find("using 1:2 "), std::string::npos);

@@ -22,12 +22,6 @@ std::vector<std::string> joint_names(const std::vector<analysis::JointServo>& dr
   return names;
 }
 
-std::string listed(const std::vector<std::string>& names) {
-  std::string s;
-  for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
-  return s;
-}
-
 // "JOINT=VALUE" (or, with allow_bare, "VALUE" for every joint) -> (index or -1, value).
 std::pair<long, double> joint_value(const std::vector<std::string>& names, const std::string& text,
                                     const std::string& flag, const char* unit, bool allow_bare) {
@@ -172,7 +166,7 @@ std::string drive_text(const ArmSimulateResult& r, const units::DisplayUnits& u)
   const std::string A = u.label(Quantity::Current), W = u.label(Quantity::AngularVelocity);
   std::vector<std::vector<std::string>> rows = {{"joint", "peak_V", "supply_V", "peak_" + A, "peak_limit_" + A, "rms_" + A,
                                                  "continuous_" + A, "motor_speed_" + W, "max_speed_" + W, "saturated_%"}};
-  const auto lim = [](double v, double shown) { return model::DriveLimits::given(v) ? g4(shown) : std::string("-"); };
+  const auto lim = [](double v, double shown) { return model::DriveLimits::given(v) ? io::format_number(shown, 5) : std::string("-"); };
   std::string unchecked;
   for (size_t j = 0; j < r.joints.size(); ++j) {
     const auto& f = r.joints[j].drive;

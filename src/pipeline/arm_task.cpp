@@ -5,6 +5,7 @@
 
 #include "core/error.hpp"
 #include "io/csv_table.hpp"
+#include "io/output.hpp"
 #include "io/text.hpp"
 
 namespace jointdyn::pipeline {
