@@ -89,7 +89,7 @@ TEST(CliArmSimulate, HeldArmSagsByTheGravityTorqueOverTheLoopStiffness) {
   std::vector<double> row;
   std::stringstream ss(last);
   for (std::string cell; std::getline(ss, cell, ',');) row.push_back(std::stod(cell));
-  ASSERT_EQ(row.size(), 1u + 4 * 3 + 3);
+  ASSERT_EQ(row.size(), 1u + 4 * 3 + 3 + 2 * 3);  // + each joint's reference and commanded voltage
   char qarg[128];
   std::snprintf(qarg, sizeof qarg, " --q %.17g,%.17g,%.17g", row[1], row[5], row[9]);
   RunResult g = run_jointdyn(std::string("arm ") + kPuma + qarg + " --format json");

@@ -120,10 +120,10 @@ std::string drive_design_text(const DriveDesignResult& r) {
                     g.feasible ? g.binding_max : "-", g4(d.config_gear_ratio), g4(d.at_config.peak_current_A),
                     g4(d.at_config.rms_current_A), g4(d.at_config.peak_voltage_V), g4(d.at_config.peak_motor_speed_rad_s),
                     g4(d.at_config.holding_current_A)});
-    if (!g.feasible) notes += "joint " + d.name + ": " + g.message + "\n";
     const std::string missing = model::missing_drive_fields(d.limits);
     if (!missing.empty()) notes += "joint " + d.name + ": " + missing + " not given, unchecked\n";
   }
+  if (!r.feasible()) notes += "none: no gear ratio meets every limit of that joint (the errors say which conflict and by how much)\n";
   return "gear ratios the drives can execute the task with (ideal tracking, " + g4(r.duration_s) + " s, voltage headroom " +
          g4(100.0 * r.voltage_headroom) + " %, holding at the " + r.holding + "'s worst gravity); the task at the config's n:\n" +
          io::format_table(rows) + notes;

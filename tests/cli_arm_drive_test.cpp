@@ -1,0 +1,75 @@
+// tests/cli_arm_drive_test.cpp: `jointdyn arm` with drive data end to end (the issue-22 trial,
+// configs/puma560_re40.yaml): --simulate with --move and --units rpm, its JSON drive block and
+// warnings; --gear-range feasible (exit 0) and a task no ratio can do (exit 1 naming the limit);
+// flags refused where they do not belong (exit 2).
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_util.hpp"
+
+namespace jointdyn::test {
+namespace {
+
+const std::string kTrial = "arm configs/puma560_re40.yaml";
+
+TEST(CliArmDrive, SimulatedMovesReportTheDriveAndTracking) {
+  const RunResult r = run_jointdyn(kTrial + " --simulate --move joint2=1:1 --duration 1.2 --sample-rate 1000 --format json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& d = j["joints"][1]["drive"];
+  EXPECT_LE(d["peak_voltage_V"].get<double>(), 48.0 + 1e-9);
+  EXPECT_LE(d["peak_current_A"].get<double>(), 10.0 + 1e-9);
+  EXPECT_GT(d["rms_current_A"].get<double>(), 0.0);
+  EXPECT_GT(d["peak_motor_speed_rad_s"].get<double>(), 300.0);  // n = 300, 1.875 rad/s peak less the lag
+  EXPECT_EQ(d["limits"]["continuous_current_A"], 3.0);
+  EXPECT_EQ(j["joints"][1]["reference"]["profile"], "minimum-jerk");
+  EXPECT_TRUE(j["joints"][1]["tracking"]["end_error_pct"].is_number());
+  const RunResult t = run_jointdyn(kTrial + " --simulate --move joint2=1:1 --duration 1.2 --units rpm");
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  EXPECT_NE(t.out.find("max_speed_rpm"), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("tracking"), std::string::npos) << t.out;
+}
+
+TEST(CliArmDrive, RatingsExceededAreWarnedWithJointAndTime) {
+  // Kp 250 on 0.5 rad asks 125 V: the amplifier limits, and the unchecked plain PUMA says so.
+  const RunResult r = run_jointdyn(kTrial + " --simulate --step joint2=0.5 --loop-gain 250 --duration 0.5 --gravity off");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: joint 'joint2': the amplifier limits the loop"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("supply_voltage_V = 48 V"), std::string::npos) << r.err;
+  const RunResult p = run_jointdyn("arm configs/puma560.yaml --simulate --step joint2=0.5 --duration 0.2");
+  ASSERT_EQ(p.exit_code, 0) << p.err;
+  EXPECT_NE(p.out.find("supply_voltage_V, peak_current_A, continuous_current_A, max_motor_speed_rad_s not given, unchecked"),
+            std::string::npos)
+      << p.out;
+}
+
+TEST(CliArmDrive, GearRangeFeasibleAndInfeasible) {
+  const RunResult ok = run_jointdyn(kTrial + " --gear-range --move joint1=1:1 --move joint2=1:1 --move joint3=1:1 --format json");
+  ASSERT_EQ(ok.exit_code, 0) << ok.err;
+  const auto j = nlohmann::json::parse(ok.out);
+  EXPECT_EQ(j["feasible"], true);
+  EXPECT_EQ(j["joints"][1]["binding_min"], "holding_current");
+  EXPECT_EQ(j["joints"][1]["binding_max"], "voltage");
+  EXPECT_LT(j["joints"][1]["gear_ratio_min"].get<double>(), 300.0);
+  const RunResult no = run_jointdyn(kTrial + " --gear-range --move joint2=1:0.1");
+  EXPECT_EQ(no.exit_code, 1) << no.err;
+  EXPECT_NE(no.err.find("error: joint joint2: no gear ratio meets every limit"), std::string::npos) << no.err;
+  EXPECT_NE(no.err.find("peak_current"), std::string::npos) << no.err;
+}
+
+TEST(CliArmDrive, MisplacedFlagsExit2) {
+  EXPECT_EQ(run_jointdyn(kTrial + " --gear-range --move joint2=1:1 --loop-gain 5").exit_code, 2);
+  EXPECT_EQ(run_jointdyn(kTrial + " --q 0,0,0 --voltage-headroom 0.2").exit_code, 2);
+  const RunResult u = run_jointdyn(kTrial + " --simulate --step joint2=0.1 --units deg");
+  EXPECT_EQ(u.exit_code, 2);
+  EXPECT_NE(u.err.find("angles, times and frequencies stay SI"), std::string::npos) << u.err;
+  const RunResult m = run_jointdyn(kTrial + " --simulate --move joint2=1");
+  EXPECT_EQ(m.exit_code, 2);
+  EXPECT_NE(m.err.find("expected JOINT=DELTA_RAD:DURATION_S"), std::string::npos) << m.err;
+  EXPECT_EQ(run_jointdyn(kTrial + " --simulate --step joint2=0.1 --profile trapezoid").exit_code, 2);
+  EXPECT_EQ(run_jointdyn(kTrial + " --gear-range --step joint2=0.1").exit_code, 2);
+}
+
+}  // namespace
+}  // namespace jointdyn::test
