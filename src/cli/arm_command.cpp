@@ -210,11 +210,7 @@ void add_arm_command(CLI::App& app, int* exit_code) {
       "commanded voltage, peak and rms current, peak motor speed n |q'| and the fraction of loop instants at a\n"
       "limit, with a warning for each rating exceeded (rms over continuous_current_A, speed over\n"
       "max_motor_speed_rad_s); moves also get max and end tracking errors (% of the move);\n"
-      "--gear-range: per joint the gear ratios n at which its drive executes the --move/--trajectory task with ideal\n"
-      "tracking (inverse dynamics along it): peak current <= peak_current_A, rms current <= continuous_current_A,\n"
-      "R i + L di/dt + n Ke q' <= (1 - --voltage-headroom) supply_voltage_V, n |q'| <= max_motor_speed_rad_s, and\n"
-      "holding the worst gravity torque (--holding workspace|task) within continuous_current_A; which limit binds at\n"
-      "each end, and the task's demand at the config's n; no ratio: exit 1 naming the limits that conflict;\n"
+
       "dopri5 (Boost.Odeint, error control 1e-8), one integration per loop period (--sample-rate: the voltage\n"
       "is held over the period) or per --dt record interval (continuous loop). Beside it the independent-joint\n"
       "prediction: each joint alone, its linear third-order model at J = n Jm + M_ii(q0) / n, no coupling, no\n"
@@ -226,7 +222,13 @@ void add_arm_command(CLI::App& app, int* exit_code) {
       "coupling_torque_ratio_max = max_t |sum_{j!=i} M_ij q''_j + (C q')_i + g_i| / max_t |(M_ii + n^2 Jm) q''_i|,\n"
       "the torque the joint's own model leaves out against the torque its own inertia takes;\n"
       "prediction_error_rad = max_t |q_independent - q_coupled|. --out: CSV of time_s and per joint position,\n"
-      "velocity, current, voltage (coupled), then each joint's independent position; --plot: both against time.\n"
+      "velocity, current, voltage (coupled, applied), then each joint's independent position, then each joint's\n"
+      "reference and commanded voltage (before the amplifier); --plot: both against time, with the reference.\n"
+      "--gear-range: per joint the gear ratios n at which its drive executes the --move/--trajectory task with ideal\n"
+      "tracking (inverse dynamics along it): peak current <= peak_current_A, rms current <= continuous_current_A,\n"
+      "R i + L di/dt + n Ke q' <= (1 - --voltage-headroom) supply_voltage_V, n |q'| <= max_motor_speed_rad_s, and\n"
+      "holding the worst gravity torque (--holding workspace|task) within continuous_current_A; which limit binds at\n"
+      "each end, and the task's demand at the config's n; no ratio: exit 1 naming the limits that conflict.\n"
       "Examples:\n"
       "  jointdyn arm configs/puma560.yaml --q 0,0.5,-1 --qd 1,0,0\n"
       "  jointdyn arm configs/paper_arm_dh.yaml --q 0,0.3,0.5 --qdd 1,1,1 --format json\n"
@@ -235,7 +237,7 @@ void add_arm_command(CLI::App& app, int* exit_code) {
       "  jointdyn arm configs/puma560.yaml --simulate --step joint2=0.5 --step joint3=-0.5 --duration 1 --loop-gain 250 --sample-rate 1000 --out sim.csv\n"
       "  jointdyn arm configs/puma560.yaml --simulate --q 0,0.3,-0.5 --step joint1=1 --duration 2 --gravity off --loop-gain 150 --format json\n"
       "  jointdyn arm configs/puma560_re40.yaml --simulate --move joint2=1:1 --move joint3=-0.5:1 --duration 1.5 --loop-gain 100 --sample-rate 1000 --units rpm\n"
-      "  jointdyn arm configs/puma560_re40.yaml --simulate --trajectory task.csv --duration 2 --loop-gain 100 --format json\n"
+      "  jointdyn arm configs/puma560_re40.yaml --simulate --trajectory configs/puma560_re40_task.csv --duration 1.5 --loop-gain 100 --format json\n"
       "  jointdyn arm configs/puma560_re40.yaml --gear-range --move joint1=1:1 --move joint2=1:1 --move joint3=1:1 --format json");
   sub->add_option("config,--config", args->config, "Arm config (YAML with arm.urdf or arm.dh)")
       ->required()

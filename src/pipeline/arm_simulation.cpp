@@ -156,8 +156,13 @@ io::Json tracking_json(const analysis::TrackingFigures& t) {
           {"max_error_pct", io::json_number(t.max_error_pct)}, {"end_error_pct", io::json_number(t.end_error_pct)}};
 }
 
+// "held" for a joint with no reference of its own (a step of 0), else the profile's shape.
+std::string profile_name(const analysis::JointProfile& p) {
+  return p.shape == analysis::ProfileShape::Step && p.delta_rad == 0.0 ? "held" : analysis::to_string(p.shape);
+}
+
 io::Json reference_json(const analysis::JointProfile& p) {
-  return {{"profile", analysis::to_string(p.shape)}, {"move_rad", p.final_rad() - p.q0_rad}, {"duration_s", p.duration_s}};
+  return {{"profile", profile_name(p)}, {"move_rad", p.final_rad() - p.q0_rad}, {"duration_s", p.duration_s}};
 }
 
 // The drive table: per joint what the run asked and the ratings, speeds and currents in `u`.
@@ -188,7 +193,7 @@ std::string tracking_text(const ArmSimulateResult& r) {
   for (size_t j = 0; j < r.joints.size(); ++j) {
     const auto& p = r.reference.joints[j];
     const auto& t = r.joints[j].tracking;
-    rows.push_back({r.joints[j].name, analysis::to_string(p.shape), g4(p.final_rad() - p.q0_rad), g4(p.duration_s),
+    rows.push_back({r.joints[j].name, profile_name(p), g4(p.final_rad() - p.q0_rad), g4(p.duration_s),
                     g4(t.max_error_rad), g4(t.max_error_pct), g4(t.end_error_rad), g4(t.end_error_pct)});
   }
   return "tracking (error against the reference at each instant, % of the move):\n" + io::format_table(rows);

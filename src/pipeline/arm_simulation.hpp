@@ -73,7 +73,8 @@ ArmSimulateResult simulate_arm(const io::ArmConfig& cfg, const ArmSimulateReques
 //! {"units": "SI", "warnings": [...], "duration_s", "sample_rate_hz", "gravity", "integrator": {...}, "joints":
 //! [{"name", "q0_rad", "q_ref_rad", "coupled": {"max_error_rad", "overshoot_pct", "settling_s", "settled"},
 //! "independent": {...}, "coupling_torque_ratio_max", "prediction_error_rad",
-//! "reference": {"profile", "move_rad", "duration_s"}, "tracking": {"max_error_rad", "end_error_rad",
+//! "reference": {"profile" (step, minimum-jerk, trapezoid, table; held: no reference of its own),
+//! "move_rad", "duration_s"}, "tracking": {"max_error_rad", "end_error_rad",
 //! "max_error_pct", "end_error_pct"}, "drive": {"limits": {supply_voltage_V, peak_current_A,
 //! continuous_current_A, max_motor_speed_rad_s: number or null}, "unchecked": [keys not given],
 //! "exceeded": [keys of the ratings the run passed], "peak_voltage_V", "peak_command_V",
