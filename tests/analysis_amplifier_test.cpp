@@ -94,6 +94,15 @@ TEST(Amplifier, StepAskingFor125VStaysWithinSupplyAndCurrentLimit) {
   }
 }
 
+TEST(Amplifier, BadDriveLimitsAreNamed) {
+  JointServo d = re40(100.0, 1.0, true);
+  d.drive.supply_voltage_V = -48.0;
+  const auto issues = validate_servos({d});
+  ASSERT_EQ(issues.size(), 1u);
+  EXPECT_NE(issues[0].find("supply_voltage_V = -48"), std::string::npos) << issues[0];
+  EXPECT_TRUE(validate_servos({re40(100.0, 1.0, false)}).empty());
+}
+
 TEST(Reference, MinimumJerkClosedForm) {
   const JointProfile p = minimum_jerk_profile(0.2, 1.5, 2.0);
   const ReferencePoint mid = p.at(1.0);

@@ -71,9 +71,6 @@ class CoupledRhs {
     V_cmd_ = d_.Kp.cwiseProduct(q_ref_ - x.head(n_));
   }
 
-  //! The reference at the last hold() or evaluation.
-  const Eigen::VectorXd& q_ref() const { return q_ref_; }
-
   void operator()(const Eigen::VectorXd& x, Eigen::VectorXd& dxdt, double t) {
     if (o_.sample_rate_hz <= 0.0) ref_.sample(t, &q_ref_, &qd_ref_, &qdd_ref_);
     accelerations(x);
@@ -128,7 +125,8 @@ class CoupledRhs {
   const ArmReference& ref_;
   const ArmSimulationOptions& o_;
   int n_;
-  Eigen::VectorXd q_ref_, qd_ref_, qdd_ref_;  //!< the reference at the held instant (sampled) or at t
+  //! The reference at the held instant (sampled) or at t; q', q'' for a feed-forward.
+  Eigen::VectorXd q_ref_, qd_ref_, qdd_ref_;
   Eigen::VectorXd q_, qd_, c_, g_, tau_, qdd_, V_, V_cmd_, friction_, i_;
   Eigen::MatrixXd M_;
   Eigen::LLT<Eigen::MatrixXd> llt_;
@@ -187,6 +185,9 @@ std::vector<std::string> validate_servos(const std::vector<JointServo>& drives) 
                     ": expected a finite value > 0");
     if (!std::isfinite(d.loop_gain_V_per_rad))
       out.push_back("joint " + d.motor.name + ": loop_gain_V_per_rad: expected a finite value");
+    const auto [key, value] = model::invalid_drive_field(d.drive);
+    if (!key.empty())
+      out.push_back("joint " + d.motor.name + ": " + key + " = " + std::to_string(value) + ": expected a finite value > 0 (or not given)");
   }
   return out;
 }

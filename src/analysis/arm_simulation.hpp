@@ -117,7 +117,7 @@ ArmTrajectory predict_independent(const model::RigidBodyDynamics& arm, const std
                                   const ArmSimulationOptions& options);
 
 //! Problems with a drive: "joint <name>: <field> = <value>: expected ...", empty when fine
-//! (model::validate() of the motor, then Fc >= 0, w_c > 0 and Kp finite).
+//! (model::validate() of the motor, then Fc >= 0, w_c > 0, Kp finite and each drive limit given > 0).
 std::vector<std::string> validate_servos(const std::vector<JointServo>& drives);
 
 //! Step-response figures of one joint (NaN = not defined).

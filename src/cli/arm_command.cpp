@@ -42,7 +42,7 @@ struct ArmArgs {
 
 // Flags of the simulation that also shape a --gear-range task.
 bool task_flag(const std::string& name) {
-  return name == "--move" || name == "--profile" || name == "--trajectory" || name == "--gravity";
+  return name == "--move" || name == "--profile" || name == "--trajectory" || name == "--gravity" || name == "--units";
 }
 
 // --units for the simulation's tables: speeds and currents; angles, times and frequencies stay SI there.
@@ -50,8 +50,8 @@ units::DisplayUnits simulation_units(const std::string& text) {
   const units::DisplayUnits u = units::DisplayUnits::parse(text);
   for (const units::Quantity q : {units::Quantity::Angle, units::Quantity::Frequency, units::Quantity::Time})
     if (u.of(q).per_si != 1.0)
-      throw InputError("--units " + text, std::string("arm --simulate shows speeds (rpm, deg/s) and currents (mA) in other "
-                                                      "units; its angles, times and frequencies stay SI (drop '") +
+      throw InputError("--units " + text, std::string("arm --simulate and --gear-range show speeds (rpm, deg/s) and currents (mA) in other "
+                                                      "units; their angles, times and frequencies stay SI (drop '") +
                                               u.label(q) + "')");
   return u;
 }
@@ -62,7 +62,7 @@ void check_combination(const ArmArgs& a) {
   if (a.gear_range) {
     if (a.simulate || a.workspace) throw InputError("--gear-range", "give it without --simulate/--workspace");
     for (const auto& f : a.sim_flags_given)
-      if (!task_flag(f)) throw InputError(f, "belongs to --simulate (--gear-range takes --q, --move, --profile, --trajectory, --gravity)");
+      if (!task_flag(f)) throw InputError(f, "belongs to --simulate (--gear-range takes --q, --move, --profile, --trajectory, --gravity, --units)");
     if (!a.qd.empty() || !a.qdd.empty()) throw InputError(a.qd.empty() ? "--qdd" : "--qd", "the task starts at rest from --q");
     if (a.grid_given || !a.plot.empty()) throw InputError(a.grid_given ? "--grid" : "--plot", "belongs to --workspace or --simulate");
     return;
@@ -161,7 +161,9 @@ int run_gear_range(const ArmArgs& a, const io::ArmConfig& cfg) {
   req.search.voltage_headroom = a.voltage_headroom;
   const pipeline::DriveDesignResult r = pipeline::drive_gear_intervals(cfg, req);
   for (const auto& w : r.warnings) std::cerr << "warning: " << w << "\n";
-  const std::string text = a.format == Format::Json ? pipeline::drive_design_json(r).dump(2) + "\n" : pipeline::drive_design_text(r);
+  const units::DisplayUnits shown = simulation_units(a.units);
+  const std::string text =
+      a.format == Format::Json ? pipeline::drive_design_json(r).dump(2) + "\n" : pipeline::drive_design_text(r, shown);
   io::OutputSet outputs;
   if (!a.out.empty()) outputs.stage(a.out, text);
   outputs.commit();

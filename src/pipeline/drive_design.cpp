@@ -60,7 +60,9 @@ DriveDesignResult drive_gear_intervals(const io::ArmConfig& cfg, const DriveDesi
     const double Fc = j < cfg.arm.coulomb_friction_Nm.size() ? cfg.arm.coulomb_friction_Nm[j] : 0.0;
     const design::DriveMotor motor = design::drive_motor(cfg.arm.motors[j], Fc);
     d.interval = design::gear_interval(motor, d.limits, tasks[j], req.search);
-    d.config_gear_ratio = cfg.arm.motors[j].gear_ratio;
+    if (!req.gear_ratios.empty() && req.gear_ratios.size() != names.size())
+      throw InputError("gear_ratios", std::to_string(req.gear_ratios.size()) + " gear ratios for " + std::to_string(names.size()) + " joints");
+    d.config_gear_ratio = req.gear_ratios.empty() ? cfg.arm.motors[j].gear_ratio : req.gear_ratios[j];
     d.at_config = design::task_demand(motor, tasks[j], d.config_gear_ratio);
     d.holding_torque_Nm = tasks[j].holding_torque_Nm;
     r.joints.push_back(d);
@@ -110,16 +112,42 @@ io::Json drive_design_json(const DriveDesignResult& r) {
   return out;
 }
 
-std::string drive_design_text(const DriveDesignResult& r) {
-  std::vector<std::vector<std::string>> rows = {{"joint", "n_min", "binding_min", "n_max", "binding_max", "n", "peak_A", "rms_A",
-                                                 "peak_V", "motor_speed_rad_s", "holding_A"}};
+io::Json joint_drive_json(const JointDriveDesign& d, double headroom) {
+  const design::GearInterval& g = d.interval;
+  io::Json o, unchecked = io::Json::array();
+  for (const model::DriveField& f : model::drive_fields())
+    if (!model::DriveLimits::given(d.limits.*f.member)) unchecked.push_back(f.key);
+  o["gear_ratio_min"] = num_or_null(g.n_min);
+  o["gear_ratio_max"] = num_or_null(g.n_max);
+  o["binding_min"] = g.feasible ? io::Json(g.binding_min) : io::Json(nullptr);
+  o["binding_max"] = g.feasible ? io::Json(g.binding_max) : io::Json(nullptr);
+  o["voltage_headroom"] = headroom;
+  o["gear_ratio"] = d.config_gear_ratio;
+  o["inside"] = g.feasible && d.config_gear_ratio >= g.n_min && d.config_gear_ratio <= g.n_max;
+  o["peak_current_A"] = d.at_config.peak_current_A;
+  o["rms_current_A"] = d.at_config.rms_current_A;
+  o["peak_voltage_V"] = d.at_config.peak_voltage_V;
+  o["peak_motor_speed_rad_s"] = d.at_config.peak_motor_speed_rad_s;
+  o["holding_current_A"] = d.at_config.holding_current_A;
+  o["unchecked"] = unchecked;
+  o["message"] = g.message;
+  return o;
+}
+
+std::string drive_design_text(const DriveDesignResult& r, const units::DisplayUnits& u) {
+  using units::Quantity;
+  const std::string A = u.label(Quantity::Current);
+  const auto I = [&u](double a) { return g4(u.show(Quantity::Current, a)); };
+  std::vector<std::vector<std::string>> rows = {{"joint", "n_min", "binding_min", "n_max", "binding_max", "n", "peak_" + A,
+                                                 "rms_" + A, "peak_V", std::string("motor_speed_") + u.label(Quantity::AngularVelocity),
+                                                 "holding_" + A}};
   std::string notes;
   for (const auto& d : r.joints) {
     const auto& g = d.interval;
     rows.push_back({d.name, g.feasible ? g4(g.n_min) : "none", g.feasible ? g.binding_min : "-", g.feasible ? g4(g.n_max) : "none",
-                    g.feasible ? g.binding_max : "-", g4(d.config_gear_ratio), g4(d.at_config.peak_current_A),
-                    g4(d.at_config.rms_current_A), g4(d.at_config.peak_voltage_V), g4(d.at_config.peak_motor_speed_rad_s),
-                    g4(d.at_config.holding_current_A)});
+                    g.feasible ? g.binding_max : "-", g4(d.config_gear_ratio), I(d.at_config.peak_current_A),
+                    I(d.at_config.rms_current_A), g4(d.at_config.peak_voltage_V),
+                    g4(u.show(Quantity::AngularVelocity, d.at_config.peak_motor_speed_rad_s)), I(d.at_config.holding_current_A)});
     const std::string missing = model::missing_drive_fields(d.limits);
     if (!missing.empty()) notes += "joint " + d.name + ": " + missing + " not given, unchecked\n";
   }

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/display_units.hpp"
 #include "design/drive_limits.hpp"
 #include "io/arm_config.hpp"
 #include "io/output.hpp"
@@ -23,14 +24,16 @@ struct DriveDesignRequest {
   //! "task": the worst along the task only.
   std::string holding = "workspace";
   design::GearSearchOptions search;  //!< voltage_headroom (--voltage-headroom), n search range
+  //! The gear ratio per joint the task's demand is reported at (a design's n); empty = the config's.
+  std::vector<double> gear_ratios;
 };
 
 struct JointDriveDesign {
   std::string name;
   model::DriveLimits limits;
   design::GearInterval interval;
-  double config_gear_ratio = 0.0;  //!< n of the config
-  design::TaskDemand at_config;    //!< the task's demand at the config's n
+  double config_gear_ratio = 0.0;  //!< n the demand is at: the config's, or DriveDesignRequest::gear_ratios
+  design::TaskDemand at_config;    //!< the task's demand at that n
   double holding_torque_Nm = 0.0;
 };
 
@@ -53,6 +56,12 @@ DriveDesignResult drive_gear_intervals(const io::ArmConfig& cfg, const DriveDesi
 //! "gear_ratio": n of the config, "peak_current_A", "rms_current_A", "peak_voltage_V",
 //! "peak_motor_speed_rad_s", "holding_current_A" (the task at that n), "holding_torque_Nm"}]}
 io::Json drive_design_json(const DriveDesignResult& r);
-std::string drive_design_text(const DriveDesignResult& r);
+//! One joint's block for a design's JSON (issue 22 item 5): {"gear_ratio_min", "gear_ratio_max",
+//! "binding_min", "binding_max" (null when none), "voltage_headroom", "gear_ratio", "inside" (n in
+//! the interval), "peak_current_A", "rms_current_A", "peak_voltage_V", "peak_motor_speed_rad_s",
+//! "holding_current_A" (the task at that n), "unchecked", "message"}.
+io::Json joint_drive_json(const JointDriveDesign& d, double voltage_headroom);
+//! The table for a terminal; motor speeds and currents in `units` (--units rpm, mA).
+std::string drive_design_text(const DriveDesignResult& r, const units::DisplayUnits& units = units::DisplayUnits());
 
 }  // namespace jointdyn::pipeline

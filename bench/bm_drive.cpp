@@ -1,0 +1,74 @@
+// bench/bm_drive.cpp: the drive check of issue 22 on its trial (configs/puma560_re40.yaml, PUMA
+// 560 links 1-3, RE 40 motors, 48 V / 10 A): one task check (the arm's inverse dynamics along
+// three 1 rad / 1 s minimum-jerk moves at 1 ms plus the coupled simulation of the same task with
+// the amplifiers, target <= 50 ms), the gear interval of the three joints (design::gear_interval
+// on the sampled task), and the whole --gear-range pipeline (with the workspace's gravity search).
+#include <benchmark/benchmark.h>
+
+#include "analysis/arm_simulation.hpp"
+#include "design/drive_limits.hpp"
+#include "io/arm_config.hpp"
+#include "model/arm_dynamics.hpp"
+#include "pipeline/arm_simulation.hpp"
+#include "pipeline/drive_design.hpp"
+
+namespace {
+using namespace jointdyn;
+
+const std::string kTrial = std::string(JOINTDYN_SOURCE_DIR) + "/configs/puma560_re40.yaml";
+
+analysis::ArmReference trial_moves() {
+  analysis::ArmReference r;
+  for (int j = 0; j < 3; ++j) r.joints.push_back(analysis::minimum_jerk_profile(0.0, 1.0, 1.0));
+  return r;
+}
+
+void BM_DriveTaskCheck(benchmark::State& state) {
+  const io::ArmConfig cfg = io::load_arm_config(kTrial);
+  const model::ArmDynamics arm(cfg.arm);
+  std::vector<analysis::JointServo> drives(3);
+  for (size_t j = 0; j < 3; ++j) {
+    drives[j].motor = cfg.arm.motors[j];
+    drives[j].loop_gain_V_per_rad = cfg.arm.motors[j].loop_gain_V_per_rad;
+    drives[j].drive = cfg.drives[j];
+  }
+  const analysis::ArmReference ref = trial_moves();
+  analysis::ArmStart s;
+  s.q_rad = Eigen::VectorXd::Zero(3);
+  analysis::ArmSimulationOptions o;
+  o.duration_s = 1.0;
+  o.sample_rate_hz = 1000.0;
+  for (auto _ : state) {
+    const auto tasks = design::task_link_torques(arm, ref, 1.0, 1e-3, true);
+    const auto tr = analysis::simulate_coupled(arm, drives, s, ref, o);
+    benchmark::DoNotOptimize(tasks.data());
+    benchmark::DoNotOptimize(tr.q_rad.data());
+  }
+}
+BENCHMARK(BM_DriveTaskCheck)->Unit(benchmark::kMillisecond);
+
+void BM_GearIntervalThreeJoints(benchmark::State& state) {
+  const io::ArmConfig cfg = io::load_arm_config(kTrial);
+  const model::ArmDynamics arm(cfg.arm);
+  const auto tasks = design::task_link_torques(arm, trial_moves(), 1.0, 1e-3, true);
+  for (auto _ : state)
+    for (size_t j = 0; j < 3; ++j) {
+      const auto g = design::gear_interval(design::drive_motor(cfg.arm.motors[j]), cfg.drives[j], tasks[j]);
+      benchmark::DoNotOptimize(g.n_min);
+    }
+}
+BENCHMARK(BM_GearIntervalThreeJoints)->Unit(benchmark::kMillisecond);
+
+void BM_GearRangePipeline(benchmark::State& state) {
+  const io::ArmConfig cfg = io::load_arm_config(kTrial);
+  pipeline::DriveDesignRequest req;
+  req.task.moves = {"joint1=1:1", "joint2=1:1", "joint3=1:1"};
+  for (auto _ : state) {
+    const auto r = pipeline::drive_gear_intervals(cfg, req);
+    benchmark::DoNotOptimize(r.joints.data());
+  }
+}
+BENCHMARK(BM_GearRangePipeline)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+BENCHMARK_MAIN();
