@@ -172,5 +172,24 @@ TEST(ArmDrive, GearRangeOfTheTrialMovesContainsTheConfigRatios) {
   }
 }
 
+// A design's ratios checked against the drive: the n = 44 shoulder cannot hold the arm.
+TEST(ArmDrive, DesignDriveCheckNamesARatioOutsideTheRange) {
+  const io::ArmConfig cfg = io::load_arm_config(kTrial);
+  DriveDesignRequest req;
+  req.task.moves = {"joint1=1:1", "joint2=1:1", "joint3=1:1"};
+  const DesignDriveCheck ok = design_drive_check(cfg, req, {{0, 120.0}, {1, 300.0}, {2, 120.0}});
+  EXPECT_TRUE(ok.ok()) << ok.errors.front();
+  EXPECT_EQ(ok.drive[1]["inside"], true);
+  EXPECT_EQ(ok.drive[1]["gear_ratio"], 300.0);
+  EXPECT_EQ(ok.drive[1]["binding_min"], "holding_current");
+  const DesignDriveCheck low = design_drive_check(cfg, req, {{1, 44.0}});
+  ASSERT_EQ(low.errors.size(), 1u);
+  EXPECT_NE(low.errors[0].find("joint joint2: n = 44 is below the drive's range"), std::string::npos) << low.errors[0];
+  EXPECT_NE(low.errors[0].find("holding_current"), std::string::npos) << low.errors[0];
+  // The holding current at n = 44 is the "13 A needed against 3 A continuous".
+  EXPECT_NEAR(low.drive[0]["holding_current_A"].get<double>(), 13.3, 0.5);
+  EXPECT_EQ(low.drive[0]["inside"], false);
+}
+
 }  // namespace
 }  // namespace jointdyn::pipeline

@@ -157,4 +157,27 @@ std::string drive_design_text(const DriveDesignResult& r, const units::DisplayUn
          io::format_table(rows) + notes;
 }
 
+DesignDriveCheck design_drive_check(const io::ArmConfig& cfg, DriveDesignRequest req,
+                                    const std::vector<std::pair<size_t, double>>& designed) {
+  req.gear_ratios.clear();
+  for (const auto& m : cfg.arm.motors) req.gear_ratios.push_back(m.gear_ratio);
+  for (const auto& [j, n] : designed) req.gear_ratios.at(j) = n;
+  const DriveDesignResult r = drive_gear_intervals(cfg, req);
+  DesignDriveCheck c;
+  for (const auto& [j, n] : designed) {
+    const JointDriveDesign& d = r.joints.at(j);
+    const design::GearInterval& g = d.interval;
+    c.drive.push_back(joint_drive_json(d, r.voltage_headroom));
+    const std::string who = "joint " + d.name + ": ";
+    if (!g.feasible) c.errors.push_back(who + g.message);
+    else if (n < g.n_min)
+      c.errors.push_back(who + "n = " + g4(n) + " is below the drive's range [" + g4(g.n_min) + ", " + g4(g.n_max) + "] (" +
+                         g.binding_min + " sets the lower end)");
+    else if (n > g.n_max)
+      c.errors.push_back(who + "n = " + g4(n) + " is above the drive's range [" + g4(g.n_min) + ", " + g4(g.n_max) + "] (" +
+                         g.binding_max + " sets the upper end)");
+  }
+  return c;
+}
+
 }  // namespace jointdyn::pipeline

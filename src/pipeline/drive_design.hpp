@@ -64,4 +64,19 @@ io::Json joint_drive_json(const JointDriveDesign& d, double voltage_headroom);
 //! The table for a terminal; motor speeds and currents in `units` (--units rpm, mA).
 std::string drive_design_text(const DriveDesignResult& r, const units::DisplayUnits& units = units::DisplayUnits());
 
+//! The drive check of a design (issue 22 item 5, `design CONFIG --move ...` on a rigid-body arm):
+//! per designed joint its "drive" block (joint_drive_json) at the designed ratio, and an error line
+//! for each joint whose ratio lies outside its interval or that has none ("joint joint2: n = 44 is
+//! below the drive's range [194.9, 369.5] (holding_current sets the lower end)"; "joint joint2: no
+//! gear ratio meets every limit: ...").
+struct DesignDriveCheck {
+  std::vector<io::Json> drive;      //!< one per entry of `designed`
+  std::vector<std::string> errors;  //!< empty: every designed ratio is inside its interval
+  bool ok() const { return errors.empty(); }
+};
+//! designed: (index of the joint in the arm, designed gear ratio) per designed joint.
+//! InputError as drive_gear_intervals() (its gear_ratios are replaced by the designed ones).
+DesignDriveCheck design_drive_check(const io::ArmConfig& cfg, DriveDesignRequest request,
+                                    const std::vector<std::pair<size_t, double>>& designed);
+
 }  // namespace jointdyn::pipeline
