@@ -58,6 +58,26 @@ TEST(CliArmDrive, GearRangeFeasibleAndInfeasible) {
   EXPECT_NE(no.err.find("peak_current"), std::string::npos) << no.err;
 }
 
+// design on the trial arm with a task: each joint's JSON has its drive block at the designed n;
+// a free n that leaves the shoulder unable to hold the arm exits 1 naming the joint and the limit.
+TEST(CliArmDrive, DesignChecksTheDesignedRatiosAgainstTheDrive) {
+  const std::string task = " --move joint1=1:1 --move joint2=1:1 --move joint3=1:1 --format json";
+  const RunResult fixed = run_jointdyn("design configs/puma560_re40.yaml" + task);
+  ASSERT_EQ(fixed.exit_code, 0) << fixed.err;
+  const auto j = nlohmann::json::parse(fixed.out);
+  const auto& d = j["joints"][1]["drive"];
+  EXPECT_EQ(d["gear_ratio"], 300.0);
+  EXPECT_EQ(d["inside"], true);
+  for (const char* k : {"gear_ratio_min", "gear_ratio_max", "binding_min", "binding_max", "voltage_headroom", "peak_current_A",
+                        "rms_current_A", "peak_voltage_V", "peak_motor_speed_rad_s", "holding_current_A"})
+    EXPECT_TRUE(d.contains(k)) << k;
+  const RunResult free = run_jointdyn("design configs/puma560_re40.yaml --vary B=1e-5:10 --vary n=1:500" + task);
+  EXPECT_EQ(free.exit_code, 1) << free.err;
+  EXPECT_NE(free.err.find("design: joint joint2: n = "), std::string::npos) << free.err;
+  EXPECT_NE(free.err.find("holding_current"), std::string::npos) << free.err;
+  EXPECT_EQ(run_jointdyn("design configs/paper_joint1.yaml --move joint=1:1").exit_code, 2);
+}
+
 TEST(CliArmDrive, MisplacedFlagsExit2) {
   EXPECT_EQ(run_jointdyn(kTrial + " --gear-range --move joint2=1:1 --loop-gain 5").exit_code, 2);
   EXPECT_EQ(run_jointdyn(kTrial + " --q 0,0,0 --voltage-headroom 0.2").exit_code, 2);

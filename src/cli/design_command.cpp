@@ -21,6 +21,7 @@
 #include "pipeline/design_joints.hpp"
 #include "pipeline/design_json.hpp"
 #include "pipeline/design_map.hpp"
+#include "pipeline/drive_design.hpp"
 #include "pipeline/robust_design.hpp"
 
 namespace jointdyn::cli {
@@ -47,6 +48,7 @@ struct DesignArgs {
   std::vector<std::string> ranges;  //!< --range NAME=LO:HI
   std::string robust;               //!< --robust workspace[,fit:K]
   int check_points = -1;            //!< --check-points N
+  pipeline::DriveDesignRequest drive;  //!< --move / --trajectory / --voltage-headroom: the drive check (issue 22)
 };
 
 //! --vary n on a fit with --set Jm: J split into Jm and Jl = n0 (J - n0 Jm) (and B with Bm).
@@ -383,6 +385,23 @@ std::string csv_text(const pipeline::DesignRun& run) {
   return io::format_csv(csv_rows);
 }
 
+// The drive check of a rigid-body arm's design at the designed ratios (pipeline/drive_design.hpp):
+// each joint's JSON gets "drive", the table a line; false (exit 1) when a ratio is outside its range.
+bool check_drives(const DesignArgs& a, const DesignInputs& in, const pipeline::DesignRun& run, io::Json* joints,
+                  std::string* text) {
+  if (a.drive.task.moves.empty() && a.drive.task.trajectory.empty()) return true;
+  if (!in.workspaces) throw InputError("--move", "the drive check needs a rigid-body arm config (arm.urdf or arm.dh)");
+  std::vector<std::pair<size_t, double>> designed;
+  for (const auto& r : run.joints) designed.push_back({r.joint_index, r.summary.joint.gear_ratio});
+  const auto check = pipeline::design_drive_check(io::load_arm_config(a.common.config), a.drive, designed);
+  for (size_t i = 0; i < check.drive.size(); ++i) {
+    (*joints)[i]["drive"] = check.drive[i];
+    *text += "  drive of " + run.joints[i].problem.name + ": " + check.drive[i]["message"].get<std::string>() + "\n";
+  }
+  for (const auto& e : check.errors) std::cerr << "design: " << e << "\n";
+  return check.ok();
+}
+
 int run_design(const DesignArgs& a) {
   const DesignInputs in = design_inputs(a);
   const io::ModelConfig& cfg = in.cfg;
@@ -418,6 +437,7 @@ int run_design(const DesignArgs& a) {
       text += summary_text(r, ds, shown);
     }
   }
+  all_ok = check_drives(a, in, run, &joints, &text) && all_ok;
   io::Json top{{"source", source}, {"units", "SI"}, {"joints", joints}};
   if (in.gear) top["gear_from_fit"] = in.gear->json();
   const std::string json_text = top.dump(2) + "\n";
@@ -458,6 +478,8 @@ void add_design_command(CLI::App& app, int* exit_code) {
       "Exit 0 with a feasible design for every joint; 1 when a box is infeasible (the constraint that cannot be\n"
       "met and the best value reached are named), the solver fails or --plot cannot be drawn; 2 on bad input.\n"
       "--out and --plot are written together or not at all.\n"
+      "A rigid-body arm with drive keys and a task (--move, --trajectory): each joint's designed n is checked against\n"
+      "the ratios its drive can execute the task with (jointdyn arm --gear-range); JSON drive per joint; exit 1 outside.\n"
       "Examples:\n"
       "  jointdyn design configs/paper_joint1.yaml --preset paper --verify-grid 2000\n"
       "  jointdyn design configs/paper_joint2.yaml --out design2.yaml && jointdyn margins design2.yaml\n"
@@ -468,6 +490,7 @@ void add_design_command(CLI::App& app, int* exit_code) {
       "  jointdyn fit --data datasets/paper_joint1_step.csv --out fit.yaml\n"
       "  jointdyn design --model fit.yaml --set Jm=0.0002 --vary n=5,10,20,50 --objective crossover\n"
       "  jointdyn design configs/design_arm.yaml --robust workspace\n"
+      "  jointdyn design configs/puma560_re40.yaml --move joint1=1:1 --move joint2=1:1 --move joint3=1:1 --format json\n"
       "  jointdyn design configs/paper_joint1.yaml --objective crossover --units Hz   # table in Hz\n"
       "  jointdyn design configs/paper_joint1.yaml --vary B=1e-5:10 --range J=0.0005:0.004 --format json\n"
       "Gear ratio on a fit: FIT.yaml knows only J = n Jm + Jl/n at its own n, so --vary n needs the motor inertia\n"
@@ -520,6 +543,16 @@ void add_design_command(CLI::App& app, int* exit_code) {
   sub->add_option("--plot", args->plot,
                   plot_option_help("the objective over the (B, n) box with the feasible boundary and the optimum") +
                       " (*.png: a PNG)");
+  sub->add_option("--move", args->drive.task.moves,
+                  "Rigid-body arm: a task move JOINT=DELTA_RAD:DURATION_S from q = 0 (repeatable; minimum jerk): each "
+                  "joint's designed n is checked against the ratios its drive can execute it with (exit 1 outside), "
+                  "e.g. --move joint2=1:1");
+  sub->add_option("--trajectory", args->drive.task.trajectory,
+                  "Rigid-body arm: the task as a CSV (time_s, <joint>_position_rad) for the drive check")
+      ->check(kExistingFile);
+  sub->add_option("--voltage-headroom", args->drive.search.voltage_headroom,
+                  "With --move/--trajectory: fraction of the supply kept for the loop (default 0.1)")
+      ->check(CLI::Range(0.0, 0.99));
   sub->callback([args, exit_code]() { *exit_code = run_design(*args); });
 }
 
