@@ -62,12 +62,20 @@ TEST(CliArmDrive, GearRangeFeasibleAndInfeasible) {
 // a free n that leaves the shoulder unable to hold the arm exits 1 naming the joint and the limit.
 TEST(CliArmDrive, DesignChecksTheDesignedRatiosAgainstTheDrive) {
   const std::string task = " --move joint1=1:1 --move joint2=1:1 --move joint3=1:1 --format json";
-  const RunResult fixed = run_jointdyn("design configs/puma560_re40.yaml" + task);
+  const RunResult fixed = run_jointdyn("design configs/puma560_re40.yaml --rate 1000 --tracking-tolerance 2" + task);
   ASSERT_EQ(fixed.exit_code, 0) << fixed.err;
   const auto j = nlohmann::json::parse(fixed.out);
   const auto& d = j["joints"][1]["drive"];
   EXPECT_EQ(d["gear_ratio"], 300.0);
   EXPECT_EQ(d["inside"], true);
+  EXPECT_EQ(j["certified"], true);
+  EXPECT_EQ(j["joints"][1]["certified"], true);
+  EXPECT_TRUE(d["simulated"]["end_error_pct"].is_number());
+  // The default 1 %: the shoulder's P loop sags 1.5 % under gravity, not certified (exit 1).
+  const RunResult strict = run_jointdyn("design configs/puma560_re40.yaml --rate 1000" + task);
+  EXPECT_EQ(strict.exit_code, 1) << strict.err;
+  EXPECT_EQ(nlohmann::json::parse(strict.out)["certified"], false);
+  EXPECT_NE(strict.err.find("joint joint2: the simulated task ends"), std::string::npos) << strict.err;
   for (const char* k : {"gear_ratio_min", "gear_ratio_max", "binding_min", "binding_max", "voltage_headroom", "peak_current_A",
                         "rms_current_A", "peak_voltage_V", "peak_motor_speed_rad_s", "holding_current_A"})
     EXPECT_TRUE(d.contains(k)) << k;

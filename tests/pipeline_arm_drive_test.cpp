@@ -10,6 +10,7 @@
 #include "core/error.hpp"
 #include "io/arm_config.hpp"
 #include "pipeline/arm_simulation.hpp"
+#include "pipeline/design_task_run.hpp"
 #include "pipeline/drive_design.hpp"
 
 namespace jointdyn::pipeline {
@@ -189,6 +190,43 @@ TEST(ArmDrive, DesignDriveCheckNamesARatioOutsideTheRange) {
   // The holding current at n = 44 is the issue's "13 A needed against 3 A continuous".
   EXPECT_NEAR(low.drive[0]["holding_current_A"].get<double>(), 13.3, 0.5);
   EXPECT_EQ(low.drive[0]["inside"], false);
+}
+
+// The certificate's run (issue 22 item 6) at the config's own design: the shoulder's P loop ends
+// 1.5 % of the move below its reference under gravity (a P loop always sags), so it is not
+// certified at the default 1 % and is at 2 %; a ratio outside the drive's range is not either.
+TEST(ArmDrive, DesignCertificateSimulatesTheTaskAtTheDesign) {
+  const io::ArmConfig cfg = io::load_arm_config(kTrial);
+  DriveDesignRequest drive;
+  drive.task.moves = {"joint1=1:1", "joint2=1:1", "joint3=1:1"};
+  DesignRun run;
+  for (size_t j = 0; j < 3; ++j) {
+    JointDesign d;
+    d.joint_index = j;
+    d.problem.name = cfg.arm.motors[j].name;
+    d.summary.status = design::DesignStatus::Converged;
+    d.summary.joint = cfg.arm.motors[j];
+    run.joints.push_back(d);
+  }
+  io::Json joints = io::Json::array({io::Json::object(), io::Json::object(), io::Json::object()});
+  std::string text;
+  const auto c1 = design_drive_certificate(cfg, drive, 1.0, 1000.0, run, &joints, &text);
+  EXPECT_FALSE(c1.certified);
+  EXPECT_EQ(joints[0]["certified"], true);
+  EXPECT_EQ(joints[1]["certified"], false);
+  const double end_pct = joints[1]["drive"]["simulated"]["end_error_pct"].get<double>();
+  EXPECT_GT(end_pct, 1.0);
+  EXPECT_LT(end_pct, 2.0);
+  EXPECT_EQ(joints[1]["drive"]["simulated"]["within_ratings"], true);
+  EXPECT_LE(joints[1]["drive"]["simulated"]["peak_voltage_V"].get<double>(), 48.0 + 1e-9);
+  ASSERT_EQ(c1.errors.size(), 1u);
+  EXPECT_NE(c1.errors[0].find("joint joint2: the simulated task ends"), std::string::npos) << c1.errors[0];
+  const auto c2 = design_drive_certificate(cfg, drive, 2.0, 1000.0, run, &joints, &text);
+  EXPECT_TRUE(c2.certified) << (c2.errors.empty() ? "" : c2.errors.front());
+  run.joints[1].summary.joint.gear_ratio = 44.0;  // the issue's shoulder
+  const auto c3 = design_drive_certificate(cfg, drive, 2.0, 1000.0, run, &joints, &text);
+  EXPECT_FALSE(c3.certified);
+  EXPECT_EQ(joints[1]["drive"]["inside"], false);
 }
 
 }  // namespace

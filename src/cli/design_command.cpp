@@ -21,7 +21,7 @@
 #include "pipeline/design_joints.hpp"
 #include "pipeline/design_json.hpp"
 #include "pipeline/design_map.hpp"
-#include "pipeline/drive_design.hpp"
+#include "pipeline/design_task_run.hpp"
 #include "pipeline/robust_design.hpp"
 
 namespace jointdyn::cli {
@@ -49,6 +49,7 @@ struct DesignArgs {
   std::string robust;               //!< --robust workspace[,fit:K]
   int check_points = -1;            //!< --check-points N
   pipeline::DriveDesignRequest drive;  //!< --move / --trajectory / --voltage-headroom: the drive check (issue 22)
+  double tracking_tolerance_pct = 1.0;  //!< --tracking-tolerance
 };
 
 //! --vary n on a fit with --set Jm: J split into Jm and Jl = n0 (J - n0 Jm) (and B with Bm).
@@ -385,21 +386,16 @@ std::string csv_text(const pipeline::DesignRun& run) {
   return io::format_csv(csv_rows);
 }
 
-// The drive check of a rigid-body arm's design at the designed ratios (pipeline/drive_design.hpp):
-// each joint's JSON gets "drive", the table a line; false (exit 1) when a ratio is outside its range.
-bool check_drives(const DesignArgs& a, const DesignInputs& in, const pipeline::DesignRun& run, io::Json* joints,
-                  std::string* text) {
-  if (a.drive.task.moves.empty() && a.drive.task.trajectory.empty()) return true;
+// The drive check and the task's simulation of a rigid-body arm's design (issue 22 items 5-6):
+// nullopt without --move/--trajectory; else whether every joint is certified.
+std::optional<bool> check_drives(const DesignArgs& a, const DesignInputs& in, const pipeline::DesignRun& run,
+                                 io::Json* joints, std::string* text) {
+  if (a.drive.task.moves.empty() && a.drive.task.trajectory.empty()) return std::nullopt;
   if (!in.workspaces) throw InputError("--move", "the drive check needs a rigid-body arm config (arm.urdf or arm.dh)");
-  std::vector<std::pair<size_t, double>> designed;
-  for (const auto& r : run.joints) designed.push_back({r.joint_index, r.summary.joint.gear_ratio});
-  const auto check = pipeline::design_drive_check(io::load_arm_config(a.common.config), a.drive, designed);
-  for (size_t i = 0; i < check.drive.size(); ++i) {
-    (*joints)[i]["drive"] = check.drive[i];
-    *text += "  drive of " + run.joints[i].problem.name + ": " + check.drive[i]["message"].get<std::string>() + "\n";
-  }
-  for (const auto& e : check.errors) std::cerr << "design: " << e << "\n";
-  return check.ok();
+  const auto c = pipeline::design_drive_certificate(io::load_arm_config(a.common.config), a.drive, a.tracking_tolerance_pct,
+                                                    in.cfg.analysis.sample_rate_hz, run, joints, text);
+  for (const auto& e : c.errors) std::cerr << "design: " << e << "\n";
+  return c.certified;
 }
 
 int run_design(const DesignArgs& a) {
@@ -437,8 +433,10 @@ int run_design(const DesignArgs& a) {
       text += summary_text(r, ds, shown);
     }
   }
-  all_ok = check_drives(a, in, run, &joints, &text) && all_ok;
+  const std::optional<bool> certified = check_drives(a, in, run, &joints, &text);
+  all_ok = all_ok && certified.value_or(true);
   io::Json top{{"source", source}, {"units", "SI"}, {"joints", joints}};
+  if (certified) top["certified"] = *certified;
   if (in.gear) top["gear_from_fit"] = in.gear->json();
   const std::string json_text = top.dump(2) + "\n";
   std::cout << (a.common.format == Format::Json  ? json_text
@@ -479,7 +477,9 @@ void add_design_command(CLI::App& app, int* exit_code) {
       "met and the best value reached are named), the solver fails or --plot cannot be drawn; 2 on bad input.\n"
       "--out and --plot are written together or not at all.\n"
       "A rigid-body arm with drive keys and a task (--move, --trajectory): each joint's designed n is checked against\n"
-      "the ratios its drive can execute the task with (jointdyn arm --gear-range); JSON drive per joint; exit 1 outside.\n"
+      "the ratios its drive can execute the task with (jointdyn arm --gear-range), and the task is simulated at the\n"
+      "design with the amplifiers (as arm --simulate): certified (JSON per joint and top-level) only with the margins,\n"
+      "n inside its range, no rating exceeded and an end error within --tracking-tolerance % of the move; else exit 1.\n"
       "Examples:\n"
       "  jointdyn design configs/paper_joint1.yaml --preset paper --verify-grid 2000\n"
       "  jointdyn design configs/paper_joint2.yaml --out design2.yaml && jointdyn margins design2.yaml\n"
@@ -553,6 +553,9 @@ void add_design_command(CLI::App& app, int* exit_code) {
   sub->add_option("--voltage-headroom", args->drive.search.voltage_headroom,
                   "With --move/--trajectory: fraction of the supply kept for the loop (default 0.1)")
       ->check(CLI::Range(0.0, 0.99));
+  sub->add_option("--tracking-tolerance", args->tracking_tolerance_pct,
+                  "With --move/--trajectory: the simulated task's end error allowed [% of the move] (default 1)")
+      ->check(CLI::PositiveNumber);
   sub->callback([args, exit_code]() { *exit_code = run_design(*args); });
 }
 
