@@ -50,7 +50,8 @@ DriveDesignResult drive_gear_intervals(const io::ArmConfig& cfg, const DriveDesi
   if (req.holding == "workspace" && req.gravity) {
     analysis::WorkspaceOptions wo;
     wo.grid = 37;
-    for (const auto& w : analysis::arm_workspace(cfg.arm, wo).joints) holding.push_back(w.gravity_max_abs_Nm);
+    for (const auto& w : analysis::arm_workspace(cfg.arm, wo).joints)  // a joint gravity cannot turn: 0, not 1e-15
+      holding.push_back(w.gravity_max_abs_Nm < 1e-9 ? 0.0 : w.gravity_max_abs_Nm);
   }
   const std::vector<design::JointTask> tasks = design::task_link_torques(dyn, task.reference, r.duration_s, r.dt_s, req.gravity, holding);
   for (size_t j = 0; j < names.size(); ++j) {
