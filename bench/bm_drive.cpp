@@ -47,6 +47,18 @@ void BM_DriveTaskCheck(benchmark::State& state) {
 }
 BENCHMARK(BM_DriveTaskCheck)->Unit(benchmark::kMillisecond);
 
+// The inverse-dynamics half of the task check alone (1001 samples x M, C q', g of KDL).
+void BM_DriveTaskTorques(benchmark::State& state) {
+  const io::ArmConfig cfg = io::load_arm_config(kTrial);
+  const model::ArmDynamics arm(cfg.arm);
+  const analysis::ArmReference ref = trial_moves();
+  for (auto _ : state) {
+    const auto tasks = design::task_link_torques(arm, ref, 1.0, 1e-3, true);
+    benchmark::DoNotOptimize(tasks.data());
+  }
+}
+BENCHMARK(BM_DriveTaskTorques)->Unit(benchmark::kMillisecond);
+
 void BM_GearIntervalThreeJoints(benchmark::State& state) {
   const io::ArmConfig cfg = io::load_arm_config(kTrial);
   const model::ArmDynamics arm(cfg.arm);
