@@ -99,7 +99,8 @@ DesignDriveCertificate design_drive_certificate(const io::ArmConfig& cfg, const 
     io::Json& j = (*joints)[i];
     j["drive"] = check.drive[i];
     j["drive"]["simulated"] = sim.joints[i];
-    const bool ok = run.joints[i].summary.ok() && check.drive[i]["inside"].get<bool>() && sim.passed[i];
+    bool ok = run.joints[i].summary.ok() && check.drive[i]["inside"].get<bool>() && sim.passed[i];
+    if (j.contains("robust")) ok = ok && j["robust"]["certified"].get<bool>();  // a robust design: its certificate too
     j["certified"] = ok;
     c.certified = c.certified && ok;
     *text += "  drive of " + run.joints[i].problem.name + ": " + check.drive[i]["message"].get<std::string>() +
