@@ -490,7 +490,7 @@ void add_design_command(CLI::App& app, int* exit_code) {
       "  jointdyn fit --data datasets/paper_joint1_step.csv --out fit.yaml\n"
       "  jointdyn design --model fit.yaml --set Jm=0.0002 --vary n=5,10,20,50 --objective crossover\n"
       "  jointdyn design configs/design_arm.yaml --robust workspace\n"
-      "  jointdyn design configs/puma560_re40.yaml --move joint1=1:1 --move joint2=1:1 --move joint3=1:1 --format json\n"
+      "  jointdyn design configs/puma560_re40.yaml --move joint1=1:1 --move joint2=1:1 --move joint3=1:1 --tracking-tolerance 2 --format json\n"
       "  jointdyn design configs/paper_joint1.yaml --objective crossover --units Hz   # table in Hz\n"
       "  jointdyn design configs/paper_joint1.yaml --vary B=1e-5:10 --range J=0.0005:0.004 --format json\n"
       "Gear ratio on a fit: FIT.yaml knows only J = n Jm + Jl/n at its own n, so --vary n needs the motor inertia\n"
