@@ -86,6 +86,18 @@ TEST(CliArmDrive, DesignChecksTheDesignedRatiosAgainstTheDrive) {
   EXPECT_EQ(run_jointdyn("design configs/paper_joint1.yaml --move joint=1:1").exit_code, 2);
 }
 
+// A joint config's implausible drive key loads with a warning naming its line (every command that
+// reads a joint config through load_with_overrides).
+TEST(CliArmDrive, ImplausibleDriveKeyWarnsOnStderr) {
+  const std::string p = write_temp("rpm.yaml", "joint:\n  inertia_kg_m2: 0.001\n  resistance_ohm: 2.5\n  inductance_H: 0.004\n"
+                                               "  torque_constant_Nm_per_A: 0.1\n  back_emf_V_s_per_rad: 0.1\n"
+                                               "  max_motor_speed_rad_s: 12000\n");
+  const RunResult r = run_jointdyn("margins " + p);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("rpm.yaml:7:26: 'joint.max_motor_speed_rad_s' = 12000 rad/s"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("is it in rpm?"), std::string::npos) << r.err;
+}
+
 TEST(CliArmDrive, MisplacedFlagsExit2) {
   EXPECT_EQ(run_jointdyn(kTrial + " --gear-range --move joint2=1:1 --loop-gain 5").exit_code, 2);
   EXPECT_EQ(run_jointdyn(kTrial + " --q 0,0,0 --voltage-headroom 0.2").exit_code, 2);

@@ -77,7 +77,7 @@ TEST(DriveKeys, ImplausibleValuesWarnWithTheirLine) {
   EXPECT_NE(c.warnings[0].find("'joint.peak_current_A' = 5000 A"), std::string::npos) << c.warnings[0];
   EXPECT_NE(c.warnings[1].find("drive_rpm.yaml:7"), std::string::npos) << c.warnings[1];
   EXPECT_NE(c.warnings[1].find("is it in rpm?"), std::string::npos) << c.warnings[1];
-  EXPECT_NE(c.warnings[1].find("1257 rad/s"), std::string::npos) << c.warnings[1];
+  EXPECT_NE(c.warnings[1].find("12000 rpm = 1256.64 rad/s"), std::string::npos) << c.warnings[1];
 }
 
 TEST(DriveKeys, RigidArmJointsReadThemPerJoint) {

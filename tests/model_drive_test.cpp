@@ -42,7 +42,7 @@ TEST(DriveLimits, PlausibilityNotes) {
   d.supply_voltage_V = 4.8;  // the no-load speed 80 rad/s is far below the 1257 rad/s limit
   w = drive_plausibility_warnings(d, motor);
   ASSERT_EQ(w.size(), 1u);
-  EXPECT_NE(w[0].find("no-load speed V / Ke = 79.6 rad/s"), std::string::npos) << w[0];
+  EXPECT_NE(w[0].find("no-load speed V / Ke = 79.602 rad/s"), std::string::npos) << w[0];
   d.supply_voltage_V = 48.0;
   d.max_motor_speed_rad_s = 5.0;
   w = drive_plausibility_warnings(d, motor);

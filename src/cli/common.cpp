@@ -162,6 +162,7 @@ void apply_set(const std::string& kv, io::ModelConfig* cfg) {
 
 io::ModelConfig load_with_overrides(const CommonArgs& a) {
   io::ModelConfig cfg = io::load_model_config(a.config);
+  for (const auto& w : cfg.warnings) std::cerr << "warning: " << w << "\n";  // implausible drive keys (issue 22)
   for (const auto& kv : a.set) apply_set(kv, &cfg);
   return cfg;
 }

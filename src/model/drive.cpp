@@ -9,7 +9,7 @@ namespace jointdyn::model {
 namespace {
 std::string g4(double v) {
   char b[32];
-  std::snprintf(b, sizeof b, "%.4g", v);
+  std::snprintf(b, sizeof b, "%.6g", v);
   return b;
 }
 }  // namespace
