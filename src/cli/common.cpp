@@ -87,7 +87,11 @@ void add_coefficient_options(CLI::App* sub, CoefficientArgs* c) {
   add_rate_options(sub, &c->rate);
 }
 
-io::ModelConfig load_with_overrides(const CommonArgs& a) { return pipeline::load_with_overrides(a.config, a.set); }
+io::ModelConfig load_with_overrides(const CommonArgs& a) {
+  io::ModelConfig cfg = pipeline::load_with_overrides(a.config, a.set);
+  for (const auto& w : cfg.warnings) std::cerr << "warning: " << w << "\n";  // implausible drive keys (issue 22)
+  return cfg;
+}
 
 std::vector<System> systems_from(const CommonArgs& a, const CoefficientArgs& c, const std::string& joint,
                                  io::ModelConfig* cfg_out) {

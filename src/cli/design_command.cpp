@@ -101,6 +101,7 @@ int run_design(const DesignArgs& args) {
   d.set = args.common.set;
   const pipeline::DesignInputs in = pipeline::design_inputs(d);
   const io::ModelConfig& cfg = in.cfg;
+  for (const auto& w : cfg.warnings) std::cerr << "warning: " << w << "\n";  // implausible drive keys (issue 22)
   const io::DesignSettings& ds = in.ds;
   if (args.common.print_config) {
     std::cout << cfg.sources.to_text();
@@ -116,6 +117,7 @@ int run_design(const DesignArgs& args) {
     for (const auto& r : o.robust) text += robust_text(r, ds, shown);
   else
     for (const auto& r : o.run.joints) text += summary_text(r, ds, shown);
+  text += o.drive_text;
   const std::string json_text = o.json.dump(2) + "\n";
   const Format format = args.common.format;
   std::cout << (format == Format::Json ? json_text : format == Format::Csv ? csv_text(o.run) : text);
@@ -154,6 +156,10 @@ void add_design_command(CLI::App& app, int* exit_code) {
       "Exit 0 with a feasible design for every joint; 1 when a box is infeasible (the constraint that cannot be\n"
       "met and the best value reached are named), the solver fails or --plot cannot be drawn; 2 on bad input.\n"
       "--out and --plot are written together or not at all.\n"
+      "A rigid-body arm with drive keys and a task (--move, --trajectory): each joint's designed n is checked against\n"
+      "the ratios its drive can execute the task with (jointdyn arm --gear-range), and the task is simulated at the\n"
+      "design with the amplifiers (as arm --simulate): certified (JSON per joint and top-level) only with the margins,\n"
+      "n inside its range, no rating exceeded and an end error within --tracking-tolerance % of the move; else exit 1.\n"
       "Examples:\n"
       "  jointdyn design configs/paper_joint1.yaml --preset paper --verify-grid 2000\n"
       "  jointdyn design configs/paper_joint2.yaml --out design2.yaml && jointdyn margins design2.yaml\n"
@@ -164,6 +170,7 @@ void add_design_command(CLI::App& app, int* exit_code) {
       "  jointdyn fit --data datasets/paper_joint1_step.csv --out fit.yaml\n"
       "  jointdyn design --model fit.yaml --set Jm=0.0002 --vary n=5,10,20,50 --objective crossover\n"
       "  jointdyn design configs/design_arm.yaml --robust workspace\n"
+      "  jointdyn design configs/puma560_re40.yaml --move joint1=1:1 --move joint2=1:1 --move joint3=1:1 --tracking-tolerance 2 --format json\n"
       "  jointdyn design configs/paper_joint1.yaml --objective crossover --units Hz   # table in Hz\n"
       "  jointdyn design configs/paper_joint1.yaml --vary B=1e-5:10 --range J=0.0005:0.004 --format json\n"
       "Gear ratio on a fit: FIT.yaml knows only J = n Jm + Jl/n at its own n, so --vary n needs the motor inertia\n"
@@ -212,6 +219,19 @@ void add_design_command(CLI::App& app, int* exit_code) {
   sub->add_option("--plot", args->plot,
                   plot_option_help("the objective over the (B, n) box with the feasible boundary and the optimum") +
                       " (*.png: a PNG)");
+  sub->add_option("--move", args->d.drive.task.moves,
+                  "Rigid-body arm: a task move JOINT=DELTA_RAD:DURATION_S from q = 0 (repeatable; minimum jerk): each "
+                  "joint's designed n is checked against the ratios its drive can execute it with (exit 1 outside), "
+                  "e.g. --move joint2=1:1");
+  sub->add_option("--trajectory", args->d.drive.task.trajectory,
+                  "Rigid-body arm: the task as a CSV (time_s, <joint>_position_rad) for the drive check")
+      ->check(kExistingFile);
+  sub->add_option("--voltage-headroom", args->d.drive.search.voltage_headroom,
+                  "With --move/--trajectory: fraction of the supply kept for the loop (default 0.1)")
+      ->check(CLI::Range(0.0, 0.99));
+  sub->add_option("--tracking-tolerance", args->d.tracking_tolerance_pct,
+                  "With --move/--trajectory: the simulated task's end error allowed [% of the move] (default 1)")
+      ->check(CLI::PositiveNumber);
   sub->callback([args, exit_code]() { *exit_code = run_design(*args); });
 }
 

@@ -10,6 +10,7 @@
 #include "io/text.hpp"
 #include "model/joint_fields.hpp"
 #include "pipeline/design_json.hpp"
+#include "pipeline/design_task_run.hpp"
 
 namespace jointdyn::pipeline {
 using io::format_number;
@@ -230,6 +231,11 @@ DesignInputs design_inputs(const DesignSettingsArgs& a) {
   const std::vector<std::string> set = a.model.empty() ? a.set : take_motor_parts(a.set, &motor);
   DesignInputs in;
   in.joint = a.joint;
+  in.drive = a.drive;
+  in.tracking_tolerance_pct = a.tracking_tolerance_pct;
+  if (!a.drive.task.moves.empty() || !a.drive.task.trajectory.empty())
+    if (a.model.empty() && !a.config.empty() && !io::is_rigid_body_arm_config(a.config))
+      throw InputError("--move", "the drive check needs a rigid-body arm config (arm.urdf or arm.dh)");
   in.source = a.model.empty() ? a.config : (a.config.empty() ? a.model : a.config + " + " + a.model);
   const bool rigid = a.model.empty() && !a.config.empty() && io::is_rigid_body_arm_config(a.config);
   in.cfg = rigid ? load_rigid_arm(a.config, set, &in.workspaces) : load_with_overrides(joints_from, set);
@@ -275,7 +281,18 @@ DesignOutcome run_design(const DesignInputs& in, const DesignNoteFn& note) {
     o.all_ok = o.run.all_ok();
     for (const auto& r : o.run.joints) joints.push_back(design_json(r, ds));
   }
+  // With a task: each joint's drive check and the task simulated at the design (issue 22 items 5-6).
+  if (in.workspaces && (!in.drive.task.moves.empty() || !in.drive.task.trajectory.empty())) {
+    const auto c = design_drive_certificate(io::load_arm_config(cfg.path), in.drive, in.tracking_tolerance_pct,
+                                            cfg.analysis.sample_rate_hz, o.run, &joints, &o.drive_text);
+    o.certified = c.certified;
+    o.drive_errors = c.errors;
+    o.all_ok = o.all_ok && c.certified;
+    if (note)
+      for (const auto& e : c.errors) note(e);
+  }
   o.json = io::Json{{"source", in.source}, {"units", "SI"}, {"joints", joints}};
+  if (o.certified) o.json["certified"] = *o.certified;
   if (in.gear) o.json["gear_from_fit"] = in.gear->json();
   return o;
 }

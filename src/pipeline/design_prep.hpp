@@ -16,6 +16,7 @@
 #include "io/values.hpp"
 #include "pipeline/config_overrides.hpp"
 #include "pipeline/design_joints.hpp"
+#include "pipeline/drive_design.hpp"
 #include "pipeline/robust_design.hpp"
 
 namespace jointdyn::pipeline {
@@ -41,6 +42,10 @@ struct DesignSettingsArgs {
   std::vector<std::string> ranges;  //!< --range NAME=LO:HI
   std::string robust;               //!< --robust workspace[,fit:K]
   int check_points = -1;            //!< --check-points N
+  //! --move / --trajectory / --voltage-headroom: a rigid-body arm's drive check and task simulation
+  //! (issue 22 items 5-6); no task = no drive check.
+  DriveDesignRequest drive;
+  double tracking_tolerance_pct = 1.0;  //!< --tracking-tolerance [% of the move]
 };
 
 //! --vary n on a fit with --set Jm: J split into Jm and Jl = n0 (J - n0 Jm) (and B with Bm).
@@ -60,6 +65,8 @@ struct DesignInputs {
   std::optional<io::FitResultInfo> fit;  //!< --model's fit: section
   std::optional<GearFromFit> gear;       //!< n varied on a fit: the motor/link split
   std::optional<std::vector<JointWorkspace>> workspaces;  //!< a rigid-body arm config (DH / URDF)
+  DriveDesignRequest drive;             //!< the task of the drive check (none: unchecked)
+  double tracking_tolerance_pct = 1.0;  //!< the task run's end error allowed [% of the move]
   std::string joint;   //!< only this joint ("" = all)
   std::string source;  //!< "CONFIG", "FIT.yaml" or "CONFIG + FIT.yaml", as the reports name it
 };
@@ -81,7 +88,10 @@ void check_design_inputs(DesignInputs* in);
 struct DesignOutcome {
   DesignRun run;                          //!< every joint's problem and (nominal or robust) optimum
   std::vector<RobustJointDesign> robust;  //!< robust designs only
-  bool all_ok = false;                    //!< every joint designed (and certified, when robust)
+  bool all_ok = false;                    //!< every joint designed (and certified, when robust or with a task)
+  std::optional<bool> certified;          //!< with a task: every joint inside its drive and tracking
+  std::vector<std::string> drive_errors;  //!< why not certified, one line each
+  std::string drive_text;                 //!< the drive check's table lines, one per joint
   io::Json json;                          //!< the report `--format json` prints
 };
 
