@@ -61,8 +61,18 @@ function(jointdyn_install_module name)
   set_target_properties(jointdyn_${name} PROPERTIES EXPORT_NAME ${name})
   install(TARGETS jointdyn_${name} EXPORT jointdynTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  # A header whose first line says "INTERNAL to <module>" is the module's own business (it includes
+  # a third-party library's headers, or internals nothing outside may rely on): not installed. No
+  # public header includes one (tests/checks/includes.cmake checks it).
   file(GLOB headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.hpp)
-  install(FILES ${headers} DESTINATION ${JOINTDYN_INSTALL_INCLUDEDIR}/${name})
+  set(public "")
+  foreach(h ${headers})
+    file(STRINGS ${h} first LIMIT_COUNT 1)
+    if(NOT first MATCHES "INTERNAL")
+      list(APPEND public ${h})
+    endif()
+  endforeach()
+  install(FILES ${public} DESTINATION ${JOINTDYN_INSTALL_INCLUDEDIR}/${name})
 endfunction()
 
 jointdyn_module(core     DEPS Eigen3::Eigen)

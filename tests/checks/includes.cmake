@@ -8,8 +8,11 @@
 # - project includes are "module/file.hpp", never "../x.hpp" (a relative path would walk around
 #   the per-module include roots that tests/checks/layering.cmake checks);
 # - YAML::Load* only in io/yaml_reader.cpp, so every YAML file goes through load_yaml_file and
-#   its duplicate-key check (issue 10 item 6).
+#   its duplicate-key check (issue 10 item 6);
+# - a header marked INTERNAL on its first line (not installed: src/CMakeLists.txt) is included
+#   by no public header, so the installed headers compile on their own (issue 23 item 5).
 # Prints every offender and fails.
+cmake_policy(SET CMP0057 NEW)  # if(... IN_LIST ...)
 if(NOT SRC)
   message(FATAL_ERROR "usage: cmake -DSRC=<src dir> -P includes.cmake")
 endif()
@@ -17,6 +20,15 @@ file(GLOB_RECURSE files RELATIVE ${SRC} ${SRC}/*.cpp ${SRC}/*.hpp ${SRC}/*.h)
 list(SORT files)
 set(offenders "")
 set(count 0)
+set(internal "")
+foreach(f ${files})
+  if(f MATCHES "\\.hpp$")
+    file(STRINGS ${SRC}/${f} first LIMIT_COUNT 1)
+    if(first MATCHES "INTERNAL")
+      list(APPEND internal "${f}")
+    endif()
+  endif()
+endforeach()
 foreach(f ${files})
   math(EXPR count "${count} + 1")
   if(NOT f STREQUAL "io/yaml_reader.cpp")
@@ -60,6 +72,9 @@ foreach(f ${files})
       endif()
     elseif(l MATCHES "\"([^\"]*)\"")
       set(inc "${CMAKE_MATCH_1}")
+      if(f MATCHES "\\.hpp$" AND inc IN_LIST internal AND NOT f IN_LIST internal)
+        list(APPEND offenders "src/${f}: ${l}  (a public header includes an INTERNAL one, which is not installed)")
+      endif()
       if(inc MATCHES "(^|/)\\.\\.(/|$)" OR NOT inc MATCHES "^[a-z_]+/[^/]")
         list(APPEND offenders "src/${f}: ${l}  (write \"module/file.hpp\", relative to src/)")
       endif()
@@ -76,4 +91,5 @@ if(n GREATER 0)
 endif()
 message("check_includes: Ceres only in identify/*.cpp, NLopt only in design/*.cpp, KDL only in model/kdl_backend.cpp, "
         "urdfdom only in io/urdf_reader.cpp, Odeint only in analysis/ode_integrator.cpp, yaml-cpp only in io/, "
-        "CLI11 only in cli/, every include module/file.hpp, YAML parsed only by load_yaml_file")
+        "CLI11 only in cli/, every include module/file.hpp, YAML parsed only by load_yaml_file, no INTERNAL header "
+        "in a public one")
