@@ -32,7 +32,7 @@ LinkSideDrive link_side(const std::vector<JointServo>& drives) {
   for (int j = 0; j < n; ++j) {
     const model::Lumped<double> m = model::lump(drives[j].motor);
     const double gear = drives[j].motor.gear_ratio;
-    d.D[j] = gear * m.J;
+    d.D[j] = model::armature_kg_m2(drives[j].motor);  // n lump().J, the one definition
     d.Bv[j] = gear * m.B;
     d.nKt[j] = gear * m.Kt;
     d.Kb[j] = m.Kb;
@@ -82,9 +82,7 @@ class CoupledRhs {
     friction_ = d_.Fc.cwiseProduct(qd_.cwiseQuotient(d_.wc).array().tanh().matrix());
     tau_ = -d_.Bv.cwiseProduct(qd_) - friction_ - c_ - g_;
     if (!o_.open_circuit) tau_ += d_.nKt.cwiseProduct(x.tail(n_));
-    M_.diagonal() += d_.D;
-    llt_.compute(M_);
-    qdd_ = llt_.solve(tau_);
+    model::solve_forward_dynamics(M_, d_.D, tau_, llt_, qdd_);  // M_ becomes M + D
   }
 
   //! Row k of the trajectory at state x (call after hold(x), so a sampled V is this interval's);

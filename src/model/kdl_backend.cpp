@@ -1,14 +1,13 @@
 // jointdyn/model/kdl_backend.cpp: the only Orocos KDL code. ArmModel -> KDL::Chain the way
 // kdl_parser's treeFromUrdf builds one (joint origin and axis in the parent frame, segment tip at
-// the joint origin, inertia about the CoM in the child link frame), then ChainDynParam and
-// ChainIdSolver_RNE. Buffers are allocated once per ArmDynamics.
+// the joint origin, inertia about the CoM in the child link frame), held once by the model; each
+// Data holds its own ChainDynParam and ChainIdSolver_RNE (both keep mutable buffers) and JntArrays,
+// so no call allocates once the outputs are sized.
 #include <kdl/chain.hpp>
 #include <kdl/chaindynparam.hpp>
 #include <kdl/chainidsolver_recursive_newton_euler.hpp>
 #include <kdl/jntarray.hpp>
 #include <kdl/jntspaceinertiamatrix.hpp>
-
-#include <Eigen/Cholesky>
 
 #include <cassert>
 #include <stdexcept>
@@ -38,101 +37,194 @@ KDL::Chain chain_of(const ArmModel& arm) {
 }
 }  // namespace
 
-struct ArmDynamics::Kdl {
+struct ArmDynamicsModel::Chain {
   KDL::Chain chain;
-  KDL::ChainDynParam dyn;       // holds a reference to chain: declared after it
-  KDL::ChainIdSolver_RNE rne;
-  mutable KDL::JntArray q, qd, qdd, out;
-  mutable KDL::JntSpaceInertiaMatrix H;
-  mutable KDL::Wrenches f_ext;
-
-  explicit Kdl(const ArmModel& arm)
-      : chain(chain_of(arm)),
-        dyn(chain, to_kdl(arm.gravity_m_s2)),
-        rne(chain, to_kdl(arm.gravity_m_s2)),
-        q(chain.getNrOfJoints()),
-        qd(chain.getNrOfJoints()),
-        qdd(chain.getNrOfJoints()),
-        out(chain.getNrOfJoints()),
-        H(chain.getNrOfJoints()),
-        f_ext(chain.getNrOfSegments(), KDL::Wrench::Zero()) {}
-  Kdl(const Kdl&) = delete;
-  Kdl& operator=(const Kdl&) = delete;
+  KDL::Vector gravity;
 };
 
-ArmDynamics::ArmDynamics(const ArmModel& arm) : arm_(arm), kdl_(std::make_unique<Kdl>(arm)) {
-  const int n = dof();
-  assert(static_cast<int>(arm.motors.size()) == n && "one motor per moving joint");
-  rotor_ = Eigen::VectorXd::Zero(n);
-  for (int k = 0; k < n && k < static_cast<int>(arm.motors.size()); ++k) {
-    const JointParams& m = arm.motors[static_cast<size_t>(k)];
-    rotor_[k] = m.gear_ratio * m.gear_ratio * m.motor_inertia_kg_m2;
+struct ArmDynamicsData::Solvers {
+  std::shared_ptr<const ArmDynamicsModel::Chain> chain;  // keeps the chain the solvers refer to alive
+  KDL::ChainDynParam dyn;       // CRBA for M, RNE without gravity for C q', RNE for g
+  KDL::ChainIdSolver_RNE rne;   // with gravity: inverse dynamics, and C q' + g at q'' = 0
+  KDL::JntArray q, qd, qdd, zero, out;
+  KDL::JntSpaceInertiaMatrix H;
+  KDL::Wrenches f_ext;
+
+  explicit Solvers(std::shared_ptr<const ArmDynamicsModel::Chain> c)
+      : chain(std::move(c)),
+        dyn(chain->chain, chain->gravity),
+        rne(chain->chain, chain->gravity),
+        q(chain->chain.getNrOfJoints()),
+        qd(chain->chain.getNrOfJoints()),
+        qdd(chain->chain.getNrOfJoints()),
+        zero(chain->chain.getNrOfJoints()),
+        out(chain->chain.getNrOfJoints()),
+        H(chain->chain.getNrOfJoints()),
+        f_ext(chain->chain.getNrOfSegments(), KDL::Wrench::Zero()) {
+    KDL::SetToZero(zero);
   }
+};
+
+ArmDynamicsModel::ArmDynamicsModel(const ArmModel& arm) : arm_(std::make_shared<const ArmModel>(arm)) {
+  auto c = std::make_shared<Chain>();
+  c->chain = chain_of(arm);
+  c->gravity = to_kdl(arm.gravity_m_s2);
+  chain_ = std::move(c);
+  const int n = static_cast<int>(chain_->chain.getNrOfJoints());
+  assert(static_cast<int>(arm.motors.size()) == n && "one motor per moving joint");
+  armature_ = Eigen::VectorXd::Zero(n);
+  for (int k = 0; k < n && k < static_cast<int>(arm.motors.size()); ++k)
+    armature_[k] = model::armature_kg_m2(arm.motors[static_cast<size_t>(k)]);
 }
 
-ArmDynamics::ArmDynamics(const ArmDynamics& o) : RigidBodyDynamics(o), arm_(o.arm_), rotor_(o.rotor_), kdl_(std::make_unique<Kdl>(o.arm_)) {}
+ArmDynamicsData::ArmDynamicsData(const ArmDynamicsModel& model)
+    : kdl(std::make_unique<Solvers>(model.chain())),
+      M(model.dof(), model.dof()),
+      b(model.dof()),
+      llt(model.dof()) {}
+
+ArmDynamicsData::~ArmDynamicsData() = default;
+
+void mass_matrix(const ArmDynamicsModel& model, ArmDynamicsData& data, const Eigen::VectorXd& q, Eigen::MatrixXd& M,
+                 bool with_armature) {
+  assert(q.size() == model.dof());
+  ArmDynamicsData::Solvers& k = *data.kdl;
+  k.q.data = q;
+  k.dyn.JntToMass(k.q, k.H);
+  M = k.H.data;
+  if (with_armature) M.diagonal() += model.armature_kg_m2();
+}
+
+void bias_forces(const ArmDynamicsModel& model, ArmDynamicsData& data, const Eigen::VectorXd& q,
+                 const Eigen::VectorXd& qd, Eigen::VectorXd& b) {
+  assert(q.size() == model.dof() && qd.size() == model.dof());
+  (void)model;
+  ArmDynamicsData::Solvers& k = *data.kdl;
+  k.q.data = q;
+  k.qd.data = qd;
+  if (k.rne.CartToJnt(k.q, k.qd, k.zero, k.f_ext, k.out) < 0)
+    throw std::runtime_error("KDL ChainIdSolver_RNE failed");  // sizes are ours: cannot happen
+  b = k.out.data;
+}
+
+void coriolis(const ArmDynamicsModel& model, ArmDynamicsData& data, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+              Eigen::VectorXd& c) {
+  assert(q.size() == model.dof() && qd.size() == model.dof());
+  (void)model;
+  ArmDynamicsData::Solvers& k = *data.kdl;
+  k.q.data = q;
+  k.qd.data = qd;
+  k.dyn.JntToCoriolis(k.q, k.qd, k.out);
+  c = k.out.data;
+}
+
+void gravity(const ArmDynamicsModel& model, ArmDynamicsData& data, const Eigen::VectorXd& q, Eigen::VectorXd& g) {
+  assert(q.size() == model.dof());
+  (void)model;
+  ArmDynamicsData::Solvers& k = *data.kdl;
+  k.q.data = q;
+  k.dyn.JntToGravity(k.q, k.out);
+  g = k.out.data;
+}
+
+void inverse_dynamics(const ArmDynamicsModel& model, ArmDynamicsData& data, const Eigen::VectorXd& q,
+                      const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd, Eigen::VectorXd& tau, bool with_armature) {
+  assert(q.size() == model.dof() && qd.size() == model.dof() && qdd.size() == model.dof());
+  ArmDynamicsData::Solvers& k = *data.kdl;
+  k.q.data = q;
+  k.qd.data = qd;
+  k.qdd.data = qdd;
+  if (k.rne.CartToJnt(k.q, k.qd, k.qdd, k.f_ext, k.out) < 0)
+    throw std::runtime_error("KDL ChainIdSolver_RNE failed");  // sizes are ours: cannot happen
+  tau = k.out.data;
+  if (with_armature) tau += model.armature_kg_m2().cwiseProduct(qdd);
+}
+
+void forward_dynamics(const ArmDynamicsModel& model, ArmDynamicsData& data, const Eigen::VectorXd& q,
+                      const Eigen::VectorXd& qd, const Eigen::VectorXd& tau, Eigen::VectorXd& qdd, bool with_armature) {
+  mass_matrix(model, data, q, data.M, false);
+  bias_forces(model, data, q, qd, data.b);
+  data.b = tau - data.b;
+  static const Eigen::VectorXd kNone;
+  solve_forward_dynamics(data.M, with_armature ? model.armature_kg_m2() : kNone, data.b, data.llt, qdd);
+}
+
+// ArmDynamics: the model shared, a Data lent per call.
+
+class ArmDynamics::Lease {
+ public:
+  explicit Lease(const ArmDynamics& d) : owner_(d) {
+    {
+      const std::lock_guard<std::mutex> lock(d.mutex_);
+      if (!d.pool_.empty()) {
+        data_ = std::move(d.pool_.back());
+        d.pool_.pop_back();
+      }
+    }
+    if (!data_) data_ = std::make_unique<ArmDynamicsData>(*d.model_);
+  }
+  ~Lease() {
+    const std::lock_guard<std::mutex> lock(owner_.mutex_);
+    owner_.pool_.push_back(std::move(data_));
+  }
+  Lease(const Lease&) = delete;
+  Lease& operator=(const Lease&) = delete;
+  ArmDynamicsData& operator*() { return *data_; }
+
+ private:
+  const ArmDynamics& owner_;
+  std::unique_ptr<ArmDynamicsData> data_;
+};
+
+ArmDynamics::ArmDynamics(const ArmModel& arm) : model_(std::make_shared<const ArmDynamicsModel>(arm)) {}
+ArmDynamics::ArmDynamics(std::shared_ptr<const ArmDynamicsModel> model) : model_(std::move(model)) {}
 
 ArmDynamics& ArmDynamics::operator=(const ArmDynamics& o) {
   if (this != &o) {
-    arm_ = o.arm_;
-    rotor_ = o.rotor_;
-    kdl_ = std::make_unique<Kdl>(arm_);
+    const std::lock_guard<std::mutex> lock(mutex_);
+    model_ = o.model_;
+    pool_.clear();  // Data built for the old model
   }
   return *this;
 }
 
 ArmDynamics::~ArmDynamics() = default;
 
-int ArmDynamics::dof() const { return static_cast<int>(kdl_->chain.getNrOfJoints()); }
-
 void ArmDynamics::mass_matrix(const Eigen::VectorXd& q, Eigen::MatrixXd& M) const {
-  assert(q.size() == dof());
-  kdl_->q.data = q;
-  kdl_->dyn.JntToMass(kdl_->q, kdl_->H);
-  M = kdl_->H.data;
+  Lease d(*this);
+  model::mass_matrix(*model_, *d, q, M, false);
 }
 
 void ArmDynamics::coriolis(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, Eigen::VectorXd& c) const {
-  assert(q.size() == dof() && qd.size() == dof());
-  kdl_->q.data = q;
-  kdl_->qd.data = qd;
-  kdl_->dyn.JntToCoriolis(kdl_->q, kdl_->qd, kdl_->out);
-  c = kdl_->out.data;
+  Lease d(*this);
+  model::coriolis(*model_, *d, q, qd, c);
 }
 
 void ArmDynamics::gravity(const Eigen::VectorXd& q, Eigen::VectorXd& g) const {
-  assert(q.size() == dof());
-  kdl_->q.data = q;
-  kdl_->dyn.JntToGravity(kdl_->q, kdl_->out);
-  g = kdl_->out.data;
+  Lease d(*this);
+  model::gravity(*model_, *d, q, g);
+}
+
+void ArmDynamics::bias_forces(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, Eigen::VectorXd& b) const {
+  Lease d(*this);
+  model::bias_forces(*model_, *d, q, qd, b);
 }
 
 void ArmDynamics::mass_matrix_with_rotors(const Eigen::VectorXd& q, Eigen::MatrixXd& M) const {
-  mass_matrix(q, M);
-  M.diagonal() += rotor_;
+  Lease d(*this);
+  model::mass_matrix(*model_, *d, q, M, true);
 }
 
 void ArmDynamics::inverse_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd,
                                    Eigen::VectorXd& tau, bool with_rotors) const {
-  assert(q.size() == dof() && qd.size() == dof() && qdd.size() == dof());
-  kdl_->q.data = q;
-  kdl_->qd.data = qd;
-  kdl_->qdd.data = qdd;
-  if (kdl_->rne.CartToJnt(kdl_->q, kdl_->qd, kdl_->qdd, kdl_->f_ext, kdl_->out) < 0)
-    throw std::runtime_error("KDL ChainIdSolver_RNE failed");  // sizes are ours: cannot happen
-  tau = kdl_->out.data;
-  if (with_rotors) tau += rotor_.cwiseProduct(qdd);
+  Lease d(*this);
+  model::inverse_dynamics(*model_, *d, q, qd, qdd, tau, with_rotors);
 }
 
 void ArmDynamics::forward_dynamics(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& tau,
                                    Eigen::VectorXd& qdd, bool with_rotors) const {
-  Eigen::MatrixXd M;
-  Eigen::VectorXd c, g;
-  mass_matrix(q, M);
-  if (with_rotors) M.diagonal() += rotor_;
-  coriolis(q, qd, c);
-  gravity(q, g);
-  qdd = M.ldlt().solve(tau - c - g);
+  Lease d(*this);
+  model::forward_dynamics(*model_, *d, q, qd, tau, qdd, with_rotors);
 }
 
 }  // namespace jointdyn::model
