@@ -63,7 +63,10 @@ TEST(ArmWorkspace, RigidPaperArmRangesMatchTheRodModelWorstCase) {
   rows[1].inertia_kg_m2 = Eigen::Vector3d(0, 1.0 / 12, 1.0 / 12).asDiagonal();
   rows[2].a_m = 0.9, rows[2].mass_kg = 0.06, rows[2].com_m = {-0.45, 0, 0};
   rows[2].inertia_kg_m2 = Eigen::Vector3d(0, 0.06 * 0.81 / 12, 0.06 * 0.81 / 12).asDiagonal();
-  for (int k = 0; k < 3; ++k) rows[static_cast<size_t>(k)].min_rad = lim[k][0], rows[static_cast<size_t>(k)].max_rad = lim[k][1];
+  for (int k = 0; k < 3; ++k) {
+    rows[static_cast<size_t>(k)].min_rad = lim[k][0], rows[static_cast<size_t>(k)].max_rad = lim[k][1];
+    rows[static_cast<size_t>(k)].limited = true;  // a row without a range would be continuous
+  }
   model::ArmModel arm;
   arm.segments = model::dh_segments(rows, model::DhConvention::Standard);
   arm.motors.resize(3);

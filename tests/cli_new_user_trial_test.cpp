@@ -359,7 +359,7 @@ TEST(CliArmWarningsJson, ConfigWarningsAreInEveryModesJson) {
     ASSERT_EQ(r.exit_code, 0) << mode << "\n" << r.err;
     const json w = json::parse(r.out)["warnings"];
     ASSERT_GE(w.size(), 3u) << w.dump();
-    EXPECT_EQ(w[2], "q[2] = 5 rad is outside joint 'joint2''s range [-1.91986, 1.91986]") << w.dump();
+    EXPECT_EQ(w[2], "q[2] = 5 rad is outside the range [-1.91986, 1.91986] of joint 'joint2'") << w.dump();
     EXPECT_EQ(count_of(r.err, "q[2] = 5 rad is outside"), 1u) << r.err;
   }
   const json dh = json::parse(run_jointdyn("arm configs/paper_arm_dh.yaml --q 0,0.3,0.5 --format json").out);

@@ -1,20 +1,40 @@
-// jointdyn/analysis/arm_workspace.cpp: grid over the joint box, then compass-search refinement.
+// jointdyn/analysis/arm_workspace.cpp: the workspace table: which joints to search, the box (one
+// period for a periodic joint), the search (arm_workspace_search.cpp), then the table per joint.
 #include "analysis/arm_workspace.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
+#include <limits>
 
+#include "analysis/arm_workspace_search.hpp"
 #include "model/arm_dynamics.hpp"
 #include "model/joint.hpp"
 
 namespace jointdyn::analysis {
 
-bool WorkspaceOptions::IsValid(std::string* error) const {
-  if (grid < 2 || grid > 100000) {
-    if (error) *error = "grid = " + std::to_string(grid) + " should be between 2 and 100000 points per joint";
-    return false;
+namespace {
+constexpr double kTwoPi = 2.0 * 3.14159265358979323846;
+}
+
+const char* to_string(WorkspaceMethod m) {
+  switch (m) {
+    case WorkspaceMethod::Auto: return "auto";
+    case WorkspaceMethod::Grid: return "grid";
+    case WorkspaceMethod::Search: return "halton_search";
   }
+  return "";
+}
+
+bool WorkspaceOptions::IsValid(std::string* error) const {
+  const auto fail = [error](const std::string& m) {
+    if (error) *error = m;
+    return false;
+  };
+  if (method != WorkspaceMethod::Search && (grid < 2 || grid > 100000))
+    return fail("grid = " + std::to_string(grid) + " should be between 2 and 100000 points per joint");
+  if (method != WorkspaceMethod::Grid && (evaluations < 1000 || evaluations > 1000000000L))
+    return fail("evaluations = " + std::to_string(evaluations) + " should be between 1000 and 1e9");
+  if (starts < 1 || starts > 32) return fail("starts = " + std::to_string(starts) + " should be between 1 and 32");
   return true;
 }
 
@@ -24,39 +44,6 @@ namespace {
 double rest_value(const JointLimits& l) {
   return (l.min_rad <= 0.0 && l.max_rad >= 0.0) ? 0.0 : 0.5 * (l.min_rad + l.max_rad);
 }
-
-// 4 objectives per joint, all minimised: M_ii, -M_ii, -|g_i|, -coupling_i.
-class Objectives {
- public:
-  Objectives(const model::RigidBodyDynamics& dyn, const std::vector<JointDrive>& drives) : dyn_(dyn), n_(dyn.dof()) {
-    rotor_ = Eigen::VectorXd::Zero(n_);
-    for (int k = 0; k < n_; ++k) rotor_[k] = drives[static_cast<size_t>(k)].rotor_inertia_kg_m2;
-    values_.resize(4 * n_);
-  }
-  const Eigen::VectorXd& eval(const Eigen::VectorXd& q) {
-    ++count;
-    dyn_.mass_matrix(q, M_);
-    dyn_.gravity(q, g_);
-    for (int i = 0; i < n_; ++i) {
-      const double mii = M_(i, i);
-      double coupling = 0.0;
-      for (int j = 0; j < n_; ++j)
-        if (j != i) coupling = std::max(coupling, std::abs(M_(i, j)) / (mii + rotor_[i]));
-      values_[4 * i + 0] = mii;
-      values_[4 * i + 1] = -mii;
-      values_[4 * i + 2] = -std::abs(g_[i]);
-      values_[4 * i + 3] = -coupling;
-    }
-    return values_;
-  }
-  long count = 0;
-
- private:
-  const model::RigidBodyDynamics& dyn_;
-  int n_;
-  Eigen::VectorXd rotor_, values_, g_;
-  Eigen::MatrixXd M_;
-};
 
 // Does g change with the first joint? (Its axis is not along gravity.) Probed at three poses.
 bool gravity_depends_on_first(const model::RigidBodyDynamics& dyn, const std::vector<JointLimits>& limits) {
@@ -73,103 +60,112 @@ bool gravity_depends_on_first(const model::RigidBodyDynamics& dyn, const std::ve
   return false;
 }
 
-// Bounded compass search of objective `k` from q over the joints `dims`.
-void refine(Objectives& obj, int k, const std::vector<int>& dims, const std::vector<JointLimits>& limits, int grid,
-            Eigen::VectorXd* q, double* f) {
-  std::vector<double> step, tol;
-  for (int d : dims) {
-    const double range = limits[static_cast<size_t>(d)].max_rad - limits[static_cast<size_t>(d)].min_rad;
-    step.push_back(range / (grid - 1));
-    tol.push_back(1e-10 * range);
+workspace::Box box_of(const model::RigidBodyDynamics& dyn, const std::vector<JointLimits>& limits) {
+  const int n = dyn.dof();
+  workspace::Box b;
+  b.rest.resize(n);
+  for (int k = 0; k < n; ++k) {
+    const JointLimits& l = limits[static_cast<size_t>(k)];
+    b.rest[k] = rest_value(l);
+    b.wraps.push_back(l.one_period());
+    b.lo.push_back(l.min_rad);
+    b.span.push_back(l.one_period() ? kTwoPi : l.max_rad - l.min_rad);
   }
-  for (int iter = 0; iter < 10000; ++iter) {
-    bool improved = false;
-    for (size_t a = 0; a < dims.size(); ++a) {
-      const JointLimits& l = limits[static_cast<size_t>(dims[a])];
-      for (double sign : {1.0, -1.0}) {
-        Eigen::VectorXd t = *q;
-        t[dims[a]] = std::clamp(t[dims[a]] + sign * step[a], l.min_rad, l.max_rad);
-        const double ft = obj.eval(t)[k];
-        if (ft < *f) {
-          *q = t, *f = ft, improved = true;
-          break;
-        }
-      }
-    }
-    if (improved) continue;
-    bool done = true;
-    for (size_t a = 0; a < dims.size(); ++a) {
-      step[a] *= 0.5;
-      done = done && step[a] < tol[a];
-    }
-    if (done) return;
+  const bool first = n > 0 && gravity_depends_on_first(dyn, limits);
+  for (int k = first ? 0 : 1; k < n; ++k)
+    if (b.span[static_cast<size_t>(k)] > 0.0) b.dims.push_back(k);
+  return b;
+}
+
+long saturating_power(long base, size_t exponent) {
+  long r = 1;
+  for (size_t i = 0; i < exponent; ++i) {
+    if (r > std::numeric_limits<long>::max() / base) return std::numeric_limits<long>::max();
+    r *= base;
   }
+  return r;
+}
+
+long sample_size(const WorkspaceOptions& o) { return o.refine ? o.evaluations - o.evaluations / 2 : o.evaluations; }
+
+JointWorkspace joint_table(const workspace::Objectives& obj, const JointDrive& d, int i) {
+  const auto& best = obj.best;
+  const auto& best_q = obj.best_q;
+  const size_t k = static_cast<size_t>(4 * i);
+  JointWorkspace w;
+  w.link.name = d.name;
+  w.link.min_kg_m2 = best[k];
+  w.link.q_at_min = best_q[k];
+  w.link.max_kg_m2 = -best[k + 1];
+  w.link.q_at_max = best_q[k + 1];
+  // Eq. 19 with the armature: J = (n^2 Jm + M_ii) / n = n Jm + M_ii / n.
+  w.reflected_inertia_min_kg_m2 = (d.rotor_inertia_kg_m2 + w.link.min_kg_m2) / d.gear_ratio;
+  w.reflected_inertia_max_kg_m2 = (d.rotor_inertia_kg_m2 + w.link.max_kg_m2) / d.gear_ratio;
+  w.gravity_max_abs_Nm = -best[k + 2];
+  w.q_at_gravity_max = best_q[k + 2];
+  w.coupling_max = -best[k + 3];
+  w.q_at_coupling_max = best_q[k + 3];
+  return w;
 }
 
 }  // namespace
+
+std::vector<int> searched_joints(const model::RigidBodyDynamics& dyn, const std::vector<JointLimits>& limits) {
+  return box_of(dyn, limits).dims;
+}
+
+WorkspaceMethod resolved_method(const model::RigidBodyDynamics& dyn, const std::vector<JointLimits>& limits,
+                                const WorkspaceOptions& options) {
+  if (options.method != WorkspaceMethod::Auto) return options.method;
+  return saturating_power(options.grid, box_of(dyn, limits).dims.size()) <= options.evaluations ? WorkspaceMethod::Grid
+                                                                                               : WorkspaceMethod::Search;
+}
+
+long planned_evaluations(const model::RigidBodyDynamics& dyn, const std::vector<JointLimits>& limits,
+                         const WorkspaceOptions& options) {
+  if (resolved_method(dyn, limits, options) == WorkspaceMethod::Search) return sample_size(options);
+  return saturating_power(options.grid, box_of(dyn, limits).dims.size());
+}
 
 WorkspaceSummary arm_workspace(const model::RigidBodyDynamics& dyn, const std::vector<JointLimits>& limits,
                                const std::vector<JointDrive>& drives, const WorkspaceOptions& options) {
   const int n = dyn.dof();
   WorkspaceSummary out;
-  Objectives obj(dyn, drives);
-  Eigen::VectorXd rest(n);
-  for (int k = 0; k < n; ++k) rest[k] = rest_value(limits[static_cast<size_t>(k)]);
-  const bool first = n > 0 && gravity_depends_on_first(dyn, limits);
-  for (int k = first ? 0 : 1; k < n; ++k)
-    if (limits[static_cast<size_t>(k)].max_rad > limits[static_cast<size_t>(k)].min_rad) out.grid_joints.push_back(k);
-  const std::vector<int>& dims = out.grid_joints;
-
-  // Grid: an odometer over dims.
-  const int m = 4 * n;
-  std::vector<double> best(static_cast<size_t>(m), std::numeric_limits<double>::infinity());
-  std::vector<Eigen::VectorXd> best_q(static_cast<size_t>(m), rest);
-  std::vector<int> idx(dims.size(), 0);
-  const int G = options.grid;
-  for (;;) {
-    Eigen::VectorXd q = rest;
-    for (size_t a = 0; a < dims.size(); ++a) {
-      const JointLimits& l = limits[static_cast<size_t>(dims[a])];
-      q[dims[a]] = idx[a] == G - 1 ? l.max_rad : l.min_rad + (l.max_rad - l.min_rad) * idx[a] / (G - 1);
-    }
-    const Eigen::VectorXd& v = obj.eval(q);
-    for (int k = 0; k < m; ++k)
-      if (v[k] < best[static_cast<size_t>(k)]) best[static_cast<size_t>(k)] = v[k], best_q[static_cast<size_t>(k)] = q;
-    size_t a = 0;
-    while (a < idx.size() && ++idx[a] == G) idx[a++] = 0;
-    if (a == idx.size()) break;
+  WorkspaceOptions o = options;
+  o.method = out.method = resolved_method(dyn, limits, options);
+  const workspace::Box box = box_of(dyn, limits);
+  out.grid_joints = box.dims;
+  workspace::Objectives obj(dyn, drives);
+  obj.eval(box.rest);  // every objective has a pose, even one no joint changes
+  std::vector<ExtremeCheck> checks(static_cast<size_t>(obj.count()));
+  if (o.method == WorkspaceMethod::Grid) {
+    workspace::grid_search(obj, box, o);
+    out.sample_evaluations = saturating_power(o.grid, box.dims.size());
+  } else {
+    const long samples = box.dims.empty() ? 0 : sample_size(o);
+    checks = workspace::halton_search(obj, box, samples, o.evaluations - samples - 1, o);  // 1: the rest pose
+    out.sample_evaluations = samples;
   }
-  if (options.refine && !dims.empty())
-    for (int k = 0; k < m; ++k) refine(obj, k, dims, limits, G, &best_q[static_cast<size_t>(k)], &best[static_cast<size_t>(k)]);
-
   for (int i = 0; i < n; ++i) {
-    const JointDrive& d = drives[static_cast<size_t>(i)];
-    JointWorkspace w;
-    w.link.name = d.name;
-    w.link.min_kg_m2 = best[static_cast<size_t>(4 * i)];
-    w.link.q_at_min = best_q[static_cast<size_t>(4 * i)];
-    w.link.max_kg_m2 = -best[static_cast<size_t>(4 * i + 1)];
-    w.link.q_at_max = best_q[static_cast<size_t>(4 * i + 1)];
-    model::JointParams p;
-    p.motor_inertia_kg_m2 = d.motor_inertia_kg_m2;
-    p.gear_ratio = d.gear_ratio;
-    p.link_inertia_kg_m2 = w.link.min_kg_m2;
-    w.reflected_inertia_min_kg_m2 = model::lump(p).J;
-    p.link_inertia_kg_m2 = w.link.max_kg_m2;
-    w.reflected_inertia_max_kg_m2 = model::lump(p).J;
-    w.gravity_max_abs_Nm = -best[static_cast<size_t>(4 * i + 2)];
-    w.q_at_gravity_max = best_q[static_cast<size_t>(4 * i + 2)];
-    w.coupling_max = -best[static_cast<size_t>(4 * i + 3)];
-    w.q_at_coupling_max = best_q[static_cast<size_t>(4 * i + 3)];
-    out.joints.push_back(w);
+    JointWorkspace w = joint_table(obj, drives[static_cast<size_t>(i)], i);
+    ExtremeCheck* mine[] = {&w.check_link_min, &w.check_link_max, &w.check_gravity_max, &w.check_coupling_max};
+    for (int e = 0; e < 4; ++e) {
+      const int k = 4 * i + e;
+      *mine[e] = checks[static_cast<size_t>(k)];
+      // Confirmed: two refinements from distinct starts agree, or nothing to search (constant).
+      const bool constant = workspace::objective_dims(box, k).empty();
+      out.extremes_confirmed += (o.method == WorkspaceMethod::Search && (constant || mine[e]->agreeing >= 2));
+    }
+    out.joints.push_back(std::move(w));
   }
-  out.evaluations = obj.count;
+  out.confirmed = o.method == WorkspaceMethod::Search && o.refine && out.extremes_confirmed == 4 * n;
+  out.evaluations = obj.evaluations;
   return out;
 }
 
 std::vector<JointLimits> joint_limits(const model::ArmModel& arm) {
   std::vector<JointLimits> out;
-  for (const auto* s : arm.moving()) out.push_back({s->min_rad, s->max_rad});
+  for (const auto* s : arm.moving()) out.push_back({s->min_rad, s->max_rad, !s->limited});
   return out;
 }
 
@@ -183,7 +179,7 @@ std::vector<JointDrive> joint_drives(const model::ArmModel& arm) {
       const model::JointParams& m = arm.motors[k];
       d.motor_inertia_kg_m2 = m.motor_inertia_kg_m2;
       d.gear_ratio = m.gear_ratio;
-      d.rotor_inertia_kg_m2 = m.gear_ratio * m.gear_ratio * m.motor_inertia_kg_m2;
+      d.rotor_inertia_kg_m2 = model::armature_kg_m2(m);
     }
     out.push_back(d);
   }
@@ -209,7 +205,8 @@ InertiaMap inertia_map(const model::RigidBodyDynamics& dyn, const std::vector<Jo
   auto values = [&](int axis) {
     std::vector<double> v;
     const JointLimits& l = limits[static_cast<size_t>(axis)];
-    for (int i = 0; i < grid; ++i) v.push_back(l.min_rad + (l.max_rad - l.min_rad) * i / (grid - 1));
+    const double span = l.one_period() ? kTwoPi : l.max_rad - l.min_rad;  // one period is the whole map
+    for (int i = 0; i < grid; ++i) v.push_back(l.min_rad + span * i / (grid - 1));
     return v;
   };
   m.q0_rad = values(axes.at(0));

@@ -25,6 +25,10 @@ struct ArmArgs {
   bool workspace = false;          //!< --workspace
   int grid = 73;                   //!< --grid
   bool grid_given = false;
+  long evaluations = 200000;       //!< --evaluations
+  bool evaluations_given = false;
+  double budget_s = 10.0;          //!< --budget
+  bool budget_given = false;
   std::string plot;                //!< --plot FILE.svg (workspace maps, or the simulation)
   bool simulate = false;           //!< --simulate
   pipeline::ArmSimulateRequest sim;  //!< --step, --duration, --gravity, --sample-rate, --dt, --loop-gain
@@ -40,11 +44,19 @@ void check_combination(const ArmArgs& a) {
   if (a.simulate && (!a.qd.empty() || !a.qdd.empty()))
     throw InputError(a.qd.empty() ? "--qdd" : "--qd", "the simulation starts at rest from --q: give it without --qd/--qdd");
   if (a.simulate && a.grid_given) throw InputError("--grid", "belongs to --workspace");
+  if (a.simulate && (a.evaluations_given || a.budget_given))
+    throw InputError(a.evaluations_given ? "--evaluations" : "--budget", "belongs to --workspace");
   if (a.simulate) return;
   if (a.workspace && (!a.q.empty() || !a.qd.empty() || !a.qdd.empty()))
     throw InputError("--workspace", "searches over the joint limits: give it without --q/--qd/--qdd");
-  if (!a.workspace && (a.grid_given || !a.plot.empty()))
-    throw InputError(a.grid_given ? "--grid" : "--plot", "belongs to --workspace");
+  if (!a.workspace && (a.grid_given || a.evaluations_given || a.budget_given || !a.plot.empty()))
+    throw InputError(a.grid_given          ? "--grid"
+                     : a.evaluations_given ? "--evaluations"
+                     : a.budget_given      ? "--budget"
+                                           : "--plot",
+                     "belongs to --workspace");
+  if (a.grid_given && a.evaluations_given)
+    throw InputError("--grid", "give either --grid N (a full grid) or --evaluations N (the search's budget)");
   if (!a.workspace && a.q.empty() && !a.print_config)
     throw InputError("arm", "give --q Q1,Q2,... (dynamics at a state) or --workspace (see jointdyn arm --help)");
 }
@@ -62,13 +74,16 @@ int run_state(const ArmArgs& a, const io::ArmConfig& cfg) {
 }
 
 int run_workspace(const ArmArgs& a, const io::ArmConfig& cfg) {
-  analysis::WorkspaceOptions o;
-  o.grid = a.grid;
+  pipeline::WorkspaceRequest req;
+  req.options.grid = a.grid;
+  req.options.evaluations = a.evaluations;
+  if (a.grid_given) req.options.method = analysis::WorkspaceMethod::Grid, req.flag = "--grid";
+  if (a.evaluations_given) req.options.method = analysis::WorkspaceMethod::Search, req.flag = "--evaluations";
+  req.budget_s = a.budget_s;
   std::string err;
-  if (!o.IsValid(&err)) throw InputError("--grid", err);
-  const auto w = analysis::arm_workspace(cfg.arm, o);
-  const std::string text = a.format == Format::Json ? pipeline::workspace_json(cfg, w, a.grid).dump(2) + "\n"
-                                                    : pipeline::workspace_text(cfg, w, a.grid);
+  const pipeline::WorkspaceRun run = pipeline::run_workspace(cfg, req);
+  const std::string text = a.format == Format::Json ? pipeline::workspace_json(cfg, run).dump(2) + "\n"
+                                                    : pipeline::workspace_text(cfg, run);
   io::OutputSet outputs;
   if (!a.out.empty()) outputs.stage(a.out, text);
   if (!a.plot.empty()) {
@@ -141,7 +156,12 @@ void add_arm_command(CLI::App& app, int* exit_code) {
       "prints M, M_link, coriolis C(q, q') q', gravity g(q) and torque = M q'' + coriolis + gravity [N m].\n"
       "--workspace: per joint over the joint limits, the link inertia M_ii's min and max with the poses, the\n"
       "joint model's reflected inertia J = n Jm + M_ii / n (eq. 19), the largest |g_i| and the coupling\n"
-      "max |M_ij| / M_ii; a grid of --grid points per joint (default 73), each extreme refined past it.\n"
+      "max |M_ij| / M_ii, over the joints that change them (all but a base whose axis is vertical); a continuous\n"
+      "joint, or a range of 2 pi or more, over one period (M and g are 2 pi-periodic). By default a grid of 73\n"
+      "points per joint when that is at most 200000 evaluations (3-joint arms), else a Halton sample plus a\n"
+      "local refinement of each extreme from its 4 best distinct poses within 200000 evaluations in all\n"
+      "(--evaluations N); the report says how many refinements agreed. --grid N forces a full grid. A request\n"
+      "estimated (from a measured evaluation) over --budget SECONDS (default 10) is refused before it starts.\n"
       "--simulate: the coupled arm, every motor with L di/dt = V - R i - n Ke q', gear, rotor n^2 Jm, viscous\n"
       "friction, under each joint's position loop V = Kp (q_ref - q) (the paper's unity feedback, Kp = 1 V/rad\n"
       "unless the joint sets loop_gain_V_per_rad or --loop-gain does), from rest at --q (default 0) with the --step references applied at t = 0;\n"
@@ -161,6 +181,7 @@ void add_arm_command(CLI::App& app, int* exit_code) {
       "  jointdyn arm configs/puma560.yaml --q 0,0.5,-1 --qd 1,0,0\n"
       "  jointdyn arm configs/paper_arm_dh.yaml --q 0,0.3,0.5 --qdd 1,1,1 --format json\n"
       "  jointdyn arm configs/puma560.yaml --workspace --grid 37 --format json\n"
+      "  jointdyn arm configs/puma560.yaml --workspace --evaluations 20000 --budget 5\n"
       "  jointdyn arm configs/paper_arm_urdf.yaml --workspace --plot inertia.svg\n"
       "  jointdyn arm configs/puma560.yaml --simulate --step joint2=0.5 --step joint3=-0.5 --duration 1 --loop-gain 250 --sample-rate 1000 --out sim.csv\n"
       "  jointdyn arm configs/puma560.yaml --simulate --q 0,0.3,-0.5 --step joint1=1 --duration 2 --gravity off --loop-gain 150 --format json");
@@ -178,9 +199,19 @@ void add_arm_command(CLI::App& app, int* exit_code) {
   sub->add_option("--qdd", args->qdd, "Joint accelerations [rad/s^2] (default 0), e.g. --qdd 0,2,0")->delimiter(',');
   sub->add_flag("--workspace", args->workspace, "Workspace table over the joint limits instead of one state");
   CLI::Option* grid = sub->add_option("--grid", args->grid,
-                                      "With --workspace: grid points per joint over its range, ends included "
-                                      "(default 73, i.e. 73 x 73 for a 3-joint arm), e.g. --grid 37")
+                                      "With --workspace: a full grid of N points per joint over its range, ends "
+                                      "included (the default for 3-joint arms is 73 x 73); refused when over --budget, "
+                                      "e.g. --grid 37")
                            ->check(CLI::Range(2, 2000));
+  CLI::Option* evaluations =
+      sub->add_option("--evaluations", args->evaluations,
+                      "With --workspace: the search's budget of evaluations (M and g at one pose; default 200000: a "
+                      "Halton sample, a quarter kept for refining), e.g. --evaluations 1000000")
+          ->check(CLI::Range(1000L, 1000000000L));
+  CLI::Option* budget = sub->add_option("--budget", args->budget_s,
+                                        "With --workspace: refuse, before starting, a grid or search estimated to take "
+                                        "longer than this [s] (default 10), e.g. --budget 60")
+                            ->check(CLI::PositiveNumber);
   sub->add_option("--plot", args->plot,
                   plot_option_help("maps of each M_ii over the joints that change it (with --workspace), or each joint's coupled "
                                    "and independent position against time (with --simulate)"));
@@ -201,8 +232,10 @@ void add_arm_command(CLI::App& app, int* exit_code) {
   sim.push_back(sub->add_option("--loop-gain", args->sim.loop_gains,
                                 "With --simulate: Kp [V/rad] of V = Kp (q_ref - q), for all joints (--loop-gain 250) or "
                                 "one (--loop-gain joint2=400; repeatable, later wins); default: each joint's loop_gain_V_per_rad key (1, unity feedback, unless set)"));
-  sub->callback([args, exit_code, grid, sim]() {
+  sub->callback([args, exit_code, grid, evaluations, budget, sim]() {
     args->grid_given = grid->count() > 0;
+    args->evaluations_given = evaluations->count() > 0;
+    args->budget_given = budget->count() > 0;
     for (CLI::Option* o : sim)
       if (o->count() > 0) args->sim_flags_given.push_back(o->get_name());
     *exit_code = run_arm(*args);

@@ -1,6 +1,8 @@
 // jointdyn/pipeline/arm.cpp: `jointdyn arm` state and workspace reports, and the maps' gnuplot job.
 #include "pipeline/arm.hpp"
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <sstream>
 
@@ -76,10 +78,11 @@ std::vector<std::string> out_of_range(const io::ArmConfig& cfg, const Eigen::Vec
   const auto moving = cfg.arm.moving();
   for (size_t k = 0; k < moving.size() && static_cast<int>(k) < q.size(); ++k) {
     const auto* s = moving[k];
+    if (!s->limited) continue;  // continuous: every angle is in range
     if (q[static_cast<int>(k)] < s->min_rad || q[static_cast<int>(k)] > s->max_rad)
       out.push_back("q[" + std::to_string(k + 1) + "] = " + io::format_double(q[static_cast<int>(k)]) +
-                    " rad is outside joint '" + s->joint_name + "''s range [" + fmt(s->min_rad) + ", " +
-                    fmt(s->max_rad) + "]");
+                    " rad is outside the range [" + fmt(s->min_rad) + ", " + fmt(s->max_rad) + "] of joint '" +
+                    s->joint_name + "'");
   }
   return out;
 }
@@ -131,17 +134,123 @@ std::string arm_state_text(const io::ArmConfig& cfg, const ArmState& s) {
   return o.str();
 }
 
-io::Json workspace_json(const io::ArmConfig& cfg, const analysis::WorkspaceSummary& w, int grid) {
+namespace {
+
+double now_s() {
+  using namespace std::chrono;
+  return duration<double>(steady_clock::now().time_since_epoch()).count();
+}
+
+// Seconds per evaluation (M and g at one pose), the median of 5 timings of 40 poses each.
+double seconds_per_evaluation(const model::ArmDynamics& dyn) {
+  const int n = dyn.dof();
+  Eigen::MatrixXd M;
+  Eigen::VectorXd q(n), g;
+  std::vector<double> t;
+  for (int rep = 0; rep < 5; ++rep) {
+    const double t0 = now_s();
+    for (int i = 0; i < 40; ++i) {
+      for (int k = 0; k < n; ++k) q[k] = std::sin(1.7 * (i + 40 * rep) + 0.9 * k);
+      dyn.mass_matrix(q, M);
+      dyn.gravity(q, g);
+    }
+    t.push_back((now_s() - t0) / 40.0);
+  }
+  std::sort(t.begin(), t.end());
+  return t[2];
+}
+
+std::string duration_text(double s) {
+  if (s < 120.0) return io::format_number(s, 3) + " s";
+  if (s < 7200.0) return io::format_number(s / 60.0, 3) + " min";
+  if (s < 172800.0) return io::format_number(s / 3600.0, 3) + " h";
+  return io::format_number(s / 86400.0, 3) + " days";
+}
+
+// The largest grid that fits the evaluations: floor(e^(1/d)).
+long largest_grid(double evaluations, size_t dims) {
+  if (dims == 0) return 100000;
+  long g = static_cast<long>(std::floor(std::pow(evaluations, 1.0 / static_cast<double>(dims)) + 1e-9));
+  return std::max(1L, g);
+}
+
+std::string searched_names(const io::ArmConfig& cfg, const analysis::WorkspaceSummary& w) {
+  const auto names = joint_names(cfg);
+  std::string over;
+  for (int k : w.grid_joints) over += (over.empty() ? "" : ", ") + names[static_cast<size_t>(k)];
+  return over.empty() ? "no joint" : over;
+}
+
+io::Json check_json(const analysis::ExtremeCheck& c) {
+  return io::Json{{"refinements", c.refinements}, {"agreeing", c.agreeing}, {"gain", io::json_number(c.gain)}};
+}
+
+}  // namespace
+
+WorkspaceRun run_workspace(const io::ArmConfig& cfg, const WorkspaceRequest& request) {
+  std::string err;
+  if (!request.options.IsValid(&err)) throw InputError(request.flag, err);
+  const model::ArmDynamics dyn(cfg.arm);
+  const auto limits = analysis::joint_limits(cfg.arm);
+  WorkspaceRun run;
+  run.options = request.options;
+  run.budget_s = request.budget_s;
+  run.seconds_per_evaluation = seconds_per_evaluation(dyn);
+  const long planned = analysis::planned_evaluations(dyn, limits, request.options);
+  // A search's refinement is inside its evaluations; a grid's compass refinement is small beside it.
+  const double total = analysis::resolved_method(dyn, limits, request.options) == analysis::WorkspaceMethod::Search
+                           ? static_cast<double>(request.options.evaluations)
+                           : static_cast<double>(planned);
+  run.estimate_s = total * run.seconds_per_evaluation;
+  if (run.estimate_s > request.budget_s) {
+    std::ostringstream m;
+    m << io::format_number(total, 3) << " evaluations at " << io::format_number(run.seconds_per_evaluation * 1e6, 3)
+      << " us each (measured here) would take about " << duration_text(run.estimate_s) << ", over the budget of "
+      << io::format_number(request.budget_s, 4) << " s (--budget SECONDS); nothing was run. ";
+    const double affordable = request.budget_s / run.seconds_per_evaluation;
+    if (request.options.method == analysis::WorkspaceMethod::Grid) {
+      const size_t d = analysis::searched_joints(dyn, limits).size();
+      m << "--grid " << request.options.grid << " over " << d << " joints is " << request.options.grid << "^" << d
+        << "; within the budget: --grid " << largest_grid(affordable, d)
+        << " or less, or the default search (no --grid), or a larger --budget";
+    } else {
+      m << "Within the budget: --evaluations " << static_cast<long>(affordable) << " or less, or a larger --budget";
+    }
+    throw InputError(request.flag, m.str());
+  }
+  const double t0 = now_s();
+  run.summary = analysis::arm_workspace(dyn, limits, analysis::joint_drives(cfg.arm), request.options);
+  run.time_s = now_s() - t0;
+  return run;
+}
+
+io::Json workspace_json(const io::ArmConfig& cfg, const WorkspaceRun& run) {
+  const analysis::WorkspaceSummary& w = run.summary;
+  const bool search = w.method == analysis::WorkspaceMethod::Search;
   io::Json j;
   j["source"] = cfg.path;
   j["units"] = "SI";
   j["warnings"] = cfg.warnings;
-  j["grid"] = grid;
+  j["method"] = analysis::to_string(w.method);
+  j["grid"] = search ? io::Json() : io::Json(run.options.grid);
   const auto names = joint_names(cfg);
   io::Json gj = io::Json::array();
   for (int k : w.grid_joints) gj.push_back(names[static_cast<size_t>(k)]);
   j["grid_joints"] = gj;
   j["evaluations"] = w.evaluations;
+  j["sample_evaluations"] = w.sample_evaluations;
+  j["time_s"] = io::json_number(run.time_s);
+  j["estimate_s"] = io::json_number(run.estimate_s);
+  j["budget_s"] = io::json_number(run.budget_s);
+  if (search)
+    j["confirmation"] = {{"confirmed", w.confirmed},
+                         {"extremes_confirmed", w.extremes_confirmed},
+                         {"extremes", 4 * static_cast<int>(w.joints.size())},
+                         {"starts", run.options.starts},
+                         {"rule", "an extreme is confirmed when refinements from at least two sample points a quarter "
+                                  "range apart agree to 1e-9 relative, or nothing changes it"}};
+  else
+    j["confirmation"] = io::Json();
   io::Json arr = io::Json::array();
   for (const auto& jw : w.joints) {
     io::Json e;
@@ -156,20 +265,35 @@ io::Json workspace_json(const io::ArmConfig& cfg, const analysis::WorkspaceSumma
     e["q_at_gravity_max"] = json_vector(jw.q_at_gravity_max);
     e["coupling_max"] = io::json_number(jw.coupling_max);
     e["q_at_coupling_max"] = json_vector(jw.q_at_coupling_max);
+    if (search)
+      e["checks"] = {{"link_inertia_min", check_json(jw.check_link_min)},
+                     {"link_inertia_max", check_json(jw.check_link_max)},
+                     {"gravity_max_abs", check_json(jw.check_gravity_max)},
+                     {"coupling_max", check_json(jw.check_coupling_max)}};
     arr.push_back(e);
   }
   j["joints"] = arr;
   return j;
 }
 
-std::string workspace_text(const io::ArmConfig& cfg, const analysis::WorkspaceSummary& w, int grid) {
+std::string workspace_text(const io::ArmConfig& cfg, const WorkspaceRun& run) {
+  const analysis::WorkspaceSummary& w = run.summary;
   std::ostringstream o;
-  const auto names = joint_names(cfg);
-  std::string over;
-  for (int k : w.grid_joints) over += (over.empty() ? "" : ", ") + names[static_cast<size_t>(k)];
-  o << "jointdyn arm --workspace: " << cfg.path << " (" << cfg.description << ")\n"
-    << "grid " << grid << " points per joint over " << (over.empty() ? "no joint" : over) << ", refined ("
-    << w.evaluations << " evaluations)\n\n";
+  o << "jointdyn arm --workspace: " << cfg.path << " (" << cfg.description << ")\n";
+  if (w.method == analysis::WorkspaceMethod::Grid) {
+    o << "grid " << run.options.grid << " points per joint over " << searched_names(cfg, w) << ", refined ("
+      << w.evaluations << " evaluations, " << io::format_number(run.time_s, 3) << " s)\n\n";
+  } else {
+    o << "Halton sample of " << w.sample_evaluations << " poses over " << searched_names(cfg, w)
+      << ", each extreme refined from its " << run.options.starts << " best distinct poses (" << w.evaluations
+      << " evaluations, " << io::format_number(run.time_s, 3) << " s)\n";
+    const int all = 4 * static_cast<int>(w.joints.size());
+    if (w.confirmed)
+      o << "confirmed: all " << all << " extremes reached from at least two distinct starts (or constant)\n\n";
+    else
+      o << "not confirmed: " << w.extremes_confirmed << " of " << all
+        << " extremes reached from two distinct starts; the others from one (see the JSON's checks)\n\n";
+  }
   std::vector<std::vector<std::string>> rows{{"joint", "Jl_min_kg_m2", "Jl_max_kg_m2", "max/min", "q_at_min_rad",
                                               "q_at_max_rad", "J_min_kg_m2", "J_max_kg_m2", "|g|_max_Nm",
                                               "coupling_max"}};

@@ -30,15 +30,40 @@ ArmState arm_state(const io::ArmConfig& cfg, const std::vector<double>& q, const
 io::Json arm_state_json(const io::ArmConfig& cfg, const ArmState& s);
 std::string arm_state_text(const io::ArmConfig& cfg, const ArmState& s);
 
-//! "q[2] = 3 rad is outside joint 'joint3''s range [-2.356, 2.356]" for each such value.
+//! "q[2] = 3 rad is outside the range [-2.356, 2.356] of joint 'joint3'" for each such value; a
+//! joint without a range (URDF continuous, a DH row without range_rad) has none to be outside.
 std::vector<std::string> out_of_range(const io::ArmConfig& cfg, const Eigen::VectorXd& q);
 
-//! {"source", "units", "warnings" (the config's), "grid", "grid_joints", "evaluations", "joints": [{"name",
-//! "link_inertia_min_kg_m2", "link_inertia_max_kg_m2", "q_at_min", "q_at_max",
-//! "reflected_inertia_min_kg_m2", "reflected_inertia_max_kg_m2", "gravity_max_abs_Nm",
-//! "q_at_gravity_max", "coupling_max", "q_at_coupling_max"}]}.
-io::Json workspace_json(const io::ArmConfig& cfg, const analysis::WorkspaceSummary& w, int grid);
-std::string workspace_text(const io::ArmConfig& cfg, const analysis::WorkspaceSummary& w, int grid);
+//! A workspace request: the search options and the time it may take.
+struct WorkspaceRequest {
+  analysis::WorkspaceOptions options;
+  double budget_s = 10.0;             //!< refuse (InputError) a request estimated to take longer [s]
+  std::string flag = "--workspace";   //!< the flag that set the size (--grid or --evaluations), for messages
+};
+
+//! A workspace run: the table, the method and its cost.
+struct WorkspaceRun {
+  analysis::WorkspaceOptions options;  //!< as requested (method Auto kept; summary.method is the one used)
+  analysis::WorkspaceSummary summary;
+  double budget_s = 0.0;
+  double seconds_per_evaluation = 0.0;  //!< measured before the run (M and g at one pose) [s]
+  double estimate_s = 0.0;              //!< planned evaluations x seconds_per_evaluation [s]
+  double time_s = 0.0;                  //!< wall time of the search [s]
+};
+
+//! Measure an evaluation, estimate the request, refuse it before it starts when the estimate is
+//! over the budget (InputError naming request.flag, with the estimate and what to do), else run it.
+WorkspaceRun run_workspace(const io::ArmConfig& cfg, const WorkspaceRequest& request);
+
+//! {"source", "units", "warnings" (the config's), "method" ("grid" | "halton_search"), "grid" (null
+//! for a search), "grid_joints" (the joints searched), "evaluations", "sample_evaluations", "time_s",
+//! "estimate_s", "budget_s", "confirmation": {"confirmed", "extremes_confirmed", "extremes", "rule"}
+//! (search only; null for a grid), "joints": [{"name", "link_inertia_min_kg_m2",
+//! "link_inertia_max_kg_m2", "q_at_min", "q_at_max", "reflected_inertia_min_kg_m2",
+//! "reflected_inertia_max_kg_m2", "gravity_max_abs_Nm", "q_at_gravity_max", "coupling_max",
+//! "q_at_coupling_max", "checks" (search only: per extreme {"refinements", "agreeing", "gain"})}]}.
+io::Json workspace_json(const io::ArmConfig& cfg, const WorkspaceRun& run);
+std::string workspace_text(const io::ArmConfig& cfg, const WorkspaceRun& run);
 
 //! gnuplot job with a map of each M_ii over the (up to two) joints after it that change it:
 //! a heat map over two joints, a curve over one; a joint whose M_ii is constant gets no panel.
