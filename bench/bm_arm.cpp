@@ -1,44 +1,280 @@
-// bench/bm_arm.cpp: the rigid-body arm (issue 12). One evaluation of M + C q' + g of the PUMA 560's
-// first three links (KDL ChainDynParam: target <= 2 us), and the workspace table on a 73 x 73 grid
-// with refinement (target <= 50 ms), from configs/puma560.yaml.
+// bench/bm_arm.cpp: the rigid-body arm per state and the workspace table per robot: the PUMA 560's
+// first three links (configs/puma560.yaml) and, when ../shared/data/arms/ is beside the checkout,
+// the published UR5 (6 joints) and Panda (7 joints; configs/ur5.yaml, configs/panda.yaml).
+//   BM_ArmMcg/ROBOT:            M + (C q' + g) through Model/Data (CRBA, one RNE pass at q'' = 0)
+//   BM_ArmMcgThreePasses/ROBOT: M, C q' and g as three calls of the ArmDynamics wrapper (CRBA, RNE
+//                               without gravity, RNE for g: the path before the Model/Data split)
+//   BM_ArmMass/ROBOT, BM_ArmBias/ROBOT: the two parts of BM_ArmMcg alone (where the time goes)
+//   BM_ArmInverse/ROBOT:        inverse dynamics (RNE) with the armature
+//   BM_MujocoMcg/ROBOT, BM_MujocoInverse/ROBOT: the same in MuJoCo (mj_kinematics, mj_comPos,
+//                               mj_crb + mj_fullM, mj_comVel, mj_rne), when Debian's libmujoco-dev
+//                               was found at configure time (an optional bench peer, never linked
+//                               by jointdyn). Its model is the same URDF cut to the same chain.
+//   BM_ArmWorkspace/ROBOT:      `jointdyn arm --workspace` with its defaults (counter: evaluations)
+// States: 64 seeded random poses and speeds, cycled.
 #include <benchmark/benchmark.h>
+
+#include <fstream>
+#include <random>
+#include <regex>
+#include <set>
+#include <sstream>
 
 #include "analysis/arm_workspace.hpp"
 #include "io/arm_config.hpp"
 #include "model/arm_dynamics.hpp"
 
+#ifdef JOINTDYN_HAVE_MUJOCO
+#include <mujoco/mujoco.h>
+#endif
+
 namespace {
 using namespace jointdyn;
 
-const model::ArmModel& puma() {
-  static const model::ArmModel arm = io::load_arm_config(JOINTDYN_SOURCE_DIR "/configs/puma560.yaml").arm;
-  return arm;
+struct Robot {
+  std::string name, config;
+  model::ArmModel arm;
+  std::vector<Eigen::VectorXd> q, qd, qdd;
+};
+
+std::vector<Robot>& robots() {
+  static std::vector<Robot> all = [] {
+    std::vector<Robot> out;
+    for (const auto& [name, cfg] : std::vector<std::pair<std::string, std::string>>{
+             {"puma560", "configs/puma560.yaml"}, {"ur5", "configs/ur5.yaml"}, {"panda", "configs/panda.yaml"}}) {
+      Robot r{name, JOINTDYN_SOURCE_DIR "/" + cfg, {}, {}, {}, {}};
+      try {
+        r.arm = io::load_arm_config(r.config).arm;
+      } catch (const std::exception&) {
+        continue;  // ../shared/data/arms/ absent: that robot is not benchmarked
+      }
+      std::mt19937 rng(7);
+      std::uniform_real_distribution<double> u(-2.5, 2.5);
+      const int n = r.arm.dof();
+      for (int s = 0; s < 64; ++s) {
+        Eigen::VectorXd a(n), b(n), c(n);
+        for (int k = 0; k < n; ++k) a[k] = u(rng), b[k] = u(rng), c[k] = u(rng);
+        r.q.push_back(a), r.qd.push_back(b), r.qdd.push_back(c);
+      }
+      out.push_back(std::move(r));
+    }
+    return out;
+  }();
+  return all;
 }
 
-void BM_ArmMassCoriolisGravity(benchmark::State& state) {
-  const model::ArmDynamics dyn(puma());
-  Eigen::VectorXd q(3), qd(3), c, g;
-  q << 0.1, 0.5, -1.0;
-  qd << 1.0, -0.5, 0.3;
-  Eigen::MatrixXd M;
+void BM_ArmMcg(benchmark::State& state, const Robot* r) {
+  const model::ArmDynamicsModel m(r->arm);
+  model::ArmDynamicsData d(m);
+  Eigen::MatrixXd M(m.dof(), m.dof());
+  Eigen::VectorXd b(m.dof());
+  size_t i = 0;
   for (auto _ : state) {
-    dyn.mass_matrix(q, M);
-    dyn.coriolis(q, qd, c);
-    dyn.gravity(q, g);
+    model::mass_matrix(m, d, r->q[i], M);
+    model::bias_forces(m, d, r->q[i], r->qd[i], b);
+    benchmark::DoNotOptimize(M.data());
+    benchmark::DoNotOptimize(b.data());
+    i = (i + 1) % r->q.size();
+  }
+}
+
+// Where the time goes: M alone (KDL's CRBA) and C q' + g alone (one RNE pass).
+void BM_ArmMass(benchmark::State& state, const Robot* r) {
+  const model::ArmDynamicsModel m(r->arm);
+  model::ArmDynamicsData d(m);
+  Eigen::MatrixXd M(m.dof(), m.dof());
+  size_t i = 0;
+  for (auto _ : state) {
+    model::mass_matrix(m, d, r->q[i], M);
+    benchmark::DoNotOptimize(M.data());
+    i = (i + 1) % r->q.size();
+  }
+}
+
+void BM_ArmBias(benchmark::State& state, const Robot* r) {
+  const model::ArmDynamicsModel m(r->arm);
+  model::ArmDynamicsData d(m);
+  Eigen::VectorXd b(m.dof());
+  size_t i = 0;
+  for (auto _ : state) {
+    model::bias_forces(m, d, r->q[i], r->qd[i], b);
+    benchmark::DoNotOptimize(b.data());
+    i = (i + 1) % r->q.size();
+  }
+}
+
+void BM_ArmMcgThreePasses(benchmark::State& state, const Robot* r) {
+  const model::ArmDynamics dyn(r->arm);
+  Eigen::MatrixXd M;
+  Eigen::VectorXd c, g;
+  size_t i = 0;
+  for (auto _ : state) {
+    dyn.mass_matrix(r->q[i], M);
+    dyn.coriolis(r->q[i], r->qd[i], c);
+    dyn.gravity(r->q[i], g);
     benchmark::DoNotOptimize(M.data());
     benchmark::DoNotOptimize(c.data());
     benchmark::DoNotOptimize(g.data());
-    q[1] += 1e-9;  // a new pose each time
+    i = (i + 1) % r->q.size();
   }
 }
-BENCHMARK(BM_ArmMassCoriolisGravity)->Unit(benchmark::kMicrosecond);
 
-void BM_ArmWorkspace(benchmark::State& state) {
-  analysis::WorkspaceOptions o;
-  o.grid = static_cast<int>(state.range(0));
-  for (auto _ : state) benchmark::DoNotOptimize(analysis::arm_workspace(puma(), o).evaluations);
+void BM_ArmInverse(benchmark::State& state, const Robot* r) {
+  const model::ArmDynamicsModel m(r->arm);
+  model::ArmDynamicsData d(m);
+  Eigen::VectorXd tau(m.dof());
+  size_t i = 0;
+  for (auto _ : state) {
+    model::inverse_dynamics(m, d, r->q[i], r->qd[i], r->qdd[i], tau);
+    benchmark::DoNotOptimize(tau.data());
+    i = (i + 1) % r->q.size();
+  }
 }
-BENCHMARK(BM_ArmWorkspace)->Arg(73)->Unit(benchmark::kMillisecond);
+
+void BM_ArmWorkspace(benchmark::State& state, const Robot* r) {
+  long evaluations = 0;
+  for (auto _ : state) evaluations = analysis::arm_workspace(r->arm).evaluations;
+  state.counters["evaluations"] = static_cast<double>(evaluations);
+}
+
+#ifdef JOINTDYN_HAVE_MUJOCO
+// The config's URDF cut to the chain (links and joints off it, visuals, collisions, transmissions
+// and gazebo blocks removed), written beside the system's temp files for mj_loadXML.
+std::string chain_urdf(const Robot& r) {
+  const std::string cfg_text = [&] {
+    std::ifstream f(r.config);
+    std::stringstream s;
+    s << f.rdbuf();
+    return s.str();
+  }();
+  std::smatch m;
+  std::regex_search(cfg_text, m, std::regex("urdf:\\s*(\\S+)"));
+  const std::string urdf = r.config.substr(0, r.config.rfind('/') + 1) + m[1].str();
+  std::ifstream f(urdf);
+  std::stringstream s;
+  s << f.rdbuf();
+  std::string x = s.str();
+  for (const char* tag : {"visual", "collision", "transmission", "gazebo", "safety_controller"})
+    x = std::regex_replace(x, std::regex(std::string("<") + tag + "[\\s\\S]*?</" + tag + ">"), "");
+  std::set<std::string> links{r.arm.base_link}, joints;
+  for (const auto& seg : r.arm.segments) links.insert(seg.link_name), joints.insert(seg.joint_name);
+  auto keep = [&](const std::string& text, const char* tag, const std::set<std::string>& names) {
+    const std::regex block(std::string("<") + tag + "\\s+name=\"([^\"]+)\"[^>]*?(/>|>[\\s\\S]*?</" + tag + ">)");
+    std::string out;
+    auto begin = std::sregex_iterator(text.begin(), text.end(), block);
+    size_t last = 0;
+    for (auto it = begin; it != std::sregex_iterator(); ++it) {
+      out += text.substr(last, static_cast<size_t>(it->position()) - last);
+      if (names.count((*it)[1].str())) out += it->str();
+      last = static_cast<size_t>(it->position() + it->length());
+    }
+    return out + text.substr(last);
+  };
+  x = keep(x, "joint", joints);
+  x = keep(x, "link", links);
+  x = std::regex_replace(x, std::regex("(<robot[^>]*>)"),
+                         "$1<mujoco><compiler discardvisual=\"true\" balanceinertia=\"true\"/></mujoco>");
+  const std::string path = "/tmp/jointdyn_bm_arm_" + r.name + ".urdf";
+  std::ofstream(path) << x;
+  return path;
+}
+
+struct Mujoco {
+  mjModel* m = nullptr;
+  mjData* d = nullptr;
+  explicit Mujoco(const Robot& r) {
+    char error[1000] = "";
+    m = mj_loadXML(chain_urdf(r).c_str(), nullptr, error, sizeof error);
+    if (m) d = mj_makeData(m);
+  }
+  ~Mujoco() {
+    if (d) mj_deleteData(d);
+    if (m) mj_deleteModel(m);
+  }
+  void set(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+    for (int k = 0; k < m->nv; ++k) d->qpos[k] = q[k], d->qvel[k] = qd[k];
+  }
+};
+
+// Our C q' + g against MuJoCo's qfrc_bias at the first state (relative): the two models agree.
+double bias_difference(const Robot& r, Mujoco& mj) {
+  const model::ArmDynamicsModel m(r.arm);
+  model::ArmDynamicsData d(m);
+  Eigen::VectorXd b;
+  model::bias_forces(m, d, r.q[0], r.qd[0], b);
+  mj.set(r.q[0], r.qd[0]);
+  mj_kinematics(mj.m, mj.d), mj_comPos(mj.m, mj.d), mj_comVel(mj.m, mj.d);
+  mj_rne(mj.m, mj.d, 0, mj.d->qfrc_bias);
+  double diff = 0.0;
+  for (int k = 0; k < m.dof(); ++k) diff = std::max(diff, std::abs(b[k] - mj.d->qfrc_bias[k]));
+  return diff / (1.0 + b.cwiseAbs().maxCoeff());
+}
+
+void BM_MujocoMcg(benchmark::State& state, const Robot* r) {
+  Mujoco mj(*r);
+  if (!mj.d || mj.m->nv != r->arm.dof()) {
+    state.SkipWithError("MuJoCo did not load the chain with the same joints");
+    return;
+  }
+  std::vector<mjtNum> M(static_cast<size_t>(mj.m->nv * mj.m->nv));
+  state.counters["bias_rel_diff"] = bias_difference(*r, mj);
+  size_t i = 0;
+  for (auto _ : state) {
+    mj.set(r->q[i], r->qd[i]);
+    mj_kinematics(mj.m, mj.d);
+    mj_comPos(mj.m, mj.d);
+    mj_crb(mj.m, mj.d);
+    mj_fullM(mj.m, M.data(), mj.d->qM);  // the dense M ours gives
+    mj_comVel(mj.m, mj.d);
+    mj_rne(mj.m, mj.d, 0, mj.d->qfrc_bias);
+    benchmark::DoNotOptimize(M.data());
+    benchmark::DoNotOptimize(mj.d->qfrc_bias);
+    i = (i + 1) % r->q.size();
+  }
+}
+
+void BM_MujocoInverse(benchmark::State& state, const Robot* r) {
+  Mujoco mj(*r);
+  if (!mj.d || mj.m->nv != r->arm.dof()) {
+    state.SkipWithError("MuJoCo did not load the chain with the same joints");
+    return;
+  }
+  std::vector<mjtNum> tau(static_cast<size_t>(mj.m->nv));
+  size_t i = 0;
+  for (auto _ : state) {
+    mj.set(r->q[i], r->qd[i]);
+    for (int k = 0; k < mj.m->nv; ++k) mj.d->qacc[k] = r->qdd[i][k];
+    mj_kinematics(mj.m, mj.d);
+    mj_comPos(mj.m, mj.d);
+    mj_comVel(mj.m, mj.d);
+    mj_rne(mj.m, mj.d, 1, tau.data());
+    benchmark::DoNotOptimize(tau.data());
+    i = (i + 1) % r->q.size();
+  }
+}
+#endif
+
+const int kRegistered = [] {
+  for (const Robot& r : robots()) {
+    benchmark::RegisterBenchmark(("BM_ArmMcg/" + r.name).c_str(), BM_ArmMcg, &r)->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("BM_ArmMass/" + r.name).c_str(), BM_ArmMass, &r)->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("BM_ArmBias/" + r.name).c_str(), BM_ArmBias, &r)->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("BM_ArmMcgThreePasses/" + r.name).c_str(), BM_ArmMcgThreePasses, &r)
+        ->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("BM_ArmInverse/" + r.name).c_str(), BM_ArmInverse, &r)->Unit(benchmark::kMicrosecond);
+#ifdef JOINTDYN_HAVE_MUJOCO
+    if (r.name != "puma560") {  // the PUMA's published inertias are not physical: MuJoCo refuses them
+      benchmark::RegisterBenchmark(("BM_MujocoMcg/" + r.name).c_str(), BM_MujocoMcg, &r)->Unit(benchmark::kMicrosecond);
+      benchmark::RegisterBenchmark(("BM_MujocoInverse/" + r.name).c_str(), BM_MujocoInverse, &r)
+          ->Unit(benchmark::kMicrosecond);
+    }
+#endif
+    benchmark::RegisterBenchmark(("BM_ArmWorkspace/" + r.name).c_str(), BM_ArmWorkspace, &r)
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(1);
+  }
+  return 0;
+}();
 
 }  // namespace
 
