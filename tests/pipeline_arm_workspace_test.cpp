@@ -91,6 +91,24 @@ TEST(ArmWorkspaceSearch, PandaDefaultIsNotBeatenByRandomPoses) {
   EXPECT_GE(w.joints[1].check_gravity_max.agreeing, 2);  // the shoulder's largest gravity torque: one pose
 }
 
+// The UR5 of the issue: a 5-point grid missed its elbow's largest inertia by 3.7 % against random
+// poses (its +-2 pi ranges put every grid point at 0 and pi); the default search does not.
+TEST(ArmWorkspaceSearch, Ur5DefaultIsNotBeatenByRandomPoses) {
+  if (!std::ifstream(JOINTDYN_SOURCE_DIR "/../shared/data/arms/ur5_robot.urdf").good())
+    GTEST_SKIP() << "../shared/data/arms/ is not beside this checkout";
+  const io::ArmConfig cfg = io::load_arm_config(JOINTDYN_SOURCE_DIR "/configs/ur5.yaml");
+  const analysis::WorkspaceSummary w = pipeline::run_workspace(cfg, pipeline::WorkspaceRequest{}).summary;
+  EXPECT_EQ(w.method, analysis::WorkspaceMethod::Search);
+  const Extremes r = random_extremes(cfg.arm, 100000, 11);
+  for (int i = 0; i < 6; ++i) {
+    const analysis::JointWorkspace& j = w.joints[static_cast<size_t>(i)];
+    EXPECT_LE(j.link.min_kg_m2, r.m_min[i] * 1.005) << "joint " << i + 1;
+    EXPECT_GE(j.link.max_kg_m2, r.m_max[i] * 0.995) << "joint " << i + 1;
+    EXPECT_GE(j.gravity_max_abs_Nm, r.g_max[i] * 0.995 - 1e-12) << "joint " << i + 1;
+    EXPECT_GE(j.coupling_max, r.c_max[i] * 0.995 - 1e-12) << "joint " << i + 1;
+  }
+}
+
 TEST(ArmWorkspaceSearch, GridOverBudgetIsRefusedBeforeItStartsWithItsEstimate) {
   if (!panda_present()) GTEST_SKIP() << "../shared/data/arms/ is not beside this checkout";
   const io::ArmConfig cfg = io::load_arm_config(JOINTDYN_SOURCE_DIR "/configs/panda.yaml");

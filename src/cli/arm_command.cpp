@@ -25,9 +25,9 @@ struct ArmArgs {
   bool workspace = false;          //!< --workspace
   int grid = 73;                   //!< --grid
   bool grid_given = false;
-  long evaluations = 200000;       //!< --evaluations
+  long evaluations = analysis::WorkspaceOptions{}.evaluations;  //!< --evaluations
   bool evaluations_given = false;
-  double budget_s = 10.0;          //!< --budget
+  double budget_s = pipeline::WorkspaceRequest{}.budget_s;     //!< --budget
   bool budget_given = false;
   std::string plot;                //!< --plot FILE.svg (workspace maps, or the simulation)
   bool simulate = false;           //!< --simulate
@@ -80,7 +80,7 @@ int run_workspace(const ArmArgs& a, const io::ArmConfig& cfg) {
   if (a.grid_given) req.options.method = analysis::WorkspaceMethod::Grid, req.flag = "--grid";
   if (a.evaluations_given) req.options.method = analysis::WorkspaceMethod::Search, req.flag = "--evaluations";
   req.budget_s = a.budget_s;
-  std::string err;
+  std::string err;  // the plot's
   const pipeline::WorkspaceRun run = pipeline::run_workspace(cfg, req);
   const std::string text = a.format == Format::Json ? pipeline::workspace_json(cfg, run).dump(2) + "\n"
                                                     : pipeline::workspace_text(cfg, run);
