@@ -1,7 +1,9 @@
 // bench/bm_arm.cpp: the rigid-body arm per state and the workspace table per robot: the PUMA 560's
 // first three links (configs/puma560.yaml) and, when ../shared/data/arms/ is beside the checkout,
 // the published UR5 (6 joints) and Panda (7 joints; configs/ur5.yaml, configs/panda.yaml).
-//   BM_ArmMcg/ROBOT:            M + (C q' + g) through Model/Data (CRBA, one RNE pass at q'' = 0)
+//   BM_ArmMcg/ROBOT:            M + (C q' + g) through Model/Data in one pass (mass_matrix_and_bias:
+//                               the kinematics once, then the CRBA and the RNE at q'' = 0)
+//   BM_ArmMcgTwoCalls/ROBOT:    the same as mass_matrix (KDL's CRBA) + bias_forces (KDL's RNE)
 //   BM_ArmMcgThreePasses/ROBOT: M, C q' and g as three calls of the ArmDynamics wrapper (CRBA, RNE
 //                               without gravity, RNE for g: the path before the Model/Data split)
 //   BM_ArmMass/ROBOT, BM_ArmBias/ROBOT: the two parts of BM_ArmMcg alone (where the time goes)
@@ -64,6 +66,20 @@ std::vector<Robot>& robots() {
 }
 
 void BM_ArmMcg(benchmark::State& state, const Robot* r) {
+  const model::ArmDynamicsModel m(r->arm);
+  model::ArmDynamicsData d(m);
+  Eigen::MatrixXd M(m.dof(), m.dof());
+  Eigen::VectorXd b(m.dof());
+  size_t i = 0;
+  for (auto _ : state) {
+    model::mass_matrix_and_bias(m, d, r->q[i], r->qd[i], M, b);
+    benchmark::DoNotOptimize(M.data());
+    benchmark::DoNotOptimize(b.data());
+    i = (i + 1) % r->q.size();
+  }
+}
+
+void BM_ArmMcgTwoCalls(benchmark::State& state, const Robot* r) {
   const model::ArmDynamicsModel m(r->arm);
   model::ArmDynamicsData d(m);
   Eigen::MatrixXd M(m.dof(), m.dof());
@@ -257,6 +273,8 @@ void BM_MujocoInverse(benchmark::State& state, const Robot* r) {
 const int kRegistered = [] {
   for (const Robot& r : robots()) {
     benchmark::RegisterBenchmark(("BM_ArmMcg/" + r.name).c_str(), BM_ArmMcg, &r)->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("BM_ArmMcgTwoCalls/" + r.name).c_str(), BM_ArmMcgTwoCalls, &r)
+        ->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark(("BM_ArmMass/" + r.name).c_str(), BM_ArmMass, &r)->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark(("BM_ArmBias/" + r.name).c_str(), BM_ArmBias, &r)->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark(("BM_ArmMcgThreePasses/" + r.name).c_str(), BM_ArmMcgThreePasses, &r)

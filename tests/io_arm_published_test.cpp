@@ -97,6 +97,12 @@ void check_dynamics(const std::string& config, int joints) {
     for (int k = 0; k < n; ++k) g_ref[k] = derivative([&](const Eigen::VectorXd& x) { return potential_energy(cfg.arm, x); }, q, k);
     EXPECT_LT((g - g_ref).cwiseAbs().maxCoeff(), 1e-9 * scale_of(g_ref)) << at << "\n" << g.transpose() << "\n" << g_ref.transpose();
     EXPECT_LT((g_id - g).cwiseAbs().maxCoeff(), 1e-12 * scale_of(g)) << at;
+    // The fused pass (our recursions over KDL's frames) against KDL's two solvers.
+    Eigen::MatrixXd Mf;
+    Eigen::VectorXd bf;
+    model::mass_matrix_and_bias(model, data, q, qd, Mf, bf);
+    EXPECT_LT((Mf - M).cwiseAbs().maxCoeff(), 1e-12 * scale_of(M)) << at;
+    EXPECT_LT((bf - b).cwiseAbs().maxCoeff(), 1e-12 * scale_of(b)) << at;
     // One pass for C q' + g; inverse dynamics with the armature = (M + diag(a)) q'' + C q' + g.
     EXPECT_LT((b - c - g).cwiseAbs().maxCoeff(), 1e-12 * scale_of(b)) << at;
     model::inverse_dynamics(model, data, q, qd, qdd, tau, true);

@@ -31,8 +31,8 @@ Objectives::Objectives(const model::RigidBodyDynamics& dyn, const std::vector<Jo
 
 const Eigen::VectorXd& Objectives::eval(const Eigen::VectorXd& q, bool record) {
   ++evaluations;
-  dyn_.mass_matrix(q, M_);
-  dyn_.gravity(q, g_);
+  if (zero_.size() != q.size()) zero_ = Eigen::VectorXd::Zero(q.size());
+  dyn_.mass_matrix_and_bias(q, zero_, M_, g_);  // at q' = 0 the bias is g
   for (int i = 0; i < n_; ++i) {
     const double mii = M_(i, i);
     double coupling = 0.0;

@@ -41,7 +41,7 @@ class Objectives {
  private:
   const model::RigidBodyDynamics& dyn_;
   int n_;
-  Eigen::VectorXd rotor_, values_, g_;
+  Eigen::VectorXd rotor_, values_, g_, zero_;
   Eigen::MatrixXd M_;
 };
 

@@ -63,6 +63,11 @@ void mass_matrix(const ArmDynamicsModel& model, ArmDynamicsData& data, const Eig
 //! C(q, q') q' + g(q) [N m], one recursive Newton-Euler pass at q'' = 0.
 void bias_forces(const ArmDynamicsModel& model, ArmDynamicsData& data, const Eigen::VectorXd& q,
                  const Eigen::VectorXd& qd, Eigen::VectorXd& b);
+//! M(q) and C(q, q') q' + g(q) together, the kinematics computed once for both recursions (the
+//! composite rigid body for M, Newton-Euler at q'' = 0 for the bias); as mass_matrix() and
+//! bias_forces() to rounding, faster than the two calls.
+void mass_matrix_and_bias(const ArmDynamicsModel& model, ArmDynamicsData& data, const Eigen::VectorXd& q,
+                          const Eigen::VectorXd& qd, Eigen::MatrixXd& M, Eigen::VectorXd& b, bool with_armature = false);
 //! C(q, q') q' [N m] (the pass without gravity).
 void coriolis(const ArmDynamicsModel& model, ArmDynamicsData& data, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
               Eigen::VectorXd& c);
@@ -97,6 +102,9 @@ class ArmDynamics : public RigidBodyDynamics {
   void gravity(const Eigen::VectorXd& q, Eigen::VectorXd& g) const override;
   //! C(q, q') q' + g(q) [N m] in one pass.
   void bias_forces(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, Eigen::VectorXd& b) const override;
+  //! M(q) and C(q, q') q' + g(q) in one pass (model::mass_matrix_and_bias).
+  void mass_matrix_and_bias(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, Eigen::MatrixXd& M,
+                            Eigen::VectorXd& b) const override;
 
   //! The armature n^2 Jm per joint [kg m^2] (link side).
   const Eigen::VectorXd& rotor_inertia_kg_m2() const { return model_->armature_kg_m2(); }

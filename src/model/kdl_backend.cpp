@@ -49,6 +49,12 @@ struct ArmDynamicsData::Solvers {
   KDL::JntArray q, qd, qdd, zero, out;
   KDL::JntSpaceInertiaMatrix H;
   KDL::Wrenches f_ext;
+  // mass_matrix_and_bias: per segment its pose, motion subspace, velocity, acceleration, force and
+  // composite inertia (one kinematics pass for both recursions).
+  std::vector<KDL::Frame> X;
+  std::vector<KDL::Twist> S, v, a;
+  std::vector<KDL::Wrench> f;
+  std::vector<KDL::RigidBodyInertia> Ic;
 
   explicit Solvers(std::shared_ptr<const ArmDynamicsModel::Chain> c)
       : chain(std::move(c)),
@@ -60,7 +66,13 @@ struct ArmDynamicsData::Solvers {
         zero(chain->chain.getNrOfJoints()),
         out(chain->chain.getNrOfJoints()),
         H(chain->chain.getNrOfJoints()),
-        f_ext(chain->chain.getNrOfSegments(), KDL::Wrench::Zero()) {
+        f_ext(chain->chain.getNrOfSegments(), KDL::Wrench::Zero()),
+        X(chain->chain.getNrOfSegments()),
+        S(chain->chain.getNrOfSegments()),
+        v(chain->chain.getNrOfSegments()),
+        a(chain->chain.getNrOfSegments()),
+        f(chain->chain.getNrOfSegments()),
+        Ic(chain->chain.getNrOfSegments()) {
     KDL::SetToZero(zero);
   }
 };
@@ -107,6 +119,56 @@ void bias_forces(const ArmDynamicsModel& model, ArmDynamicsData& data, const Eig
   b = k.out.data;
 }
 
+void mass_matrix_and_bias(const ArmDynamicsModel& model, ArmDynamicsData& data, const Eigen::VectorXd& q,
+                          const Eigen::VectorXd& qd, Eigen::MatrixXd& M, Eigen::VectorXd& b, bool with_armature) {
+  const int n = model.dof();
+  assert(q.size() == n && qd.size() == n);
+  ArmDynamicsData::Solvers& k = *data.kdl;
+  const KDL::Chain& chain = k.chain->chain;
+  const int ns = static_cast<int>(chain.getNrOfSegments());
+  const KDL::Twist ag = -KDL::Twist(k.chain->gravity, KDL::Vector::Zero());
+  M.resize(n, n);
+  b.resize(n);
+  // Root to tip: the kinematics once, the RNE velocities, accelerations (q'' = 0) and forces
+  // (as KDL's ChainIdSolver_RNE), and each link's own inertia as its composite's start.
+  for (int i = 0, j = 0; i < ns; ++i) {
+    const KDL::Segment& seg = chain.getSegment(static_cast<unsigned>(i));
+    const bool moves = seg.getJoint().getType() != KDL::Joint::None;
+    const double qi = moves ? q[j] : 0.0, qdi = moves ? qd[j] : 0.0;
+    j += moves;
+    k.X[i] = seg.pose(qi);
+    k.S[i] = k.X[i].M.Inverse(seg.twist(qi, 1.0));
+    const KDL::Twist vj = k.S[i] * qdi;
+    k.v[i] = i == 0 ? vj : k.X[i].Inverse(k.v[i - 1]) + vj;
+    k.a[i] = (i == 0 ? k.X[i].Inverse(ag) : k.X[i].Inverse(k.a[i - 1])) + k.v[i] * vj;
+    const KDL::RigidBodyInertia& Ii = seg.getInertia();
+    k.f[i] = Ii * k.a[i] + k.v[i] * (Ii * k.v[i]);
+    k.Ic[i] = Ii;
+  }
+  // Tip to root: bias torques and forces passed inwards; composite inertias and M's columns
+  // (composite rigid body, as KDL's ChainDynParam::JntToMass).
+  for (int i = ns - 1, c = n - 1; i >= 0; --i) {
+    const bool moves = chain.getSegment(static_cast<unsigned>(i)).getJoint().getType() != KDL::Joint::None;
+    if (i > 0) {
+      k.f[i - 1] = k.f[i - 1] + k.X[i] * k.f[i];
+      k.Ic[i - 1] = k.Ic[i - 1] + k.X[i] * k.Ic[i];
+    }
+    if (!moves) continue;
+    b[c] = KDL::dot(k.S[i], k.f[i]);
+    KDL::Wrench F = k.Ic[i] * k.S[i];
+    M(c, c) = KDL::dot(k.S[i], F);
+    for (int l = i, r = c; l > 0;) {
+      F = k.X[l] * F;
+      --l;
+      if (chain.getSegment(static_cast<unsigned>(l)).getJoint().getType() == KDL::Joint::None) continue;
+      --r;
+      M(c, r) = M(r, c) = KDL::dot(F, k.S[l]);
+    }
+    --c;
+  }
+  if (with_armature) M.diagonal() += model.armature_kg_m2();
+}
+
 void coriolis(const ArmDynamicsModel& model, ArmDynamicsData& data, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
               Eigen::VectorXd& c) {
   assert(q.size() == model.dof() && qd.size() == model.dof());
@@ -142,8 +204,7 @@ void inverse_dynamics(const ArmDynamicsModel& model, ArmDynamicsData& data, cons
 
 void forward_dynamics(const ArmDynamicsModel& model, ArmDynamicsData& data, const Eigen::VectorXd& q,
                       const Eigen::VectorXd& qd, const Eigen::VectorXd& tau, Eigen::VectorXd& qdd, bool with_armature) {
-  mass_matrix(model, data, q, data.M, false);
-  bias_forces(model, data, q, qd, data.b);
+  mass_matrix_and_bias(model, data, q, qd, data.M, data.b, false);
   data.b = tau - data.b;
   static const Eigen::VectorXd kNone;
   solve_forward_dynamics(data.M, with_armature ? model.armature_kg_m2() : kNone, data.b, data.llt, qdd);
@@ -208,6 +269,12 @@ void ArmDynamics::gravity(const Eigen::VectorXd& q, Eigen::VectorXd& g) const {
 void ArmDynamics::bias_forces(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, Eigen::VectorXd& b) const {
   Lease d(*this);
   model::bias_forces(*model_, *d, q, qd, b);
+}
+
+void ArmDynamics::mass_matrix_and_bias(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, Eigen::MatrixXd& M,
+                                       Eigen::VectorXd& b) const {
+  Lease d(*this);
+  model::mass_matrix_and_bias(*model_, *d, q, qd, M, b, false);
 }
 
 void ArmDynamics::mass_matrix_with_rotors(const Eigen::VectorXd& q, Eigen::MatrixXd& M) const {

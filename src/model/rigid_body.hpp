@@ -31,6 +31,13 @@ class RigidBodyDynamics {
     gravity(q, g);
     b += g;
   }
+  //! M(q) and C(q, q') q' + g(q) at once (g alone at q' = 0); an implementation may share the
+  //! kinematics (KDL's: one pass for both).
+  virtual void mass_matrix_and_bias(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, Eigen::MatrixXd& M,
+                                    Eigen::VectorXd& b) const {
+    mass_matrix(q, M);
+    bias_forces(q, qd, b);
+  }
 };
 
 //! The inertia a joint's drive adds on the diagonal of M, link side [kg m^2]: n lump(motor).J =

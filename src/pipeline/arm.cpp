@@ -146,13 +146,13 @@ double seconds_per_evaluation(const model::ArmDynamics& dyn) {
   const int n = dyn.dof();
   Eigen::MatrixXd M;
   Eigen::VectorXd q(n), g;
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
   std::vector<double> t;
   for (int rep = 0; rep < 5; ++rep) {
     const double t0 = now_s();
     for (int i = 0; i < 40; ++i) {
       for (int k = 0; k < n; ++k) q[k] = std::sin(1.7 * (i + 40 * rep) + 0.9 * k);
-      dyn.mass_matrix(q, M);
-      dyn.gravity(q, g);
+      dyn.mass_matrix_and_bias(q, zero, M, g);  // as the search evaluates
     }
     t.push_back((now_s() - t0) / 40.0);
   }
