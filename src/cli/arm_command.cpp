@@ -206,7 +206,7 @@ void add_arm_command(CLI::App& app, int* exit_code) {
   CLI::Option* evaluations =
       sub->add_option("--evaluations", args->evaluations,
                       "With --workspace: the search's budget of evaluations (M and g at one pose; default 200000: a "
-                      "Halton sample, a quarter kept for refining), e.g. --evaluations 1000000")
+                      "Halton sample of half, the other half for refining), e.g. --evaluations 1000000")
           ->check(CLI::Range(1000L, 1000000000L));
   CLI::Option* budget = sub->add_option("--budget", args->budget_s,
                                         "With --workspace: refuse, before starting, a grid or search estimated to take "
