@@ -19,6 +19,7 @@
 #include "core/error.hpp"
 #include "io/output.hpp"
 #include "io/plot.hpp"
+#include "pipeline/figures.hpp"
 #include "pipeline/validate.hpp"
 #include "pipeline/validate_report.hpp"
 
@@ -67,19 +68,9 @@ bool plot_voltage(const std::string& svg_base, const pipeline::ValidationModel& 
                   const pipeline::ValidateSummary& s, io::OutputSet* outputs) {
   const auto& recs = s.voltage_records;
   for (size_t i = 0; i < recs.size(); ++i) {
-    io::PlotJob job;
-    job.script = "set multiplot layout " + std::to_string(recs[i].channels.size()) + ",1 title 'validate " +
-                 model.path + " on " + recs[i].source + "' noenhanced\nset grid\n";
-    for (const auto& c : recs[i].channels) {
-      const std::string name = c.name + ".dat";
-      std::ostringstream f;
-      const size_t step = std::max<size_t>(1, c.t_s.size() / 5000);
-      for (size_t k = 0; k < c.t_s.size(); k += step) f << c.t_s[k] << " " << c.measured[k] << " " << c.simulated[k] << "\n";
-      job.data.emplace_back(name, f.str());
-      job.script += "set ylabel '" + c.name + " [" + c.unit + "]'\nset xlabel 'time [s]'\nplot '" + name +
-                    "' using 1:2 with lines lw 1 title 'measured', '' using 1:3 with lines lw 2 dt 2 title 'model'\n";
-    }
-    job.script += "unset multiplot\n";
+    std::vector<io::ChartPanel> panels;
+    for (auto& c : pipeline::validation_charts(recs[i])) panels.emplace_back(std::move(c));
+    const io::PlotJob job = io::gnuplot_job(panels, "validate " + model.path + " on " + recs[i].source);
     std::string err;
     if (!io::draw_plot(job, plot_name(svg_base, i, recs.size()), outputs, &err)) {
       std::cerr << "jointdyn validate: " << err << "\n";

@@ -163,4 +163,35 @@ io::ChartPanel design_map_figure(const DesignMap& m) {
 }
 
 
+io::LineChart force_chart(const std::string& title, const std::string& force_unit, const std::vector<double>& t_s,
+                          const std::vector<double>& measured, const std::vector<double>& predicted) {
+  io::LineChart c;
+  c.id = "force";
+  c.title = title;
+  c.x = {"time", "s"};
+  c.y = {"force", force_unit};
+  std::vector<double> error(t_s.size(), std::nan(""));
+  for (size_t k = 0; k < error.size() && k < measured.size() && k < predicted.size(); ++k)
+    error[k] = measured[k] - predicted[k];
+  c.series.push_back({"measured (gain * u)", t_s, measured, "#1f77b4", 3.0, false});
+  c.series.push_back({"model", t_s, predicted, "#d62728", 2.25, true});
+  c.series.push_back({"error", t_s, error, "#444444", 1.5, false});
+  return c;
+}
+
+std::vector<io::LineChart> validation_charts(const VoltageCheck& record) {
+  std::vector<io::LineChart> out;
+  for (const ChannelCheck& ch : record.channels) {
+    io::LineChart c;
+    c.id = "validate-" + figure_slug(ch.name);
+    c.title = ch.name + ": measured and the model (" + record.source + ")";
+    c.x = {"time", "s"};
+    c.y = {ch.name, ch.unit};
+    c.series.push_back({"measured", ch.t_s, ch.measured, kMeasured, 1.5, false});
+    c.series.push_back({"model", ch.t_s, ch.simulated, kModel, 3.0, true});
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
 }  // namespace jointdyn::pipeline

@@ -13,6 +13,7 @@
 #include "io/svg_chart.hpp"
 #include "model/transfer_function.hpp"
 #include "pipeline/design_map.hpp"
+#include "pipeline/validate.hpp"
 
 namespace jointdyn::pipeline {
 
@@ -30,6 +31,14 @@ std::vector<io::LineChart> bode_charts(const std::string& name, const model::Tra
 //! The design map: a heat map over two variables (feasible region, boundary, optimum), or the
 //! objective along one variable (feasible part thick, optimum marked).
 io::ChartPanel design_map_figure(const DesignMap& m);
+
+//! A mechanical (IDIM-LS) record: the logged force (gain * u), the model's and their difference.
+io::LineChart force_chart(const std::string& title, const std::string& force_unit, const std::vector<double>& t_s,
+                          const std::vector<double>& measured, const std::vector<double>& predicted);
+
+//! A voltage-driven record checked by `jointdyn validate`: per channel the measured trace and the
+//! model's simulation.
+std::vector<io::LineChart> validation_charts(const VoltageCheck& record);
 
 //! A name as an id: every character but letters and digits becomes '-'.
 std::string figure_slug(const std::string& s);
