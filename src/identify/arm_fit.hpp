@@ -1,0 +1,96 @@
+// jointdyn/identify/arm_fit.hpp: IDIM-WLS of an arm's base parameters from one log (Gautier
+// 1997; Janot, Vandanjon & Gautier 2014): tau = Y_b(q, q', q'') theta + e, with
+//   - the signals of identify/arm_signals.hpp (filtered q, q', q'' on a uniform grid);
+//   - parallel decimation: every base-regressor column of every joint and the torque through the
+//     same decimate() (identify/idim.hpp), then the rows inside the edges;
+//   - ordinary least squares first, then each joint's rows weighed by 1 / sigma_j with
+//     sigma_j^2 = ||r_j||^2 / (N_j - p_j) (N_j rows, p_j base columns not zero on joint j), and
+//     weighted least squares: cov(theta) = s^2 (X'X)^-1 of the weighted X (s^2 its residual variance);
+//   - identifiability from the data: the weighted columns scaled to unit norm and put through
+//     model::column_basis() with identifiability_tolerance: a base parameter whose column's part
+//     orthogonal to the columns before it is below that fraction of its norm (the data cannot tell
+//     it from them: its sigma would be inflated beyond 1 / tolerance) is not identifiable, and the
+//     combinations the data do determine are reported; the fit then keeps the identifiable columns.
+// Pure math: no files, no stdout.
+#pragma once
+#include <Eigen/Core>
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "identify/arm_signals.hpp"
+#include "model/arm_base_parameters.hpp"
+#include "model/arm_regressor.hpp"
+
+namespace jointdyn::identify {
+
+struct ArmFitOptions {
+  ArmSignalOptions signals;
+  bool weighted = true;                     //!< false: ordinary least squares only
+  double identifiability_tolerance = 1e-3;  //!< see above
+  bool IsValid(std::string* error) const;
+};
+
+enum class ArmFitStatus {
+  NotRun = -1,
+  Solved = 0,           //!< every base parameter identifiable
+  NotIdentifiable = 1,  //!< the log excites too little: some base parameters only in combinations
+  BadRecord = 2,        //!< cannot be processed (arm_signals), or fewer rows than parameters
+};
+const char* to_string(ArmFitStatus s);
+
+//! A combination of base parameters the data determine when they do not determine each one.
+struct ArmDataCombination {
+  std::string base_text;  //!< in base-parameter names (their leads): "link2.Ixx + 0.5 link3.Izz"
+  std::string full_text;  //!< in the full parameters
+  Eigen::VectorXd base_coefficients;  //!< the combination's coefficients over the base parameters
+  double value = std::numeric_limits<double>::quiet_NaN();
+  double stddev = std::numeric_limits<double>::quiet_NaN();
+};
+
+struct ArmJointResidual {
+  double sigma_Nm = std::numeric_limits<double>::quiet_NaN();   //!< sqrt(||r_j||^2 / (N_j - p_j)), OLS
+  double rms_error_Nm = std::numeric_limits<double>::quiet_NaN();
+  double max_error_Nm = std::numeric_limits<double>::quiet_NaN();
+  double fit_pct = std::numeric_limits<double>::quiet_NaN();    //!< 100 (1 - ||r|| / ||tau - mean tau||)
+};
+
+struct ArmFitSummary {
+  ArmFitStatus status = ArmFitStatus::NotRun;
+  std::string message = "fit_arm() was not called";
+  Eigen::VectorXd theta;         //!< base parameters (0 where not identifiable: the predicting solution)
+  Eigen::VectorXd stddev;        //!< NaN where not identifiable
+  std::vector<bool> identifiable;
+  std::vector<ArmDataCombination> combinations;  //!< when not identifiable
+  double condition_number = std::numeric_limits<double>::quiet_NaN();         //!< weighted Y_b as is
+  double scaled_condition_number = std::numeric_limits<double>::quiet_NaN();  //!< columns at unit norm
+  double sigma = std::numeric_limits<double>::quiet_NaN();  //!< weighted residual std (about 1 when the weights are right)
+  std::vector<ArmJointResidual> joints;
+  size_t rows_used = 0;          //!< per joint (decimated samples)
+  ArmSignals signals;
+  std::string BriefReport() const;
+};
+
+//! Fit. base must be of regressor (model::base_parameters).
+ArmFitSummary fit_arm(const model::ArmRegressor& regressor, const model::BaseParameters& base,
+                      const ArmRecord& record, const ArmFitOptions& options);
+
+//! Measured and predicted torque on the rows the fit would use (same processing), per joint.
+struct ArmPrediction {
+  bool ok = false;
+  std::string message;
+  std::vector<double> t_s;        //!< the used rows' times
+  Eigen::MatrixXd tau, tau_hat;   //!< decimated measured torque and Y_b theta
+  std::vector<ArmJointResidual> joints;  //!< sigma_Nm left NaN
+  ArmSignals signals;
+};
+ArmPrediction predict_arm(const model::ArmRegressor& regressor, const model::BaseParameters& base,
+                          const Eigen::VectorXd& theta, const ArmRecord& record, const ArmSignalOptions& options);
+
+//! The decimated base regressor (rows: joint 0's samples, then joint 1's, ...) and torque of
+//! processed signals, as fit_arm() builds them.
+void arm_decimated_regressor(const model::ArmRegressor& regressor, const model::BaseParameters& base,
+                             const ArmSignals& signals, Eigen::MatrixXd* Yb, Eigen::VectorXd* tau);
+
+}  // namespace jointdyn::identify
