@@ -1,0 +1,212 @@
+// Arm identification (issue 25): the Newton-Euler regressor against KDL's inverse dynamics, the
+// base parameters of the Panda (64, Gaz et al. 2019) and the PUMA 560, and IDIM-WLS on synthetic
+// logs with a real logger's faults (tests/arm_log_util.hpp): the truth's base combinations within
+// 2 sigma, and a log that excites too little reported as such.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "arm_log_util.hpp"
+#include "identify/arm_fit.hpp"
+#include "io/arm_config.hpp"
+#include "io/urdf_reader.hpp"
+#include "model/arm_base_parameters.hpp"
+#include "model/arm_dynamics.hpp"
+#include "model/arm_regressor.hpp"
+
+using namespace jointdyn;
+
+namespace {
+
+model::ArmModel puma() { return io::load_arm_config("configs/puma560.yaml").arm; }
+
+model::ArmModel panda() {
+  model::ArmModel arm;
+  arm.segments = io::read_urdf_chain("../shared/data/arms/panda.urdf", "panda_link0", "panda_link7");
+  for (const auto* s : arm.moving()) {
+    model::JointParams m;
+    m.name = s->joint_name;
+    m.gear_ratio = 100.0, m.motor_inertia_kg_m2 = 5e-5, m.motor_damping_Nms_per_rad = 1e-4;
+    arm.motors.push_back(m);
+    arm.coulomb_friction_Nm.push_back(0.5);
+  }
+  return arm;
+}
+
+// Y pi against KDL's RNE (rotors included) plus the friction terms, at random states.
+void expect_regressor_matches_kdl(const model::ArmModel& arm, const char* name) {
+  const model::ArmRegressor reg(arm);
+  const model::ArmDynamics dyn(arm);
+  Eigen::VectorXd pi = reg.parameters(arm);
+  const int n = reg.dof(), nt = reg.terms().count();
+  for (int k = 0; k < n; ++k) pi[reg.joint_terms_begin() + nt * k + 3] = 0.1 * (k + 1);  // offsets
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  for (int s = 0; s < 20; ++s) {
+    Eigen::VectorXd q(n), qd(n), qdd(n), tau;
+    for (int k = 0; k < n; ++k) q[k] = u(rng), qd[k] = u(rng), qdd[k] = 3.0 * u(rng);
+    dyn.inverse_dynamics(q, qd, qdd, tau, true);
+    for (int k = 0; k < n; ++k) {
+      const double Fv = pi[reg.joint_terms_begin() + nt * k + 1], Fc = pi[reg.joint_terms_begin() + nt * k + 2];
+      tau[k] += Fv * qd[k] + Fc * (qd[k] > 0 ? 1.0 : -1.0) + 0.1 * (k + 1);
+    }
+    const Eigen::VectorXd Ypi = reg.compute(q, qd, qdd) * pi;
+    for (int k = 0; k < n; ++k) EXPECT_NEAR(Ypi[k], tau[k], 1e-10 * std::max(1.0, std::abs(tau[k]))) << name << " state " << s << " joint " << k;
+  }
+}
+
+}  // namespace
+
+TEST(ArmRegressor, MatchesKdlInverseDynamicsPuma) { expect_regressor_matches_kdl(puma(), "puma560"); }
+TEST(ArmRegressor, MatchesKdlInverseDynamicsPanda) { expect_regressor_matches_kdl(panda(), "panda"); }
+
+TEST(ArmRegressor, LinkParametersRoundTrip) {
+  Eigen::Matrix3d Ic;
+  Ic << 0.3, 0.01, -0.02, 0.01, 0.2, 0.03, -0.02, 0.03, 0.25;
+  const Eigen::Vector3d c(0.1, -0.2, 0.05);
+  const auto p = model::link_parameters(2.5, c, Ic);
+  EXPECT_DOUBLE_EQ(p[0], 2.5);
+  EXPECT_NEAR(p[9], 0.25 + 2.5 * (0.01 + 0.04), 1e-15);  // Izz about the origin: parallel axis
+  double m;
+  Eigen::Vector3d c2;
+  Eigen::Matrix3d I2;
+  model::link_inertials(p, &m, &c2, &I2);
+  EXPECT_NEAR((c2 - c).norm(), 0.0, 1e-15);
+  EXPECT_NEAR((I2 - Ic).norm(), 0.0, 1e-14);
+}
+
+// Gaz, Cognetti, Oliva, Robuffo Giordano, De Luca (2019), RA-L 4(4): 43 inertial + 21 friction.
+TEST(ArmBaseParameters, PandaHas64WithViscousCoulombOffset) {
+  const model::ArmModel arm = panda();
+  model::ArmJointTerms terms;
+  terms.armature = false;
+  const model::ArmRegressor reg(arm, terms);
+  const model::BaseParameters b = model::base_parameters(reg, arm);
+  EXPECT_EQ(b.status, model::BaseParameterStatus::Ok) << b.message;
+  EXPECT_EQ(reg.num_parameters(), 7 * 13);
+  EXPECT_EQ(b.count(), 64);
+  EXPECT_EQ(b.inertial_count, 43);
+  EXPECT_EQ(b.joint_term_count, 21);
+}
+
+TEST(ArmBaseParameters, PandaWithArmature) {
+  const model::ArmModel arm = panda();
+  const model::ArmRegressor reg(arm);
+  const model::BaseParameters b = model::base_parameters(reg, arm);
+  EXPECT_EQ(b.status, model::BaseParameterStatus::Ok) << b.message;
+  // Armature adds 5: joint 1's rotor regroups into link 1's Izz (same fixed axis), joint 2's into
+  // link 2's Izz (axis 2 perpendicular to a vertical axis 1: Khalil & Dombre's ZZ2R = ZZ2 + Ia2 + ...).
+  EXPECT_EQ(b.count(), 69);
+  EXPECT_EQ(b.inertial_count, 43);
+}
+
+TEST(ArmBaseParameters, PumaCountAndRegrouping) {
+  const model::ArmModel arm = puma();
+  const model::ArmRegressor reg(arm);
+  const model::BaseParameters b = model::base_parameters(reg, arm);
+  EXPECT_EQ(b.status, model::BaseParameterStatus::Ok) << b.message;
+  // 15 inertial (1 of link 1, 7 of link 2, 7 of link 3, as Khalil & Dombre's PUMA table for the
+  // first three links) with Ia1 and Ia2 regrouped into them, then Ia3 and Fv, Fc, offset of each joint.
+  EXPECT_EQ(b.count(), 25);
+  EXPECT_EQ(b.inertial_count, 15);
+  EXPECT_EQ(b.joint_term_count, 10);
+  // Y pi = Y_b (K pi) at states the basis was not built from.
+  const Eigen::VectorXd pi = reg.parameters(arm);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  for (int s = 0; s < 10; ++s) {
+    Eigen::VectorXd q(3), qd(3), qdd(3);
+    for (int k = 0; k < 3; ++k) q[k] = u(rng), qd[k] = u(rng), qdd[k] = u(rng);
+    const Eigen::MatrixXd Y = reg.compute(q, qd, qdd);
+    EXPECT_LT((Y * pi - b.base_columns(Y) * b.base_of(pi)).norm(), 1e-10);
+  }
+  // ZZ2R = ZZ2 + a2^2 M3 + Ia2 (a2 = 0.4318 m), ZZ1R gathers Ia1.
+  EXPECT_EQ(b.combinations[7], "link2.Izz + 0.186451 link3.m + joint2.Ia");
+  EXPECT_EQ(b.combinations[0], "link1.Izz + link2.Iyy + 0.186451 link3.m + link3.Iyy + joint1.Ia");
+}
+
+namespace {
+
+struct PumaCase {
+  model::ArmModel arm = puma();
+  model::ArmRegressor reg{arm};
+  model::BaseParameters base = model::base_parameters(reg, arm);
+  model::ArmDynamics dyn{arm};
+  test::ArmFriction fr;
+  Eigen::VectorXd truth;  // base parameters of the simulated arm
+  PumaCase() {
+    const int n = reg.dof(), nt = reg.terms().count();
+    Eigen::VectorXd pi = reg.parameters(arm);
+    fr.fv.resize(n), fr.fc = Eigen::Vector3d(2.0, 3.0, 1.5), fr.offset = Eigen::Vector3d(0.5, -1.0, 0.3);
+    for (int k = 0; k < n; ++k) {
+      const int c = reg.joint_terms_begin() + nt * k;
+      fr.fv[k] = pi[c + 1];
+      pi[c + 2] = fr.fc[k];
+      pi[c + 3] = fr.offset[k];
+    }
+    truth = base.base_of(pi);
+  }
+};
+
+}  // namespace
+
+// 50 logs of 10 s with a logger's faults (jitter 0.7-2.1 ms, 5 % repeated rows, 8.5 ms skipped
+// every 5 s), 2e-5 rad encoder steps and 1 N m torque noise: the share of base parameters within
+// 2 sigma of the truth's combinations should be about 95 % (Gaussian), inside 90-97 %. The
+// decimated noise fills 80 % of the new band (decimate()'s edge), so the least-squares sigma is
+// about sqrt(0.8) of the truth's spread: expect 92-94 %.
+TEST(ArmFit, PumaBaseParametersWithinTwoSigma) {
+  const PumaCase c;
+  int inside = 0, total = 0;
+  for (unsigned seed = 1; seed <= 50; ++seed) {
+    test::ArmLogOptions lo;
+    lo.seed = seed;
+    lo.duration_s = 10.0;
+    lo.noise_Nm = 1.0;
+    const identify::ArmRecord rec = test::synthetic_arm_log(c.dyn, c.fr, lo);
+    const identify::ArmFitSummary f = identify::fit_arm(c.reg, c.base, rec, {});
+    ASSERT_EQ(f.status, identify::ArmFitStatus::Solved) << "seed " << seed << ": " << f.message;
+    for (int i = 0; i < c.base.count(); ++i, ++total) inside += std::abs(f.theta[i] - c.truth[i]) <= 2.0 * f.stddev[i];
+    if (seed == 1) {
+      EXPECT_GT(f.signals.repeated_rows, 100u);
+      EXPECT_GE(f.signals.max_gap_s, 8.5e-3);
+      EXPECT_TRUE(f.signals.cutoff_from_data);
+      EXPECT_NEAR(f.signals.cutoff_Hz, 5.0 * f.signals.motion_bandwidth_Hz, 1e-9);
+      // White noise through decimate(): variance times 0.8 / r.
+      const double expected = 1.0 * std::sqrt(0.8 / f.signals.decimation);
+      // (above it by the model's own error: the filters' lag on q'', the sign at reversals)
+      for (const auto& j : f.joints) {
+        EXPECT_GT(j.sigma_Nm, 0.8 * expected);
+        EXPECT_LT(j.sigma_Nm, 2.0 * expected) << "expected " << expected;
+      }
+    }
+  }
+  const double share = static_cast<double>(inside) / total;
+  EXPECT_GE(share, 0.90) << inside << " of " << total;
+  EXPECT_LE(share, 0.97) << inside << " of " << total;
+  RecordProperty("share_within_2_sigma", std::to_string(share));
+}
+
+// Only the base joint moves: gravity and the outer links' inertia are seen at one pose, so most
+// base parameters are not identifiable; those that are and the combinations reported match the truth.
+TEST(ArmFit, LogThatExcitesTooLittleIsReported) {
+  const PumaCase c;
+  test::ArmLogOptions lo;
+  lo.duration_s = 10.0;
+  lo.moving = {true, false, false};
+  const identify::ArmRecord rec = test::synthetic_arm_log(c.dyn, c.fr, lo);
+  const identify::ArmFitSummary f = identify::fit_arm(c.reg, c.base, rec, {});
+  ASSERT_EQ(f.status, identify::ArmFitStatus::NotIdentifiable) << f.message;
+  EXPECT_FALSE(f.combinations.empty());
+  int alone = 0;
+  for (int i = 0; i < c.base.count(); ++i) {
+    if (!f.identifiable[static_cast<size_t>(i)]) continue;
+    ++alone;
+    EXPECT_LE(std::abs(f.theta[i] - c.truth[i]), 4.0 * f.stddev[i]) << c.base.combinations[static_cast<size_t>(i)];
+  }
+  EXPECT_GT(alone, 0);
+  EXPECT_LT(alone, c.base.count());
+  for (const auto& comb : f.combinations)
+    EXPECT_LE(std::abs(comb.value - comb.base_coefficients.dot(c.truth)), 4.0 * comb.stddev + 1e-9) << comb.base_text;
+}
