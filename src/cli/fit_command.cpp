@@ -25,6 +25,7 @@
 #include "io/output.hpp"
 #include "io/plot.hpp"
 #include "io/text.hpp"
+#include "pipeline/arm_identify.hpp"
 
 namespace jointdyn::cli {
 namespace {
@@ -56,6 +57,7 @@ struct FitArgs {
   double gear_ratio = -1;
   bool quiet = false;
   std::string units;  //!< --units (table only)
+  double cutoff_hz = -1;  //!< --cutoff-hz (rigid-body arm configs only)
 };
 
 //! The plot of the fit (empty script when there is no time record); data files by bare name.
@@ -349,7 +351,37 @@ bool plot_result(const FitArgs& a, const identify::FitRequest& req, const identi
   return false;
 }
 
+// A rigid-body arm config (arm.urdf or arm.dh): IDIM-WLS of its base parameters, the workflow
+// in pipeline/arm_identify.hpp; the joint-model flags do not apply and are refused.
+int run_arm_fit(const FitArgs& a) {
+  const std::pair<const char*, bool> joint_only[] = {
+      {"--fix", !a.fix.empty()}, {"--initial", !a.initial.empty()}, {"--bound", !a.bound.empty()},
+      {"--untie-ke", a.untie_ke}, {"--estimate-x0", a.estimate_x0}, {"--estimate-offsets", a.estimate_offsets},
+      {"--remove-mean", a.remove_mean}, {"--coulomb", a.coulomb}, {"--voltage-offset", a.voltage_offset},
+      {"--dead-zone", a.dead_zone}, {"--input-delay", a.input_delay >= 0}, {"--estimate-delay", a.estimate_delay >= 0},
+      {"--loss", !a.loss.empty()}, {"--loss-scale", a.loss_scale > 0}, {"--starts", a.starts > 0}, {"--seed", a.seed >= 0},
+      {"--gear-ratio", a.gear_ratio > 0}, {"--plot", !a.plot.empty()}, {"--report", !a.report.empty()},
+      {"--print-config", a.print_config}, {"--units", !a.units.empty()}, {"--format csv", a.format == Format::Csv}};
+  for (const auto& f : joint_only)
+    if (f.second) throw InputError(f.first, "does not apply to a rigid-body arm config (" + a.config + "); an arm fit takes --data, --cutoff-hz, --format table|json, --out");
+  pipeline::ArmFitRequest req;
+  req.config = a.config;
+  req.data = a.data;
+  if (a.cutoff_hz > 0) req.cutoff_Hz = a.cutoff_hz;
+  const pipeline::ArmFitRun run = pipeline::fit_arm_config(req);
+  const io::Json json = pipeline::arm_fit_json(run);
+  io::OutputSet outputs;
+  if (!a.out.empty()) outputs.stage(a.out, json.dump(2) + "\n");
+  std::cout << (a.format == Format::Json ? json.dump(2) + "\n" : pipeline::arm_fit_text(run));
+  outputs.commit();
+  if (!a.out.empty() && !a.quiet)
+    std::cerr << "jointdyn fit: wrote " << a.out << " (validate it with `jointdyn validate " << a.out << " --data OTHER.csv`)\n";
+  return pipeline::exit_code(run);
+}
+
 int run_fit(FitArgs a) {
+  if (!a.config.empty() && !looks_like_record(a.config) && io::is_rigid_body_arm_config(a.config)) return run_arm_fit(a);
+  if (a.cutoff_hz > 0) throw InputError("--cutoff-hz", "applies to rigid-body arm configs (arm.urdf or arm.dh) only");
   if (!a.config.empty() && looks_like_record(a.config)) {
     std::error_code ec;
     if (!std::filesystem::exists(a.config, ec))
@@ -445,7 +477,15 @@ void add_fit_command(CLI::App& app, int* exit_code) {
       "  jointdyn fit configs/undcmotor_prbs.yaml --out FIT.yaml --plot FIT.svg\n"
       "  jointdyn fit datasets/friction_delay_prbs.yaml --coulomb --voltage-offset --estimate-delay 5\n"
       "  jointdyn fit configs/emps.yaml --data ../shared/data/real/emps/emps_train.csv --out emps_fit.yaml\n"
-      "  jointdyn margins FIT.yaml");
+      "  jointdyn margins FIT.yaml\n"
+      "Rigid-body arm configs (arm.urdf or arm.dh, configs/puma560.yaml): IDIM-WLS of the arm's base parameters\n"
+      "(identifiable combinations of each link's mass, first moments and inertia about its frame origin, and per\n"
+      "joint armature, viscous, Coulomb and offset torques) from one log with time_s and per joint\n"
+      "<joint>_position_rad, optionally <joint>_velocity_rad_s, and <joint>_torque_Nm or <joint>_current_A (n Kt i).\n"
+      "Exit 1 when the log excites too little (the JSON names the combinations it does determine):\n"
+      "  jointdyn arm configs/puma560.yaml --simulate --step joint2=0.5 --step joint3=-0.5 --duration 4 --loop-gain 250 --sample-rate 1000 --out sim.csv\n"
+      "  jointdyn fit configs/puma560.yaml --data sim.csv --cutoff-hz 20 --out arm_fit.json --format json  # exit 1\n"
+      "  jointdyn validate arm_fit.json --data sim.csv");
   sub->add_option("config,--config", a->config,
                   "Fit config (YAML with data:/identify: sections; optional), or a record CSV as --data takes it "
                   "(jointdyn fit RECORD.csv)")
@@ -485,6 +525,10 @@ void add_fit_command(CLI::App& app, int* exit_code) {
   sub->add_option("--report", a->report, "Also write the report (in --format) to this file");
   add_units_option(sub, &a->units);
   sub->add_option("--plot", a->plot, plot_option_help("measured and fitted traces with residuals"));
+  sub->add_option("--cutoff-hz", a->cutoff_hz,
+                  "Rigid-body arm configs: low-pass cut-off of the positions [Hz] (default: 5 x the motion bandwidth), "
+                  "e.g. --cutoff-hz 20")
+      ->check(kPositive);
   sub->add_flag("--print-config", a->print_config, "Print the effective settings with their origins and exit");
   sub->add_flag("-q,--quiet", a->quiet, "No progress on stderr");
   sub->callback([a, exit_code]() { *exit_code = run_fit(*a); });

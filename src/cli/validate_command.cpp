@@ -19,6 +19,7 @@
 #include "core/error.hpp"
 #include "io/output.hpp"
 #include "io/plot.hpp"
+#include "pipeline/arm_identify.hpp"
 #include "pipeline/validate.hpp"
 #include "pipeline/validate_report.hpp"
 
@@ -89,7 +90,21 @@ bool plot_voltage(const std::string& svg_base, const pipeline::ValidationModel& 
   return true;
 }
 
+// An arm identification (`jointdyn fit ARM_CONFIG --out FILE`): torque predicted per joint.
+int run_arm_validate(const ValidateArgs& a) {
+  const pipeline::ArmValidateRun run = pipeline::validate_arm_identification(a.fit, a.data);
+  const std::string out = a.format == Format::Json ? pipeline::arm_validate_json(run).dump(2) + "\n" : pipeline::arm_validate_text(run);
+  io::OutputSet outputs;
+  if (!a.out.empty()) outputs.stage(a.out, out);
+  std::cout << out;
+  outputs.commit();
+  for (const auto& p : run.predictions)
+    if (!p.ok) return 1;
+  return 0;
+}
+
 int run_validate(const ValidateArgs& a) {
+  if (pipeline::is_arm_identification(a.fit)) return run_arm_validate(a);
   const pipeline::ValidationModel model = pipeline::load_validation_model(a.fit, a.config);
   const units::DisplayUnits shown = units::DisplayUnits::parse(a.units);
   if (model.mechanical && !shown.is_si())
@@ -153,7 +168,13 @@ void add_validate_command(CLI::App& app, int* exit_code) {
       "      --max-error 6.5 --plot pulses.svg\n"
       "  jointdyn fit --data datasets/servo_prbs.csv --out servo_fit.yaml\n"
       "  jointdyn validate servo_fit.yaml --data datasets/servo_step.csv --plot servo_step.svg\n"
-      "  jointdyn validate servo_fit.yaml --data datasets/servo_step.csv --units deg,rpm,mA   # rms errors in deg, rpm, mA");
+      "  jointdyn validate servo_fit.yaml --data datasets/servo_step.csv --units deg,rpm,mA   # rms errors in deg, rpm, mA\n"
+      "An arm identification (`jointdyn fit ARM_CONFIG --data LOG.csv --out arm_fit.json`): per joint the fit %,\n"
+      "rms and largest error of the torque it predicts on each record (JSON joints[]: name, fit_pct, rms_error_Nm,\n"
+      "max_error_Nm), processed as in the fit:\n"
+      "  jointdyn arm configs/puma560.yaml --simulate --step joint2=0.5 --duration 4 --loop-gain 250 --sample-rate 1000 --out sim.csv\n"
+      "  jointdyn fit configs/puma560.yaml --data sim.csv --cutoff-hz 20 --out arm_fit.json  # exit 1\n"
+      "  jointdyn validate arm_fit.json --data sim.csv --format json");
   sub->add_option("fit,--fit", args->fit, "Fit result (YAML) written by `jointdyn fit --out`")
       ->required()
       ->check(kExistingFile);

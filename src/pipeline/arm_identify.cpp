@@ -1,0 +1,294 @@
+// jointdyn/pipeline/arm_identify.cpp: the arm identification workflow (pipeline/arm_identify.hpp).
+#include "pipeline/arm_identify.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "io/csv_table.hpp"
+
+namespace jointdyn::pipeline {
+namespace {
+
+constexpr int kFormatVersion = 1;
+const char* kConvention =
+    "per link: m [kg], m c [kg m] (c the centre of mass), inertia about the link frame origin [kg m^2] in link-frame "
+    "axes (the URDF child frame, on the joint axis; fixed links lumped into the moving one before them); per "
+    "joint: Ia armature [kg m^2] (tau += Ia q''), Fv viscous [N m s/rad], Fc Coulomb [N m] (Fc sign(q')), offset [N m]";
+
+identify::ArmFitOptions fit_options(const ArmFitRequest& r) {
+  identify::ArmFitOptions o;
+  o.signals.cutoff_Hz = r.cutoff_Hz;
+  return o;
+}
+
+io::Json terms_json(const model::ArmJointTerms& t) {
+  return io::Json{{"armature", t.armature}, {"viscous", t.viscous}, {"coulomb", t.coulomb}, {"offset", t.offset}};
+}
+
+io::Json joints_json(const std::vector<std::string>& names, const std::vector<identify::ArmJointResidual>& js,
+                     bool with_sigma) {
+  io::Json a = io::Json::array();
+  for (size_t j = 0; j < js.size() && j < names.size(); ++j) {
+    io::Json o{{"name", names[j]}};
+    if (with_sigma) o["sigma_Nm"] = io::json_number(js[j].sigma_Nm);
+    o["fit_pct"] = io::json_number(js[j].fit_pct);
+    o["rms_error_Nm"] = io::json_number(js[j].rms_error_Nm);
+    o["max_error_Nm"] = io::json_number(js[j].max_error_Nm);
+    a.push_back(o);
+  }
+  return a;
+}
+
+std::vector<std::string> joint_names(const model::ArmModel& arm) {
+  std::vector<std::string> n;
+  for (const auto* s : arm.moving()) n.push_back(s->joint_name);
+  return n;
+}
+
+}  // namespace
+
+ArmLog read_arm_log(const std::string& path, const io::ArmConfig& cfg) {
+  const io::CsvTable t = io::read_csv(path);
+  const std::string where = location(path, t.header_line);
+  const std::vector<std::string> names = joint_names(cfg.arm);
+  const int n = static_cast<int>(names.size());
+  auto need = [&](const std::string& col) {
+    const int c = t.find(col);
+    if (c < 0)
+      throw InputError(where, "column '" + col + "' missing: an arm log has time_s and per joint <joint>_position_rad, "
+                              "optionally <joint>_velocity_rad_s, and <joint>_torque_Nm or <joint>_current_A (joints: " +
+                              [&] {
+                                std::string s;
+                                for (const auto& x : names) s += (s.empty() ? "" : ", ") + x;
+                                return s;
+                              }() + ")");
+    return c;
+  };
+  ArmLog log;
+  const Eigen::Index N = static_cast<Eigen::Index>(t.rows());
+  log.record.t_s = t.columns[static_cast<size_t>(need("time_s"))];
+  log.record.q_rad.resize(N, n);
+  log.record.tau_Nm.resize(N, n);
+  bool any_velocity = false, all_velocity = true, currents = false, torques = false;
+  for (int j = 0; j < n; ++j) any_velocity |= t.find(names[static_cast<size_t>(j)] + "_velocity_rad_s") >= 0;
+  if (any_velocity) log.record.qd_rad_s.resize(N, n);
+  for (int j = 0; j < n; ++j) {
+    const std::string& nm = names[static_cast<size_t>(j)];
+    const auto& q = t.columns[static_cast<size_t>(need(nm + "_position_rad"))];
+    log.record.q_rad.col(j) = Eigen::Map<const Eigen::VectorXd>(q.data(), N);
+    if (any_velocity) {
+      const int c = t.find(nm + "_velocity_rad_s");
+      all_velocity &= c >= 0;
+      if (c >= 0) log.record.qd_rad_s.col(j) = Eigen::Map<const Eigen::VectorXd>(t.columns[static_cast<size_t>(c)].data(), N);
+    }
+    const int ct = t.find(nm + "_torque_Nm");
+    if (ct >= 0) {
+      torques = true;
+      log.record.tau_Nm.col(j) = Eigen::Map<const Eigen::VectorXd>(t.columns[static_cast<size_t>(ct)].data(), N);
+      continue;
+    }
+    const int ci = need(nm + "_current_A");
+    currents = true;
+    const model::JointParams& m = cfg.arm.motors[static_cast<size_t>(j)];
+    log.record.tau_Nm.col(j) = m.gear_ratio * m.torque_constant_Nm_per_A *
+                               Eigen::Map<const Eigen::VectorXd>(t.columns[static_cast<size_t>(ci)].data(), N);
+  }
+  if (any_velocity && !all_velocity)
+    throw InputError(where, "velocity columns for some joints only: give <joint>_velocity_rad_s for every joint or none");
+  log.input = currents && torques ? "mixed" : currents ? "current" : "torque";
+  return log;
+}
+
+ArmFitRun fit_arm_config(const ArmFitRequest& request) {
+  if (request.data.size() != 1)
+    throw InputError("--data", "an arm fit takes exactly one log (--data LOG.csv); " + std::to_string(request.data.size()) +
+                                   " given");
+  ArmFitRun run;
+  run.request = request;
+  run.cfg = io::load_arm_config(request.config);
+  run.config_path = std::filesystem::absolute(request.config).lexically_normal().string();
+  const ArmLog log = read_arm_log(request.data[0], run.cfg);
+  run.input = log.input;
+  const identify::ArmFitOptions o = fit_options(request);
+  std::string err;
+  if (!o.IsValid(&err)) throw InputError("--cutoff-hz", err);
+  run.regressor = model::ArmRegressor(run.cfg.arm, request.terms);
+  run.base = model::base_parameters(run.regressor, run.cfg.arm);
+  run.prior = run.base.base_of(run.regressor.parameters(run.cfg.arm));
+  run.fit = identify::fit_arm(run.regressor, run.base, log.record, o);
+  return run;
+}
+
+int exit_code(const ArmFitRun& run) { return run.fit.status == identify::ArmFitStatus::Solved ? 0 : 1; }
+
+io::Json arm_fit_json(const ArmFitRun& run) {
+  const identify::ArmFitSummary& f = run.fit;
+  const identify::ArmSignals& s = f.signals;
+  io::Json j{{"arm_identification", kFormatVersion},
+             {"method", "IDIM-WLS"},
+             {"arm", run.cfg.arm.name},
+             {"arm_config", run.config_path},
+             {"data", run.request.data},
+             {"input", run.input},
+             {"status", identify::to_string(f.status)},
+             {"message", f.message},
+             {"units", "SI"},
+             {"parameter_convention", kConvention},
+             {"terms", terms_json(run.request.terms)},
+             {"full_parameter_count", run.regressor.num_parameters()},
+             {"base_parameter_count", run.base.count()},
+             {"condition_number", io::json_number(f.condition_number)},
+             {"scaled_condition_number", io::json_number(f.scaled_condition_number)},
+             {"weighted_sigma", io::json_number(f.sigma)}};
+  io::Json bp = io::Json::array();
+  for (int i = 0; i < run.base.count(); ++i) {
+    const bool fitted = f.theta.size() == run.base.count();
+    const bool id = fitted && f.identifiable[static_cast<size_t>(i)];
+    bp.push_back(io::Json{{"name", run.base.names[static_cast<size_t>(i)]},
+                          {"combination", run.base.combinations[static_cast<size_t>(i)]},
+                          {"unit", run.base.units[static_cast<size_t>(i)]},
+                          {"value", id ? io::json_number(f.theta[i]) : io::Json(nullptr)},
+                          {"std", id ? io::json_number(f.stddev[i]) : io::Json(nullptr)},
+                          {"identifiable", id},
+                          {"estimate", fitted ? io::json_number(f.theta[i]) : io::Json(nullptr)},
+                          {"config_value", io::json_number(run.prior[i])}});
+  }
+  j["base_parameters"] = bp;
+  io::Json combos = io::Json::array();
+  for (const auto& c : f.combinations)
+    combos.push_back(io::Json{{"combination", c.full_text}, {"base_combination", c.base_text},
+                              {"value", io::json_number(c.value)}, {"std", io::json_number(c.stddev)}});
+  j["identifiable_combinations"] = combos;
+  j["signal_processing"] = io::Json{{"sample_rate_Hz", io::json_number(s.sample_rate_Hz)},
+                                    {"cutoff_Hz", io::json_number(s.cutoff_Hz)},
+                                    {"cutoff_from_data", s.cutoff_from_data},
+                                    {"motion_bandwidth_Hz", io::json_number(s.motion_bandwidth_Hz)},
+                                    {"decimation", s.decimation},
+                                    {"edge_samples", s.edge_samples},
+                                    {"rows_per_joint", f.rows_used},
+                                    {"raw_rows", s.raw_rows},
+                                    {"repeated_rows", s.repeated_rows},
+                                    {"out_of_order_rows", s.out_of_order_rows},
+                                    {"gaps", s.gaps},
+                                    {"max_gap_s", s.max_gap_s}};
+  j["joints"] = joints_json(joint_names(run.cfg.arm), f.joints, true);
+  return j;
+}
+
+std::string arm_fit_text(const ArmFitRun& run) {
+  const identify::ArmFitSummary& f = run.fit;
+  std::ostringstream o;
+  o << "arm " << run.cfg.arm.name << ": " << f.BriefReport() << "\n";
+  if (f.status == identify::ArmFitStatus::BadRecord) return o.str();
+  o << run.base.count() << " base parameters of " << run.regressor.num_parameters() << " (" << run.base.inertial_count
+    << " inertial, " << run.base.joint_term_count << " joint terms); cut-off " << io::format_number(f.signals.cutoff_Hz)
+    << " Hz" << (f.signals.cutoff_from_data ? " (from the data)" : "") << ", decimation " << f.signals.decimation << "\n";
+  std::vector<std::vector<std::string>> rows{{"base parameter", "value", "std", "identifiable", "config"}};
+  for (int i = 0; i < run.base.count(); ++i) {
+    const bool id = f.identifiable[static_cast<size_t>(i)];
+    rows.push_back({run.base.combinations[static_cast<size_t>(i)], id ? io::format_number(f.theta[i]) : "-",
+                    id ? io::format_number(f.stddev[i]) : "-", id ? "yes" : "no", io::format_number(run.prior[i])});
+  }
+  o << io::format_table(rows);
+  if (!f.combinations.empty()) {
+    o << "identifiable combinations:\n";
+    for (const auto& c : f.combinations)
+      o << "  " << c.base_text << " = " << io::format_number(c.value) << " +- " << io::format_number(c.stddev) << "\n";
+  }
+  std::vector<std::vector<std::string>> jr{{"joint", "sigma [N m]", "fit %", "rms [N m]", "max [N m]"}};
+  const auto names = joint_names(run.cfg.arm);
+  for (size_t j = 0; j < f.joints.size(); ++j)
+    jr.push_back({names[j], io::format_number(f.joints[j].sigma_Nm), io::format_number(f.joints[j].fit_pct),
+                  io::format_number(f.joints[j].rms_error_Nm), io::format_number(f.joints[j].max_error_Nm)});
+  o << io::format_table(jr);
+  return o.str();
+}
+
+bool is_arm_identification(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return false;
+  char c = 0;
+  while (in.get(c) && std::isspace(static_cast<unsigned char>(c))) {
+  }
+  if (c != '{') return false;
+  in.unget();
+  const io::Json j = io::Json::parse(in, nullptr, false);
+  return !j.is_discarded() && j.is_object() && j.contains("arm_identification");
+}
+
+ArmValidateRun validate_arm_identification(const std::string& identified, const std::vector<std::string>& data) {
+  if (data.empty()) throw InputError("--data", "give the log(s) to validate on: --data OTHER.csv");
+  std::ifstream in(identified);
+  const io::Json j = io::Json::parse(in, nullptr, false);
+  if (j.is_discarded() || !j.contains("base_parameters") || !j.contains("arm_config") || !j.contains("signal_processing"))
+    throw InputError(identified, "not an arm identification written by `jointdyn fit ARM_CONFIG --out FILE`");
+  const io::ArmConfig cfg = io::load_arm_config(j["arm_config"].get<std::string>());
+  model::ArmJointTerms terms;
+  const auto& t = j["terms"];
+  terms.armature = t.value("armature", true), terms.viscous = t.value("viscous", true);
+  terms.coulomb = t.value("coulomb", true), terms.offset = t.value("offset", true);
+  const model::ArmRegressor reg(cfg.arm, terms);
+  const model::BaseParameters base = model::base_parameters(reg, cfg.arm);
+  const auto& bp = j["base_parameters"];
+  if (static_cast<int>(bp.size()) != base.count())
+    throw InputError(identified, "its " + std::to_string(bp.size()) + " base parameters do not match the " +
+                                     std::to_string(base.count()) + " of " + j["arm_config"].get<std::string>() +
+                                     " (the arm config changed since the fit?)");
+  Eigen::VectorXd theta(base.count());
+  for (int i = 0; i < base.count(); ++i) {
+    const auto& e = bp[static_cast<size_t>(i)];
+    if (e.value("name", std::string()) != base.names[static_cast<size_t>(i)] || !e["estimate"].is_number())
+      throw InputError(identified, "base parameter " + std::to_string(i + 1) + " ('" + e.value("name", std::string()) +
+                                       "') does not match the arm config's '" + base.names[static_cast<size_t>(i)] +
+                                       "' or has no estimate");
+    theta[i] = e["estimate"].get<double>();
+  }
+  identify::ArmSignalOptions so;
+  const auto& sp = j["signal_processing"];
+  so.cutoff_Hz = sp["cutoff_Hz"].get<double>();
+  so.decimation = sp["decimation"].get<int>();
+  so.edge_samples = sp["edge_samples"].get<int>();
+  ArmValidateRun run;
+  run.identified = identified;
+  run.joint_names = joint_names(cfg.arm);
+  run.data = data;
+  for (const auto& d : data) {
+    const ArmLog log = read_arm_log(d, cfg);
+    run.predictions.push_back(identify::predict_arm(reg, base, theta, log.record, so));
+  }
+  return run;
+}
+
+io::Json arm_validate_json(const ArmValidateRun& run) {
+  io::Json recs = io::Json::array();
+  for (size_t i = 0; i < run.predictions.size(); ++i) {
+    const auto& p = run.predictions[i];
+    io::Json r{{"data", run.data[i]}, {"ok", p.ok}};
+    if (!p.ok) r["message"] = p.message;
+    r["joints"] = joints_json(run.joint_names, p.joints, false);
+    recs.push_back(r);
+  }
+  io::Json j{{"identified", run.identified}, {"units", "SI"}, {"records", recs}};
+  if (run.predictions.size() == 1) j["joints"] = recs[0]["joints"];
+  return j;
+}
+
+std::string arm_validate_text(const ArmValidateRun& run) {
+  std::ostringstream o;
+  for (size_t i = 0; i < run.predictions.size(); ++i) {
+    const auto& p = run.predictions[i];
+    o << "validate " << run.identified << " on " << run.data[i] << (p.ok ? "" : ": " + p.message) << "\n";
+    if (!p.ok) continue;
+    std::vector<std::vector<std::string>> rows{{"joint", "fit %", "rms [N m]", "max [N m]"}};
+    for (size_t j = 0; j < p.joints.size(); ++j)
+      rows.push_back({run.joint_names[j], io::format_number(p.joints[j].fit_pct), io::format_number(p.joints[j].rms_error_Nm),
+                      io::format_number(p.joints[j].max_error_Nm)});
+    o << io::format_table(rows);
+  }
+  return o.str();
+}
+
+}  // namespace jointdyn::pipeline

@@ -1,0 +1,72 @@
+// jointdyn/pipeline/arm_identify.hpp: `jointdyn fit ARM_CONFIG --data LOG.csv` and `jointdyn
+// validate IDENTIFIED.json --data OTHER.csv` for a rigid-body arm config (issue 25): the log read
+// and mapped to the arm's joints, the base parameters (model/arm_base_parameters.hpp), IDIM-WLS
+// (identify/arm_fit.hpp), the result as JSON (also the file validate reads) or a table.
+//
+// Log columns (SI): time_s; per joint <joint>_position_rad, optionally <joint>_velocity_rad_s,
+// and <joint>_torque_Nm (link side) or <joint>_current_A (torque = n Kt i with the config's gear
+// ratio and torque constant of that joint).
+#pragma once
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "identify/arm_fit.hpp"
+#include "io/arm_config.hpp"
+#include "io/output.hpp"
+#include "model/arm_base_parameters.hpp"
+#include "model/arm_regressor.hpp"
+
+namespace jointdyn::pipeline {
+
+struct ArmFitRequest {
+  std::string config;               //!< the arm config (io::is_rigid_body_arm_config)
+  std::vector<std::string> data;    //!< --data: exactly one log
+  double cutoff_Hz = std::numeric_limits<double>::quiet_NaN();  //!< --cutoff-hz; NaN: from the data
+  model::ArmJointTerms terms;       //!< all on
+};
+
+//! A log mapped to an arm's joints. input: "torque", "current" or "mixed".
+struct ArmLog {
+  identify::ArmRecord record;
+  std::string input = "torque";
+};
+
+//! Read LOG.csv for this arm. InputError (file:line: column ...) for a missing column.
+ArmLog read_arm_log(const std::string& path, const io::ArmConfig& cfg);
+
+struct ArmFitRun {
+  io::ArmConfig cfg;
+  std::string config_path;  //!< absolute
+  ArmFitRequest request;
+  std::string input;
+  model::ArmRegressor regressor;
+  model::BaseParameters base;
+  Eigen::VectorXd prior;    //!< the config's base parameters (K pi of its links and motors)
+  identify::ArmFitSummary fit;
+};
+
+//! Load, read, fit. InputError for bad input (not one --data, a bad log).
+ArmFitRun fit_arm_config(const ArmFitRequest& request);
+//! 0 solved, 1 otherwise (not identifiable, bad record).
+int exit_code(const ArmFitRun& run);
+//! The report; also the file `validate` reads (key "arm_identification").
+io::Json arm_fit_json(const ArmFitRun& run);
+std::string arm_fit_text(const ArmFitRun& run);
+
+//! True when the file is JSON with an "arm_identification" key (written by arm_fit_json).
+bool is_arm_identification(const std::string& path);
+
+struct ArmValidateRun {
+  std::string identified;
+  std::vector<std::string> joint_names;
+  std::vector<std::string> data;
+  std::vector<identify::ArmPrediction> predictions;  //!< one per --data
+};
+//! InputError when the file is not an identification or its arm config changed under it.
+ArmValidateRun validate_arm_identification(const std::string& identified, const std::vector<std::string>& data);
+//! {"identified", "records": [{"data", "joints": [{"name", "fit_pct", "rms_error_Nm", "max_error_Nm"}]}]}
+io::Json arm_validate_json(const ArmValidateRun& run);
+std::string arm_validate_text(const ArmValidateRun& run);
+
+}  // namespace jointdyn::pipeline
