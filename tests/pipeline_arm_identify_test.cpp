@@ -210,3 +210,50 @@ TEST(ArmFit, LogThatExcitesTooLittleIsReported) {
   for (const auto& comb : f.combinations)
     EXPECT_LE(std::abs(comb.value - comb.base_coefficients.dot(c.truth)), 4.0 * comb.stddev + 1e-9) << comb.base_text;
 }
+
+namespace {
+identify::ArmRecord slice(const identify::ArmRecord& r, double from, double to) {
+  const size_t n = r.t_s.size(), a = static_cast<size_t>(from * n), b = static_cast<size_t>(to * n);
+  identify::ArmRecord s;
+  s.t_s.assign(r.t_s.begin() + static_cast<std::ptrdiff_t>(a), r.t_s.begin() + static_cast<std::ptrdiff_t>(b));
+  s.q_rad = r.q_rad.middleRows(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b - a));
+  s.tau_Nm = r.tau_Nm.middleRows(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b - a));
+  return s;
+}
+}  // namespace
+
+// The Panda from a 20 s log with a logger's faults, wrist joints whose torque is mostly friction
+// and an offset on every joint: identified on the first 70 %, validated on the last 30 %.
+TEST(ArmFit, PandaIdentifiedOnSeventyValidatedOnThirtyPercent) {
+  const model::ArmModel arm = panda();
+  const model::ArmRegressor reg(arm);
+  const model::BaseParameters base = model::base_parameters(reg, arm);
+  const model::ArmDynamics dyn(arm);
+  test::ArmFriction fr;
+  fr.fv = Eigen::VectorXd::Constant(7, 0.5), fr.fc = Eigen::VectorXd::Constant(7, 0.8);
+  fr.offset = Eigen::VectorXd::LinSpaced(7, 0.1, 0.4);
+  test::ArmLogOptions lo;
+  lo.noise_Nm = 0.1;
+  lo.amplitude_rad = 0.6;
+  const identify::ArmRecord rec = test::synthetic_arm_log(dyn, fr, lo);
+  const identify::ArmFitSummary f = identify::fit_arm(reg, base, slice(rec, 0.0, 0.7), {});
+  ASSERT_EQ(f.status, identify::ArmFitStatus::Solved) << f.message;
+  identify::ArmSignalOptions so;
+  so.cutoff_Hz = f.signals.cutoff_Hz, so.decimation = f.signals.decimation, so.edge_samples = f.signals.edge_samples;
+  const identify::ArmPrediction p = identify::predict_arm(reg, base, f.theta, slice(rec, 0.7, 1.0), so);
+  ASSERT_TRUE(p.ok) << p.message;
+  // Measured on this seed: 98.1-99.1 % per joint on the last 30 % (rms 0.01-0.07 N m against 0.1 N m
+  // of noise before decimation); what is left is the noise in the decimated band and the error of
+  // the 69 estimates from 87 rows per joint.
+  for (int j = 0; j < 7; ++j) EXPECT_GT(p.joints[static_cast<size_t>(j)].fit_pct, 97.0) << "joint " << j + 1;
+  // The truth's combinations within 2 sigma: about 95 % of them (one seed: at least 85 %).
+  Eigen::VectorXd pi = reg.parameters(arm);
+  for (int k = 0; k < 7; ++k) {
+    const int c = reg.joint_terms_begin() + 4 * k;
+    pi[c + 1] = fr.fv[k], pi[c + 2] = fr.fc[k], pi[c + 3] = fr.offset[k];
+  }
+  const Eigen::VectorXd truth = base.base_of(pi);
+  int inside = 0;
+  for (int i = 0; i < base.count(); ++i) inside += std::abs(f.theta[i] - truth[i]) <= 2.0 * f.stddev[i];
+  EXPECT_GE(inside, static_cast<int>(0.85 * base.count())) << inside << " of " << base.count();
+}

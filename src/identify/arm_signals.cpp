@@ -147,10 +147,11 @@ bool arm_signals(const ArmRecord& r, const ArmSignalOptions& o, ArmSignals* s, s
   // 4. Decimation and edges.
   s->decimation = o.decimation > 0 ? o.decimation : std::max(1, static_cast<int>(std::floor(0.4 * fs / s->cutoff_Hz)));
   s->edge_samples = o.edge_samples >= 0 ? o.edge_samples : static_cast<int>(std::ceil(2.0 * fs / s->cutoff_Hz));
-  if (M < static_cast<size_t>(8 * (s->edge_samples + s->decimation)))
+  const size_t need = static_cast<size_t>(2 * s->edge_samples + 4 * s->decimation);
+  if (M < need)
     return bad("the log is too short for the filters: " + std::to_string(M) + " samples at " + std::to_string(fs) +
-               " Hz, need " + std::to_string(8 * (s->edge_samples + s->decimation)) + " (cut-off " +
-               std::to_string(s->cutoff_Hz) + " Hz)");
+               " Hz, need " + std::to_string(need) + " (2 x " + std::to_string(s->edge_samples) + " edge samples and 4 x decimation " +
+               std::to_string(s->decimation) + " at a cut-off of " + std::to_string(s->cutoff_Hz) + " Hz)");
   const Sos bw = butterworth_lowpass(o.filter_order, s->cutoff_Hz, fs);
   s->q.resize(static_cast<Eigen::Index>(M), n);
   s->qd.resize(static_cast<Eigen::Index>(M), n);

@@ -60,7 +60,7 @@ struct ArmSignals {
   std::vector<size_t> used;
 };
 
-//! Process a log. false with *why when it cannot be: too short (fewer than 8 (edge + r) rows),
+//! Process a log. false with *why when it cannot be: too short (fewer than 2 edge + 4 r rows),
 //! a given cut-off not below Nyquist, non-finite values.
 bool arm_signals(const ArmRecord& record, const ArmSignalOptions& options, ArmSignals* out, std::string* why);
 
