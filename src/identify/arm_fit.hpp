@@ -11,6 +11,9 @@
 //     orthogonal to the columns before it is below that fraction of its norm (the data cannot tell
 //     it from them: its sigma would be inflated beyond 1 / tolerance) is not identifiable, and the
 //     combinations the data do determine are reported; the fit then keeps the identifiable columns.
+//     The test is on collinearity only: without a scale for each parameter, a column the log barely
+//     moves and a parameter that is truly 0 look alike, so such a parameter passes with a large
+//     stddev / |theta| (read both).
 // Pure math: no files, no stdout.
 #pragma once
 #include <Eigen/Core>

@@ -90,6 +90,7 @@ ArmLog read_arm_log(const std::string& path, const io::ArmConfig& cfg) {
       log.record.tau_Nm.col(j) = Eigen::Map<const Eigen::VectorXd>(t.columns[static_cast<size_t>(ct)].data(), N);
       continue;
     }
+    if (t.find(nm + "_current_A") < 0) need(nm + "_torque_Nm' or '" + nm + "_current_A");  // throws, naming both
     const int ci = need(nm + "_current_A");
     currents = true;
     const model::JointParams& m = cfg.arm.motors[static_cast<size_t>(j)];
@@ -152,6 +153,7 @@ io::Json arm_fit_json(const ArmFitRun& run) {
                           {"unit", run.base.units[static_cast<size_t>(i)]},
                           {"value", id ? io::json_number(f.theta[i]) : io::Json(nullptr)},
                           {"std", id ? io::json_number(f.stddev[i]) : io::Json(nullptr)},
+                          {"relative_std_pct", id ? io::json_number(100.0 * f.stddev[i] / std::abs(f.theta[i])) : io::Json(nullptr)},
                           {"identifiable", id},
                           {"estimate", fitted ? io::json_number(f.theta[i]) : io::Json(nullptr)},
                           {"config_value", io::json_number(run.prior[i])}});

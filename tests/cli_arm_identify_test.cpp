@@ -1,0 +1,88 @@
+// `jointdyn fit ARM_CONFIG --data LOG.csv` and `jointdyn validate IDENTIFIED --data OTHER.csv`
+// (issue 25) end to end: synthetic PUMA 560 logs (tests/arm_log_util.hpp) written as CSV, one
+// joint logged as a current, the JSON parsed; bad input exits 2 naming the file and column.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <fstream>
+
+#include "arm_log_util.hpp"
+#include "cli_util.hpp"
+#include "io/arm_config.hpp"
+
+using namespace jointdyn;
+
+namespace {
+
+// time_s, per joint position and torque; joint3 as a current (tau / (n Kt)).
+std::string write_log(const std::string& name, unsigned seed, const io::ArmConfig& cfg) {
+  const model::ArmDynamics dyn(cfg.arm);
+  test::ArmFriction fr;
+  fr.fv = Eigen::Vector3d(5.8, 9.5, 4.0), fr.fc = Eigen::Vector3d(2.0, 3.0, 1.5), fr.offset = Eigen::Vector3d(0.5, -1.0, 0.3);
+  test::ArmLogOptions lo;
+  lo.seed = seed;
+  lo.duration_s = 10.0;
+  lo.noise_Nm = 0.5;
+  const identify::ArmRecord r = test::synthetic_arm_log(dyn, fr, lo);
+  const double gain3 = cfg.arm.motors[2].gear_ratio * cfg.arm.motors[2].torque_constant_Nm_per_A;
+  std::string csv = "time_s,joint1_position_rad,joint1_torque_Nm,joint2_position_rad,joint2_torque_Nm,joint3_position_rad,joint3_current_A\n";
+  char buf[512];
+  for (size_t k = 0; k < r.t_s.size(); ++k) {
+    const Eigen::Index i = static_cast<Eigen::Index>(k);
+    std::snprintf(buf, sizeof buf, "%.9f,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", r.t_s[k], r.q_rad(i, 0), r.tau_Nm(i, 0),
+                  r.q_rad(i, 1), r.tau_Nm(i, 1), r.q_rad(i, 2), r.tau_Nm(i, 2) / gain3);
+    csv += buf;
+  }
+  return test::write_temp(name, csv);
+}
+
+}  // namespace
+
+TEST(CliArmIdentify, FitsThenValidatesOnAnotherLog) {
+  const io::ArmConfig cfg = io::load_arm_config(test::source_dir() + "/configs/puma560.yaml");
+  const std::string fit_log = write_log("fit.csv", 1, cfg), other = write_log("other.csv", 2, cfg);
+  const std::string out = test::temp_dir() + "/arm_fit.json";
+  const test::RunResult r = test::run_jointdyn("fit configs/puma560.yaml --data " + fit_log + " --format json --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out.substr(0, 2000);
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "solved");
+  EXPECT_EQ(j["input"], "mixed");
+  EXPECT_EQ(j["base_parameter_count"], 25);
+  EXPECT_EQ(j["full_parameter_count"], 42);
+  ASSERT_EQ(j["base_parameters"].size(), 25u);
+  for (const auto& b : j["base_parameters"]) {
+    EXPECT_TRUE(b["identifiable"].get<bool>()) << b["combination"];
+    EXPECT_GT(b["std"].get<double>(), 0.0);
+  }
+  // joint1.Fc: the truth, 2 N m, within 4 sigma.
+  const auto& fc1 = j["base_parameters"][16];
+  EXPECT_EQ(fc1["combination"], "joint1.Fc");
+  EXPECT_NEAR(fc1["value"].get<double>(), 2.0, 4.0 * fc1["std"].get<double>());
+  EXPECT_GT(j["condition_number"].get<double>(), 1.0);
+  EXPECT_EQ(j["joints"].size(), 3u);
+
+  const test::RunResult v = test::run_jointdyn("validate " + out + " --data " + other + " --format json");
+  ASSERT_EQ(v.exit_code, 0) << v.err << v.out;
+  const auto vj = nlohmann::json::parse(v.out);
+  ASSERT_EQ(vj["joints"].size(), 3u);
+  for (const auto& jt : vj["joints"]) {
+    EXPECT_GT(jt["fit_pct"].get<double>(), 95.0) << jt["name"];
+    EXPECT_GT(jt["max_error_Nm"].get<double>(), jt["rms_error_Nm"].get<double>());
+  }
+}
+
+TEST(CliArmIdentify, MissingColumnAndJointFlagsAreInputErrors) {
+  const std::string bad = test::write_temp("bad.csv", "time_s,joint1_position_rad\n0,0\n0.001,0\n");
+  const test::RunResult r = test::run_jointdyn("fit configs/puma560.yaml --data " + bad);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find(bad + ":1"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("joint1_torque_Nm"), std::string::npos) << r.err;
+  const test::RunResult f = test::run_jointdyn("fit configs/puma560.yaml --data " + bad + " --fix J=1");
+  EXPECT_EQ(f.exit_code, 2);
+  EXPECT_NE(f.err.find("--fix"), std::string::npos) << f.err;
+  const test::RunResult c = test::run_jointdyn("fit configs/emps.yaml --data " + bad + " --cutoff-hz 5");
+  EXPECT_EQ(c.exit_code, 2);
+  EXPECT_NE(c.err.find("--cutoff-hz"), std::string::npos) << c.err;
+}
