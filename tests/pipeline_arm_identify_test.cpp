@@ -8,6 +8,7 @@
 #include <random>
 
 #include "arm_log_util.hpp"
+#include "identify/arm_consistent.hpp"
 #include "identify/arm_fit.hpp"
 #include "io/arm_config.hpp"
 #include "io/urdf_reader.hpp"
@@ -256,4 +257,35 @@ TEST(ArmFit, PandaIdentifiedOnSeventyValidatedOnThirtyPercent) {
   int inside = 0;
   for (int i = 0; i < base.count(); ++i) inside += std::abs(f.theta[i] - truth[i]) <= 2.0 * f.stddev[i];
   EXPECT_GE(inside, static_cast<int>(0.85 * base.count())) << inside << " of " << base.count();
+  // The nearest physical full set predicts as the base solution does (measured: 0.016 %).
+  const identify::ArmConsistentResult pc = identify::consistent_parameters(reg, base, f, reg.parameters(arm));
+  ASSERT_TRUE(pc.ok) << pc.message;
+  EXPECT_LT(pc.torque_difference_pct, 1.0);
+}
+
+// The PUMA's published set is not physical (link 1 semi-definite, link 3 breaking the triangle
+// inequality); the consistent set nearest to an identified base solution is, and predicts the
+// torques within 1 % of the base solution's.
+TEST(ArmConsistent, PumaPhysicalAndPredictsLikeTheBaseSolution) {
+  const PumaCase c;
+  test::ArmLogOptions lo;
+  lo.duration_s = 10.0;
+  lo.noise_Nm = 1.0;
+  const identify::ArmFitSummary f = identify::fit_arm(c.reg, c.base, test::synthetic_arm_log(c.dyn, c.fr, lo), {});
+  ASSERT_EQ(f.status, identify::ArmFitStatus::Solved) << f.message;
+  const identify::ArmConsistentResult r = identify::consistent_parameters(c.reg, c.base, f, c.reg.parameters(c.arm));
+  ASSERT_TRUE(r.ok) << r.message;
+  for (int l = 0; l < 3; ++l) {
+    double m;
+    Eigen::Vector3d com;
+    Eigen::Matrix3d Ic;
+    model::link_inertials(r.pi.segment<10>(10 * l), &m, &com, &Ic);
+    EXPECT_GT(m, 0.0) << "link " << l + 1;
+    const model::InertiaCheck chk = model::check_inertia(m, com, Ic);
+    EXPECT_FALSE(chk.error) << "link " << l + 1 << ": " << chk.message;
+    EXPECT_EQ(chk.message, "") << "link " << l + 1;
+  }
+  for (int k = 0; k < c.reg.num_parameters() - c.reg.joint_terms_begin(); ++k)
+    if (k % 4 != 3) EXPECT_GE(r.pi[c.reg.joint_terms_begin() + k], 0.0);
+  EXPECT_LT(r.torque_difference_pct, 1.0);  // measured: 0.04 %
 }
