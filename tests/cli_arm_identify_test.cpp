@@ -62,6 +62,11 @@ TEST(CliArmIdentify, FitsThenValidatesOnAnotherLog) {
   EXPECT_NEAR(fc1["value"].get<double>(), 2.0, 4.0 * fc1["std"].get<double>());
   EXPECT_GT(j["condition_number"].get<double>(), 1.0);
   EXPECT_EQ(j["joints"].size(), 3u);
+  // The published PUMA set is not physical; the consistent set nearest to the fit is.
+  const auto& cp = j["consistent_parameters"];
+  EXPECT_LT(cp["torque_difference_pct"].get<double>(), 1.0);
+  ASSERT_EQ(cp["links"].size(), 3u);
+  for (const auto& l : cp["links"]) EXPECT_TRUE(l["physical"].get<bool>()) << l["link"];
 
   const test::RunResult v = test::run_jointdyn("validate " + out + " --data " + other + " --format json");
   ASSERT_EQ(v.exit_code, 0) << v.err << v.out;

@@ -48,6 +48,37 @@ std::vector<std::string> joint_names(const model::ArmModel& arm) {
   return n;
 }
 
+io::Json consistent_json(const ArmFitRun& run) {
+  const identify::ArmConsistentResult& c = run.consistent;
+  io::Json links = io::Json::array(), joints = io::Json::array();
+  const auto moving = run.cfg.arm.moving();
+  const model::ArmJointTerms& t = run.request.terms;
+  const int nt = t.count();
+  for (int l = 0; l < run.regressor.dof(); ++l) {
+    double m;
+    Eigen::Vector3d com;
+    Eigen::Matrix3d I;
+    model::link_inertials(c.pi.segment<10>(10 * l), &m, &com, &I);
+    const model::InertiaCheck chk = model::check_inertia(m, com, I);
+    links.push_back(io::Json{{"link", moving[static_cast<size_t>(l)]->link_name},
+                             {"mass_kg", m},
+                             {"com_m", {com.x(), com.y(), com.z()}},
+                             {"inertia_kg_m2", {I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2)}},
+                             {"physical", !chk.error && chk.message.empty() && m > 0.0}});
+    io::Json jt{{"name", moving[static_cast<size_t>(l)]->joint_name}};
+    int k = run.regressor.joint_terms_begin() + nt * l;
+    if (t.armature) jt["armature_kg_m2"] = c.pi[k++];
+    if (t.viscous) jt["viscous_Nms_per_rad"] = c.pi[k++];
+    if (t.coulomb) jt["coulomb_Nm"] = c.pi[k++];
+    if (t.offset) jt["offset_Nm"] = c.pi[k++];
+    joints.push_back(jt);
+  }
+  return io::Json{{"method", "log-Cholesky pseudo-inertia, nearest to the base solution in weighted torque"},
+                  {"torque_difference_pct", io::json_number(c.torque_difference_pct)},
+                  {"links", links},
+                  {"joints", joints}};
+}
+
 }  // namespace
 
 ArmLog read_arm_log(const std::string& path, const io::ArmConfig& cfg) {
@@ -120,6 +151,8 @@ ArmFitRun fit_arm_config(const ArmFitRequest& request) {
   run.base = model::base_parameters(run.regressor, run.cfg.arm);
   run.prior = run.base.base_of(run.regressor.parameters(run.cfg.arm));
   run.fit = identify::fit_arm(run.regressor, run.base, log.record, o);
+  if (run.fit.theta.size() == run.base.count())
+    run.consistent = identify::consistent_parameters(run.regressor, run.base, run.fit, run.regressor.parameters(run.cfg.arm));
   return run;
 }
 
@@ -177,6 +210,7 @@ io::Json arm_fit_json(const ArmFitRun& run) {
                                     {"gaps", s.gaps},
                                     {"max_gap_s", s.max_gap_s}};
   j["joints"] = joints_json(joint_names(run.cfg.arm), f.joints, true);
+  if (run.consistent.ok) j["consistent_parameters"] = consistent_json(run);
   return j;
 }
 
@@ -206,6 +240,9 @@ std::string arm_fit_text(const ArmFitRun& run) {
     jr.push_back({names[j], io::format_number(f.joints[j].sigma_Nm), io::format_number(f.joints[j].fit_pct),
                   io::format_number(f.joints[j].rms_error_Nm), io::format_number(f.joints[j].max_error_Nm)});
   o << io::format_table(jr);
+  if (run.consistent.ok)
+    o << "physically consistent full set (JSON consistent_parameters): its torques within "
+      << io::format_number(run.consistent.torque_difference_pct) << " % of the base solution's\n";
   return o.str();
 }
 

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "identify/arm_consistent.hpp"
 #include "identify/arm_fit.hpp"
 #include "io/arm_config.hpp"
 #include "io/output.hpp"
@@ -44,13 +45,19 @@ struct ArmFitRun {
   model::BaseParameters base;
   Eigen::VectorXd prior;    //!< the config's base parameters (K pi of its links and motors)
   identify::ArmFitSummary fit;
+  //! The physically consistent full set nearest to the fit (prior: the config's set), when it has one.
+  identify::ArmConsistentResult consistent;
 };
 
 //! Load, read, fit. InputError for bad input (not one --data, a bad log).
 ArmFitRun fit_arm_config(const ArmFitRequest& request);
 //! 0 solved, 1 otherwise (not identifiable, bad record).
 int exit_code(const ArmFitRun& run);
-//! The report; also the file `validate` reads (key "arm_identification").
+//! The report; also the file `validate` reads (key "arm_identification"). "consistent_parameters":
+//! {"torque_difference_pct", "links": [{"link", "mass_kg", "com_m", "inertia_kg_m2" (about the CoM,
+//! [Ixx, Iyy, Izz, Ixy, Ixz, Iyz]), "physical"}], "joints": [{"name", "armature_kg_m2",
+//! "viscous_Nms_per_rad", "coulomb_Nm", "offset_Nm"}]}, CoM and inertia in the link (segment) frame
+//! of model/arm_model.hpp (for a URDF: the child link frame; for standard DH: frame i-1 turned by q).
 io::Json arm_fit_json(const ArmFitRun& run);
 std::string arm_fit_text(const ArmFitRun& run);
 
