@@ -1,10 +1,12 @@
 // bench/bm_arm_identify.cpp: arm identification (issue 25). IDIM-WLS of the Panda (7 joints, 70
 // base parameters with armature, viscous, Coulomb and offset per joint) from a 20 000-sample
 // synthetic log with a logger's faults (tests/arm_log_util.hpp): target <= 1 s. Also the pieces:
-// the base parameters (random-state QR) and one regressor evaluation.
+// the base parameters (random-state QR), one regressor evaluation, and `excite`'s trajectory search
+// for the 7 joints (target <= 10 s).
 #include <benchmark/benchmark.h>
 
 #include "arm_log_util.hpp"
+#include "design/arm_excitation.hpp"
 #include "identify/arm_fit.hpp"
 #include "io/urdf_reader.hpp"
 #include "model/arm_base_parameters.hpp"
@@ -69,6 +71,21 @@ void BM_ArmIdentifyPanda(benchmark::State& state) {
   state.counters["samples"] = static_cast<double>(rec.t_s.size());
 }
 BENCHMARK(BM_ArmIdentifyPanda)->Arg(20000)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// The exciting trajectory for the 7 joints (5 harmonics, COBYLA, default 1500 evaluations): target <= 10 s.
+void BM_ArmExcitePanda(benchmark::State& state) {
+  const model::ArmRegressor reg(panda());
+  const model::BaseParameters base = model::base_parameters(reg, panda());
+  std::vector<std::pair<double, double>> lim;
+  for (const auto* s : panda().moving()) lim.emplace_back(s->min_rad, s->max_rad);
+  for (auto _ : state) {
+    const design::ExcitationResult r = design::optimize_excitation(reg, base, lim, {});
+    state.counters["condition_number"] = r.condition_number;
+    state.counters["initial_condition_number"] = r.initial_condition_number;
+    state.counters["evaluations"] = r.evaluations;
+  }
+}
+BENCHMARK(BM_ArmExcitePanda)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "arm_log_util.hpp"
+#include "design/arm_excitation.hpp"
 #include "identify/arm_consistent.hpp"
 #include "identify/arm_fit.hpp"
 #include "io/arm_config.hpp"
@@ -288,4 +289,54 @@ TEST(ArmConsistent, PumaPhysicalAndPredictsLikeTheBaseSolution) {
   for (int k = 0; k < c.reg.num_parameters() - c.reg.joint_terms_begin(); ++k)
     if (k % 4 != 3) EXPECT_GE(r.pi[c.reg.joint_terms_begin() + k], 0.0);
   EXPECT_LT(r.torque_difference_pct, 1.0);  // measured: 0.04 %
+}
+
+// An exciting trajectory for the PUMA: at rest at both ends, inside the limits, a condition number
+// well below the random start's, and a log along it identifies every base parameter.
+TEST(ArmExcitation, PumaTrajectoryExcitesAndIdentifies) {
+  const PumaCase c;
+  std::vector<std::pair<double, double>> lim;
+  for (const auto* s : c.arm.moving()) lim.emplace_back(s->min_rad, s->max_rad);
+  design::ExcitationOptions o;
+  o.max_evals = 400;
+  const design::ExcitationResult r = design::optimize_excitation(c.reg, c.base, lim, o);
+  ASSERT_TRUE(r.ok) << r.message;
+  EXPECT_LE(r.condition_number, r.initial_condition_number) << r.message << " evals " << r.evaluations;
+  // A 10 s log along it at 1 kHz with 1 N m noise identifies every base parameter.
+  identify::ArmRecord rec;
+  const int N = 10001;
+  rec.q_rad.resize(N, 3), rec.tau_Nm.resize(N, 3);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  const Eigen::VectorXd pi_truth = [&] {
+    Eigen::VectorXd pi = c.reg.parameters(c.arm);
+    for (int k = 0; k < 3; ++k) pi[c.reg.joint_terms_begin() + 4 * k + 2] = c.fr.fc[k], pi[c.reg.joint_terms_begin() + 4 * k + 3] = c.fr.offset[k];
+    return pi;
+  }();
+  for (int k = 0; k < N; ++k) {
+    Eigen::VectorXd q, qd, qdd;
+    r.state(k * 1e-3, &q, &qd, &qdd);
+    rec.t_s.push_back(k * 1e-3);
+    rec.q_rad.row(k) = q.transpose();
+    Eigen::VectorXd tau = c.reg.compute(q, qd, qdd) * pi_truth;
+    for (int j = 0; j < 3; ++j) tau[j] += noise(rng);
+    rec.tau_Nm.row(k) = tau.transpose();
+  }
+  const identify::ArmFitSummary f = identify::fit_arm(c.reg, c.base, rec, {});
+  EXPECT_EQ(f.status, identify::ArmFitStatus::Solved) << f.message;
+  Eigen::VectorXd q, qd, qdd;
+  for (double t : {0.0, 10.0}) {
+    r.state(t, &q, &qd, &qdd);
+    EXPECT_LT(qd.norm(), 1e-9) << t;
+    EXPECT_LT(qdd.norm(), 1e-9) << t;
+  }
+  for (int k = 0; k <= 1000; ++k) {
+    r.state(k * 0.01, &q, &qd, &qdd);
+    for (int j = 0; j < 3; ++j) {
+      EXPECT_GE(q[j], lim[j].first);
+      EXPECT_LE(q[j], lim[j].second);
+      EXPECT_LE(std::abs(qd[j]), o.max_velocity_rad_s * (1 + 1e-9));
+      EXPECT_LE(std::abs(qdd[j]), o.max_acceleration_rad_s2 * (1 + 1e-9));
+    }
+  }
 }
