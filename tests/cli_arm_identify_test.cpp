@@ -91,3 +91,29 @@ TEST(CliArmIdentify, MissingColumnAndJointFlagsAreInputErrors) {
   EXPECT_EQ(c.exit_code, 2);
   EXPECT_NE(c.err.find("--cutoff-hz"), std::string::npos) << c.err;
 }
+
+TEST(CliArmIdentify, ExciteWritesATrajectoryAtRestAtBothEnds) {
+  const std::string csv = test::temp_dir() + "/excite.csv";
+  const test::RunResult r = test::run_jointdyn("excite configs/puma560.yaml --duration 10 --harmonics 4 --base-frequency 0.1 "
+                                               "--evals 300 --rate 100 --format json --out " + csv);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_LE(j["condition_number"].get<double>(), j["initial_condition_number"].get<double>());
+  EXPECT_EQ(j["joints"].size(), 3u);
+  std::ifstream in(csv);
+  std::string header, line, first, last;
+  std::getline(in, header);
+  EXPECT_EQ(header.rfind("time_s,joint1_position_rad,joint1_velocity_rad_s,joint1_acceleration_rad_s2", 0), 0u);
+  int rows = 0;
+  while (std::getline(in, line)) (rows++ == 0 ? first : last) = line;
+  EXPECT_EQ(rows, 1001);
+  for (const std::string* row : {&first, &last}) {
+    double v[10];
+    ASSERT_EQ(std::sscanf(row->c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2], &v[3], &v[4], &v[5],
+                          &v[6], &v[7], &v[8], &v[9]), 10);
+    for (int k : {2, 3, 5, 6, 8, 9}) EXPECT_NEAR(v[k], 0.0, 1e-9) << *row;  // at rest
+  }
+  const test::RunResult bad = test::run_jointdyn("excite configs/puma560.yaml --duration 15 --base-frequency 0.1");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("whole number of periods"), std::string::npos) << bad.err;
+}

@@ -2,6 +2,7 @@
 #include "pipeline/arm_identify.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -328,6 +329,74 @@ std::string arm_validate_text(const ArmValidateRun& run) {
     o << io::format_table(rows);
   }
   return o.str();
+}
+
+ArmExciteRun excite_arm(const ArmExciteRequest& request) {
+  ArmExciteRun run;
+  run.request = request;
+  if (!(request.duration_s > 0.0)) throw InputError("--duration", "should be > 0 s");
+  const double f = std::isnan(request.base_frequency_Hz) ? 1.0 / request.duration_s : request.base_frequency_Hz;
+  const double periods = request.duration_s * f;
+  if (!(f > 0.0) || std::abs(periods - std::round(periods)) > 1e-9 * std::max(1.0, periods) || std::round(periods) < 1.0)
+    throw InputError("--duration", std::to_string(request.duration_s) + " s is not a whole number of periods of " +
+                                       std::to_string(f) + " Hz (the trajectory starts and ends at rest only then)");
+  if (!(request.rate_Hz > 0.0)) throw InputError("--rate", "should be > 0 Hz");
+  run.request.options.base_frequency_Hz = f;
+  std::string err;
+  if (!run.request.options.IsValid(&err)) throw InputError("excite", err);
+  run.cfg = io::load_arm_config(request.config);
+  const model::ArmRegressor reg(run.cfg.arm);
+  const model::BaseParameters base = model::base_parameters(reg, run.cfg.arm);
+  std::vector<std::pair<double, double>> lim;
+  for (const auto* s : run.cfg.arm.moving()) lim.emplace_back(s->min_rad, s->max_rad);
+  run.result = design::optimize_excitation(reg, base, lim, run.request.options);
+  return run;
+}
+
+io::Json arm_excite_json(const ArmExciteRun& run) {
+  const design::ExcitationResult& r = run.result;
+  io::Json joints = io::Json::array();
+  const auto names = joint_names(run.cfg.arm);
+  for (size_t j = 0; j < names.size(); ++j) {
+    std::vector<double> a(r.a.cols()), b(r.b.cols());
+    for (Eigen::Index l = 0; l < r.a.cols(); ++l) a[l] = r.a(j, l), b[l] = r.b(j, l);
+    joints.push_back(io::Json{{"name", names[j]}, {"center_rad", r.c[static_cast<Eigen::Index>(j)]}, {"a", a}, {"b", b}});
+  }
+  return io::Json{{"arm", run.cfg.arm.name},
+                  {"status", r.ok ? "solved" : "failed"},
+                  {"message", r.message},
+                  {"condition_number", io::json_number(r.condition_number)},
+                  {"initial_condition_number", io::json_number(r.initial_condition_number)},
+                  {"evaluations", r.evaluations},
+                  {"duration_s", run.request.duration_s},
+                  {"base_frequency_Hz", r.base_frequency_Hz},
+                  {"harmonics", run.request.options.harmonics},
+                  {"max_velocity_rad_s", run.request.options.max_velocity_rad_s},
+                  {"max_acceleration_rad_s2", run.request.options.max_acceleration_rad_s2},
+                  {"trajectory", "q_j(t) = center_j + sum_l a_jl/(l w) sin(l w t) - b_jl/(l w) cos(l w t), w = 2 pi f"},
+                  {"joints", joints}};
+}
+
+std::string arm_excite_csv(const ArmExciteRun& run) {
+  const auto names = joint_names(run.cfg.arm);
+  std::string out = "time_s";
+  for (const auto& n : names) out += "," + n + "_position_rad," + n + "_velocity_rad_s," + n + "_acceleration_rad_s2";
+  out += "\n";
+  const long rows = std::lround(run.request.duration_s * run.request.rate_Hz);
+  Eigen::VectorXd q, qd, qdd;
+  char buf[64];
+  for (long k = 0; k <= rows; ++k) {
+    const double t = static_cast<double>(k) / run.request.rate_Hz;
+    run.result.state(t, &q, &qd, &qdd);
+    std::snprintf(buf, sizeof buf, "%.9g", t);
+    out += buf;
+    for (Eigen::Index j = 0; j < q.size(); ++j) {
+      std::snprintf(buf, sizeof buf, ",%.12g,%.12g,%.12g", q[j], qd[j], qdd[j]);
+      out += buf;
+    }
+    out += "\n";
+  }
+  return out;
 }
 
 }  // namespace jointdyn::pipeline

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "design/arm_excitation.hpp"
 #include "identify/arm_consistent.hpp"
 #include "identify/arm_fit.hpp"
 #include "io/arm_config.hpp"
@@ -75,5 +76,27 @@ ArmValidateRun validate_arm_identification(const std::string& identified, const 
 //! {"identified", "records": [{"data", "joints": [{"name", "fit_pct", "rms_error_Nm", "max_error_Nm"}]}]}
 io::Json arm_validate_json(const ArmValidateRun& run);
 std::string arm_validate_text(const ArmValidateRun& run);
+
+//! `jointdyn excite ARM_CONFIG`: an exciting trajectory (design/arm_excitation.hpp) over duration_s,
+//! a whole number of periods 1 / base_frequency_Hz.
+struct ArmExciteRequest {
+  std::string config;
+  double duration_s = 10.0;       //!< --duration [s], > 0
+  double base_frequency_Hz = std::numeric_limits<double>::quiet_NaN();  //!< --base-frequency; NaN: 1 / duration
+  double rate_Hz = 1000.0;        //!< --rate: CSV rows per second
+  design::ExcitationOptions options;  //!< harmonics, limits, evaluations, seed (base_frequency_Hz set from above)
+};
+struct ArmExciteRun {
+  io::ArmConfig cfg;
+  ArmExciteRequest request;
+  design::ExcitationResult result;
+};
+//! InputError for a duration that is not a whole number of periods or invalid options.
+ArmExciteRun excite_arm(const ArmExciteRequest& request);
+//! {"arm", "status", "message", "condition_number", "initial_condition_number", "evaluations", "duration_s",
+//! "base_frequency_Hz", "harmonics", "joints": [{"name", "center_rad", "a", "b"}]}
+io::Json arm_excite_json(const ArmExciteRun& run);
+//! time_s, then per joint <joint>_position_rad, <joint>_velocity_rad_s, <joint>_acceleration_rad_s2.
+std::string arm_excite_csv(const ArmExciteRun& run);
 
 }  // namespace jointdyn::pipeline
