@@ -68,6 +68,13 @@ TEST(CliArmIdentify, FitsThenValidatesOnAnotherLog) {
   ASSERT_EQ(cp["links"].size(), 3u);
   for (const auto& l : cp["links"]) EXPECT_TRUE(l["physical"].get<bool>()) << l["link"];
 
+  // Both logs together: the same parameters from twice the rows.
+  const test::RunResult two = test::run_jointdyn("fit configs/puma560.yaml --data " + fit_log + " --data " + other + " --format json");
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  const auto j2 = nlohmann::json::parse(two.out);
+  EXPECT_NEAR(j2["signal_processing"]["rows_per_joint"].get<double>(), 2.0 * j["signal_processing"]["rows_per_joint"].get<double>(), 4.0);
+  EXPECT_LT(j2["base_parameters"][16]["std"].get<double>(), fc1["std"].get<double>());
+
   const test::RunResult v = test::run_jointdyn("validate " + out + " --data " + other + " --format json");
   ASSERT_EQ(v.exit_code, 0) << v.err << v.out;
   const auto vj = nlohmann::json::parse(v.out);

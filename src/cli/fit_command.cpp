@@ -480,7 +480,7 @@ void add_fit_command(CLI::App& app, int* exit_code) {
       "  jointdyn margins FIT.yaml\n"
       "Rigid-body arm configs (arm.urdf or arm.dh, configs/puma560.yaml): IDIM-WLS of the arm's base parameters\n"
       "(identifiable combinations of each link's mass, first moments and inertia about its frame origin, and per\n"
-      "joint armature, viscous, Coulomb and offset torques) from one log with time_s and per joint\n"
+      "joint armature, viscous, Coulomb and offset torques) from logs (--data, repeatable) with time_s and per joint\n"
       "<joint>_position_rad, optionally <joint>_velocity_rad_s, and <joint>_torque_Nm or <joint>_current_A (n Kt i).\n"
       "Exit 1 when the log excites too little (the JSON names the combinations it does determine):\n"
       "  jointdyn arm configs/puma560.yaml --simulate --step joint2=0.5 --step joint3=-0.5 --duration 4 --loop-gain 250 --sample-rate 1000 --out sim.csv\n"

@@ -111,8 +111,8 @@ ArmConsistentResult consistent_parameters(const model::ArmRegressor& reg, const 
   }
   Eigen::MatrixXd X;
   Eigen::VectorXd y;
-  arm_decimated_regressor(reg, base, fit.signals, &X, &y);
-  const Eigen::Index R = static_cast<Eigen::Index>(fit.signals.used.size());
+  arm_stacked_regressor(reg, base, fit.signals_per_record, &X, &y);
+  const Eigen::Index R = X.rows() / std::max(reg.dof(), 1);
   Eigen::VectorXd w = Eigen::VectorXd::Ones(X.rows());
   for (int j = 0; j < reg.dof(); ++j) {
     const double s = fit.joints[static_cast<size_t>(j)].sigma_Nm;

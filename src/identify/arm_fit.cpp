@@ -114,20 +114,52 @@ void arm_decimated_regressor(const model::ArmRegressor& reg, const model::BasePa
   }
 }
 
-ArmFitSummary fit_arm(const model::ArmRegressor& reg, const model::BaseParameters& base, const ArmRecord& record,
-                      const ArmFitOptions& o) {
+void arm_stacked_regressor(const model::ArmRegressor& reg, const model::BaseParameters& base,
+                           const std::vector<ArmSignals>& signals, Eigen::MatrixXd* Yb, Eigen::VectorXd* tau) {
+  if (signals.size() == 1) return arm_decimated_regressor(reg, base, signals[0], Yb, tau);
+  const int n = reg.dof();
+  Eigen::Index total = 0;
+  for (const auto& s : signals) total += static_cast<Eigen::Index>(s.used.size());
+  Yb->resize(n * total, base.count());
+  tau->resize(n * total);
+  Eigen::Index offset = 0;
+  for (const auto& s : signals) {
+    Eigen::MatrixXd X;
+    Eigen::VectorXd y;
+    arm_decimated_regressor(reg, base, s, &X, &y);
+    const Eigen::Index R = static_cast<Eigen::Index>(s.used.size());
+    for (int j = 0; j < n; ++j) {
+      Yb->middleRows(j * total + offset, R) = X.middleRows(j * R, R);
+      tau->segment(j * total + offset, R) = y.segment(j * R, R);
+    }
+    offset += R;
+  }
+}
+
+ArmFitSummary fit_arm(const model::ArmRegressor& reg, const model::BaseParameters& base,
+                      const std::vector<ArmRecord>& records, const ArmFitOptions& o) {
   ArmFitSummary out;
-  std::string why;
-  if (!arm_signals(record, o.signals, &out.signals, &why)) {
+  for (size_t k = 0; k < records.size(); ++k) {
+    ArmSignals s;
+    std::string why;
+    if (!arm_signals(records[k], o.signals, &s, &why)) {
+      out.status = ArmFitStatus::BadRecord;
+      out.message = records.size() > 1 ? "record " + std::to_string(k + 1) + ": " + why : why;
+      return out;
+    }
+    out.signals_per_record.push_back(std::move(s));
+  }
+  if (out.signals_per_record.empty()) {
     out.status = ArmFitStatus::BadRecord;
-    out.message = why;
+    out.message = "no record";
     return out;
   }
+  out.signals = out.signals_per_record[0];
   const int n = reg.dof(), pb = base.count();
   Eigen::MatrixXd X;
   Eigen::VectorXd y;
-  arm_decimated_regressor(reg, base, out.signals, &X, &y);
-  const Eigen::Index R = static_cast<Eigen::Index>(out.signals.used.size());
+  arm_stacked_regressor(reg, base, out.signals_per_record, &X, &y);
+  const Eigen::Index R = X.rows() / std::max(n, 1);
   out.rows_used = static_cast<size_t>(R);
   if (X.rows() < pb + 1) {
     out.status = ArmFitStatus::BadRecord;

@@ -70,14 +70,20 @@ struct ArmFitSummary {
   double scaled_condition_number = std::numeric_limits<double>::quiet_NaN();  //!< columns at unit norm
   double sigma = std::numeric_limits<double>::quiet_NaN();  //!< weighted residual std (about 1 when the weights are right)
   std::vector<ArmJointResidual> joints;
-  size_t rows_used = 0;          //!< per joint (decimated samples)
-  ArmSignals signals;
+  size_t rows_used = 0;          //!< per joint (decimated samples, all records)
+  ArmSignals signals;            //!< of the first record
+  std::vector<ArmSignals> signals_per_record;  //!< every record's (each with its own cut-off when from the data)
   std::string BriefReport() const;
 };
 
-//! Fit. base must be of regressor (model::base_parameters).
+//! Fit. base must be of regressor (model::base_parameters). Several records are processed each on
+//! its own and stacked (joint by joint): one parameter set, one sigma per joint over all of them.
 ArmFitSummary fit_arm(const model::ArmRegressor& regressor, const model::BaseParameters& base,
-                      const ArmRecord& record, const ArmFitOptions& options);
+                      const std::vector<ArmRecord>& records, const ArmFitOptions& options);
+inline ArmFitSummary fit_arm(const model::ArmRegressor& regressor, const model::BaseParameters& base,
+                             const ArmRecord& record, const ArmFitOptions& options) {
+  return fit_arm(regressor, base, std::vector<ArmRecord>{record}, options);
+}
 
 //! Measured and predicted torque on the rows the fit would use (same processing), per joint.
 struct ArmPrediction {
@@ -95,5 +101,8 @@ ArmPrediction predict_arm(const model::ArmRegressor& regressor, const model::Bas
 //! processed signals, as fit_arm() builds them.
 void arm_decimated_regressor(const model::ArmRegressor& regressor, const model::BaseParameters& base,
                              const ArmSignals& signals, Eigen::MatrixXd* Yb, Eigen::VectorXd* tau);
+//! The same over several records, stacked joint by joint (joint 0's rows of every record, then joint 1's, ...).
+void arm_stacked_regressor(const model::ArmRegressor& regressor, const model::BaseParameters& base,
+                           const std::vector<ArmSignals>& signals, Eigen::MatrixXd* Yb, Eigen::VectorXd* tau);
 
 }  // namespace jointdyn::identify

@@ -136,22 +136,24 @@ ArmLog read_arm_log(const std::string& path, const io::ArmConfig& cfg) {
 }
 
 ArmFitRun fit_arm_config(const ArmFitRequest& request) {
-  if (request.data.size() != 1)
-    throw InputError("--data", "an arm fit takes exactly one log (--data LOG.csv); " + std::to_string(request.data.size()) +
-                                   " given");
+  if (request.data.empty()) throw InputError("--data", "give the arm's log: --data LOG.csv (repeatable)");
   ArmFitRun run;
   run.request = request;
   run.cfg = io::load_arm_config(request.config);
   run.config_path = std::filesystem::absolute(request.config).lexically_normal().string();
-  const ArmLog log = read_arm_log(request.data[0], run.cfg);
-  run.input = log.input;
+  std::vector<identify::ArmRecord> records;
+  for (const auto& d : request.data) {
+    const ArmLog log = read_arm_log(d, run.cfg);
+    run.input = records.empty() || run.input == log.input ? log.input : "mixed";
+    records.push_back(log.record);
+  }
   const identify::ArmFitOptions o = fit_options(request);
   std::string err;
   if (!o.IsValid(&err)) throw InputError("--cutoff-hz", err);
   run.regressor = model::ArmRegressor(run.cfg.arm, request.terms);
   run.base = model::base_parameters(run.regressor, run.cfg.arm);
   run.prior = run.base.base_of(run.regressor.parameters(run.cfg.arm));
-  run.fit = identify::fit_arm(run.regressor, run.base, log.record, o);
+  run.fit = identify::fit_arm(run.regressor, run.base, records, o);
   if (run.fit.theta.size() == run.base.count())
     run.consistent = identify::consistent_parameters(run.regressor, run.base, run.fit, run.regressor.parameters(run.cfg.arm));
   return run;

@@ -23,7 +23,7 @@ namespace jointdyn::pipeline {
 
 struct ArmFitRequest {
   std::string config;               //!< the arm config (io::is_rigid_body_arm_config)
-  std::vector<std::string> data;    //!< --data: exactly one log
+  std::vector<std::string> data;    //!< --data: one log or more (fitted together)
   double cutoff_Hz = std::numeric_limits<double>::quiet_NaN();  //!< --cutoff-hz; NaN: from the data
   model::ArmJointTerms terms;       //!< all on
 };
@@ -50,7 +50,7 @@ struct ArmFitRun {
   identify::ArmConsistentResult consistent;
 };
 
-//! Load, read, fit. InputError for bad input (not one --data, a bad log).
+//! Load, read, fit. InputError for bad input (no --data, a bad log).
 ArmFitRun fit_arm_config(const ArmFitRequest& request);
 //! 0 solved, 1 otherwise (not identifiable, bad record).
 int exit_code(const ArmFitRun& run);
