@@ -124,3 +124,30 @@ TEST(CliArmIdentify, ExciteWritesATrajectoryAtRestAtBothEnds) {
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("whole number of periods"), std::string::npos) << bad.err;
 }
+
+// The consistent set written as an arm config and its URDF: it loads without a warning (physical)
+// and `jointdyn arm` reads it.
+TEST(CliArmIdentify, ConsistentSetWrittenAsArmConfig) {
+  const io::ArmConfig cfg = io::load_arm_config(test::source_dir() + "/configs/puma560.yaml");
+  const std::string log = write_log("fit.csv", 3, cfg);
+  const std::string yaml = test::temp_dir() + "/puma_identified.yaml";
+  const test::RunResult r =
+      test::run_jointdyn("fit configs/puma560.yaml --data " + log + " --arm-config " + yaml + " -q --format json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const io::ArmConfig id = io::load_arm_config(yaml);
+  EXPECT_TRUE(id.warnings.empty()) << id.warnings[0];
+  ASSERT_EQ(id.arm.dof(), 3);
+  // The links read back are the JSON's consistent set (the URDF's numbers round trip).
+  for (int l = 0; l < 3; ++l) {
+    const auto& jl = j["consistent_parameters"]["links"][static_cast<size_t>(l)];
+    EXPECT_NEAR(id.arm.segments[static_cast<size_t>(l)].mass_kg, jl["mass_kg"].get<double>(), 1e-12);
+    EXPECT_NEAR(id.arm.segments[static_cast<size_t>(l)].com_m.x(), jl["com_m"][0].get<double>(), 1e-12);
+    EXPECT_NEAR(id.arm.segments[static_cast<size_t>(l)].inertia_kg_m2(2, 2), jl["inertia_kg_m2"][2].get<double>(), 1e-12);
+  }
+  EXPECT_NEAR(id.arm.coulomb_friction_Nm[0], 2.0, 0.2);
+  // Joint 1's rotor: Ia1 regroups with link 1's Izz, so only the sum is determined; joint 3's is its own.
+  EXPECT_GT(id.arm.motors[2].motor_inertia_kg_m2, 0.0);
+  const test::RunResult a = test::run_jointdyn("arm " + yaml + " --q 0,0.5,-1 --format json");
+  EXPECT_EQ(a.exit_code, 0) << a.err;
+}

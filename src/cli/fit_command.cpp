@@ -58,6 +58,7 @@ struct FitArgs {
   bool quiet = false;
   std::string units;  //!< --units (table only)
   double cutoff_hz = -1;  //!< --cutoff-hz (rigid-body arm configs only)
+  std::string arm_config;  //!< --arm-config FILE.yaml (rigid-body arm configs only)
 };
 
 //! The plot of the fit (empty script when there is no time record); data files by bare name.
@@ -363,7 +364,7 @@ int run_arm_fit(const FitArgs& a) {
       {"--gear-ratio", a.gear_ratio > 0}, {"--plot", !a.plot.empty()}, {"--report", !a.report.empty()},
       {"--print-config", a.print_config}, {"--units", !a.units.empty()}, {"--format csv", a.format == Format::Csv}};
   for (const auto& f : joint_only)
-    if (f.second) throw InputError(f.first, "does not apply to a rigid-body arm config (" + a.config + "); an arm fit takes --data, --cutoff-hz, --format table|json, --out");
+    if (f.second) throw InputError(f.first, "does not apply to a rigid-body arm config (" + a.config + "); an arm fit takes --data, --cutoff-hz, --format table|json, --out, --arm-config");
   pipeline::ArmFitRequest req;
   req.config = a.config;
   req.data = a.data;
@@ -372,16 +373,24 @@ int run_arm_fit(const FitArgs& a) {
   const io::Json json = pipeline::arm_fit_json(run);
   io::OutputSet outputs;
   if (!a.out.empty()) outputs.stage(a.out, json.dump(2) + "\n");
+  if (!a.arm_config.empty() && run.consistent.ok) {
+    const pipeline::ArmConfigFiles files = pipeline::consistent_arm_config(run, a.arm_config);
+    outputs.stage(files.urdf_path, files.urdf);
+    outputs.stage(a.arm_config, files.yaml);
+  }
   std::cout << (a.format == Format::Json ? json.dump(2) + "\n" : pipeline::arm_fit_text(run));
   outputs.commit();
   if (!a.out.empty() && !a.quiet)
     std::cerr << "jointdyn fit: wrote " << a.out << " (validate it with `jointdyn validate " << a.out << " --data OTHER.csv`)\n";
+  if (!a.arm_config.empty() && !run.consistent.ok) std::cerr << "jointdyn fit: no consistent set, " << a.arm_config << " not written\n";
+  else if (!a.arm_config.empty() && !a.quiet) std::cerr << "jointdyn fit: wrote " << a.arm_config << " and its URDF\n";
   return pipeline::exit_code(run);
 }
 
 int run_fit(FitArgs a) {
   if (!a.config.empty() && !looks_like_record(a.config) && io::is_rigid_body_arm_config(a.config)) return run_arm_fit(a);
   if (a.cutoff_hz > 0) throw InputError("--cutoff-hz", "applies to rigid-body arm configs (arm.urdf or arm.dh) only");
+  if (!a.arm_config.empty()) throw InputError("--arm-config", "applies to rigid-body arm configs (arm.urdf or arm.dh) only");
   if (!a.config.empty() && looks_like_record(a.config)) {
     std::error_code ec;
     if (!std::filesystem::exists(a.config, ec))
@@ -486,7 +495,9 @@ void add_fit_command(CLI::App& app, int* exit_code) {
       "  jointdyn margins FIT.yaml\n"
       "  jointdyn arm configs/puma560.yaml --simulate --step joint2=0.5 --step joint3=-0.5 --duration 4 --loop-gain 250 --sample-rate 1000 --out sim.csv\n"
       "  jointdyn fit configs/puma560.yaml --data sim.csv --cutoff-hz 20 --out arm_fit.json --format json  # exit 1\n"
-      "  jointdyn validate arm_fit.json --data sim.csv");
+      "  jointdyn validate arm_fit.json --data sim.csv\n"
+      "  jointdyn fit configs/puma560.yaml --data sim.csv --cutoff-hz 20 --arm-config puma_identified.yaml  # exit 1\n"
+      "  jointdyn arm puma_identified.yaml --q 0,0.5,-1");
   sub->add_option("config,--config", a->config,
                   "Fit config (YAML with data:/identify: sections; optional), or a record CSV as --data takes it "
                   "(jointdyn fit RECORD.csv)")
@@ -530,6 +541,9 @@ void add_fit_command(CLI::App& app, int* exit_code) {
                   "Rigid-body arm configs: low-pass cut-off of the positions [Hz] (default: 5 x the motion bandwidth), "
                   "e.g. --cutoff-hz 20")
       ->check(kPositive);
+  sub->add_option("--arm-config", a->arm_config,
+                  "Rigid-body arm configs: write the physically consistent identified set as an arm config and its "
+                  "URDF beside it, e.g. --arm-config puma_identified.yaml (+ puma_identified.urdf)");
   sub->add_flag("--print-config", a->print_config, "Print the effective settings with their origins and exit");
   sub->add_flag("-q,--quiet", a->quiet, "No progress on stderr");
   sub->callback([a, exit_code]() { *exit_code = run_fit(*a); });

@@ -62,6 +62,16 @@ int exit_code(const ArmFitRun& run);
 io::Json arm_fit_json(const ArmFitRun& run);
 std::string arm_fit_text(const ArmFitRun& run);
 
+//! The consistent set as an arm config (YAML, its urdf: the URDF beside it, yaml stem + ".urdf") that
+//! `arm`, `--simulate` and `fit` read: each moving link's mass, CoM and inertia; per joint the motor
+//! data of the config with Jm = Ia / n^2 and Bm = Fv / n^2 (Bl 0), coulomb_friction_Nm = Fc; the
+//! offsets in a comment (an arm config has none). Precondition: run.consistent.ok.
+struct ArmConfigFiles {
+  std::string yaml, urdf;
+  std::string urdf_path;  //!< where the YAML expects the URDF
+};
+ArmConfigFiles consistent_arm_config(const ArmFitRun& run, const std::string& yaml_path);
+
 //! True when the file is JSON with an "arm_identification" key (written by arm_fit_json).
 bool is_arm_identification(const std::string& path);
 
