@@ -49,6 +49,45 @@ LeastSquaresResult scaled_least_squares(const Eigen::MatrixXd& X, const Eigen::V
   return r;
 }
 
+// Condition numbers of the weighted base regressor, as is and with unit columns.
+void condition_numbers(const Eigen::MatrixXd& Xw, ArmFitSummary* out) {
+  Eigen::MatrixXd S = Xw;
+  const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(S).singularValues();
+  out->condition_number = sv[sv.size() - 1] > 0.0 ? sv[0] / sv[sv.size() - 1] : INFINITY;
+  for (Eigen::Index c = 0; c < S.cols(); ++c)
+    if (S.col(c).norm() > 0.0) S.col(c).normalize();
+  const Eigen::VectorXd ss = Eigen::JacobiSVD<Eigen::MatrixXd>(S).singularValues();
+  out->scaled_condition_number = ss[ss.size() - 1] > 0.0 ? ss[0] / ss[ss.size() - 1] : INFINITY;
+}
+
+// theta, stddev and the verdict per base parameter from the data's column basis bd and the WLS on
+// its independent columns: one with no dependent column leaning on it is identifiable alone, the
+// others lead a combination the data determine.
+void collect_estimates(const model::ArmRegressor& reg, const model::BaseParameters& base, const model::ColumnBasis& bd,
+                       const LeastSquaresResult& wls, ArmFitSummary* out) {
+  const int pb = base.count();
+  out->theta = Eigen::VectorXd::Zero(pb);
+  out->stddev = Eigen::VectorXd::Constant(pb, kNaN);
+  out->identifiable.assign(static_cast<size_t>(pb), false);
+  for (int i = 0; i < bd.rank; ++i) {
+    const int c = bd.independent[static_cast<size_t>(i)];
+    out->theta[c] = wls.theta[i];
+    const bool alone = bd.beta.cols() == 0 || bd.beta.row(i).cwiseAbs().maxCoeff() == 0.0;
+    if (alone) {
+      out->stddev[c] = wls.stddev[i];
+      out->identifiable[static_cast<size_t>(c)] = true;
+      continue;
+    }
+    ArmDataCombination comb;
+    comb.base_text = model::combination_text(bd.K.row(i).transpose(), base.names, 1e-12);
+    comb.full_text = model::combination_text((bd.K.row(i) * base.basis.K).transpose(), reg.names(), 1e-12);
+    comb.base_coefficients = bd.K.row(i).transpose();
+    comb.value = wls.theta[i];
+    comb.stddev = wls.stddev[i];
+    out->combinations.push_back(comb);
+  }
+}
+
 }  // namespace
 
 const char* to_string(ArmFitStatus s) {
@@ -183,16 +222,7 @@ ArmFitSummary fit_arm(const model::ArmRegressor& reg, const model::BaseParameter
   }
   const Eigen::MatrixXd Xw = w.asDiagonal() * X;
   const Eigen::VectorXd yw = w.cwiseProduct(y);
-  {
-    Eigen::MatrixXd S = Xw;
-    const Eigen::JacobiSVD<Eigen::MatrixXd> raw(S);
-    const Eigen::VectorXd sv = raw.singularValues();
-    out.condition_number = sv[sv.size() - 1] > 0.0 ? sv[0] / sv[sv.size() - 1] : INFINITY;
-    for (Eigen::Index c = 0; c < S.cols(); ++c)
-      if (S.col(c).norm() > 0.0) S.col(c).normalize();
-    const Eigen::VectorXd ss = Eigen::JacobiSVD<Eigen::MatrixXd>(S).singularValues();
-    out.scaled_condition_number = ss[ss.size() - 1] > 0.0 ? ss[0] / ss[ss.size() - 1] : INFINITY;
-  }
+  condition_numbers(Xw, &out);
   // 2. Identifiability on the weighted columns, then weighted least squares on those kept.
   const model::ColumnBasis bd = model::column_basis(Xw, o.identifiability_tolerance, 0.01);
   const LeastSquaresResult wls = scaled_least_squares(Xw, yw, bd.independent);
@@ -201,28 +231,8 @@ ArmFitSummary fit_arm(const model::ArmRegressor& reg, const model::BaseParameter
     out.message = std::string("weighted least squares: ") + wls.message;
     return out;
   }
-  out.theta = Eigen::VectorXd::Zero(pb);
-  out.stddev = Eigen::VectorXd::Constant(pb, kNaN);
-  out.identifiable.assign(static_cast<size_t>(pb), false);
   out.sigma = wls.sigma;
-  std::vector<std::string> base_names = base.names;
-  for (int i = 0; i < bd.rank; ++i) {
-    const int c = bd.independent[static_cast<size_t>(i)];
-    out.theta[c] = wls.theta[i];
-    const bool alone = bd.beta.cols() == 0 || bd.beta.row(i).cwiseAbs().maxCoeff() == 0.0;
-    if (alone) {
-      out.stddev[c] = wls.stddev[i];
-      out.identifiable[static_cast<size_t>(c)] = true;
-      continue;
-    }
-    ArmDataCombination comb;
-    comb.base_text = model::combination_text(bd.K.row(i).transpose(), base_names, 1e-12);
-    comb.full_text = model::combination_text((bd.K.row(i) * base.basis.K).transpose(), reg.names(), 1e-12);
-    comb.base_coefficients = bd.K.row(i).transpose();
-    comb.value = wls.theta[i];
-    comb.stddev = wls.stddev[i];
-    out.combinations.push_back(comb);
-  }
+  collect_estimates(reg, base, bd, wls, &out);
   out.joints = [&] {
     std::vector<ArmJointResidual> r = joint_residuals(y, X * out.theta, n, R);
     for (int j = 0; j < n; ++j) r[static_cast<size_t>(j)].sigma_Nm = out.joints[static_cast<size_t>(j)].sigma_Nm;
