@@ -75,6 +75,9 @@ TEST(CliArmIdentify, FitsThenValidatesOnAnotherLog) {
   EXPECT_NEAR(j2["signal_processing"]["rows_per_joint"].get<double>(), 2.0 * j["signal_processing"]["rows_per_joint"].get<double>(), 4.0);
   EXPECT_LT(j2["base_parameters"][16]["std"].get<double>(), fc1["std"].get<double>());
 
+  const test::RunResult refused = test::run_jointdyn("validate " + out + " --data " + other + " --max-error 5");
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find("--max-error"), std::string::npos) << refused.err;
   const test::RunResult v = test::run_jointdyn("validate " + out + " --data " + other + " --format json");
   ASSERT_EQ(v.exit_code, 0) << v.err << v.out;
   const auto vj = nlohmann::json::parse(v.out);

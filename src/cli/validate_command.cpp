@@ -92,6 +92,12 @@ bool plot_voltage(const std::string& svg_base, const pipeline::ValidationModel& 
 
 // An arm identification (`jointdyn fit ARM_CONFIG --out FILE`): torque predicted per joint.
 int run_arm_validate(const ValidateArgs& a) {
+  const std::pair<const char*, bool> joint_only[] = {{"--plot", !a.plot.empty()}, {"--print-config", a.print_config},
+                                                     {"--max-error", a.max_error_pct >= 0}, {"--no-closed-loop", a.no_closed_loop},
+                                                     {"--config", !a.config.empty()}, {"--units", !a.units.empty()},
+                                                     {"--format csv", a.format == Format::Csv}};
+  for (const auto& f : joint_only)
+    if (f.second) throw InputError(f.first, "does not apply to an arm identification (" + a.fit + "); it takes --data, --format table|json, --out");
   const pipeline::ArmValidateRun run = pipeline::validate_arm_identification(a.fit, a.data);
   const std::string out = a.format == Format::Json ? pipeline::arm_validate_json(run).dump(2) + "\n" : pipeline::arm_validate_text(run);
   io::OutputSet outputs;
