@@ -56,15 +56,15 @@ void add_excite_command(CLI::App& app, int* exit_code) {
   sub->add_option("--base-frequency", a->request.base_frequency_Hz,
                   "Fundamental [Hz] (default 1 / duration), e.g. --base-frequency 0.1")
       ->check(kPositive);
-  sub->add_option("--max-velocity", a->request.options.max_velocity_rad_s, "Speed limit [rad/s], every joint (default 1)")
+  sub->add_option("--max-velocity", a->request.options.max_velocity_rad_s, "Speed limit [rad/s], every joint (default 1), e.g. --max-velocity 1.5")
       ->check(kPositive);
   sub->add_option("--max-acceleration", a->request.options.max_acceleration_rad_s2,
-                  "Acceleration limit [rad/s^2], every joint (default 3)")
+                  "Acceleration limit [rad/s^2], every joint (default 3), e.g. --max-acceleration 5")
       ->check(kPositive);
-  sub->add_option("--rate", a->request.rate_Hz, "CSV rows per second (default 1000)")->check(kPositive);
-  sub->add_option("--evals", a->request.options.max_evals, "Objective evaluations at most (default 1500)")
+  sub->add_option("--rate", a->request.rate_Hz, "CSV rows per second (default 1000), e.g. --rate 500")->check(kPositive);
+  sub->add_option("--evals", a->request.options.max_evals, "Objective evaluations at most (default 1500), e.g. --evals 500")
       ->check(CLI::Range(1, 1000000));
-  sub->add_option("--seed", a->request.options.seed, "Seed of the random start (default 1)");
+  sub->add_option("--seed", a->request.options.seed, "Seed of the random start (default 1), e.g. --seed 7");
   const std::map<std::string, Format> fmts{{"table", Format::Table}, {"json", Format::Json}};
   sub->add_option("--format", a->format, "Report on stdout: table (default) or json")->transform(choice_of(fmts));
   sub->add_option("--out", a->out, "Write the trajectory as CSV, e.g. --out excite.csv");
