@@ -221,7 +221,8 @@ std::string arm_fit_text(const ArmFitRun& run) {
   const identify::ArmFitSummary& f = run.fit;
   std::ostringstream o;
   o << "arm " << run.cfg.arm.name << ": " << f.BriefReport() << "\n";
-  if (f.status == identify::ArmFitStatus::BadRecord) return o.str();
+  if (f.theta.size() != run.base.count())  // nothing estimated
+    return f.status == identify::ArmFitStatus::BadRecord ? o.str() : o.str() + f.message + "\n";
   o << run.base.count() << " base parameters of " << run.regressor.num_parameters() << " (" << run.base.inertial_count
     << " inertial, " << run.base.joint_term_count << " joint terms); cut-off " << io::format_number(f.signals.cutoff_Hz)
     << " Hz" << (f.signals.cutoff_from_data ? " (from the data)" : "") << ", decimation " << f.signals.decimation << "\n";
