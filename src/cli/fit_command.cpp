@@ -26,6 +26,7 @@
 #include "io/text.hpp"
 #include "pipeline/figures.hpp"
 #include "pipeline/fit_prep.hpp"
+#include "pipeline/arm_identify.hpp"
 
 namespace jointdyn::cli {
 namespace {
@@ -48,6 +49,8 @@ struct FitArgs {
   bool print_config = false;
   bool quiet = false;
   std::string units;  //!< --units (table only)
+  double cutoff_hz = -1;  //!< --cutoff-hz (rigid-body arm configs only)
+  std::string arm_config;  //!< --arm-config FILE.yaml (rigid-body arm configs only)
 };
 
 //! The plot of the fit: the report's trace and residual charts (pipeline/figures.hpp) drawn by
@@ -85,8 +88,46 @@ bool plot_result(const FitArgs& a, const identify::FitRequest& req, const identi
   return false;
 }
 
+// A rigid-body arm config (arm.urdf or arm.dh): IDIM-WLS of its base parameters, the workflow
+// in pipeline/arm_identify.hpp; the joint-model flags do not apply and are refused.
+int run_arm_fit(const FitArgs& a) {
+  const std::pair<const char*, bool> joint_only[] = {
+      {"--fix", !a.fit.fix.empty()}, {"--initial", !a.fit.initial.empty()}, {"--bound", !a.fit.bound.empty()},
+      {"--untie-ke", a.fit.untie_ke}, {"--estimate-x0", a.fit.estimate_x0}, {"--estimate-offsets", a.fit.estimate_offsets},
+      {"--remove-mean", a.fit.remove_mean}, {"--coulomb", a.fit.coulomb}, {"--voltage-offset", a.fit.voltage_offset},
+      {"--dead-zone", a.fit.dead_zone}, {"--input-delay", a.fit.input_delay >= 0}, {"--estimate-delay", a.fit.estimate_delay >= 0},
+      {"--loss", !a.fit.loss.empty()}, {"--loss-scale", a.fit.loss_scale > 0}, {"--starts", a.fit.starts > 0}, {"--seed", a.fit.seed >= 0},
+      {"--gear-ratio", a.fit.gear_ratio > 0}, {"--plot", !a.plot.empty()}, {"--report", !a.report.empty()},
+      {"--print-config", a.print_config}, {"--units", !a.units.empty()}, {"--format csv", a.format == Format::Csv}};
+  for (const auto& f : joint_only)
+    if (f.second) throw InputError(f.first, "does not apply to a rigid-body arm config (" + a.fit.config + "); an arm fit takes --data, --cutoff-hz, --format table|json, --out, --arm-config");
+  pipeline::ArmFitRequest req;
+  req.config = a.fit.config;
+  req.data = a.fit.data;
+  if (a.cutoff_hz > 0) req.cutoff_Hz = a.cutoff_hz;
+  const pipeline::ArmFitRun run = pipeline::fit_arm_config(req);
+  const io::Json json = pipeline::arm_fit_json(run);
+  io::OutputSet outputs;
+  if (!a.out.empty()) outputs.stage(a.out, json.dump(2) + "\n");
+  if (!a.arm_config.empty() && run.consistent.ok) {
+    const pipeline::ArmConfigFiles files = pipeline::consistent_arm_config(run, a.arm_config);
+    outputs.stage(files.urdf_path, files.urdf);
+    outputs.stage(a.arm_config, files.yaml);
+  }
+  std::cout << (a.format == Format::Json ? json.dump(2) + "\n" : pipeline::arm_fit_text(run));
+  outputs.commit();
+  if (!a.out.empty() && !a.quiet)
+    std::cerr << "jointdyn fit: wrote " << a.out << " (validate it with `jointdyn validate " << a.out << " --data OTHER.csv`)\n";
+  if (!a.arm_config.empty() && !run.consistent.ok) std::cerr << "jointdyn fit: no consistent set, " << a.arm_config << " not written\n";
+  else if (!a.arm_config.empty() && !a.quiet) std::cerr << "jointdyn fit: wrote " << a.arm_config << " and its URDF\n";
+  return pipeline::exit_code(run);
+}
+
 int run_fit(FitArgs a) {
   pipeline::FitSettings& f = a.fit;
+  if (!f.config.empty() && !looks_like_record(f.config) && io::is_rigid_body_arm_config(f.config)) return run_arm_fit(a);
+  if (a.cutoff_hz > 0) throw InputError("--cutoff-hz", "applies to rigid-body arm configs (arm.urdf or arm.dh) only");
+  if (!a.arm_config.empty()) throw InputError("--arm-config", "applies to rigid-body arm configs (arm.urdf or arm.dh) only");
   if (!f.config.empty() && looks_like_record(f.config)) {
     std::error_code ec;
     if (!std::filesystem::exists(f.config, ec))
@@ -175,6 +216,12 @@ void add_fit_command(CLI::App& app, int* exit_code) {
       "--input-delay N: the joint sees V[k - N] (whole samples, PWM and bus latency); --estimate-delay MAX\n"
       "fits at every delay 0..MAX samples and keeps the likeliest (JSON input_delay: samples, std_samples\n"
       "from the likelihood profile, identifiable). Each term has a std and an identifiability verdict.\n"
+      "Rigid-body arm configs (arm.urdf or arm.dh, configs/puma560.yaml): IDIM-WLS of the arm's base parameters\n"
+      "(identifiable combinations of each link's mass, first moments and inertia about its frame origin, and per\n"
+      "joint armature, viscous, Coulomb and offset torques) from logs (--data, repeatable) with time_s and per joint\n"
+      "<joint>_position_rad, optionally <joint>_velocity_rad_s, and <joint>_torque_Nm or <joint>_current_A (n Kt i).\n"
+      "Exit 1 when the log excites too little (the JSON names the combinations it does determine). --cutoff-hz\n"
+      "applies there only. README \"Identifying the arm\".\n"
       "Examples:\n"
       "  jointdyn fit datasets/paper_joint1_step.csv\n"
       "  jointdyn fit --data datasets/paper_joint1_prbs.csv --data datasets/paper_joint1_chirp.csv --format json\n"
@@ -182,7 +229,12 @@ void add_fit_command(CLI::App& app, int* exit_code) {
       "  jointdyn fit configs/undcmotor_prbs.yaml --out FIT.yaml --plot FIT.svg\n"
       "  jointdyn fit datasets/friction_delay_prbs.yaml --coulomb --voltage-offset --estimate-delay 5\n"
       "  jointdyn fit configs/emps.yaml --data ../shared/data/real/emps/emps_train.csv --out emps_fit.yaml\n"
-      "  jointdyn margins FIT.yaml");
+      "  jointdyn margins FIT.yaml\n"
+      "  jointdyn arm configs/puma560.yaml --simulate --step joint2=0.5 --step joint3=-0.5 --duration 4 --loop-gain 250 --sample-rate 1000 --out sim.csv\n"
+      "  jointdyn fit configs/puma560.yaml --data sim.csv --cutoff-hz 20 --out arm_fit.json --format json  # exit 1\n"
+      "  jointdyn validate arm_fit.json --data sim.csv\n"
+      "  jointdyn fit configs/puma560.yaml --data sim.csv --cutoff-hz 20 --arm-config puma_identified.yaml  # exit 1\n"
+      "  jointdyn arm puma_identified.yaml --q 0,0.5,-1");
   sub->add_option("config,--config", a->fit.config,
                   "Fit config (YAML with data:/identify: sections; optional), or a record CSV as --data takes it "
                   "(jointdyn fit RECORD.csv)")
@@ -222,6 +274,13 @@ void add_fit_command(CLI::App& app, int* exit_code) {
   sub->add_option("--report", a->report, "Also write the report (in --format) to this file");
   add_units_option(sub, &a->units);
   sub->add_option("--plot", a->plot, plot_option_help("measured and fitted traces with residuals"));
+  sub->add_option("--cutoff-hz", a->cutoff_hz,
+                  "Rigid-body arm configs: low-pass cut-off of the positions [Hz] (default: 5 x the motion bandwidth), "
+                  "e.g. --cutoff-hz 20")
+      ->check(kPositive);
+  sub->add_option("--arm-config", a->arm_config,
+                  "Rigid-body arm configs: write the physically consistent identified set as an arm config and its "
+                  "URDF beside it, e.g. --arm-config puma_identified.yaml (+ puma_identified.urdf)");
   sub->add_flag("--print-config", a->print_config, "Print the effective settings with their origins and exit");
   sub->add_flag("-q,--quiet", a->quiet, "No progress on stderr");
   sub->callback([a, exit_code]() { *exit_code = run_fit(*a); });
