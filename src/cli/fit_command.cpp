@@ -53,54 +53,18 @@ struct FitArgs {
   std::string arm_config;  //!< --arm-config FILE.yaml (rigid-body arm configs only)
 };
 
-//! The plot of the fit: the report's trace and residual charts (pipeline/figures.hpp) drawn by
-//! gnuplot, in shown's units; an empty script when there is no time record.
-io::PlotJob plot_job(const identify::FitSummary& s, const std::vector<identify::Measurement>& recs,
-                     const units::DisplayUnits& shown, bool png) {
-  if (recs.empty() || s.records.empty()) return {};
-  std::vector<io::ChartPanel> panels;
-  for (auto& c : pipeline::fit_trace_charts(s, recs, shown)) panels.emplace_back(std::move(c));
-  const std::string title = "jointdyn fit: " + recs[0].source +
-                            (recs.size() > 1 ? " and " + std::to_string(recs.size() - 1) + " more" : "");
-  return io::gnuplot_job(panels, title, png);
-}
-
-// Draws --plot into *outputs; false (with the message printed) when it could not be drawn.
-bool plot_result(const FitArgs& a, const identify::FitRequest& req, const identify::FitResult& r,
-                 const io::FitContext& ctx, const units::DisplayUnits& shown, io::OutputSet* outputs) {
-  std::string perr;
-  if (r.family == identify::ModelFamily::Mechanical) {
-    const auto& s = r.mechanical;
-    if (plot_force(a.plot, "IDIM-LS fit: " + ctx.experiment->name + " on " + ctx.data_files[0],
-                   ctx.experiment->force_si(), s.signals.t_s, s.signals.force, s.predicted, outputs, &perr))
-      return true;
-    std::cerr << "jointdyn fit: " << perr << "\n";
-    return false;
-  }
-  const bool png = a.plot.size() >= 4 && a.plot.substr(a.plot.size() - 4) == ".png";
-  const io::PlotJob job = plot_job(r.voltage, req.records, shown, png);
-  if (job.script.empty()) {
-    std::cerr << "fit: --plot draws time records only; nothing drawn\n";
-    return true;
-  }
-  if (io::draw_plot(job, a.plot, outputs, &perr)) return true;
-  std::cerr << "fit: " << perr << "\n";
-  return false;
-}
-
 // A rigid-body arm config (arm.urdf or arm.dh): IDIM-WLS of its base parameters, the workflow
 // in pipeline/arm_identify.hpp; the joint-model flags do not apply and are refused.
 int run_arm_fit(const FitArgs& a) {
-  const std::pair<const char*, bool> joint_only[] = {
-      {"--fix", !a.fit.fix.empty()}, {"--initial", !a.fit.initial.empty()}, {"--bound", !a.fit.bound.empty()},
-      {"--untie-ke", a.fit.untie_ke}, {"--estimate-x0", a.fit.estimate_x0}, {"--estimate-offsets", a.fit.estimate_offsets},
-      {"--remove-mean", a.fit.remove_mean}, {"--coulomb", a.fit.coulomb}, {"--voltage-offset", a.fit.voltage_offset},
-      {"--dead-zone", a.fit.dead_zone}, {"--input-delay", a.fit.input_delay >= 0}, {"--estimate-delay", a.fit.estimate_delay >= 0},
-      {"--loss", !a.fit.loss.empty()}, {"--loss-scale", a.fit.loss_scale > 0}, {"--starts", a.fit.starts > 0}, {"--seed", a.fit.seed >= 0},
-      {"--gear-ratio", a.fit.gear_ratio > 0}, {"--plot", !a.plot.empty()}, {"--report", !a.report.empty()},
-      {"--print-config", a.print_config}, {"--units", !a.units.empty()}, {"--format csv", a.format == Format::Csv}};
-  for (const auto& f : joint_only)
-    if (f.second) throw InputError(f.first, "does not apply to a rigid-body arm config (" + a.fit.config + "); an arm fit takes --data, --cutoff-hz, --format table|json, --out, --arm-config");
+  std::vector<std::string> given = pipeline::given_joint_settings(a.fit);
+  const std::pair<const char*, bool> cli_only[] = {{"--plot", !a.plot.empty()}, {"--report", !a.report.empty()},
+                                                   {"--print-config", a.print_config}, {"--units", !a.units.empty()},
+                                                   {"--format csv", a.format == Format::Csv}};
+  for (const auto& [name, on] : cli_only)
+    if (on) given.push_back(name);
+  if (!given.empty())
+    throw InputError(given.front(), "does not apply to a rigid-body arm config (" + a.fit.config +
+                                        "); an arm fit takes --data, --cutoff-hz, --format table|json, --out, --arm-config");
   pipeline::ArmFitRequest req;
   req.config = a.fit.config;
   req.data = a.fit.data;
@@ -165,7 +129,7 @@ int run_fit(FitArgs a) {
   if (!a.report.empty()) outputs.stage(a.report, text);
   std::cout << text;
   std::cout.flush();
-  if (!failed && !a.plot.empty() && !plot_result(a, p.request, r, p.context, shown, &outputs)) {
+  if (!failed && !a.plot.empty() && !plot_fit(a.plot, p.request, r, p.context, shown, &outputs)) {
     std::cerr << "fit: no output file written\n";
     return 1;
   }

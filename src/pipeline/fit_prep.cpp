@@ -264,6 +264,20 @@ PreparedFit prepare_fit(const FitSettings& s, bool settings_only, const FitNoteF
   return p;
 }
 
+std::vector<std::string> given_joint_settings(const FitSettings& a) {
+  const std::pair<const char*, bool> flags[] = {
+      {"--fix", !a.fix.empty()}, {"--initial", !a.initial.empty()}, {"--bound", !a.bound.empty()},
+      {"--untie-ke", a.untie_ke}, {"--estimate-x0", a.estimate_x0}, {"--estimate-offsets", a.estimate_offsets},
+      {"--remove-mean", a.remove_mean}, {"--coulomb", a.coulomb}, {"--voltage-offset", a.voltage_offset},
+      {"--dead-zone", a.dead_zone}, {"--input-delay", a.input_delay >= 0}, {"--estimate-delay", a.estimate_delay >= 0},
+      {"--loss", !a.loss.empty()}, {"--loss-scale", a.loss_scale > 0}, {"--starts", a.starts > 0},
+      {"--seed", a.seed >= 0}, {"--gear-ratio", a.gear_ratio > 0}};
+  std::vector<std::string> given;
+  for (const auto& [name, on] : flags)
+    if (on) given.push_back(name);
+  return given;
+}
+
 identify::FitResult run_fit(const PreparedFit& p) { return identify::run_fit(p.request); }
 
 }  // namespace jointdyn::pipeline

@@ -49,6 +49,10 @@ using FitNoteFn = std::function<void(const std::string& note)>;
 //! Throws InputError naming the file, line and field for every bad setting or record.
 PreparedFit prepare_fit(const FitSettings& s, bool settings_only = false, const FitNoteFn& note = {});
 
+//! The joint-model settings of s that were given, by their flag names ("--fix", "--loss", ...): what
+//! a fit that has no such model (a rigid-body arm's IDIM-WLS) refuses.
+std::vector<std::string> given_joint_settings(const FitSettings& s);
+
 //! Run a prepared fit (identify::run_fit of its request).
 identify::FitResult run_fit(const PreparedFit& p);
 
