@@ -53,7 +53,7 @@ int run_state(const ArmArgs& a, const io::ArmConfig& cfg) {
   const auto s = pipeline::arm_state(cfg, a.q, a.qd, a.qdd);
   for (const auto& w : pipeline::out_of_range(cfg, s.q)) std::cerr << "warning: " << w << "\n";
   const std::string text =
-      a.format == Format::Json ? pipeline::arm_state_json(cfg, s).dump(2) + "\n" : pipeline::arm_state_text(cfg, s);
+      a.format == Format::Json ? io::dump_json(pipeline::arm_state_json(cfg, s)) + "\n" : pipeline::arm_state_text(cfg, s);
   io::OutputSet outputs;
   if (!a.out.empty()) outputs.stage(a.out, text);
   outputs.commit();
@@ -67,7 +67,7 @@ int run_workspace(const ArmArgs& a, const io::ArmConfig& cfg) {
   std::string err;
   if (!o.IsValid(&err)) throw InputError("--grid", err);
   const auto w = analysis::arm_workspace(cfg.arm, o);
-  const std::string text = a.format == Format::Json ? pipeline::workspace_json(cfg, w, a.grid).dump(2) + "\n"
+  const std::string text = a.format == Format::Json ? io::dump_json(pipeline::workspace_json(cfg, w, a.grid)) + "\n"
                                                     : pipeline::workspace_text(cfg, w, a.grid);
   io::OutputSet outputs;
   if (!a.out.empty()) outputs.stage(a.out, text);
@@ -92,7 +92,7 @@ int run_simulate(const ArmArgs& a, const io::ArmConfig& cfg) {
   req.gravity = a.gravity == "on";
   const pipeline::ArmSimulateResult r = pipeline::simulate_arm(cfg, req);
   for (const auto& w : r.warnings) std::cerr << "warning: " << w << "\n";  // the config's and --q's too
-  const std::string text = a.format == Format::Json ? pipeline::arm_simulation_json(r).dump(2) + "\n"
+  const std::string text = a.format == Format::Json ? io::dump_json(pipeline::arm_simulation_json(r)) + "\n"
                                                     : pipeline::arm_simulation_text(r);
   if (!r.ok()) {
     std::cout << text;

@@ -170,7 +170,7 @@ std::string list_text(const pipeline::BenchPlan& plan, Format format, io::Json j
     list.push_back({{"id", d.id}, {"data", d.data}, {"truth", d.truth}, {"config", d.config}});
   }
   j["datasets"] = list;
-  return format == Format::Json ? j.dump(2) + "\n"
+  return format == Format::Json ? io::dump_json(j) + "\n"
                                 : io::format_table(t) + std::to_string(plan.selected.size()) + " of " +
                                       std::to_string(plan.suite_size) + " dataset(s) in shard " + plan.shard_text() +
                                       "\n";
@@ -205,7 +205,7 @@ std::string json_text(const pipeline::BenchPlan& plan, const pipeline::BenchOutc
     j["baseline"]["file"] = plan.request.baseline;
   }
   j["ok"] = o.ok();
-  return j.dump(2) + "\n";
+  return io::dump_json(j) + "\n";
 }
 
 int run_bench(const BenchArgs& a) {
@@ -330,9 +330,11 @@ void add_bench_command(CLI::App& app, int* exit_code) {
   sub->add_option("--drift-sigma", args->drift_sigma,
                   "With --baseline: an estimate's change must exceed this many standard deviations (both runs'\n"
                   "sigma combined) to be a regression; also the sigma limit of the fit% and truth rules\n"
-                  "(default: the manifest's defaults: drift_sigma, else 5)");
+                  "(default: the manifest's defaults: drift_sigma, else 5)")
+      ->check(kPositive);  // "nan" is refused here: inside, NaN means "not given"
   sub->add_option("--drift-rel", args->drift_rel,
-                  "With --baseline: ... and this relative size (default: the manifest's drift_rel, else 0.02 = 2 %)");
+                  "With --baseline: ... and this relative size (default: the manifest's drift_rel, else 0.02 = 2 %)")
+      ->check(kPositive);
   sub->add_option("--merge", args->merge, "Join result CSVs of shards into one table (no fitting)")->expected(1, -1);
   const std::map<std::string, Format> fmts{{"table", Format::Table}, {"json", Format::Json}, {"csv", Format::Csv}};
   sub->add_option("--format", args->format, "Output format: table (default), json or csv")

@@ -420,7 +420,7 @@ int run_design(const DesignArgs& a) {
   }
   io::Json top{{"source", source}, {"units", "SI"}, {"joints", joints}};
   if (in.gear) top["gear_from_fit"] = in.gear->json();
-  const std::string json_text = top.dump(2) + "\n";
+  const std::string json_text = io::dump_json(top) + "\n";
   std::cout << (a.common.format == Format::Json  ? json_text
                 : a.common.format == Format::Csv ? csv_text(run)
                                                  : text);

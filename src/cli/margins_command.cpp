@@ -53,7 +53,7 @@ int run_margins(const MarginsArgs& a) {
       io::Json j = arr.size() == 1 ? arr[0] : io::Json{{"joints", arr}};
       j["source"] = a.common.config.empty() ? "--num/--den" : a.common.config;
       j["units"] = "SI";  // rad/s, dB, deg as the keys say; --units changes tables, never JSON
-      out = j.dump(2) + "\n";
+      out = io::dump_json(j) + "\n";
       break;
     }
     case Format::Csv: out = io::format_csv(rows); break;

@@ -195,7 +195,7 @@ int run_sweep(const SweepArgs& a) {
     if (joints.size() == 1) jout["rows"] = joints[0]["rows"];
     jout["joints"] = std::move(joints);
     jout["warnings"] = warnings;
-    out = jout.dump(2) + "\n";
+    out = io::dump_json(jout) + "\n";
   }
   if (a.common.format == Format::Csv)
     for (const auto& w : warnings) std::cerr << "warning: " << w << "\n";

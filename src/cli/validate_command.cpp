@@ -109,7 +109,7 @@ int run_validate(const ValidateArgs& a) {
   }
   std::string out;
   switch (a.format) {
-    case Format::Json: out = pipeline::validate_json(model, s).dump(2) + "\n"; break;
+    case Format::Json: out = io::dump_json(pipeline::validate_json(model, s)) + "\n"; break;
     case Format::Csv: out = pipeline::validate_csv(model, s); break;
     case Format::Table: out = pipeline::validate_text(model, s, shown); break;
   }

@@ -2,12 +2,14 @@
 #include "io/arm_config.hpp"
 
 #include <cmath>
+#include <map>
 #include <filesystem>
 
 #include "core/error.hpp"
 #include "io/joint_section.hpp"
 #include "io/model_config.hpp"
 #include "io/text.hpp"
+#include "io/input_file.hpp"
 #include "io/urdf_reader.hpp"
 #include "io/yaml_reader.hpp"
 
@@ -77,10 +79,18 @@ void read_dh(MapReader& ar, ArmConfig* cfg, std::vector<std::string>* where) {
     throw InputError(links.IsDefined() ? dh.where("links") : dh.where(),
                      "'arm.dh.links' should be a list of DH rows (- {d_m: .., a_m: .., alpha_rad: .., mass_kg: .., ...})");
   std::vector<model::DhRow> rows;
+  std::map<std::string, size_t> joint_rows, link_rows;  // name -> 1-based row
   for (size_t i = 0; i < links.size(); ++i) {
     MapReader r(links[i], cfg->path, "arm.dh.links[" + std::to_string(i) + "]", &cfg->sources);
     where->emplace_back();
     rows.push_back(read_dh_row(r, i, &where->back()));
+    // arm.joints.NAME finds a joint by name: a second joint of one name would take the first's motor.
+    for (const auto* name : {&rows[i].joint_name, &rows[i].link_name}) {
+      const auto first = (name == &rows[i].joint_name ? joint_rows : link_rows).emplace(*name, i + 1);
+      if (!first.second)
+        throw InputError(r.where(), "DH row " + std::to_string(i + 1) + " has the name '" + *name + "' of row " +
+                                        std::to_string(first.first->second) + "; each joint and link needs its own name");
+    }
   }
   dh.finish();
   cfg->arm.segments =
@@ -99,8 +109,8 @@ void read_urdf(MapReader& ar, ArmConfig* cfg, std::vector<std::string>* where) {
   std::filesystem::path p(rel);
   if (p.is_relative()) p = std::filesystem::path(cfg->path).parent_path() / p;
   const std::string file = p.lexically_normal().string();
-  if (!std::filesystem::is_regular_file(p))
-    throw InputError(ar.where("urdf"), "'arm.urdf' = \"" + rel + "\": no such file (" + file +
+  if (const std::string problem = regular_file_problem(file); !problem.empty())
+    throw InputError(ar.where("urdf"), "'arm.urdf' = \"" + rel + "\": " + problem + " (" + file +
                                            "; a relative path is relative to this config)");
   cfg->arm.segments = read_urdf_chain(file, cfg->arm.base_link, cfg->arm.tip_link);
   if (cfg->arm.segments.empty())

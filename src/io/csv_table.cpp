@@ -5,10 +5,11 @@
 #include <cmath>
 #include <cstdio>
 #include <string_view>
-#include <fstream>
-#include <sstream>
+
+#include <unordered_set>
 
 #include "core/error.hpp"
+#include "io/input_file.hpp"
 #include "io/text.hpp"
 
 namespace jointdyn::io {
@@ -46,6 +47,14 @@ namespace {
 //! The header row's names (unquoted, checked), into t.
 void read_header(std::string_view tl, char delim, const std::string& path, int line, CsvTable* t) {
   const std::string row(tl);
+  const size_t count = static_cast<size_t>(std::count(row.begin(), row.end(), delim)) + 1;
+  if (count > max_csv_columns())
+    throw InputError(location(path, line), "header has " + std::to_string(count) + " columns, over the limit of " +
+                                               std::to_string(max_csv_columns()) +
+                                               " (raise it with JOINTDYN_MAX_CSV_COLUMNS=N)");
+  std::unordered_set<std::string> seen;  // a set, not a scan of the names so far: linear in the columns
+  seen.reserve(count);
+  t->header.reserve(count);
   for (std::string h : split(row, delim)) {
     if (h.size() >= 2 && h.front() == '"' && h.back() == '"') h = h.substr(1, h.size() - 2);
     for (unsigned char c : h)
@@ -58,8 +67,8 @@ void read_header(std::string_view tl, char delim, const std::string& path, int l
       throw InputError(location(path, line), "the first line \"" + printable(row) +
                                                  "\" looks like data; expected a header row of column names "
                                                  "(e.g. time_s,voltage_V,position_rad)");
-    for (const auto& prev : t->header)
-      if (prev == h) throw InputError(location(path, line), "column '" + h + "' appears twice in the header");
+    if (!seen.insert(h).second)
+      throw InputError(location(path, line), "column '" + printable(h) + "' appears twice in the header");
     t->header.push_back(h);
   }
 }
@@ -143,25 +152,7 @@ CsvTable parse_csv(const std::string& text_in, const std::string& path, const Cs
 }
 
 std::string read_text_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "cannot open data file");
-  std::string text;
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  in.seekg(0, std::ios::beg);
-  if (size > 0) {  // a regular file: one read of its size
-    text.resize(static_cast<size_t>(size));
-    in.read(text.data(), size);
-    text.resize(static_cast<size_t>(in.gcount()));
-  }
-  // Whatever is left (a pipe or a growing file has no size, or more than it said).
-  std::ostringstream rest;
-  if (in.good() || size <= 0) {
-    in.clear();
-    rest << in.rdbuf();
-    text += rest.str();
-  }
-  return text;
+  return read_input_file(path, "data file", max_csv_bytes(), "JOINTDYN_MAX_CSV_BYTES");
 }
 
 CsvTable read_csv(const std::string& path, const CsvOptions& o) { return parse_csv(read_text_file(path), path, o); }

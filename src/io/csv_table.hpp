@@ -34,7 +34,9 @@ struct CsvOptions {
 //! one may be cut inside a number, so it is an error even when it parses), and a row with fewer
 //! fields than the header is an error (the message says "truncated" when it is the last row).
 CsvTable parse_csv(const std::string& text, const std::string& path, const CsvOptions& options = {});
-//! A whole file's bytes (InputError "cannot open data file" when it cannot be opened).
+//! A whole file's bytes, through read_input_file (io/input_file.hpp): InputError when it is not
+//! a readable regular file or holds more than max_csv_bytes(). The header's columns are limited
+//! to max_csv_columns().
 std::string read_text_file(const std::string& path);
 //! Read and parse a file.
 CsvTable read_csv(const std::string& path, const CsvOptions& options = {});

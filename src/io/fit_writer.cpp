@@ -433,7 +433,7 @@ std::string fit_report(const identify::FitResult& r, const FitContext& c, Report
       Json j = mech ? mechanical_fit_json(r.mechanical, c) : fit_json(r.voltage, c);
       j["warnings"] = fit_warnings(r, c);  // always present: [] when there is nothing to say
       j["units"] = "SI";  // the report's JSON never follows --units (each unit is in its key or "unit")
-      return j.dump(2) + "\n";
+      return dump_json(j) + "\n";
     }
     case ReportFormat::Csv: return mech ? mechanical_fit_csv(r.mechanical, c) : fit_csv(r.voltage);
     case ReportFormat::Table:

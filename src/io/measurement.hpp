@@ -50,7 +50,8 @@ struct LoadedData {
 identify::Measurement to_measurement(CsvTable t, const DataMapping& map);
 //! Read one frequency-response CSV.
 identify::FrequencyMeasurement to_frequency_measurement(const CsvTable& t, const DataMapping& map);
-//! Read files, each as time or frequency data according to its header.
+//! Read files, each as time or frequency data according to its header. One file given twice (by
+//! any path to it) is an InputError.
 LoadedData read_measurements(const std::vector<std::string>& paths, const DataMapping& map);
 
 }  // namespace jointdyn::io

@@ -50,7 +50,7 @@ void OutputSet::stage(const std::string& path, const std::string& content) {
   std::string tmpl = path + ".tmpXXXXXX";
   const int fd = ::mkstemp(tmpl.data());
   if (fd < 0) throw InputError(path, "cannot write output file (does the folder exist and is it writable?)");
-  staged_.push_back({path, tmpl});  // from here on, discard() removes it
+  staged_.push_back({path, tmpl, SignalCleanup::remove_path(tmpl)});  // from here on, discard() removes it
   const bool ok = ::fchmod(fd, default_file_mode()) == 0 && write_all(fd, content);
   const bool closed = ::close(fd) == 0;
   if (!ok || !closed) {
@@ -99,6 +99,63 @@ void write_file_atomic(const std::string& path, const std::string& content) {
   OutputSet out;
   out.stage(path, content);
   out.commit();
+}
+
+std::string escape_invalid_utf8(const std::string& s) {
+  auto cont = [&](size_t k) { return k < s.size() && (static_cast<unsigned char>(s[k]) & 0xC0) == 0x80; };
+  std::string out;
+  out.reserve(s.size());
+  size_t i = 0;
+  while (i < s.size()) {
+    const unsigned char c = static_cast<unsigned char>(s[i]);
+    size_t len = 0;  // length of a valid sequence starting here, 0 if none (RFC 3629 table 3)
+    if (c < 0x80) len = 1;
+    else if (c >= 0xC2 && c <= 0xDF && cont(i + 1)) len = 2;
+    else if (c >= 0xE0 && c <= 0xEF && cont(i + 1) && cont(i + 2)) {
+      const unsigned char c1 = static_cast<unsigned char>(s[i + 1]);
+      if (!(c == 0xE0 && c1 < 0xA0) && !(c == 0xED && c1 > 0x9F)) len = 3;  // overlong; surrogates
+    } else if (c >= 0xF0 && c <= 0xF4 && cont(i + 1) && cont(i + 2) && cont(i + 3)) {
+      const unsigned char c1 = static_cast<unsigned char>(s[i + 1]);
+      if (!(c == 0xF0 && c1 < 0x90) && !(c == 0xF4 && c1 > 0x8F)) len = 4;  // overlong; > U+10FFFF
+    }
+    if (len == 0) {
+      static const char* hex = "0123456789abcdef";
+      out += "\\x";
+      out += hex[c >> 4];
+      out += hex[c & 15];
+      ++i;
+    } else {
+      out.append(s, i, len);
+      i += len;
+    }
+  }
+  return out;
+}
+
+namespace {
+Json escaped_copy(const Json& j) {
+  if (j.is_string()) return escape_invalid_utf8(j.get_ref<const std::string&>());
+  if (j.is_array()) {
+    Json a = Json::array();
+    for (const auto& e : j) a.push_back(escaped_copy(e));
+    return a;
+  }
+  if (j.is_object()) {
+    Json o = Json::object();
+    for (const auto& [k, v] : j.items()) o[escape_invalid_utf8(k)] = escaped_copy(v);
+    return o;
+  }
+  return j;
+}
+}  // namespace
+
+std::string dump_json(const Json& j, int indent) {
+  try {
+    return j.dump(indent);
+  } catch (const Json::type_error& e) {
+    if (e.id != 316) throw;  // 316: a string that is not UTF-8
+    return escaped_copy(j).dump(indent);
+  }
 }
 
 Json json_number(double v) {

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "io/signal_cleanup.hpp"
+
 namespace jointdyn::io {
 
 //! JSON with keys in insertion order (what a reader expects to see first comes first).
@@ -14,7 +16,8 @@ using Json = nlohmann::ordered_json;
 //! The output files of one run, as a transaction. stage() writes each file whole to a temporary
 //! file beside its destination (`<path>.tmpXXXXXX`, same folder, so the final rename is atomic);
 //! commit() renames them all into place, in staging order; without commit() (an error, an early
-//! return, an exception) the destructor removes the temporaries and no destination is touched.
+//! return, an exception) the destructor removes the temporaries and no destination is touched;
+//! SIGINT/SIGTERM/SIGHUP remove them too (io/signal_cleanup.hpp).
 //!   OutputSet out;
 //!   out.stage(a.out, yaml);                          // InputError (exit 2) if not writable
 //!   if (!draw_plot(job, a.plot, &out, &err)) return 1;  // nothing written
@@ -47,6 +50,7 @@ class OutputSet {
   struct Staged {
     std::string path;  //!< destination
     std::string temp;  //!< temporary file beside it
+    SignalCleanup cleanup;  //!< removes temp when a signal ends the run before commit()
   };
   std::vector<Staged> staged_;
 };
@@ -54,6 +58,14 @@ class OutputSet {
 //! Write content to path atomically (a one-file OutputSet). Throws InputError(path, ...) if the
 //! folder is not writable.
 void write_file_atomic(const std::string& path, const std::string& content);
+
+//! j.dump(indent): the one way jointdyn writes JSON. Text read from files (a joint, column or
+//! file name) may hold bytes that are not UTF-8, which nlohmann refuses (type_error 316); such
+//! strings and keys are written with each invalid byte escaped as escape_invalid_utf8 does.
+std::string dump_json(const Json& j, int indent = 2);
+//! s with every byte that is not part of valid UTF-8 written as \xHH ("caf\xe9" for Latin-1
+//! "caf\xe9"); valid text unchanged. For JSON, XML and CSV output of names from files.
+std::string escape_invalid_utf8(const std::string& s);
 
 //! JSON number with jointdyn's conventions: +inf -> "inf", -inf -> "-inf", NaN -> null.
 Json json_number(double v);

@@ -1,4 +1,5 @@
-// jointdyn/io/plot.cpp: gnuplot in a private temporary folder (fork + exec, no shell).
+// jointdyn/io/plot.cpp: gnuplot in a private temporary folder (fork + exec, no shell), in its
+// own process group, under a time limit (JOINTDYN_GNUPLOT_TIMEOUT seconds, default 30).
 #include "io/plot.hpp"
 
 #include <fcntl.h>
@@ -8,14 +9,21 @@
 
 #include <cassert>
 #include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <thread>
 #include <cstdlib>
 #include <cstring>
+#include <cmath>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 #include <sstream>
 
 #include "core/error.hpp"
+#include "io/signal_cleanup.hpp"
+#include "io/text.hpp"
 
 namespace jointdyn::io {
 
@@ -27,11 +35,25 @@ TempDir::TempDir(const std::string& prefix) {
     throw InputError(base, std::string("cannot create a private temporary folder: ") + std::strerror(errno) +
                                " (set TMPDIR to a writable folder)");
   path_ = tmpl;
+  cleanup_.push_back(SignalCleanup::remove_path(path_, true));
+}
+
+std::string TempDir::track(const std::string& name) {
+  const std::string p = file(name);
+  cleanup_.push_back(SignalCleanup::remove_path(p));
+  return p;
 }
 
 TempDir::~TempDir() {
   std::error_code ec;
   std::filesystem::remove_all(path_, ec);  // does not follow symbolic links
+}
+
+double gnuplot_timeout_s() {
+  const char* env = std::getenv("JOINTDYN_GNUPLOT_TIMEOUT");
+  double v = 0.0;
+  if (env && *env && parse_double(env, &v) && v > 0 && std::isfinite(v)) return v;
+  return 30.0;
 }
 
 std::string gnuplot_program() {
@@ -69,7 +91,30 @@ struct RunOutcome {
   int exec_errno = 0;   //!< errno of a failed exec (0: the program ran)
   int exit_status = -1; //!< exit code, or -1 when killed by a signal
   int signal = 0;
+  bool timed_out = false;  //!< killed (with its process group) at the time limit
 };
+
+//! Wait for pid; past timeout_s, kill its process group (gnuplot's helpers too) and reap it.
+int wait_bounded(pid_t pid, double timeout_s, bool* timed_out) {
+  using clock = std::chrono::steady_clock;
+  const auto deadline = clock::now() + std::chrono::duration<double>(timeout_s);
+  auto pause = std::chrono::milliseconds(1);
+  int status = 0;
+  for (;;) {
+    const pid_t r = ::waitpid(pid, &status, WNOHANG);
+    if (r == pid) return status;
+    if (r < 0 && errno != EINTR) return status;
+    if (clock::now() >= deadline) break;
+    std::this_thread::sleep_for(pause);
+    pause = std::min(pause * 2, std::chrono::milliseconds(50));
+  }
+  *timed_out = true;
+  ::kill(-pid, SIGKILL);
+  ::kill(pid, SIGKILL);
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  return status;
+}
 
 //! Run `program script` with cwd = dir, stdin /dev/null, stdout and stderr to dir/log.
 RunOutcome run_in(const std::string& program, const std::string& dir, const std::string& script,
@@ -88,6 +133,7 @@ RunOutcome run_in(const std::string& program, const std::string& dir, const std:
     return r;
   }
   if (pid == 0) {  // child: only async-signal-safe calls until exec
+    ::setpgid(0, 0);  // its own group, so a kill reaches whatever it starts
     int err = 0;
     if (::chdir(dir.c_str()) != 0) err = errno;
     const int in = err ? -1 : ::open("/dev/null", O_RDONLY);
@@ -103,15 +149,15 @@ RunOutcome run_in(const std::string& program, const std::string& dir, const std:
     (void)ignored;
     ::_exit(127);
   }
+  ::setpgid(pid, pid);  // also here: whichever runs first, the group exists before a kill
+  SignalCleanup group = SignalCleanup::kill_group(pid);
   ::close(fds[1]);
   int err = 0;
   ssize_t n;
   do n = ::read(fds[0], &err, sizeof err);
   while (n < 0 && errno == EINTR);
   ::close(fds[0]);
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
+  const int status = wait_bounded(pid, gnuplot_timeout_s(), &r.timed_out);
   if (n == static_cast<ssize_t>(sizeof err)) r.exec_errno = err;
   if (WIFEXITED(status)) r.exit_status = WEXITSTATUS(status);
   else if (WIFSIGNALED(status)) r.signal = WTERMSIG(status);
@@ -138,9 +184,11 @@ bool draw_plot(const PlotJob& job, const std::string& dest, OutputSet* outputs, 
       dir = std::make_unique<TempDir>("jointdyn-plot");
       for (const auto& [name, content] : job.data) {
         assert(!name.empty() && name.find('/') == std::string::npos && name != "plot.gp" && name != picture);
-        write_text(dir->file(name), content);
+        write_text(dir->track(name), content);
       }
-      write_text(dir->file("plot.gp"), "set terminal " + job.terminal + "\nset output '" + picture + "'\n" +
+      dir->track("gnuplot.log");
+      dir->track(picture);
+      write_text(dir->track("plot.gp"), "set terminal " + job.terminal + "\nset output '" + picture + "'\n" +
                                            job.script + "\nunset output\n");
     } catch (const InputError& e) {
       *error = std::string("cannot prepare the drawing of ") + dest + ": " + e.what();
@@ -159,6 +207,11 @@ bool draw_plot(const PlotJob& job, const std::string& dest, OutputSet* outputs, 
       return false;
     }
     const std::string log = read_text(dir->file("gnuplot.log"));
+    if (r.timed_out) {
+      *error = program + " did not finish drawing " + dest + " within " + format_double(gnuplot_timeout_s()) +
+               " s, so it was stopped (JOINTDYN_GNUPLOT_TIMEOUT=SECONDS sets the limit)" + message_tail(log);
+      return false;
+    }
     if (r.exit_status != 0) {
       *error = program + " failed drawing " + dest +
                (r.signal ? " (killed by signal " + std::to_string(r.signal) + ")"

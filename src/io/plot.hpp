@@ -5,13 +5,16 @@
 // run's other outputs (io/output.hpp).
 //
 // The program run is `gnuplot`, or the one named by the environment variable JOINTDYN_GNUPLOT
-// (a path or a name looked up in PATH; tests point it at `false` or at a fake gnuplot).
+// (a path or a name looked up in PATH; tests point it at `false` or at a fake gnuplot). It runs
+// in its own process group and is killed with it after JOINTDYN_GNUPLOT_TIMEOUT seconds (default
+// 30); on SIGINT/SIGTERM/SIGHUP the group is killed and the temporary files removed.
 #pragma once
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "io/output.hpp"
+#include "io/signal_cleanup.hpp"
 
 namespace jointdyn::io {
 
@@ -28,9 +31,12 @@ class TempDir {
   const std::string& path() const { return path_; }
   //! path() + "/" + name.
   std::string file(const std::string& name) const { return path_ + "/" + name; }
+  //! file(name), registered for removal when a signal ends the run (io/signal_cleanup.hpp).
+  std::string track(const std::string& name);
 
  private:
   std::string path_;
+  std::vector<SignalCleanup> cleanup_;  //!< the folder (removed last on a signal) and tracked files
 };
 
 //! The terminal jointdyn's SVG plots use unless a job says otherwise.
@@ -45,6 +51,8 @@ struct PlotJob {
   std::string terminal = kSvgTerminal;  //!< gnuplot terminal line, e.g. "pngcairo size 900,420"
 };
 
+//! The time limit of one drawing: $JOINTDYN_GNUPLOT_TIMEOUT seconds when a number > 0, else 30.
+double gnuplot_timeout_s();
 //! The program draw_plot() runs: $JOINTDYN_GNUPLOT when set and non-empty, else "gnuplot".
 std::string gnuplot_program();
 

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "io/input_file.hpp"
 #include "io/output.hpp"
 
 namespace jointdyn::io {
@@ -57,11 +58,7 @@ void ResultsJournal::finish(const std::vector<SuiteRow>& rows) {
 }
 
 std::vector<SuiteRow> read_results_journal(const std::string& path, bool* dropped_partial) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "cannot open results file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  std::string text = ss.str();
+  std::string text = read_input_file(path, "results file", max_csv_bytes(), "JOINTDYN_MAX_CSV_BYTES");
   bool dropped = false;
   if (!text.empty() && text.back() != '\n') {
     const size_t nl = text.rfind('\n');

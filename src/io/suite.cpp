@@ -10,6 +10,7 @@
 
 #include "core/error.hpp"
 #include "identify/fit.hpp"
+#include "io/input_file.hpp"
 #include "io/model_config.hpp"
 #include "io/suite_measurement.hpp"
 #include "io/text.hpp"
@@ -51,7 +52,8 @@ std::string manifest_file(const YAML::Node& n, const std::string& manifest, cons
   if (!n.IsScalar() || n.Scalar().empty())
     throw InputError(where_of(manifest, n), "'" + key + "' should be a file name");
   const std::string p = join(dirname_of(manifest), n.Scalar());
-  if (!is_file(p)) throw InputError(where_of(manifest, n), "'" + key + "': no such file '" + p + "'");
+  if (const std::string problem = regular_file_problem(p); !problem.empty())
+    throw InputError(where_of(manifest, n), "'" + key + "': '" + p + "' " + problem);
   return p;
 }
 
@@ -147,8 +149,10 @@ Suite load_folder(const std::string& dir) {
   std::vector<std::string> names;
   while (const dirent* e = readdir(dp)) {
     const std::string n = e->d_name;
+    // Every *.csv is a dataset, a folder or a dangling link too: reading it fails and makes an
+    // error row, where skipping it would report a suite without it and exit 0.
     if (n.empty() || n[0] == '.' || !ends_with(n, ".csv")) continue;
-    if (is_file(join(dir, n))) names.push_back(n);
+    names.push_back(n);
   }
   closedir(dp);
   std::sort(names.begin(), names.end());

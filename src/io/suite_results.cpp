@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "io/input_file.hpp"
 #include "io/text.hpp"
 
 namespace jointdyn::io {
@@ -23,7 +24,16 @@ struct Column {
   std::function<void(SuiteRow*, double, const std::string&)> set;  // number (NaN if empty) and raw text
 };
 
+// Not computed (NaN) is an empty cell, so parse_results_csv refuses a "nan" cell (a baseline gate
+// would pass on it) and an infinite value where one is never written (is_finite_column).
 std::string num(double v) { return std::isnan(v) ? std::string() : format_double(v); }
+
+//! Columns a result writes finite or empty: the estimates, the fit percentages, the objective. An
+//! infinite max_rel_error (an estimate infinitely far off) or standard deviation is a real value.
+bool is_finite_column(const std::string& name) {
+  return name != "max_rel_error" && name != "tolerance_rel" && name != "time_s" &&
+         (name.size() < 4 || name.compare(name.size() - 4, 4, "_std") != 0);
+}
 
 #define JD_TEXT(field) \
   Column { #field, Kind::Text, [](const SuiteRow& r) { return r.field; }, [](SuiteRow* r, double, const std::string& s) { r->field = s; } }
@@ -268,6 +278,9 @@ std::vector<SuiteRow> parse_results_csv(const std::string& text, const std::stri
       double v = kSuiteNaN;
       if (c.kind != Kind::Text && !cell.empty() && !parse_double(cell, &v))
         throw InputError(location(path, line_no), "column '" + c.name + "': cannot parse \"" + cell + "\" as a number");
+      if (c.kind == Kind::Number && (std::isnan(v) ? !cell.empty() : std::isinf(v) && is_finite_column(c.name)))
+        throw InputError(location(path, line_no), "column '" + c.name + "': \"" + cell +
+                                                      "\" is not a finite number (a value not computed is an empty cell)");
       if (c.kind == Kind::Integer && (cell.empty() || !std::isfinite(v) || v != std::floor(v)))
         throw InputError(location(path, line_no), "column '" + c.name + "': \"" + cell + "\" should be an integer");
       c.set(&r, v, cell);
@@ -280,11 +293,7 @@ std::vector<SuiteRow> parse_results_csv(const std::string& text, const std::stri
 }
 
 std::vector<SuiteRow> read_results_csv(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "cannot open results file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_results_csv(ss.str(), path);
+  return parse_results_csv(read_input_file(path, "results file", max_csv_bytes(), "JOINTDYN_MAX_CSV_BYTES"), path);
 }
 
 Json row_json(const SuiteRow& r) {

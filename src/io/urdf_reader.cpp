@@ -12,6 +12,7 @@
 #include <set>
 
 #include "core/error.hpp"
+#include "io/input_file.hpp"
 #include "io/urdf_reader.hpp"
 
 namespace jointdyn::io {
@@ -98,6 +99,17 @@ model::ArmSegment segment_of(const urdf::Link& link, const urdf::Joint& j, const
   return s;
 }
 
+// "<link" elements in the text (comments included: an over-count only refuses earlier). urdfdom
+// recurses once per link when it builds the tree, and 200 000 links overflow the stack.
+size_t count_links(const std::string& text) {
+  size_t n = 0;
+  for (size_t p = text.find("<link"); p != std::string::npos; p = text.find("<link", p + 5)) {
+    const char c = p + 5 < text.size() ? text[p + 5] : '\0';
+    if (c == ' ' || c == '>' || c == '/' || c == '\t' || c == '\n' || c == '\r') ++n;
+  }
+  return n;
+}
+
 }  // namespace
 
 std::vector<model::ArmSegment> read_urdf_chain(const std::string& file, const std::string& base_link,
@@ -105,7 +117,11 @@ std::vector<model::ArmSegment> read_urdf_chain(const std::string& file, const st
   urdf::ModelInterfaceSharedPtr m;
   {
     Capture capture;
-    m = urdf::parseURDFFile(file);
+    const std::string text = read_input_file(file, "URDF", max_config_bytes(), "JOINTDYN_MAX_CONFIG_BYTES");
+    if (const size_t links = count_links(text); links > max_urdf_links())
+      throw InputError(file, "URDF has " + std::to_string(links) + " links, over the limit of " +
+                                 std::to_string(max_urdf_links()) + " (raise it with JOINTDYN_MAX_URDF_LINKS=N)");
+    m = urdf::parseURDF(text);
     if (!m || !capture.errors().empty())
       throw InputError(file, "not a valid URDF" + (capture.errors().empty() ? std::string() : ": " + capture.errors()));
   }

@@ -3,11 +3,13 @@
 
 #include <cstdio>
 
+#include "io/output.hpp"
+
 namespace jointdyn::io {
 
 std::string xml_escape(const std::string& text) {
   std::string o;
-  for (unsigned char c : text) {
+  for (unsigned char c : escape_invalid_utf8(text)) {  // XML is UTF-8 here: "caf\xe9", not a bad byte
     switch (c) {
       case '&': o += "&amp;"; break;
       case '<': o += "&lt;"; break;

@@ -1,13 +1,14 @@
 // jointdyn/io/yaml_reader.cpp
 #include "io/yaml_reader.hpp"
 
-#include <fstream>
+#include <yaml-cpp/depthguard.h>  // YAML::DeepRecursion (not included by yaml.h)
+
 #include <map>
 #include <set>
-#include <sstream>
 #include <utility>
 
 #include "core/error.hpp"
+#include "io/input_file.hpp"
 #include "io/text.hpp"
 
 namespace jointdyn::io {
@@ -31,17 +32,24 @@ void check_unique_keys(const YAML::Node& map, const std::string& file) {
   }
 }
 
+static InputError too_deep(const std::string& where) {
+  return InputError(where, "maps and lists nested more than " + std::to_string(kMaxYamlDepth) +
+                               " levels deep, the limit (a jointdyn config needs fewer than 10)");
+}
+
 // Every map of the document, nested in maps and lists. An alias shares its anchor's node (and
 // its mark), and `&a [*a]` is a cycle in yaml-cpp: each collection is visited once, by position.
+// Deeper than kMaxYamlDepth is refused (yaml-cpp itself stops at 500 levels, "bad file").
 static void check_unique_keys_deep(const YAML::Node& n, const std::string& file,
-                                   std::set<std::pair<int, int>>* seen) {
+                                   std::set<std::pair<int, int>>* seen, int depth) {
   if (!n.IsMap() && !n.IsSequence()) return;
+  if (depth > kMaxYamlDepth) throw too_deep(where_of(file, n));
   if (n.Mark().pos >= 0 && !seen->emplace(n.Mark().pos, static_cast<int>(n.Type())).second) return;
   if (n.IsMap()) {
     check_unique_keys(n, file);
-    for (const auto& kv : n) check_unique_keys_deep(kv.second, file, seen);
+    for (const auto& kv : n) check_unique_keys_deep(kv.second, file, seen, depth + 1);
   } else {
-    for (const auto& e : n) check_unique_keys_deep(e, file, seen);
+    for (const auto& e : n) check_unique_keys_deep(e, file, seen, depth + 1);
   }
 }
 
@@ -180,15 +188,13 @@ void MapReader::finish() const {
 }
 
 YAML::Node load_yaml_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "cannot open config file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string text = ss.str();
+  const std::string text = read_input_file(path, "config file", max_config_bytes(), "JOINTDYN_MAX_CONFIG_BYTES");
   if (text.find('\0') != std::string::npos) throw InputError(path, "not a text file (contains NUL bytes)");
   YAML::Node root;
   try {
     root = YAML::Load(text);
+  } catch (const YAML::DeepRecursion& e) {
+    throw too_deep(location(path, e.mark.line + 1, e.mark.column + 1));
   } catch (const YAML::Exception& e) {
     const int line = e.mark.line >= 0 ? e.mark.line + 1 : 0;
     const int col = e.mark.column >= 0 ? e.mark.column + 1 : 0;
@@ -198,7 +204,7 @@ YAML::Node load_yaml_file(const std::string& path) {
   if (!root.IsMap()) throw InputError(where_of(path, root), "config should be a YAML map of sections (joint:, arm:, ...)");
   // yaml-cpp keeps both entries of a repeated key and a lookup silently takes one of them.
   std::set<std::pair<int, int>> seen;
-  check_unique_keys_deep(root, path, &seen);
+  check_unique_keys_deep(root, path, &seen, 1);
   return root;
 }
 

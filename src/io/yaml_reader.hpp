@@ -64,7 +64,8 @@ class MapReader {
 
 //! Load a YAML file: empty files, non-map roots, syntax errors and a key repeated in any map
 //! of the document (nested maps and lists included) become InputError with the file and line.
-//! Every config, manifest and truth file is read through here.
+//! Every config, manifest and truth file is read through here: a regular file of at most
+//! max_config_bytes(), maps and lists nested at most kMaxYamlDepth deep (io/input_file.hpp).
 YAML::Node load_yaml_file(const std::string& path);
 
 }  // namespace jointdyn::io
