@@ -242,7 +242,7 @@ TEST(BenchNightly, KilledRunResumedEqualsAnUninterruptedRun) {
   size_t rows_at_kill = 0;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
   while (std::chrono::steady_clock::now() < deadline) {
-    const auto ls = lines_of(slurp(journal));
+    const auto ls = lines_of(slurp(journal + ".journal"));  // beside --out while the run goes
     if (ls.size() >= 4) {  // the header and 3 rows
       kill(pid, SIGKILL);
       rows_at_kill = ls.size() - 1;
@@ -254,8 +254,10 @@ TEST(BenchNightly, KilledRunResumedEqualsAnUninterruptedRun) {
   waitpid(pid, &status, 0);
   ASSERT_TRUE(WIFSIGNALED(status)) << "the run ended before it was killed: " << slurp(o + "/killed.log");
   ASSERT_GE(rows_at_kill, 3u);
-  // What the killed run left: the header and the rows it finished, in the order they finished.
-  const auto kept = io::read_results_csv(journal);
+  // What the killed run left: the header and the rows it finished, in the order they finished,
+  // in the journal; --out itself is not written before the run completes.
+  EXPECT_FALSE(std::ifstream(journal).good());
+  const auto kept = io::read_results_csv(journal + ".journal");
   ASSERT_GE(kept.size(), 3u);
   ASSERT_LT(kept.size(), 8u);
 
@@ -268,6 +270,8 @@ TEST(BenchNightly, KilledRunResumedEqualsAnUninterruptedRun) {
       << r.err;
   EXPECT_EQ(rows_without_time(journal), rows_without_time(full));
   EXPECT_EQ(lines_of(slurp(journal)).size(), 9u);
+  EXPECT_FALSE(std::ifstream(journal + ".journal").good()) << "the journal is removed at the end";
+  EXPECT_FALSE(std::ifstream(journal + ".lock").good());
 
   // A row cut by the kill (no line break) is dropped and its dataset runs again.
   const std::string cut = o + "/cut.csv";

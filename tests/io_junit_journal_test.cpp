@@ -3,6 +3,10 @@
 // a cut last row dropped on --resume.
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+
+#include <csignal>
+
 #include <fstream>
 #include <sstream>
 
@@ -47,13 +51,17 @@ TEST(ResultsJournal, AppendsThenEndsSorted) {
     io::ResultsJournal j(p, {sample_row("m")});
     j.append(sample_row("z"));
     j.append(sample_row("a"));
-    const auto mid = io::read_results_csv(p);  // readable while the run goes: in finishing order
+    // The journal beside p is readable while the run goes, in finishing order; p is not written yet.
+    EXPECT_FALSE(std::ifstream(p).good());
+    const auto mid = io::read_results_csv(io::journal_path(p));
     ASSERT_EQ(mid.size(), 3u);
     EXPECT_EQ(mid[0].id, "m");
     EXPECT_EQ(mid[1].id, "z");
     j.finish({sample_row("z"), sample_row("a"), sample_row("m")});
   }
   EXPECT_EQ(slurp(p), io::results_csv({sample_row("a"), sample_row("m"), sample_row("z")}));
+  EXPECT_FALSE(std::ifstream(io::journal_path(p)).good()) << "removed at the end";
+  EXPECT_FALSE(std::ifstream(p + ".lock").good());
   // A row cut short by a kill: dropped on resume; a complete file: read whole.
   std::ofstream(p, std::ios::app) << "q,data/q.csv,20";
   bool dropped = false;
@@ -88,6 +96,47 @@ TEST(ResultsJournal, ReadsResultsWithoutTheNewColumns) {
   ASSERT_EQ(rows.size(), 1u);
   EXPECT_EQ(rows[0].status, "converged");
   EXPECT_EQ(rows[0].warnings, "");
+}
+
+TEST(ResultsJournal, AFailedAppendLeavesThePreviousResultsWhole) {
+  const std::string d = temp_dir();
+  const std::string p = d + "/r.csv";
+  std::ofstream(p) << "previous\n";
+  {
+    io::ResultsJournal j(p, {sample_row("a")});
+    EXPECT_THROW(io::ResultsJournal(p, {}), InputError) << "a second run on p is busy";
+    // A full disk, stood in for by a file size limit just above the journal's size.
+    const off_t size = static_cast<off_t>(slurp(io::journal_path(p)).size());
+    struct rlimit old {};
+    ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &old), 0);
+    const auto old_handler = ::signal(SIGXFSZ, SIG_IGN);
+    struct rlimit tight = old;
+    tight.rlim_cur = static_cast<rlim_t>(size + 10);
+    ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &tight), 0);
+    j.append(sample_row("b"));  // cut after 10 bytes: the write fails
+    ::setrlimit(RLIMIT_FSIZE, &old);
+    ::signal(SIGXFSZ, old_handler);
+    try {
+      j.finish({sample_row("a"), sample_row("b")});
+      ADD_FAILURE() << "finish() after a failed append should throw";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(p + " is unchanged, the rows done are in " + io::journal_path(p)),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  EXPECT_EQ(slurp(p), "previous\n") << "the previous results stay whole";
+  bool dropped = false;
+  const auto rows = io::read_results_journal(p, &dropped);  // --resume reads the journal
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].id, "a");
+  EXPECT_TRUE(dropped) << "the cut row of b";
+}
+
+TEST(ResultsJournal, AnIdStartingWithHashReadsBack) {
+  const auto rows = io::parse_results_csv(io::results_csv({sample_row("#a")}), "r.csv");
+  ASSERT_EQ(rows.size(), 1u);  // quoted, not a comment line
+  EXPECT_EQ(rows[0].id, "#a");
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include "cli/common.hpp"
 #include "core/error.hpp"
 #include "io/junit_writer.hpp"
+#include "io/output_lock.hpp"
 #include "io/output.hpp"
 #include "io/suite_results.hpp"
 #include "io/text.hpp"
@@ -231,10 +232,17 @@ int run_bench(const BenchArgs& a) {
       std::fprintf(stderr, "bench: resuming from %s: %zu of %zu dataset(s) already done%s\n", a.resume.c_str(),
                    plan.resumed.size(), plan.selected.size(),
                    plan.dropped_partial ? " (its cut last row dropped: that dataset runs again)" : "");
+    if (!a.quiet && !plan.changed.empty()) {
+      std::string ids;
+      for (const auto& id : plan.changed) ids += (ids.empty() ? "" : ", ") + id;
+      std::fprintf(stderr, "bench: %zu dataset(s) changed since %s was written, run again: %s\n", plan.changed.size(),
+                   a.resume.c_str(), io::escape_invalid_utf8(ids).c_str());
+    }
     if (!a.quiet)
       std::fprintf(stderr, "bench: %zu dataset(s) over %d job(s)%s\n", plan.pending.size(), plan.jobs,
                    plan.shard.whole() ? "" : (" (shard " + a.shard + " of " + std::to_string(plan.suite_size) + ")").c_str());
   }
+  if (!a.junit.empty()) io::check_output_path(a.junit);  // now, not after the run (--out: by the journal)
   const pipeline::BenchOutcome o = pipeline::run_bench(plan, a.quiet ? pipeline::ProgressFn{} : progress_printer());
 
   std::string text;
@@ -283,10 +291,13 @@ void add_bench_command(CLI::App& app, int* exit_code) {
       "Exit code 1 when a dataset fails its truth check, a fit does not converge, a design fails, a dataset\n"
       "could not be read or fitted, or --baseline finds an accuracy regression; 2 on a bad suite, manifest,\n"
       "baseline or command line (no output file is written then).\n"
-      "--out is a journal by design: each row is appended (and flushed) as its dataset finishes, so an\n"
-      "interrupted run keeps what it did; when the run ends the file is replaced, atomically, by the\n"
-      "complete CSV with rows sorted by id. --resume FILE skips the datasets already in FILE (rows kept;\n"
-      "--out defaults to FILE): the final file equals an uninterrupted run's (times aside).\n"
+      "--out FILE keeps a journal beside it, FILE.journal: each row is appended (and flushed) as its\n"
+      "dataset finishes, so an interrupted run keeps what it did; when the run ends FILE is replaced,\n"
+      "atomically, by the complete CSV with rows sorted by id and the journal is removed. Until then the\n"
+      "previous FILE is untouched (a full disk or a kill leaves it whole). A run holds FILE.lock: a second\n"
+      "run on the same FILE is refused as busy (exit 2). --resume FILE skips the datasets already done\n"
+      "(read from FILE.journal when there is one, else FILE; rows kept; --out defaults to FILE): the final\n"
+      "file equals an uninterrupted run's (times aside). Every output path is checked before the run.\n"
       "--junit FILE: JUnit XML for CI, one testcase per dataset (failure: truth or baseline regression;\n"
       "error: could not be read or fitted; warnings in system-out).\n"
       "--baseline FILE compares each dataset with its row of an earlier --out file. A change is a regression\n"
@@ -319,8 +330,8 @@ void add_bench_command(CLI::App& app, int* exit_code) {
   sub->add_option("--shard", args->shard,
                   "Run only part I of N (1 <= I <= N): datasets sorted by id, every N-th from the I-th");
   sub->add_option("--out", args->out,
-                  "Write the result rows as CSV (for --merge, --baseline, --resume): a journal while the run goes, "
-                  "the complete sorted file at its end");
+                  "Write the result rows as CSV (for --merge, --baseline, --resume): journaled in FILE.journal while "
+                  "the run goes, the complete sorted file at its end");
   sub->add_option("--resume", args->resume,
                   "Continue an interrupted run: skip the datasets already in this results file (their rows are "
                   "kept; --out defaults to it)");

@@ -11,6 +11,7 @@
 #include <map>
 
 #include "core/error.hpp"
+#include "io/input_file.hpp"
 #include "io/output.hpp"
 #include "io/text.hpp"
 #include "model/joint_fields.hpp"
@@ -342,6 +343,8 @@ bool looks_like_record(const std::string& path) {
   };
   if (ends(".csv") || ends(".tsv") || ends(".txt")) return true;
   if (ends(".yaml") || ends(".yml")) return false;
+  // Not a regular file (/dev/zero, a FIFO): not a record; the config reader then says what it is.
+  if (!io::regular_file_problem(path).empty()) return false;
   std::ifstream f(path);
   std::string line;
   while (std::getline(f, line) && line.find_first_not_of(" \t\r") == std::string::npos) {}

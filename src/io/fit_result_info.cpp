@@ -52,6 +52,11 @@ std::optional<FitResultInfo> load_fit_result_info(const std::string& path) {
       const std::string field = "fit.parameters." + p.name;
       p.value = number_of(kv.second["value"], path, field + ".value");
       p.stddev = number_of(kv.second["std"], path, field + ".std");
+      // NaN (not determined) and inf are what a fit writes; a negative std is an edited file.
+      if (p.stddev < 0)
+        throw InputError(where_of(path, kv.second["std"]), "'" + field + ".std' = " + format_double(p.stddev) +
+                                                               " is negative; a standard deviation is >= 0 (.nan when "
+                                                               "the fit did not determine it)");
       p.identifiable = bool_of(kv.second["identifiable"]);
       p.fixed = bool_of(kv.second["fixed"]);
       info.parameters.push_back(p);

@@ -2,12 +2,11 @@
 #include "io/results_journal.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
-#include <fstream>
-#include <sstream>
 
 #include "core/error.hpp"
 #include "io/input_file.hpp"
@@ -24,10 +23,15 @@ std::string row_line(const SuiteRow& row) {
 
 }  // namespace
 
+std::string journal_path(const std::string& path) { return path + ".journal"; }
+
 ResultsJournal::ResultsJournal(const std::string& path, const std::vector<SuiteRow>& kept) : path_(path) {
-  write_file_atomic(path, results_csv(kept));
-  fd_ = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
-  if (fd_ < 0) throw InputError(path, std::string("cannot append to the results journal: ") + std::strerror(errno));
+  check_output_path(path);
+  lock_ = std::make_unique<OutputLock>(path);
+  const std::string journal = journal_path(path);
+  write_file_atomic(journal, results_csv(kept));
+  fd_ = ::open(journal.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+  if (fd_ < 0) throw InputError(journal, std::string("cannot append to the results journal: ") + std::strerror(errno));
 }
 
 ResultsJournal::~ResultsJournal() {
@@ -53,12 +57,19 @@ void ResultsJournal::append(const SuiteRow& row) {
 void ResultsJournal::finish(const std::vector<SuiteRow>& rows) {
   if (fd_ >= 0) ::close(fd_);
   fd_ = -1;
-  if (!error_.empty()) throw InputError(path_, error_);
+  if (!error_.empty())
+    throw InputError(path_, error_ + "; " + path_ + " is unchanged, the rows done are in " + journal_path(path_) +
+                                " (--resume " + path_ + " continues)");
   write_file_atomic(path_, results_csv(rows));
+  ::unlink(journal_path(path_).c_str());
+  lock_.reset();
 }
 
 std::vector<SuiteRow> read_results_journal(const std::string& path, bool* dropped_partial) {
-  std::string text = read_input_file(path, "results file", max_csv_bytes(), "JOINTDYN_MAX_CSV_BYTES");
+  struct stat st {};
+  const std::string journal = journal_path(path);
+  const std::string& file = ::stat(journal.c_str(), &st) == 0 ? journal : path;
+  std::string text = read_input_file(file, "results file", max_csv_bytes(), "JOINTDYN_MAX_CSV_BYTES");
   bool dropped = false;
   if (!text.empty() && text.back() != '\n') {
     const size_t nl = text.rfind('\n');
@@ -69,7 +80,7 @@ std::vector<SuiteRow> read_results_journal(const std::string& path, bool* droppe
     }
   }
   if (dropped_partial) *dropped_partial = dropped;
-  return parse_results_csv(text, path);
+  return parse_results_csv(text, file);
 }
 
 }  // namespace jointdyn::io

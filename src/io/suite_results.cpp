@@ -1,7 +1,14 @@
 // jointdyn/io/suite_results.cpp
 #include "io/suite_results.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cstdint>
+#include <cstdio>
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -59,6 +66,7 @@ const std::vector<Column>& columns() {
       JD_NUM(b0), JD_NUM(b0_std), JD_NUM(a1), JD_NUM(a1_std), JD_NUM(a0), JD_NUM(a0_std),
       JD_NUM(dc_gain), JD_NUM(dc_gain_std), JD_NUM(tau1), JD_NUM(tau1_std), JD_NUM(tau2), JD_NUM(tau2_std),
       JD_TEXT(determined),
+      JD_TEXT(data_fingerprint),  // after the drift block (issue 26), optional
   };
   return c;
 }
@@ -66,9 +74,10 @@ const std::vector<Column>& columns() {
 #undef JD_NUM
 #undef JD_INT
 
-//! CSV quoting for text cells that hold a comma, a quote or a line break.
+//! CSV quoting for text cells that hold a comma, a quote or a line break, or start with '#' (an
+//! id "#a" unquoted at the start of a row would read back as a comment line).
 std::string quote(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  if (s.find_first_of(",\"\n\r") == std::string::npos && (s.empty() || s[0] != '#')) return s;
   std::string q = "\"";
   for (char ch : s) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
   return q + "\"";
@@ -128,7 +137,38 @@ std::vector<std::string> SuiteRow::warning_list() const {
   return out;
 }
 
-bool is_optional_column(const std::string& name) { return name == "message" || name == "warnings"; }
+bool is_optional_column(const std::string& name) {
+  return name == "message" || name == "warnings" || name == "data_fingerprint";
+}
+
+std::string data_fingerprint(const std::vector<std::string>& paths) {
+  std::string out;
+  for (const auto& p : paths) {
+    out += out.empty() ? "" : " ";
+    const int fd = ::open(p.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+    struct stat st {};
+    if (fd < 0 || ::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+      if (fd >= 0) ::close(fd);
+      out += "-";
+      continue;
+    }
+    uint64_t h = 14695981039346656037ull;  // FNV-1a 64
+    unsigned long long size = 0;
+    std::vector<unsigned char> buf(1 << 16);
+    for (;;) {
+      const ssize_t n = ::read(fd, buf.data(), buf.size());
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) break;
+      for (ssize_t i = 0; i < n; ++i) h = (h ^ buf[static_cast<size_t>(i)]) * 1099511628211ull;
+      size += static_cast<unsigned long long>(n);
+    }
+    ::close(fd);
+    char b[48];
+    std::snprintf(b, sizeof b, "%llu:%016llx", size, static_cast<unsigned long long>(h));
+    out += b;
+  }
+  return out;
+}
 
 const std::vector<std::string>& suite_columns() {
   static const std::vector<std::string> names = [] {

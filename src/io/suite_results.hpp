@@ -52,6 +52,9 @@ struct SuiteRow {
   double a0 = kSuiteNaN, a0_std = kSuiteNaN, dc_gain = kSuiteNaN, dc_gain_std = kSuiteNaN;
   double tau1 = kSuiteNaN, tau1_std = kSuiteNaN, tau2 = kSuiteNaN, tau2_std = kSuiteNaN;
   std::string determined;  //!< parameters and combinations the data determine, ' '-separated ("J B ... b0 a1")
+  //! data_fingerprint() of the data files when the row was made, so --resume refits a dataset
+  //! whose files changed since ("" in files written before it existed: not checked).
+  std::string data_fingerprint;
   bool has_estimates = true;  //!< false when read from a results file without the columns above
 
   //! A failed truth check, a fit that did not converge, a failed design, or an error.
@@ -67,7 +70,12 @@ bool design_succeeded(const std::string& design_status);
 
 //! The CSV header, in column order (stable: scripts and --merge rely on it).
 const std::vector<std::string>& suite_columns();
-//! Columns a results file may lack (written before they existed: message, warnings): read as empty.
+//! "SIZE:HASH" of each file (FNV-1a 64 of its bytes, hex), ' '-separated; "-" for a file that
+//! cannot be read. What --resume compares to tell a changed dataset.
+std::string data_fingerprint(const std::vector<std::string>& paths);
+
+//! Columns a results file may lack (written before they existed: message, warnings,
+//! data_fingerprint): read as empty.
 bool is_optional_column(const std::string& name);
 //! The separator of SuiteRow::warnings.
 constexpr const char* kWarningSeparator = "; ";

@@ -1,6 +1,7 @@
 // jointdyn/pipeline/bench.cpp
 #include "pipeline/bench.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <map>
 #include <memory>
@@ -19,7 +20,8 @@ double now_s() {
 }
 
 //! --resume: keep the rows of the file, run the rest. Every row must be one of the run's
-//! datasets with the same data files (else the file is from another suite or shard).
+//! datasets with the same data files (else the file is from another suite or shard); a row whose
+//! data files' content changed since (data_fingerprint) is dropped and its dataset run again.
 void plan_resume(BenchPlan* plan) {
   const std::string& path = plan->request.resume;
   std::vector<io::SuiteRow> rows = io::read_results_journal(path, &plan->dropped_partial);
@@ -38,8 +40,15 @@ void plan_resume(BenchPlan* plan) {
     if (data != r.data)
       throw InputError("--resume " + path, "dataset '" + r.id + "' was run on '" + r.data + "', this suite names '" +
                                                data + "': is the file from another suite?");
+    // A dataset whose files changed since its row was written is run again (its row dropped).
+    if (!r.data_fingerprint.empty() && r.data_fingerprint != io::data_fingerprint(it->second->data)) {
+      plan->changed.push_back(r.id);
+      continue;
+    }
     done.insert(r.id);
   }
+  rows.erase(std::remove_if(rows.begin(), rows.end(), [&](const io::SuiteRow& r) { return !done.count(r.id); }),
+             rows.end());
   plan->resumed = std::move(rows);
   plan->pending.clear();
   for (const auto& d : plan->selected)

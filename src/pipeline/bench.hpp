@@ -41,6 +41,7 @@ struct BenchPlan {
   std::vector<io::SuiteRow> resumed;         //!< rows kept from request.resume (sorted by id)
   std::vector<io::SuiteDataset> pending;     //!< selected minus the resumed ones: what the run fits
   bool dropped_partial = false;              //!< request.resume ended in a cut row (dropped: run again)
+  std::vector<std::string> changed;          //!< resumed ids whose data files changed since (run again)
   //! Where the rows go: request.out, else request.resume ("": nowhere).
   std::string out_path() const { return request.out.empty() ? request.resume : request.out; }
   int jobs = 0;                              //!< threads the run will use (0 when merging)

@@ -1,6 +1,7 @@
 // jointdyn/pipeline/simulate.cpp
 #include "pipeline/simulate.hpp"
 
+#include <cmath>
 #include <cstdint>
 #include <random>
 
@@ -174,6 +175,11 @@ io::TruthMeta truth_meta(const SimulateRequest& r) {
 }  // namespace
 
 bool SimulateRequest::IsValid(std::string* error) const {
+  // The rows a record may have: what io::CsvOptions::max_rows reads back (README "Limits"); a
+  // time record's samples are bounded the same way by identify::ExcitationOptions.
+  constexpr double kMaxRows = 50'000'000;
+  if (is_frequency_response() && frf_points > kMaxRows)
+    return fail(error, "--points " + std::to_string(frf_points) + ": at most 50000000 frequencies (the rows a record may have)");
   if (is_frequency_response()) {
     if (!(f0_hz > 0 && f1_hz > f0_hz)) return fail(error, "--f0/--f1: need 0 < f0 < f1 (Hz)");
     if (frf_points < 3) return fail(error, "--points: need at least 3 frequencies");
@@ -210,6 +216,14 @@ SimulateResult simulate(const model::JointParams& joint, const SimulateRequest& 
   std::string err;
   if (!request.IsValid(&err)) throw InputError("", err);
   SimulateResult out = request.is_frequency_response() ? frequency_record(joint, request) : time_record(joint, request);
+  // Noise or parameters beyond a double's range (--noise-position 1e308) give inf cells, which no
+  // reader takes back: refused rather than written.
+  for (size_t c = 0; c < out.columns.size(); ++c)
+    for (size_t k = 0; k < out.columns[c].size(); ++k)
+      if (!std::isfinite(out.columns[c][k]))
+        throw InputError("", "column '" + out.header[c] + "' row " + std::to_string(k + 1) + " would be " +
+                                 io::format_double(out.columns[c][k]) +
+                                 ": the noise levels or the joint's parameters are too large for a double");
   out.truth = model::link_side_totals(joint);
   out.meta = truth_meta(request);
   return out;

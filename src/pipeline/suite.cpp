@@ -166,6 +166,7 @@ io::SuiteRow run_dataset(const io::SuiteDataset& d, const SuiteOptions& options)
   io::SuiteRow row;
   row.id = d.id;
   for (size_t i = 0; i < d.data.size(); ++i) row.data += (i ? " " : "") + d.data[i];
+  row.data_fingerprint = io::data_fingerprint(d.data);  // before the fit reads them: --resume compares it
   try {
     fit_dataset(d, options, &row);
   } catch (const std::exception& e) {
@@ -173,6 +174,7 @@ io::SuiteRow run_dataset(const io::SuiteDataset& d, const SuiteOptions& options)
     io::SuiteRow err;
     err.id = row.id;
     err.data = row.data;
+    err.data_fingerprint = row.data_fingerprint;
     err.samples = row.samples;
     err.warnings = row.warnings;
     err.status = "error";
