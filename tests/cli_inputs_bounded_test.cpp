@@ -158,5 +158,12 @@ TEST(CliInputsBounded, SimulateBeyondARecordOrADoubleIsRefused) {
   EXPECT_TRUE(fs::is_empty(o));
 }
 
+TEST(CliInputsBounded, ArmSpeedsBeyondADoubleAreRefusedNotPrintedAsDash) {
+  const auto r = run_jointdyn("arm configs/paper_arm_dh.yaml --q 0,0.3,0.5 --qd 1e200,1e200,1e200");
+  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+  EXPECT_TRUE(has(r.err, "--qd: the torques at this state are beyond a double")) << r.err;
+  EXPECT_EQ(run_jointdyn("arm configs/paper_arm_dh.yaml --q 0,0.3,0.5 --qd 1,1,1").exit_code, 0);
+}
+
 }  // namespace
 }  // namespace jointdyn::test

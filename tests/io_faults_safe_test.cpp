@@ -4,7 +4,9 @@
 // gnuplot bounded in time, temporaries removed when a signal ends the run.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -183,6 +185,48 @@ TEST(SignalCleanup, SigtermRemovesStagedOutputsAndThePlotFolder) {
   EXPECT_EQ(WTERMSIG(status), SIGTERM);
   EXPECT_TRUE(fs::is_empty(d)) << "no result.yaml.tmpXXXXXX left";
   EXPECT_TRUE(fs::is_empty(tmp)) << "no jointdyn-plot-XXXXXX left";
+}
+
+TEST(OutputSetLock, AnOutputBeingWrittenByAnotherRunIsBusyAndNothingIsLeft) {
+  const std::string d = temp_dir();
+  const std::string p = d + "/FIT.yaml";
+  const int fd = ::open((p + ".lock").c_str(), O_RDWR | O_CREAT, 0644);  // another run's lock
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+  {
+    OutputSet out;
+    EXPECT_EQ(error_of([&] { out.stage(p, "a: 1\n"); }),
+              p + ": is being written by another jointdyn run (it holds " + p +
+                  ".lock); wait for it to finish or choose another output file");
+    EXPECT_TRUE(out.empty());
+  }
+  ::close(fd);
+  ::unlink((p + ".lock").c_str());
+  EXPECT_TRUE(fs::is_empty(d)) << "no temporary left";
+  {
+    OutputSet out;
+    out.stage(p, "a: 1\n");
+    EXPECT_TRUE(fs::exists(p + ".lock")) << "held from stage() to commit()";
+    write_file_atomic(p + ".other", "x\n");  // a nested write by the same run is not busy
+    out.commit();
+  }
+  EXPECT_EQ(test::slurp(p), "a: 1\n");
+  EXPECT_FALSE(fs::exists(p + ".lock"));
+}
+
+TEST(UrdfPhysics, AMassFarOutsideAnyArmIsRefusedNotPrintedAsDash) {
+  const std::string d = temp_dir();
+  std::ofstream(d + "/r.urdf") << "<robot name='r'><link name='base'/><link name='l1'><inertial><mass value='1e308'/>"
+                                  "<inertia ixx='1' ixy='0' ixz='0' iyy='1' iyz='0' izz='1'/></inertial></link>"
+                                  "<joint name='j1' type='continuous'><parent link='base'/><child link='l1'/>"
+                                  "<axis xyz='0 0 1'/></joint></robot>\n";
+  const std::string cfg = d + "/arm.yaml";
+  std::ofstream(cfg) << "arm:\n  urdf: r.urdf\n  base_link: base\n  tip_link: l1\n  joints:\n    j1: "
+                        "{resistance_ohm: 1, inductance_H: 0.001, torque_constant_Nm_per_A: 0.1, "
+                        "back_emf_V_s_per_rad: 0.1}\n";
+  const std::string e = error_of([&] { load_arm_config(cfg); });
+  EXPECT_NE(e.find("mass 1e+308 kg"), std::string::npos) << e;
+  EXPECT_NE(e.find("is far outside any arm (limits 1e6 kg, 1e3 m, 1e6 kg m^2)"), std::string::npos) << e;
 }
 
 }  // namespace

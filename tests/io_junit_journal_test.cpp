@@ -104,7 +104,6 @@ TEST(ResultsJournal, AFailedAppendLeavesThePreviousResultsWhole) {
   std::ofstream(p) << "previous\n";
   {
     io::ResultsJournal j(p, {sample_row("a")});
-    EXPECT_THROW(io::ResultsJournal(p, {}), InputError) << "a second run on p is busy";
     // A full disk, stood in for by a file size limit just above the journal's size.
     const off_t size = static_cast<off_t>(slurp(io::journal_path(p)).size());
     struct rlimit old {};

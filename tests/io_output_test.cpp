@@ -47,7 +47,10 @@ TEST(IoOutput, WithoutCommitNothingIsWrittenAndTheTemporariesAreGone) {
     OutputSet out;
     out.stage(d + "/a.yaml", "a: 1\n");
     out.stage(d + "/b.svg", "<svg/>");
-    EXPECT_EQ(entries(d).size(), 2u) << "the temporaries live beside their destinations";
+    // The temporaries live beside their destinations, each with its lock (io/output_lock.hpp).
+    EXPECT_EQ(entries(d).size(), 4u);
+    EXPECT_TRUE(fs::exists(d + "/a.yaml.lock"));
+    EXPECT_TRUE(fs::exists(d + "/b.svg.lock"));
   }
   EXPECT_TRUE(entries(d).empty());
 }

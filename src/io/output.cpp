@@ -50,7 +50,15 @@ void OutputSet::stage(const std::string& path, const std::string& content) {
   std::string tmpl = path + ".tmpXXXXXX";
   const int fd = ::mkstemp(tmpl.data());
   if (fd < 0) throw InputError(path, "cannot write output file (does the folder exist and is it writable?)");
-  staged_.push_back({path, tmpl, SignalCleanup::remove_path(tmpl)});  // from here on, discard() removes it
+  staged_.push_back({path, tmpl, SignalCleanup::remove_path(tmpl), nullptr});  // from here on, discard() removes it
+  try {
+    staged_.back().lock = std::make_unique<OutputLock>(path);
+  } catch (...) {
+    ::close(fd);
+    ::unlink(tmpl.c_str());
+    staged_.pop_back();
+    throw;
+  }
   const bool ok = ::fchmod(fd, default_file_mode()) == 0 && write_all(fd, content);
   const bool closed = ::close(fd) == 0;
   if (!ok || !closed) {

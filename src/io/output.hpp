@@ -6,6 +6,9 @@
 #include <string>
 #include <vector>
 
+#include <memory>
+
+#include "io/output_lock.hpp"
 #include "io/signal_cleanup.hpp"
 
 namespace jointdyn::io {
@@ -17,7 +20,9 @@ using Json = nlohmann::ordered_json;
 //! file beside its destination (`<path>.tmpXXXXXX`, same folder, so the final rename is atomic);
 //! commit() renames them all into place, in staging order; without commit() (an error, an early
 //! return, an exception) the destructor removes the temporaries and no destination is touched;
-//! SIGINT/SIGTERM/SIGHUP remove them too (io/signal_cleanup.hpp).
+//! SIGINT/SIGTERM/SIGHUP remove them too (io/signal_cleanup.hpp). Each destination is locked
+//! (OutputLock, `<path>.lock`) from stage() to commit(), so two runs writing one output set
+//! cannot interleave: the second is refused as busy (InputError, exit 2).
 //!   OutputSet out;
 //!   out.stage(a.out, yaml);                          // InputError (exit 2) if not writable
 //!   if (!draw_plot(job, a.plot, &out, &err)) return 1;  // nothing written
@@ -51,6 +56,7 @@ class OutputSet {
     std::string path;  //!< destination
     std::string temp;  //!< temporary file beside it
     SignalCleanup cleanup;  //!< removes temp when a signal ends the run before commit()
+    std::unique_ptr<OutputLock> lock;  //!< held from stage() to commit(): another run is busy
   };
   std::vector<Staged> staged_;
 };

@@ -9,12 +9,29 @@
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
+#include <map>
+#include <mutex>
 
 #include "core/error.hpp"
 
 namespace jointdyn::io {
+namespace {
+// Locks this process holds, by lock file, with a count: the same process taking one again (a
+// bench journal's final write through an OutputSet) nests instead of finding itself busy.
+std::mutex g_mutex;
+std::map<std::string, int> g_held;
+}  // namespace
 
 OutputLock::OutputLock(const std::string& path) : lock_path_(path + ".lock") {
+  {
+    std::lock_guard<std::mutex> lock(g_mutex);
+    const auto it = g_held.find(lock_path_);
+    if (it != g_held.end()) {
+      ++it->second;
+      nested_ = true;
+      return;
+    }
+  }
   // The lock file is removed by its holder at the end: a run that opened the old one before then
   // would hold a lock on a file nobody else sees, so the inode is checked after locking (retry).
   for (int attempt = 0; attempt < 100; ++attempt) {
@@ -34,6 +51,9 @@ OutputLock::OutputLock(const std::string& path) : lock_path_(path + ".lock") {
     if (::fstat(fd, &held) == 0 && ::stat(lock_path_.c_str(), &now) == 0 && held.st_ino == now.st_ino &&
         held.st_dev == now.st_dev) {
       fd_ = fd;
+      cleanup_ = SignalCleanup::remove_path(lock_path_);
+      std::lock_guard<std::mutex> lock(g_mutex);
+      g_held[lock_path_] = 1;
       return;
     }
     ::close(fd);  // removed or replaced meanwhile: take the current one
@@ -42,6 +62,14 @@ OutputLock::OutputLock(const std::string& path) : lock_path_(path + ".lock") {
 }
 
 OutputLock::~OutputLock() {
+  {
+    std::lock_guard<std::mutex> lock(g_mutex);
+    if (nested_) {
+      --g_held[lock_path_];
+      return;
+    }
+    if (fd_ >= 0) g_held.erase(lock_path_);
+  }
   if (fd_ < 0) return;
   ::unlink(lock_path_.c_str());  // while still held: nobody can take the old file after this
   ::close(fd_);

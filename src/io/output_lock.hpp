@@ -5,6 +5,8 @@
 #pragma once
 #include <string>
 
+#include "io/signal_cleanup.hpp"
+
 namespace jointdyn::io {
 
 class OutputLock {
@@ -21,6 +23,8 @@ class OutputLock {
  private:
   std::string lock_path_;
   int fd_ = -1;
+  bool nested_ = false;     //!< this process already held it: only counted
+  SignalCleanup cleanup_;   //!< the lock file is removed when a signal ends the run
 };
 
 //! InputError(path, ...) unless a file can be created beside `path` (a temporary, removed at once)

@@ -98,6 +98,15 @@ InertiaCheck check_inertia(double m, const Eigen::Vector3d& c, const Eigen::Matr
     r.message = "mass, centre of mass and inertia must be finite numbers (found NaN or inf)";
     return r;
   }
+  // Far outside any arm (a 1000 t link, a centre of mass a km away): the torques would overflow
+  // to inf or mean nothing, so refused rather than printed as "-".
+  if (m > 1e6 || c.cwiseAbs().maxCoeff() > 1e3 || I.cwiseAbs().maxCoeff() > 1e6) {
+    r.error = true;
+    msg << "mass " << m << " kg, centre of mass " << c.cwiseAbs().maxCoeff() << " m or inertia "
+        << I.cwiseAbs().maxCoeff() << " kg m^2 is far outside any arm (limits 1e6 kg, 1e3 m, 1e6 kg m^2)";
+    r.message = msg.str();
+    return r;
+  }
   if (m < 0.0) {
     r.error = true;
     msg << "mass " << m << " kg should be >= 0";

@@ -68,6 +68,11 @@ ArmState arm_state(const io::ArmConfig& cfg, const std::vector<double>& q, const
   dyn.coriolis(s.q, s.qd, s.coriolis);
   dyn.gravity(s.q, s.gravity);
   s.torque = s.M * s.qdd + s.coriolis + s.gravity;
+  // Beyond a double (--qd 1e200: C(q, qd) qd ~ 1e400) the figures would print as "-" with exit 0.
+  if (!s.M.allFinite() || !s.coriolis.allFinite() || !s.gravity.allFinite() || !s.torque.allFinite())
+    throw InputError(!s.coriolis.allFinite() ? "--qd" : "--qdd",
+                     "the torques at this state are beyond a double (not finite): the speeds or accelerations "
+                     "are far outside any arm");
   return s;
 }
 
