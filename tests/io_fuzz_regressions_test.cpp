@@ -9,6 +9,7 @@
 
 #include "core/error.hpp"
 #include "io/csv_table.hpp"
+#include "io/fit_result_info.hpp"
 #include "io/model_config.hpp"
 #include "io/text.hpp"
 
@@ -36,6 +37,27 @@ std::string config_error(const std::string& name, const std::string& text) {
   std::remove(p.c_str());
   ADD_FAILURE() << "accepted";
   return "";
+}
+
+// fuzz_fit_result: a parameter entry that is a scalar made where_of() call Mark() on the node
+// of a lookup into it, which throws YAML::InvalidNode (an internal error, exit 1).
+TEST(IoFuzzRegressions, FitParameterThatIsNotAMapIsNamed) {
+  const std::string p = write_file("fit_scalar.yaml", "fit:\n  parameters:\n    J: 5\n");
+  try {
+    jointdyn::io::load_fit_result_info(p);
+    ADD_FAILURE() << "accepted";
+  } catch (const jointdyn::InputError& e) {
+    EXPECT_EQ(std::string(e.what()), p + ":3:5: 'fit.parameters.J' should be a map {value: .., std: .., identifiable: ..}");
+  }
+  const std::string neg = write_file("fit_neg.yaml", "fit:\n  parameters:\n    J: {value: 1, std: -2}\n");
+  try {
+    jointdyn::io::load_fit_result_info(neg);
+    ADD_FAILURE() << "accepted";
+  } catch (const jointdyn::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("'fit.parameters.J.std' = -2 is negative; a standard deviation is >= 0"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

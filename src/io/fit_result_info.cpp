@@ -50,6 +50,8 @@ std::optional<FitResultInfo> load_fit_result_info(const std::string& path) {
       p.name = kv.first.Scalar();
       p.where = where_of(path, kv.first);
       const std::string field = "fit.parameters." + p.name;
+      if (!kv.second.IsMap())
+        throw InputError(p.where, "'" + field + "' should be a map {value: .., std: .., identifiable: ..}");
       p.value = number_of(kv.second["value"], path, field + ".value");
       p.stddev = number_of(kv.second["std"], path, field + ".std");
       // NaN (not determined) and inf are what a fit writes; a negative std is an edited file.

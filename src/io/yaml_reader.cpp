@@ -14,6 +14,8 @@
 namespace jointdyn::io {
 
 std::string where_of(const std::string& file, const YAML::Node& node) {
+  // A lookup into a scalar or a missing map gives a node whose Mark() throws YAML::InvalidNode.
+  if (!node.IsDefined()) return file;
   const YAML::Mark m = node.Mark();
   if (m.line < 0) return file;
   return location(file, m.line + 1, m.column + 1);
