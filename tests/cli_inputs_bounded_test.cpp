@@ -165,5 +165,20 @@ TEST(CliInputsBounded, ArmSpeedsBeyondADoubleAreRefusedNotPrintedAsDash) {
   EXPECT_EQ(run_jointdyn("arm configs/paper_arm_dh.yaml --q 0,0.3,0.5 --qd 1,1,1").exit_code, 0);
 }
 
+TEST(CliInputsBounded, ADelaysCappedCrossingListIsSaid) {
+  auto r = run_jointdyn("margins configs/paper_joint1.yaml --delay 1e4");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(has(r.out, "note          the phase crossings of the delay are endless: the list stopped at 2000")) << r.out;
+  r = run_jointdyn("margins configs/paper_joint1.yaml --delay 1e4 --format json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& joint = j.contains("joints") ? j["joints"][0] : j;
+  EXPECT_EQ(joint["crossings_capped"], true);
+  r = run_jointdyn("margins configs/paper_joint1.yaml --delay 0.001 --format json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto k = nlohmann::json::parse(r.out);
+  EXPECT_EQ((k.contains("joints") ? k["joints"][0] : k)["crossings_capped"], false);
+}
+
 }  // namespace
 }  // namespace jointdyn::test

@@ -35,6 +35,8 @@ Json loop_json(const std::string& name, const model::TransferFunction& tf, bool 
   for (const auto& c : m.gain_crossings)
     cr.push_back({{"type", "gain"}, {"w_rad_s", json_number(c.w_rad_s)}, {"pm_deg", json_number(c.pm_deg)}});
   j["crossings"] = cr;
+  // A delay has endless phase crossings: the list stops at max_delay_crossings, and says so.
+  j["crossings_capped"] = tf.delay_s > 0 && static_cast<int>(m.phase_crossings.size()) >= a.margins.max_delay_crossings;
   j["band_rad_s"] = {json_number(a.margins.band_lo_rad_s), json_number(a.margins.band_hi_rad_s)};
   j["peak_db"] = json_number(r.peak.value_dB);
   j["peak_w_rad_s"] = json_number(r.peak.w_rad_s);
