@@ -165,6 +165,13 @@ TEST(CliInputsBounded, ArmSpeedsBeyondADoubleAreRefusedNotPrintedAsDash) {
   EXPECT_EQ(run_jointdyn("arm configs/paper_arm_dh.yaml --q 0,0.3,0.5 --qd 1,1,1").exit_code, 0);
 }
 
+TEST(CliInputsBounded, AHugeInertiaIsStableWhenEveryRootIsInTheLeftHalfPlane) {
+  // D + N = 4e14 s^3 + 2.5e17 s^2 + 0.0125 s + 0.1: a2 a1 = 78 a3 a0, so stable (it said UNSTABLE).
+  const auto r = run_jointdyn("margins configs/paper_joint1.yaml --set J=1e17");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(has(r.out, "closed loop   stable [routh(D+N)]")) << r.out;
+}
+
 TEST(CliInputsBounded, ADelaysCappedCrossingListIsSaid) {
   auto r = run_jointdyn("margins configs/paper_joint1.yaml --delay 1e4");
   EXPECT_EQ(r.exit_code, 0) << r.err;

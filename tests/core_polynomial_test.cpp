@@ -109,6 +109,13 @@ TEST(Polynomial, RouthHurwitzMatchesRoots) {
   EXPECT_TRUE(jointdyn::is_hurwitz({1.0, 3.0, 2.0, 5.9}));
   EXPECT_FALSE(jointdyn::is_hurwitz({1.0, 3.0, 2.0, 6.1}));
   EXPECT_FALSE(jointdyn::is_hurwitz({1.0, 1.0, 0.0}));          // root at 0
+  // margins --set J=1e17 on joint I: D + N = 4e14 s^3 + 2.5e17 s^2 + 0.0125 s + 0.1, stable
+  // (a2 a1 = 78 a3 a0); its third Routh pivot is 1e-14 of the second's, which a pivot test
+  // relative to the rows' size called zero. The pivot is compared with its rounding error now.
+  EXPECT_TRUE(jointdyn::is_hurwitz({4e14, 2.5e17, 0.0125, 0.1}));
+  EXPECT_FALSE(jointdyn::is_hurwitz({4e14, 2.5e17, 0.0125, 0.1 * 78.2}));  // a2 a1 < a3 a0
+  EXPECT_TRUE(jointdyn::is_hurwitz({1.0, 1.0, 1.0 + 1e-10, 1.0}));        // just inside
+  EXPECT_FALSE(jointdyn::is_hurwitz({1.0, 1.0, 1.0, 1.0}));               // +-j, -1: marginal
   // Random polynomials: Routh agrees with the companion-matrix roots.
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-3.0, 3.0);

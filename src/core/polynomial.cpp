@@ -320,33 +320,47 @@ bool is_hurwitz(const Poly& p) {
     const double lead = q[0];
     for (int i = 0; i <= n; ++i) q[i] /= lead;
   }
-  // Routh array, two rows at a time.
+  // Routh array, two rows at a time, each entry with a first-order bound of its rounding error
+  // (e0, e1, e2 beside r0, r1, r2): a pivot is zero when it is within a few times its own error
+  // bound. A test relative to the rows' size instead called J = 1e17 (coefficients 4e14, 2.5e17,
+  // 0.0125, 0.1: a2 a1 = 78 a3 a0) unstable, its third pivot 1e-14 of the second's.
+  constexpr double kEps = 2.220446049250313e-16;
   double* r0 = q + n + 1;
   double* r1 = r0 + cap;
   double* r2 = r1 + cap;
+  double errs[3 * 48];
+  std::vector<double> err_heap;
+  double* e0 = 3 * cap <= 3 * 48 ? errs : (err_heap.resize(3 * cap), err_heap.data());
+  double* e1 = e0 + cap;
+  double* e2 = e1 + cap;
   size_t n0 = 0, n1 = 0;
-  for (int i = 0; i <= n; i += 2) r0[n0++] = q[i];
-  for (int i = 1; i <= n; i += 2) r1[n1++] = q[i];
+  for (int i = 0; i <= n; i += 2) e0[n0] = kEps * q[i], r0[n0++] = q[i];
+  for (int i = 1; i <= n; i += 2) e1[n1] = kEps * q[i], r1[n1++] = q[i];
   for (int row = 1; row <= n; ++row) {
     if (n1 == 0) return false;
-    double rowmax = 0.0;
-    for (size_t i = 0; i < n1; ++i) rowmax = std::max(rowmax, std::abs(r1[i]));
-    double scale_ref = 0.0;
-    for (size_t i = 0; i < n0; ++i) scale_ref = std::max(scale_ref, std::abs(r0[i]));
-    if (!(r1[0] > 1e-14 * std::max(rowmax, scale_ref))) return false;
+    if (!(r1[0] > 16.0 * e1[0])) return false;  // zero or negative pivot: not strictly Hurwitz
     size_t n2 = 0;
     for (size_t i = 0; i + 1 < std::max(n0, n1 + 1); ++i) {
-      const double ai = (i + 1 < n0) ? r0[i + 1] : 0.0;
-      const double bi = (i + 1 < n1) ? r1[i + 1] : 0.0;
-      r2[n2++] = ai - r0[0] * bi / r1[0];
+      const double ai = (i + 1 < n0) ? r0[i + 1] : 0.0, eai = (i + 1 < n0) ? e0[i + 1] : 0.0;
+      const double bi = (i + 1 < n1) ? r1[i + 1] : 0.0, ebi = (i + 1 < n1) ? e1[i + 1] : 0.0;
+      const double t = r0[0] * bi / r1[0];
+      r2[n2] = ai - t;
+      // |d(ai - r0 bi / r1)| <= e(ai) + |t| (e(r0)/|r0| + e(r1)/|r1| + 3 eps) + |r0/r1| e(bi) + rounding
+      e2[n2] = eai + std::abs(t) * (e0[0] / std::abs(r0[0]) + e1[0] / r1[0] + 3.0 * kEps) +
+               std::abs(r0[0] / r1[0]) * ebi + kEps * std::abs(r2[n2]);
+      ++n2;
     }
     while (n2 > 0 && r2[n2 - 1] == 0.0) --n2;
-    double* old = r0;  // rotate: r0 <- r1, r1 <- r2, r2 <- the old r0's storage
+    double* old = r0;  // rotate: r0 <- r1, r1 <- r2, r2 <- the old r0's storage (errors alike)
     r0 = r1;
     n0 = n1;
     r1 = r2;
     n1 = n2;
     r2 = old;
+    double* old_e = e0;
+    e0 = e1;
+    e1 = e2;
+    e2 = old_e;
     if (row == n) break;
   }
   return true;
