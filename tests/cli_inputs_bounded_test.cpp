@@ -143,6 +143,9 @@ TEST(CliInputsBounded, ResumeRunsAgainADatasetWhoseFileChanged) {
   EXPECT_EQ(io::row_cells(after[0]), io::row_cells(before[0]));  // a: kept as it was
   EXPECT_NE(after[1].data_fingerprint, before[1].data_fingerprint);
   EXPECT_NEAR(after[1].J, 0.004, 0.004 * 0.05) << "b refitted on its new data";
+  const auto again = run_jointdyn("bench " + d + " --quiet --resume " + out + " --format json");  // nothing changed now
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(nlohmann::json::parse(again.out)["resume_changed"], nlohmann::json::array());
 }
 
 TEST(CliInputsBounded, SimulateBeyondARecordOrADoubleIsRefused) {

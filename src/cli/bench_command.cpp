@@ -222,6 +222,7 @@ int run_bench(const BenchArgs& a) {
     j["suite"] = a.suite;
     j["shard"] = plan.shard_text();
     j["jobs"] = plan.jobs;
+    if (!a.resume.empty()) j["resume_changed"] = plan.changed;  // ids run again: their data changed
     if (a.list) {
       std::cout << list_text(plan, a.format, j);
       return 0;
