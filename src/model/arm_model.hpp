@@ -82,12 +82,14 @@ Eigen::Matrix3d rpy_rotation(double roll_rad, double pitch_rad, double yaw_rad);
 
 //! What check_inertia() found about one link's inertia tensor.
 struct InertiaCheck {
-  bool error = false;        //!< not finite, not symmetric, a negative eigenvalue, or mass < 0
+  bool error = false;        //!< not finite, far outside any arm, not symmetric, a negative eigenvalue, or mass < 0
   std::string message;       //!< "" when nothing to say; otherwise why (errors and warnings)
 };
 
 //! Physical consistency of a link (mass, CoM, inertia about the CoM). Errors: a NaN or infinite
-//! entry, negative mass, an asymmetric tensor, an eigenvalue < -1e-12 * trace. Warnings (the set
+//! entry, a value far outside any arm (mass > 1e6 kg, |CoM| > 1e3 m, |inertia| > 1e6 kg m^2: the
+//! torques would overflow or mean nothing), negative mass, an asymmetric tensor, an eigenvalue
+//! < -1e-12 * trace. Warnings (the set
 //! loads; published sets are not always consistent): a principal moment larger than the sum of
 //! the other two (triangle inequality, with 1e-9 relative slack), which also covers a tensor of
 //! rank 1, semi-definite in a way no body is. A thin rod (one zero eigenvalue, the other two
