@@ -98,7 +98,7 @@ int run_state(const ArmArgs& a, const io::ArmConfig& cfg) {
   const auto s = pipeline::arm_state(cfg, a.q, a.qd, a.qdd);
   for (const auto& w : pipeline::out_of_range(cfg, s.q)) std::cerr << "warning: " << w << "\n";
   const std::string text =
-      a.format == Format::Json ? pipeline::arm_state_json(cfg, s).dump(2) + "\n" : pipeline::arm_state_text(cfg, s);
+      a.format == Format::Json ? io::dump_json(pipeline::arm_state_json(cfg, s)) + "\n" : pipeline::arm_state_text(cfg, s);
   io::OutputSet outputs;
   if (!a.out.empty()) outputs.stage(a.out, text);
   outputs.commit();
@@ -115,7 +115,7 @@ int run_workspace(const ArmArgs& a, const io::ArmConfig& cfg) {
   req.budget_s = a.budget_s;
   std::string err;  // the plot's
   const pipeline::WorkspaceRun run = pipeline::run_workspace(cfg, req);
-  const std::string text = a.format == Format::Json ? pipeline::workspace_json(cfg, run).dump(2) + "\n"
+  const std::string text = a.format == Format::Json ? io::dump_json(pipeline::workspace_json(cfg, run)) + "\n"
                                                     : pipeline::workspace_text(cfg, run);
   io::OutputSet outputs;
   if (!a.out.empty()) outputs.stage(a.out, text);
@@ -141,7 +141,7 @@ int run_simulate(const ArmArgs& a, const io::ArmConfig& cfg) {
   const units::DisplayUnits shown = simulation_units(a.units);
   const pipeline::ArmSimulateResult r = pipeline::simulate_arm(cfg, req);
   for (const auto& w : r.warnings) std::cerr << "warning: " << w << "\n";  // the config's and --q's too
-  const std::string text = a.format == Format::Json ? pipeline::arm_simulation_json(r).dump(2) + "\n"
+  const std::string text = a.format == Format::Json ? io::dump_json(pipeline::arm_simulation_json(r)) + "\n"
                                                     : pipeline::arm_simulation_text(r, shown);
   if (!r.ok()) {
     std::cout << text;
@@ -178,7 +178,7 @@ int run_gear_range(const ArmArgs& a, const io::ArmConfig& cfg) {
   for (const auto& w : r.warnings) std::cerr << "warning: " << w << "\n";
   const units::DisplayUnits shown = simulation_units(a.units);
   const std::string text =
-      a.format == Format::Json ? pipeline::drive_design_json(r).dump(2) + "\n" : pipeline::drive_design_text(r, shown);
+      a.format == Format::Json ? io::dump_json(pipeline::drive_design_json(r)) + "\n" : pipeline::drive_design_text(r, shown);
   io::OutputSet outputs;
   if (!a.out.empty()) outputs.stage(a.out, text);
   outputs.commit();

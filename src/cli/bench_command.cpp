@@ -12,6 +12,7 @@
 #include "cli/common.hpp"
 #include "core/error.hpp"
 #include "io/junit_writer.hpp"
+#include "io/output_lock.hpp"
 #include "io/output.hpp"
 #include "io/suite_results.hpp"
 #include "io/text.hpp"
@@ -170,7 +171,7 @@ std::string list_text(const pipeline::BenchPlan& plan, Format format, io::Json j
     list.push_back({{"id", d.id}, {"data", d.data}, {"truth", d.truth}, {"config", d.config}});
   }
   j["datasets"] = list;
-  return format == Format::Json ? j.dump(2) + "\n"
+  return format == Format::Json ? io::dump_json(j) + "\n"
                                 : io::format_table(t) + std::to_string(plan.selected.size()) + " of " +
                                       std::to_string(plan.suite_size) + " dataset(s) in shard " + plan.shard_text() +
                                       "\n";
@@ -205,7 +206,7 @@ std::string json_text(const pipeline::BenchPlan& plan, const pipeline::BenchOutc
     j["baseline"]["file"] = plan.request.baseline;
   }
   j["ok"] = o.ok();
-  return j.dump(2) + "\n";
+  return io::dump_json(j) + "\n";
 }
 
 int run_bench(const BenchArgs& a) {
@@ -221,6 +222,7 @@ int run_bench(const BenchArgs& a) {
     j["suite"] = a.suite;
     j["shard"] = plan.shard_text();
     j["jobs"] = plan.jobs;
+    if (!a.resume.empty()) j["resume_changed"] = plan.changed;  // ids run again: their data changed
     if (a.list) {
       std::cout << list_text(plan, a.format, j);
       return 0;
@@ -231,10 +233,17 @@ int run_bench(const BenchArgs& a) {
       std::fprintf(stderr, "bench: resuming from %s: %zu of %zu dataset(s) already done%s\n", a.resume.c_str(),
                    plan.resumed.size(), plan.selected.size(),
                    plan.dropped_partial ? " (its cut last row dropped: that dataset runs again)" : "");
+    if (!a.quiet && !plan.changed.empty()) {
+      std::string ids;
+      for (const auto& id : plan.changed) ids += (ids.empty() ? "" : ", ") + id;
+      std::fprintf(stderr, "bench: %zu dataset(s) changed since %s was written, run again: %s\n", plan.changed.size(),
+                   a.resume.c_str(), io::escape_invalid_utf8(ids).c_str());
+    }
     if (!a.quiet)
       std::fprintf(stderr, "bench: %zu dataset(s) over %d job(s)%s\n", plan.pending.size(), plan.jobs,
                    plan.shard.whole() ? "" : (" (shard " + a.shard + " of " + std::to_string(plan.suite_size) + ")").c_str());
   }
+  if (!a.junit.empty()) io::check_output_path(a.junit);  // now, not after the run (--out: by the journal)
   const pipeline::BenchOutcome o = pipeline::run_bench(plan, a.quiet ? pipeline::ProgressFn{} : progress_printer());
 
   std::string text;
@@ -283,10 +292,13 @@ void add_bench_command(CLI::App& app, int* exit_code) {
       "Exit code 1 when a dataset fails its truth check, a fit does not converge, a design fails, a dataset\n"
       "could not be read or fitted, or --baseline finds an accuracy regression; 2 on a bad suite, manifest,\n"
       "baseline or command line (no output file is written then).\n"
-      "--out is a journal by design: each row is appended (and flushed) as its dataset finishes, so an\n"
-      "interrupted run keeps what it did; when the run ends the file is replaced, atomically, by the\n"
-      "complete CSV with rows sorted by id. --resume FILE skips the datasets already in FILE (rows kept;\n"
-      "--out defaults to FILE): the final file equals an uninterrupted run's (times aside).\n"
+      "--out FILE keeps a journal beside it, FILE.journal: each row is appended (and flushed) as its\n"
+      "dataset finishes, so an interrupted run keeps what it did; when the run ends FILE is replaced,\n"
+      "atomically, by the complete CSV with rows sorted by id and the journal is removed. Until then the\n"
+      "previous FILE is untouched (a full disk or a kill leaves it whole). A run holds FILE.lock: a second\n"
+      "run on the same FILE is refused as busy (exit 2). --resume FILE skips the datasets already done\n"
+      "(read from FILE.journal when there is one, else FILE; rows kept; --out defaults to FILE): the final\n"
+      "file equals an uninterrupted run's (times aside). Every output path is checked before the run.\n"
       "--junit FILE: JUnit XML for CI, one testcase per dataset (failure: truth or baseline regression;\n"
       "error: could not be read or fitted; warnings in system-out).\n"
       "--baseline FILE compares each dataset with its row of an earlier --out file. A change is a regression\n"
@@ -319,8 +331,8 @@ void add_bench_command(CLI::App& app, int* exit_code) {
   sub->add_option("--shard", args->shard,
                   "Run only part I of N (1 <= I <= N): datasets sorted by id, every N-th from the I-th");
   sub->add_option("--out", args->out,
-                  "Write the result rows as CSV (for --merge, --baseline, --resume): a journal while the run goes, "
-                  "the complete sorted file at its end");
+                  "Write the result rows as CSV (for --merge, --baseline, --resume): journaled in FILE.journal while "
+                  "the run goes, the complete sorted file at its end");
   sub->add_option("--resume", args->resume,
                   "Continue an interrupted run: skip the datasets already in this results file (their rows are "
                   "kept; --out defaults to it)");
@@ -330,9 +342,11 @@ void add_bench_command(CLI::App& app, int* exit_code) {
   sub->add_option("--drift-sigma", args->drift_sigma,
                   "With --baseline: an estimate's change must exceed this many standard deviations (both runs'\n"
                   "sigma combined) to be a regression; also the sigma limit of the fit% and truth rules\n"
-                  "(default: the manifest's defaults: drift_sigma, else 5)");
+                  "(default: the manifest's defaults: drift_sigma, else 5)")
+      ->check(kPositive);  // "nan" is refused here: inside, NaN means "not given"
   sub->add_option("--drift-rel", args->drift_rel,
-                  "With --baseline: ... and this relative size (default: the manifest's drift_rel, else 0.02 = 2 %)");
+                  "With --baseline: ... and this relative size (default: the manifest's drift_rel, else 0.02 = 2 %)")
+      ->check(kPositive);
   sub->add_option("--merge", args->merge, "Join result CSVs of shards into one table (no fitting)")->expected(1, -1);
   const std::map<std::string, Format> fmts{{"table", Format::Table}, {"json", Format::Json}, {"csv", Format::Csv}};
   sub->add_option("--format", args->format, "Output format: table (default), json or csv")

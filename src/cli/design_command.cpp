@@ -118,7 +118,7 @@ int run_design(const DesignArgs& args) {
   else
     for (const auto& r : o.run.joints) text += summary_text(r, ds, shown);
   text += o.drive_text;
-  const std::string json_text = o.json.dump(2) + "\n";
+  const std::string json_text = io::dump_json(o.json) + "\n";
   const Format format = args.common.format;
   std::cout << (format == Format::Json ? json_text : format == Format::Csv ? csv_text(o.run) : text);
   std::cout.flush();

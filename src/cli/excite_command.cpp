@@ -23,7 +23,7 @@ int run_excite(const ExciteArgs& a) {
   if (!a.out.empty()) outputs.stage(a.out, pipeline::arm_excite_csv(run));
   const design::ExcitationResult& r = run.result;
   if (a.format == Format::Json) {
-    std::cout << pipeline::arm_excite_json(run).dump(2) << "\n";
+    std::cout << io::dump_json(pipeline::arm_excite_json(run)) << "\n";
   } else {
     std::cout << "excite " << run.cfg.arm.name << ": " << (r.ok ? "solved" : "failed") << " (" << r.message
               << "), condition number " << io::format_number(r.condition_number) << " (random start "

@@ -72,13 +72,13 @@ int run_arm_fit(const FitArgs& a) {
   const pipeline::ArmFitRun run = pipeline::fit_arm_config(req);
   const io::Json json = pipeline::arm_fit_json(run);
   io::OutputSet outputs;
-  if (!a.out.empty()) outputs.stage(a.out, json.dump(2) + "\n");
+  if (!a.out.empty()) outputs.stage(a.out, io::dump_json(json) + "\n");
   if (!a.arm_config.empty() && run.consistent.ok) {
     const pipeline::ArmConfigFiles files = pipeline::consistent_arm_config(run, a.arm_config);
     outputs.stage(files.urdf_path, files.urdf);
     outputs.stage(a.arm_config, files.yaml);
   }
-  std::cout << (a.format == Format::Json ? json.dump(2) + "\n" : pipeline::arm_fit_text(run));
+  std::cout << (a.format == Format::Json ? io::dump_json(json) + "\n" : pipeline::arm_fit_text(run));
   outputs.commit();
   if (!a.out.empty() && !a.quiet)
     std::cerr << "jointdyn fit: wrote " << a.out << " (validate it with `jointdyn validate " << a.out << " --data OTHER.csv`)\n";

@@ -77,7 +77,7 @@ int run_report(const ReportArgs& a) {
   outputs.stage(a.out, run.html);
   outputs.commit();
   if (a.format == Format::Json) {
-    std::cout << pipeline::report_json(run, a.out).dump(2) << "\n";
+    std::cout << io::dump_json(pipeline::report_json(run, a.out)) << "\n";
     return run.exit_code();
   }
   std::string line = "report: wrote " + a.out;
