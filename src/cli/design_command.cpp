@@ -15,6 +15,7 @@
 #include "io/design_config.hpp"
 #include "io/fit_result_info.hpp"
 #include "io/output.hpp"
+#include "io/output_lock.hpp"
 #include "io/plot.hpp"
 #include "io/text.hpp"
 #include "model/joint_fields.hpp"
@@ -109,6 +110,8 @@ int run_design(const DesignArgs& args) {
   }
   if (ds.is_robust() && !args.plot.empty())
     throw InputError("--plot", "the objective map is drawn for a nominal design only (drop --range/--robust)");
+  for (const std::string* o : {&args.common.out, &args.plot})  // before the search, not after it
+    if (!o->empty()) io::check_output_path(*o);
   const units::DisplayUnits shown = units::DisplayUnits::parse(args.units);
   const pipeline::DesignOutcome o =
       pipeline::run_design(in, [](const std::string& note) { std::cerr << "design: " << note << "\n"; });

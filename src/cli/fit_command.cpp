@@ -22,6 +22,7 @@
 #include "io/fit_units.hpp"
 #include "io/measurement.hpp"
 #include "io/output.hpp"
+#include "io/output_lock.hpp"
 #include "io/plot.hpp"
 #include "io/text.hpp"
 #include "pipeline/figures.hpp"
@@ -65,6 +66,8 @@ int run_arm_fit(const FitArgs& a) {
   if (!given.empty())
     throw InputError(given.front(), "does not apply to a rigid-body arm config (" + a.fit.config +
                                         "); an arm fit takes --data, --cutoff-hz, --format table|json, --out, --arm-config");
+  for (const std::string* o : {&a.out, &a.arm_config})
+    if (!o->empty()) io::check_output_path(*o);
   pipeline::ArmFitRequest req;
   req.config = a.fit.config;
   req.data = a.fit.data;
@@ -101,6 +104,10 @@ int run_fit(FitArgs a) {
     f.config.clear();
   }
   f.verbose = !a.quiet;
+  // Every output path checked before the fit (issue 26): an unwritable one fails now, not after it.
+  if (!a.print_config)
+    for (const std::string* o : {&a.out, &a.report, &a.plot})
+      if (!o->empty()) io::check_output_path(*o);
   const pipeline::PreparedFit p = pipeline::prepare_fit(
       f, a.print_config, a.quiet ? pipeline::FitNoteFn() : [](const std::string& n) { std::cerr << n << "\n"; });
   const bool mechanical = p.mechanical();

@@ -10,6 +10,7 @@
 #include "cli/common.hpp"
 #include "core/error.hpp"
 #include "io/output.hpp"
+#include "io/output_lock.hpp"
 #include "pipeline/report.hpp"
 
 // JOINTDYN_VERSION is the project's VERSION, unquoted (src/CMakeLists.txt): a quoted string on
@@ -70,6 +71,7 @@ int run_report(const ReportArgs& a) {
   q.command_line = command_line(a);
   q.date_utc = date_utc();
   q.version = std::string("jointdyn ") + JOINTDYN_STR(JOINTDYN_VERSION);
+  io::check_output_path(a.out);  // before the fit and the design, not after them
   const pipeline::ReportRun run = pipeline::run_report(q, [&](const std::string& n) {
     if (!a.quiet) std::cerr << n << "\n";
   });
