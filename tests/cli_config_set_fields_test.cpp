@@ -33,8 +33,10 @@ TEST(ConfigSetFields, EveryTableFieldIsAcceptedByNameAndKey) {
     const bool component = !f.total && std::string(f.key).find("inertia") != std::string::npos;
     const bool damping_component = !f.total && std::string(f.key).find("damping") != std::string::npos;
     const std::string cfg = (component || damping_component) ? components : "configs/paper_joint1.yaml";
+    // The controller's gains (Kd, Ki, Tf) are set on a PID joint; a P joint refuses them.
+    const std::string pid = model::field_applies(model::JointParams{}, f) ? "" : " --controller pid";
     for (const std::string name : {std::string(f.name), std::string(f.key)}) {
-      const RunResult r = run_jointdyn("margins " + cfg + " --set " + name + "=0.625 --print-config");
+      const RunResult r = run_jointdyn("margins " + cfg + pid + " --set " + name + "=0.625 --print-config");
       ASSERT_EQ(r.exit_code, 0) << name << ": " << r.err;
       EXPECT_NE(r.out.find("joint." + std::string(f.key) + " = 0.625"), std::string::npos) << name << "\n" << r.out;
     }

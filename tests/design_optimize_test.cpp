@@ -149,15 +149,14 @@ TEST(DesignInfeasible, NamesTheConstraintThatCannotBeMetAndTheBestValueReached) 
 }
 
 TEST(DesignErrors, AnExceptionInsideTheObjectiveKeepsItsMessage) {
+  // A dead time of 1.5 samples cannot be a power of z: every loop built in the search throws
+  // InputError (analysis::open_loop), and the search reports it with its message.
   DesignProblem p = paper_problem(1, "classic");
-  int calls = 0;
-  p.plant = [&calls](const model::JointParams& j) -> model::TransferFunction {
-    if (++calls > 5) throw std::runtime_error("motor table lookup failed at B = " + std::to_string(j.total_damping_Nms_per_rad));
-    return model::voltage_to_position(model::lump(j));
-  };
+  p.loop.sample_rate_hz = 1000.0;
+  p.loop.delay_s = 0.0015;
   const DesignSummary s = optimize(p);
   EXPECT_EQ(s.status, DesignStatus::ObjectiveError);
-  EXPECT_NE(s.message.find("motor table lookup failed"), std::string::npos) << s.message;
+  EXPECT_NE(s.message.find("not a whole number of samples"), std::string::npos) << s.message;
 }
 
 // An arm-like joint: rotor inertia and a link inertia reflected as J = n Jm + Jl/n, Kb = n Ke.

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "design/robust.hpp"
@@ -55,31 +56,45 @@ TEST(DesignRobust, CertificateWorstEqualsADenseScanOfJ) {
   }
 }
 
-// A plant whose gain has a narrow bump inside the J range: G = K(J) / (s (s + 1) (s + 2)) with
-// K = 1 + 2 exp(-((log10 J + 2.93) / 0.03)^2 / 2). Its phase crossover is at sqrt(2) rad/s where
-// |G| = K / 6, so GM = 6 / K: smallest, 20 log10 2 = 6.0206 dB, at J = 10^-2.93, between the
-// range's end (10^-3, GM 14.5 dB) and its first interior scenario (10^-2.83, 15.5 dB).
+// A geared joint with link-side damping only (Bm = 0): B = Bl/n, J = n Jm + Jl/n, Kb = n Ke. Its
+// position loop's phase crossover is at w^2 = (B R + Kb Kt)/(J L), where
+// GM = (R/L + B/J)(B R + n Ke Kt)/(Kt Kp): the factor R Bl/n + n Ke Kt dips inside the n range
+// (near sqrt(R Bl/(Ke Kt)) = 1.58), so the worst GM over n in [0.5, 5] is interior, between the
+// range's ends and its first scenarios. The closed form, minimised by golden section here, is the truth.
+double gm_dB_of_n(const model::JointParams& j, double n) {
+  const double B = j.link_damping_Nms_per_rad / n, J = n * j.motor_inertia_kg_m2 + j.link_inertia_kg_m2 / n;
+  const double R = j.resistance_ohm, L = j.inductance_H, Kt = j.torque_constant_Nm_per_A;
+  return 20.0 * std::log10((R / L + B / J) * (B * R + n * j.back_emf_V_s_per_rad * Kt) / (Kt * j.loop_gain_V_per_rad));
+}
+
 TEST(DesignRobust, InteriorWorstCaseIsFoundBetweenTheScenarios) {
   DesignProblem p = joint1_problem();
-  p.constraints = {{ConstraintKind::MinGainMargin, 6.0}};
-  p.plant = [](const model::JointParams& j) {
-    const double z = (std::log10(j.total_inertia_kg_m2) + 2.93) / 0.03;
-    model::TransferFunction g;
-    g.num = {1.0 + 2.0 * std::exp(-0.5 * z * z)};
-    g.den = {1.0, 3.0, 2.0, 0.0};
-    return g;
-  };
+  p.joint.total_inertia_kg_m2 = p.joint.total_damping_Nms_per_rad = std::numeric_limits<double>::quiet_NaN();
+  p.joint.motor_inertia_kg_m2 = 1e-4;
+  p.joint.link_inertia_kg_m2 = 0.01;
+  p.joint.link_damping_Nms_per_rad = 0.01;
+  p.variables = {{"Kp", 0.1, 10.0, {}}};
+  p.constraints = {{ConstraintKind::MinGainMargin, 40.0}};
+  double lo = std::log(0.5), hi = std::log(5.0);  // golden section on the closed form, in log n
+  const double r = 0.5 * (std::sqrt(5.0) - 1.0);
+  for (int k = 0; k < 200; ++k) {
+    const double a = hi - r * (hi - lo), b = lo + r * (hi - lo);
+    if (gm_dB_of_n(p.joint, std::exp(a)) < gm_dB_of_n(p.joint, std::exp(b))) hi = b;
+    else lo = a;
+  }
+  const double n_worst = std::exp(0.5 * (lo + hi)), gm_worst = gm_dB_of_n(p.joint, n_worst);
+  ASSERT_GT(n_worst, 1.0);
+  ASSERT_LT(gm_worst, gm_dB_of_n(p.joint, 0.5) - 3.0);  // well inside: 3 dB below either end
+  ASSERT_LT(gm_worst, gm_dB_of_n(p.joint, 5.0) - 3.0);
   UncertaintySet u;
-  u.ranges = {{"J", 1e-3, 1e-2}};
+  u.ranges = {{"n", 0.5, 5.0}};
   RobustOptions ro;
   ro.check_points = 0;
-  const Certificate c = certify(p, {0.001}, u, ro);
+  const Certificate c = certify(p, {1.0}, u, ro);
   ASSERT_EQ(c.entries.size(), 1u);
-  EXPECT_NEAR(c.entries[0].worst_value, 20.0 * std::log10(2.0), 1e-6);
-  EXPECT_NEAR(std::log10(c.entries[0].worst_point.values[0].second), -2.93, 1e-4);
-  EXPECT_TRUE(c.entries[0].satisfied);  // 6.0206 >= 6
-  for (const auto& sc : initial_scenarios(u))  // no initial scenario comes near it
-    EXPECT_GT(evaluate_at(p, {0.001}, sc).constraints[0].value, 14.0) << to_string(sc);
+  EXPECT_NEAR(c.entries[0].worst_value, gm_worst, 1e-6);
+  EXPECT_NEAR(c.entries[0].worst_point.values[0].second, n_worst, 1e-3 * n_worst);
+  EXPECT_TRUE(c.entries[0].satisfied);  // about 46 dB >= 40
 }
 
 TEST(DesignRobust, RobustOptimumHoldsOverTheRangeAndTheNominalDoesNot) {

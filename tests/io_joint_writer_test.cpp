@@ -24,6 +24,7 @@ bool same(double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)
 void expect_same_joint(const model::JointParams& a, const model::JointParams& b, const std::string& what) {
   EXPECT_EQ(a.name, b.name) << what;
   EXPECT_EQ(a.back_emf_convention, b.back_emf_convention) << what;
+  EXPECT_EQ(a.controller, b.controller) << what;
   for (const auto& f : model::joint_fields())
     EXPECT_TRUE(same(model::field_value(a, f), model::field_value(b, f)))
         << what << ": " << f.key << " wrote " << model::field_value(a, f) << ", read " << model::field_value(b, f);
@@ -66,6 +67,16 @@ TEST(ConfigJointWriter, RoundTripGivesTheSameJoint) {
   cases.push_back({"total inertia override", over});
   model::JointParams tot = model::link_side_totals(eq21);
   cases.push_back({"link-side totals of the paper_eq21 joint", tot});
+  model::JointParams pid = geared();
+  pid.controller = model::ControllerKind::PID;
+  pid.derivative_gain_V_s_per_rad = 0.05;
+  pid.integral_gain_V_per_rad_s = 1.0 / 3.0;
+  pid.derivative_filter_s = 1e-3;
+  cases.push_back({"PID controller", pid});
+  model::JointParams pd = pid;
+  pd.controller = model::ControllerKind::PD;
+  pd.integral_gain_V_per_rad_s = 0.0;
+  cases.push_back({"PD controller", pd});
   for (const auto& [what, p] : cases) {
     std::string text;
     const model::JointParams q = round_trip(p, &text);
@@ -74,6 +85,22 @@ TEST(ConfigJointWriter, RoundTripGivesTheSameJoint) {
     const auto a = model::lump(p), b = model::lump(q);
     EXPECT_EQ(a.Kb, b.Kb) << what;
     EXPECT_EQ(a.J, b.J) << what;
+    // A P joint's YAML has no controller lines (FIT.yaml and DESIGN.yaml as they were).
+    EXPECT_EQ(text.find("controller") == std::string::npos, p.controller == model::ControllerKind::P) << text;
+    EXPECT_EQ(text.find("integral_gain") == std::string::npos, p.controller != model::ControllerKind::PID) << text;
+  }
+}
+
+TEST(ConfigJointWriter, AGainTheControllerDoesNotHaveIsRefusedAtItsLine) {
+  const std::string y = "joint:\n  inertia_kg_m2: 0.01\n  resistance_ohm: 2\n  inductance_H: 0.01\n"
+                        "  torque_constant_Nm_per_A: 0.1\n  back_emf_V_s_per_rad: 0.1\n  controller: pd\n"
+                        "  integral_gain_V_per_rad_s: 4\n";
+  try {
+    io::load_model_config(write_temp("gain.yaml", y));
+    FAIL() << "Ki with a PD controller was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("gain.yaml:8:"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("PID"), std::string::npos) << e.what();
   }
 }
 
@@ -108,7 +135,7 @@ TEST(ConfigJointWriter, EveryTableFieldIsReadAndSet) {
                                           {"torque_constant_Nm_per_A", 0.1}, {"back_emf_V_s_per_rad", 0.1}};
     if (std::string(f.key).find("inertia") == std::string::npos) keys["inertia_kg_m2"] = 0.01;
     keys[f.key] = 0.625;
-    std::string y = "joint:\n";
+    std::string y = "joint:\n  controller: pid\n";  // so the controller's gains are read too
     for (const auto& [k, v] : keys) y += "  " + k + ": " + io::format_double(v) + "\n";
     const auto c = io::load_model_config(write_temp("field.yaml", y));
     EXPECT_EQ(model::field_value(c.joints[0], f), 0.625) << y;

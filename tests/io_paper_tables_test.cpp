@@ -29,7 +29,7 @@ void check_table(const char* config, const Row* rows, size_t n, const char* labe
     EXPECT_EQ(c.sweep->values[i], rows[i].B) << label << " row " << i;
     model::JointParams p = c.joints[0];
     io::set_joint_param(&p, "B", rows[i].B);
-    const auto g = io::plant(p, c.analysis);
+    const auto g = analysis::open_loop({p, c.analysis});
     const auto r = analysis::analyze(g, c.analysis.margins, c.analysis.peak);
     EXPECT_NEAR(r.margins.gm_dB, rows[i].gm_dB, 0.5) << label << " B=" << rows[i].B;
     EXPECT_NEAR(r.peak.value_dB, rows[i].peak_dB, 0.5) << label << " B=" << rows[i].B;
@@ -57,7 +57,7 @@ void check_closed_forms(const char* config, const char* label) {
     io::set_joint_param(&p, "B", B);
     const auto m = model::lump(p);
     const double a3 = m.J * m.L, a2 = m.J * m.R + m.B * m.L, a1 = m.B * m.R + m.Kb * m.Kt, Kt = m.Kt;
-    const auto g = io::plant(p, c.analysis);
+    const auto g = analysis::open_loop({p, c.analysis});
     const auto mg = analysis::stability_margins(g);
     EXPECT_NEAR(mg.wg_rad_s / std::sqrt(a1 / a3), 1.0, 1e-9) << label << " B=" << B;
     EXPECT_NEAR(mg.gm / (a1 * a2 / (a3 * Kt)), 1.0, 1e-9) << label << " B=" << B;
@@ -96,7 +96,7 @@ TEST(PaperTables, PaperRuleVerdictsMatchThePaper) {
     for (size_t i = 0; i < 5; ++i) {
       model::JointParams p = c.joints[0];
       io::set_joint_param(&p, "B", c.sweep->values[i]);
-      const auto r = analysis::analyze(io::plant(p, c.analysis), c.analysis.margins, c.analysis.peak);
+      const auto r = analysis::analyze(analysis::open_loop({p, c.analysis}), c.analysis.margins, c.analysis.peak);
       EXPECT_EQ(analysis::paper_rule(r), (t == 0 ? expect1 : expect2)[i]) << "joint " << t + 1 << " row " << i;
     }
   }

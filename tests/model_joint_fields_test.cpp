@@ -46,11 +46,11 @@ TEST(ModelJointFields, NamesKeysAndMembersAreUnique) {
     EXPECT_EQ(find_joint_field_by_name(f.name), &f);
     EXPECT_EQ(find_joint_field_by_name(f.key), nullptr);  // design variables take short names only
   }
-  // JointParams has 12 numeric fields: all of them are in the table.
-  EXPECT_EQ(joint_fields().size(), 12u);
-  EXPECT_EQ(joint_field_names().size(), 12u);
-  EXPECT_EQ(joint_field_keys().size(), 12u);
-  EXPECT_EQ(joint_field_names_text(), "J, Jm, Jl, B, Bm, Bl, R, L, Kt, Ke, n, Kp");
+  // JointParams has 15 numeric fields (the plant's, Kp, and the controller's Kd, Ki, Tf): all in the table.
+  EXPECT_EQ(joint_fields().size(), 15u);
+  EXPECT_EQ(joint_field_names().size(), 15u);
+  EXPECT_EQ(joint_field_keys().size(), 15u);
+  EXPECT_EQ(joint_field_names_text(), "J, Jm, Jl, B, Bm, Bl, R, L, Kt, Ke, n, Kp, Kd, Ki, Tf");
   EXPECT_EQ(find_joint_field("Q"), nullptr);
   EXPECT_EQ(find_joint_field("resistance"), nullptr);
 }
@@ -124,6 +124,29 @@ TEST(ModelJointFields, BackEmfConventionWords) {
   }
   BackEmfConvention c;
   EXPECT_FALSE(parse_back_emf_convention("eq21", &c));
+}
+
+TEST(ModelJointFields, ControllerGainsApplyOnlyToTheControllersThatHaveThem) {
+  JointParams p;
+  const JointField &kd = *find_joint_field("Kd"), &ki = *find_joint_field("Ki"), &tf = *find_joint_field("Tf");
+  EXPECT_EQ(kd.key, std::string("derivative_gain_V_s_per_rad"));
+  EXPECT_EQ(ki.key, std::string("integral_gain_V_per_rad_s"));
+  EXPECT_EQ(tf.key, std::string("derivative_filter_s"));
+  EXPECT_FALSE(field_applies(p, kd) || field_applies(p, ki) || field_applies(p, tf));  // P, the default
+  EXPECT_TRUE(field_applies(p, *find_joint_field("Kp")));
+  p.controller = ControllerKind::PD;
+  EXPECT_TRUE(field_applies(p, kd) && field_applies(p, tf));
+  EXPECT_FALSE(field_applies(p, ki));
+  p.controller = ControllerKind::PID;
+  EXPECT_TRUE(field_applies(p, kd) && field_applies(p, ki) && field_applies(p, tf));
+  for (const auto& w : controller_names()) {
+    ControllerKind c;
+    ASSERT_TRUE(parse_controller(w, &c)) << w;
+    EXPECT_EQ(to_string(c), w);
+  }
+  ControllerKind c;
+  EXPECT_FALSE(parse_controller("PI", &c));
+  EXPECT_EQ(controller_names(), (std::vector<std::string>{"p", "pd", "pid"}));
 }
 
 // A field's CSV column name is its short name and the unit its YAML key ends in (one vocabulary):

@@ -46,7 +46,7 @@ void check_random_configurations(const ArmRun& r, const InertiaSampler& sample, 
     for (int k = 0; k < 1000; ++k) {
       model::JointParams p = designed;
       p.link_inertia_kg_m2 = sample(j.joint_index, rng);
-      const analysis::Margins m = analysis::stability_margins(io::plant(p, r.cfg.analysis), r.cfg.analysis.margins);
+      const analysis::Margins m = analysis::stability_margins(analysis::open_loop({p, r.cfg.analysis}), r.cfg.analysis.margins);
       ASSERT_TRUE(m.closed_loop_stable) << j.problem.name << " configuration " << k;
       ASSERT_GE(m.gm_dB, 6.0 - 0.01) << j.problem.name << " configuration " << k << " Jl = " << p.link_inertia_kg_m2;
       ASSERT_GE(m.pm_deg, 45.0 - 0.01) << j.problem.name << " configuration " << k << " Jl = " << p.link_inertia_kg_m2;

@@ -6,6 +6,7 @@
 #include <cassert>
 #include <cmath>
 
+#include "model/joint_fields.hpp"
 #include "model/state_space.hpp"
 
 namespace jointdyn::analysis {
@@ -23,12 +24,17 @@ struct LinkSideDrive {
   Eigen::VectorXd Fc;     //!< [N m]
   Eigen::VectorXd wc;     //!< [rad/s]
   Eigen::VectorXd Kp;     //!< [V/rad]
+  Eigen::VectorXd Tf;     //!< [s], derivative filter (0 = none)
+  std::vector<const JointServo*> servo;  //!< each joint's drive, for control_voltage()
+  //! A continuous loop needs the controller states I, r (x = [q, q', i, I, r]) when some joint
+  //! has an integral or a filtered derivative; otherwise x = [q, q', i] as the P loop always had.
+  bool controller_states = false;
 };
 
 LinkSideDrive link_side(const std::vector<JointServo>& drives) {
   const int n = static_cast<int>(drives.size());
   LinkSideDrive d;
-  for (Eigen::VectorXd* v : {&d.D, &d.Bv, &d.nKt, &d.Kb, &d.R, &d.L, &d.Fc, &d.wc, &d.Kp}) v->resize(n);
+  for (Eigen::VectorXd* v : {&d.D, &d.Bv, &d.nKt, &d.Kb, &d.R, &d.L, &d.Fc, &d.wc, &d.Kp, &d.Tf}) v->resize(n);
   for (int j = 0; j < n; ++j) {
     const model::Lumped<double> m = model::lump(drives[j].motor);
     const double gear = drives[j].motor.gear_ratio;
@@ -41,6 +47,11 @@ LinkSideDrive link_side(const std::vector<JointServo>& drives) {
     d.Fc[j] = drives[j].coulomb_friction_Nm;
     d.wc[j] = drives[j].coulomb_smoothing_rad_s;
     d.Kp[j] = drives[j].loop_gain_V_per_rad;
+    const model::JointParams& c = drives[j].motor;
+    d.Tf[j] = c.controller == model::ControllerKind::P ? 0.0 : c.derivative_filter_s;
+    d.servo.push_back(&drives[j]);
+    d.controller_states = d.controller_states || c.controller == model::ControllerKind::PID ||
+                          (c.controller == model::ControllerKind::PD && d.Tf[j] > 0.0);
   }
   return d;
 }
@@ -51,13 +62,31 @@ class CoupledRhs {
   CoupledRhs(const model::RigidBodyDynamics& arm, const LinkSideDrive& d, const Eigen::VectorXd& q_ref,
              const ArmSimulationOptions& o)
       : arm_(arm), d_(d), q_ref_(q_ref), o_(o), n_(arm.dof()), q_(n_), qd_(n_), c_(n_), g_(n_), tau_(n_),
-        qdd_(n_), V_(n_), friction_(n_), M_(n_, n_), llt_(n_) {
+        qdd_(n_), V_(n_), friction_(n_), M_(n_, n_), llt_(n_), I_(Eigen::VectorXd::Zero(n_)),
+        r_(Eigen::VectorXd::Zero(n_)), q_prev_(n_), ff_(Eigen::VectorXd::Zero(n_)) {
     g_.setZero();
+    if (o.feedforward != Feedforward::None) {  // the references are constant steps: g(q_ref) once
+      Eigen::VectorXd g_ref(n_);
+      arm_.gravity(q_ref_, g_ref);
+      for (int j = 0; j < n_; ++j) ff_[j] = feedforward_voltage(d_.servo[j]->motor, g_ref[j], 0.0);
+    }
   }
 
-  //! Hold the voltage (sampled loop) for the interval starting at state x.
-  void hold(const Eigen::VectorXd& x) {
-    if (o_.sample_rate_hz > 0.0) V_ = d_.Kp.cwiseProduct(q_ref_ - x.head(n_));
+  //! The number of states: 3n, or 5n with the controller states of a continuous loop.
+  int states() const { return (o_.sample_rate_hz <= 0.0 && d_.controller_states ? 5 : 3) * n_; }
+
+  //! Hold the voltage (sampled loop) for the interval starting at state x; k = the period's index.
+  void hold(const Eigen::VectorXd& x, int k) {
+    if (o_.sample_rate_hz <= 0.0) return;
+    const double dt = 1.0 / o_.sample_rate_hz;
+    if (k == 0) q_prev_ = x.head(n_);  // at rest before the start: no rate
+    for (int j = 0; j < n_; ++j) {
+      const double e = q_ref_[j] - x[j];
+      I_[j] += dt * e;  // backward Euler, loop_spec.hpp's C(z)
+      r_[j] = (d_.Tf[j] * r_[j] + (x[j] - q_prev_[j])) / (d_.Tf[j] + dt);
+      V_[j] = control_voltage(*d_.servo[j], {e, I_[j], r_[j], ff_[j]});
+    }
+    q_prev_ = x.head(n_);
   }
 
   void operator()(const Eigen::VectorXd& x, Eigen::VectorXd& dxdt, double /*t*/) {
@@ -65,9 +94,14 @@ class CoupledRhs {
     dxdt.head(n_) = qd_;
     dxdt.segment(n_, n_) = qdd_;
     if (o_.open_circuit) {
-      dxdt.tail(n_).setZero();
+      dxdt.segment(2 * n_, n_).setZero();
     } else {
-      dxdt.tail(n_) = (V_ - d_.R.cwiseProduct(x.tail(n_)) - d_.Kb.cwiseProduct(qd_)).cwiseQuotient(d_.L);
+      dxdt.segment(2 * n_, n_) = (V_ - d_.R.cwiseProduct(x.segment(2 * n_, n_)) - d_.Kb.cwiseProduct(qd_)).cwiseQuotient(d_.L);
+    }
+    if (x.size() > 3 * n_) {  // I' = e; r' = (q' - r)/Tf (r = q' when Tf = 0: no state)
+      dxdt.segment(3 * n_, n_) = q_ref_ - q_;
+      for (int j = 0; j < n_; ++j)
+        dxdt[4 * n_ + j] = d_.Tf[j] > 0.0 ? (qd_[j] - x[4 * n_ + j]) / d_.Tf[j] : 0.0;
     }
   }
 
@@ -75,13 +109,19 @@ class CoupledRhs {
   void accelerations(const Eigen::VectorXd& x) {
     q_ = x.head(n_);
     qd_ = x.segment(n_, n_);
-    if (o_.sample_rate_hz <= 0.0) V_ = d_.Kp.cwiseProduct(q_ref_ - q_);
+    if (o_.sample_rate_hz <= 0.0) {
+      const bool states = x.size() > 3 * n_;
+      for (int j = 0; j < n_; ++j) {
+        const double rate = states && d_.Tf[j] > 0.0 ? x[4 * n_ + j] : qd_[j];
+        V_[j] = control_voltage(*d_.servo[j], {q_ref_[j] - q_[j], states ? x[3 * n_ + j] : 0.0, rate, ff_[j]});
+      }
+    }
     arm_.mass_matrix(q_, M_);
     arm_.coriolis(q_, qd_, c_);
     if (o_.gravity) arm_.gravity(q_, g_);
     friction_ = d_.Fc.cwiseProduct(qd_.cwiseQuotient(d_.wc).array().tanh().matrix());
     tau_ = -d_.Bv.cwiseProduct(qd_) - friction_ - c_ - g_;
-    if (!o_.open_circuit) tau_ += d_.nKt.cwiseProduct(x.tail(n_));
+    if (!o_.open_circuit) tau_ += d_.nKt.cwiseProduct(x.segment(2 * n_, n_));
     M_.diagonal() += d_.D;
     llt_.compute(M_);
     qdd_ = llt_.solve(tau_);
@@ -93,7 +133,7 @@ class CoupledRhs {
     (*this)(x, *dxdt, tr->t_s[static_cast<size_t>(k)]);
     tr->q_rad.row(k) = q_.transpose();
     tr->qd_rad_s.row(k) = qd_.transpose();
-    tr->i_A.row(k) = x.tail(n_).transpose();
+    tr->i_A.row(k) = x.segment(2 * n_, n_).transpose();
     tr->V_V.row(k) = V_.transpose();
     tr->qdd_rad_s2.row(k) = qdd_.transpose();
     for (int j = 0; j < n_; ++j) {
@@ -112,6 +152,8 @@ class CoupledRhs {
   Eigen::VectorXd q_, qd_, c_, g_, tau_, qdd_, V_, friction_;
   Eigen::MatrixXd M_;
   Eigen::LLT<Eigen::MatrixXd> llt_;
+  Eigen::VectorXd I_, r_, q_prev_;  //!< sampled loop: the controller's states between periods
+  Eigen::VectorXd ff_;              //!< V_ff [V] per joint
 };
 
 // The record instants: k * interval, k = 0..N, N = round(duration / interval) (>= 1).
@@ -136,6 +178,110 @@ void truncate_rows(ArmTrajectory* tr, int rows) {
     if (m->rows() > rows) m->conservativeResize(rows, Eigen::NoChange);
 }
 
+}  // namespace
+
+namespace {
+struct FeedforwardName {
+  Feedforward kind;
+  const char* word;
+};
+constexpr FeedforwardName kFeedforwardNames[] = {
+    {Feedforward::None, "none"}, {Feedforward::Gravity, "gravity"}, {Feedforward::GravityTask, "gravity+task"}};
+}  // namespace
+
+const char* to_string(Feedforward f) {
+  for (const auto& n : kFeedforwardNames)
+    if (n.kind == f) return n.word;
+  return "?";
+}
+
+bool parse_feedforward(const std::string& w, Feedforward* out) {
+  for (const auto& n : kFeedforwardNames)
+    if (w == n.word) {
+      *out = n.kind;
+      return true;
+    }
+  return false;
+}
+
+const std::vector<std::string>& feedforward_names() {
+  static const std::vector<std::string> k = [] {
+    std::vector<std::string> v;
+    for (const auto& n : kFeedforwardNames) v.push_back(n.word);
+    return v;
+  }();
+  return k;
+}
+
+double control_voltage(const JointServo& drive, const ControlTerms& t) {
+  const model::JointParams& c = drive.motor;
+  double V = drive.loop_gain_V_per_rad * t.error_rad;
+  if (c.controller != model::ControllerKind::P) V -= c.derivative_gain_V_s_per_rad * t.rate_rad_s;
+  if (c.controller == model::ControllerKind::PID) V += c.integral_gain_V_per_rad_s * t.integral_rad_s;
+  return t.feedforward_V == 0.0 ? V : V + t.feedforward_V;
+}
+
+double feedforward_voltage(const model::JointParams& motor, double tau_Nm, double qd_ref_rad_s) {
+  const model::Lumped<double> m = model::lump(motor);
+  return m.R * tau_Nm / (motor.gear_ratio * m.Kt) + m.Kb * qd_ref_rad_s;
+}
+
+namespace {
+// One joint of the independent prediction under a PD or PID controller (no feed-forward: the
+// linear model has no gravity). Sampled: the ZOH plant with the controller's difference equations
+// (backward Euler, as CoupledRhs::hold); continuous: x = [q, q', i, I, r] closed by the controller,
+// input q_ref, exact over each interval (exp of the 6 x 6 augmented matrix).
+void predict_with_controller(const JointServo& d, const model::ContinuousSS<double>& c, double q0, double qd0,
+                             double ref, double h, bool sampled, int j, ArmTrajectory* tr) {
+  const model::JointParams& m = d.motor;
+  const double Kp = d.loop_gain_V_per_rad, Kd = m.derivative_gain_V_s_per_rad, Tf = m.derivative_filter_s;
+  const double Ki = m.controller == model::ControllerKind::PID ? m.integral_gain_V_per_rad_s : 0.0;
+  const int rows = static_cast<int>(tr->t_s.size());
+  auto put = [&](int k, double q, double qd, double i, double V) {
+    tr->q_rad(k, j) = q;
+    tr->qd_rad_s(k, j) = qd;
+    tr->i_A(k, j) = i;
+    tr->V_V(k, j) = V;
+  };
+  if (sampled) {
+    const model::DiscreteSS<double> z = model::discretize_zoh(c, h);
+    model::Vec3<double> x(q0, qd0, 0.0);
+    double I = 0.0, r = 0.0, q_prev = q0;
+    for (int k = 0; k < rows; ++k) {
+      const double e = ref - x(0);
+      I += h * e;
+      r = (Tf * r + (x(0) - q_prev)) / (Tf + h);
+      q_prev = x(0);
+      const double V = control_voltage(d, {e, I, r, 0.0});
+      put(k, x(0), x(1), x(2), V);
+      x = z.Ad * x + z.bd * V;
+    }
+    return;
+  }
+  // V = Kp (ref - q) + Ki I - Kd r', r' = r (Tf > 0) or q' (Tf = 0).
+  Eigen::Matrix<double, 6, 6> M = Eigen::Matrix<double, 6, 6>::Zero();
+  M.block<3, 3>(0, 0) = c.A;
+  M.block<3, 1>(0, 0) -= Kp * c.b;
+  M.block<3, 1>(0, 3) = Ki * c.b;
+  if (Tf > 0.0) {
+    M.block<3, 1>(0, 4) = -Kd * c.b;
+    M(4, 1) = 1.0 / Tf;
+    M(4, 4) = -1.0 / Tf;
+  } else {
+    M.block<3, 1>(0, 1) -= Kd * c.b;
+  }
+  M(3, 0) = -1.0;
+  M.block<3, 1>(0, 5) = Kp * c.b;  // the input q_ref
+  M(3, 5) = 1.0;
+  const Eigen::Matrix<double, 6, 6> E = model::expm<double, 6>(M * h);
+  Eigen::Matrix<double, 6, 1> x;
+  x << q0, qd0, 0.0, 0.0, qd0, ref;
+  for (int k = 0; k < rows; ++k) {
+    const double rate = Tf > 0.0 ? x(4) : x(1);
+    put(k, x(0), x(1), x(2), control_voltage(d, {ref - x(0), x(3), rate, 0.0}));
+    x = E * x;
+  }
+}
 }  // namespace
 
 bool ArmSimulationOptions::IsValid(std::string* error) const {
@@ -182,14 +328,15 @@ ArmTrajectory simulate_coupled(const model::RigidBodyDynamics& arm, const std::v
   tr.t_s = record_times(options);
   const int rows = static_cast<int>(tr.t_s.size());
   size_rows(&tr, rows, n, true);
-  Eigen::VectorXd x = Eigen::VectorXd::Zero(3 * n);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(rhs.states());
   x.head(n) = start.q_rad;
   if (start.qd_rad_s.size() == n) x.segment(n, n) = start.qd_rad_s;
+  if (x.size() > 3 * n) x.tail(n) = x.segment(n, n);  // the filtered rate starts at the rate
   OdeIntegrator ode(options.ode);
-  Eigen::VectorXd dxdt(3 * n);
+  Eigen::VectorXd dxdt(x.size());
   const OdeRhs f = [&rhs](const Eigen::VectorXd& xs, Eigen::VectorXd& dxdt, double t) { rhs(xs, dxdt, t); };
   for (int k = 0; k < rows; ++k) {
-    rhs.hold(x);
+    rhs.hold(x, k);
     rhs.record(x, k, &tr, &dxdt);
     if (k + 1 == rows) break;
     tr.status = ode.integrate(f, x, tr.t_s[k], tr.t_s[k + 1], &dxdt);
@@ -225,12 +372,16 @@ ArmTrajectory predict_independent(const model::RigidBodyDynamics& arm, const std
       c.b.setZero();
     }
     const double Kp = drives[j].loop_gain_V_per_rad, ref = q_ref_rad[j];
+    const double qd0 = start.qd_rad_s.size() == n ? start.qd_rad_s[j] : 0.0;
+    if (drives[j].motor.controller != model::ControllerKind::P && !options.open_circuit) {
+      predict_with_controller(drives[j], c, start.q_rad[j], qd0, ref, h, sampled, j, &tr);
+      continue;
+    }
     if (!sampled) {  // V = Kp (q_ref - q) inside the loop: input q_ref, A - Kp b e1^T
       c.A.col(0) -= Kp * c.b;
       c.b *= Kp;
     }
     const model::DiscreteSS<double> z = model::discretize_zoh(c, h);
-    const double qd0 = start.qd_rad_s.size() == n ? start.qd_rad_s[j] : 0.0;
     model::Vec3<double> x(start.q_rad[j], qd0, 0.0);
     for (int k = 0; k < rows; ++k) {
       const double V = options.open_circuit ? 0.0 : Kp * (ref - x(0));

@@ -14,9 +14,19 @@
 //       the right-hand side smooth for the error-controlled dopri5, does not depend on the loop
 //       rate, and sticks to within a creep of w_c atanh(|tau| / Fc). Its cost: stiffness, time
 //       constant J w_c / Fc (J the joint's link-side inertia); dopri5 shortens its steps there.
-//   V: each joint's position loop, the paper's unity feedback V = Kp (q_ref - q) (Kp = 1 V/rad
-//       by default). sample_rate_hz > 0: V is computed from q(t_k) and held over the period
-//       (one integration per period, so the held voltage is exact); 0: continuous V(t).
+//   V: each joint's position controller (model::ControllerKind, analysis/loop_spec.hpp's C(s)),
+//       control_voltage(): V = Kp e + Ki I - Kd r + V_ff, e = q_ref - q, I = integral of e, r the
+//       measured rate q' through the derivative filter 1/(Tf s + 1) (derivative on the measurement:
+//       the same loop C(s) G(s), no kick at a reference step), V_ff the feed-forward below. The P
+//       controller is the paper's V = Kp (q_ref - q) (Kp = 1 V/rad by default). sample_rate_hz > 0:
+//       V is computed from q(t_k) and held over the period (one integration per period, so the held
+//       voltage is exact), I and r by backward Euler as loop_spec.hpp's C(z):
+//       I_k = I_(k-1) + dt e_k, r_k = (Tf r_(k-1) + q_k - q_(k-1)) / (Tf + dt); 0: continuous V(t),
+//       I and r integrated with the arm (two more states per joint, only when a joint has them).
+//   V_ff (ArmSimulationOptions::feedforward): gravity: the voltage that holds g(q_ref) at rest,
+//       R g_j(q_ref) / (n Kt); gravity+task adds the reference's velocity and acceleration through
+//       the joint's model, R ((M_jj(q_ref) + D_j) q''_ref + n B q'_ref) / (n Kt) + Kb q'_ref (zero
+//       for the step references here; a motion profile gives them).
 //   The references step at t = 0 from the start q0, q'0 (default at rest), with no current.
 //
 // Independent prediction: joint i alone, the linear third-order model of model/state_space.hpp
@@ -43,12 +53,34 @@ struct JointServo {
   double loop_gain_V_per_rad = 1.0;  //!< Kp [V/rad] of V = Kp (q_ref - q)
 };
 
+//! Feed-forward added to each joint's controller voltage (the header's V_ff).
+enum class Feedforward { None, Gravity, GravityTask };
+//! "none", "gravity", "gravity+task" and the inverse (false when unknown).
+const char* to_string(Feedforward f);
+bool parse_feedforward(const std::string& word, Feedforward* out);
+const std::vector<std::string>& feedforward_names();
+
+//! What a joint's controller acts on at one instant (the header's V law).
+struct ControlTerms {
+  double error_rad = 0.0;       //!< e = q_ref - q [rad]
+  double integral_rad_s = 0.0;  //!< I = integral of e [rad s] (used by PID)
+  double rate_rad_s = 0.0;      //!< r = the filtered measured rate [rad/s] (used by PD, PID)
+  double feedforward_V = 0.0;   //!< V_ff [V]
+};
+//! The controller's voltage V = Kp e + Ki I - Kd r + V_ff [V] for the drive's controller (the terms
+//! it has: model::field_applies), before any amplifier limit.
+double control_voltage(const JointServo& drive, const ControlTerms& t);
+//! V_ff [V] that produces the link-side torque tau_Nm at rest and the back-EMF of qd_ref:
+//! R tau / (n Kt) + Kb qd_ref.
+double feedforward_voltage(const model::JointParams& motor, double tau_Nm, double qd_ref_rad_s);
+
 struct ArmSimulationOptions {
   double duration_s = 1.0;      //!< simulated time [s]
   double sample_rate_hz = 0.0;  //!< position-loop rate [Hz]; 0 = continuous loop
   double output_dt_s = 1e-3;    //!< record interval [s] when continuous (sampled: the period)
   bool gravity = true;          //!< include g(q)
   bool open_circuit = false;    //!< motor leads open: i = 0 throughout, no motor torque (the unpowered arm)
+  Feedforward feedforward = Feedforward::None;  //!< V_ff of every joint (the header's)
   OdeOptions ode;               //!< dopri5 tolerances
   bool IsValid(std::string* error) const;
   //! The record interval [s]: 1 / sample_rate_hz, or output_dt_s when continuous.

@@ -12,6 +12,7 @@
 #include "io/plot.hpp"
 #include "pipeline/arm.hpp"
 #include "pipeline/arm_simulation.hpp"
+#include "model/joint_fields.hpp"
 
 namespace jointdyn::cli {
 namespace {
@@ -201,6 +202,16 @@ void add_arm_command(CLI::App& app, int* exit_code) {
   sim.push_back(sub->add_option("--loop-gain", args->sim.loop_gains,
                                 "With --simulate: Kp [V/rad] of V = Kp (q_ref - q), for all joints (--loop-gain 250) or "
                                 "one (--loop-gain joint2=400; repeatable, later wins); default: each joint's loop_gain_V_per_rad key (1, unity feedback, unless set)"));
+  sim.push_back(sub->add_option("--controller", args->sim.controller,
+                                "With --simulate: every joint's controller p, pd or pid (default: each joint's controller "
+                                "key, else p); gains from the joint keys derivative_gain_V_s_per_rad, "
+                                "integral_gain_V_per_rad_s, derivative_filter_s, e.g. --controller pid")
+                     ->check(CLI::IsMember(model::controller_names())));
+  sim.push_back(sub->add_option("--feedforward", args->sim.feedforward,
+                                "With --simulate: none (default), gravity (adds R g(q_ref) / (n Kt) volts, the voltage "
+                                "that holds the arm at the reference) or gravity+task (and the reference's velocity "
+                                "and acceleration through each joint's model), e.g. --feedforward gravity")
+                     ->check(CLI::IsMember(analysis::feedforward_names())));
   sub->callback([args, exit_code, grid, sim]() {
     args->grid_given = grid->count() > 0;
     for (CLI::Option* o : sim)

@@ -172,6 +172,7 @@ void add_bode_command(CLI::App& app, int* exit_code) {
       "  jointdyn bode --num 1 --den \"1 3 2 0\" --frequencies 0.1,1,10 --format json\n"
       "  jointdyn bode configs/paper_joint1.yaml --frequencies log:6.283:6283:7 --units Hz   # 1 Hz to 1 kHz");
   add_common_options(sub, &args->common, "Write the data here (CSV, or JSON with --format json)");
+  add_controller_option(sub, &args->common);
   add_coefficient_options(sub, &args->coeffs);
   sub->add_option("--joint", args->joint, "Only this joint of an arm config");
   sub->add_option("--w-min", args->w_min, "Lowest frequency w [rad/s, also with --units Hz]")->check(kPositive);

@@ -56,6 +56,15 @@ void add_common_options(CLI::App* sub, CommonArgs* a, const std::string& out_hel
                       " or a YAML key such as resistance_ohm");
 }
 
+void add_controller_option(CLI::App* sub, CommonArgs* a) {
+  sub->add_option("--controller", a->controller,
+                  "Every joint's position controller (the joint key controller): p (Kp, the default), pd "
+                  "(Kp + Kd s/(Tf s + 1)) or pid (Kp + Ki/s + Kd s/(Tf s + 1)); the gains are the keys "
+                  "loop_gain_V_per_rad, derivative_gain_V_s_per_rad, integral_gain_V_per_rad_s, derivative_filter_s "
+                  "(--set Kp=, Kd=, Ki=, Tf=). E.g. --controller pd --set Kd=0.05 --set Tf=1e-3")
+      ->check(CLI::IsMember(model::controller_names()));
+}
+
 void emit(const CommonArgs& a, const std::string& text) {
   if (!a.out.empty()) io::write_file_atomic(a.out, text);
   std::cout << text;
@@ -86,7 +95,7 @@ void apply_rate_args(const RateArgs& r, io::ModelConfig* cfg) {
   if (an.computation_delay_samples > 0 && !(an.sample_rate_hz > 0.0))
     throw InputError("--computation-delay", "a computation delay needs a digital loop: give --rate HZ "
                                             "(or analysis.sample_rate_hz)");
-  io::check_sampling(an, r.rate_hz >= 0.0 ? "--rate" : "--delay");
+  analysis::check_sampling(an, r.rate_hz >= 0.0 ? "--rate" : "--delay");
 }
 
 void add_coefficient_options(CLI::App* sub, CoefficientArgs* c) {
@@ -149,6 +158,13 @@ void apply_set(const std::string& kv, io::ModelConfig* cfg) {
   refuse_shadowed_component("--set " + kv, key, *cfg, "", "--set %=...");
   for (size_t j = 0; j < cfg->joints.size(); ++j) {
     model::JointParams& p = cfg->joints[j];
+    if (!model::field_applies(p, *f))
+      throw InputError("--set " + kv, "'" + key + "' is a gain of a " +
+                                          (f->member == &model::JointParams::integral_gain_V_per_rad_s ? "PID"
+                                                                                                        : "PD or PID") +
+                                          " controller and joint " + p.name + "'s controller is " +
+                                          model::to_string(p.controller) + ": add --controller pid (or the joint "
+                                          "key controller: pid)");
     model::set_field(&p, *f, v);
     const std::string prefix = cfg->arm ? "arm.joints." + p.name : std::string("joint");
     cfg->sources.set(prefix + "." + f->key, io::format_double(v), "cli (--set)");
@@ -162,6 +178,15 @@ void apply_set(const std::string& kv, io::ModelConfig* cfg) {
 
 io::ModelConfig load_with_overrides(const CommonArgs& a) {
   io::ModelConfig cfg = io::load_model_config(a.config);
+  if (!a.controller.empty()) {
+    model::ControllerKind k = model::ControllerKind::P;
+    model::parse_controller(a.controller, &k);
+    for (model::JointParams& p : cfg.joints) {
+      p.controller = k;
+      cfg.sources.set((cfg.arm ? "arm.joints." + p.name : std::string("joint")) + "." + model::kControllerKey,
+                      a.controller, "cli (--controller)");
+    }
+  }
   for (const auto& kv : a.set) apply_set(kv, &cfg);
   return cfg;
 }
@@ -196,7 +221,7 @@ std::vector<System> systems_from(const CommonArgs& a, const CoefficientArgs& c, 
       tmp.analysis.delay_s = c.delay_s;
       apply_rate_args(c.rate, &tmp);
       s.tf.delay_s = 0.0;
-      s.tf = io::sampled_loop(s.tf, tmp.analysis);
+      s.tf = analysis::sampled_loop(s.tf, tmp.analysis);
     } else if (c.rate.computation_delay) {
       throw InputError("--computation-delay", "a computation delay needs a digital loop: give --rate HZ");
     }
@@ -229,7 +254,7 @@ std::vector<System> systems_from(const CommonArgs& a, const CoefficientArgs& c, 
     System s;
     s.name = cfg.joints[j].name;
     s.joint = cfg.joints[j];
-    s.tf = io::plant(cfg.joints[j], cfg.analysis);
+    s.tf = analysis::open_loop({cfg.joints[j], cfg.analysis});
     out.push_back(s);
   }
   if (cfg_out) *cfg_out = std::move(cfg);

@@ -56,10 +56,14 @@ struct CommonArgs {
   std::string out;             //!< --out FILE: also write the report there (atomically)
   bool print_config = false;   //!< --print-config: show effective settings with origins, exit 0
   std::vector<std::string> set;  //!< --set KEY=VALUE joint overrides (e.g. B=0.001, n=20)
+  std::string controller;        //!< --controller p|pd|pid (commands that add_controller_option); "" = the config's
 };
 
 //! Adds CONFIG/--config, --format, --out, --print-config and --set to a subcommand.
 void add_common_options(CLI::App* sub, CommonArgs* a, const std::string& out_help);
+
+//! Adds --controller p|pd|pid (every joint's controller, before --set applies its gains).
+void add_controller_option(CLI::App* sub, CommonArgs* a);
 
 //! Emit a report: to stdout, and to --out when given (written whole or not at all).
 void emit(const CommonArgs& a, const std::string& text);

@@ -257,6 +257,9 @@ io::ModelConfig load_rigid_arm(const CommonArgs& a, std::optional<std::vector<pi
   if (!a.set.empty())
     throw InputError("--set " + a.set.front(), "--set is not applied to a rigid-body arm config (" + a.config +
                                                    "); change its arm.joints motor keys instead");
+  if (!a.controller.empty())
+    throw InputError("--controller " + a.controller, "--controller is not applied to a rigid-body arm config (" +
+                                                         a.config + "); give its arm.controller key instead");
   const io::ArmConfig arm = io::load_arm_config(a.config);
   *ws = pipeline::rigid_arm_workspaces(arm.arm);
   return pipeline::rigid_arm_model_config(arm, **ws);
@@ -480,6 +483,7 @@ void add_design_command(CLI::App& app, int* exit_code) {
                      "JSON report; not written when a joint has no feasible design");
   add_analysis_options(sub, &args->analysis);
   add_rate_options(sub, &args->rate);
+  add_controller_option(sub, &args->common);
   sub->add_option("--model", args->model, "Start from a fitted model (FIT.yaml from `jointdyn fit --out`)")
       ->check(kExistingFile);
   sub->add_option("--joint", args->joint, "Only this joint of an arm config (base, shoulder, elbow)");

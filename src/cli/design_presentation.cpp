@@ -154,14 +154,28 @@ std::string summary_text(const pipeline::JointDesign& r, const io::DesignSetting
   const std::string fu = shown.label(fq);
   const bool freq_objective = pipeline::objective_unit(s.objective_name) == "rad/s";
   // Objective values in rad/s are frequencies (the crossover, the bandwidth).
-  const std::function<double(double)> objective_shown = [&](double v) { return freq_objective ? shown.show(fq, v) : v; };
+  std::function<double(double)> objective_shown = [&](double v) { return freq_objective ? shown.show(fq, v) : v; };
   std::string t = "joint " + s.name + ": preset " + ds.constraints.preset +
                   (ds.constraints.preset == "paper"
                        ? " (the paper's rule: both margins exist and PM in deg > GM in dB; not sound practice)"
                        : " (" + constraints_text(p) + ")") +
                   "\n";
-  const std::string unit = freq_objective ? fu : pipeline::objective_unit(s.objective_name);
-  t += "  objective   maximise " + s.objective_name + " = " + short_num(objective_shown(s.objective)) + " " + unit + "\n";
+  std::string unit = freq_objective ? fu : pipeline::objective_unit(s.objective_name);
+  // The paper's peak gain 20 log10 |G(j 1e-20)| (= 20 log10 Kv + 400 dB) is shown as such only
+  // where the paper is reproduced (--preset paper); elsewhere peak:paper and peak:kv, which rank
+  // designs exactly as Kv does, show Kv [1/s].
+  const bool paper_number = s.objective_name == "peak:paper" && ds.constraints.preset == "paper";
+  std::string objective_line = s.objective_name + " = " + short_num(objective_shown(s.objective)) + " " + unit;
+  if (paper_number) {
+    objective_line += " (the paper's peak gain 20 log10 |G(jw)| at w = " + short_num(p.peak.w_lo_rad_s) + " rad/s)";
+  } else if (s.objective_name == "peak:paper" || s.objective_name == "peak:kv") {
+    const double w = s.objective_name == "peak:paper" ? p.peak.w_lo_rad_s : 1.0;
+    objective_shown = [w](double v) { return std::pow(10.0, v / 20.0) * w; };  // |G(j w)| w = Kv
+    unit = "1/s (Kv)";
+    objective_line = s.objective_name + ", which ranks as the velocity constant: Kv = " +
+                     short_num(objective_shown(s.objective)) + " 1/s";
+  }
+  t += "  objective   maximise " + objective_line + "\n";
   std::string dv;
   for (size_t i = 0; i < p.variables.size(); ++i) {
     const auto& v = p.variables[i];
@@ -178,6 +192,10 @@ std::string summary_text(const pipeline::JointDesign& r, const io::DesignSetting
   t += "  margins     GM = " + short_num(s.margins.gm_dB) + " dB at wg = " + short_num(shown.show(fq, s.margins.wg_rad_s)) +
        " " + fu + ", PM = " + short_num(s.margins.pm_deg) + " deg at wp = " + short_num(shown.show(fq, s.margins.wp_rad_s)) +
        " " + fu + ", closed loop " + (s.margins.closed_loop_stable ? "stable" : "UNSTABLE") + "\n";
+  const analysis::RankingFigures rf = pipeline::design_ranking(r);
+  t += "  figures     Kv = " + short_num(rf.velocity_constant_per_s) + " 1/s, bandwidth = " +
+       short_num(shown.show(fq, rf.bandwidth_rad_s)) + " " + fu + ", crossover wp = " +
+       short_num(shown.show(fq, rf.crossover_rad_s)) + " " + fu + "\n";
   std::vector<std::vector<std::string>> rows{{"constraint", "value", "sense", "bound", "unit", "active", "satisfied", "quantity"}};
   for (const auto& c : s.constraints) {
     const bool crossover = c.name == "crossover_min_rad_s" || c.name == "crossover_max_rad_s";
@@ -228,16 +246,22 @@ std::string robust_text(const pipeline::RobustJointDesign& r, const io::DesignSe
                                              : "NOT certified: a constraint fails somewhere in the set") + "\n";
   if (!s.nominal.x.empty()) {
     const bool freq = pipeline::objective_unit(s.nominal.objective_name) == "rad/s";
-    const double ko = freq ? shown.show(fq, 1.0) : 1.0;
-    const std::string ou = freq ? shown.label(fq) : pipeline::objective_unit(s.nominal.objective_name);
+    const std::string& on = s.nominal.objective_name;
+    // As summary_text: peak:paper / peak:kv as Kv [1/s] unless the paper is reproduced.
+    const bool kv = (on == "peak:paper" || on == "peak:kv") && ds.constraints.preset != "paper";
+    const double w = on == "peak:paper" ? r.problem.peak.w_lo_rad_s : 1.0;
+    const std::function<double(double)> ko = [&](double v) {
+      return kv ? std::pow(10.0, v / 20.0) * w : freq ? shown.show(fq, v) : v;
+    };
+    const std::string ou = kv ? "1/s (Kv)" : freq ? shown.label(fq) : pipeline::objective_unit(on);
     std::string x;
     for (size_t i = 0; i < s.nominal.x.size(); ++i)
       x += (x.empty() ? "" : ", ") + s.nominal.variable_names[i] + " = " + short_num(s.nominal.x[i]);
     t += "  nominal     optimum at " + (s.set.nominal.values.empty() ? std::string("the configured joint")
                                                                        : design::to_string(s.set.nominal)) + ": " + x +
-         ", " + s.nominal.objective_name + " = " + short_num(ko * s.nominal.objective) + " " + ou + " (robust: " +
-         short_num(ko * s.design.objective) + " " + ou + "; robustness costs " +
-         short_num(ko * (s.nominal.objective - s.design.objective)) + " " + ou + ")\n";
+         ", " + s.nominal.objective_name + " = " + short_num(ko(s.nominal.objective)) + " " + ou + " (robust: " +
+         short_num(ko(s.design.objective)) + " " + ou + "; robustness costs " +
+         short_num(ko(s.nominal.objective) - ko(s.design.objective)) + " " + ou + ")\n";
     for (const auto& e : s.nominal_certificate.entries) {
       const bool crossover = e.name == "crossover_min_rad_s" || e.name == "crossover_max_rad_s";
       const double k = crossover ? shown.show(fq, 1.0) : 1.0;

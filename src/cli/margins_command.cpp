@@ -90,6 +90,7 @@ void add_margins_command(CLI::App& app, int* exit_code) {
       "  jointdyn margins --num \"1\" --den \"1 1 0\" --rate 10        # 1/(s(s+1)) sampled at 10 Hz (ZOH)\n"
       "  jointdyn margins --num \"0.0048374 0.0046788\" --den \"1 -1.9048374 0.9048374\" --dt 0.1");
   add_common_options(sub, &args->common, "Also write the report to this file");
+  add_controller_option(sub, &args->common);
   add_coefficient_options(sub, &args->coeffs);
   add_analysis_options(sub, &args->analysis);
   sub->add_option("--joint", args->joint, "Only this joint of an arm config (base, shoulder, elbow)");

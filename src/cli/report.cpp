@@ -19,7 +19,7 @@ std::string loop_text(const System& s, const analysis::LoopReport& r, const io::
   // A frequency in the shown unit with its label: "12.5 Hz" (rad/s unless --units says otherwise).
   auto freq = [&](double w_rad_s, int sig) { return format_number(shown.show(fq, w_rad_s), sig) + fu; };
   std::string t;
-  t += "joint " + s.name + (s.joint ? std::string(", V -> ") + io::to_string(a.output) : std::string()) + "\n";
+  t += "joint " + s.name + (s.joint ? std::string(", V -> ") + analysis::to_string(a.output) : std::string()) + "\n";
   t += std::string(s.tf.discrete() ? "  L(z)          = " : "  G(s)          = ") + format_tf(s.tf) + "\n";
   t += "  gain margin   GM = " + format_number(m.gm_dB, 5) + " dB (ratio " + format_number(m.gm, 5) +
        ") at phase crossover wg = " + freq(m.wg_rad_s, 5) + "\n";

@@ -60,6 +60,12 @@ void check_param(const SweepArgs& a, const io::ModelConfig& cfg, const std::stri
   }
   refuse_shadowed_component(a.param.empty() ? a.common.config + ": sweep.param" : "--param " + param, param, cfg,
                             a.joint, "--param %");
+  const model::JointField* f = model::find_joint_field(param);
+  for (const model::JointParams& p : cfg.joints)
+    if ((a.joint.empty() || p.name == a.joint) && !model::field_applies(p, *f))
+      throw InputError("--param " + param, "'" + param + "' is a gain joint " + p.name + "'s controller (" +
+                                               model::to_string(p.controller) + ") does not have: the sweep would "
+                                               "print identical rows; add --controller pid");
 }
 
 int run_sweep(const SweepArgs& a) {
@@ -131,7 +137,7 @@ int run_sweep(const SweepArgs& a) {
       // figures are the same bits either way (tests/analysis_loop_report_test.cpp, cli_sweep_fast_test).
       analysis::LoopParts parts;
       parts.closed_loop = a.common.format == Format::Json;
-      const model::TransferFunction tf = io::plant(p, cfg.analysis);
+      const model::TransferFunction tf = analysis::open_loop({p, cfg.analysis});
       const auto r = analysis::analyze(tf, cfg.analysis.margins, cfg.analysis.peak, parts);
       const bool paper = analysis::paper_rule(r);
       const bool eng = analysis::engineering_rule(r, cfg.analysis.min_gm_dB, cfg.analysis.min_pm_deg);
@@ -221,6 +227,7 @@ void add_sweep_command(CLI::App& app, int* exit_code) {
       "  jointdyn sweep configs/paper_joint1.yaml --param Kp --values 0.5,1,2,4   # loop gain Kp [V/rad]\n"
       "  jointdyn sweep configs/paper_joint1.yaml --rate 1000 --computation-delay   # a 1 kHz digital loop");
   add_common_options(sub, &args->common, "Also write the table to this file");
+  add_controller_option(sub, &args->common);
   add_analysis_options(sub, &args->analysis);
   add_rate_options(sub, &args->rate);
   sub->add_option("--param", args->param,

@@ -172,6 +172,11 @@ bool DesignProblem::IsValid(std::string* error) const {
     const Variable& v = variables[i];
     model::JointParams probe;
     if (!set_design_param(&probe, v.name, 1.0)) return fail("unknown decision variable '" + v.name + "'");
+    const model::JointField* f = model::find_joint_field_by_name(v.name);
+    if (!model::field_applies(joint, *f))
+      return fail("decision variable '" + v.name + "' is a term the joint's controller (" +
+                  model::to_string(joint.controller) + ") does not have: use a PD or PID controller (--controller " +
+                  (f->member == &model::JointParams::integral_gain_V_per_rad_s ? "pid" : "pd") + ")");
     for (size_t k = 0; k < i; ++k)
       if (variables[k].name == v.name) return fail("decision variable '" + v.name + "' is given twice");
     if (v.discrete()) {
@@ -260,13 +265,7 @@ namespace {
 Evaluation evaluate_joint(const DesignProblem& p, const model::JointParams& j, const std::vector<double>& x) {
   Evaluation e;
   e.x = x;
-  model::TransferFunction g;
-  if (p.plant) {
-    g = p.plant(j);
-  } else {
-    g = model::position_loop(j);  // Kp V->q
-    g.delay_s = p.delay_s;
-  }
+  const model::TransferFunction g = analysis::open_loop({j, p.loop});
   e.margins = analysis::stability_margins(g, p.margins);
   const analysis::Margins& m = e.margins;
 

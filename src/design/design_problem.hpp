@@ -2,11 +2,11 @@
 // bounds, a named objective, named inequality constraints) and one model evaluation of it.
 // Pure math: no files, no stdout, no NLopt here (that lives in nlopt_backend.cpp).
 #pragma once
-#include <functional>
 #include <limits>
 #include <string>
 #include <vector>
 
+#include "analysis/loop_spec.hpp"
 #include "analysis/margins.hpp"
 #include "analysis/peak_gain.hpp"
 #include "model/joint.hpp"
@@ -65,7 +65,7 @@ bool build_constraints(const ConstraintSettings& s, std::vector<ConstraintSpec>*
 //! A decision variable, optimised in log10 space over [lo, hi] (lo > 0), or restricted to a
 //! list of available values (choices, e.g. the gear ratios on offer).
 struct Variable {
-  std::string name;  //!< a short name of model::joint_fields(): J, Jm, Jl, B, Bm, Bl, R, L, Kt, Ke, n or Kp
+  std::string name;  //!< a short name of model::joint_fields(): J, Jm, Jl, B, Bm, Bl, R, L, Kt, Ke, n, Kp, Kd, Ki, Tf
   double lo = 0.0;
   double hi = 0.0;
   std::vector<double> choices;  //!< non-empty: only these values (lo/hi are then their min/max)
@@ -96,9 +96,9 @@ struct DesignProblem {
   analysis::PeakOptions peak;        //!< w_lo / w_hi for peak:paper and peak:band (definition is set from objective)
   analysis::MarginOptions margins;   //!< band and Pade order
   std::vector<ConstraintSpec> constraints;
-  //! The open loop for a joint; empty: model::position_loop(p) (Kp V->q) with delay_s.
-  std::function<model::TransferFunction(const model::JointParams&)> plant;
-  double delay_s = 0.0;  //!< used only when plant is empty
+  //! How the loop around the joint is closed (output, dead time, sampling): at a point x the loop
+  //! analysed is analysis::LoopSpec{apply(*this, x), loop}, its open loop analysis::open_loop().
+  analysis::LoopSettings loop;
   //! Robust design (design/robust.hpp): when non-empty, every constraint is its worst value
   //! over these points (max of g) and the objective its worst (min); empty: the joint as it is.
   std::vector<Scenario> scenarios;

@@ -122,6 +122,7 @@ void check_links(ArmConfig* cfg, const std::vector<std::string>& where, bool urd
 }
 
 void read_motors(MapReader& ar, ArmConfig* cfg) {
+  const model::ControllerKind arm_controller = read_controller(ar, model::ControllerKind::P);
   MapReader jr(ar.map("joints"), cfg->path, "arm.joints", &cfg->sources);
   std::vector<std::string> names;
   for (const auto* s : cfg->arm.moving()) names.push_back(s->joint_name);
@@ -153,7 +154,7 @@ void read_motors(MapReader& ar, ArmConfig* cfg) {
                                                            format_double(fc) +
                                                            " should be >= 0 (N m, link side: |n| times the motor's Tc)");
     bool given = false;
-    model::JointParams p = read_joint(r, name, true, &given, &where);
+    model::JointParams p = read_joint(r, name, true, &given, &where, arm_controller);
     p.name = name;
     r.finish();
     const auto issues = model::validate(p);

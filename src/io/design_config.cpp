@@ -279,9 +279,7 @@ design::DesignProblem make_design_problem(const DesignSettings& s, const ModelCo
   if (!design::build_constraints(cs, &p.constraints, &err)) throw InputError(s.where, err);
   p.peak = cfg.analysis.peak;
   p.margins = cfg.analysis.margins;
-  p.delay_s = cfg.analysis.delay_s;
-  const AnalysisSettings an = cfg.analysis;
-  p.plant = [an](const model::JointParams& j) { return plant(j, an); };
+  p.loop = cfg.analysis;
   if (!p.IsValid(&err)) throw InputError(s.where, err);
   return p;
 }
@@ -325,7 +323,7 @@ std::string designed_config_yaml(const ModelConfig& cfg, const std::vector<model
   y += "  min_gm_dB: " + format_double(an.min_gm_dB) + "\n";
   y += "  min_pm_deg: " + format_double(an.min_pm_deg) + "\n";
   y += "  delay_s: " + format_double(an.delay_s) + "\n";
-  y += "  output: " + std::string(to_string(an.output)) + "\n";
+  y += "  output: " + std::string(analysis::to_string(an.output)) + "\n";
   return y;
 }
 

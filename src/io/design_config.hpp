@@ -63,7 +63,7 @@ void apply_robust(const std::string& text, DesignSettings* s, ConfigSources* sou
 
 //! The design problem for joint `joint` of cfg, as `jointdyn design` builds it: the settings'
 //! variables, objective and constraints (classic takes analysis.min_gm_dB / min_pm_deg unless
-//! overridden), the analysis band and peak options, and io::plant as the open loop (delay and
+//! overridden), the analysis band and peak options, and the analysis: loop settings (delay and
 //! output included). Throws InputError(s.where, ...) for an unknown objective or bad constraints.
 design::DesignProblem make_design_problem(const DesignSettings& s, const ModelConfig& cfg, size_t joint);
 

@@ -12,8 +12,13 @@ namespace jointdyn::io {
 
 //! Reads the joint keys of one map. in_arm: motor_inertia_kg_m2 is required and the total
 //! inertia_kg_m2 refused (the link inertia comes from the arm); *link_inertia_given says whether
-//! link_inertia_kg_m2 was written. Each key's location goes to (*where)[prefix.key].
+//! link_inertia_kg_m2 was written. Each key's location goes to (*where)[prefix.key]. The joint's
+//! `controller:` (p, pd, pid) defaults to default_controller (an arm's own `controller:`); a
+//! controller gain the controller does not have (Kd with p, Ki with p or pd) is refused.
 model::JointParams read_joint(MapReader& r, const std::string& default_name, bool in_arm, bool* link_inertia_given,
-                              std::map<std::string, std::string>* where);
+                              std::map<std::string, std::string>* where,
+                              model::ControllerKind default_controller = model::ControllerKind::P);
+//! The map's `controller:` key (p, pd, pid), fallback when absent.
+model::ControllerKind read_controller(MapReader& r, model::ControllerKind fallback);
 
 }  // namespace jointdyn::io

@@ -26,6 +26,7 @@ std::string yaml_number(double v) {
 namespace {
 // Whether the writer states this field: a given total replaces its components.
 bool written(const model::JointParams& p, const model::JointField& f, const JointYamlOptions& o) {
+  if (!model::field_applies(p, f)) return false;  // a P joint states no Kd, Ki, Tf
   const bool total_J = !o.arm_joint && !std::isnan(p.total_inertia_kg_m2);
   const bool total_B = !std::isnan(p.total_damping_Nms_per_rad);
   if (f.member == &model::JointParams::total_inertia_kg_m2) return total_J;
@@ -51,6 +52,8 @@ std::string joint_yaml(const model::JointParams& p, const JointYamlOptions& o) {
     y += "\n";
   }
   y += ind + model::kBackEmfConventionKey + ": " + model::to_string(p.back_emf_convention) + "\n";
+  if (p.controller != model::ControllerKind::P)  // P, the default, is not written: such files stay as they were
+    y += ind + model::kControllerKey + ": " + model::to_string(p.controller) + "\n";
   return y;
 }
 

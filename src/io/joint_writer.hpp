@@ -24,7 +24,9 @@ struct JointYamlOptions {
 
 //! The joint's keys, one "key: value" line each, in table order. A given total (J or B not NaN)
 //! is written instead of its components, as the reader requires ("give either ..., not both");
-//! numbers are written to round trip exactly (".nan"/".inf" for non-finite values).
+//! numbers are written to round trip exactly (".nan"/".inf" for non-finite values). The controller
+//! and its gains (Kd, Tf with PD/PID, Ki with PID) are written only when the controller is not P
+//! (model::field_applies), so a P joint's YAML is what it was before controllers existed.
 std::string joint_yaml(const model::JointParams& p, const JointYamlOptions& o = {});
 
 //! A YAML double-quoted string ("a \"b\"").

@@ -19,7 +19,7 @@ Json loop_json(const std::string& name, const model::TransferFunction& tf, bool 
   // dt_s = 0: num/den in s; dt_s > 0: in z (a discrete loop sampled every dt_s).
   j["transfer_function"] = {{"num", coefficients(tf.num)}, {"den", coefficients(tf.den)}, {"delay_s", tf.delay_s},
                             {"dt_s", tf.dt_s},
-                            {"output", from_joint ? to_string(a.output) : "given"}};
+                            {"output", from_joint ? analysis::to_string(a.output) : "given"}};
   j["gm"] = json_number(m.gm);
   j["gm_db"] = json_number(m.gm_dB);
   j["wg_rad_s"] = json_number(m.wg_rad_s);

@@ -21,6 +21,7 @@ const std::vector<std::string>& joint_keys() {
     std::vector<std::string> v = {model::kJointNameKey};
     for (const auto& key : model::joint_field_keys()) v.push_back(key);
     v.push_back(model::kBackEmfConventionKey);
+    v.push_back(model::kControllerKey);
     return v;
   }();
   return k;
@@ -33,11 +34,19 @@ std::string field_what(const model::JointField& f) {
 
 }  // namespace
 
+model::ControllerKind read_controller(MapReader& r, model::ControllerKind fallback) {
+  const std::string w = r.choice_or(model::kControllerKey, model::to_string(fallback), model::controller_names());
+  model::ControllerKind k = fallback;
+  model::parse_controller(w, &k);
+  return k;
+}
+
 // Reads the joint keys of one map. In an arm, link inertia comes from the geometry unless given.
 model::JointParams read_joint(MapReader& r, const std::string& default_name, bool in_arm, bool* link_inertia_given,
-                              std::map<std::string, std::string>* where) {
+                              std::map<std::string, std::string>* where, model::ControllerKind default_controller) {
   model::JointParams p;
   p.name = r.string_or(model::kJointNameKey, default_name);
+  p.controller = read_controller(r, default_controller);
   const bool total_J = r.has("inertia_kg_m2");
   const bool comp_J = r.has("motor_inertia_kg_m2") || r.has("link_inertia_kg_m2");
   if (total_J && comp_J)
@@ -74,6 +83,14 @@ model::JointParams read_joint(MapReader& r, const std::string& default_name, boo
   const std::string conv = r.choice_or(model::kBackEmfConventionKey, model::to_string(defaults.back_emf_convention),
                                        model::back_emf_convention_names());
   model::parse_back_emf_convention(conv, &p.back_emf_convention);
+  for (const model::JointField& f : model::joint_fields())
+    if (!model::field_applies(p, f) && r.has(f.key))
+      throw InputError(r.where(f.key), "'" + r.prefix() + "." + f.key + "' is a term of a " +
+                                           (f.member == &model::JointParams::integral_gain_V_per_rad_s ? "PID"
+                                                                                                        : "PD or PID") +
+                                           " controller, and this joint's controller is " +
+                                           model::to_string(p.controller) + " (set '" + r.prefix() + "." +
+                                           model::kControllerKey + ": pid', or --controller pid)");
   for (const auto& k : joint_keys()) (*where)[r.prefix() + "." + k] = r.where(k);
   return p;
 }
@@ -137,27 +154,14 @@ AnalysisSettings read_analysis(const YAML::Node& root, const std::string& file, 
     throw InputError(r.where("computation_delay_samples"),
                      "'analysis.computation_delay_samples' needs 'analysis.sample_rate_hz' (a digital loop)");
   a.computation_delay_samples = static_cast<int>(cd);
-  check_sampling(a, r.where("delay_s"));
-  const std::string out = r.choice_or("output", "position", {"position", "velocity", "current", "actuator"});
-  a.output = out == "position"   ? PlantOutput::Position
-             : out == "velocity" ? PlantOutput::Velocity
-             : out == "current"  ? PlantOutput::Current
-                                 : PlantOutput::Actuator;
+  analysis::check_sampling(a, r.where("delay_s"));
+  const std::string out = r.choice_or("output", analysis::to_string(a.output), analysis::plant_output_names());
+  analysis::parse_plant_output(out, &a.output);
   r.finish();
   return a;
 }
 
 }  // namespace
-
-const char* to_string(PlantOutput o) {
-  switch (o) {
-    case PlantOutput::Position: return "position";
-    case PlantOutput::Velocity: return "velocity";
-    case PlantOutput::Current: return "current";
-    case PlantOutput::Actuator: return "actuator";
-  }
-  return "?";
-}
 
 const std::vector<std::string>& known_sections() {
   // Sections read by other parts of jointdyn are accepted here and parsed where they are used.
@@ -216,6 +220,7 @@ ModelConfig load_model_config(const std::string& path) {
     model::Arm arm;
     const std::string pose = ar.choice_or("pose", "nominal", {"nominal", "worst_case"});
     arm.pose = pose == "nominal" ? model::ArmPose::Nominal : model::ArmPose::WorstCase;
+    const model::ControllerKind arm_controller = read_controller(ar, model::ControllerKind::P);
     arm.payload_kg = ar.number_or("payload_kg", 0.0);
     if (!(arm.payload_kg >= 0.0) || !std::isfinite(arm.payload_kg))
       throw InputError(ar.where("payload_kg"), "'arm.payload_kg' should be >= 0");
@@ -235,7 +240,7 @@ ModelConfig load_model_config(const std::string& path) {
                                          "' (an arm has joints base, shoulder and elbow)");
       MapReader r(jr.map(names[k]), path, std::string("arm.joints.") + names[k], &cfg.sources);
       model::ArmJoint& aj = arm.joints[static_cast<size_t>(k)];
-      aj.motor = read_joint(r, names[k], true, &aj.link_inertia_given, &cfg.where);
+      aj.motor = read_joint(r, names[k], true, &aj.link_inertia_given, &cfg.where, arm_controller);
       aj.nominal_rad = r.number_or("nominal_rad", 0.0);
       if (r.has("range_rad")) {
         const auto rg = r.numbers("range_rad", 2);
@@ -275,50 +280,7 @@ ModelConfig load_model_config(const std::string& path) {
   return cfg;
 }
 
-model::TransferFunction plant(const model::JointParams& p, const AnalysisSettings& a) {
-  model::TransferFunction g;
-  switch (a.output) {
-    case PlantOutput::Position: g = model::voltage_to_position(model::lump(p)); break;
-    case PlantOutput::Velocity: g = model::voltage_to_velocity(model::lump(p)); break;
-    case PlantOutput::Current: g = model::voltage_to_current(model::lump(p)); break;
-    case PlantOutput::Actuator: g = model::actuator_only(p); break;
-  }
-  return sampled_loop(model::with_gain(g, p.loop_gain_V_per_rad), a);
-}
-
-void check_sampling(const AnalysisSettings& a, const std::string& where) {
-  if (!(a.sample_rate_hz > 0.0)) return;
-  const double dt = a.sample_time_s();
-  const double k = a.delay_s / dt;
-  if (std::abs(k - std::round(k)) > 1e-9 * std::max(1.0, k))
-    throw InputError(where, "'analysis.delay_s' = " + format_double(a.delay_s) + " s is not a whole number of "
-                            "samples at sample_rate_hz = " + format_double(a.sample_rate_hz) + " (dt = " +
-                            format_double(dt) + " s): with a digital loop give a multiple of dt (z^-k)");
-}
-
-model::TransferFunction sampled_loop(model::TransferFunction g, const AnalysisSettings& a) {
-  if (!(a.sample_rate_hz > 0.0)) {
-    g.delay_s = a.delay_s;
-    return g;
-  }
-  const double dt = a.sample_time_s();
-  check_sampling(a, "analysis.delay_s");
-  // A rate far above the plant's dynamics puts every pole of the sampled plant within w dt of
-  // z = 1: below w dt = 1e-4 the z-domain coefficients no longer hold the plant in double precision
-  // (the margins and the stability test drift without warning), so such a rate is refused.
-  double w_fast = 0.0;
-  for (const Poly* p : {&g.den, &g.num})
-    for (const auto& r : roots(*p)) w_fast = std::max(w_fast, std::abs(r));
-  if (w_fast > 0.0 && w_fast * dt < 1e-4)
-    throw InputError("analysis.sample_rate_hz (--rate)",
-                     "sample rate " + format_double(a.sample_rate_hz) + " Hz is too fast for this plant: its fastest pole "
-                     "or zero, " + format_double(w_fast) + " rad/s, is " + format_double(w_fast * dt) +
-                     " rad per sample (< 1e-4), where the z-domain polynomials lose the plant in double precision; "
-                     "use a rate up to " + format_double(w_fast * 1e4) + " Hz, or analyse in continuous time (no --rate)");
-  const double k = a.delay_s / dt;
-  return model::delay_samples(model::sample_zoh(g, dt),
-                              static_cast<int>(std::round(k)) + a.computation_delay_samples);
-}
+analysis::LoopSpec loop_spec(const ModelConfig& cfg, size_t joint) { return {cfg.joints.at(joint), cfg.analysis}; }
 
 const std::vector<std::string>& joint_param_names() { return model::joint_field_names(); }
 

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/loop_spec.hpp"
 #include "analysis/margins.hpp"
 #include "analysis/peak_gain.hpp"
 #include "io/config_sources.hpp"
@@ -16,24 +17,13 @@
 
 namespace jointdyn::io {
 
-//! Which transfer function of the joint the analysis looks at.
-enum class PlantOutput { Position, Velocity, Current, Actuator };
-const char* to_string(PlantOutput o);
-
-struct AnalysisSettings {
+//! The config's analysis: section: the loop settings (analysis/loop_spec.hpp: output, dead time,
+//! sampling) and the options of the figures computed on it.
+struct AnalysisSettings : analysis::LoopSettings {
   analysis::PeakOptions peak;       //!< analysis.peak_definition, peak_w_lo_rad_s, peak_w_hi_rad_s
   analysis::MarginOptions margins;  //!< analysis.band_rad_s: [lo, hi]
   double min_gm_dB = 6.0;           //!< engineering verdict: GM >= this
   double min_pm_deg = 45.0;         //!< engineering verdict: PM >= this
-  double delay_s = 0.0;             //!< dead time added to the plant
-  PlantOutput output = PlantOutput::Position;
-  //! analysis.sample_rate_hz: 0 = continuous loop; > 0: a digital loop sampled at this rate, the
-  //! plant seen through a zero-order hold (exact ZOH discretisation), margins on |z| = 1.
-  double sample_rate_hz = 0.0;
-  //! analysis.computation_delay_samples: 0 or 1; 1 = the controller's output is applied one
-  //! sample after the measurement it is computed from (an extra z^-1 in the loop).
-  int computation_delay_samples = 0;
-  double sample_time_s() const { return sample_rate_hz > 0.0 ? 1.0 / sample_rate_hz : 0.0; }
 };
 
 struct SweepSettings {
@@ -69,15 +59,9 @@ const std::vector<std::string>& known_sections();
 //! Check a joint (after CLI overrides) and throw at the offending field's location.
 void validate_joint(const ModelConfig& cfg, size_t joint);
 
-//! The open loop the analysis studies: Kp G(s) e^(-s T) with Kp = p.loop_gain_V_per_rad and G the
-//! output the settings select; with a.sample_rate_hz > 0 its ZOH discretisation at dt = 1/rate
-//! (model::sample_zoh), the delay as z^-(T/dt) and the computation delay as z^-1. Throws
-//! InputError when the delay is not a whole number of samples.
-model::TransferFunction plant(const model::JointParams& p, const AnalysisSettings& a);
-//! InputError at `where` when a digital loop's delay is not a whole number of samples.
-void check_sampling(const AnalysisSettings& a, const std::string& where);
-//! The second half of plant(): a continuous loop g (no delay) with a.delay_s, or sampled as above.
-model::TransferFunction sampled_loop(model::TransferFunction g, const AnalysisSettings& a);
+//! The loop of joint `joint` as the config closes it (its analysis: settings); its open loop is
+//! analysis::open_loop(loop_spec(cfg, j)).
+analysis::LoopSpec loop_spec(const ModelConfig& cfg, size_t joint);
 
 //! Set a joint parameter by its short name (J, B, R, ..., model::joint_fields()) or YAML key;
 //! false if unknown.

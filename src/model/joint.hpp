@@ -13,6 +13,14 @@ enum class BackEmfConvention {
   PaperEq21,  //!< V = R i + L di/dt + Ke q'    (eq. 21 as printed; equal to Physical at n = 1)
 };
 
+//! The position controller of a joint, C(s) = Kp + Ki/s + Kd s/(Tf s + 1) on e = q_ref - q
+//! (analysis/loop_spec.hpp builds it; its words p, pd, pid are model/joint_fields.hpp's).
+enum class ControllerKind {
+  P,    //!< Kp: the paper's proportional loop (Kd, Ki not used)
+  PD,   //!< Kp + Kd s/(Tf s + 1)
+  PID,  //!< Kp + Ki/s + Kd s/(Tf s + 1)
+};
+
 //! A joint as the user describes it. Either give the components (motor and link inertia and
 //! damping plus the gear ratio) or the link-side totals J and B directly, as the paper's
 //! Table 2 does. A total, when given (not NaN), replaces the reflected components.
@@ -29,9 +37,16 @@ struct JointParams {
   double torque_constant_Nm_per_A = 0.1;   //!< Kt [N m/A]
   double back_emf_V_s_per_rad = 0.1;       //!< Ke [V s/rad]
   double gear_ratio = 1.0;                 //!< n = r_l / r_m, so theta_m = n q
-  //! Kp [V/rad], proportional position loop gain: V = Kp (q_ref - q). Not part of the plant; every
-  //! analysed loop is Kp G(s). 1 is the paper's unity feedback.
+  //! Kp [V/rad], proportional position loop gain: V = Kp (q_ref - q) with the P controller. Not part
+  //! of the plant; every analysed loop is C(s) G(s), C = Kp for P. 1 is the paper's unity feedback.
   double loop_gain_V_per_rad = 1.0;
+  //! Kd [V s/rad], derivative gain (PD, PID): the term Kd s/(Tf s + 1) of C(s).
+  double derivative_gain_V_s_per_rad = 0.0;
+  //! Ki [V/(rad s)], integral gain (PID): the term Ki/s of C(s).
+  double integral_gain_V_per_rad_s = 0.0;
+  //! Tf [s], derivative filter time constant (PD, PID); 0 = an unfiltered derivative Kd s.
+  double derivative_filter_s = 0.0;
+  ControllerKind controller = ControllerKind::P;
   BackEmfConvention back_emf_convention = BackEmfConvention::Physical;
 };
 

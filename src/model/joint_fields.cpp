@@ -28,6 +28,12 @@ const std::vector<JointField>& joint_fields() {
       {"n", "gear_ratio", "", "", "gear ratio n", &JointParams::gear_ratio, B::Positive, false, false},
       {"Kp", "loop_gain_V_per_rad", "V/rad", "V_per_rad", "proportional loop gain Kp",
        &JointParams::loop_gain_V_per_rad, B::Positive, false, false},
+      {"Kd", "derivative_gain_V_s_per_rad", "V s/rad", "V_s_per_rad", "derivative gain Kd (PD, PID)",
+       &JointParams::derivative_gain_V_s_per_rad, B::NonNegative, false, false},
+      {"Ki", "integral_gain_V_per_rad_s", "V/(rad s)", "V_per_rad_s", "integral gain Ki (PID)",
+       &JointParams::integral_gain_V_per_rad_s, B::NonNegative, false, false},
+      {"Tf", "derivative_filter_s", "s", "s", "derivative filter time constant Tf (PD, PID)",
+       &JointParams::derivative_filter_s, B::NonNegative, false, false},
   };
   return k;
 }
@@ -92,6 +98,46 @@ bool parse_back_emf_convention(const std::string& w, BackEmfConvention* out) {
   else if (w == "paper_eq21") *out = BackEmfConvention::PaperEq21;
   else return false;
   return true;
+}
+
+bool field_applies(const JointParams& p, const JointField& f) {
+  if (f.member == &JointParams::derivative_gain_V_s_per_rad || f.member == &JointParams::derivative_filter_s)
+    return p.controller != ControllerKind::P;
+  if (f.member == &JointParams::integral_gain_V_per_rad_s) return p.controller == ControllerKind::PID;
+  return true;
+}
+
+namespace {
+struct ControllerName {
+  ControllerKind kind;
+  const char* word;
+};
+constexpr ControllerName kControllerNames[] = {
+    {ControllerKind::P, "p"}, {ControllerKind::PD, "pd"}, {ControllerKind::PID, "pid"}};
+}  // namespace
+
+const char* to_string(ControllerKind c) {
+  for (const auto& n : kControllerNames)
+    if (n.kind == c) return n.word;
+  return "?";
+}
+
+bool parse_controller(const std::string& w, ControllerKind* out) {
+  for (const auto& n : kControllerNames)
+    if (w == n.word) {
+      *out = n.kind;
+      return true;
+    }
+  return false;
+}
+
+const std::vector<std::string>& controller_names() {
+  static const std::vector<std::string> k = [] {
+    std::vector<std::string> v;
+    for (const auto& n : kControllerNames) v.push_back(n.word);
+    return v;
+  }();
+  return k;
 }
 
 const std::vector<std::string>& back_emf_convention_names() {

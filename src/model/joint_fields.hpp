@@ -2,7 +2,8 @@
 // names a joint field by text uses it: the config reader and every joint YAML writer (io),
 // `--set` and `sweep --param` (cli), the design variables (design) and validate() (here).
 // Order: each link-side total followed by its components (J, Jm, Jl, B, Bm, Bl), then the
-// electrical constants, the gear ratio and the loop gain Kp, as configs/README.md lists them.
+// electrical constants, the gear ratio, the loop gain Kp and the controller's Kd, Ki, Tf, as
+// configs/README.md lists them.
 #pragma once
 #include <string>
 #include <vector>
@@ -30,9 +31,10 @@ struct JointField {
   bool total;     //!< a link-side total (J, B): NaN means "not given, reflect the components"
 };
 
-//! The two non-numeric keys of a joint: section.
+//! The non-numeric keys of a joint: section.
 constexpr const char* kJointNameKey = "name";
 constexpr const char* kBackEmfConventionKey = "back_emf_convention";
+constexpr const char* kControllerKey = "controller";
 
 //! Every numeric field, in the order above (name and back_emf_convention are not numbers and
 //! are handled by the reader and writer themselves).
@@ -66,6 +68,15 @@ double effective_value(const JointParams& p, const JointField& f);
 //! The YAML word of a back-EMF convention ("physical", "paper_eq21") and its inverse (false when
 //! the word is unknown); back_emf_convention_names() lists the words.
 const char* to_string(BackEmfConvention c);
+//! Whether the field takes part in this joint's model: Kd and Tf only with a PD or PID
+//! controller, Ki only with PID; every other field always. The writers state only these (so a
+//! P joint's YAML is what it was before the controller fields existed), and a reader, --set or
+//! a design variable that gives one of the others is refused.
+bool field_applies(const JointParams& p, const JointField& f);
+//! The controller word ("p", "pd", "pid") and its inverse (false when unknown).
+const char* to_string(ControllerKind c);
+bool parse_controller(const std::string& word, ControllerKind* out);
+const std::vector<std::string>& controller_names();
 bool parse_back_emf_convention(const std::string& word, BackEmfConvention* out);
 const std::vector<std::string>& back_emf_convention_names();
 

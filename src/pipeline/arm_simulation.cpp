@@ -9,6 +9,7 @@
 #include "core/error.hpp"
 #include "io/text.hpp"
 #include "model/arm_dynamics.hpp"
+#include "model/joint_fields.hpp"
 #include "pipeline/arm.hpp"
 
 namespace jointdyn::pipeline {
@@ -58,6 +59,8 @@ analysis::ArmSimulationOptions options_of(const ArmSimulateRequest& r) {
   const bool dt_given = !std::isnan(r.dt_s);
   o.output_dt_s = dt_given ? r.dt_s : 1e-3;
   o.gravity = r.gravity;
+  if (!analysis::parse_feedforward(r.feedforward, &o.feedforward))
+    throw InputError("", "--feedforward " + r.feedforward + ": expected one of none, gravity, gravity+task");
   std::string e;
   if (!(r.duration_s > 0.0 && std::isfinite(r.duration_s)))
     throw InputError("", "--duration " + io::format_double(r.duration_s) + ": need a simulated time > 0 (s)");
@@ -149,6 +152,12 @@ ArmSimulateResult simulate_arm(const model::RigidBodyDynamics& arm, std::vector<
     for (long k = 0; k < n; ++k)
       if (j < 0 || j == k) drives[static_cast<size_t>(k)].loop_gain_V_per_rad = v;
   }
+  if (!request.controller.empty()) {
+    model::ControllerKind k = model::ControllerKind::P;
+    if (!model::parse_controller(request.controller, &k))
+      throw InputError("", "--controller " + request.controller + ": expected one of p, pd, pid");
+    for (auto& d : drives) d.motor.controller = k;
+  }
   const std::vector<std::string> issues = analysis::validate_servos(drives);
   if (!issues.empty()) throw InputError("", "motor data: " + issues.front());
   r.coupled = analysis::simulate_coupled(arm, drives, start, q_ref, r.options);
@@ -223,6 +232,7 @@ io::Json arm_simulation_json(const ArmSimulateResult& r) {
   out["sample_rate_hz"] = r.options.sample_rate_hz;
   out["record_interval_s"] = r.options.interval_s();
   out["gravity"] = r.options.gravity;
+  if (r.options.feedforward != analysis::Feedforward::None) out["feedforward"] = analysis::to_string(r.options.feedforward);
   out["status"] = r.ok() ? "ok" : "stopped";
   if (!r.ok()) out["message"] = r.message;
   out["integrator"] = {{"method", "runge_kutta_dopri5"}, {"abs_tol", r.options.ode.abs_tol},
@@ -237,6 +247,13 @@ io::Json arm_simulation_json(const ArmSimulateResult& r) {
     o["q_ref_rad"] = s.q_ref_rad;
     o["loop_gain_V_per_rad"] = r.drives[j].loop_gain_V_per_rad;
     o["coulomb_friction_Nm"] = r.drives[j].coulomb_friction_Nm;
+    const model::JointParams& m = r.drives[j].motor;
+    if (m.controller != model::ControllerKind::P) {  // a P run's JSON is what it was
+      o["controller"] = model::to_string(m.controller);
+      o["derivative_gain_V_s_per_rad"] = m.derivative_gain_V_s_per_rad;
+      o["derivative_filter_s"] = m.derivative_filter_s;
+      if (m.controller == model::ControllerKind::PID) o["integral_gain_V_per_rad_s"] = m.integral_gain_V_per_rad_s;
+    }
     o["coupled"] = figures_json(s.coupled, r.ok());
     o["independent"] = figures_json(s.independent);
     o["coupling_torque_ratio_max"] = io::json_number(s.coupling_torque_ratio_max);

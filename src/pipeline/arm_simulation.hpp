@@ -24,6 +24,8 @@ struct ArmSimulateRequest {
   double sample_rate_hz = 0.0;     //!< --sample-rate [Hz]: held-voltage loop; 0 = continuous
   double dt_s = std::numeric_limits<double>::quiet_NaN();  //!< --dt: record interval of a continuous loop [s]; NaN: 1e-3
   std::vector<std::string> loop_gains;  //!< --loop-gain [JOINT=]V_PER_RAD: Kp of all joints or one
+  std::string controller;   //!< --controller p|pd|pid: every joint's; "" = each joint's controller key
+  std::string feedforward = "none";  //!< --feedforward none|gravity|gravity+task (analysis::Feedforward)
 };
 
 //! Per joint: step figures of both runs and how far apart they are.

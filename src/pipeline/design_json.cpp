@@ -2,6 +2,7 @@
 #include "pipeline/design_json.hpp"
 
 #include "design/optimize.hpp"
+#include "model/joint_fields.hpp"
 
 namespace jointdyn::pipeline {
 using io::json_number;
@@ -18,6 +19,11 @@ std::string constraint_text(const std::string& name) {
   return name;
 }
 
+analysis::RankingFigures design_ranking(const JointDesign& r) {
+  const model::JointParams& p = r.summary.x.empty() ? r.problem.joint : r.summary.joint;
+  return analysis::ranking_figures(analysis::open_loop({p, r.problem.loop}), r.problem.margins);
+}
+
 io::Json design_json(const JointDesign& r, const io::DesignSettings& ds) {
   const auto& s = r.summary;
   io::Json j;
@@ -27,10 +33,21 @@ io::Json design_json(const JointDesign& r, const io::DesignSettings& ds) {
   d["B"] = json_number(design::get_design_param(p, "B"));
   d["n"] = json_number(p.gear_ratio);
   d["Kp"] = json_number(p.loop_gain_V_per_rad);  // [V/rad], the loop gain (varied or fixed)
+  // The controller's other gains, where it has them (a P design's JSON is what it was).
+  if (p.controller != model::ControllerKind::P) {
+    d["controller"] = model::to_string(p.controller);
+    d["Kd"] = json_number(p.derivative_gain_V_s_per_rad);  // [V s/rad]
+    d["Tf"] = json_number(p.derivative_filter_s);          // [s]
+  }
+  if (p.controller == model::ControllerKind::PID) d["Ki"] = json_number(p.integral_gain_V_per_rad_s);  // [V/(rad s)]
   for (size_t i = 0; i < s.x.size(); ++i)
-    if (s.variable_names[i] != "B" && s.variable_names[i] != "n" && s.variable_names[i] != "Kp")
+    if (s.variable_names[i] != "B" && s.variable_names[i] != "n" && s.variable_names[i] != "Kp" && !d.contains(s.variable_names[i]))
       d[s.variable_names[i]] = json_number(s.x[i]);
   j["design"] = d;
+  const analysis::RankingFigures rf = design_ranking(r);
+  j["figures"] = {{"Kv_per_s", json_number(rf.velocity_constant_per_s)},
+                  {"bandwidth_rad_s", json_number(rf.bandwidth_rad_s)},
+                  {"crossover_rad_s", json_number(rf.crossover_rad_s)}};
   j["objective"] = {{"name", s.objective_name},
                     {"value", json_number(s.objective)},
                     {"unit", objective_unit(s.objective_name)},

@@ -79,7 +79,7 @@ void run_loops(const ReportRequest& q, ReportRun* run, const ReportNoteFn& note)
   for (const auto& j : run->model.joints) {
     ReportJoint r;
     r.name = j.name;
-    r.loop = io::plant(j, a);
+    r.loop = analysis::open_loop({j, a});
     r.margins = analysis::analyze(r.loop, a.margins, a.peak);
     r.margins_met = analysis::engineering_rule(r.margins, a.min_gm_dB, a.min_pm_deg);
     const analysis::FrequencySpan span = analysis::default_frequency_range(r.loop, 1.0);
@@ -188,7 +188,7 @@ io::HtmlReport report_page(const ReportRun& run, const ReportRequest& q) {
   p.run_info.push_back({"version", q.version});
   std::string how;
   if (run.fitted) how += "fit: " + run.context.method + " (identify::run_fit, as `jointdyn fit`); ";
-  how += "margins: exact, from polynomial roots, loop V -> " + std::string(io::to_string(a.output)) +
+  how += "margins: exact, from polynomial roots, loop V -> " + std::string(analysis::to_string(a.output)) +
          ", criteria GM >= " + io::format_number(a.min_gm_dB, 3) + " dB, PM >= " + io::format_number(a.min_pm_deg, 3) +
          " deg, closed loop stable (as `jointdyn margins`); design: NLopt, preset " + run.design_settings.constraints.preset +
          ", objective " + run.design_settings.objective + " (as `jointdyn design`)";

@@ -195,7 +195,7 @@ std::vector<io::ReportSection> joint_sections(const ReportRun& run, const Report
   b.id = "bode-" + slug(j.name);
   b.heading = "Loop of joint " + j.name + ": Bode with the margins";
   b.page_break_before = true;
-  b.paragraphs.push_back("Open loop V -> " + std::string(io::to_string(run.model.analysis.output)) +
+  b.paragraphs.push_back("Open loop V -> " + std::string(analysis::to_string(run.model.analysis.output)) +
                          (j.loop.delay_s > 0 ? ", delay " + format_number(j.loop.delay_s, 4) + " s" : "") +
                          ". GM is marked at the phase crossover wg (red), PM at the gain crossover wp (green).");
   b.tables.push_back(margins_table(run, j));

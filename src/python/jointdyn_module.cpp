@@ -174,12 +174,12 @@ py::object margins(const py::object& num, const py::object& den, double delay_s,
     if (delay_s > 0.0) cfg.analysis.delay_s = delay_s;
     if (dt_s > 0.0) cfg.analysis.sample_rate_hz = 1.0 / dt_s;  // as `--rate 1/dt`
     if (computation_delay) cfg.analysis.computation_delay_samples = 1;
-    io::check_sampling(cfg.analysis, "delay");
+    analysis::check_sampling(cfg.analysis, "delay");
     from_joint = true;
     std::string joint;
     const bool one = o.get("joint", &joint);
     for (size_t j = 0; j < cfg.joints.size(); ++j)
-      if (!one || j == cfg.joint_index(joint)) systems.emplace_back(cfg.joints[j].name, io::plant(cfg.joints[j], cfg.analysis));
+      if (!one || j == cfg.joint_index(joint)) systems.emplace_back(cfg.joints[j].name, analysis::open_loop({cfg.joints[j], cfg.analysis}));
   } else {
     if (den.is_none()) throw InputError("den", "num and den go together (descending powers of s)");
     if (o.has("joint")) throw InputError("joint", "applies to a config, not to num/den");

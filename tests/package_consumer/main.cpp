@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
     print("model", analysis::stability_margins(model::voltage_to_position(model::lump(p))));
 
     const io::ModelConfig c = io::load_model_config(config);
-    const auto r = analysis::analyze(io::plant(c.joints[0], c.analysis), c.analysis.margins, c.analysis.peak);
+    const auto r = analysis::analyze(analysis::open_loop({c.joints[0], c.analysis}), c.analysis.margins, c.analysis.peak);
     print("config", r.margins);
     std::printf("config paper_rule=%s\n", analysis::paper_rule(r) ? "true" : "false");
   } catch (const std::exception& e) {  // InputError carries file:line

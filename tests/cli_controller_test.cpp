@@ -1,0 +1,83 @@
+// tests/cli_controller_test.cpp: --controller p|pd|pid through the commands. margins of a PID
+// loop equal analysis::open_loop's of the same LoopSpec; a gain the controller lacks is refused
+// (exit 2, naming the flag); design varies Kd and reports it in JSON and in DESIGN.yaml, which
+// margins reads back to the design's margins; --controller p changes nothing, bit for bit.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "analysis/loop_spec.hpp"
+#include "cli_util.hpp"
+#include "io/model_config.hpp"
+
+namespace jointdyn::test {
+namespace {
+using Json = nlohmann::json;
+
+TEST(CliController, PidMarginsAreTheLoopSpecsOpenLoop) {
+  const RunResult r = run_jointdyn(
+      "margins configs/paper_joint1.yaml --controller pid --set Kp=20 --set Kd=0.2 --set Ki=10 --set Tf=0.002 "
+      "--format json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json j = Json::parse(r.out);
+  io::ModelConfig cfg = io::load_model_config(source_dir() + "/configs/paper_joint1.yaml");
+  model::JointParams& p = cfg.joints[0];
+  p.controller = model::ControllerKind::PID;
+  p.loop_gain_V_per_rad = 20.0;
+  p.derivative_gain_V_s_per_rad = 0.2;
+  p.integral_gain_V_per_rad_s = 10.0;
+  p.derivative_filter_s = 0.002;
+  const analysis::Margins m = analysis::stability_margins(analysis::open_loop(io::loop_spec(cfg, 0)), cfg.analysis.margins);
+  EXPECT_DOUBLE_EQ(j["gm_db"].get<double>(), m.gm_dB);
+  EXPECT_DOUBLE_EQ(j["pm_deg"].get<double>(), m.pm_deg);
+  EXPECT_DOUBLE_EQ(j["wp_rad_s"].get<double>(), m.wp_rad_s);
+  EXPECT_EQ(j["transfer_function"]["den"].size(), 6u);  // s (Tf s + 1) s (J L s^2 + ...)
+}
+
+TEST(CliController, AGainTheControllerLacksIsRefused) {
+  const RunResult r = run_jointdyn("margins configs/paper_joint1.yaml --set Kd=0.1");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--set Kd=0.1"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--controller"), std::string::npos) << r.err;
+  const RunResult v = run_jointdyn("design configs/paper_joint1.yaml --vary Ki=0.1:10 --format json");
+  EXPECT_EQ(v.exit_code, 2) << v.out;
+  EXPECT_NE(v.err.find("'Ki'"), std::string::npos) << v.err;
+  const RunResult bad = run_jointdyn("margins configs/paper_joint1.yaml --controller pi");
+  EXPECT_EQ(bad.exit_code, 2);
+}
+
+TEST(CliController, PIsTheLoopAsBeforeBitForBit) {
+  for (const std::string cmd : {"margins configs/paper_joint1.yaml --format json",
+                                "bode configs/paper_joint2.yaml --format json --points 40",
+                                "sweep configs/paper_joint1.yaml --format csv"}) {
+    const RunResult a = run_jointdyn(cmd), b = run_jointdyn(cmd + " --controller p");
+    ASSERT_EQ(a.exit_code, 0) << a.err;
+    EXPECT_EQ(a.out, b.out) << cmd;
+  }
+}
+
+TEST(CliController, DesignVariesKdAndItsYamlReadsBack) {
+  const std::string dir = temp_dir();
+  const RunResult r = run_jointdyn("design configs/paper_joint1.yaml --controller pd --set Tf=0.001 --vary Kp=1:100 "
+                                   "--vary Kd=1e-3:1 --objective crossover --crossover-band 1:300 --out " + dir +
+                                   "/D.yaml --format json");
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  const Json j = Json::parse(r.out)["joints"][0];
+  ASSERT_TRUE(j["design"].contains("Kd")) << j.dump(2);
+  EXPECT_EQ(j["design"]["controller"], "pd");
+  EXPECT_FALSE(j["design"].contains("Ki"));
+  EXPECT_TRUE(j["figures"]["Kv_per_s"].is_number());
+  const double Kd = j["design"]["Kd"];
+  EXPECT_GE(Kd, 1e-3);
+  EXPECT_LE(Kd, 1.0);
+  const std::string yaml = slurp(dir + "/D.yaml");
+  EXPECT_NE(yaml.find("controller: pd"), std::string::npos) << yaml;
+  const RunResult m = run_jointdyn("margins " + dir + "/D.yaml --format json");
+  ASSERT_EQ(m.exit_code, 0) << m.err;
+  const Json mj = Json::parse(m.out);
+  EXPECT_NEAR(mj["pm_deg"].get<double>(), j["margins"]["pm_deg"].get<double>(), 1e-9);
+  EXPECT_NEAR(mj["wp_rad_s"].get<double>(), j["figures"]["crossover_rad_s"].get<double>(),
+              1e-9 * mj["wp_rad_s"].get<double>());
+}
+
+}  // namespace
+}  // namespace jointdyn::test
