@@ -158,7 +158,8 @@ void add_bode_command(CLI::App& app, int* exit_code) {
   auto args = std::make_shared<BodeArgs>();
   CLI::App* sub = app.add_subcommand("bode", "Frequency-response data (CSV/JSON) and an optional SVG Bode plot");
   sub->footer(
-      "Frequency response of the open loop Kp G(jw) (Kp = loop_gain_V_per_rad, default 1): magnitude [dB],\n"
+      "Frequency response of the open loop C(jw) G(jw) (C = Kp for the P controller, Kp = loop_gain_V_per_rad,\n"
+      "default 1; --controller pd|pid adds Kd s/(Tf s + 1) and Ki/s, analysis/loop_spec.hpp): magnitude [dB],\n"
       "continuous phase [deg], real and imaginary parts. Default grid: 500 log-spaced points, two decades\n"
       "beyond the outermost pole/zero and crossovers. A digital loop (--rate HZ, or --dt with z-domain\n"
       "coefficients) is G(e^(jwT)), its grid ending at the Nyquist frequency pi/T.\n"
@@ -169,6 +170,7 @@ void add_bode_command(CLI::App& app, int* exit_code) {
       "  jointdyn bode configs/paper_joint1.yaml --set Kp=4 --frequencies 1,10,100\n"
       "  jointdyn bode configs/paper_joint1.yaml --rate 1000 --frequencies 10,100,1000,3141.59\n"
       "  jointdyn bode configs/paper_joint1.yaml --out bode.csv --plot bode.svg\n"
+      "  jointdyn bode configs/paper_joint1.yaml --controller pid --set Kp=20 --set Kd=0.2 --set Ki=10 --set Tf=0.002\n"
       "  jointdyn bode --num 1 --den \"1 3 2 0\" --frequencies 0.1,1,10 --format json\n"
       "  jointdyn bode configs/paper_joint1.yaml --frequencies log:6.283:6283:7 --units Hz   # 1 Hz to 1 kHz");
   add_common_options(sub, &args->common, "Write the data here (CSV, or JSON with --format json)");

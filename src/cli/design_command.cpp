@@ -464,6 +464,7 @@ void add_design_command(CLI::App& app, int* exit_code) {
       "Examples:\n"
       "  jointdyn design configs/paper_joint1.yaml --preset paper --verify-grid 2000\n"
       "  jointdyn design configs/paper_joint2.yaml --out design2.yaml && jointdyn margins design2.yaml\n"
+      "  jointdyn design configs/paper_joint1.yaml --controller pd --set Tf=1e-3 --vary Kp=1:100 --vary Kd=1e-3:1\n"
       "  jointdyn design configs/design_arm.yaml --plot map.svg --format json\n"
       "  jointdyn design configs/paper_arm.yaml --vary B=1e-5:10 --vary n=1:100\n"
       "  jointdyn design configs/paper_joint1.yaml --vary Kp=0.1:100 --objective crossover   # loop gain [V/rad]\n"

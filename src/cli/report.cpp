@@ -3,12 +3,28 @@
 
 #include "io/loop_json.hpp"
 #include "io/output.hpp"
+#include "model/joint_fields.hpp"
 
 namespace jointdyn::cli {
 using io::format_number;
 
+namespace {
+// The controller of a joint that is not P (P: nothing, the output as it always was).
+bool has_controller(const System& s) { return s.joint && s.joint->controller != model::ControllerKind::P; }
+}  // namespace
+
 io::Json loop_json(const System& s, const analysis::LoopReport& r, const io::AnalysisSettings& a) {
-  return io::loop_json(s.name, s.tf, s.joint.has_value(), r, a);
+  io::Json j = io::loop_json(s.name, s.tf, s.joint.has_value(), r, a);
+  if (has_controller(s)) {
+    const model::JointParams& p = *s.joint;
+    j["controller"] = {{"kind", model::to_string(p.controller)},
+                       {"loop_gain_V_per_rad", p.loop_gain_V_per_rad},
+                       {"derivative_gain_V_s_per_rad", p.derivative_gain_V_s_per_rad},
+                       {"derivative_filter_s", p.derivative_filter_s},
+                       {"discretisation", s.tf.discrete() ? "backward Euler" : "continuous"}};
+    if (p.controller == model::ControllerKind::PID) j["controller"]["integral_gain_V_per_rad_s"] = p.integral_gain_V_per_rad_s;
+  }
+  return j;
 }
 
 std::string loop_text(const System& s, const analysis::LoopReport& r, const io::AnalysisSettings& a,
@@ -20,7 +36,19 @@ std::string loop_text(const System& s, const analysis::LoopReport& r, const io::
   auto freq = [&](double w_rad_s, int sig) { return format_number(shown.show(fq, w_rad_s), sig) + fu; };
   std::string t;
   t += "joint " + s.name + (s.joint ? std::string(", V -> ") + analysis::to_string(a.output) : std::string()) + "\n";
-  t += std::string(s.tf.discrete() ? "  L(z)          = " : "  G(s)          = ") + format_tf(s.tf) + "\n";
+  if (has_controller(s)) {
+    const model::JointParams& p = *s.joint;
+    const bool pid = p.controller == model::ControllerKind::PID;
+    t += "  controller    " + std::string(model::to_string(p.controller)) + ": C(s) = Kp" + (pid ? " + Ki/s" : "") +
+         " + Kd s/(Tf s + 1), Kp = " + format_number(p.loop_gain_V_per_rad, 6) + " V/rad, Kd = " +
+         format_number(p.derivative_gain_V_s_per_rad, 6) + " V s/rad" +
+         (pid ? ", Ki = " + format_number(p.integral_gain_V_per_rad_s, 6) + " V/(rad s)" : std::string()) +
+         ", Tf = " + format_number(p.derivative_filter_s, 6) + " s" +
+         (s.tf.discrete() ? "; C(z) by backward Euler, s <- (z - 1)/(z dt)" : "") + "\n";
+    t += std::string(s.tf.discrete() ? "  L(z)          = " : "  C(s) G(s)     = ") + format_tf(s.tf) + "\n";
+  } else {
+    t += std::string(s.tf.discrete() ? "  L(z)          = " : "  G(s)          = ") + format_tf(s.tf) + "\n";
+  }
   t += "  gain margin   GM = " + format_number(m.gm_dB, 5) + " dB (ratio " + format_number(m.gm, 5) +
        ") at phase crossover wg = " + freq(m.wg_rad_s, 5) + "\n";
   t += "  phase margin  PM = " + format_number(m.pm_deg, 5) + " deg at gain crossover wp = " + freq(m.wp_rad_s, 5) + "\n";

@@ -222,6 +222,7 @@ void add_sweep_command(CLI::App& app, int* exit_code) {
       "  jointdyn sweep configs/paper_joint1.yaml                      # Table 3 (values from the config)\n"
       "  jointdyn sweep configs/paper_joint2.yaml --param B --values 10,0.1,0.01,0.001,1e-5   # Table 4\n"
       "  jointdyn sweep configs/paper_joint1.yaml --band 1e-2:1e5      # as read off the paper's plots\n"
+      "  jointdyn sweep configs/paper_joint1.yaml --controller pd --set Kp=20 --param Kd --values 0.01,0.1,1\n"
       "  jointdyn sweep configs/paper_joint1.yaml --values log:1e-5:10:10000 --format csv > sweep.csv\n"
       "  jointdyn sweep configs/paper_joint1.yaml --values lin:0.001:0.01:10 --units Hz   # crossovers in Hz\n"
       "  jointdyn sweep configs/paper_joint1.yaml --param Kp --values 0.5,1,2,4   # loop gain Kp [V/rad]\n"
