@@ -79,5 +79,24 @@ TEST(CliController, DesignVariesKdAndItsYamlReadsBack) {
               1e-9 * mj["wp_rad_s"].get<double>());
 }
 
+// The PUMA 560 held at q = (0, 0.3, -0.5) under P loops (Kp 250 V/rad, 1 kHz) sags at the shoulder
+// by about 0.0106 rad (R g / (n Kt Kp)); with --feedforward gravity the loop starts from the holding
+// voltage and the largest error is the brief transient while the current builds (< 1e-3 rad).
+TEST(CliController, GravityFeedForwardHoldsThePumaShoulder) {
+  const std::string base = "arm configs/puma560.yaml --simulate --q 0,0.3,-0.5 --duration 1 --loop-gain 250 "
+                           "--sample-rate 1000 --format json";
+  const RunResult p = run_jointdyn(base), g = run_jointdyn(base + " --feedforward gravity");
+  ASSERT_EQ(p.exit_code, 0) << p.err;
+  ASSERT_EQ(g.exit_code, 0) << g.err;
+  const Json jp = Json::parse(p.out), jg = Json::parse(g.out);
+  EXPECT_FALSE(jp.contains("feedforward"));
+  EXPECT_EQ(jg["feedforward"], "gravity");
+  const double sag = jp["joints"][1]["coupled"]["max_error_rad"], held = jg["joints"][1]["coupled"]["max_error_rad"];
+  EXPECT_GT(sag, 5e-3);
+  EXPECT_LT(held, 1e-3);
+  const RunResult bad = run_jointdyn("arm configs/puma560.yaml --feedforward gravity");
+  EXPECT_EQ(bad.exit_code, 2);  // a --simulate flag without --simulate
+}
+
 }  // namespace
 }  // namespace jointdyn::test
