@@ -88,8 +88,17 @@ io::ReportTable margins_table(const ReportRun& run, const ReportJoint& j) {
   t.rows.push_back({io::text_cell("closed loop"), io::text_cell(m.closed_loop_stable ? "stable" : "UNSTABLE"),
                     io::text_cell(m.stability_method), io::text_cell("stable"),
                     io::text_cell(m.closed_loop_stable ? "yes" : "NO", m.closed_loop_stable ? "good" : "bad")});
-  t.rows.push_back({io::text_cell("peak gain"), io::figure_cell({k + "peak_db", j.margins.peak.value_dB, "dB", 5}),
-                    io::text_cell(j.margins.peak.definition), io::text_cell(""), io::text_cell("")});
+  // What a reader ranks loops by: Kv (what peak:paper ranks by), the bandwidth below and wp above;
+  // the paper's 400-dB "peak gain" kept, labelled as the paper's.
+  t.rows.push_back({io::text_cell("velocity constant Kv"),
+                    io::figure_cell({k + "Kv_per_s", analysis::velocity_constant(j.loop), "1/s", 5}),
+                    io::text_cell("lim s L(s)"), io::text_cell(""), io::text_cell("")});
+  const bool paper = j.margins.peak.definition == "paper";
+  t.rows.push_back({io::text_cell(paper ? "the paper's peak gain" : "peak gain"),
+                    io::figure_cell({k + "peak_db", j.margins.peak.value_dB, "dB", 5}),
+                    io::text_cell(paper ? "20 log10 |L(jw)| at w = " + format_number(a.peak.w_lo_rad_s, 3) + " rad/s"
+                                        : j.margins.peak.definition),
+                    io::text_cell(""), io::text_cell("")});
   t.rows.push_back({io::text_cell("closed-loop -3 dB bandwidth"),
                     io::figure_cell({k + "closed_loop.bandwidth_rad_s", j.margins.closed_loop.bandwidth_rad_s, "rad/s", 4}),
                     io::text_cell(""), io::text_cell(""), io::text_cell("")});
