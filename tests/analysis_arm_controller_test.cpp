@@ -6,8 +6,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "analysis/arm_simulation.hpp"
+#include "analysis/loop_spec.hpp"
 #include "model/joint_fields.hpp"
 
 namespace jointdyn::analysis {
@@ -139,6 +141,42 @@ TEST(ArmController, CoupledPdAndPidEqualTheExactLinearPrediction) {
       EXPECT_GT(c.q_rad(c.q_rad.rows() - 1, 0), 0.45);  // the step is taken
     }
   }
+}
+
+// The sampled simulation runs the difference equations of loop_spec.hpp's C(z): the coupled run of
+// a linear one-link joint under a 1 kHz PI loop (PID with Kd = 0) equals, sample for sample, the
+// step response of T(z) = L/(1 + L) with L = C(z) Gzoh(z) = analysis::open_loop of the same joint.
+TEST(ArmController, SampledPidIsTheLoopSpecsDigitalLoop) {
+  const Pendulum arm(2.0, 0.3, 0.18, false);
+  const JointServo d = drive(model::ControllerKind::PID, 100.0, 0.0, 500.0, 0.0);
+  ArmSimulationOptions o;
+  o.duration_s = 0.3;
+  o.sample_rate_hz = 1000.0;
+  o.ode.abs_tol = o.ode.rel_tol = 1e-12;
+  const double ref = 0.5;
+  const ArmTrajectory c = simulate_coupled(arm, {d}, at(0.0), Eigen::VectorXd::Constant(1, ref), o);
+  ASSERT_EQ(c.status, OdeStatus::Ok);
+  LoopSpec spec;
+  spec.joint = d.motor;
+  spec.joint.link_inertia_kg_m2 = 0.18;  // the link, reflected by lump() as the arm's M does
+  spec.joint.loop_gain_V_per_rad = d.loop_gain_V_per_rad;
+  spec.settings.sample_rate_hz = 1000.0;
+  const model::TransferFunction L = open_loop(spec);
+  // T = N / (D + N) in powers of z^-1 (D monic after open_loop's normalisation, deg N < deg D).
+  const Poly A = add(L.den, L.num);
+  Poly B = L.num;
+  B.insert(B.begin(), A.size() - B.size(), 0.0);
+  const size_t n = A.size() - 1;
+  std::vector<double> y(c.samples(), 0.0);
+  double worst = 0.0;
+  for (size_t k = 0; k < y.size(); ++k) {
+    double v = 0.0;
+    for (size_t i = 1; i <= n && i <= k; ++i) v += B[i] * ref - A[i] * y[k - i];
+    y[k] = v / A[0];
+    worst = std::max(worst, std::abs(y[k] - c.q_rad(static_cast<Eigen::Index>(k), 0)));
+  }
+  EXPECT_LT(worst, 1e-8);
+  EXPECT_GT(y.back(), 0.4);  // the step is taken
 }
 
 TEST(ArmController, ControlVoltageUsesOnlyTheControllersTerms) {

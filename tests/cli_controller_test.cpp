@@ -31,6 +31,9 @@ TEST(CliController, PidMarginsAreTheLoopSpecsOpenLoop) {
   EXPECT_DOUBLE_EQ(j["pm_deg"].get<double>(), m.pm_deg);
   EXPECT_DOUBLE_EQ(j["wp_rad_s"].get<double>(), m.wp_rad_s);
   EXPECT_EQ(j["transfer_function"]["den"].size(), 6u);  // s (Tf s + 1) s (J L s^2 + ...)
+  EXPECT_EQ(j["controller"]["kind"], "pid");
+  EXPECT_EQ(j["controller"]["integral_gain_V_per_rad_s"], 10.0);
+  EXPECT_FALSE(Json::parse(run_jointdyn("margins configs/paper_joint1.yaml --format json").out).contains("controller"));
 }
 
 TEST(CliController, AGainTheControllerLacksIsRefused) {
