@@ -190,6 +190,9 @@ bool DesignProblem::IsValid(std::string* error) const {
     for (const auto& [name, v] : sc.values) {
       model::JointParams probe;
       if (!set_design_param(&probe, name, 1.0)) return fail("unknown scenario parameter '" + name + "'");
+      if (!model::field_applies(joint, *model::find_joint_field_by_name(name)))
+        return fail("scenario parameter '" + name + "' is a gain the joint's controller (" +
+                    model::to_string(joint.controller) + ") does not have");
       if (!std::isfinite(v) || v < 0.0) return fail("scenario value of '" + name + "' must be finite and >= 0");
     }
   std::string e;

@@ -281,6 +281,13 @@ design::DesignProblem make_design_problem(const DesignSettings& s, const ModelCo
   p.margins = cfg.analysis.margins;
   p.loop = cfg.analysis;
   if (!p.IsValid(&err)) throw InputError(s.where, err);
+  for (const design::ParamRange& r : s.ranges) {  // an uncertain gain the controller lacks changes nothing
+    const model::JointField* f = model::find_joint_field_by_name(r.name);
+    if (f && !model::field_applies(p.joint, *f))
+      throw InputError("--range " + r.name, "'" + r.name + "' is a gain joint " + p.name + "'s controller (" +
+                                                model::to_string(p.joint.controller) +
+                                                ") does not have; it would change nothing (use --controller pid)");
+  }
   return p;
 }
 
