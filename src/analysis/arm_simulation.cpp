@@ -65,7 +65,8 @@ class CoupledRhs {
         qdd_(n_), V_(n_), friction_(n_), M_(n_, n_), llt_(n_), I_(Eigen::VectorXd::Zero(n_)),
         r_(Eigen::VectorXd::Zero(n_)), q_prev_(n_), ff_(Eigen::VectorXd::Zero(n_)) {
     g_.setZero();
-    if (o.feedforward != Feedforward::None) {  // the references are constant steps: g(q_ref) once
+    // The references are constant steps: g(q_ref) once (none when the run has no gravity).
+    if (o.feedforward != Feedforward::None && o.gravity) {
       Eigen::VectorXd g_ref(n_);
       arm_.gravity(q_ref_, g_ref);
       for (int j = 0; j < n_; ++j) ff_[j] = feedforward_voltage(d_.servo[j]->motor, g_ref[j], 0.0);

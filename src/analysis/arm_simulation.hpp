@@ -24,7 +24,7 @@
 //       I_k = I_(k-1) + dt e_k, r_k = (Tf r_(k-1) + q_k - q_(k-1)) / (Tf + dt); 0: continuous V(t),
 //       I and r integrated with the arm (two more states per joint, only when a joint has them).
 //   V_ff (ArmSimulationOptions::feedforward): gravity: the voltage that holds g(q_ref) at rest,
-//       R g_j(q_ref) / (n Kt); gravity+task adds the reference's velocity and acceleration through
+//       R g_j(q_ref) / (n Kt) (0 when the run has no gravity); gravity+task adds the reference's velocity and acceleration through
 //       the joint's model, R ((M_jj(q_ref) + D_j) q''_ref + n B q'_ref) / (n Kt) + Kb q'_ref (zero
 //       for the step references here; a motion profile gives them).
 //   The references step at t = 0 from the start q0, q'0 (default at rest), with no current.
