@@ -65,6 +65,8 @@ std::string loop_text(const System& s, const analysis::LoopReport& r, const io::
        freq(r.closed_loop.resonant_w_rad_s, 4) + ", -3 dB bandwidth " + freq(r.closed_loop.bandwidth_rad_s, 4) + "\n";
   t += "  peak gain     " + format_number(r.peak.value_dB, 5) + " dB [" + r.peak.definition + ": " +
        r.peak.description + "]\n";
+  t += "  velocity      Kv = lim s L(s) = " + format_number(analysis::velocity_constant(s.tf), 5) +
+       " 1/s (what the paper's peak gain ranks by: 20 log10 Kv + 400 dB for a type-1 loop)\n";
   t += "  verdict       paper rule (peak >> 0, both margins exist, PM deg > GM dB): " +
        std::string(analysis::paper_rule(r) ? "pass" : "fail") + "; engineering (GM >= " +
        format_number(a.min_gm_dB, 3) + " dB, PM >= " + format_number(a.min_pm_deg, 3) +

@@ -40,6 +40,7 @@ Json loop_json(const std::string& name, const model::TransferFunction& tf, bool 
   j["peak_w_rad_s"] = json_number(r.peak.w_rad_s);
   j["peak_definition"] = r.peak.definition;
   j["peak_description"] = r.peak.description;
+  j["Kv_per_s"] = json_number(analysis::velocity_constant(tf));  // what peak:paper ranks by [1/s]
   j["closed_loop"] = {{"stable", r.closed_loop.stable},
                       {"dc_gain", json_number(r.closed_loop.dc_gain)},
                       {"resonant_peak_db", json_number(r.closed_loop.resonant_peak_dB)},
