@@ -5,6 +5,11 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
+#include <sstream>
+#include <string>
+#include <vector>
+
 #include "analysis/loop_spec.hpp"
 #include "cli_util.hpp"
 #include "io/model_config.hpp"
@@ -99,6 +104,46 @@ TEST(CliController, GravityFeedForwardHoldsThePumaShoulder) {
   EXPECT_LT(held, 1e-3);
   const RunResult bad = run_jointdyn("arm configs/puma560.yaml --feedforward gravity");
   EXPECT_EQ(bad.exit_code, 2);  // a --simulate flag without --simulate
+}
+
+// The value of column `name` in the last row of a CSV.
+double last_value(const std::string& csv, const std::string& name) {
+  auto cells = [](const std::string& line) {
+    std::vector<std::string> v;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) v.push_back(c);
+    return v;
+  };
+  const std::vector<std::string> head = cells(csv.substr(0, csv.find('\n')));
+  std::string last = csv.substr(0, csv.find_last_not_of('\n') + 1);
+  const std::vector<std::string> row = cells(last.substr(last.rfind('\n') + 1));
+  for (size_t k = 0; k < head.size() && k < row.size(); ++k)
+    if (head[k] == name) return std::stod(row[k]);
+  return std::nan("");
+}
+
+// A PID on every joint (arm.controller: pid, Ki = 1250 V/(rad s)) holds the PUMA at q = 0, the
+// shoulder horizontal under its largest gravity torque: after 3 s its error is below 1e-6 rad where
+// the P loop alone (Kp 250 V/rad) sags by 0.0109 rad.
+TEST(CliController, PidHoldsThePumaShoulderWithNoStaticError) {
+  std::string y = slurp(source_dir() + "/configs/puma560.yaml");
+  y.insert(y.find("  name: puma560\n") + 16, "  controller: pid\n");
+  for (const std::string j : {"joint1", "joint2", "joint3"}) {
+    const size_t at = y.find("    " + j + ": {") + j.size() + 7;
+    y.insert(at, "integral_gain_V_per_rad_s: 1250, ");
+  }
+  const std::string dir = temp_dir(), cfg = write_temp("puma_pid.yaml", y);
+  const std::string run = " --simulate --q 0,0,0 --duration 3 --loop-gain 250 --sample-rate 1000 --out ";
+  const RunResult pid = run_jointdyn("arm " + cfg + run + dir + "/pid.csv");
+  ASSERT_EQ(pid.exit_code, 0) << pid.err;
+  const RunResult p = run_jointdyn("arm configs/puma560.yaml" + run + dir + "/p.csv");
+  ASSERT_EQ(p.exit_code, 0) << p.err;
+  const double sag = last_value(slurp(dir + "/p.csv"), "joint2_position_rad");
+  const double held = last_value(slurp(dir + "/pid.csv"), "joint2_position_rad");
+  EXPECT_NEAR(sag, -0.0109, 2e-4);
+  EXPECT_LT(std::abs(held), 1e-6);
+  // The integral carries the holding current: the same 1.30 A the P loop needs at its sagged pose.
+  EXPECT_NEAR(last_value(slurp(dir + "/pid.csv"), "joint2_current_A"), 1.30, 0.01);
 }
 
 }  // namespace
