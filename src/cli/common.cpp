@@ -56,6 +56,15 @@ void add_common_options(CLI::App* sub, CommonArgs* a, const std::string& out_hel
                       " or a YAML key such as resistance_ohm");
 }
 
+void add_controller_option(CLI::App* sub, CommonArgs* a) {
+  sub->add_option("--controller", a->controller,
+                  "Every joint's position controller (the joint key controller): p (Kp, the default), pd "
+                  "(Kp + Kd s/(Tf s + 1)) or pid (Kp + Ki/s + Kd s/(Tf s + 1)); the gains are the keys "
+                  "loop_gain_V_per_rad, derivative_gain_V_s_per_rad, integral_gain_V_per_rad_s, derivative_filter_s "
+                  "(--set Kp=, Kd=, Ki=, Tf=). E.g. --controller pd --set Kd=0.05 --set Tf=1e-3")
+      ->check(CLI::IsMember(model::controller_names()));
+}
+
 void emit(const CommonArgs& a, const std::string& text) {
   if (!a.out.empty()) io::write_file_atomic(a.out, text);
   std::cout << text;
@@ -88,7 +97,7 @@ void add_coefficient_options(CLI::App* sub, CoefficientArgs* c) {
 }
 
 io::ModelConfig load_with_overrides(const CommonArgs& a) {
-  io::ModelConfig cfg = pipeline::load_with_overrides(a.config, a.set);
+  io::ModelConfig cfg = pipeline::load_with_overrides(a.config, a.set, a.controller);
   for (const auto& w : cfg.warnings) std::cerr << "warning: " << w << "\n";  // implausible drive keys (issue 22)
   return cfg;
 }
@@ -123,7 +132,7 @@ std::vector<System> systems_from(const CommonArgs& a, const CoefficientArgs& c, 
       tmp.analysis.delay_s = c.delay_s;
       apply_rate_args(c.rate, &tmp);
       s.tf.delay_s = 0.0;
-      s.tf = io::sampled_loop(s.tf, tmp.analysis);
+      s.tf = analysis::sampled_loop(s.tf, tmp.analysis);
     } else if (c.rate.computation_delay) {
       throw InputError("--computation-delay", "a computation delay needs a digital loop: give --rate HZ");
     }
@@ -156,7 +165,7 @@ std::vector<System> systems_from(const CommonArgs& a, const CoefficientArgs& c, 
     System s;
     s.name = cfg.joints[j].name;
     s.joint = cfg.joints[j];
-    s.tf = io::plant(cfg.joints[j], cfg.analysis);
+    s.tf = analysis::open_loop({cfg.joints[j], cfg.analysis});
     out.push_back(s);
   }
   if (cfg_out) *cfg_out = std::move(cfg);

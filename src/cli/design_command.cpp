@@ -31,7 +31,7 @@ using io::format_number;
 
 //! The design settings (pipeline::DesignSettingsArgs, bound to the flags) and what only the CLI has.
 struct DesignArgs {
-  CommonArgs common;  //!< CONFIG, --format, --out, --print-config, --set (copied into d)
+  CommonArgs common;  //!< CONFIG, --format, --out, --print-config, --set, --controller (copied into d)
   pipeline::DesignSettingsArgs d;
   std::string plot;
   std::string units;  //!< --units (table only): frequencies in rad/s or Hz
@@ -99,6 +99,7 @@ int run_design(const DesignArgs& args) {
   pipeline::DesignSettingsArgs d = args.d;
   d.config = args.common.config;
   d.set = args.common.set;
+  d.controller = args.common.controller;
   const pipeline::DesignInputs in = pipeline::design_inputs(d);
   const io::ModelConfig& cfg = in.cfg;
   for (const auto& w : cfg.warnings) std::cerr << "warning: " << w << "\n";  // implausible drive keys (issue 22)
@@ -163,6 +164,7 @@ void add_design_command(CLI::App& app, int* exit_code) {
       "Examples:\n"
       "  jointdyn design configs/paper_joint1.yaml --preset paper --verify-grid 2000\n"
       "  jointdyn design configs/paper_joint2.yaml --out design2.yaml && jointdyn margins design2.yaml\n"
+      "  jointdyn design configs/paper_joint1.yaml --controller pd --set Tf=1e-3 --vary Kp=1:100 --vary Kd=1e-3:1\n"
       "  jointdyn design configs/design_arm.yaml --plot map.svg --format json\n"
       "  jointdyn design configs/paper_arm.yaml --vary B=1e-5:10 --vary n=1:100\n"
       "  jointdyn design configs/paper_joint1.yaml --vary Kp=0.1:100 --objective crossover   # loop gain [V/rad]\n"
@@ -183,6 +185,7 @@ void add_design_command(CLI::App& app, int* exit_code) {
                      "JSON report; not written when a joint has no feasible design");
   add_analysis_options(sub, &args->d.analysis);
   add_rate_options(sub, &args->d.rate);
+  add_controller_option(sub, &args->common);
   sub->add_option("--model", args->d.model, "Start from a fitted model (FIT.yaml from `jointdyn fit --out`)")
       ->check(kExistingFile);
   sub->add_option("--joint", args->d.joint, "Only this joint of an arm config (base, shoulder, elbow)");

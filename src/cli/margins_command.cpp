@@ -76,6 +76,9 @@ void add_margins_command(CLI::App& app, int* exit_code) {
       "No crossing: margin inf, frequency null (JSON) or '-' (table). |G(j0)| = 1 is a touch, not a crossing\n"
       "(1/(s+1): PM inf, as python-control). The loop gain Kp [V/rad] (joint key loop_gain_V_per_rad,\n"
       "default 1 = unity feedback) scales G: GM drops by 20 log10 Kp dB, PM moves to the new crossover.\n"
+      "--controller pd|pid: the loop C(s) G(s), C = Kp + Kd s/(Tf s + 1) (+ Ki/s), gains by --set Kd=, Ki=, Tf=\n"
+      "(joint keys derivative_gain_V_s_per_rad, integral_gain_V_per_rad_s, derivative_filter_s); with --rate,\n"
+      "C(z) by backward Euler, s <- (z - 1)/(z dt), times the ZOH plant.\n"
       "Digital loops: --rate HZ samples the plant through a zero-order hold (exact ZOH), --computation-delay\n"
       "adds one sample of delay; --dt T takes z-domain coefficients. Margins are then exact on |z| = 1 (roots\n"
       "in v = tan(w T/2), not a grid), frequencies in rad/s up to the Nyquist frequency pi/T, as\n"
@@ -83,6 +86,7 @@ void add_margins_command(CLI::App& app, int* exit_code) {
       "Examples:\n"
       "  jointdyn margins configs/paper_joint1.yaml\n"
       "  jointdyn margins configs/paper_joint1.yaml --set Kp=4        # the loop 4 G: GM 12.04 dB lower\n"
+      "  jointdyn margins configs/paper_joint1.yaml --controller pid --set Kp=20 --set Kd=0.2 --set Ki=10 --set Tf=0.002\n"
       "  jointdyn margins configs/paper_joint1.yaml --rate 1000 --computation-delay --format json\n"
       "  jointdyn margins configs/paper_arm.yaml --joint shoulder --format json\n"
       "  jointdyn margins --num \"0.1\" --den \"4e-6 0.002504 0.0125 0\" --delay 0.01\n"
@@ -90,6 +94,7 @@ void add_margins_command(CLI::App& app, int* exit_code) {
       "  jointdyn margins --num \"1\" --den \"1 1 0\" --rate 10        # 1/(s(s+1)) sampled at 10 Hz (ZOH)\n"
       "  jointdyn margins --num \"0.0048374 0.0046788\" --den \"1 -1.9048374 0.9048374\" --dt 0.1");
   add_common_options(sub, &args->common, "Also write the report to this file");
+  add_controller_option(sub, &args->common);
   add_coefficient_options(sub, &args->coeffs);
   add_analysis_options(sub, &args->analysis);
   sub->add_option("--joint", args->joint, "Only this joint of an arm config (base, shoulder, elbow)");

@@ -28,6 +28,8 @@ struct ArmSimulateRequest {
   std::vector<std::string> moves;  //!< --move JOINT=DELTA_RAD:DURATION_S (repeatable): a rest-to-rest move from t = 0
   std::string profile;             //!< --profile minimum-jerk|trapezoid ("" = minimum-jerk)
   std::string trajectory;          //!< --trajectory FILE.csv (time_s, <joint>_position_rad)
+  std::string controller;   //!< --controller p|pd|pid: every joint's; "" = each joint's controller key
+  std::string feedforward = "none";  //!< --feedforward none|gravity|gravity+task (analysis::Feedforward)
 };
 
 //! Per joint: step figures of both runs and how far apart they are.

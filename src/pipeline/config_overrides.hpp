@@ -42,7 +42,8 @@ void refuse_shadowed_component(const std::string& flag, const std::string& name,
                                const std::string& joint = "", const std::string& example = "--range %=LO:HI");
 
 //! One --set KEY=VALUE applied to every joint of cfg, or JOINT.KEY=VALUE (e.g. joint2.gear_ratio=80)
-//! to the one joint named so; validated, recorded under the field's key.
+//! to the one joint named so; validated, recorded under the field's key. A controller gain the
+//! joint's controller does not have (Kd, Tf on a P joint; Ki on P or PD) is refused.
 void apply_set(const std::string& kv, io::ModelConfig* cfg);
 //! The same on a list of joints (a rigid-body arm's motors); sources keys are prefix + joint name +
 //! "." + key ("arm.joints.joint2.gear_ratio"; "" = "joint.KEY"); shadow_check: the config whose
@@ -50,7 +51,13 @@ void apply_set(const std::string& kv, io::ModelConfig* cfg);
 void apply_set(const std::string& kv, std::vector<model::JointParams>* joints, io::ConfigSources* sources,
                const std::string& prefix, const io::ModelConfig* shadow_check);
 
-//! Load a joint or arm config and apply each --set KEY=VALUE to it.
-io::ModelConfig load_with_overrides(const std::string& config, const std::vector<std::string>& set);
+//! --controller p|pd|pid: every joint's controller (the joint key controller), recorded as
+//! "cli (--controller)"; InputError for another word. "" changes nothing.
+void apply_controller(const std::string& controller, io::ModelConfig* cfg);
+
+//! Load a joint or arm config, apply --controller (when not "") and then each --set KEY=VALUE
+//! (so --set can give the gains of the controller chosen).
+io::ModelConfig load_with_overrides(const std::string& config, const std::vector<std::string>& set,
+                                    const std::string& controller = "");
 
 }  // namespace jointdyn::pipeline

@@ -36,7 +36,7 @@ struct ReportRequest {
 //! One joint's loop: its margins and design.
 struct ReportJoint {
   std::string name;
-  model::TransferFunction loop;     //!< io::plant of the joint (the analysis settings' output)
+  model::TransferFunction loop;     //!< analysis::open_loop of the joint (the analysis settings' output)
   analysis::LoopReport margins;
   bool margins_met = false;         //!< analysis::engineering_rule with the analysis settings
   std::vector<analysis::FrequencyPoint> bode;
