@@ -53,7 +53,7 @@ void apply_rate_args(const RateArgs& r, io::ModelConfig* cfg) {
   if (an.computation_delay_samples > 0 && !(an.sample_rate_hz > 0.0))
     throw InputError("--computation-delay", "a computation delay needs a digital loop: give --rate HZ "
                                             "(or analysis.sample_rate_hz)");
-  io::check_sampling(an, r.rate_hz >= 0.0 ? "--rate" : "--delay");
+  analysis::check_sampling(an, r.rate_hz >= 0.0 ? "--rate" : "--delay");
 }
 
 void parse_band(const std::string& text, const std::string& flag, analysis::MarginOptions* m) {
@@ -126,6 +126,13 @@ void apply_set(const std::string& kv, std::vector<model::JointParams>* joints, i
   if (shadow_check) refuse_shadowed_component("--set " + kv, key, *shadow_check, only, "--set %=...");
   for (model::JointParams& p : *joints) {
     if (!only.empty() && p.name != only) continue;
+    if (!model::field_applies(p, *f))
+      throw InputError("--set " + kv, "'" + key + "' is a gain of a " +
+                                          (f->member == &model::JointParams::integral_gain_V_per_rad_s ? "PID"
+                                                                                                        : "PD or PID") +
+                                          " controller and joint " + p.name + "'s controller is " +
+                                          model::to_string(p.controller) + ": add --controller pid (or the joint "
+                                          "key controller: pid; on a rigid-body arm config, its controller keys)");
     model::set_field(&p, *f, v);
     sources->set(prefix.empty() ? std::string("joint.") + f->key : prefix + p.name + "." + f->key,
                  io::format_double(v), "cli (--set)");
@@ -140,8 +147,22 @@ void apply_set(const std::string& kv, io::ModelConfig* cfg) {
   apply_set(kv, &cfg->joints, &cfg->sources, cfg->arm ? "arm.joints." : "", cfg);
 }
 
-io::ModelConfig load_with_overrides(const std::string& config, const std::vector<std::string>& set) {
+void apply_controller(const std::string& controller, io::ModelConfig* cfg) {
+  if (controller.empty()) return;
+  model::ControllerKind k = model::ControllerKind::P;
+  if (!model::parse_controller(controller, &k))
+    throw InputError("--controller " + controller, "expected one of p, pd, pid");
+  for (model::JointParams& p : cfg->joints) {
+    p.controller = k;
+    cfg->sources.set((cfg->arm ? "arm.joints." + p.name : std::string("joint")) + "." + model::kControllerKey,
+                     controller, "cli (--controller)");
+  }
+}
+
+io::ModelConfig load_with_overrides(const std::string& config, const std::vector<std::string>& set,
+                                    const std::string& controller) {
   io::ModelConfig cfg = io::load_model_config(config);
+  apply_controller(controller, &cfg);
   for (const auto& kv : set) apply_set(kv, &cfg);
   return cfg;
 }

@@ -143,7 +143,10 @@ std::optional<GearFromFit> gear_from_fit(const std::string& path, const MotorPar
 // A rigid-body arm config (arm.dh / arm.urdf, read by `jointdyn arm`): its motors as the joints,
 // Jl at the nominal pose, and each joint's link inertia over the workspace for --robust workspace.
 io::ModelConfig load_rigid_arm(const std::string& config, const std::vector<std::string>& set,
-                               std::optional<std::vector<JointWorkspace>>* ws) {
+                               const std::string& controller, std::optional<std::vector<JointWorkspace>>* ws) {
+  if (!controller.empty())
+    throw InputError("--controller " + controller, "--controller is not applied to a rigid-body arm config (" +
+                                                       config + "); give its arm.controller key instead");
   io::ArmConfig arm = io::load_arm_config(config);
   for (const auto& kv : set) apply_set(kv, &arm.arm.motors, &arm.sources, "arm.joints.", nullptr);
   *ws = rigid_arm_workspaces(arm.arm);
@@ -238,7 +241,8 @@ DesignInputs design_inputs(const DesignSettingsArgs& a) {
       throw InputError("--move", "the drive check needs a rigid-body arm config (arm.urdf or arm.dh)");
   in.source = a.model.empty() ? a.config : (a.config.empty() ? a.model : a.config + " + " + a.model);
   const bool rigid = a.model.empty() && !a.config.empty() && io::is_rigid_body_arm_config(a.config);
-  in.cfg = rigid ? load_rigid_arm(a.config, set, &in.workspaces) : load_with_overrides(joints_from, set);
+  in.cfg = rigid ? load_rigid_arm(a.config, set, a.controller, &in.workspaces)
+                 : load_with_overrides(joints_from, set, a.controller);
   if (!a.model.empty()) in.fit = io::load_fit_result_info(a.model);
   io::ModelConfig& cfg = in.cfg;
   const std::string settings_file = a.config.empty() ? a.model : a.config;

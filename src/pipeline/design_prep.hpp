@@ -28,6 +28,7 @@ struct DesignSettingsArgs {
   std::string model;                //!< --model FIT.yaml: the joints from a fit
   std::string joint;                //!< --joint NAME: only this joint
   std::vector<std::string> set;     //!< --set KEY=VALUE
+  std::string controller;           //!< --controller p|pd|pid: every joint's ("" = the config's); refused on a rigid-body arm
   AnalysisArgs analysis;            //!< --band, --peak, --min-gm, --min-pm ...
   RateArgs rate;                    //!< --rate, --computation-delay
   std::string preset;               //!< paper|classic
