@@ -148,8 +148,11 @@ TEST(ArmConfig, BadDhConfigsNameFileLineAndElement) {
   EXPECT_NE(e.find(path + ":9:"), std::string::npos) << e;
   EXPECT_NE(e.find("'arm.joints.j3': no such joint"), std::string::npos) << e;
 
-  e = load_error(write_temp("arm.yaml", dh_config("[0.1, 0.1, 0.1]", std::string("    j1: ") + kMotor + "\n")));
-  EXPECT_NE(e.find("joint 'j2' has no motor data"), std::string::npos) << e;
+  e = load_error(write_temp("arm.yaml", dh_config("[0.1, 0.1, 0.1]", "    {}\n")));
+  EXPECT_NE(e.find("no joint has motor data"), std::string::npos) << e;
+  e = load_error(write_temp("arm.yaml", dh_config("[0.1, 0.1, 0.1]", std::string("    j2: ") + kMotor +
+                                                                        "\n  hold_rad: {j2: 0.5}\n")));
+  EXPECT_NE(e.find("'arm.hold_rad.j2': the joint has motor data"), std::string::npos) << e;
 
   e = load_error(cfg("paper_arm.yaml"));
   EXPECT_NE(e.find("paper_arm.yaml:9:"), std::string::npos) << e;  // the links map
@@ -204,4 +207,54 @@ TEST(ArmConfig, UrdfInertialRotationIsHonoured) {
   Eigen::MatrixXd M;
   model::ArmDynamics(c.arm).mass_matrix(Eigen::Vector2d(0.0, 0.0), M);
   EXPECT_NEAR(M(1, 1), 0.04 + 2.0 * 0.09, 1e-12);
+}
+
+// A joint without motor data is held by its gearbox: a fixed joint of cfg.arm at its angle, so
+// the motorised joints' M, C q' and g are the full chain's rows and columns of those joints with
+// the held joint at that angle and still (to rounding, at seeded states).
+TEST(ArmConfig, JointWithoutMotorDataIsHeldAtItsAngle) {
+  const std::string path = write_temp(
+      "held.yaml", dh_config("[0.1, 0.1, 0.1]", std::string("    j1: ") + kMotor + "\n  hold_rad: {j2: 0.7}\n"));
+  const io::ArmConfig c = io::load_arm_config(path);
+  ASSERT_EQ(c.arm.dof(), 1);
+  ASSERT_EQ(c.full.dof(), 2);
+  ASSERT_EQ(c.held_joints, std::vector<std::string>{"j2"});
+  EXPECT_EQ(c.held_rad, std::vector<double>{0.7});
+  EXPECT_EQ(c.arm.motors.at(0).name, "j1");
+  EXPECT_EQ(c.drives.size(), 1u);
+
+  const io::ArmConfig p = io::load_arm_config(cfg("panda_shoulder_elbow.yaml"));
+  ASSERT_EQ(p.arm.dof(), 2);
+  ASSERT_EQ(p.held_joints.size(), 5u);
+  EXPECT_EQ(p.held_rad, (std::vector<double>{0.0, 0.0, 0.0, 1.57, 0.78}));
+  const model::ArmDynamics held(p.arm), full(p.full);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  double worst = 0.0;
+  for (int i = 0; i < 20; ++i) {
+    Eigen::VectorXd q(2), qd(2), qf, qdf = Eigen::VectorXd::Zero(7);
+    q << u(rng), u(rng);
+    qd << u(rng), u(rng);
+    qf = io::full_pose(p, q);
+    EXPECT_EQ(qf[3], q[1]);
+    EXPECT_EQ(qf[5], 1.57);
+    qdf[1] = qd[0], qdf[3] = qd[1];
+    Eigen::MatrixXd Mh, Mf;
+    Eigen::VectorXd bh, bf;
+    held.mass_matrix_and_bias(q, qd, Mh, bh);
+    full.mass_matrix_and_bias(qf, qdf, Mf, bf);
+    const std::vector<int> m = {1, 3};
+    for (int r = 0; r < 2; ++r) {
+      worst = std::max(worst, std::abs(bh[r] - bf[m[r]]));
+      for (int k = 0; k < 2; ++k) worst = std::max(worst, std::abs(Mh(r, k) - Mf(m[r], m[k])));
+    }
+  }
+  EXPECT_LT(worst, 1e-12);
+
+  // A --q of every joint holds the held ones at its values.
+  io::ArmConfig h = p;
+  const auto qm = io::split_full_pose(&h, {0.1, 0.2, 0.3, -1.0, 0.5, 1.0, 0.4}, "--q");
+  EXPECT_EQ(qm, (std::vector<double>{0.2, -1.0}));
+  EXPECT_EQ(h.held_rad, (std::vector<double>{0.1, 0.3, 0.5, 1.0, 0.4}));
+  EXPECT_THROW(io::hold_at(&h, {0.0}, "--q"), InputError);
 }

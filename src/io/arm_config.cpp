@@ -1,7 +1,9 @@
 // jointdyn/io/arm_config.cpp: YAML (+ URDF) -> model::ArmModel; keys in configs/README.md.
 #include "io/arm_config.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <Eigen/Geometry>
 #include <filesystem>
 
 #include "core/error.hpp"
@@ -139,9 +141,16 @@ void read_motors(MapReader& ar, ArmConfig* cfg) {
   }
   std::map<std::string, std::string> where;
   for (const auto& name : names) {
-    if (!jr.has(name))
-      throw InputError(jr.where(), "joint '" + name + "' has no motor data: add 'arm.joints." + name +
-                                       "' (motor_inertia_kg_m2, resistance_ohm, ..., gear_ratio)");
+    if (!jr.has(name)) {  // held by its gearbox: a placeholder motor that adds nothing (Jm 0, n 1)
+      model::JointParams p;
+      p.name = name;
+      p.resistance_ohm = p.inductance_H = p.torque_constant_Nm_per_A = p.back_emf_V_s_per_rad = 0.0;
+      cfg->full.motors.push_back(p);
+      cfg->full.coulomb_friction_Nm.push_back(0.0);
+      cfg->motorised.push_back(false);
+      cfg->held_joints.push_back(name);
+      continue;
+    }
     MapReader r(jr.map(name), cfg->path, "arm.joints." + name, &cfg->sources);
     if (r.has("name")) throw InputError(r.where("name"), "'arm.joints." + name + ".name': the key is the joint's name");
     if (r.has("link_inertia_kg_m2"))
@@ -162,13 +171,115 @@ void read_motors(MapReader& ar, ArmConfig* cfg) {
       throw InputError(r.where(issues.front().field), "'arm.joints." + name + "." + issues.front().field + "' = " +
                                                           format_double(issues.front().value) + " should be " +
                                                           issues.front().expected);
-    cfg->arm.motors.push_back(p);
-    cfg->arm.coulomb_friction_Nm.push_back(fc);
+    cfg->full.motors.push_back(p);
+    cfg->full.coulomb_friction_Nm.push_back(fc);
+    cfg->motorised.push_back(true);
   }
+  if (cfg->held_joints.size() == names.size())
+    throw InputError(jr.where(), "no joint has motor data: add 'arm.joints.<name>' (motor_inertia_kg_m2, "
+                                 "resistance_ohm, ..., gear_ratio) for the joints with motors (moving joints: " +
+                                     list + "); the others are held by their gearbox");
   jr.finish();
 }
 
+// The angle a held joint rests at when arm.hold_rad does not say: 0, or the middle of its range
+// when 0 is outside it.
+double default_hold(const model::ArmSegment& s) {
+  return (s.min_rad <= 0.0 && s.max_rad >= 0.0) ? 0.0 : 0.5 * (s.min_rad + s.max_rad);
+}
+
+void read_holds(MapReader& ar, ArmConfig* cfg) {
+  const auto moving = cfg->full.moving();
+  for (size_t k = 0; k < moving.size(); ++k)
+    if (!cfg->motorised[k]) cfg->held_rad.push_back(default_hold(*moving[k]));
+  if (!ar.has("hold_rad")) {
+    ar.accept("hold_rad");
+    return;
+  }
+  MapReader hr(ar.map("hold_rad"), cfg->path, "arm.hold_rad", &cfg->sources);
+  for (const auto& kv : ar.map("hold_rad")) {
+    const std::string key = kv.first.Scalar();
+    const auto it = std::find(cfg->held_joints.begin(), cfg->held_joints.end(), key);
+    if (it == cfg->held_joints.end()) {
+      const bool motor = cfg->full.joint_index(key) >= 0;
+      std::string held;
+      for (const auto& n : cfg->held_joints) held += (held.empty() ? "" : ", ") + n;
+      throw InputError(where_of(cfg->path, kv.first),
+                       "'arm.hold_rad." + key + "': " +
+                           (motor ? "the joint has motor data (arm.joints), so it is not held"
+                                  : "no such joint in the arm") +
+                           "; held joints: " + (held.empty() ? "none" : held));
+    }
+    const size_t h = static_cast<size_t>(it - cfg->held_joints.begin());
+    const double v = hr.number(key, "angle a held joint is locked at, rad");
+    const model::ArmSegment& s = *moving[static_cast<size_t>(cfg->full.joint_index(key))];
+    if (!std::isfinite(v) || (s.limited && (v < s.min_rad || v > s.max_rad)))
+      throw InputError(hr.where(key), "'arm.hold_rad." + key + "' = " + format_double(v) +
+                                          " should be a finite angle" +
+                                          (s.limited ? " in the joint's range [" + format_double(s.min_rad) + ", " +
+                                                           format_double(s.max_rad) + "] (rad)"
+                                                     : " (rad)"));
+    cfg->held_rad[h] = v;
+  }
+  hr.finish();
+}
+
+// cfg->arm from cfg->full: each held joint a fixed joint turned by its angle, the motors of the others.
+void rebuild_arm(ArmConfig* cfg) {
+  cfg->arm = cfg->full;
+  cfg->arm.motors.clear();
+  cfg->arm.coulomb_friction_Nm.clear();
+  size_t k = 0, h = 0;
+  for (auto& s : cfg->arm.segments) {
+    if (s.fixed) continue;
+    if (cfg->motorised[k]) {
+      cfg->arm.motors.push_back(cfg->full.motors[k]);
+      cfg->arm.coulomb_friction_Nm.push_back(cfg->full.coulomb_friction_Nm[k]);
+    } else {
+      // T = [R, p] Rot(axis, q): at a fixed q the joint is the fixed frame [R Rot(axis, q), p].
+      s.origin_rotation = s.origin_rotation * Eigen::AngleAxisd(cfg->held_rad[h++], s.axis.normalized()).toRotationMatrix();
+      s.fixed = true;
+    }
+    ++k;
+  }
+}
+
 }  // namespace
+
+Eigen::VectorXd full_pose(const ArmConfig& cfg, const Eigen::VectorXd& q) {
+  Eigen::VectorXd out(static_cast<Eigen::Index>(cfg.motorised.size()));
+  Eigen::Index m = 0;
+  size_t h = 0;
+  for (size_t k = 0; k < cfg.motorised.size(); ++k)
+    out[static_cast<Eigen::Index>(k)] = cfg.motorised[k] ? q[m++] : cfg.held_rad[h++];
+  return out;
+}
+
+void hold_at(ArmConfig* cfg, const std::vector<double>& held_rad, const std::string& flag) {
+  if (held_rad.size() != cfg->held_joints.size())
+    throw InputError(flag, "expected " + std::to_string(cfg->held_joints.size()) + " angles for the held joints, got " +
+                               std::to_string(held_rad.size()));
+  for (double v : held_rad)
+    if (!std::isfinite(v)) throw InputError(flag, "a held joint's angle should be finite");
+  cfg->held_rad = held_rad;
+  rebuild_arm(cfg);
+}
+
+std::vector<double> split_full_pose(ArmConfig* cfg, const std::vector<double>& q, const std::string& flag) {
+  if (cfg->held_joints.empty() || static_cast<int>(q.size()) != cfg->full.dof()) return q;
+  std::vector<double> motorised, held;
+  for (size_t k = 0; k < q.size(); ++k) (cfg->motorised[k] ? motorised : held).push_back(q[k]);
+  hold_at(cfg, held, flag);
+  return motorised;
+}
+
+std::string held_joints_line(const ArmConfig& cfg) {
+  if (cfg.held_joints.empty()) return "";
+  std::string s = "held (no motor data, locked by the gearbox):";
+  for (size_t h = 0; h < cfg.held_joints.size(); ++h)
+    s += (h ? ", " : " ") + cfg.held_joints[h] + " at " + format_double(cfg.held_rad[h]) + " rad";
+  return s;
+}
 
 bool is_rigid_body_arm_config(const std::string& path) {
   const YAML::Node root = load_yaml_file(path);
@@ -208,7 +319,10 @@ ArmConfig load_arm_config(const std::string& path) {
     cfg.sources.set("arm.gravity_m_s2", "[0, 0, -9.81]", "default");
   }
   if (cfg.arm.dof() == 0) throw InputError(ar.where(), "the arm has no moving joints");
+  cfg.full = cfg.arm;
   read_motors(ar, &cfg);
+  read_holds(ar, &cfg);
+  rebuild_arm(&cfg);
   ar.finish();
   return cfg;
 }
