@@ -3,6 +3,7 @@
 // inconsistent inertias warn; bad URDFs and configs name the file and the element.
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <random>
 
 #include "cli_util.hpp"
@@ -223,6 +224,8 @@ TEST(ArmConfig, JointWithoutMotorDataIsHeldAtItsAngle) {
   EXPECT_EQ(c.arm.motors.at(0).name, "j1");
   EXPECT_EQ(c.drives.size(), 1u);
 
+  if (!std::ifstream(test::source_dir() + "/../shared/data/arms/panda.urdf").good())
+    GTEST_SKIP() << "../shared/data/arms/ is not beside this checkout";
   const io::ArmConfig p = io::load_arm_config(cfg("panda_shoulder_elbow.yaml"));
   ASSERT_EQ(p.arm.dof(), 2);
   ASSERT_EQ(p.held_joints.size(), 5u);

@@ -13,6 +13,7 @@
 #include "io/output.hpp"
 #include "io/plot.hpp"
 #include "pipeline/arm.hpp"
+#include "pipeline/arm_held.hpp"
 #include "pipeline/arm_simulation.hpp"
 #include "pipeline/drive_design.hpp"
 
@@ -94,11 +95,18 @@ void check_combination(const ArmArgs& a) {
     throw InputError("arm", "give --q Q1,Q2,... (dynamics at a state), --workspace, --simulate or --gear-range (see jointdyn arm --help)");
 }
 
+// The JSON with the motorised and held joints (pipeline/arm_held.hpp), as printed.
+std::string with_held(io::Json j, const io::ArmConfig& cfg, const std::vector<pipeline::HeldJoint>& held) {
+  pipeline::add_held_json(cfg, held, &j);
+  return j.dump(2) + "\n";
+}
+
 int run_state(const ArmArgs& a, const io::ArmConfig& cfg) {
   const auto s = pipeline::arm_state(cfg, a.q, a.qd, a.qdd);
   for (const auto& w : pipeline::out_of_range(cfg, s.q)) std::cerr << "warning: " << w << "\n";
-  const std::string text =
-      a.format == Format::Json ? pipeline::arm_state_json(cfg, s).dump(2) + "\n" : pipeline::arm_state_text(cfg, s);
+  const auto held = pipeline::held_joints(cfg, s.q, s.qd, s.qdd);
+  const std::string text = a.format == Format::Json ? with_held(pipeline::arm_state_json(cfg, s), cfg, held)
+                                                    : pipeline::held_text(cfg, held) + pipeline::arm_state_text(cfg, s);
   io::OutputSet outputs;
   if (!a.out.empty()) outputs.stage(a.out, text);
   outputs.commit();
@@ -115,8 +123,9 @@ int run_workspace(const ArmArgs& a, const io::ArmConfig& cfg) {
   req.budget_s = a.budget_s;
   std::string err;  // the plot's
   const pipeline::WorkspaceRun run = pipeline::run_workspace(cfg, req);
-  const std::string text = a.format == Format::Json ? pipeline::workspace_json(cfg, run).dump(2) + "\n"
-                                                    : pipeline::workspace_text(cfg, run);
+  const auto held = pipeline::held_joints(cfg, pipeline::motorised_pose(cfg));
+  const std::string text = a.format == Format::Json ? with_held(pipeline::workspace_json(cfg, run), cfg, held)
+                                                    : pipeline::held_text(cfg, held) + pipeline::workspace_text(cfg, run);
   io::OutputSet outputs;
   if (!a.out.empty()) outputs.stage(a.out, text);
   if (!a.plot.empty()) {
@@ -141,8 +150,8 @@ int run_simulate(const ArmArgs& a, const io::ArmConfig& cfg) {
   const units::DisplayUnits shown = simulation_units(a.units);
   const pipeline::ArmSimulateResult r = pipeline::simulate_arm(cfg, req);
   for (const auto& w : r.warnings) std::cerr << "warning: " << w << "\n";  // the config's and --q's too
-  const std::string text = a.format == Format::Json ? pipeline::arm_simulation_json(r).dump(2) + "\n"
-                                                    : pipeline::arm_simulation_text(r, shown);
+  const std::string text = a.format == Format::Json ? with_held(pipeline::arm_simulation_json(r), cfg, r.held)
+                                                    : pipeline::held_text(cfg, r.held) + pipeline::arm_simulation_text(r, shown);
   if (!r.ok()) {
     std::cout << text;
     std::cerr << "error: the coupled simulation stopped at t = " << r.coupled.t_s.back() << " s: " << r.message
@@ -166,6 +175,7 @@ int run_simulate(const ArmArgs& a, const io::ArmConfig& cfg) {
 }
 
 int run_gear_range(const ArmArgs& a, const io::ArmConfig& cfg) {
+  pipeline::refuse_held_specs(cfg, a.sim.moves, "--move");
   pipeline::DriveDesignRequest req;
   req.task.moves = a.sim.moves;
   req.task.profile = a.sim.profile;
@@ -177,8 +187,9 @@ int run_gear_range(const ArmArgs& a, const io::ArmConfig& cfg) {
   const pipeline::DriveDesignResult r = pipeline::drive_gear_intervals(cfg, req);
   for (const auto& w : r.warnings) std::cerr << "warning: " << w << "\n";
   const units::DisplayUnits shown = simulation_units(a.units);
-  const std::string text =
-      a.format == Format::Json ? pipeline::drive_design_json(r).dump(2) + "\n" : pipeline::drive_design_text(r, shown);
+  const auto held = pipeline::held_joints(cfg, pipeline::motorised_pose(cfg, a.q));
+  const std::string text = a.format == Format::Json ? with_held(pipeline::drive_design_json(r), cfg, held)
+                                                    : pipeline::held_text(cfg, held) + pipeline::drive_design_text(r, shown);
   io::OutputSet outputs;
   if (!a.out.empty()) outputs.stage(a.out, text);
   outputs.commit();
@@ -189,9 +200,11 @@ int run_gear_range(const ArmArgs& a, const io::ArmConfig& cfg) {
   return 1;
 }
 
-int run_arm(const ArmArgs& a) {
-  check_combination(a);
-  const io::ArmConfig cfg = io::load_arm_config(a.config);
+int run_arm(const ArmArgs& args) {
+  check_combination(args);
+  io::ArmConfig cfg = io::load_arm_config(args.config);
+  ArmArgs a = args;  // a --q of every joint holds the held ones there and keeps the motorised ones'
+  a.q = io::split_full_pose(&cfg, a.q, "--q");
   // A simulation's warnings (r.warnings) include the config's: printed once, after the run.
   if (!a.simulate || a.print_config)
     for (const auto& w : cfg.warnings) std::cerr << "warning: " << w << "\n";

@@ -275,7 +275,7 @@ std::vector<double> split_full_pose(ArmConfig* cfg, const std::vector<double>& q
 
 std::string held_joints_line(const ArmConfig& cfg) {
   if (cfg.held_joints.empty()) return "";
-  std::string s = "held (no motor data, locked by the gearbox):";
+  std::string s = std::string(kHeldJointsNote) + ":";
   for (size_t h = 0; h < cfg.held_joints.size(); ++h)
     s += (h ? ", " : " ") + cfg.held_joints[h] + " at " + format_double(cfg.held_rad[h]) + " rad";
   return s;

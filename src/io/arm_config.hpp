@@ -46,6 +46,8 @@ void hold_at(ArmConfig* cfg, const std::vector<double>& held_rad, const std::str
 //! values (or empty) is returned as is.
 std::vector<double> split_full_pose(ArmConfig* cfg, const std::vector<double>& q, const std::string& flag);
 
+//! The words held_joints_line() starts with, so a note carrying it can be told apart.
+inline constexpr const char* kHeldJointsNote = "held (no motor data, locked by the gearbox)";
 //! "held (no motor data, locked by the gearbox): panda_joint1 at 0 rad, ..." or "" when none.
 std::string held_joints_line(const ArmConfig& cfg);
 

@@ -257,6 +257,9 @@ ArmSimulateResult simulate_arm(const model::RigidBodyDynamics& arm, std::vector<
 }
 
 ArmSimulateResult simulate_arm(const io::ArmConfig& cfg, const ArmSimulateRequest& request) {
+  refuse_held_specs(cfg, request.steps, "--step");
+  refuse_held_specs(cfg, request.moves, "--move");
+  refuse_held_specs(cfg, request.loop_gains, "--loop-gain");
   const model::ArmDynamics dynamics(cfg.arm);
   std::vector<analysis::JointServo> drives;
   for (size_t j = 0; j < cfg.arm.motors.size(); ++j) {
@@ -271,6 +274,8 @@ ArmSimulateResult simulate_arm(const io::ArmConfig& cfg, const ArmSimulateReques
   ArmSimulateResult r = simulate_arm(dynamics, std::move(drives), request);
   const auto moving = cfg.arm.moving();
   const auto& c = r.coupled;
+  if (c.qdd_rad_s2.rows() == c.q_rad.rows() && c.qd_rad_s.rows() == c.q_rad.rows())
+    r.held = held_joints_over(cfg, c.q_rad, c.qd_rad_s, c.qdd_rad_s2);
   for (size_t j = 0; j < moving.size() && static_cast<Eigen::Index>(j) < c.q_rad.cols(); ++j) {
     if (!moving[j]->limited) continue;  // a continuous joint, or no range given: no stops to leave for
     const double lo = moving[j]->min_rad, hi = moving[j]->max_rad;

@@ -13,6 +13,7 @@
 #include "io/arm_config.hpp"
 #include "io/output.hpp"
 #include "io/plot.hpp"
+#include "pipeline/arm_held.hpp"
 
 namespace jointdyn::pipeline {
 
@@ -56,6 +57,10 @@ struct ArmSimulateResult {
   //! exceeds (rms current over continuous_current_A, motor speed over max_motor_speed_rad_s, with
   //! the time) and the amplifier limiting the loop (supply or peak current, from when).
   std::vector<std::string> warnings;
+  //! simulate_arm(cfg, ...): the joints without motor data, locked at their angle (they are fixed
+  //! joints of the simulated arm, so they do not move at all), with the torque that holds them at
+  //! the start and its max over the run (pipeline/arm_held.hpp).
+  std::vector<HeldJoint> held;
 };
 
 //! Simulate. InputError ("--step elbow=0.5: unknown joint 'elbow'; the arm's joints: ...") for an
@@ -67,7 +72,8 @@ ArmSimulateResult simulate_arm(const model::RigidBodyDynamics& arm, std::vector<
 //! The arm of a config (io::load_arm_config): its KDL dynamics (model::ArmDynamics) and its
 //! joints' motor data, Coulomb friction 0 and loop gain 1 V/rad (the paper's unity feedback)
 //! unless --loop-gain says otherwise. An out-of-range start (--q) is the caller's warning to give;
-//! a trajectory that leaves the config's joint limits is in warnings.
+//! a trajectory that leaves the config's joint limits is in warnings. A --step, --move or
+//! --loop-gain naming a held joint (no motor data) is an InputError; held is filled in.
 ArmSimulateResult simulate_arm(const io::ArmConfig& cfg, const ArmSimulateRequest& request);
 
 //! {"units": "SI", "warnings": [...], "duration_s", "sample_rate_hz", "gravity", "integrator": {...}, "joints":

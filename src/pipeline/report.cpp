@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "io/arm_config.hpp"
 #include "io/experiment_config.hpp"
 #include "io/fit_config.hpp"
 #include "io/measurement.hpp"
@@ -142,6 +143,8 @@ std::vector<std::string> report_warnings(const ReportRun& run) {
       w.push_back("Reduced chi^2 = " + io::format_number(s.reduced_chi2, 3) +
                   " (about 1 for a model that explains the data down to the noise): model error or mis-estimated noise.");
   }
+  for (const auto& m : run.model.warnings)  // a rigid-body arm's joints without motors (rigid_arm_model_config)
+    if (m.find(io::kHeldJointsNote) != std::string::npos) w.push_back(m);
   for (const auto& j : run.joints) {
     const auto& s = j.design.summary;
     if (!j.margins.margins.closed_loop_stable) w.push_back("Joint " + j.name + ": the closed loop is UNSTABLE.");

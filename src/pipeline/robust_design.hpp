@@ -44,7 +44,9 @@ JointWorkspace arm_workspace(const model::Arm& arm, int joint);
 //! KDL dynamics, its range and poses from analysis::link_inertia_ranges (grid + compass search).
 std::vector<JointWorkspace> rigid_arm_workspaces(const model::ArmModel& arm);
 //! A rigid-body arm as the joints design works on: each motor with Jl = M_ii at the nominal pose
-//! (every joint at 0, or mid-range when 0 is outside its range), default analysis settings.
+//! (every joint at 0, or mid-range when 0 is outside its range), default analysis settings. The
+//! joints without motor data (a.held_joints) are not among them (they are locked in a.arm): a
+//! note in warnings names them and their angles.
 //! ws: rigid_arm_workspaces(arm.arm).
 io::ModelConfig rigid_arm_model_config(const io::ArmConfig& arm, const std::vector<JointWorkspace>& ws);
 
