@@ -89,6 +89,9 @@ TEST(ArmWorkspaceSearch, PandaDefaultIsNotBeatenByRandomPoses) {
   EXPECT_EQ(w.extremes_confirmed, confirmed);
   EXPECT_EQ(w.confirmed, confirmed == 28);
   EXPECT_GE(w.joints[1].check_gravity_max.agreeing, 2);  // the shoulder's largest gravity torque: one pose
+  // The confirmation step (refinements continued, spare starts) within the same budget: 25 of 28
+  // (21 without it); the three left have near-equal local optima a larger budget separates.
+  EXPECT_GE(w.extremes_confirmed, 25);
 }
 
 // The UR5 of the issue: a 5-point grid missed its elbow's largest inertia by 3.7 % against random

@@ -21,12 +21,17 @@
 // trigonometric polynomial of degree <= 2 in that angle and g(q) of degree 1, so five evaluations
 // give each curve exactly, and the curve's best point within the range is taken), then polished
 // by projected gradient descent (central differences, Armijo backtracking, Barzilai-Borwein
-// steps); last, each extreme is polished once more from its best pose. M_ii is searched over the
+// steps); then each extreme is polished once more from its best pose. M_ii is searched over the
 // joints after i only: in an open chain it depends on nothing else. The budget is a number of
 // evaluations (one evaluation = M(q) and g(q)); `evaluations` caps the total: half goes to the
-// sample, half to the refinements (shared out as they finish). Confirmation: for each extreme,
-// how many of its refinements (from distinct starts) ended within 1e-9 relative of the best
-// value: two or more is two basins agreeing; one says the extreme was reached from one start only.
+// sample, half to the refinements (shared out as they finish: three fifths to the refinements
+// from the starts, a tenth to the polish, the rest to confirmation). Confirmation: for each
+// extreme, how many of its refinements (from distinct starts) ended within 1e-6 relative of the
+// best value (the value is what a design reads; two basins agreeing on it to 1e-6 confirm it,
+// even at different poses): two or more is two basins agreeing; one says the extreme was reached
+// from one start only. An extreme not yet confirmed is refined further in rounds while the budget
+// lasts: each refinement continued from where it ended (one stopped by its share of the budget
+// finishes), then one more from a spare start (up to 3 x `starts` further sample points apart).
 // Grid (WorkspaceMethod::Grid): `grid` points per joint over those joints, then each extreme
 // refined from its best grid point by a bounded compass search (step halved down to 1e-10 of
 // the range); grid^joints evaluations, for small arms.
@@ -73,7 +78,7 @@ struct WorkspaceOptions {
 //! How one extreme was confirmed: its refinements from distinct starts, and how many agreed.
 struct ExtremeCheck {
   int refinements = 0;  //!< local searches run (distinct starts; fewer when the sample had fewer apart)
-  int agreeing = 0;     //!< of those, the ones ending within 1e-9 relative of the best
+  int agreeing = 0;     //!< of those, the ones ending within 1e-6 relative of the best
   double gain = 0.0;    //!< (best refined - best sample) / |best refined|: what refinement added (>= 0)
 };
 

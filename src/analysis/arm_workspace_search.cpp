@@ -128,6 +128,9 @@ class DistinctBest {
 };
 
 constexpr double kTwoPi = 2.0 * 3.14159265358979323846;
+// Two refinements agree when their values are within this of each other, relative: a design reads
+// an extreme to a few digits, so two basins giving the same value to 1e-6 confirm it.
+constexpr double kAgree = 1e-6;
 
 // A trigonometric polynomial of degree <= 2 in phi, fitted exactly from its values at
 // phi_j = 2 pi j / 5 (the discrete Fourier transform of 5 samples).
@@ -249,9 +252,9 @@ double refine_coordinates(Objectives& obj, int k, const std::vector<int>& dims, 
 
 // Projected gradient descent of objective k from q within `budget` evaluations (central
 // differences, Armijo backtracking, Barzilai-Borwein steps): the polish after the coordinate
-// descent, which can crawl along a curved valley. Returns f at the end.
+// descent, which can crawl along a curved valley. Returns f at the end, q is left there.
 double refine_gradient(Objectives& obj, int k, const std::vector<int>& dims, const Box& box, long budget,
-                       Eigen::VectorXd q) {
+                       Eigen::VectorXd& q) {
   if (budget < 1) return std::numeric_limits<double>::infinity();
   const long stop_at = obj.evaluations + budget;
   double f = obj.eval(q)[k];
@@ -346,13 +349,65 @@ void refine_compass(Objectives& obj, int k, const std::vector<int>& dims, const 
   }
 }
 
+// The refinements of one objective: where each ended and its value there.
+struct Ends {
+  std::vector<double> f;
+  std::vector<Eigen::VectorXd> q;
+  //! How many ended within kAgree relative of best (an absolute 1e-12 for a value near 0).
+  int agreeing(double best) const {
+    int n = 0;
+    for (double e : f) n += std::abs(e - best) <= kAgree * std::abs(best) + 1e-12;
+    return n;
+  }
+};
+
+// Phase 3, confirmation, within `budget` evaluations: an extreme whose refinements do not yet
+// agree (two or more within kAgree of the best) is refined further, in rounds: each of its
+// refinements continued from where it ended (a budget-limited descent that had not converged
+// finishes), then, when that leaves it unconfirmed, one more refinement from its next spare
+// distinct start (a multi-modal extreme: another basin may reach the best). A refinement's value
+// only improves, and it stays a descent from its own start, so agreement still means two starts.
+void confirm(Objectives& obj, const Box& box, const std::vector<DistinctBest>& keep, int starts, long budget,
+             std::vector<Ends>* ends) {
+  const int K = obj.count();
+  const long stop_at = obj.evaluations + budget;
+  std::vector<size_t> spare(static_cast<size_t>(K), static_cast<size_t>(starts));
+  for (int round = 0; round < 4 * starts; ++round) {
+    std::vector<int> open;
+    size_t work = 0;
+    for (int k = 0; k < K; ++k) {
+      Ends& e = (*ends)[static_cast<size_t>(k)];
+      if (objective_dims(box, k).empty() || e.agreeing(obj.best[static_cast<size_t>(k)]) >= 2) continue;
+      if (round > 0 && spare[static_cast<size_t>(k)] < keep[static_cast<size_t>(k)].points().size()) {
+        e.q.push_back(keep[static_cast<size_t>(k)].points()[spare[static_cast<size_t>(k)]++]);
+        e.f.push_back(std::numeric_limits<double>::infinity());
+      }
+      open.push_back(k);
+      work += e.q.size();
+    }
+    if (open.empty() || work == 0) return;
+    const long per = (stop_at - obj.evaluations) / static_cast<long>(work) / (round == 0 ? 2 : 1);
+    if (per < 100) return;
+    for (int k : open) {
+      const std::vector<int> dims = objective_dims(box, k);
+      Ends& e = (*ends)[static_cast<size_t>(k)];
+      for (size_t s = 0; s < e.q.size() && obj.evaluations + per <= stop_at; ++s) {
+        if (e.agreeing(obj.best[static_cast<size_t>(k)]) >= 2) break;
+        refine_coordinates(obj, k, dims, box, per / 2, e.q[s]);
+        e.f[s] = std::min(e.f[s], refine_gradient(obj, k, dims, box, per - per / 2, e.q[s]));
+      }
+    }
+  }
+}
+
 }  // namespace
 
 std::vector<ExtremeCheck> halton_search(Objectives& obj, const Box& box, long samples, long refine_budget,
                                         const WorkspaceOptions& options) {
   const int K = obj.count();
   std::vector<DistinctBest> keep;
-  for (int k = 0; k < K; ++k) keep.emplace_back(options.starts, objective_dims(box, k), box);
+  // Twice the starts are kept: the second half are spares for confirmation (phase 3).
+  for (int k = 0; k < K; ++k) keep.emplace_back(4 * options.starts, objective_dims(box, k), box);
   const std::vector<int> bases = primes(box.dims.size());
   Eigen::VectorXd q = box.rest;
   // Index from 1: point 0 is the box's corner in every joint at once.
@@ -367,28 +422,34 @@ std::vector<ExtremeCheck> halton_search(Objectives& obj, const Box& box, long sa
   }
   std::vector<ExtremeCheck> checks(static_cast<size_t>(K));
   if (!options.refine) return checks;
+  const long refine_start = obj.evaluations;
   std::vector<double> sample_best(static_cast<size_t>(K));
   for (int k = 0; k < K; ++k) sample_best[static_cast<size_t>(k)] = keep[static_cast<size_t>(k)].best();
-  // Phase 1 (four fifths of the budget): every objective from each of its distinct starts, the
-  // budget shared out as it goes (what a converged search leaves, the later ones get). Phase 2:
-  // each objective polished from its best pose so far (which may come from another search).
-  long left = refine_budget - refine_budget / 5;
+  // Phase 1 (three fifths of the budget): every objective from each of its `starts` best distinct
+  // points, the budget shared out as it goes (what a converged search leaves, the later ones get).
+  // Phase 2 (a tenth): each objective polished from its best pose so far (which may come from
+  // another search). Phase 3 (the rest): confirmation, below.
+  long left = refine_budget - refine_budget / 5 - refine_budget / 5;
   int searches = 0;
   for (int k = 0; k < K; ++k)
-    if (!objective_dims(box, k).empty()) searches += static_cast<int>(keep[static_cast<size_t>(k)].points().size());
-  std::vector<std::vector<double>> ends(static_cast<size_t>(K));
+    if (!objective_dims(box, k).empty())
+      searches += std::min(options.starts, static_cast<int>(keep[static_cast<size_t>(k)].points().size()));
+  std::vector<Ends> ends(static_cast<size_t>(K));
   for (int k = 0; k < K; ++k) {
     const std::vector<int> dims = objective_dims(box, k);
     if (dims.empty()) continue;  // constant: nothing to refine
-    for (Eigen::VectorXd q : keep[static_cast<size_t>(k)].points()) {
+    const auto& points = keep[static_cast<size_t>(k)].points();
+    for (size_t s = 0; s < points.size() && static_cast<int>(s) < options.starts; ++s) {
       const long per = left / std::max(1, searches--);
       const long used0 = obj.evaluations;
+      Eigen::VectorXd q = points[s];
       refine_coordinates(obj, k, dims, box, per / 2, q);
-      ends[static_cast<size_t>(k)].push_back(refine_gradient(obj, k, dims, box, per - per / 2, q));
+      ends[static_cast<size_t>(k)].f.push_back(refine_gradient(obj, k, dims, box, per - per / 2, q));
+      ends[static_cast<size_t>(k)].q.push_back(q);
       left -= obj.evaluations - used0;
     }
   }
-  left += refine_budget / 5;
+  left += refine_budget / 10;
   int polishes = 0;
   for (int k = 0; k < K; ++k) polishes += !objective_dims(box, k).empty();
   for (int k = 0; k < K; ++k) {
@@ -401,11 +462,15 @@ std::vector<ExtremeCheck> halton_search(Objectives& obj, const Box& box, long sa
     refine_gradient(obj, k, dims, box, per - per / 2, q);
     left -= obj.evaluations - used0;
   }
+  confirm(obj, box, keep, options.starts, refine_budget - (obj.evaluations - refine_start), &ends);
+  for (Ends& e : ends)  // a spare start the budget did not reach is no refinement
+    for (size_t s = e.f.size(); s-- > 0;)
+      if (std::isinf(e.f[s])) e.f.erase(e.f.begin() + static_cast<long>(s)), e.q.erase(e.q.begin() + static_cast<long>(s));
   for (int k = 0; k < K; ++k) {
     ExtremeCheck& c = checks[static_cast<size_t>(k)];
     const double best = obj.best[static_cast<size_t>(k)];
-    c.refinements = static_cast<int>(ends[static_cast<size_t>(k)].size());
-    for (double e : ends[static_cast<size_t>(k)]) c.agreeing += std::abs(e - best) <= 1e-9 * std::abs(best) + 1e-12;
+    c.refinements = static_cast<int>(ends[static_cast<size_t>(k)].f.size());
+    c.agreeing = ends[static_cast<size_t>(k)].agreeing(best);
     c.gain = std::abs(best) > 0.0 ? (sample_best[static_cast<size_t>(k)] - best) / std::abs(best) : 0.0;
   }
   return checks;

@@ -248,7 +248,7 @@ io::Json workspace_json(const io::ArmConfig& cfg, const WorkspaceRun& run) {
                          {"extremes", 4 * static_cast<int>(w.joints.size())},
                          {"starts", run.options.starts},
                          {"rule", "an extreme is confirmed when refinements from at least two sample points a quarter "
-                                  "range apart agree to 1e-9 relative, or nothing changes it"}};
+                                  "range apart agree to 1e-6 relative in value, or nothing changes it"}};
   else
     j["confirmation"] = io::Json();
   io::Json arr = io::Json::array();
