@@ -132,3 +132,40 @@ TEST(PipelineArmHeld, SimulatedStepMovesTheMotorisedJointsOnlyAndReportsTheHoldi
 
 }  // namespace
 }  // namespace jointdyn::pipeline
+
+namespace jointdyn::pipeline {
+namespace {
+
+// The largest gravity torque a held joint carries over the motorised joints' workspace: not beaten
+// by random poses of the full chain (the held joints at their angles), and reached at rest at the
+// nominal pose or above it.
+TEST(PipelineArmHeld, WorkspaceGravityOfTheHeldJointsIsNotBeatenByRandomPoses) {
+  if (!arms_present()) GTEST_SKIP() << "../shared/data/arms/ is not beside this checkout";
+  const io::ArmConfig arm = panda2();
+  auto held = held_joints(arm, motorised_pose(arm));
+  add_workspace_gravity(arm, analysis::WorkspaceOptions{}, &held);
+  ASSERT_EQ(held.size(), 5u);
+  const model::ArmDynamics full(arm.full);
+  const auto moving = arm.arm.moving();
+  std::mt19937_64 rng(5);
+  const std::vector<int> held_index = {0, 2, 4, 5, 6};
+  std::vector<double> g_max(5, 0.0);
+  for (int k = 0; k < 5000; ++k) {
+    Eigen::VectorXd q(2), g;
+    for (int i = 0; i < 2; ++i)
+      q[i] = std::uniform_real_distribution<double>(moving[static_cast<size_t>(i)]->min_rad,
+                                                    moving[static_cast<size_t>(i)]->max_rad)(rng);
+    full.gravity(io::full_pose(arm, q), g);
+    for (size_t h = 0; h < 5; ++h) g_max[h] = std::max(g_max[h], std::abs(g[held_index[h]]));
+  }
+  for (size_t h = 0; h < 5; ++h) {
+    EXPECT_EQ(held[h].over, "workspace");
+    EXPECT_GE(held[h].torque_max_abs_Nm, g_max[h] * (1 - 1e-9) - 1e-12) << held[h].name;
+    EXPECT_LE(held[h].torque_max_abs_Nm, g_max[h] * 1.01 + 1e-9) << held[h].name;  // and not far above
+    EXPECT_GE(held[h].torque_max_abs_Nm, std::abs(held[h].torque_Nm) - 1e-12) << held[h].name;
+  }
+  EXPECT_GT(held[3].torque_max_abs_Nm, std::abs(held[3].torque_Nm));  // the wrist's worst is not the nominal pose
+}
+
+}  // namespace
+}  // namespace jointdyn::pipeline

@@ -123,7 +123,8 @@ int run_workspace(const ArmArgs& a, const io::ArmConfig& cfg) {
   req.budget_s = a.budget_s;
   std::string err;  // the plot's
   const pipeline::WorkspaceRun run = pipeline::run_workspace(cfg, req);
-  const auto held = pipeline::held_joints(cfg, pipeline::motorised_pose(cfg));
+  auto held = pipeline::held_joints(cfg, pipeline::motorised_pose(cfg));
+  pipeline::add_workspace_gravity(cfg, run.options, &held);
   const std::string text = a.format == Format::Json ? with_held(pipeline::workspace_json(cfg, run), cfg, held)
                                                     : pipeline::held_text(cfg, held) + pipeline::workspace_text(cfg, run);
   io::OutputSet outputs;
@@ -270,7 +271,8 @@ void add_arm_command(CLI::App& app, int* exit_code) {
       "arm.hold_rad (else 0, or the middle of its range when 0 is outside it): every command works on the\n"
       "motorised joints with the held ones locked; --q takes the motorised joints' values, or all joints' (the\n"
       "held ones then held there); every output names both (JSON motorised_joints, held_joints with the angle and\n"
-      "the torque that holds it, at rest and, in a simulation, its largest over the run; a table line); a --step,\n"
+      "the torque that holds it at rest, and its largest over the run (--simulate) or over the motorised joints'\n"
+      "workspace (--workspace); a table line); a --step,\n"
       "--move or --loop-gain on a held joint is refused (exit 2).\n"
       "Examples:\n"
       "  jointdyn arm configs/puma560.yaml --q 0,0.5,-1 --qd 1,0,0\n"

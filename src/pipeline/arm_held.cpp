@@ -28,7 +28,7 @@ std::vector<HeldJoint> held_joints(const io::ArmConfig& cfg, const Eigen::Vector
   const Eigen::MatrixXd Qd = qd.size() ? Eigen::MatrixXd(qd.transpose()) : Eigen::MatrixXd::Zero(1, q.size());
   const Eigen::MatrixXd Qdd = qdd.size() ? Eigen::MatrixXd(qdd.transpose()) : Eigen::MatrixXd::Zero(1, q.size());
   auto out = held_joints_over(cfg, Q, Qd, Qdd);
-  for (auto& h : out) h.torque_max_abs_Nm = std::numeric_limits<double>::quiet_NaN();
+  for (auto& h : out) h.torque_max_abs_Nm = std::numeric_limits<double>::quiet_NaN(), h.over.clear();
   return out;
 }
 
@@ -50,11 +50,27 @@ std::vector<HeldJoint> held_joints_over(const io::ArmConfig& cfg, const Eigen::M
       if (cfg.motorised[k]) continue;
       const double t = std::abs(tau[static_cast<Eigen::Index>(k)]) < 1e-12 ? 0.0 : tau[static_cast<Eigen::Index>(k)];
       if (r < 0) out[h].torque_Nm = t;
-      else out[h].torque_max_abs_Nm = std::max(out[h].torque_max_abs_Nm, std::abs(t));
+      else out[h].torque_max_abs_Nm = std::max(out[h].torque_max_abs_Nm, std::abs(t)), out[h].over = "run";
       ++h;
     }
   }
   return out;
+}
+
+void add_workspace_gravity(const io::ArmConfig& cfg, const analysis::WorkspaceOptions& options,
+                           std::vector<HeldJoint>* held) {
+  if (held->empty()) return;
+  std::vector<analysis::JointLimits> limits = analysis::joint_limits(cfg.full);
+  for (size_t k = 0, h = 0; k < limits.size(); ++k)
+    if (!cfg.motorised[k]) limits[k] = {cfg.held_rad[h], cfg.held_rad[h], false}, ++h;  // no span: not searched
+  const model::ArmDynamics full(cfg.full);
+  const auto w = analysis::arm_workspace(full, limits, analysis::joint_drives(cfg.full), options);
+  for (size_t k = 0, h = 0; k < limits.size(); ++k)
+    if (!cfg.motorised[k]) {
+      const double g = w.joints[k].gravity_max_abs_Nm;
+      (*held)[h].torque_max_abs_Nm = g < 1e-12 ? 0.0 : g;
+      (*held)[h++].over = "workspace";
+    }
 }
 
 void add_held_json(const io::ArmConfig& cfg, const std::vector<HeldJoint>& held, io::Json* j) {
@@ -62,7 +78,7 @@ void add_held_json(const io::ArmConfig& cfg, const std::vector<HeldJoint>& held,
   for (const auto& m : cfg.arm.motors) names.push_back(m.name);
   for (const auto& h : held) {
     io::Json e = {{"name", h.name}, {"q_rad", h.q_rad}, {"torque_Nm", io::json_number(h.torque_Nm)}};
-    if (!std::isnan(h.torque_max_abs_Nm)) e["torque_max_abs_Nm"] = io::json_number(h.torque_max_abs_Nm);
+    if (!std::isnan(h.torque_max_abs_Nm)) e["torque_max_abs_Nm"] = io::json_number(h.torque_max_abs_Nm), e["over"] = h.over;
     list.push_back(e);
   }
   (*j)["motorised_joints"] = names;
@@ -78,7 +94,7 @@ std::string held_text(const io::ArmConfig& cfg, const std::vector<HeldJoint>& he
     s += (h ? ", " : " ") + held[h].name + " at " + io::format_number(held[h].q_rad, 6) + " rad (holding " +
          io::format_number(held[h].torque_Nm, 6) + " N m";
     if (!std::isnan(held[h].torque_max_abs_Nm))
-      s += " at rest, up to " + io::format_number(held[h].torque_max_abs_Nm, 6) + " N m in the run";
+      s += " at rest, up to " + io::format_number(held[h].torque_max_abs_Nm, 6) + " N m over the " + held[h].over;
     s += ")";
   }
   return s + "\n";

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/arm_workspace.hpp"
 #include "io/arm_config.hpp"
 #include "io/output.hpp"
 
@@ -19,8 +20,10 @@ struct HeldJoint {
   std::string name;
   double q_rad = 0.0;      //!< the angle it is locked at [rad]
   double torque_Nm = 0.0;  //!< the torque that holds it at the given state [N m] (gravity alone at rest)
-  //! Over a run (a simulation's recorded states): max |torque| [N m]; NaN when not a run.
+  //! Over a run (a simulation's recorded states) or the workspace (gravity at rest, every pose of
+  //! the motorised joints): max |torque| [N m]; NaN when neither.
   double torque_max_abs_Nm = std::numeric_limits<double>::quiet_NaN();
+  std::string over;  //!< "run" or "workspace" with torque_max_abs_Nm
 };
 
 //! The held joints' torques at a state of the motorised joints (q, qd, qdd of cfg.arm; qd, qdd
@@ -33,8 +36,14 @@ std::vector<HeldJoint> held_joints(const io::ArmConfig& cfg, const Eigen::Vector
 std::vector<HeldJoint> held_joints_over(const io::ArmConfig& cfg, const Eigen::MatrixXd& q, const Eigen::MatrixXd& qd,
                                         const Eigen::MatrixXd& qdd);
 
+//! The largest gravity torque each held joint carries over the motorised joints' workspace (the
+//! held ones at their angles), at rest: analysis::arm_workspace on cfg.full with the held joints'
+//! ranges pinned to their angles, searched as `options` say; sets torque_max_abs_Nm and over.
+void add_workspace_gravity(const io::ArmConfig& cfg, const analysis::WorkspaceOptions& options,
+                           std::vector<HeldJoint>* held);
+
 //! Adds "motorised_joints": [names] and "held_joints": [{"name", "q_rad", "torque_Nm",
-//! "torque_max_abs_Nm" (runs only)}] to j.
+//! "torque_max_abs_Nm" and "over" (a run or the workspace only)}] to j.
 void add_held_json(const io::ArmConfig& cfg, const std::vector<HeldJoint>& held, io::Json* j);
 
 //! "motorised: a, b; held (no motor data, locked by the gearbox): c at 0 rad (holding -3.2 N m), ...\n",
