@@ -13,6 +13,7 @@
 #include "io/output.hpp"
 #include "io/plot.hpp"
 #include "pipeline/arm.hpp"
+#include "pipeline/arm_held.hpp"
 #include "pipeline/arm_simulation.hpp"
 #include "pipeline/drive_design.hpp"
 #include "model/joint_fields.hpp"
@@ -95,11 +96,18 @@ void check_combination(const ArmArgs& a) {
     throw InputError("arm", "give --q Q1,Q2,... (dynamics at a state), --workspace, --simulate or --gear-range (see jointdyn arm --help)");
 }
 
+// The JSON with the motorised and held joints (pipeline/arm_held.hpp), as printed.
+std::string with_held(io::Json j, const io::ArmConfig& cfg, const std::vector<pipeline::HeldJoint>& held) {
+  pipeline::add_held_json(cfg, held, &j);
+  return io::dump_json(j) + "\n";
+}
+
 int run_state(const ArmArgs& a, const io::ArmConfig& cfg) {
   const auto s = pipeline::arm_state(cfg, a.q, a.qd, a.qdd);
   for (const auto& w : pipeline::out_of_range(cfg, s.q)) std::cerr << "warning: " << w << "\n";
-  const std::string text =
-      a.format == Format::Json ? io::dump_json(pipeline::arm_state_json(cfg, s)) + "\n" : pipeline::arm_state_text(cfg, s);
+  const auto held = pipeline::held_joints(cfg, s.q, s.qd, s.qdd);
+  const std::string text = a.format == Format::Json ? with_held(pipeline::arm_state_json(cfg, s), cfg, held)
+                                                    : pipeline::held_text(cfg, held) + pipeline::arm_state_text(cfg, s);
   io::OutputSet outputs;
   if (!a.out.empty()) outputs.stage(a.out, text);
   outputs.commit();
@@ -116,8 +124,10 @@ int run_workspace(const ArmArgs& a, const io::ArmConfig& cfg) {
   req.budget_s = a.budget_s;
   std::string err;  // the plot's
   const pipeline::WorkspaceRun run = pipeline::run_workspace(cfg, req);
-  const std::string text = a.format == Format::Json ? io::dump_json(pipeline::workspace_json(cfg, run)) + "\n"
-                                                    : pipeline::workspace_text(cfg, run);
+  auto held = pipeline::held_joints(cfg, pipeline::motorised_pose(cfg));
+  pipeline::add_workspace_gravity(cfg, run.options, &held);
+  const std::string text = a.format == Format::Json ? with_held(pipeline::workspace_json(cfg, run), cfg, held)
+                                                    : pipeline::held_text(cfg, held) + pipeline::workspace_text(cfg, run);
   io::OutputSet outputs;
   if (!a.out.empty()) outputs.stage(a.out, text);
   if (!a.plot.empty()) {
@@ -142,8 +152,8 @@ int run_simulate(const ArmArgs& a, const io::ArmConfig& cfg) {
   const units::DisplayUnits shown = simulation_units(a.units);
   const pipeline::ArmSimulateResult r = pipeline::simulate_arm(cfg, req);
   for (const auto& w : r.warnings) std::cerr << "warning: " << w << "\n";  // the config's and --q's too
-  const std::string text = a.format == Format::Json ? io::dump_json(pipeline::arm_simulation_json(r)) + "\n"
-                                                    : pipeline::arm_simulation_text(r, shown);
+  const std::string text = a.format == Format::Json ? with_held(pipeline::arm_simulation_json(r), cfg, r.held)
+                                                    : pipeline::held_text(cfg, r.held) + pipeline::arm_simulation_text(r, shown);
   if (!r.ok()) {
     std::cout << text;
     std::cerr << "error: the coupled simulation stopped at t = " << r.coupled.t_s.back() << " s: " << r.message
@@ -167,6 +177,7 @@ int run_simulate(const ArmArgs& a, const io::ArmConfig& cfg) {
 }
 
 int run_gear_range(const ArmArgs& a, const io::ArmConfig& cfg) {
+  pipeline::refuse_held_specs(cfg, a.sim.moves, "--move");
   pipeline::DriveDesignRequest req;
   req.task.moves = a.sim.moves;
   req.task.profile = a.sim.profile;
@@ -178,8 +189,9 @@ int run_gear_range(const ArmArgs& a, const io::ArmConfig& cfg) {
   const pipeline::DriveDesignResult r = pipeline::drive_gear_intervals(cfg, req);
   for (const auto& w : r.warnings) std::cerr << "warning: " << w << "\n";
   const units::DisplayUnits shown = simulation_units(a.units);
-  const std::string text =
-      a.format == Format::Json ? io::dump_json(pipeline::drive_design_json(r)) + "\n" : pipeline::drive_design_text(r, shown);
+  const auto held = pipeline::held_joints(cfg, pipeline::motorised_pose(cfg, a.q));
+  const std::string text = a.format == Format::Json ? with_held(pipeline::drive_design_json(r), cfg, held)
+                                                    : pipeline::held_text(cfg, held) + pipeline::drive_design_text(r, shown);
   io::OutputSet outputs;
   if (!a.out.empty()) outputs.stage(a.out, text);
   outputs.commit();
@@ -190,9 +202,11 @@ int run_gear_range(const ArmArgs& a, const io::ArmConfig& cfg) {
   return 1;
 }
 
-int run_arm(const ArmArgs& a) {
-  check_combination(a);
-  const io::ArmConfig cfg = io::load_arm_config(a.config);
+int run_arm(const ArmArgs& args) {
+  check_combination(args);
+  io::ArmConfig cfg = io::load_arm_config(args.config);
+  ArmArgs a = args;  // a --q of every joint holds the held ones there and keeps the motorised ones'
+  a.q = io::split_full_pose(&cfg, a.q, "--q");
   // A simulation's warnings (r.warnings) include the config's: printed once, after the run.
   if (!a.simulate || a.print_config)
     for (const auto& w : cfg.warnings) std::cerr << "warning: " << w << "\n";
@@ -203,6 +217,55 @@ int run_arm(const ArmArgs& a) {
   if (a.simulate) return run_simulate(a, cfg);
   if (a.gear_range) return run_gear_range(a, cfg);
   return a.workspace ? run_workspace(a, cfg) : run_state(a, cfg);
+}
+
+// --simulate's and --gear-range's options (the lists tell the callback which were given).
+void add_simulate_options(CLI::App* sub, ArmArgs* a, std::vector<CLI::Option*>* sim, std::vector<CLI::Option*>* gear) {
+  sim->push_back(sub->add_option("--step", a->sim.steps,
+                                "With --simulate: JOINT=RAD, that joint's reference steps by RAD at t = 0 (repeatable), "
+                                "e.g. --step joint2=0.5"));
+  sim->push_back(sub->add_option("--move", a->sim.moves,
+                                "With --simulate: JOINT=DELTA_RAD:DURATION_S, a rest-to-rest move of that joint starting "
+                                "at t = 0 (repeatable), e.g. --move joint2=1:1"));
+  sim->push_back(sub->add_option("--profile", a->sim.profile,
+                                "With --move: minimum-jerk (default, quintic) or trapezoid (velocity trapezoid, T/3 "
+                                "ramps), e.g. --profile trapezoid")
+                    ->check(CLI::IsMember({"minimum-jerk", "trapezoid"})));
+  sim->push_back(sub->add_option("--trajectory", a->sim.trajectory,
+                                "With --simulate: a reference CSV, columns time_s and <joint>_position_rad, e.g. "
+                                "--trajectory task.csv")
+                    ->check(kExistingFile));
+  sim->push_back(sub->add_option("--duration", a->sim.duration_s, "With --simulate: simulated time [s] (default 1), e.g. --duration 2"));
+  sim->push_back(sub->add_option("--gravity", a->gravity, "With --simulate: on (default) or off")
+                    ->check(CLI::IsMember({"on", "off"})));
+  sim->push_back(sub->add_option("--sample-rate", a->sim.sample_rate_hz,
+                                "With --simulate: position-loop rate [Hz], voltage held per period; 0 (default) = "
+                                "continuous loop, e.g. --sample-rate 1000"));
+  sim->push_back(sub->add_option("--dt", a->sim.dt_s,
+                                "With --simulate and a continuous loop: record interval [s] (default 1e-3)"));
+  sim->push_back(sub->add_option("--loop-gain", a->sim.loop_gains,
+                                "With --simulate: Kp [V/rad] of V = Kp (q_ref - q), for all joints (--loop-gain 250) or "
+                                "one (--loop-gain joint2=400; repeatable, later wins); default: each joint's loop_gain_V_per_rad key (1, unity feedback, unless set)"));
+  sim->push_back(sub->add_option("--controller", a->sim.controller,
+                                "With --simulate: every joint's controller p, pd or pid (default: each joint's controller "
+                                "key, else p); gains from the joint keys derivative_gain_V_s_per_rad, "
+                                "integral_gain_V_per_rad_s, derivative_filter_s, e.g. --controller pid")
+                     ->check(CLI::IsMember(model::controller_names())));
+  sim->push_back(sub->add_option("--feedforward", a->sim.feedforward,
+                                "With --simulate: none (default), gravity (adds R g(q_ref) / (n Kt) volts, the voltage "
+                                "that holds the arm at the reference) or gravity+task (and the reference's velocity "
+                                "and acceleration through each joint's model, for a --move or --trajectory), e.g. --feedforward gravity")
+                     ->check(CLI::IsMember(analysis::feedforward_names())));
+  sub->add_flag("--gear-range", a->gear_range,
+                "The gear ratios each joint's drive can execute the --move/--trajectory task with (ideal tracking; "
+                "exit 1 naming the conflicting limits when a joint has none)");
+  gear->push_back(sub->add_option("--voltage-headroom", a->voltage_headroom,
+                                 "With --gear-range: fraction of the supply kept for the loop (default 0.1), e.g. --voltage-headroom 0.2")
+                     ->check(CLI::Range(0.0, 0.99)));
+  gear->push_back(sub->add_option("--holding", a->holding,
+                                 "With --gear-range: the gravity torque each joint must hold with its continuous current: "
+                                 "workspace (default, the worst pose over the joint limits) or task")
+                     ->check(CLI::IsMember({"workspace", "task"})));
 }
 
 void add_arm_command(CLI::App& app, int* exit_code) {
@@ -220,7 +283,9 @@ void add_arm_command(CLI::App& app, int* exit_code) {
       "joint, or a range of 2 pi or more, over one period (M and g are 2 pi-periodic). By default a grid of 73\n"
       "points per joint when that is at most 200000 evaluations (3-joint arms), else a Halton sample plus a\n"
       "local refinement of each extreme from its 4 best distinct poses within 200000 evaluations in all\n"
-      "(--evaluations N); the report says how many refinements agreed. --grid N forces a full grid. A request\n"
+      "(--evaluations N); the report says how many refinements agreed (to 1e-6 relative in value); an extreme\n"
+      "not yet confirmed is refined further, from where its refinements stopped and from spare distinct starts,\n"
+      "within the same budget. --grid N forces a full grid. A request\n"
       "estimated (from a measured evaluation) over --budget SECONDS (default 10) is refused before it starts.\n"
       "--simulate: the coupled arm, every motor with L di/dt = V - R i - n Ke q', gear, rotor n^2 Jm, viscous\n"
       "friction, under each joint's position loop V = Kp (q_ref - q) (the paper's unity feedback, Kp = 1 V/rad\n"
@@ -252,8 +317,16 @@ void add_arm_command(CLI::App& app, int* exit_code) {
       "R i + L di/dt + n Ke q' <= (1 - --voltage-headroom) supply_voltage_V, n |q'| <= max_motor_speed_rad_s, and\n"
       "holding the worst gravity torque (--holding workspace|task) within continuous_current_A; which limit binds at\n"
       "each end, and the task's demand at the config's n; no ratio: exit 1 naming the limits that conflict.\n"
+      "Held joints: a moving joint without motor data (no arm.joints.<name>) is held still by its gearbox at\n"
+      "arm.hold_rad (else 0, or the middle of its range when 0 is outside it): every command works on the\n"
+      "motorised joints with the held ones locked; --q takes the motorised joints' values, or all joints' (the\n"
+      "held ones then held there); every output names both (JSON motorised_joints, held_joints with the angle and\n"
+      "the torque that holds it at rest, and its largest over the run (--simulate) or over the motorised joints'\n"
+      "workspace (--workspace); a table line); a --step,\n"
+      "--move or --loop-gain on a held joint is refused (exit 2).\n"
       "Examples:\n"
       "  jointdyn arm configs/puma560.yaml --q 0,0.5,-1 --qd 1,0,0\n"
+      "  jointdyn arm configs/panda_shoulder_elbow.yaml --q 0,0,0,-1.2,0,1.57,0.78 --format json\n"
       "  jointdyn arm configs/paper_arm_dh.yaml --q 0,0.3,0.5 --qdd 1,1,1 --format json\n"
       "  jointdyn arm configs/puma560.yaml --workspace --grid 37 --format json\n"
       "  jointdyn arm configs/puma560.yaml --workspace --evaluations 20000 --budget 5\n"
@@ -295,53 +368,8 @@ void add_arm_command(CLI::App& app, int* exit_code) {
                                    "and independent position against time (with --simulate)"));
   sub->add_flag("--simulate", args->simulate,
                 "Coupled simulation of --step/--move/--trajectory references from rest at --q, with the amplifiers' limits, beside the independent-joint prediction");
-  std::vector<CLI::Option*> sim;
-  sim.push_back(sub->add_option("--step", args->sim.steps,
-                                "With --simulate: JOINT=RAD, that joint's reference steps by RAD at t = 0 (repeatable), "
-                                "e.g. --step joint2=0.5"));
-  sim.push_back(sub->add_option("--move", args->sim.moves,
-                                "With --simulate: JOINT=DELTA_RAD:DURATION_S, a rest-to-rest move of that joint starting "
-                                "at t = 0 (repeatable), e.g. --move joint2=1:1"));
-  sim.push_back(sub->add_option("--profile", args->sim.profile,
-                                "With --move: minimum-jerk (default, quintic) or trapezoid (velocity trapezoid, T/3 "
-                                "ramps), e.g. --profile trapezoid")
-                    ->check(CLI::IsMember({"minimum-jerk", "trapezoid"})));
-  sim.push_back(sub->add_option("--trajectory", args->sim.trajectory,
-                                "With --simulate: a reference CSV, columns time_s and <joint>_position_rad, e.g. "
-                                "--trajectory task.csv")
-                    ->check(kExistingFile));
-  sim.push_back(sub->add_option("--duration", args->sim.duration_s, "With --simulate: simulated time [s] (default 1), e.g. --duration 2"));
-  sim.push_back(sub->add_option("--gravity", args->gravity, "With --simulate: on (default) or off")
-                    ->check(CLI::IsMember({"on", "off"})));
-  sim.push_back(sub->add_option("--sample-rate", args->sim.sample_rate_hz,
-                                "With --simulate: position-loop rate [Hz], voltage held per period; 0 (default) = "
-                                "continuous loop, e.g. --sample-rate 1000"));
-  sim.push_back(sub->add_option("--dt", args->sim.dt_s,
-                                "With --simulate and a continuous loop: record interval [s] (default 1e-3)"));
-  sim.push_back(sub->add_option("--loop-gain", args->sim.loop_gains,
-                                "With --simulate: Kp [V/rad] of V = Kp (q_ref - q), for all joints (--loop-gain 250) or "
-                                "one (--loop-gain joint2=400; repeatable, later wins); default: each joint's loop_gain_V_per_rad key (1, unity feedback, unless set)"));
-  sim.push_back(sub->add_option("--controller", args->sim.controller,
-                                "With --simulate: every joint's controller p, pd or pid (default: each joint's controller "
-                                "key, else p); gains from the joint keys derivative_gain_V_s_per_rad, "
-                                "integral_gain_V_per_rad_s, derivative_filter_s, e.g. --controller pid")
-                     ->check(CLI::IsMember(model::controller_names())));
-  sim.push_back(sub->add_option("--feedforward", args->sim.feedforward,
-                                "With --simulate: none (default), gravity (adds R g(q_ref) / (n Kt) volts, the voltage "
-                                "that holds the arm at the reference) or gravity+task (and the reference's velocity "
-                                "and acceleration through each joint's model, for a --move or --trajectory), e.g. --feedforward gravity")
-                     ->check(CLI::IsMember(analysis::feedforward_names())));
-  sub->add_flag("--gear-range", args->gear_range,
-                "The gear ratios each joint's drive can execute the --move/--trajectory task with (ideal tracking; "
-                "exit 1 naming the conflicting limits when a joint has none)");
-  std::vector<CLI::Option*> gear;
-  gear.push_back(sub->add_option("--voltage-headroom", args->voltage_headroom,
-                                 "With --gear-range: fraction of the supply kept for the loop (default 0.1), e.g. --voltage-headroom 0.2")
-                     ->check(CLI::Range(0.0, 0.99)));
-  gear.push_back(sub->add_option("--holding", args->holding,
-                                 "With --gear-range: the gravity torque each joint must hold with its continuous current: "
-                                 "workspace (default, the worst pose over the joint limits) or task")
-                     ->check(CLI::IsMember({"workspace", "task"})));
+  std::vector<CLI::Option*> sim, gear;
+  add_simulate_options(sub, args.get(), &sim, &gear);
   add_units_option(sub, &args->units);
   sim.push_back(sub->get_option("--units"));
   sub->callback([args, exit_code, grid, evaluations, budget, sim, gear]() {
