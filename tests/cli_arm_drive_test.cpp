@@ -79,10 +79,19 @@ TEST(CliArmDrive, DesignChecksTheDesignedRatiosAgainstTheDrive) {
   for (const char* k : {"gear_ratio_min", "gear_ratio_max", "binding_min", "binding_max", "voltage_headroom", "peak_current_A",
                         "rms_current_A", "peak_voltage_V", "peak_motor_speed_rad_s", "holding_current_A"})
     EXPECT_TRUE(d.contains(k)) << k;
-  const RunResult free = run_jointdyn("design configs/puma560_re40.yaml --vary B=1e-5:10 --vary n=1:500" + task);
-  EXPECT_EQ(free.exit_code, 1) << free.err;
-  EXPECT_NE(free.err.find("design: joint joint2: n = "), std::string::npos) << free.err;
-  EXPECT_NE(free.err.find("holding_current"), std::string::npos) << free.err;
+  // A free n is searched inside each joint's drive range (the table's first lines say which), so no
+  // designed n falls outside it; a box below the shoulder's range exits 1 naming holding_current.
+  const RunResult free = run_jointdyn("design configs/puma560_re40.yaml --vary B=1e-5:10 --vary n=1:500 --rate 1000" + task);
+  const auto fj = nlohmann::json::parse(free.out);
+  for (const auto& jj : fj["joints"]) EXPECT_EQ(jj["drive"]["inside"], true) << jj["name"];
+  EXPECT_EQ(free.err.find("is below the drive's range"), std::string::npos) << free.err;
+  const RunResult table = run_jointdyn("design configs/puma560_re40.yaml --vary n=1:500 --rate 1000 --move joint2=1:1");
+  EXPECT_EQ(table.out.find("jointdyn design: configs/puma560_re40.yaml\n  n of joint1 searched in ["), 0u) << table.out;
+  const RunResult low = run_jointdyn("design configs/puma560_re40.yaml --vary n=1:20 --joint joint2" + task);
+  EXPECT_EQ(low.exit_code, 1) << low.err;
+  EXPECT_NE(low.err.find("design: joint joint2: no gear ratio in the --vary n box [1, 20] meets every limit"), std::string::npos)
+      << low.err;
+  EXPECT_NE(low.err.find("holding_current"), std::string::npos) << low.err;
   EXPECT_EQ(run_jointdyn("design configs/paper_joint1.yaml --move joint=1:1").exit_code, 2);
 }
 

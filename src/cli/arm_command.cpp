@@ -11,7 +11,9 @@
 #include "core/error.hpp"
 #include "io/arm_config.hpp"
 #include "io/output.hpp"
+#include "io/gnuplot_chart.hpp"
 #include "io/plot.hpp"
+#include "pipeline/figures.hpp"
 #include "pipeline/arm.hpp"
 #include "pipeline/arm_simulation.hpp"
 #include "pipeline/drive_design.hpp"
@@ -152,7 +154,14 @@ int run_simulate(const ArmArgs& a, const io::ArmConfig& cfg) {
   io::OutputSet outputs;  // the CSV and the plot together or not at all
   if (!a.out.empty()) outputs.stage(a.out, pipeline::arm_simulation_csv(r));
   std::string err;
-  if (!a.plot.empty() && !io::draw_plot(pipeline::arm_simulation_plot(r), a.plot, &outputs, &err)) {
+  // A task on an arm with drive data: positions, speed-torque planes and currents; else the step plot.
+  const std::vector<io::LineChart> task_charts =
+      req.moves.empty() && req.trajectory.empty() ? std::vector<io::LineChart>{} : pipeline::arm_task_charts(r, shown);
+  const bool png = a.plot.size() >= 4 && a.plot.substr(a.plot.size() - 4) == ".png";
+  const io::PlotJob job = task_charts.empty() ? pipeline::arm_simulation_plot(r)
+                                              : io::gnuplot_job(std::vector<io::ChartPanel>(task_charts.begin(), task_charts.end()),
+                                                                "jointdyn arm --simulate: the task and each drive", png);
+  if (!a.plot.empty() && !io::draw_plot(job, a.plot, &outputs, &err)) {
     std::cout << text;
     std::cerr << "error: " << err << "\narm: no output file written\n";
     return 1;

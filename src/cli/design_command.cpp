@@ -44,10 +44,17 @@ using JointRun = pipeline::JointDesign;
 // --plot: per joint the report's design map (pipeline/figures.hpp: the objective over the (B, n) log
 // box or along one variable, feasible region and optimum marked), drawn by gnuplot. Staged in
 // *outputs; false with *error when gnuplot is missing or fails.
-bool draw_map(const std::vector<JointRun>& runs, const std::string& path, io::OutputSet* outputs, std::string* error) {
+//! The design maps (a nominal design), then with a task each joint's speed-torque plane and current
+//! over the certificate's run.
+bool draw_map(const std::vector<JointRun>& runs, const pipeline::DesignOutcome& o, bool maps, const std::string& path,
+              const units::DisplayUnits& shown, io::OutputSet* outputs, std::string* error) {
   std::vector<io::ChartPanel> panels;
   for (const auto& r : runs)
-    if (const auto m = pipeline::design_map(r.problem, r.summary)) panels.push_back(pipeline::design_map_figure(*m));
+    if (const auto m = maps ? pipeline::design_map(r.problem, r.summary) : std::nullopt)
+      panels.push_back(pipeline::design_map_figure(*m));
+  if (o.task_run)
+    for (const auto& d : pipeline::drive_task_data(*o.task_run))
+      for (const auto& c : pipeline::drive_task_charts(d, shown)) panels.push_back(c);
   const bool png = path.size() >= 4 && path.substr(path.size() - 4) == ".png";
   return io::draw_plot(io::gnuplot_job(panels, "jointdyn design", png), path, outputs, error);
 }
@@ -107,12 +114,14 @@ int run_design(const DesignArgs& args) {
     std::cout << cfg.sources.to_text();
     return 0;
   }
-  if (ds.is_robust() && !args.plot.empty())
-    throw InputError("--plot", "the objective map is drawn for a nominal design only (drop --range/--robust)");
+  const bool task = !in.drive.task.moves.empty() || !in.drive.task.trajectory.empty();
+  if (ds.is_robust() && !args.plot.empty() && !(task && in.workspaces))
+    throw InputError("--plot", "the objective map is drawn for a nominal design only (drop --range/--robust; with "
+                               "--move on a rigid-body arm the plot shows each joint's speed-torque plane)");
   const units::DisplayUnits shown = units::DisplayUnits::parse(args.units);
   const pipeline::DesignOutcome o =
       pipeline::run_design(in, [](const std::string& note) { std::cerr << "design: " << note << "\n"; });
-  std::string text = "jointdyn design: " + in.source + "\n" + (in.gear ? in.gear->text() : "");
+  std::string text = "jointdyn design: " + in.source + "\n" + (in.gear ? in.gear->text() : "") + o.search_text;
   if (ds.is_robust())
     for (const auto& r : o.robust) text += robust_text(r, ds, shown);
   else
@@ -130,7 +139,7 @@ int run_design(const DesignArgs& args) {
     std::cerr << "design: " << out << " not written (no feasible design for every joint)\n";
   if (!args.plot.empty() && o.all_ok) {
     std::string err;
-    if (!draw_map(o.run.joints, args.plot, &outputs, &err)) {
+    if (!draw_map(o.run.joints, o, !ds.is_robust(), args.plot, shown, &outputs, &err)) {
       std::cerr << "design: " << err << "\ndesign: no output file written\n";
       return 1;
     }
@@ -156,8 +165,10 @@ void add_design_command(CLI::App& app, int* exit_code) {
       "Exit 0 with a feasible design for every joint; 1 when a box is infeasible (the constraint that cannot be\n"
       "met and the best value reached are named), the solver fails or --plot cannot be drawn; 2 on bad input.\n"
       "--out and --plot are written together or not at all.\n"
-      "A rigid-body arm with drive keys and a task (--move, --trajectory): each joint's designed n is checked against\n"
-      "the ratios its drive can execute the task with (jointdyn arm --gear-range), and the task is simulated at the\n"
+      "A rigid-body arm with drive keys and a task (--move, --trajectory): a varied n is searched only inside the ratios\n"
+      "its drive can execute the task with (jointdyn arm --gear-range) within the --vary n box (none there: exit 1\n"
+      "naming the limits that conflict, with the design at the closest n); the designed n is checked against that\n"
+      "range, and the task is simulated at the\n"
       "design with the amplifiers (as arm --simulate): certified (JSON per joint and top-level) only with the margins,\n"
       "n inside its range, no rating exceeded and an end error within --tracking-tolerance % of the move; else exit 1.\n"
       "Examples:\n"

@@ -29,6 +29,8 @@ struct ReportArgs {
   std::string out;
   std::string preset;
   std::vector<std::string> vary;
+  std::vector<std::string> moves;
+  std::string trajectory;
   bool quiet = false;
   Format format = Format::Table;
 };
@@ -43,6 +45,8 @@ std::string command_line(const ReportArgs& a) {
   for (const auto& d : a.data) t += " --data " + q(d);
   if (!a.preset.empty()) t += " --preset " + a.preset;
   for (const auto& v : a.vary) t += " --vary " + q(v);
+  for (const auto& m : a.moves) t += " --move " + q(m);
+  if (!a.trajectory.empty()) t += " --trajectory " + q(a.trajectory);
   return t + " --out " + q(a.out);
 }
 
@@ -67,6 +71,8 @@ int run_report(const ReportArgs& a) {
   }
   q.preset = a.preset;
   q.vary = a.vary;
+  q.moves = a.moves;
+  q.trajectory = a.trajectory;
   q.command_line = command_line(a);
   q.date_utc = date_utc();
   q.version = std::string("jointdyn ") + JOINTDYN_STR(JOINTDYN_VERSION);
@@ -105,7 +111,8 @@ void add_report_command(CLI::App& app, int* exit_code) {
       "  jointdyn report --data datasets/paper_joint1_step.csv --out report.html\n"
       "  jointdyn report --data datasets/paper_joint1_prbs.csv --vary B=1e-5:10 --vary n=1:100 --out report.html\n"
       "  jointdyn report configs/design_arm.yaml --out arm_report.html\n"
-      "  jointdyn report configs/puma560.yaml --out puma_report.html --format json   # a rigid-body arm config");
+      "  jointdyn report configs/puma560.yaml --out puma_report.html --format json   # a rigid-body arm config\n"
+      "  jointdyn report configs/puma560_re40.yaml --move joint2=1:1 --out drive.html   # + speed-torque planes");
   sub->add_option("config,--config", a->config,
                   "Fit config (data:/identify: sections), a record CSV (as --data takes it), or a joint/arm config for "
                   "margins and design only")
@@ -114,6 +121,12 @@ void add_report_command(CLI::App& app, int* exit_code) {
   sub->add_option("--out", a->out, "The HTML page to write (written whole or not at all)")->required();
   sub->add_option("--preset", a->preset, "Design constraint preset: classic (default) or paper");
   sub->add_option("--vary", a->vary, "Design variable NAME=LO:HI or NAME=V1,V2,... (repeatable), as `jointdyn design`");
+  sub->add_option("--move", a->moves,
+                  "Rigid-body arm with drive data: a task move JOINT=DELTA_RAD:DURATION_S (repeatable, as `jointdyn "
+                  "design --move`): the design simulated over it, per joint its speed-torque plane and current, "
+                  "e.g. --move joint2=1:1");
+  sub->add_option("--trajectory", a->trajectory, "Rigid-body arm: the task as a CSV (time_s, <joint>_position_rad)")
+      ->check(kExistingFile);
   sub->add_flag("-q,--quiet", a->quiet, "No progress on stderr");
   const std::map<std::string, Format> fmts{{"table", Format::Table}, {"json", Format::Json}};
   sub->add_option("--format", a->format,

@@ -74,10 +74,16 @@ std::vector<std::string> take_motor_parts(const std::vector<std::string>& set, M
   return rest;
 }
 
+// The varied n of ds (nullptr: n fixed).
+design::Variable* varied_n(io::DesignSettings* ds) {
+  for (auto& v : ds->variables)
+    if (v.name == "n" && (v.discrete() ? v.choices.size() > 1 : v.hi > v.lo)) return &v;
+  return nullptr;
+}
+
 bool n_is_varied(const io::DesignSettings& ds) {
-  for (const auto& v : ds.variables)
-    if (v.name == "n" && (v.discrete() ? v.choices.size() > 1 : v.hi > v.lo)) return true;
-  return false;
+  io::DesignSettings copy = ds;
+  return varied_n(&copy) != nullptr;
 }
 
 // A design on a fit needs every parameter it does not vary; those the data did not determine
@@ -143,11 +149,129 @@ std::optional<GearFromFit> gear_from_fit(const std::string& path, const MotorPar
 // A rigid-body arm config (arm.dh / arm.urdf, read by `jointdyn arm`): its motors as the joints,
 // Jl at the nominal pose, and each joint's link inertia over the workspace for --robust workspace.
 io::ModelConfig load_rigid_arm(const std::string& config, const std::vector<std::string>& set,
-                               std::optional<std::vector<JointWorkspace>>* ws) {
+                               std::optional<std::vector<JointWorkspace>>* ws, std::optional<io::ArmConfig>* arm_out) {
   io::ArmConfig arm = io::load_arm_config(config);
   for (const auto& kv : set) apply_set(kv, &arm.arm.motors, &arm.sources, "arm.joints.", nullptr);
   *ws = rigid_arm_workspaces(arm.arm);
-  return rigid_arm_model_config(arm, **ws);
+  io::ModelConfig cfg = rigid_arm_model_config(arm, **ws);
+  *arm_out = std::move(arm);
+  return cfg;
+}
+
+bool has_task(const DesignInputs& in) { return !in.drive.task.moves.empty() || !in.drive.task.trajectory.empty(); }
+
+// One joint's n search inside its drive's gear interval for the task (issue 22 item 5).
+struct GearSearch {
+  std::string joint;      // the joint's name
+  io::DesignSettings ds;  // the settings with n narrowed to the interval (or fixed at the closest n)
+  io::Json json;          // the drive block's "n_searched"
+  std::string line;       // the table's line
+  std::string error;      // the interval misses the box: the conflict, by how much, the closest n
+};
+
+std::string g4(double v) { return io::format_number(v, 4); }
+
+std::string range_text(double lo, double hi) { return "[" + g4(lo) + ", " + g4(hi) + "]"; }
+
+// The distance in log n from n to [lo, hi] (0 inside).
+double log_distance(double n, double lo, double hi) { return n < lo ? std::log(lo / n) : n > hi ? std::log(n / hi) : 0.0; }
+
+// The choice of v nearest [lo, hi] in log n.
+double nearest_choice(const design::Variable& v, double lo, double hi) {
+  double best = v.choices.front();
+  for (double c : v.choices)
+    if (log_distance(c, lo, hi) < log_distance(best, lo, hi)) best = c;
+  return best;
+}
+
+// Per joint of idx: the gear interval of its drive for the task over the --vary n box, and the
+// settings that search n only inside it.
+std::vector<GearSearch> gear_searches(const DesignInputs& in, const std::vector<size_t>& idx) {
+  io::DesignSettings base = in.ds;
+  const design::Variable box = *varied_n(&base);
+  DriveDesignRequest req = in.drive;
+  req.search.n_lo = box.lo;  // a list's lo / hi are its min / max
+  req.search.n_hi = box.hi;
+  const DriveDesignResult r = drive_gear_intervals(*in.arm, req);
+  const std::string box_text = "the --vary n " + std::string(box.discrete() ? "values in " : "box ") + range_text(box.lo, box.hi);
+  std::vector<GearSearch> out;
+  for (size_t j : idx) {
+    const JointDriveDesign& d = r.joints.at(j);
+    const design::GearInterval& g = d.interval;
+    GearSearch s;
+    s.joint = in.cfg.joints.at(j).name;
+    s.ds = base;
+    design::Variable& v = *varied_n(&s.ds);
+    const auto end = [](const std::string& b) { return b == "search range" ? std::string("the --vary n box") : b; };
+    if (!g.checked) {
+      s.line = "  n of " + s.joint + " searched in " + box_text + " (no drive limit given: unchecked)\n";
+      s.json = {{"lo", box.lo}, {"hi", box.hi}, {"vary_lo", box.lo}, {"vary_hi", box.hi}, {"checked", false}};
+      out.push_back(std::move(s));
+      continue;
+    }
+    double lo = g.n_min, hi = g.n_max;
+    std::string why;
+    if (g.feasible && v.discrete()) {
+      std::vector<double> inside;
+      for (double c : v.choices)
+        if (c >= g.n_min && c <= g.n_max) inside.push_back(c);
+      if (inside.empty()) {
+        const double c = nearest_choice(v, g.n_min, g.n_max);
+        why = "none of " + box_text + " lies in the drive's range " + range_text(g.n_min, g.n_max) + " (" + g.binding_min +
+              " sets the lower end, " + g.binding_max + " the upper); the nearest, " + g4(c) + ", is " +
+              g4(100.0 * std::expm1(log_distance(c, g.n_min, g.n_max))) + " % " + (c < g.n_min ? "below" : "above") + " it";
+      } else {
+        v.choices = inside;
+      }
+    } else if (g.feasible) {
+      v.lo = g.n_min;
+      v.hi = g.n_max;
+    } else {
+      why = "no gear ratio in " + box_text + " meets every limit of its drive for the task: " + g.message;
+    }
+    if (why.empty()) {
+      if (v.discrete()) lo = v.choices.front(), hi = v.choices.back();
+      s.line = "  n of " + s.joint + " searched in " + range_text(lo, hi) + ": its drive's gear range for the task within " +
+               box_text + " (" + end(g.binding_min) + " sets the lower end, " + end(g.binding_max) + " the upper)\n";
+    } else {
+      // The closest design: n fixed where the limits are least violated (the box's end nearest the range).
+      const double n = !v.discrete() ? g.closest_n : g.feasible ? nearest_choice(v, g.n_min, g.n_max)
+                                                                : nearest_choice(v, g.closest_n, g.closest_n);
+      v.lo = v.hi = n;
+      if (v.discrete()) v.choices = {n};
+      lo = hi = n;
+      s.error = "joint " + s.joint + ": " + why + "; designed at the closest n = " + g4(n) + " (not certified)";
+      s.line = "  n of " + s.joint + " fixed at " + g4(n) + ": " + why + "\n";
+    }
+    s.json = {{"lo", lo}, {"hi", hi}, {"vary_lo", box.lo}, {"vary_hi", box.hi}, {"checked", true},
+              {"inside", s.error.empty()}};
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+// Design the joint named joint ("" = all) with ds, appended to *o and *joints.
+void design_with(const DesignInputs& in, const io::DesignSettings& ds, const std::string& joint, const DesignNoteFn& note,
+                 DesignOutcome* o, io::Json* joints) {
+  if (ds.is_robust()) {
+    // Robust: every constraint over the set; all_ok only when each joint is certified.
+    for (auto& r : robust_design_joints(ds, in.cfg, joint, in.fit, in.workspaces ? &*in.workspaces : nullptr)) {
+      joints->push_back(robust_json(r, ds));
+      o->all_ok = o->all_ok && r.summary.ok();
+      if (!r.summary.ok() && note)
+        note("joint " + r.problem.name + ": " +
+             (r.summary.design.ok() ? "not certified over the set" : r.summary.design.message));
+      o->run.joints.push_back({r.joint_index, r.problem, r.summary.design});
+      o->robust.push_back(std::move(r));
+    }
+  } else {
+    DesignRun run = design_joints(ds, in.cfg, joint, note);
+    o->all_ok = o->all_ok && run.all_ok();
+    for (auto& r : run.joints) {
+      joints->push_back(design_json(r, ds));
+      o->run.joints.push_back(std::move(r));
+    }
+  }
 }
 
 }  // namespace
@@ -233,12 +357,19 @@ DesignInputs design_inputs(const DesignSettingsArgs& a) {
   in.joint = a.joint;
   in.drive = a.drive;
   in.tracking_tolerance_pct = a.tracking_tolerance_pct;
-  if (!a.drive.task.moves.empty() || !a.drive.task.trajectory.empty())
+  if (!a.drive.task.moves.empty() || !a.drive.task.trajectory.empty()) {
     if (a.model.empty() && !a.config.empty() && !io::is_rigid_body_arm_config(a.config))
       throw InputError("--move", "the drive check needs a rigid-body arm config (arm.urdf or arm.dh)");
+    // As the CLI's option checks, for every front end.
+    const double h = a.drive.search.voltage_headroom, tol = a.tracking_tolerance_pct;
+    if (!(h >= 0.0 && h <= 0.99))
+      throw InputError("--voltage-headroom", "expected the fraction of the supply kept for the loop in [0, 0.99], got " + num(h));
+    if (!(tol > 0.0 && std::isfinite(tol)))
+      throw InputError("--tracking-tolerance", "expected a number > 0 (% of the move), got " + num(tol));
+  }
   in.source = a.model.empty() ? a.config : (a.config.empty() ? a.model : a.config + " + " + a.model);
   const bool rigid = a.model.empty() && !a.config.empty() && io::is_rigid_body_arm_config(a.config);
-  in.cfg = rigid ? load_rigid_arm(a.config, set, &in.workspaces) : load_with_overrides(joints_from, set);
+  in.cfg = rigid ? load_rigid_arm(a.config, set, &in.workspaces, &in.arm) : load_with_overrides(joints_from, set);
   if (!a.model.empty()) in.fit = io::load_fit_result_info(a.model);
   io::ModelConfig& cfg = in.cfg;
   const std::string settings_file = a.config.empty() ? a.model : a.config;
@@ -261,32 +392,41 @@ DesignInputs design_inputs(const DesignSettingsArgs& a) {
 
 DesignOutcome run_design(const DesignInputs& in, const DesignNoteFn& note) {
   const io::ModelConfig& cfg = in.cfg;
-  const io::DesignSettings& ds = in.ds;
   DesignOutcome o;
+  o.all_ok = true;
   io::Json joints = io::Json::array();
-  if (ds.is_robust()) {
-    // Robust: every constraint over the set; all_ok only when each joint is certified.
-    o.robust = robust_design_joints(ds, cfg, in.joint, in.fit, in.workspaces ? &*in.workspaces : nullptr);
-    o.all_ok = true;
-    for (const auto& r : o.robust) {
-      joints.push_back(robust_json(r, ds));
-      o.all_ok = o.all_ok && r.summary.ok();
-      if (!r.summary.ok() && note)
-        note("joint " + r.problem.name + ": " +
-             (r.summary.design.ok() ? "not certified over the set" : r.summary.design.message));
-      o.run.joints.push_back({r.joint_index, r.problem, r.summary.design});
+  // With a task and n varied: each joint's n only inside its drive's gear interval.
+  io::DesignSettings probe = in.ds;
+  std::vector<GearSearch> searches;
+  if (in.arm && has_task(in) && varied_n(&probe)) {
+    std::vector<size_t> idx;
+    if (!in.joint.empty()) idx.push_back(cfg.joint_index(in.joint));
+    else
+      for (size_t j = 0; j < cfg.joints.size(); ++j) idx.push_back(j);
+    searches = gear_searches(in, idx);
+  }
+  if (searches.empty()) design_with(in, in.ds, in.joint, note, &o, &joints);
+  for (const GearSearch& s : searches) {
+    o.search_text += s.line;
+    design_with(in, s.ds, s.joint, note, &o, &joints);
+    if (!s.error.empty()) {
+      o.all_ok = false;
+      o.drive_errors.push_back(s.error);
+      if (note) note(s.error);
     }
-  } else {
-    o.run = design_joints(ds, cfg, in.joint, note);
-    o.all_ok = o.run.all_ok();
-    for (const auto& r : o.run.joints) joints.push_back(design_json(r, ds));
   }
   // With a task: each joint's drive check and the task simulated at the design (issue 22 items 5-6).
-  if (in.workspaces && (!in.drive.task.moves.empty() || !in.drive.task.trajectory.empty())) {
-    const auto c = design_drive_certificate(io::load_arm_config(cfg.path), in.drive, in.tracking_tolerance_pct,
-                                            cfg.analysis.sample_rate_hz, o.run, &joints, &o.drive_text);
-    o.certified = c.certified;
-    o.drive_errors = c.errors;
+  if (in.workspaces && has_task(in)) {
+    const auto c = design_drive_certificate(in.arm ? *in.arm : io::load_arm_config(cfg.path), in.drive,
+                                            in.tracking_tolerance_pct, cfg.analysis.sample_rate_hz, o.run, &joints,
+                                            &o.drive_text);
+    for (size_t i = 0; i < searches.size() && i < joints.size(); ++i) {
+      joints[i]["drive"]["n_searched"] = searches[i].json;
+      if (!searches[i].error.empty()) joints[i]["certified"] = false;
+    }
+    o.certified = c.certified && o.drive_errors.empty();
+    o.task_run = c.run;
+    o.drive_errors.insert(o.drive_errors.end(), c.errors.begin(), c.errors.end());
     o.all_ok = o.all_ok && c.certified;
     if (note)
       for (const auto& e : c.errors) note(e);

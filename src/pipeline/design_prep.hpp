@@ -15,6 +15,7 @@
 #include "io/model_config.hpp"
 #include "io/values.hpp"
 #include "pipeline/config_overrides.hpp"
+#include "pipeline/arm_simulation.hpp"
 #include "pipeline/design_joints.hpp"
 #include "pipeline/drive_design.hpp"
 #include "pipeline/robust_design.hpp"
@@ -65,6 +66,7 @@ struct DesignInputs {
   std::optional<io::FitResultInfo> fit;  //!< --model's fit: section
   std::optional<GearFromFit> gear;       //!< n varied on a fit: the motor/link split
   std::optional<std::vector<JointWorkspace>> workspaces;  //!< a rigid-body arm config (DH / URDF)
+  std::optional<io::ArmConfig> arm;     //!< that arm config (with --set), for the drive check
   DriveDesignRequest drive;             //!< the task of the drive check (none: unchecked)
   double tracking_tolerance_pct = 1.0;  //!< the task run's end error allowed [% of the move]
   std::string joint;   //!< only this joint ("" = all)
@@ -92,10 +94,18 @@ struct DesignOutcome {
   std::optional<bool> certified;          //!< with a task: every joint inside its drive and tracking
   std::vector<std::string> drive_errors;  //!< why not certified, one line each
   std::string drive_text;                 //!< the drive check's table lines, one per joint
+  //! With drive data, a task and n varied: per joint the n searched (the drive's gear interval for
+  //! the task within the --vary n box), the table's first lines.
+  std::string search_text;
+  std::optional<ArmSimulateResult> task_run;  //!< with a task: the certificate's run at the design
   io::Json json;                          //!< the report `--format json` prints
 };
 
-//! Design every joint (or in.joint) of in; note (may be empty) gets progress and refusals.
+//! Design every joint (or in.joint) of in; note (may be empty) gets progress and refusals. With a
+//! task on a rigid-body arm with drive data and n varied, each joint's n is searched only inside
+//! its gear interval (pipeline::drive_gear_intervals over the --vary n box); a joint whose
+//! interval misses the box is designed at the box's closest n (the least-violating one), named in
+//! drive_errors with the limits that conflict and by how much, and all_ok is false (exit 1).
 DesignOutcome run_design(const DesignInputs& in, const DesignNoteFn& note = {});
 
 }  // namespace jointdyn::pipeline

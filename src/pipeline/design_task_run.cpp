@@ -108,6 +108,7 @@ DesignDriveCertificate design_drive_certificate(const io::ArmConfig& cfg, const 
   }
   c.errors = check.errors;
   c.errors.insert(c.errors.end(), sim.errors.begin(), sim.errors.end());
+  c.run = sim.run;
   return c;
 }
 

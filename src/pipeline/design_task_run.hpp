@@ -42,6 +42,7 @@ DesignTaskRun simulate_design_task(const io::ArmConfig& cfg, const DesignTaskReq
 struct DesignDriveCertificate {
   bool certified = false;           //!< every designed joint certified
   std::vector<std::string> errors;  //!< why not, one line each (the drive check's, then the run's)
+  ArmSimulateResult run;            //!< the task's run at the design (for the speed-torque figure)
 };
 //! `design CONFIG --move ...` on a rigid-body arm: design_drive_check() at each joint's designed n
 //! and simulate_design_task() at its designed data; (*joints)[i] (the design's JSON of run.joints[i])

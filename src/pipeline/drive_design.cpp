@@ -13,6 +13,12 @@ namespace {
 
 std::string g4(double v) { return io::format_number(v, 4); }
 
+// The interval's ends are bisected to rel 1e-12 (design/drive_limits.hpp) and a design's n comes
+// back through log10: n within rel 1e-9 of an end is at that end.
+constexpr double kEndTol = 1e-9;
+bool below(double n, const design::GearInterval& g) { return n < g.n_min * (1.0 - kEndTol); }
+bool above(double n, const design::GearInterval& g) { return n > g.n_max * (1.0 + kEndTol); }
+
 io::Json num_or_null(double v) { return std::isfinite(v) ? io::Json(v) : io::Json(nullptr); }
 
 }  // namespace
@@ -124,7 +130,7 @@ io::Json joint_drive_json(const JointDriveDesign& d, double headroom) {
   o["binding_max"] = g.feasible ? io::Json(g.binding_max) : io::Json(nullptr);
   o["voltage_headroom"] = headroom;
   o["gear_ratio"] = d.config_gear_ratio;
-  o["inside"] = g.feasible && d.config_gear_ratio >= g.n_min && d.config_gear_ratio <= g.n_max;
+  o["inside"] = g.feasible && !below(d.config_gear_ratio, g) && !above(d.config_gear_ratio, g);
   o["peak_current_A"] = d.at_config.peak_current_A;
   o["rms_current_A"] = d.at_config.rms_current_A;
   o["peak_voltage_V"] = d.at_config.peak_voltage_V;
@@ -171,10 +177,10 @@ DesignDriveCheck design_drive_check(const io::ArmConfig& cfg, DriveDesignRequest
     c.drive.push_back(joint_drive_json(d, r.voltage_headroom));
     const std::string who = "joint " + d.name + ": ";
     if (!g.feasible) c.errors.push_back(who + g.message);
-    else if (n < g.n_min)
+    else if (below(n, g))
       c.errors.push_back(who + "n = " + g4(n) + " is below the drive's range [" + g4(g.n_min) + ", " + g4(g.n_max) + "] (" +
                          g.binding_min + " sets the lower end)");
-    else if (n > g.n_max)
+    else if (above(n, g))
       c.errors.push_back(who + "n = " + g4(n) + " is above the drive's range [" + g4(g.n_min) + ", " + g4(g.n_max) + "] (" +
                          g.binding_max + " sets the upper end)");
   }

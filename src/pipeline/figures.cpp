@@ -2,8 +2,12 @@
 #include "pipeline/figures.hpp"
 
 #include <cctype>
+#include <algorithm>
 #include <cmath>
 
+#include <tuple>
+
+#include "model/joint.hpp"
 #include "model/joint_fields.hpp"
 #include "pipeline/design_json.hpp"
 
@@ -190,6 +194,126 @@ std::vector<io::LineChart> validation_charts(const VoltageCheck& record) {
     c.series.push_back({"measured", ch.t_s, ch.measured, kMeasured, 1.5, false});
     c.series.push_back({"model", ch.t_s, ch.simulated, kModel, 3.0, true});
     out.push_back(std::move(c));
+  }
+  return out;
+}
+
+std::vector<DriveTaskData> drive_task_data(const ArmSimulateResult& r) {
+  std::vector<DriveTaskData> out;
+  const analysis::ArmTrajectory& tr = r.coupled;
+  for (size_t j = 0; j < r.drives.size() && j < r.joints.size(); ++j) {
+    const analysis::JointServo& s = r.drives[j];
+    if (!s.drive.any()) continue;
+    DriveTaskData d;
+    d.name = r.joints[j].name;
+    d.gear_ratio = s.motor.gear_ratio;
+    d.R_ohm = s.motor.resistance_ohm;
+    d.Kt_Nm_per_A = s.motor.torque_constant_Nm_per_A;
+    d.Ke_V_s_per_rad = model::lump(s.motor).Kb / d.gear_ratio;
+    d.limits = s.drive;
+    d.t_s = tr.t_s;
+    const Eigen::Index c = static_cast<Eigen::Index>(j);
+    for (Eigen::Index k = 0; k < static_cast<Eigen::Index>(tr.samples()) && k < tr.i_A.rows(); ++k) {
+      d.current_A.push_back(tr.i_A(k, c));
+      d.motor_speed_rad_s.push_back(d.gear_ratio * tr.qd_rad_s(k, c));
+    }
+    d.t_s.resize(d.current_A.size());
+    out.push_back(std::move(d));
+  }
+  return out;
+}
+
+std::vector<io::LineChart> drive_task_charts(const DriveTaskData& d, const units::DisplayUnits& shown) {
+  using units::Quantity;
+  const auto given = model::DriveLimits::given;
+  const double nKt = d.gear_ratio * d.Kt_Nm_per_A, us = shown.show(Quantity::AngularVelocity, 1.0);
+  const double ui = shown.show(Quantity::Current, 1.0);
+  const model::DriveLimits& L = d.limits;
+  io::LineChart p;
+  p.id = "speed-torque-" + figure_slug(d.name);
+  p.title = d.name + ": speed-torque plane at n = " + format_number(d.gear_ratio, 4) + " (link-side torque n Kt i)";
+  p.x = {"torque n Kt i", "N m"};
+  p.y = {"motor speed", shown.label(Quantity::AngularVelocity)};
+  p.height_px = 420;
+  std::vector<double> T, w;
+  double i2 = 0.0, w2 = 0.0, T_max = 0.0;
+  for (size_t k = 0; k < d.current_A.size(); ++k) {
+    T.push_back(nKt * d.current_A[k]);
+    w.push_back(us * d.motor_speed_rad_s[k]);
+    T_max = std::max(T_max, std::abs(T.back()));
+    if (k > 0) {  // trapezoidal rms over the run
+      const double h = d.t_s[k] - d.t_s[k - 1];
+      i2 += 0.5 * h * (d.current_A[k] * d.current_A[k] + d.current_A[k - 1] * d.current_A[k - 1]);
+      w2 += 0.5 * h * (d.motor_speed_rad_s[k] * d.motor_speed_rad_s[k] + d.motor_speed_rad_s[k - 1] * d.motor_speed_rad_s[k - 1]);
+    }
+  }
+  const double span = d.t_s.size() > 1 ? d.t_s.back() - d.t_s.front() : 0.0;
+  const double i_rms = span > 0.0 ? std::sqrt(i2 / span) : 0.0, w_rms = span > 0.0 ? std::sqrt(w2 / span) : 0.0;
+  for (const auto& [amps, label, color] : {std::tuple<double, const char*, const char*>{L.continuous_current_A, "continuous current", "#2ca02c"},
+                                           {L.peak_current_A, "peak current", "#d62728"}})
+    if (given(amps)) {
+      T_max = std::max(T_max, nKt * amps);
+      p.rules.push_back({true, nKt * amps, std::string(label) + " " + format_number(nKt * amps, 4) + " N m", color});
+      p.rules.push_back({true, -nKt * amps, "", color});
+    }
+  if (given(L.supply_voltage_V) && d.Ke_V_s_per_rad > 0.0) {
+    const double Tx = 1.2 * (T_max > 0.0 ? T_max : nKt);
+    for (const double V : {L.supply_voltage_V, -L.supply_voltage_V}) {
+      const auto speed = [&](double t) { return us * (V - d.R_ohm * t / nKt) / d.Ke_V_s_per_rad; };
+      p.series.push_back({std::string("supply ") + (V > 0 ? "+" : "-") + format_number(L.supply_voltage_V, 4) + " V: V = R i + Ke w",
+                          {-Tx, Tx}, {speed(-Tx), speed(Tx)}, "#9467bd", 1.5, true});
+    }
+  }
+  if (given(L.max_motor_speed_rad_s)) {
+    p.rules.push_back({false, us * L.max_motor_speed_rad_s, "max motor speed", "#8c564b"});
+    p.rules.push_back({false, -us * L.max_motor_speed_rad_s, "", "#8c564b"});
+  }
+  p.series.push_back({"task (" + d.source + ")", T, w, kMeasured, 1.5, false});
+  p.points.push_back({nKt * i_rms, us * w_rms, "rms operating point", "#ff7f0e"});
+  io::LineChart c;
+  c.id = "task-current-" + figure_slug(d.name);
+  c.title = d.name + ": motor current over the task (" + d.source + ")";
+  c.x = {"time", "s"};
+  c.y = {"current", shown.label(Quantity::Current)};
+  std::vector<double> i;
+  for (double a : d.current_A) i.push_back(ui * a);
+  c.series.push_back({"current", d.t_s, i, kMeasured, 1.5, false});
+  if (!d.t_s.empty())
+    c.series.push_back({"rms " + format_number(ui * i_rms, 4), {d.t_s.front(), d.t_s.back()}, {ui * i_rms, ui * i_rms}, kModel, 1.2, true});
+  for (const auto& [amps, label, color] : {std::tuple<double, const char*, const char*>{L.continuous_current_A, "continuous", "#2ca02c"},
+                                           {L.peak_current_A, "peak", "#d62728"}})
+    if (given(amps)) {
+      c.rules.push_back({false, ui * amps, label, color});
+      c.rules.push_back({false, -ui * amps, "", color});
+    }
+  return {p, c};
+}
+
+std::vector<io::LineChart> arm_task_charts(const ArmSimulateResult& r, const units::DisplayUnits& shown) {
+  const std::vector<DriveTaskData> drives = drive_task_data(r);
+  std::vector<io::LineChart> out;
+  if (drives.empty()) return out;
+  const analysis::ArmTrajectory& tr = r.coupled;
+  const double ua = shown.show(units::Quantity::Angle, 1.0);
+  for (size_t j = 0; j < r.joints.size(); ++j) {
+    io::LineChart c;
+    c.id = "task-position-" + figure_slug(r.joints[j].name);
+    c.title = r.joints[j].name + ": position over the task (coupled arm, amplifier limits)";
+    c.x = {"time", "s"};
+    c.y = {"position", shown.label(units::Quantity::Angle)};
+    std::vector<double> q, ref;
+    const Eigen::Index col = static_cast<Eigen::Index>(j);
+    for (Eigen::Index k = 0; k < tr.q_rad.rows() && k < tr.q_ref_rad.rows(); ++k) {
+      q.push_back(ua * tr.q_rad(k, col));
+      ref.push_back(ua * tr.q_ref_rad(k, col));
+    }
+    std::vector<double> t(tr.t_s.begin(), tr.t_s.begin() + static_cast<std::ptrdiff_t>(q.size()));
+    c.series.push_back({"reference", t, ref, "#777777", 1.2, true});
+    c.series.push_back({"coupled", t, q, kMeasured, 1.8, false});
+    out.push_back(c);
+    for (const auto& d : drives)
+      if (d.name == r.joints[j].name)
+        for (auto& dc : drive_task_charts(d, shown)) out.push_back(std::move(dc));
   }
   return out;
 }

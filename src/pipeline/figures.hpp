@@ -11,7 +11,9 @@
 #include "identify/fit.hpp"
 #include "io/gnuplot_chart.hpp"
 #include "io/svg_chart.hpp"
+#include "model/drive.hpp"
 #include "model/transfer_function.hpp"
+#include "pipeline/arm_simulation.hpp"
 #include "pipeline/design_map.hpp"
 #include "pipeline/validate.hpp"
 
@@ -39,6 +41,36 @@ io::LineChart force_chart(const std::string& title, const std::string& force_uni
 //! A voltage-driven record checked by `jointdyn validate`: per channel the measured trace and the
 //! model's simulation.
 std::vector<io::LineChart> validation_charts(const VoltageCheck& record);
+
+//! One joint's drive over a task (issue 22 item 6): the motor, its gear ratio and ratings, and the
+//! task's operating points (motor current and rotor speed at each instant).
+struct DriveTaskData {
+  std::string name;
+  double gear_ratio = 1.0, R_ohm = 1.0, Kt_Nm_per_A = 0.1;
+  double Ke_V_s_per_rad = 0.1;  //!< motor side: the back-EMF per rotor speed (lump().Kb / n)
+  model::DriveLimits limits;
+  std::vector<double> t_s, current_A, motor_speed_rad_s;
+  std::string source = "simulated";  //!< where the operating points come from (the legend says)
+};
+
+//! Per joint of a simulated run whose drive has a rating given: its DriveTaskData (coupled run).
+std::vector<DriveTaskData> drive_task_data(const ArmSimulateResult& r);
+
+//! The motor's speed-torque plane as motor-sizing tools draw it (id "speed-torque-<joint>"), then
+//! the current over the task ("task-current-<joint>"). The plane: x the link-side torque
+//! T = n Kt i [N m], y the rotor speed w_m [rad/s, or shown's unit]; the continuous and peak current
+//! limits as vertical rules at T = +-n Kt i (labels "continuous current", "peak current"), the
+//! supply lines V = +-Vs = R i + Ke w_m as series "supply +Vs" / "supply -Vs" (w_m = (+-Vs - R T / (n
+//! Kt)) / Ke, drawn over +-1.2 x the largest torque shown), the rotor speed limit as horizontal
+//! rules at +-w_max, the task's operating points (T(t), w_m(t)) as a series (source's label), and
+//! the rms point (n Kt i_rms, rms w_m) marked. The current chart: i(t), rules at +-peak and
+//! +-continuous, the rms as a dashed series. A rating not given draws nothing.
+std::vector<io::LineChart> drive_task_charts(const DriveTaskData& d, const units::DisplayUnits& shown = {});
+
+//! `arm --simulate --plot` of a task on an arm with drive data: per joint its position against the
+//! reference (coupled run, id "task-position-<joint>"), then, where a rating is given, its
+//! drive_task_charts. Empty when no joint has drive data.
+std::vector<io::LineChart> arm_task_charts(const ArmSimulateResult& r, const units::DisplayUnits& shown = {});
 
 //! A name as an id: every character but letters and digits becomes '-'.
 std::string figure_slug(const std::string& s);

@@ -12,6 +12,8 @@
 #include "model/joint_fields.hpp"
 #include "pipeline/design_json.hpp"
 #include "pipeline/design_prep.hpp"
+#include "pipeline/design_task_run.hpp"
+#include "pipeline/figures.hpp"
 #include "pipeline/fit_prep.hpp"
 
 namespace jointdyn::pipeline {
@@ -70,6 +72,27 @@ void run_loops(const ReportRequest& q, ReportRun* run, const ReportNoteFn& note)
   }
 }
 
+// A task on a rigid-body arm: the design's certificate run (as `jointdyn design --move`), its figures.
+void run_drive(const io::ArmConfig& arm, const DriveDesignRequest& drive, ReportRun* run, const ReportNoteFn& note) {
+  DesignRun d;
+  for (const auto& j : run->joints)
+    if (j.design.summary.status != design::DesignStatus::NotRun) d.joints.push_back(j.design);
+  io::Json joints = io::Json::array();
+  for (size_t i = 0; i < d.joints.size(); ++i) joints.push_back(io::Json::object());
+  std::string text;
+  const DesignDriveCertificate c = design_drive_certificate(arm, drive, 1.0, run->model.analysis.sample_rate_hz, d, &joints, &text);
+  for (const auto& e : c.errors) say(note, "design: " + e);
+  const std::vector<DriveTaskData> data = drive_task_data(c.run);
+  for (size_t i = 0; i < d.joints.size(); ++i) {
+    ReportJoint& r = run->joints[d.joints[i].joint_index];
+    r.drive = joints[i]["drive"];
+    r.drive["certified"] = joints[i]["certified"];
+    r.drive_text = "Drive of " + r.name + ": " + joints[i]["drive"]["message"].get<std::string>() + ".";
+    for (const auto& dd : data)
+      if (dd.name == r.name) r.drive_charts = drive_task_charts(dd);
+  }
+}
+
 }  // namespace
 
 int ReportRun::exit_code() const {
@@ -113,9 +136,17 @@ ReportRun run_report(const ReportRequest& q, const ReportNoteFn& note) {
     throw InputError("command line", "no data: give --data FILE.csv (repeatable), a fit config with data.files, or "
                                      "a joint/arm config (margins and design only)");
   }
+  if (!q.moves.empty() || !q.trajectory.empty()) {
+    if (!in.arm) throw InputError("--move", "the drive's figures need a rigid-body arm config (arm.urdf or arm.dh)");
+    in.drive.task.moves = q.moves;
+    in.drive.task.trajectory = q.trajectory;
+  }
+  const std::optional<io::ArmConfig> arm = in.arm;
+  const DriveDesignRequest drive = in.drive;
   run.model = std::move(in.cfg);
   run.design_settings = std::move(in.ds);
   if (!run.fitted || run.fit.outcome != identify::FitOutcome::Failed) run_loops(q, &run, note);
+  if (arm && (!drive.task.moves.empty() || !drive.task.trajectory.empty())) run_drive(*arm, drive, &run, note);
   run.page = report_page(run, q);
   run.html = io::html_report(run.page);
   return run;
@@ -164,7 +195,8 @@ io::Json report_json(const ReportRun& run, const std::string& out) {
                       {"pm_deg", io::json_number(j.margins.margins.pm_deg)},
                       {"closed_loop_stable", j.margins.margins.closed_loop_stable},
                       {"margins_met", j.margins_met},
-                      {"design", d}});
+                      {"design", d},
+                      {"drive", j.drive}});
   }
   return {{"out", out}, {"exit_code", run.exit_code()}, {"fitted", run.fitted}, {"verdicts", verdicts},
           {"warnings", report_warnings(run)}, {"joints", joints}, {"units", "SI"}};

@@ -27,6 +27,10 @@ struct ReportRequest {
   std::vector<std::string> data;  //!< measurement CSVs (replace the config's data.files)
   std::string preset;             //!< design preset: "" (config's, else classic), classic, paper
   std::vector<std::string> vary;  //!< --vary NAME=LO:HI or NAME=V1,V2 (io::apply_vary)
+  //! --move / --trajectory on a rigid-body arm with drive data: the design simulated over this task
+  //! (the certificate of `jointdyn design`), and per joint its speed-torque plane and current.
+  std::vector<std::string> moves;
+  std::string trajectory;
   std::string command_line;       //!< the command as run, shown in the header
   std::string date_utc;           //!< when, shown in the header (the caller reads the clock)
   std::string version;            //!< "jointdyn 0.1.0"
@@ -42,6 +46,10 @@ struct ReportJoint {
   std::vector<analysis::FrequencyPoint> bode;
   JointDesign design;
   std::optional<DesignMap> map;
+  //! With a task: the drive check's line and the speed-torque plane and current over the task.
+  std::string drive_text;
+  std::vector<io::LineChart> drive_charts;
+  io::Json drive = io::Json::object();  //!< the design JSON's "drive" block (report --format json)
 };
 
 struct ReportRun {

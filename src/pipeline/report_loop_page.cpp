@@ -121,7 +121,18 @@ std::vector<io::ReportSection> joint_sections(const ReportRun& run, const Report
                          ". GM is marked at the phase crossover wg (red), PM at the gain crossover wp (green).");
   b.tables.push_back(margins_table(run, j));
   b.charts = bode_charts(j.name, j.loop, j.margins.margins, j.bode);
-  return {b, design_section(run, j)};
+  std::vector<io::ReportSection> out{b, design_section(run, j)};
+  if (!j.drive_charts.empty()) {  // a task on a rigid-body arm with drive data (report --move)
+    io::ReportSection d;
+    d.id = "drive-" + figure_slug(j.name);
+    d.heading = "Drive of joint " + j.name + " over the task: speed-torque plane and current";
+    d.paragraphs.push_back(j.drive_text + " The task simulated on the coupled arm at the design, with the amplifier's "
+                           "limits: the operating points in the motor's speed-torque plane (link-side torque n Kt i) "
+                           "against the continuous and peak current limits and the supply lines V = R i + Ke w.");
+    d.charts = j.drive_charts;
+    out.push_back(d);
+  }
+  return out;
 }
 
 io::ReportVerdict margins_verdict(const ReportRun& run) {
