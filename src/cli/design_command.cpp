@@ -238,11 +238,9 @@ void add_design_command(CLI::App& app, int* exit_code) {
                   "Rigid-body arm: the task as a CSV (time_s, <joint>_position_rad) for the drive check")
       ->check(kExistingFile);
   sub->add_option("--voltage-headroom", args->d.drive.search.voltage_headroom,
-                  "With --move/--trajectory: fraction of the supply kept for the loop (default 0.1)")
-      ->check(CLI::Range(0.0, 0.99));
+                  "With --move/--trajectory: fraction of the supply kept for the loop, in [0, 0.99] (default 0.1)");
   sub->add_option("--tracking-tolerance", args->d.tracking_tolerance_pct,
-                  "With --move/--trajectory: the simulated task's end error allowed [% of the move] (default 1)")
-      ->check(CLI::PositiveNumber);
+                  "With --move/--trajectory: the simulated task's end error allowed [% of the move], > 0 (default 1)");
   sub->callback([args, exit_code]() { *exit_code = run_design(*args); });
 }
 

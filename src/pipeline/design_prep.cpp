@@ -357,10 +357,10 @@ DesignInputs design_inputs(const DesignSettingsArgs& a) {
   in.joint = a.joint;
   in.drive = a.drive;
   in.tracking_tolerance_pct = a.tracking_tolerance_pct;
-  if (!a.drive.task.moves.empty() || !a.drive.task.trajectory.empty()) {
+  if (!a.drive.task.moves.empty() || !a.drive.task.trajectory.empty())
     if (a.model.empty() && !a.config.empty() && !io::is_rigid_body_arm_config(a.config))
       throw InputError("--move", "the drive check needs a rigid-body arm config (arm.urdf or arm.dh)");
-    // As the CLI's option checks, for every front end.
+  {  // checked here for every front end (the CLI's flags and Python's keywords)
     const double h = a.drive.search.voltage_headroom, tol = a.tracking_tolerance_pct;
     if (!(h >= 0.0 && h <= 0.99))
       throw InputError("--voltage-headroom", "expected the fraction of the supply kept for the loop in [0, 0.99], got " + num(h));

@@ -34,7 +34,8 @@ endforeach()
 set(JOINTDYN_PYTHON_DIR ${PROJECT_BINARY_DIR}/python CACHE INTERNAL "Folder to put on sys.path for `import jointdyn`")
 set(JOINTDYN_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} CACHE INTERNAL "python3 the module is built for (tests/python runs under it)")
 # NO_EXTRAS: no LTO (a link of minutes on this machine for no measurable gain) and no strip.
-pybind11_add_module(jointdyn_python MODULE NO_EXTRAS ${CMAKE_CURRENT_SOURCE_DIR}/jointdyn_module.cpp)
+pybind11_add_module(jointdyn_python MODULE NO_EXTRAS ${CMAKE_CURRENT_SOURCE_DIR}/jointdyn_module.cpp
+                    ${CMAKE_CURRENT_SOURCE_DIR}/arm_module.cpp)
 target_link_libraries(jointdyn_python PRIVATE jointdyn::pipeline)
 target_compile_options(jointdyn_python PRIVATE -Wall -Wextra)
 set_target_properties(jointdyn_python PROPERTIES OUTPUT_NAME _jointdyn

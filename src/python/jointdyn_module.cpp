@@ -1,5 +1,5 @@
-// jointdyn/python/jointdyn_module.cpp: the Python module (pybind11; the only file that includes
-// it). Each function calls the library functions the matching CLI command calls and returns the
+// jointdyn/python/jointdyn_module.cpp: the Python module (pybind11, included only under src/python/;
+// arm() in arm_module.cpp). Each function calls the library functions the matching CLI command calls and returns the
 // CLI's JSON (--format json) as a dict: the same keys and values ("inf"/"-inf" strings and None
 // for NaN, as the CLI writes them); simulate returns the CSV's columns as numpy arrays.
 // Bad input raises ValueError with the CLI's message (jointdyn::InputError); an unknown keyword
@@ -35,79 +35,10 @@
 #include "pipeline/fit_prep.hpp"
 #include "pipeline/report.hpp"
 #include "pipeline/design_json.hpp"
-
-namespace py = pybind11;
+#include "module_common.hpp"
 
 namespace jointdyn::python {
 namespace {
-using io::Json;
-
-py::object to_python(const Json& j) {
-  switch (j.type()) {
-    case Json::value_t::null: return py::none();
-    case Json::value_t::boolean: return py::bool_(j.get<bool>());
-    case Json::value_t::number_integer: return py::int_(j.get<long long>());
-    case Json::value_t::number_unsigned: return py::int_(j.get<unsigned long long>());
-    case Json::value_t::number_float: return py::float_(j.get<double>());
-    case Json::value_t::string: return py::str(j.get<std::string>());
-    case Json::value_t::array: {
-      py::list l;
-      for (const auto& e : j) l.append(to_python(e));
-      return std::move(l);
-    }
-    case Json::value_t::object: {
-      py::dict d;
-      for (auto it = j.begin(); it != j.end(); ++it) d[py::str(it.key())] = to_python(it.value());
-      return std::move(d);
-    }
-    default: return py::none();
-  }
-}
-
-std::string num_text(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
-}
-
-//! The keyword options of one function: unknown names are a TypeError with a did-you-mean.
-class Options {
- public:
-  Options(std::string fn, const py::kwargs& kw, const std::vector<std::string>& allowed) : fn_(std::move(fn)) {
-    for (auto item : kw) {
-      const std::string name = py::cast<std::string>(item.first);
-      bool known = false;
-      for (const auto& a : allowed) known = known || a == name;
-      if (!known) {
-        const std::string hint = io::closest_match(name, allowed);
-        std::string list;
-        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        throw py::type_error(fn_ + "() got an unexpected keyword argument '" + name + "'" +
-                             (hint.empty() ? "" : " (did you mean '" + hint + "'?)") + "; options: " + list);
-      }
-      if (!item.second.is_none()) values_[name] = py::reinterpret_borrow<py::object>(item.second);
-    }
-  }
-  bool has(const std::string& name) const { return values_.count(name) > 0; }
-  py::object raw(const std::string& name) const { return values_.at(name); }
-  //! Sets *out when the option was given (and not None); TypeError when it has the wrong type.
-  template <class T>
-  bool get(const std::string& name, T* out) const {
-    auto it = values_.find(name);
-    if (it == values_.end()) return false;
-    try {
-      *out = it->second.cast<T>();
-    } catch (const py::cast_error&) {
-      throw py::type_error(fn_ + "(): option '" + name + "' has the wrong type (" +
-                           py::cast<std::string>(py::str(it->second.get_type().attr("__name__"))) + ")");
-    }
-    return true;
-  }
-
- private:
-  std::string fn_;
-  std::map<std::string, py::object> values_;
-};
 
 //! A 1-D array of finite numbers; ValueError naming the field (and the sample) otherwise.
 std::vector<double> samples(const std::string& field, const py::object& obj, long expected = -1) {
@@ -363,7 +294,8 @@ py::object design(const std::string& config, const py::kwargs& kw) {
   const Options o("design", kw, {"model", "joint", "preset", "vary", "objective", "min_gm", "min_pm", "min_peak",
                                  "global_algorithm", "local_algorithm", "seed", "global_evals", "local_evals",
                                  "verify_grid", "robust", "range", "rate", "computation_delay", "set",
-                                 "check_points"});
+                                 "check_points", "move", "profile", "trajectory", "q", "voltage_headroom",
+                                 "tracking_tolerance"});
   // The keywords as `jointdyn design`'s flags, through the same preparation and run.
   pipeline::DesignSettingsArgs d;
   d.config = config;
@@ -393,6 +325,13 @@ py::object design(const std::string& config, const py::kwargs& kw) {
                                 {"local_evals", d.local_evals}, {"verify_grid", d.verify_grid},
                                 {"check_points", d.check_points}})
     if (o.has(name) && v < 0) throw InputError(name, "expected a whole number >= 0");
+  // The task of the drive check (`--move`, `--trajectory`, `--voltage-headroom`, `--tracking-tolerance`).
+  if (o.has("move")) d.drive.task.moves = texts(o.raw("move"));
+  o.get("profile", &d.drive.task.profile);
+  o.get("trajectory", &d.drive.task.trajectory);
+  o.get("q", &d.drive.task.q0_rad);
+  o.get("voltage_headroom", &d.drive.search.voltage_headroom);
+  o.get("tracking_tolerance", &d.tracking_tolerance_pct);
   const pipeline::DesignInputs in = pipeline::design_inputs(d);
   pipeline::DesignOutcome out;
   {
@@ -543,7 +482,13 @@ PYBIND11_MODULE(_jointdyn, m) {
         "vary (\"B=1e-5:10\", a list of those, or {\"B\": (lo, hi), \"n\": [5, 10]}), objective, min_gm, min_pm, "
         "min_peak, global_algorithm, local_algorithm, seed, global_evals, local_evals, verify_grid, robust "
         "(\"workspace\", \"fit:2\"), range (as vary), rate [Hz], computation_delay, set ({\"Jm\": 2e-4} or "
-        "[\"Jm=2e-4\"]), check_points. The same preparation and refusals as the CLI (pipeline::design_inputs).");
+        "[\"Jm=2e-4\"]), check_points; on a rigid-body arm with drive data the task: move ([\"joint2=1:1\"]), profile, "
+        "trajectory (a CSV), q (the start), voltage_headroom, tracking_tolerance [% of the move]. The same preparation "
+        "and refusals as the CLI (pipeline::design_inputs).");
+  m.def("arm", &arm, py::arg("config"),
+        "arm(config, **options) -> dict: `jointdyn arm CONFIG --format json`. Options: q, qd, qdd (the dynamics at a "
+        "state); workspace=True (grid, evaluations, budget); simulate=True (step, move, profile, trajectory, duration, "
+        "gravity, sample_rate, dt, loop_gain); gear_range=True (move, profile, trajectory, holding, voltage_headroom).");
   m.def("report", &report, py::arg("config") = "",
         "report(config='', **options) -> dict: `jointdyn report CONFIG --format json` (verdicts, warnings, per joint "
         "margins and design), the HTML page written to out= when given. Options: data (a CSV or a list), out, preset, "

@@ -6,10 +6,12 @@
     design("configs/paper_joint1.yaml", preset="paper") # jointdyn design CONFIG --format json
     simulate("configs/paper_joint1.yaml", input="step", duration=1.0, dt=1e-4)  # CSV columns as arrays
     report("", data="datasets/spiky_prbs.csv", out="r.html")   # jointdyn report --format json
+    arm("configs/puma560_re40.yaml", simulate=True, move=["joint2=1:1"], duration=1.5)  # jointdyn arm --format json
+    design("configs/puma560_re40.yaml", vary="n=1:500", move=["joint2=1:1"], rate=1000)  # drive check + task run
 
 Dicts carry the CLI's keys and values: "inf"/"-inf" strings where the JSON has them, None for null.
 Bad input raises ValueError with the CLI's message; an unknown option raises TypeError.
 """
-from ._jointdyn import design, fit, margins, report, simulate
+from ._jointdyn import arm, design, fit, margins, report, simulate
 
-__all__ = ["margins", "fit", "design", "report", "simulate"]
+__all__ = ["margins", "fit", "design", "report", "simulate", "arm"]

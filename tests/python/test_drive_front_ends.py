@@ -1,0 +1,75 @@
+"""The drive workflow (issue 22) from Python and from the CLI: design with a task on a rigid-body arm
+(pipeline::DesignSettingsArgs: move, trajectory, voltage_headroom, tracking_tolerance) and arm()
+(pipeline/arm.hpp, pipeline/arm_simulation.hpp, pipeline/drive_design.hpp) give the CLI's JSON and
+refuse what it refuses with its message."""
+import pytest
+
+import jointdyn
+from conftest import run_cli, without
+from test_front_ends import cli
+
+TRIAL = "configs/puma560_re40.yaml"
+MOVES = ["joint1=1:1", "joint2=1:1", "joint3=1:1"]
+
+REFUSED = [
+    (["design", "configs/paper_joint1.yaml", "--move", "joint=1:1"],
+     ("design", ["configs/paper_joint1.yaml"], {"move": "joint=1:1"}), "needs a rigid-body arm config"),
+    (["design", TRIAL, "--move", "joint2=1:1", "--voltage-headroom", "1.5"],
+     ("design", [TRIAL], {"move": ["joint2=1:1"], "voltage_headroom": 1.5}), "in [0, 0.99], got 1.5"),
+    (["design", TRIAL, "--move", "joint2=1:1", "--tracking-tolerance", "0"],
+     ("design", [TRIAL], {"move": ["joint2=1:1"], "tracking_tolerance": 0.0}), "expected a number > 0"),
+    (["design", TRIAL, "--move", "joint9=1:1"],
+     ("design", [TRIAL], {"move": ["joint9=1:1"]}), "joint9"),
+    (["arm", TRIAL, "--simulate", "--grid", "9"], ("arm", [TRIAL], {"simulate": True, "grid": 9}), "belongs to --workspace"),
+    (["arm", TRIAL, "--workspace", "--q", "0,0,0"], ("arm", [TRIAL], {"workspace": True, "q": [0, 0, 0]}),
+     "give it without --q/--qd/--qdd"),
+    (["arm", TRIAL], ("arm", [TRIAL], {}), "give --q Q1,Q2,..."),
+    (["arm", TRIAL, "--simulate", "--step", "joint9=0.5"], ("arm", [TRIAL], {"simulate": True, "step": ["joint9=0.5"]}),
+     "joint9"),
+]
+
+
+@pytest.mark.parametrize("args,call,part", REFUSED, ids=[" ".join(c[0][:5]) for c in REFUSED])
+def test_refused_alike(args, call, part):
+    code, _, msg = cli(*args)
+    assert code == 2, (args, msg)
+    assert part in msg
+    fn, pargs, kwargs = call
+    with pytest.raises(ValueError) as e:
+        getattr(jointdyn, fn)(*pargs, **kwargs)
+    assert str(e.value) == msg
+
+
+def test_design_with_a_task_alike():
+    args = [TRIAL, "--vary", "n=1:500", "--rate", "1000", "--tracking-tolerance", "2"]
+    for m in MOVES:
+        args += ["--move", m]
+    c = run_cli("design", *args, "--format", "json")
+    p = jointdyn.design(TRIAL, vary="n=1:500", rate=1000, move=MOVES, tracking_tolerance=2.0)
+    drop = ("joints.wall_time_s",)
+    assert without(p, *drop) == without(c, *drop)
+    assert c["certified"] is True
+    for j in c["joints"]:  # each n inside the interval it was searched in
+        d = j["drive"]
+        n, s = d["gear_ratio"], d["n_searched"]
+        assert d["inside"] and s["lo"] * (1 - 1e-9) <= n <= s["hi"] * (1 + 1e-9), d
+
+
+ARMS = [
+    (["--q", "0,0.3,0.5", "--qd", "0.1,0,0", "--qdd", "1,1,1"], {"q": [0, 0.3, 0.5], "qd": [0.1, 0, 0], "qdd": [1, 1, 1]}),
+    (["--workspace", "--grid", "9"], {"workspace": True, "grid": 9}),
+    (["--simulate", "--move", "joint2=1:1", "--duration", "1.2", "--sample-rate", "1000"],
+     {"simulate": True, "move": ["joint2=1:1"], "duration": 1.2, "sample_rate": 1000}),
+    (["--simulate", "--step", "joint2=0.5", "--loop-gain", "250", "--duration", "0.3", "--gravity", "off"],
+     {"simulate": True, "step": "joint2=0.5", "loop_gain": 250, "duration": 0.3, "gravity": False}),
+    (["--gear-range", "--move", "joint1=1:1", "--move", "joint2=1:1", "--voltage-headroom", "0.2"],
+     {"gear_range": True, "move": ["joint1=1:1", "joint2=1:1"], "voltage_headroom": 0.2}),
+]
+
+
+@pytest.mark.parametrize("args,kwargs", ARMS, ids=[" ".join(a[:2]) for a, _ in ARMS])
+def test_arm_alike(args, kwargs):
+    c = run_cli("arm", TRIAL, *args, "--format", "json")
+    p = jointdyn.arm(TRIAL, **kwargs)
+    drop = ("time_s", "estimate_s", "seconds_per_evaluation", "integrator.wall_time_s")
+    assert without(p, *drop) == without(c, *drop)
