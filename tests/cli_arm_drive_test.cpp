@@ -95,6 +95,24 @@ TEST(CliArmDrive, DesignChecksTheDesignedRatiosAgainstTheDrive) {
   EXPECT_EQ(run_jointdyn("design configs/paper_joint1.yaml --move joint=1:1").exit_code, 2);
 }
 
+// report --move on the trial arm: per joint the speed-torque plane and the current over the task
+// (the design's certificate run), and the drive block in its JSON; a joint config is refused.
+TEST(CliArmDrive, ReportShowsTheSpeedTorquePlaneOfEachJoint) {
+  const std::string html = write_temp("drive_report.html", "");
+  const RunResult r = run_jointdyn("report configs/puma560_re40.yaml --move joint2=1:1 --out " + html + " --format json -q");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& d = j["joints"][1]["drive"];
+  EXPECT_EQ(d["gear_ratio"], 300.0);
+  EXPECT_LE(d["simulated"]["peak_current_A"].get<double>(), 10.0 + 1e-9);
+  EXPECT_TRUE(d["certified"].is_boolean());
+  const std::string page = slurp(html);
+  for (const char* id : {"speed-torque-joint1", "speed-torque-joint2", "task-current-joint2"})
+    EXPECT_NE(page.find(std::string("id=\"") + id + "\""), std::string::npos) << id;
+  EXPECT_NE(page.find("supply +48 V"), std::string::npos);
+  EXPECT_EQ(run_jointdyn("report configs/paper_joint1.yaml --move joint=1:1 --out " + html).exit_code, 2);
+}
+
 // A joint config's implausible drive key loads with a warning naming its line (every command that
 // reads a joint config through load_with_overrides).
 TEST(CliArmDrive, ImplausibleDriveKeyWarnsOnStderr) {

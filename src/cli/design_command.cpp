@@ -54,7 +54,9 @@ bool draw_map(const std::vector<JointRun>& runs, const pipeline::DesignOutcome& 
       panels.push_back(pipeline::design_map_figure(*m));
   if (o.task_run)
     for (const auto& d : pipeline::drive_task_data(*o.task_run))
-      for (const auto& c : pipeline::drive_task_charts(d, shown)) panels.push_back(c);
+      for (const auto& r : runs)
+        if (r.problem.name == d.name)  // the designed joints only (--joint)
+          for (const auto& c : pipeline::drive_task_charts(d, shown)) panels.push_back(c);
   const bool png = path.size() >= 4 && path.substr(path.size() - 4) == ".png";
   return io::draw_plot(io::gnuplot_job(panels, "jointdyn design", png), path, outputs, error);
 }
@@ -176,6 +178,7 @@ void add_design_command(CLI::App& app, int* exit_code) {
       "  jointdyn design configs/paper_joint2.yaml --out design2.yaml && jointdyn margins design2.yaml\n"
       "  jointdyn design configs/design_arm.yaml --plot map.svg --format json\n"
       "  jointdyn design configs/paper_arm.yaml --vary B=1e-5:10 --vary n=1:100\n"
+      "  jointdyn design configs/puma560_re40.yaml --vary n=1:500 --rate 1000 --move joint2=1:1 --plot drive.svg\n"
       "  jointdyn design configs/paper_joint1.yaml --vary Kp=0.1:100 --objective crossover   # loop gain [V/rad]\n"
       "  jointdyn design configs/paper_joint1.yaml --vary Kp=0.1:100 --objective crossover --rate 1000\n"
       "  jointdyn fit --data datasets/paper_joint1_step.csv --out fit.yaml\n"

@@ -264,10 +264,15 @@ std::vector<io::LineChart> drive_task_charts(const DriveTaskData& d, const units
                           {-Tx, Tx}, {speed(-Tx), speed(Tx)}, "#9467bd", 1.5, true});
     }
   }
+  double w_max = 0.0;  // the axes hold every limit line and the task (a renderer draws no line off its axes)
+  for (double v : w) w_max = std::max(w_max, std::abs(v));
   if (given(L.max_motor_speed_rad_s)) {
+    w_max = std::max(w_max, us * L.max_motor_speed_rad_s);
     p.rules.push_back({false, us * L.max_motor_speed_rad_s, "max motor speed", "#8c564b"});
     p.rules.push_back({false, -us * L.max_motor_speed_rad_s, "", "#8c564b"});
   }
+  if (T_max > 0.0) p.x.lo = -1.2 * T_max, p.x.hi = 1.2 * T_max;
+  if (w_max > 0.0) p.y.lo = -1.1 * w_max, p.y.hi = 1.1 * w_max;
   p.series.push_back({"task (" + d.source + ")", T, w, kMeasured, 1.5, false});
   p.points.push_back({nKt * i_rms, us * w_rms, "rms operating point", "#ff7f0e"});
   io::LineChart c;
@@ -280,12 +285,16 @@ std::vector<io::LineChart> drive_task_charts(const DriveTaskData& d, const units
   c.series.push_back({"current", d.t_s, i, kMeasured, 1.5, false});
   if (!d.t_s.empty())
     c.series.push_back({"rms " + format_number(ui * i_rms, 4), {d.t_s.front(), d.t_s.back()}, {ui * i_rms, ui * i_rms}, kModel, 1.2, true});
+  double i_max = 0.0;
+  for (double a : i) i_max = std::max(i_max, std::abs(a));
   for (const auto& [amps, label, color] : {std::tuple<double, const char*, const char*>{L.continuous_current_A, "continuous", "#2ca02c"},
                                            {L.peak_current_A, "peak", "#d62728"}})
     if (given(amps)) {
+      i_max = std::max(i_max, ui * amps);
       c.rules.push_back({false, ui * amps, label, color});
       c.rules.push_back({false, -ui * amps, "", color});
     }
+  if (i_max > 0.0) c.y.lo = -1.1 * i_max, c.y.hi = 1.1 * i_max;
   return {p, c};
 }
 

@@ -64,7 +64,8 @@ std::vector<DriveTaskData> drive_task_data(const ArmSimulateResult& r);
 //! Kt)) / Ke, drawn over +-1.2 x the largest torque shown), the rotor speed limit as horizontal
 //! rules at +-w_max, the task's operating points (T(t), w_m(t)) as a series (source's label), and
 //! the rms point (n Kt i_rms, rms w_m) marked. The current chart: i(t), rules at +-peak and
-//! +-continuous, the rms as a dashed series. A rating not given draws nothing.
+//! +-continuous, the rms as a dashed series. A rating not given draws nothing. The axes' ranges are
+//! fixed to hold every limit line and the task (torque +-1.2 x, speed and current +-1.1 x the largest).
 std::vector<io::LineChart> drive_task_charts(const DriveTaskData& d, const units::DisplayUnits& shown = {});
 
 //! `arm --simulate --plot` of a task on an arm with drive data: per joint its position against the
