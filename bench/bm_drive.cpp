@@ -2,7 +2,8 @@
 // 560 links 1-3, RE 40 motors, 48 V / 10 A): one task check (the arm's inverse dynamics along
 // three 1 rad / 1 s minimum-jerk moves at 1 ms plus the coupled simulation of the same task with
 // the amplifiers, target <= 50 ms), the gear interval of the three joints (design::gear_interval
-// on the sampled task), and the whole --gear-range pipeline (with the workspace's gravity search).
+// on the sampled task), the whole --gear-range pipeline (with the workspace's gravity search), and a
+// design with the task (n searched inside the intervals, then the certificate's run).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -12,6 +13,7 @@
 #include "io/arm_config.hpp"
 #include "model/arm_dynamics.hpp"
 #include "pipeline/arm_simulation.hpp"
+#include "pipeline/design_prep.hpp"
 #include "pipeline/drive_design.hpp"
 
 namespace {
@@ -88,6 +90,23 @@ void BM_GearRangePipeline(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_GearRangePipeline)->Unit(benchmark::kMillisecond);
+
+// The other target (<= 1 s): `design` of the trial with a free n in [1, 500] and the task:
+// the gear intervals first, the three joints designed inside them, the drive check and the task
+// simulated at the design (pipeline::run_design, as the CLI and Python run it).
+void BM_DesignWithTask(benchmark::State& state) {
+  jointdyn::pipeline::DesignSettingsArgs a;
+  a.config = kTrial;
+  a.vary = {"n=1:500"};
+  a.rate.rate_hz = 1000.0;
+  a.drive.task.moves = {"joint1=1:1", "joint2=1:1", "joint3=1:1"};
+  const auto in = jointdyn::pipeline::design_inputs(a);
+  for (auto _ : state) {
+    const auto o = jointdyn::pipeline::run_design(in);
+    benchmark::DoNotOptimize(o.all_ok);
+  }
+}
+BENCHMARK(BM_DesignWithTask)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 BENCHMARK_MAIN();
