@@ -36,6 +36,11 @@ set(JOINTDYN_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} CACHE INTERNAL "python3 the
 # NO_EXTRAS: no LTO (a link of minutes on this machine for no measurable gain) and no strip.
 pybind11_add_module(jointdyn_python MODULE NO_EXTRAS ${CMAKE_CURRENT_SOURCE_DIR}/jointdyn_module.cpp
                     ${CMAKE_CURRENT_SOURCE_DIR}/arm_module.cpp)
+# Its own headers as "python/file.hpp", as every module's: an include root holding python -> src/python.
+set(python_root ${JOINTDYN_INCLUDE_ROOTS}/python)
+file(MAKE_DIRECTORY ${python_root})
+file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR} ${python_root}/python SYMBOLIC)
+target_include_directories(jointdyn_python PRIVATE ${python_root})
 target_link_libraries(jointdyn_python PRIVATE jointdyn::pipeline)
 target_compile_options(jointdyn_python PRIVATE -Wall -Wextra)
 set_target_properties(jointdyn_python PROPERTIES OUTPUT_NAME _jointdyn

@@ -6,7 +6,7 @@
 #include "pipeline/arm.hpp"
 #include "pipeline/arm_simulation.hpp"
 #include "pipeline/drive_design.hpp"
-#include "module_common.hpp"
+#include "python/module_common.hpp"
 
 namespace jointdyn::python {
 

@@ -35,7 +35,7 @@
 #include "pipeline/fit_prep.hpp"
 #include "pipeline/report.hpp"
 #include "pipeline/design_json.hpp"
-#include "module_common.hpp"
+#include "python/module_common.hpp"
 
 namespace jointdyn::python {
 namespace {
