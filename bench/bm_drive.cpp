@@ -43,15 +43,17 @@ void BM_DriveTaskCheck(benchmark::State& state) {
   o.duration_s = 1.0;
   o.sample_rate_hz = 1000.0;
   if (state.range(0) > 0) o.ode.abs_tol = o.ode.rel_tol = std::pow(10.0, -static_cast<double>(state.range(0)));
-  long steps = 0;
+  long steps = 0, rejected = 0;
   for (auto _ : state) {
     const auto tasks = design::task_link_torques(arm, ref, 1.0, 1e-3, true);
     const auto tr = analysis::simulate_coupled(arm, drives, s, ref, o);
     steps = tr.steps;
+    rejected = tr.rejected;
     benchmark::DoNotOptimize(tasks.data());
     benchmark::DoNotOptimize(tr.q_rad.data());
   }
   state.counters["dopri5_steps"] = static_cast<double>(steps);
+  state.counters["rejected"] = static_cast<double>(rejected);
 }
 // Argument: the integrator's tolerance 10^-arg (0: the default 1e-8).
 BENCHMARK(BM_DriveTaskCheck)->Arg(0)->Arg(6)->Unit(benchmark::kMillisecond);
