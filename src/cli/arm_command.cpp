@@ -11,9 +11,12 @@
 #include "core/error.hpp"
 #include "io/arm_config.hpp"
 #include "io/output.hpp"
+#include "io/gnuplot_chart.hpp"
 #include "io/plot.hpp"
+#include "pipeline/figures.hpp"
 #include "pipeline/arm.hpp"
 #include "pipeline/arm_held.hpp"
+#include "pipeline/arm_json.hpp"
 #include "pipeline/arm_simulation.hpp"
 #include "pipeline/drive_design.hpp"
 #include "model/joint_fields.hpp"
@@ -96,18 +99,14 @@ void check_combination(const ArmArgs& a) {
     throw InputError("arm", "give --q Q1,Q2,... (dynamics at a state), --workspace, --simulate or --gear-range (see jointdyn arm --help)");
 }
 
-// The JSON with the motorised and held joints (pipeline/arm_held.hpp), as printed.
-std::string with_held(io::Json j, const io::ArmConfig& cfg, const std::vector<pipeline::HeldJoint>& held) {
-  pipeline::add_held_json(cfg, held, &j);
-  return io::dump_json(j) + "\n";
-}
 
 int run_state(const ArmArgs& a, const io::ArmConfig& cfg) {
   const auto s = pipeline::arm_state(cfg, a.q, a.qd, a.qdd);
   for (const auto& w : pipeline::out_of_range(cfg, s.q)) std::cerr << "warning: " << w << "\n";
-  const auto held = pipeline::held_joints(cfg, s.q, s.qd, s.qdd);
-  const std::string text = a.format == Format::Json ? with_held(pipeline::arm_state_json(cfg, s), cfg, held)
-                                                    : pipeline::held_text(cfg, held) + pipeline::arm_state_text(cfg, s);
+  const std::string text = a.format == Format::Json
+                               ? io::dump_json(pipeline::state_json_with_held(cfg, s)) + "\n"
+                               : pipeline::held_text(cfg, pipeline::held_joints(cfg, s.q, s.qd, s.qdd)) +
+                                     pipeline::arm_state_text(cfg, s);
   io::OutputSet outputs;
   if (!a.out.empty()) outputs.stage(a.out, text);
   outputs.commit();
@@ -126,7 +125,7 @@ int run_workspace(const ArmArgs& a, const io::ArmConfig& cfg) {
   const pipeline::WorkspaceRun run = pipeline::run_workspace(cfg, req);
   auto held = pipeline::held_joints(cfg, pipeline::motorised_pose(cfg));
   pipeline::add_workspace_gravity(cfg, run.options, &held);
-  const std::string text = a.format == Format::Json ? with_held(pipeline::workspace_json(cfg, run), cfg, held)
+  const std::string text = a.format == Format::Json ? io::dump_json(pipeline::workspace_json_with_held(cfg, run)) + "\n"
                                                     : pipeline::held_text(cfg, held) + pipeline::workspace_text(cfg, run);
   io::OutputSet outputs;
   if (!a.out.empty()) outputs.stage(a.out, text);
@@ -152,7 +151,7 @@ int run_simulate(const ArmArgs& a, const io::ArmConfig& cfg) {
   const units::DisplayUnits shown = simulation_units(a.units);
   const pipeline::ArmSimulateResult r = pipeline::simulate_arm(cfg, req);
   for (const auto& w : r.warnings) std::cerr << "warning: " << w << "\n";  // the config's and --q's too
-  const std::string text = a.format == Format::Json ? with_held(pipeline::arm_simulation_json(r), cfg, r.held)
+  const std::string text = a.format == Format::Json ? io::dump_json(pipeline::simulation_json_with_held(cfg, r)) + "\n"
                                                     : pipeline::held_text(cfg, r.held) + pipeline::arm_simulation_text(r, shown);
   if (!r.ok()) {
     std::cout << text;
@@ -163,7 +162,14 @@ int run_simulate(const ArmArgs& a, const io::ArmConfig& cfg) {
   io::OutputSet outputs;  // the CSV and the plot together or not at all
   if (!a.out.empty()) outputs.stage(a.out, pipeline::arm_simulation_csv(r));
   std::string err;
-  if (!a.plot.empty() && !io::draw_plot(pipeline::arm_simulation_plot(r), a.plot, &outputs, &err)) {
+  // A task on an arm with drive data: positions, speed-torque planes and currents; else the step plot.
+  const std::vector<io::LineChart> task_charts =
+      req.moves.empty() && req.trajectory.empty() ? std::vector<io::LineChart>{} : pipeline::arm_task_charts(r, shown);
+  const bool png = a.plot.size() >= 4 && a.plot.substr(a.plot.size() - 4) == ".png";
+  const io::PlotJob job = task_charts.empty() ? pipeline::arm_simulation_plot(r)
+                                              : io::gnuplot_job(std::vector<io::ChartPanel>(task_charts.begin(), task_charts.end()),
+                                                                "jointdyn arm --simulate: the task and each drive", png);
+  if (!a.plot.empty() && !io::draw_plot(job, a.plot, &outputs, &err)) {
     std::cout << text;
     std::cerr << "error: " << err << "\narm: no output file written\n";
     return 1;
@@ -189,9 +195,11 @@ int run_gear_range(const ArmArgs& a, const io::ArmConfig& cfg) {
   const pipeline::DriveDesignResult r = pipeline::drive_gear_intervals(cfg, req);
   for (const auto& w : r.warnings) std::cerr << "warning: " << w << "\n";
   const units::DisplayUnits shown = simulation_units(a.units);
-  const auto held = pipeline::held_joints(cfg, pipeline::motorised_pose(cfg, a.q));
-  const std::string text = a.format == Format::Json ? with_held(pipeline::drive_design_json(r), cfg, held)
-                                                    : pipeline::held_text(cfg, held) + pipeline::drive_design_text(r, shown);
+  const std::string text =
+      a.format == Format::Json
+          ? io::dump_json(pipeline::gear_range_json_with_held(cfg, r, a.q)) + "\n"
+          : pipeline::held_text(cfg, pipeline::held_joints(cfg, pipeline::motorised_pose(cfg, a.q))) +
+                pipeline::drive_design_text(r, shown);
   io::OutputSet outputs;
   if (!a.out.empty()) outputs.stage(a.out, text);
   outputs.commit();

@@ -1,5 +1,6 @@
 // jointdyn/pipeline/arm_held.cpp: the held joints of an arm config and the torque that holds them.
 #include "pipeline/arm_held.hpp"
+#include "pipeline/arm_json.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -120,6 +121,32 @@ void refuse_held_specs(const io::ArmConfig& cfg, const std::vector<std::string>&
                                    io::format_number(cfg.held_rad[h], 6) + " rad; give it motor data (arm.joints." +
                                    name + ") to move it");
   }
+}
+
+io::Json state_json_with_held(const io::ArmConfig& cfg, const ArmState& s) {
+  io::Json j = arm_state_json(cfg, s);
+  add_held_json(cfg, held_joints(cfg, s.q, s.qd, s.qdd), &j);
+  return j;
+}
+
+io::Json workspace_json_with_held(const io::ArmConfig& cfg, const WorkspaceRun& run) {
+  auto held = held_joints(cfg, motorised_pose(cfg));
+  add_workspace_gravity(cfg, run.options, &held);
+  io::Json j = workspace_json(cfg, run);
+  add_held_json(cfg, held, &j);
+  return j;
+}
+
+io::Json simulation_json_with_held(const io::ArmConfig& cfg, const ArmSimulateResult& r) {
+  io::Json j = arm_simulation_json(r);
+  add_held_json(cfg, r.held, &j);
+  return j;
+}
+
+io::Json gear_range_json_with_held(const io::ArmConfig& cfg, const DriveDesignResult& r, const std::vector<double>& q) {
+  io::Json j = drive_design_json(r);
+  add_held_json(cfg, held_joints(cfg, motorised_pose(cfg, q)), &j);
+  return j;
 }
 
 }  // namespace jointdyn::pipeline
