@@ -16,15 +16,18 @@ using namespace jointdyn;
 
 namespace {
 
-// time_s, per joint position and torque; joint3 as a current (tau / (n Kt)).
-std::string write_log(const std::string& name, unsigned seed, const io::ArmConfig& cfg) {
+// time_s, per joint position and torque; joint3 as a current (tau / (n Kt)). friction: by default
+// 5.8, 9.5, 4 N m s/rad viscous, 2, 3, 1.5 N m Coulomb, 0.5, -1, 0.3 N m offsets.
+std::string write_log(const std::string& name, unsigned seed, const io::ArmConfig& cfg, const test::ArmFriction* friction = nullptr,
+                      double noise_Nm = 0.5) {
   const model::ArmDynamics dyn(cfg.arm);
   test::ArmFriction fr;
   fr.fv = Eigen::Vector3d(5.8, 9.5, 4.0), fr.fc = Eigen::Vector3d(2.0, 3.0, 1.5), fr.offset = Eigen::Vector3d(0.5, -1.0, 0.3);
+  if (friction) fr = *friction;
   test::ArmLogOptions lo;
   lo.seed = seed;
   lo.duration_s = 10.0;
-  lo.noise_Nm = 0.5;
+  lo.noise_Nm = noise_Nm;
   const identify::ArmRecord r = test::synthetic_arm_log(dyn, fr, lo);
   const double gain3 = cfg.arm.motors[2].gear_ratio * cfg.arm.motors[2].torque_constant_Nm_per_A;
   std::string csv = "time_s,joint1_position_rad,joint1_torque_Nm,joint2_position_rad,joint2_torque_Nm,joint3_position_rad,joint3_current_A\n";
@@ -153,4 +156,63 @@ TEST(CliArmIdentify, ConsistentSetWrittenAsArmConfig) {
   EXPECT_GT(id.arm.motors[2].motor_inertia_kg_m2, 0.0);
   const test::RunResult a = test::run_jointdyn("arm " + yaml + " --q 0,0.5,-1 --format json");
   EXPECT_EQ(a.exit_code, 0) << a.err;
+}
+
+// Issue 25 item 6, the path from log to design: a log of the PUMA with catalogue motors and a
+// 48 V / 10 A amplifier (configs/puma560_re40.yaml) -> `fit --arm-config` -> the identified arm read
+// by `arm --workspace`, `design --robust workspace --move` and `arm --simulate --move`, each giving
+// the truth's (the source config's) answer: the identified config keeps the motor and drive data.
+TEST(CliArmIdentify, IdentifiedArmFeedsWorkspaceDesignAndSimulation) {
+  const io::ArmConfig cfg = io::load_arm_config(test::source_dir() + "/configs/puma560_re40.yaml");
+  test::ArmFriction fr;  // the config's: viscous n^2 Bm, no Coulomb friction, no offset
+  fr.fv.resize(3), fr.fc = Eigen::Vector3d::Zero(), fr.offset = Eigen::Vector3d::Zero();
+  for (int j = 0; j < 3; ++j) {
+    const model::JointParams& m = cfg.arm.motors[static_cast<size_t>(j)];
+    fr.fv[j] = m.gear_ratio * m.gear_ratio * m.motor_damping_Nms_per_rad;
+  }
+  const std::string log = write_log("re40.csv", 5, cfg, &fr, 0.05);  // a torque sensor's noise: joint 3's rotor to 1 %
+  const std::string yaml = test::temp_dir() + "/re40_identified.yaml";
+  const test::RunResult f = test::run_jointdyn("fit configs/puma560_re40.yaml --data " + log + " --arm-config " + yaml + " -q");
+  ASSERT_EQ(f.exit_code, 0) << f.err;
+  const io::ArmConfig id = io::load_arm_config(yaml);
+  ASSERT_EQ(id.drives.size(), 3u);
+  for (size_t j = 0; j < 3; ++j) {  // carried over from the source config
+    EXPECT_EQ(id.drives[j].supply_voltage_V, 48.0);
+    EXPECT_EQ(id.drives[j].peak_current_A, 10.0);
+    EXPECT_EQ(id.drives[j].continuous_current_A, 3.0);
+    EXPECT_EQ(id.drives[j].max_motor_speed_rad_s, 1256.6);
+    EXPECT_EQ(id.arm.motors[j].loop_gain_V_per_rad, 100.0);
+    EXPECT_EQ(id.arm.motors[j].gear_ratio, cfg.arm.motors[j].gear_ratio);
+    EXPECT_EQ(id.arm.motors[j].resistance_ohm, 1.16);
+  }
+  auto json_of = [](const std::string& args) {
+    const test::RunResult r = test::run_jointdyn(args + " --format json");
+    EXPECT_EQ(r.exit_code, 0) << args << "\n" << r.err;
+    return nlohmann::json::parse(r.out);
+  };
+  // Workspace: each joint's reflected-inertia range (n Jm + Jl / n) within 2 % of the truth's. (Jl
+  // alone may differ: joint 1's rotor Ia regroups with link 1's Izz, and only their sum is determined.)
+  const auto wt = json_of("arm configs/puma560_re40.yaml --workspace"), wi = json_of("arm " + yaml + " --workspace");
+  for (size_t j = 0; j < 3; ++j)
+    for (const char* k : {"reflected_inertia_min_kg_m2", "reflected_inertia_max_kg_m2"}) {
+      const double t = wt["joints"][j][k].get<double>();
+      EXPECT_NEAR(wi["joints"][j][k].get<double>(), t, 0.02 * t) << wt["joints"][j]["name"] << " " << k;
+    }
+  // Robust design with the drive check of a 1 rad / 1 s move of joint2: certified, and the gear
+  // ratios its drive can execute it with within 1 % of the truth's ([194.9, 369.2]).
+  const std::string design = " --robust workspace --move joint2=1:1 --tracking-tolerance 2";
+  const auto dt = json_of("design configs/puma560_re40.yaml" + design), di = json_of("design " + yaml + design);
+  EXPECT_TRUE(di["certified"].get<bool>());
+  const auto& gt = dt["joints"][1]["drive"];
+  const auto& gi = di["joints"][1]["drive"];
+  for (const char* k : {"gear_ratio_min", "gear_ratio_max"})
+    EXPECT_NEAR(gi[k].get<double>(), gt[k].get<double>(), 0.01 * gt[k].get<double>()) << k;
+  EXPECT_TRUE(gi["simulated"]["tracks"].get<bool>());
+  EXPECT_TRUE(gi["simulated"]["within_ratings"].get<bool>());
+  // The simulated task: joint2's end error within 0.05 % of the move of the truth's.
+  const std::string sim = " --simulate --move joint2=1:1 --duration 1.5 --sample-rate 1000";
+  const auto st = json_of("arm configs/puma560_re40.yaml" + sim), si = json_of("arm " + yaml + sim);
+  EXPECT_NEAR(si["joints"][1]["tracking"]["end_error_pct"].get<double>(),
+              st["joints"][1]["tracking"]["end_error_pct"].get<double>(), 0.05);
+  EXPECT_EQ(si["joints"][1]["drive"]["limits"]["supply_voltage_V"].get<double>(), 48.0);
 }

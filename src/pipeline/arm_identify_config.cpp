@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "io/joint_writer.hpp"
+#include "model/drive.hpp"
 #include "pipeline/arm_identify.hpp"
 
 namespace jointdyn::pipeline {
@@ -96,6 +97,9 @@ ArmConfigFiles consistent_arm_config(const ArmFitRun& run, const std::string& ya
     jo.write_name = false;
     jo.arm_joint = true;
     y << "    " << moving[k]->joint_name << ":\n" << io::joint_yaml(p, jo) << "      coulomb_friction_Nm: " << num(Fc) << "\n";
+    if (k < run.cfg.drives.size())  // the drive's ratings, as the source config gives them (design --move checks them)
+      for (const model::DriveField& d : model::drive_fields())
+        if (model::DriveLimits::given(run.cfg.drives[k].*d.member)) y << "      " << d.key << ": " << num(run.cfg.drives[k].*d.member) << "\n";
   }
   if (t.offset) y << "# Torque offsets identified (not part of an arm config): " << offsets.str() << "\n";
   f.yaml = y.str();
