@@ -9,7 +9,9 @@
 #include <Eigen/Core>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "identify/arm_signals.hpp"
@@ -102,6 +104,28 @@ inline identify::ArmRecord synthetic_arm_log(const model::ArmDynamics& dyn, cons
     r.tau_Nm.row(static_cast<Eigen::Index>(k)) = taus[k].transpose();
   }
   return r;
+}
+
+//! The record as CSV text: header[0] the time column, then per joint its position and its torque
+//! column (header.size() == 1 + 2 dof), the time written times time_scale and the positions times
+//! q_scale (e.g. 1e3 and 180 / pi for a logger writing ms and degrees).
+inline std::string arm_log_csv(const identify::ArmRecord& r, const std::vector<std::string>& header, double time_scale = 1.0,
+                               double q_scale = 1.0) {
+  std::string csv;
+  for (size_t c = 0; c < header.size(); ++c) csv += (c ? "," : "") + header[c];
+  csv += "\n";
+  char buf[64];
+  for (size_t k = 0; k < r.t_s.size(); ++k) {
+    const Eigen::Index i = static_cast<Eigen::Index>(k);
+    std::snprintf(buf, sizeof buf, "%.12g", r.t_s[k] * time_scale);
+    csv += buf;
+    for (int j = 0; j < r.dof(); ++j) {
+      std::snprintf(buf, sizeof buf, ",%.17g,%.17g", r.q_rad(i, j) * q_scale, r.tau_Nm(i, j));
+      csv += buf;
+    }
+    csv += "\n";
+  }
+  return csv;
 }
 
 }  // namespace jointdyn::test

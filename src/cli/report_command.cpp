@@ -11,6 +11,7 @@
 #include "core/error.hpp"
 #include "io/output.hpp"
 #include "pipeline/report.hpp"
+#include "pipeline/report_arm.hpp"
 
 // JOINTDYN_VERSION is the project's VERSION, unquoted (src/CMakeLists.txt): a quoted string on
 // the command line would not survive the layering check's re-compilation.
@@ -70,6 +71,20 @@ int run_report(const ReportArgs& a) {
   q.command_line = command_line(a);
   q.date_utc = date_utc();
   q.version = std::string("jointdyn ") + JOINTDYN_STR(JOINTDYN_VERSION);
+  if (pipeline::is_arm_report_request(q)) {  // a rigid-body arm config with logs: its identification
+    const pipeline::ArmReportRun run = pipeline::run_arm_report(q);
+    io::OutputSet outputs;
+    outputs.stage(a.out, run.html);
+    outputs.commit();
+    if (a.format == Format::Json) {
+      std::cout << pipeline::arm_report_json(run, a.out).dump(2) << "\n";
+      return run.exit_code();
+    }
+    std::string line = "report: wrote " + a.out;
+    for (const auto& v : run.page.verdicts) line += "; " + v.title + " " + v.answer;
+    std::cout << line << "\n";
+    return run.exit_code();
+  }
   const pipeline::ReportRun run = pipeline::run_report(q, [&](const std::string& n) {
     if (!a.quiet) std::cerr << n << "\n";
   });
@@ -99,13 +114,19 @@ void add_report_command(CLI::App& app, int* exit_code) {
       "and the optimum, and the constraint table. Charts are inline SVG; the page has no script and no\n"
       "external reference (it opens offline and prints on A4). Without data, a joint or arm config (such as\n"
       "configs/paper_arm.yaml) gives the joints and the page holds margins and design per joint only.\n"
+      "A rigid-body arm config (arm.urdf or arm.dh) with --data LOG.csv: the page of its identification, as\n"
+      "`jointdyn fit ARM_CONFIG` runs it (identifiable? predicts the log? physically consistent?), per joint the\n"
+      "measured and predicted torque and the residual, the base parameters with sigma and identifiability, the\n"
+      "combinations a poor log determines, the consistent set; exit 1 when some base parameter is not identifiable.\n"
       "Exit 0 when the page is written (verdicts are on the page), 1 when the fit failed or did not converge\n"
       "(the page is still written and says so), 2 on bad input.\n"
       "Examples:\n"
       "  jointdyn report --data datasets/paper_joint1_step.csv --out report.html\n"
       "  jointdyn report --data datasets/paper_joint1_prbs.csv --vary B=1e-5:10 --vary n=1:100 --out report.html\n"
       "  jointdyn report configs/design_arm.yaml --out arm_report.html\n"
-      "  jointdyn report configs/puma560.yaml --out puma_report.html --format json   # a rigid-body arm config");
+      "  jointdyn report configs/puma560.yaml --out puma_report.html --format json   # a rigid-body arm config\n"
+      "  jointdyn arm configs/puma560.yaml --simulate --step joint2=0.5 --step joint3=-0.5 --duration 4 --loop-gain 250 --sample-rate 1000 --out sim.csv\n"
+      "  jointdyn report configs/puma560.yaml --data sim.csv --out arm_fit.html  # exit 1");
   sub->add_option("config,--config", a->config,
                   "Fit config (data:/identify: sections), a record CSV (as --data takes it), or a joint/arm config for "
                   "margins and design only")

@@ -179,6 +179,37 @@ io::LineChart force_chart(const std::string& title, const std::string& force_uni
   return c;
 }
 
+std::vector<io::LineChart> arm_torque_charts(const identify::ArmPrediction& p, const std::vector<std::string>& joints,
+                                             size_t record, const std::string& source) {
+  std::vector<io::LineChart> out;
+  for (Eigen::Index j = 0; j < p.tau.cols() && j < static_cast<Eigen::Index>(joints.size()); ++j) {
+    const std::string& name = joints[static_cast<size_t>(j)];
+    std::vector<double> y(p.t_s.size()), yh(p.t_s.size()), r(p.t_s.size());
+    for (size_t k = 0; k < p.t_s.size(); ++k) {
+      const Eigen::Index i = static_cast<Eigen::Index>(k);
+      y[k] = p.tau(i, j), yh[k] = p.tau_hat(i, j), r[k] = y[k] - yh[k];
+    }
+    io::LineChart c;
+    c.id = "arm-" + std::to_string(record) + "-" + figure_slug(name);
+    c.title = name + ": measured and predicted torque (" + source + ")";
+    c.x = {"time", "s"};
+    c.y = {"torque", "N m"};
+    c.series.push_back({"measured", p.t_s, y, kMeasured, 1.2, false});
+    c.series.push_back({"identified model", p.t_s, yh, kModel, 2.2, false});
+    out.push_back(c);
+    io::LineChart res;
+    res.id = c.id + "-residual";
+    res.title = name + " residual, measured - predicted";
+    res.x = {"time", "s"};
+    res.y = {"residual", "N m"};
+    res.height_px = 200;
+    res.series.push_back({"residual", p.t_s, r, kResidual, 1.0, false});
+    res.rules.push_back({false, 0.0, "", "#555555"});
+    out.push_back(res);
+  }
+  return out;
+}
+
 std::vector<io::LineChart> validation_charts(const VoltageCheck& record) {
   std::vector<io::LineChart> out;
   for (const ChannelCheck& ch : record.channels) {

@@ -8,6 +8,7 @@
 #include "analysis/frequency_response.hpp"
 #include "analysis/margins.hpp"
 #include "core/display_units.hpp"
+#include "identify/arm_fit.hpp"
 #include "identify/fit.hpp"
 #include "io/gnuplot_chart.hpp"
 #include "io/svg_chart.hpp"
@@ -35,6 +36,11 @@ io::ChartPanel design_map_figure(const DesignMap& m);
 //! A mechanical (IDIM-LS) record: the logged force (gain * u), the model's and their difference.
 io::LineChart force_chart(const std::string& title, const std::string& force_unit, const std::vector<double>& t_s,
                           const std::vector<double>& measured, const std::vector<double>& predicted);
+
+//! An arm identification's record (identify::predict_arm): per joint the measured and predicted
+//! torque on the rows the fit uses, then the residual. Chart ids "arm-<record>-<joint>[-residual]".
+std::vector<io::LineChart> arm_torque_charts(const identify::ArmPrediction& p, const std::vector<std::string>& joints,
+                                             size_t record, const std::string& source);
 
 //! A voltage-driven record checked by `jointdyn validate`: per channel the measured trace and the
 //! model's simulation.
