@@ -4,6 +4,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
+#include <algorithm>
 #include <cmath>
 
 namespace jointdyn::identify {
@@ -54,20 +55,43 @@ Vec10 link_u(const Vec10& p) {
   return u;
 }
 
+// The centre of mass inside a box: t = lo + w (1 + tanh s) / 2 and back (t clamped inside first).
+void box_to_t(const CenterOfMassBox& b, Vec10* x) {
+  for (int a = 0; a < 3; ++a) (*x)[7 + a] = b.lo[a] + (b.hi[a] - b.lo[a]) * 0.5 * (1.0 + std::tanh((*x)[7 + a]));
+}
+void t_to_box(const CenterOfMassBox& b, Vec10* x) {
+  for (int a = 0; a < 3; ++a) {
+    const double w = b.hi[a] - b.lo[a], t = std::clamp((*x)[7 + a], b.lo[a] + 1e-6 * w, b.hi[a] - 1e-6 * w);
+    (*x)[7 + a] = std::atanh(2.0 * (t - b.lo[a]) / w - 1.0);
+  }
+}
+
 struct Mapping {
   int dof = 0, nt = 0;
   model::ArmJointTerms terms;
+  const std::vector<CenterOfMassBox>* boxes = nullptr;
+  const CenterOfMassBox* box(int l) const {
+    return boxes && l < static_cast<int>(boxes->size()) && (*boxes)[static_cast<size_t>(l)].given ? &(*boxes)[static_cast<size_t>(l)] : nullptr;
+  }
+  Vec10 link(int l, Vec10 x) const {
+    if (const CenterOfMassBox* b = box(l)) box_to_t(*b, &x);
+    return link_pi(x);
+  }
   // Which joint terms are squares (Ia, Fv, Fc >= 0); the offset is free.
   bool squared(int k) const { return !(terms.offset && k == nt - 1); }
   Eigen::VectorXd pi(const Eigen::VectorXd& u) const {
     Eigen::VectorXd p(u.size());
-    for (int l = 0; l < dof; ++l) p.segment<10>(10 * l) = link_pi(u.segment<10>(10 * l));
+    for (int l = 0; l < dof; ++l) p.segment<10>(10 * l) = link(l, u.segment<10>(10 * l));
     for (int i = 10 * dof; i < u.size(); ++i) p[i] = squared((i - 10 * dof) % nt) ? u[i] * u[i] : u[i];
     return p;
   }
   Eigen::VectorXd u(const Eigen::VectorXd& p) const {
     Eigen::VectorXd v(p.size());
-    for (int l = 0; l < dof; ++l) v.segment<10>(10 * l) = link_u(p.segment<10>(10 * l));
+    for (int l = 0; l < dof; ++l) {
+      Vec10 x = link_u(p.segment<10>(10 * l));
+      if (const CenterOfMassBox* b = box(l)) t_to_box(*b, &x);
+      v.segment<10>(10 * l) = x;
+    }
     for (int i = 10 * dof; i < p.size(); ++i) v[i] = squared((i - 10 * dof) % nt) ? std::sqrt(std::max(p[i], 0.0)) : p[i];
     return v;
   }
@@ -79,9 +103,9 @@ struct Mapping {
       for (int k = 0; k < 10; ++k) {
         const double h = 1e-6 * std::max(1.0, std::abs(x[k])), x0 = x[k];
         x[k] = x0 + h;
-        const Vec10 up = link_pi(x);
+        const Vec10 up = link(l, x);
         x[k] = x0 - h;
-        const Vec10 dn = link_pi(x);
+        const Vec10 dn = link(l, x);
         x[k] = x0;
         D.block<10, 1>(10 * l, 10 * l + k) = (up - dn) / (2.0 * h);
       }
@@ -98,6 +122,11 @@ bool ArmConsistentOptions::IsValid(std::string* error) const {
     if (error) *error = "prior_weight and tolerance should be > 0, max_iterations >= 1";
     return false;
   }
+  for (size_t l = 0; l < com_boxes.size(); ++l)
+    if (com_boxes[l].given && !(com_boxes[l].lo.array() < com_boxes[l].hi.array()).all()) {
+      if (error) *error = "link " + std::to_string(l + 1) + "'s centre-of-mass box: min should be < max on every axis";
+      return false;
+    }
   return true;
 }
 
@@ -105,6 +134,10 @@ ArmConsistentResult consistent_parameters(const model::ArmRegressor& reg, const 
                                           const ArmFitSummary& fit, const Eigen::VectorXd& prior,
                                           const ArmConsistentOptions& o) {
   ArmConsistentResult out;
+  if (std::string err; !o.IsValid(&err)) {
+    out.message = err;
+    return out;
+  }
   if (fit.theta.size() != base.count() || fit.joints.empty() || !(fit.sigma > 0.0)) {
     out.message = "the fit has no solution to start from (" + fit.message + ")";
     return out;
@@ -120,7 +153,7 @@ ArmConsistentResult consistent_parameters(const model::ArmRegressor& reg, const 
   }
   const Eigen::MatrixXd A = (w.asDiagonal() * X * base.basis.K) / fit.sigma;  // rows x p
   const Eigen::VectorXd c = (w.asDiagonal() * X * fit.theta) / fit.sigma;
-  Mapping map{reg.dof(), reg.terms().count(), reg.terms()};
+  Mapping map{reg.dof(), reg.terms().count(), reg.terms(), &o.com_boxes};
   const Eigen::VectorXd u0 = map.u(prior);
   const double sl = std::sqrt(o.prior_weight);
   auto residual = [&](const Eigen::VectorXd& u) {

@@ -22,8 +22,19 @@
 
 namespace jointdyn::identify {
 
+//! A bound on a link's centre of mass c [m] in its link frame (the frame of ArmRegressor's m c):
+//! lo < c < hi componentwise. With the log-Cholesky factor above, c = (t1, t2, t3) exactly, so
+//! the box is kept by t_i = lo_i + (hi_i - lo_i) (1 + tanh s_i) / 2 with s_i free.
+struct CenterOfMassBox {
+  bool given = false;
+  Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();
+};
+
 struct ArmConsistentOptions {
   double prior_weight = 1e-4;   //!< on || u - u_prior ||^2 (u dimensionless but a)
+  //! Per link (regressor order), or empty: none. A prior outside its box starts at the nearest point
+  //! inside (1e-6 of the width in).
+  std::vector<CenterOfMassBox> com_boxes;
   int max_iterations = 200;     //!< Levenberg-Marquardt steps
   double tolerance = 1e-10;     //!< stop when the cost falls by less than this fraction
   bool IsValid(std::string* error) const;

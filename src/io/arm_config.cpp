@@ -209,6 +209,7 @@ ArmConfig load_arm_config(const std::string& path) {
   }
   if (cfg.arm.dof() == 0) throw InputError(ar.where(), "the arm has no moving joints");
   read_motors(ar, &cfg);
+  ar.accept("identify");  // arm.identify: read by io/arm_identify_options.hpp (the arm fit's settings)
   ar.finish();
   return cfg;
 }

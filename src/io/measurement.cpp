@@ -183,7 +183,8 @@ const std::vector<std::string>& allowed_units(const std::string& channel) {
       {"voltage", {"V", "mV"}},
       {"position", {"rad", "deg", "rev", "counts"}},
       {"velocity", {"rad/s", "deg/s", "rpm", "rev/s", "counts/s"}},
-      {"current", {"A", "mA"}}};
+      {"current", {"A", "mA"}},
+      {"torque", {"Nm", "mNm"}}};  // an arm log's joint torque (io/arm_log_mapping.hpp)
   static const std::vector<std::string> none;
   auto it = u.find(channel);
   return it == u.end() ? none : it->second;
@@ -197,7 +198,8 @@ double unit_factor(const std::string& channel, const std::string& unit, double c
       {"position:deg", units::kRadPerDeg},                 {"position:rev", two_pi},
       {"velocity:rad/s", 1.0}, {"velocity:deg/s", units::kRadPerDeg},
       {"velocity:rpm", units::kRadPerSecPerRpm},           {"velocity:rev/s", two_pi},
-      {"current:A", 1.0},      {"current:mA", 1e-3}};
+      {"current:A", 1.0},      {"current:mA", 1e-3},
+      {"torque:Nm", 1.0},      {"torque:mNm", 1e-3}};
   if (unit == "counts" || unit == "counts/s") {
     if (!((channel == "position" && unit == "counts") || (channel == "velocity" && unit == "counts/s")))
       throw InputError(where, "unit '" + unit + "' does not fit channel '" + channel + "'");

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "io/arm_log_mapping.hpp"
 #include "io/csv_table.hpp"
 
 namespace jointdyn::pipeline {
@@ -66,6 +67,11 @@ io::Json consistent_json(const ArmFitRun& run) {
                              {"com_m", {com.x(), com.y(), com.z()}},
                              {"inertia_kg_m2", {I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2)}},
                              {"physical", !chk.error && chk.message.empty() && m > 0.0}});
+    const auto& boxes = run.identify_options.com_boxes;
+    if (static_cast<size_t>(l) < boxes.size() && boxes[static_cast<size_t>(l)].given) {
+      const identify::CenterOfMassBox& b = boxes[static_cast<size_t>(l)];
+      links.back()["com_box_m"] = io::Json{{"min", {b.lo.x(), b.lo.y(), b.lo.z()}}, {"max", {b.hi.x(), b.hi.y(), b.hi.z()}}};
+    }
     io::Json jt{{"name", moving[static_cast<size_t>(l)]->joint_name}};
     int k = run.regressor.joint_terms_begin() + nt * l;
     if (t.armature) jt["armature_kg_m2"] = c.pi[k++];
@@ -86,48 +92,63 @@ ArmLog read_arm_log(const std::string& path, const io::ArmConfig& cfg) {
   const io::CsvTable t = io::read_csv(path);
   const std::string where = location(path, t.header_line);
   const std::vector<std::string> names = joint_names(cfg.arm);
+  const io::ArmLogMapping map = io::load_arm_log_mapping(cfg.path, names);
   const int n = static_cast<int>(names.size());
-  auto need = [&](const std::string& col) {
+  auto joints_text = [&] {
+    std::string s;
+    for (const auto& x : names) s += (s.empty() ? "" : ", ") + x;
+    return s;
+  };
+  auto has = [&](const std::string& joint, const std::string& ch) { return t.find(map.column(joint, ch)) >= 0; };
+  // The column of a joint's channel, in SI; a missing one is an error at the log's header, and at
+  // the config's line when data.columns named it.
+  auto need = [&](const std::string& joint, const std::string& ch) {
+    const std::string col = map.column(joint, ch);
     const int c = t.find(col);
-    if (c < 0)
-      throw InputError(where, "column '" + col + "' missing: an arm log has time_s and per joint <joint>_position_rad, "
-                              "optionally <joint>_velocity_rad_s, and <joint>_torque_Nm or <joint>_current_A (joints: " +
-                              [&] {
-                                std::string s;
-                                for (const auto& x : names) s += (s.empty() ? "" : ", ") + x;
-                                return s;
-                              }() + ")");
-    return c;
+    if (c >= 0) return c;
+    if (map.mapped(joint, ch))
+      throw InputError(map.where_of(joint, ch), "column '" + col + "' (data.columns." + (joint.empty() ? ch : joint + "." + ch) +
+                                                    ") is not in " + where + "'s header");
+    throw InputError(where, "column '" + col + "' missing: an arm log has time_s and per joint <joint>_position_rad, "
+                            "optionally <joint>_velocity_rad_s, and <joint>_torque_Nm or <joint>_current_A, or the "
+                            "names and units the config's data: section gives (joints: " + joints_text() + ")");
+  };
+  auto column = [&](int c, double k) {
+    Eigen::VectorXd v = Eigen::Map<const Eigen::VectorXd>(t.columns[static_cast<size_t>(c)].data(), static_cast<Eigen::Index>(t.rows()));
+    return Eigen::VectorXd(k * v);
   };
   ArmLog log;
   const Eigen::Index N = static_cast<Eigen::Index>(t.rows());
-  log.record.t_s = t.columns[static_cast<size_t>(need("time_s"))];
+  const double kt = map.factor("", "time");
+  log.record.t_s = t.columns[static_cast<size_t>(need("", "time"))];
+  for (double& x : log.record.t_s) x *= kt;
   log.record.q_rad.resize(N, n);
   log.record.tau_Nm.resize(N, n);
   bool any_velocity = false, all_velocity = true, currents = false, torques = false;
-  for (int j = 0; j < n; ++j) any_velocity |= t.find(names[static_cast<size_t>(j)] + "_velocity_rad_s") >= 0;
+  for (const auto& nm : names) any_velocity |= has(nm, "velocity");
   if (any_velocity) log.record.qd_rad_s.resize(N, n);
   for (int j = 0; j < n; ++j) {
     const std::string& nm = names[static_cast<size_t>(j)];
-    const auto& q = t.columns[static_cast<size_t>(need(nm + "_position_rad"))];
-    log.record.q_rad.col(j) = Eigen::Map<const Eigen::VectorXd>(q.data(), N);
+    log.record.q_rad.col(j) = column(need(nm, "position"), map.factor(nm, "position"));
     if (any_velocity) {
-      const int c = t.find(nm + "_velocity_rad_s");
-      all_velocity &= c >= 0;
-      if (c >= 0) log.record.qd_rad_s.col(j) = Eigen::Map<const Eigen::VectorXd>(t.columns[static_cast<size_t>(c)].data(), N);
+      all_velocity &= has(nm, "velocity");
+      if (has(nm, "velocity")) log.record.qd_rad_s.col(j) = column(need(nm, "velocity"), map.factor(nm, "velocity"));
     }
-    const int ct = t.find(nm + "_torque_Nm");
-    if (ct >= 0) {
+    if (has(nm, "torque")) {
       torques = true;
-      log.record.tau_Nm.col(j) = Eigen::Map<const Eigen::VectorXd>(t.columns[static_cast<size_t>(ct)].data(), N);
+      log.record.tau_Nm.col(j) = column(need(nm, "torque"), map.factor(nm, "torque"));
       continue;
     }
-    if (t.find(nm + "_current_A") < 0) need(nm + "_torque_Nm' or '" + nm + "_current_A");  // throws, naming both
-    const int ci = need(nm + "_current_A");
+    if (!has(nm, "current")) {
+      if (map.mapped(nm, "torque")) need(nm, "torque");  // throws at the mapping's line
+      if (map.mapped(nm, "current")) need(nm, "current");
+      throw InputError(where, "column '" + map.column(nm, "torque") + "' or '" + map.column(nm, "current") +
+                                  "' missing: an arm log has per joint its torque (link side) or its motor current "
+                                  "(joints: " + joints_text() + ")");
+    }
     currents = true;
     const model::JointParams& m = cfg.arm.motors[static_cast<size_t>(j)];
-    log.record.tau_Nm.col(j) = m.gear_ratio * m.torque_constant_Nm_per_A *
-                               Eigen::Map<const Eigen::VectorXd>(t.columns[static_cast<size_t>(ci)].data(), N);
+    log.record.tau_Nm.col(j) = column(need(nm, "current"), map.factor(nm, "current") * m.gear_ratio * m.torque_constant_Nm_per_A);
   }
   if (any_velocity && !all_velocity)
     throw InputError(where, "velocity columns for some joints only: give <joint>_velocity_rad_s for every joint or none");
@@ -141,6 +162,9 @@ ArmFitRun fit_arm_config(const ArmFitRequest& request) {
   run.request = request;
   run.cfg = io::load_arm_config(request.config);
   run.config_path = std::filesystem::absolute(request.config).lexically_normal().string();
+  std::vector<std::string> links;
+  for (const auto* s : run.cfg.arm.moving()) links.push_back(s->link_name);
+  run.identify_options = io::load_arm_identify_options(request.config, links);
   std::vector<identify::ArmRecord> records;
   for (const auto& d : request.data) {
     const ArmLog log = read_arm_log(d, run.cfg);
@@ -154,8 +178,10 @@ ArmFitRun fit_arm_config(const ArmFitRequest& request) {
   run.base = model::base_parameters(run.regressor, run.cfg.arm);
   run.prior = run.base.base_of(run.regressor.parameters(run.cfg.arm));
   run.fit = identify::fit_arm(run.regressor, run.base, records, o);
+  identify::ArmConsistentOptions co;
+  co.com_boxes = run.identify_options.com_boxes;
   if (run.fit.theta.size() == run.base.count())
-    run.consistent = identify::consistent_parameters(run.regressor, run.base, run.fit, run.regressor.parameters(run.cfg.arm));
+    run.consistent = identify::consistent_parameters(run.regressor, run.base, run.fit, run.regressor.parameters(run.cfg.arm), co);
   return run;
 }
 

@@ -15,6 +15,7 @@
 #include "identify/arm_consistent.hpp"
 #include "identify/arm_fit.hpp"
 #include "io/arm_config.hpp"
+#include "io/arm_identify_options.hpp"
 #include "io/output.hpp"
 #include "model/arm_base_parameters.hpp"
 #include "model/arm_regressor.hpp"
@@ -46,6 +47,8 @@ struct ArmFitRun {
   model::BaseParameters base;
   Eigen::VectorXd prior;    //!< the config's base parameters (K pi of its links and motors)
   identify::ArmFitSummary fit;
+  //! arm.identify of the config (the centre-of-mass boxes of the consistent set).
+  io::ArmIdentifyOptions identify_options;
   //! The physically consistent full set nearest to the fit (prior: the config's set), when it has one.
   identify::ArmConsistentResult consistent;
 };
@@ -56,7 +59,7 @@ ArmFitRun fit_arm_config(const ArmFitRequest& request);
 int exit_code(const ArmFitRun& run);
 //! The report; also the file `validate` reads (key "arm_identification"). "consistent_parameters":
 //! {"torque_difference_pct", "links": [{"link", "mass_kg", "com_m", "inertia_kg_m2" (about the CoM,
-//! [Ixx, Iyy, Izz, Ixy, Ixz, Iyz]), "physical"}], "joints": [{"name", "armature_kg_m2",
+//! [Ixx, Iyy, Izz, Ixy, Ixz, Iyz]), "physical", "com_box_m": {"min", "max"} when arm.identify gives one}], "joints": [{"name", "armature_kg_m2",
 //! "viscous_Nms_per_rad", "coulomb_Nm", "offset_Nm"}]}, CoM and inertia in the link (segment) frame
 //! of model/arm_model.hpp (for a URDF: the child link frame; for standard DH: frame i-1 turned by q).
 io::Json arm_fit_json(const ArmFitRun& run);
@@ -64,7 +67,7 @@ std::string arm_fit_text(const ArmFitRun& run);
 
 //! The consistent set as an arm config (YAML, its urdf: the URDF beside it, yaml stem + ".urdf") that
 //! `arm`, `--simulate` and `fit` read: each moving link's mass, CoM and inertia; per joint the motor
-//! data of the config with Jm = Ia / n^2 and Bm = Fv / n^2 (Bl 0), coulomb_friction_Nm = Fc; the
+//! data of the config with Jm = Ia / n^2 and Bm = Fv / n^2 (Bl 0), coulomb_friction_Nm = Fc, its drive ratings; the
 //! offsets in a comment (an arm config has none). Precondition: run.consistent.ok.
 struct ArmConfigFiles {
   std::string yaml, urdf;
