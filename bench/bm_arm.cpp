@@ -12,10 +12,13 @@
 //                               mj_crb + mj_fullM, mj_comVel, mj_rne), when Debian's libmujoco-dev
 //                               was found at configure time (an optional bench peer, never linked
 //                               by jointdyn). Its model is the same URDF cut to the same chain.
+//   BM_MujocoLogIdentified/ROBOT: a log with MuJoCo's torques identified by jointdyn (the truth's
+//                               base parameters within 2 sigma; see the function), with MuJoCo
 //   BM_ArmWorkspace/ROBOT:      `jointdyn arm --workspace` with its defaults (counter: evaluations)
 // States: 64 seeded random poses and speeds, cycled.
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <fstream>
 #include <random>
 #include <regex>
@@ -23,6 +26,8 @@
 #include <sstream>
 
 #include "analysis/arm_workspace.hpp"
+#include "arm_log_util.hpp"
+#include "identify/arm_fit.hpp"
 #include "io/arm_config.hpp"
 #include "model/arm_dynamics.hpp"
 
@@ -268,6 +273,72 @@ void BM_MujocoInverse(benchmark::State& state, const Robot* r) {
     i = (i + 1) % r->q.size();
   }
 }
+
+// An independent check of the identification (issue 25): a 20 s log whose rigid-body torques are
+// MuJoCo's (mj_rne with q'' set: M q'' + C q' + g of the same URDF chain, no armature), plus
+// viscous, Coulomb and offset friction, 0.2 N m noise and a logger's faults (tests/arm_log_util.hpp),
+// identified by jointdyn (KDL-free regressor, IDIM-WLS). Counters: base_parameters,
+// within_2sigma_pct (the truth's base combinations, the URDF's links with Ia = 0, within 2 sigma),
+// tau_rel_diff_kdl (MuJoCo's torque against KDL's at the log's first state), fit_ms. Fails (an error,
+// not a number) when fewer than 85 % lie within 2 sigma.
+void BM_MujocoLogIdentified(benchmark::State& state, const Robot* r) {
+  Mujoco mj(*r);
+  if (!mj.d || mj.m->nv != r->arm.dof()) {
+    state.SkipWithError("MuJoCo did not load the chain with the same joints");
+    return;
+  }
+  const int n = r->arm.dof();
+  model::ArmModel arm = r->arm;  // MuJoCo's model has no rotors: the truth's armature is 0
+  for (auto& m : arm.motors) m.motor_inertia_kg_m2 = 0.0;
+  test::ArmFriction fr;
+  fr.fv = Eigen::VectorXd::Constant(n, 0.5), fr.fc = Eigen::VectorXd::Constant(n, 0.3), fr.offset = Eigen::VectorXd::Constant(n, 0.1);
+  test::ArmLogOptions lo;
+  lo.duration_s = 20.0;
+  lo.amplitude_rad = 0.6;
+  lo.inverse = [&](const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd, Eigen::VectorXd& tau) {
+    mj.set(q, qd);
+    for (int k = 0; k < n; ++k) mj.d->qacc[k] = qdd[k];
+    mj_kinematics(mj.m, mj.d), mj_comPos(mj.m, mj.d), mj_comVel(mj.m, mj.d);
+    tau.resize(n);
+    mj_rne(mj.m, mj.d, 1, tau.data());
+  };
+  const model::ArmDynamics kdl(arm);
+  const identify::ArmRecord rec = test::synthetic_arm_log(kdl, fr, lo);
+  {  // the two engines on one state
+    Eigen::VectorXd q = rec.q_rad.row(0).transpose(), qd = Eigen::VectorXd::Constant(n, 0.4), qdd = Eigen::VectorXd::Constant(n, -0.7);
+    Eigen::VectorXd a, b;
+    lo.inverse(q, qd, qdd, a);
+    kdl.inverse_dynamics(q, qd, qdd, b, true);
+    state.counters["tau_rel_diff_kdl"] = (a - b).cwiseAbs().maxCoeff() / (1.0 + b.cwiseAbs().maxCoeff());
+  }
+  const model::ArmRegressor reg(arm);
+  const model::BaseParameters base = model::base_parameters(reg, arm);
+  Eigen::VectorXd pi = reg.parameters(arm);
+  const int nt = reg.terms().count();
+  for (int k = 0; k < n; ++k) {
+    const int c = reg.joint_terms_begin() + nt * k;
+    pi[c + 1] = fr.fv[k], pi[c + 2] = fr.fc[k], pi[c + 3] = fr.offset[k];
+  }
+  const Eigen::VectorXd truth = base.base_of(pi);
+  identify::ArmFitSummary f;
+  double ms = 0.0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    f = identify::fit_arm(reg, base, rec, {});
+    ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  }
+  if (f.theta.size() != base.count()) {
+    state.SkipWithError(("not fitted: " + f.message).c_str());
+    return;
+  }
+  int inside = 0;
+  for (int i = 0; i < base.count(); ++i) inside += std::abs(f.theta[i] - truth[i]) <= 2.0 * f.stddev[i];
+  const double pct = 100.0 * inside / base.count();
+  state.counters["base_parameters"] = base.count();
+  state.counters["within_2sigma_pct"] = pct;
+  state.counters["fit_ms"] = ms;
+  if (pct < 85.0) state.SkipWithError(("only " + std::to_string(pct) + " % of the base parameters within 2 sigma").c_str());
+}
 #endif
 
 const int kRegistered = [] {
@@ -285,6 +356,9 @@ const int kRegistered = [] {
       benchmark::RegisterBenchmark(("BM_MujocoMcg/" + r.name).c_str(), BM_MujocoMcg, &r)->Unit(benchmark::kMicrosecond);
       benchmark::RegisterBenchmark(("BM_MujocoInverse/" + r.name).c_str(), BM_MujocoInverse, &r)
           ->Unit(benchmark::kMicrosecond);
+      benchmark::RegisterBenchmark(("BM_MujocoLogIdentified/" + r.name).c_str(), BM_MujocoLogIdentified, &r)
+          ->Unit(benchmark::kMillisecond)
+          ->Iterations(1);
     }
 #endif
     benchmark::RegisterBenchmark(("BM_ArmWorkspace/" + r.name).c_str(), BM_ArmWorkspace, &r)

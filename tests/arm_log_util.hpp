@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <random>
 #include <string>
 #include <vector>
@@ -30,6 +31,10 @@ struct ArmLogOptions {
   double dt_s = 1e-3;                //!< spacing without faults
   unsigned seed = 1;
   std::vector<bool> moving;          //!< empty: all; false: that joint held at q0
+  //! The rigid-body torque at (q, q', q''); empty: dyn's inverse dynamics with its rotors (set it to
+  //! log another engine's, e.g. MuJoCo's in bench/bm_arm.cpp).
+  std::function<void(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd, Eigen::VectorXd& tau)>
+      inverse;
 };
 
 struct ArmFriction {
@@ -82,7 +87,8 @@ inline identify::ArmRecord synthetic_arm_log(const model::ArmDynamics& dyn, cons
       taus.push_back(taus.back());
     } else {
       state(t, q, qd, qdd);
-      dyn.inverse_dynamics(q, qd, qdd, tau, true);
+      if (o.inverse) o.inverse(q, qd, qdd, tau);
+      else dyn.inverse_dynamics(q, qd, qdd, tau, true);
       for (int j = 0; j < n; ++j) {
         tau[j] += fr.fv[j] * qd[j] + fr.fc[j] * (qd[j] > 0 ? 1.0 : qd[j] < 0 ? -1.0 : 0.0) + fr.offset[j] +
                   o.noise_Nm * gauss(rng);
