@@ -93,6 +93,16 @@ TEST(ArmLogUnits, MillisecondsAndDegreesReadAsTheSiLog) {
   for (Eigen::Index i = 0; i < fs.fit.theta.size(); ++i)
     EXPECT_NEAR(fm.fit.theta[i], fs.fit.theta[i], 1e-6 * fs.fit.stddev[i]) << fs.base.combinations[static_cast<size_t>(i)];
   EXPECT_NEAR(fm.fit.signals.sample_rate_Hz, fs.fit.signals.sample_rate_Hz, 1e-6 * fs.fit.signals.sample_rate_Hz);
+  // The identified arm config keeps the mapping: the logger's log reads with it as with the source.
+  ASSERT_TRUE(fm.consistent.ok);
+  const std::string id_yaml = ::testing::TempDir() + "/puma_mapped_identified.yaml";
+  const pipeline::ArmConfigFiles files = pipeline::consistent_arm_config(fm, id_yaml);
+  std::ofstream(files.urdf_path) << files.urdf;
+  std::ofstream(id_yaml) << files.yaml;
+  const pipeline::ArmLog b = pipeline::read_arm_log(logger, io::load_arm_config(id_yaml));
+  ASSERT_EQ(b.record.t_s.size(), a.record.t_s.size());
+  EXPECT_EQ(b.record.t_s.back(), a.record.t_s.back());
+  EXPECT_EQ(b.record.q_rad(7, 1), a.record.q_rad(7, 1));
 }
 
 TEST(ArmLogUnits, BadMappingsAreErrorsAtTheirLine) {

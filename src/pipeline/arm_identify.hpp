@@ -67,7 +67,7 @@ std::string arm_fit_text(const ArmFitRun& run);
 
 //! The consistent set as an arm config (YAML, its urdf: the URDF beside it, yaml stem + ".urdf") that
 //! `arm`, `--simulate` and `fit` read: each moving link's mass, CoM and inertia; per joint the motor
-//! data of the config with Jm = Ia / n^2 and Bm = Fv / n^2 (Bl 0), coulomb_friction_Nm = Fc, its drive ratings; the
+//! data of the config with Jm = Ia / n^2 and Bm = Fv / n^2 (Bl 0), coulomb_friction_Nm = Fc, its drive ratings and data:; the
 //! offsets in a comment (an arm config has none). Precondition: run.consistent.ok.
 struct ArmConfigFiles {
   std::string yaml, urdf;

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "io/arm_log_mapping.hpp"
 #include "io/joint_writer.hpp"
 #include "model/drive.hpp"
 #include "pipeline/arm_identify.hpp"
@@ -102,6 +103,9 @@ ArmConfigFiles consistent_arm_config(const ArmFitRun& run, const std::string& ya
         if (model::DriveLimits::given(run.cfg.drives[k].*d.member)) y << "      " << d.key << ": " << num(run.cfg.drives[k].*d.member) << "\n";
   }
   if (t.offset) y << "# Torque offsets identified (not part of an arm config): " << offsets.str() << "\n";
+  std::vector<std::string> names;  // the source's data: section, so the same logs read with this config
+  for (const auto* s : moving) names.push_back(s->joint_name);
+  y << io::arm_log_mapping_yaml(io::load_arm_log_mapping(run.cfg.path, names));
   f.yaml = y.str();
   return f;
 }
