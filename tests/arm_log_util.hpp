@@ -9,7 +9,10 @@
 #include <Eigen/Core>
 
 #include <cmath>
+#include <cstdio>
+#include <functional>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "identify/arm_signals.hpp"
@@ -28,6 +31,10 @@ struct ArmLogOptions {
   double dt_s = 1e-3;                //!< spacing without faults
   unsigned seed = 1;
   std::vector<bool> moving;          //!< empty: all; false: that joint held at q0
+  //! The rigid-body torque at (q, q', q''); empty: dyn's inverse dynamics with its rotors (set it to
+  //! log another engine's, e.g. MuJoCo's in bench/bm_arm.cpp).
+  std::function<void(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd& qdd, Eigen::VectorXd& tau)>
+      inverse;
 };
 
 struct ArmFriction {
@@ -80,7 +87,8 @@ inline identify::ArmRecord synthetic_arm_log(const model::ArmDynamics& dyn, cons
       taus.push_back(taus.back());
     } else {
       state(t, q, qd, qdd);
-      dyn.inverse_dynamics(q, qd, qdd, tau, true);
+      if (o.inverse) o.inverse(q, qd, qdd, tau);
+      else dyn.inverse_dynamics(q, qd, qdd, tau, true);
       for (int j = 0; j < n; ++j) {
         tau[j] += fr.fv[j] * qd[j] + fr.fc[j] * (qd[j] > 0 ? 1.0 : qd[j] < 0 ? -1.0 : 0.0) + fr.offset[j] +
                   o.noise_Nm * gauss(rng);
@@ -102,6 +110,28 @@ inline identify::ArmRecord synthetic_arm_log(const model::ArmDynamics& dyn, cons
     r.tau_Nm.row(static_cast<Eigen::Index>(k)) = taus[k].transpose();
   }
   return r;
+}
+
+//! The record as CSV text: header[0] the time column, then per joint its position and its torque
+//! column (header.size() == 1 + 2 dof), the time written times time_scale and the positions times
+//! q_scale (e.g. 1e3 and 180 / pi for a logger writing ms and degrees).
+inline std::string arm_log_csv(const identify::ArmRecord& r, const std::vector<std::string>& header, double time_scale = 1.0,
+                               double q_scale = 1.0) {
+  std::string csv;
+  for (size_t c = 0; c < header.size(); ++c) csv += (c ? "," : "") + header[c];
+  csv += "\n";
+  char buf[64];
+  for (size_t k = 0; k < r.t_s.size(); ++k) {
+    const Eigen::Index i = static_cast<Eigen::Index>(k);
+    std::snprintf(buf, sizeof buf, "%.12g", r.t_s[k] * time_scale);
+    csv += buf;
+    for (int j = 0; j < r.dof(); ++j) {
+      std::snprintf(buf, sizeof buf, ",%.17g,%.17g", r.q_rad(i, j) * q_scale, r.tau_Nm(i, j));
+      csv += buf;
+    }
+    csv += "\n";
+  }
+  return csv;
 }
 
 }  // namespace jointdyn::test

@@ -332,6 +332,7 @@ ArmConfig load_arm_config(const std::string& path) {
   if (cfg.arm.dof() == 0) throw InputError(ar.where(), "the arm has no moving joints");
   cfg.full = cfg.arm;
   read_motors(ar, &cfg);
+  ar.accept("identify");  // arm.identify: read by io/arm_identify_options.hpp (the arm fit's settings)
   read_holds(ar, &cfg);
   rebuild_arm(&cfg);
   ar.finish();
