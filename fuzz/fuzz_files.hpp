@@ -33,7 +33,7 @@ inline void write_file(const std::string& path, const std::string& text) {
 }
 
 //! The input's files: the text before the first "--- NAME" line goes to `first`, each section to
-//! its NAME (a plain file name: no '/', not empty, not "." or ".."; other lines stay text).
+//! its NAME (a plain file name: no '/' or NUL, not empty, not "." or ".."; other lines stay text).
 inline std::vector<std::pair<std::string, std::string>> split_files(const std::string& input, const std::string& first) {
   std::vector<std::pair<std::string, std::string>> files{{first, ""}};
   size_t pos = 0;
@@ -42,7 +42,9 @@ inline std::vector<std::pair<std::string, std::string>> split_files(const std::s
     if (end == std::string::npos) end = input.size();
     const std::string line = input.substr(pos, end - pos);
     const std::string name = line.rfind("--- ", 0) == 0 ? line.substr(4) : "";
-    if (!name.empty() && name.size() < 64 && name.find('/') == std::string::npos && name != "." && name != "..") {
+    // A plain name: no '/' and no NUL (a path ends at its first NUL: "a\0b" would name the folder).
+    if (!name.empty() && name.size() < 64 && name.find('/') == std::string::npos &&
+        name.find('\0') == std::string::npos && name != "." && name != "..") {
       files.emplace_back(name, "");
     } else {
       files.back().second += line;
