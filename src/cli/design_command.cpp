@@ -248,6 +248,10 @@ void add_design_command(CLI::App& app, int* exit_code) {
       ->check(kExistingFile);
   sub->add_option("--voltage-headroom", args->d.drive.search.voltage_headroom,
                   "With --move/--trajectory: fraction of the supply kept for the loop, in [0, 0.99] (default 0.1)");
+  sub->add_option("--feedforward", args->d.drive.feedforward,
+                  "With --move/--trajectory: the feed-forward of the simulated task run, none (default), gravity "
+                  "(g(q_ref) through each joint's model) or gravity+task (also the reference's speed and "
+                  "acceleration), as arm --simulate --feedforward");
   sub->add_option("--tracking-tolerance", args->d.tracking_tolerance_pct,
                   "With --move/--trajectory: the simulated task's end error allowed [% of the move], > 0 (default 1)");
   sub->callback([args, exit_code]() { *exit_code = run_design(*args); });

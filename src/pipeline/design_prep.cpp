@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "analysis/arm_simulation.hpp"
 #include "core/error.hpp"
 #include "design/optimize.hpp"
 #include "io/arm_config.hpp"
@@ -370,6 +371,9 @@ DesignInputs design_inputs(const DesignSettingsArgs& a) {
       throw InputError("--voltage-headroom", "expected the fraction of the supply kept for the loop in [0, 0.99], got " + num(h));
     if (!(tol > 0.0 && std::isfinite(tol)))
       throw InputError("--tracking-tolerance", "expected a number > 0 (% of the move), got " + num(tol));
+    analysis::Feedforward ff;
+    if (!analysis::parse_feedforward(a.drive.feedforward, &ff))
+      refuse_unknown(a.drive.feedforward, analysis::feedforward_names(), "--feedforward", "feed-forward");
   }
   in.source = a.model.empty() ? a.config : (a.config.empty() ? a.model : a.config + " + " + a.model);
   const bool rigid = a.model.empty() && !a.config.empty() && io::is_rigid_body_arm_config(a.config);

@@ -32,6 +32,7 @@ DesignTaskRun simulate_design_task(const io::ArmConfig& cfg, const DesignTaskReq
   sim.q0_rad = req.task.q0_rad;
   sim.sample_rate_hz = req.sample_rate_hz;
   sim.duration_s = T * (1.0 + req.settle_fraction);
+  sim.feedforward = req.feedforward;
   DesignTaskRun out;
   out.run = simulate_arm(c, sim);
   const double tol = req.tracking_tolerance_pct;
@@ -92,6 +93,7 @@ DesignDriveCertificate design_drive_certificate(const io::ArmConfig& cfg, const 
   tr.task = drive.task;
   tr.sample_rate_hz = rate;
   tr.tracking_tolerance_pct = tol;
+  tr.feedforward = drive.feedforward;
   const DesignTaskRun sim = simulate_design_task(cfg, tr, params);
   DesignDriveCertificate c;
   c.certified = true;

@@ -24,6 +24,7 @@ struct DesignTaskRequest {
   double sample_rate_hz = 0.0;       //!< the design's loop rate (analysis.sample_rate_hz / --rate); 0 = continuous
   double tracking_tolerance_pct = 1.0;  //!< --tracking-tolerance [% of the move], > 0
   double settle_fraction = 0.5;      //!< the run lasts the task's length times (1 + this)
+  std::string feedforward = "none";  //!< the run's feed-forward (analysis::Feedforward's words)
 };
 
 struct DesignTaskRun {

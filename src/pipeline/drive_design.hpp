@@ -26,6 +26,9 @@ struct DriveDesignRequest {
   design::GearSearchOptions search;  //!< voltage_headroom (--voltage-headroom), n search range
   //! The gear ratio per joint the task's demand is reported at (a design's n); empty = the config's.
   std::vector<double> gear_ratios;
+  //! The feed-forward of the design's simulated task run (design --feedforward none|gravity|gravity+task);
+  //! the gear range itself assumes ideal tracking.
+  std::string feedforward = "none";
 };
 
 struct JointDriveDesign {

@@ -295,7 +295,7 @@ py::object design(const std::string& config, const py::kwargs& kw) {
                                  "global_algorithm", "local_algorithm", "seed", "global_evals", "local_evals",
                                  "verify_grid", "robust", "range", "rate", "computation_delay", "set",
                                  "check_points", "move", "profile", "trajectory", "q", "voltage_headroom",
-                                 "tracking_tolerance"});
+                                 "tracking_tolerance", "feedforward"});
   // The keywords as `jointdyn design`'s flags, through the same preparation and run.
   pipeline::DesignSettingsArgs d;
   d.config = config;
@@ -332,6 +332,7 @@ py::object design(const std::string& config, const py::kwargs& kw) {
   o.get("q", &d.drive.task.q0_rad);
   o.get("voltage_headroom", &d.drive.search.voltage_headroom);
   o.get("tracking_tolerance", &d.tracking_tolerance_pct);
+  o.get("feedforward", &d.drive.feedforward);
   const pipeline::DesignInputs in = pipeline::design_inputs(d);
   pipeline::DesignOutcome out;
   {

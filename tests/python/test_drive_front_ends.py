@@ -73,3 +73,40 @@ def test_arm_alike(args, kwargs):
     p = jointdyn.arm(TRIAL, **kwargs)
     drop = ("time_s", "estimate_s", "seconds_per_evaluation", "integrator.wall_time_s")
     assert without(p, *drop) == without(c, *drop)
+
+
+def test_trial_with_pid_and_feedforward_is_certified_alike():
+    # Issue 22's acceptance case: PUMA 560 links 1-3, RE 40 class motors, 48 V / 10 A, every joint
+    # 1 rad in 1 s at a 1 kHz loop, designed with a PID and gravity + task feed-forward, then
+    # simulated on the coupled arm with the amplifiers: inside every rating, end error < 1 % of the move.
+    config = "configs/puma560_re40_pid.yaml"
+    vary = ["n=1:500", "Kp=10:1000", "Kd=0.01:10", "Ki=1:1000"]
+    moves = ["joint1=1:1", "joint2=1:1", "joint3=1:1"]
+    args = [config, "--objective", "crossover", "--rate", "1000", "--feedforward", "gravity+task"]
+    for v in vary:
+        args += ["--vary", v]
+    for m in moves:
+        args += ["--move", m]
+    c = run_cli("design", *args, "--format", "json")
+    p = jointdyn.design(config, vary=vary, move=moves, objective="crossover", rate=1000, feedforward="gravity+task")
+    assert without(p, "joints.wall_time_s") == without(c, "joints.wall_time_s")
+    assert c["certified"] is True
+    for j in c["joints"]:
+        d, sim = j["drive"], j["drive"]["simulated"]
+        assert j["certified"] is True, j["name"]
+        assert j["design"]["controller"] == "pid"
+        n = j["design"]["n"]  # an end of the interval is bisected to 1e-12: inside to 1e-9 relative
+        assert d["gear_ratio_min"] * (1 - 1e-9) <= n <= d["gear_ratio_max"] * (1 + 1e-9)
+        assert sim["end_error_pct"] < 1.0, (j["name"], sim["end_error_pct"])
+        assert sim["peak_current_A"] <= 10.0 + 1e-9 and sim["peak_voltage_V"] <= 48.0 + 1e-9
+        assert sim["rms_current_A"] <= 3.0 and sim["peak_motor_speed_rad_s"] <= 1256.6
+        assert sim["exceeded"] == []
+    # The same task without feed-forward and with the P loop's sag under gravity: not certified.
+    q = run_cli_code("design", "configs/puma560_re40.yaml", "--rate", "1000", *sum((["--move", m] for m in moves), []))
+    assert q == 1
+
+
+def run_cli_code(*args):
+    import subprocess
+    from conftest import BIN
+    return subprocess.run([BIN, *args], capture_output=True, text=True).returncode
