@@ -190,5 +190,25 @@ TEST(CliInputsBounded, ADelaysCappedCrossingListIsSaid) {
   EXPECT_EQ((k.contains("joints") ? k["joints"][0] : k)["crossings_capped"], false);
 }
 
+// A loop far too stiff for the arm (Kp = 1e6 V/rad on the PUMA) stops on the integrator's stated
+// budget (200 000 steps per simulated second) with exit 1 and the reason, instead of running for
+// minutes on 10 million steps.
+TEST(CliInputsBounded, AStiffLoopStopsOnTheStatedStepBudget) {
+  const RunResult r = run_jointdyn("arm configs/puma560.yaml --simulate --step joint2=0.5 --loop-gain 1e6 --format json");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("200 000 steps per simulated second"), std::string::npos) << r.err;
+}
+
+// Options that would change nothing are refused (exit 2), and excite's CSV is bounded by the rows a
+// record may have, as simulate's is.
+TEST(CliInputsBounded, UnusedSimulateOptionsAndHugeExcitationsAreRefused) {
+  const RunResult p = run_jointdyn("simulate configs/paper_joint1.yaml --input step --points 2000000000 --out /dev/null");
+  EXPECT_EQ(p.exit_code, 2);
+  EXPECT_NE(p.err.find("--points: applies to --input frf only"), std::string::npos) << p.err;
+  const RunResult e = run_jointdyn("excite configs/puma560.yaml --duration 1e9 --harmonics 5 --base-frequency 0.1 --out /dev/null");
+  EXPECT_EQ(e.exit_code, 2);
+  EXPECT_NE(e.err.find("gives 1.00e+12 rows: at most 5e7"), std::string::npos) << e.err;
+}
+
 }  // namespace
 }  // namespace jointdyn::test

@@ -90,14 +90,15 @@ void add_simulate_command(CLI::App& app, int* exit_code) {
   sub->add_option("--order", a->request.prbs_order, "PRBS LFSR order, period 2^order - 1 bits (default 10)")->check(CLI::Range(2, 16));
   sub->add_option("--f0", a->request.f0_hz, "Chirp / FRF start frequency [Hz] (default 0.1)")->check(kPositive);
   sub->add_option("--f1", a->request.f1_hz, "Chirp / FRF end frequency [Hz] (default 50)")->check(kPositive);
-  sub->add_option("--points", a->request.frf_points, "FRF points, log-spaced (default 60)");
-  sub->add_option("--frf-output", a->request.frf_output, "FRF output: position (default), velocity, current")
-      ->check(CLI::IsMember({"position", "velocity", "current"}));
+  std::vector<CLI::Option*> frf_only;  // refused unless --input frf: they would change nothing
+  frf_only.push_back(sub->add_option("--points", a->request.frf_points, "FRF points, log-spaced (default 60)"));
+  frf_only.push_back(sub->add_option("--frf-output", a->request.frf_output, "FRF output: position (default), velocity, current")
+      ->check(CLI::IsMember({"position", "velocity", "current"})));
   sub->add_option("--noise-position", a->request.noise_position_rad, "Position noise std [rad]")->check(kNonNegative);
   sub->add_option("--noise-velocity", a->request.noise_velocity_rad_s, "Velocity noise std [rad/s]")->check(kNonNegative);
   sub->add_option("--noise-current", a->request.noise_current_A, "Current noise std [A]")->check(kNonNegative);
-  sub->add_option("--noise-db", a->request.noise_magnitude_dB, "FRF magnitude noise std [dB]")->check(kNonNegative);
-  sub->add_option("--noise-phase", a->request.noise_phase_deg, "FRF phase noise std [deg]")->check(kNonNegative);
+  frf_only.push_back(sub->add_option("--noise-db", a->request.noise_magnitude_dB, "FRF magnitude noise std [dB]")->check(kNonNegative));
+  frf_only.push_back(sub->add_option("--noise-phase", a->request.noise_phase_deg, "FRF phase noise std [deg]")->check(kNonNegative));
   sub->add_option("--quantize", a->request.counts_per_rev, "Encoder counts per revolution (position quantised to 2 pi / counts)")
       ->check(kNonNegative);
   sub->add_option("--seed", a->request.seed, "Noise seed (default 1)")->check(kNonNegative);
@@ -112,7 +113,13 @@ void add_simulate_command(CLI::App& app, int* exit_code) {
   sub->add_option("--channels", a->request.channels, "Channels written, comma-separated (default position,current)");
   sub->add_option("--out", a->common.out, "Write the CSV here (and the truth next to it); default: CSV to stdout");
   sub->add_option("--truth", a->truth, "Truth file (default: <out without .csv>.truth.yaml)");
-  sub->callback([a, exit_code]() { *exit_code = run_simulate(*a); });
+  sub->callback([a, exit_code, frf_only]() {
+    for (const CLI::Option* o : frf_only)
+      if (o->count() > 0 && !a->request.is_frequency_response())
+        throw InputError(o->get_name(), "applies to --input frf only (a frequency-response record); the time "
+                                        "record of --input " + a->request.input + " has no use for it");
+    *exit_code = run_simulate(*a);
+  });
 }
 
 }  // namespace

@@ -362,21 +362,26 @@ identify::FrequencyMeasurement to_frequency_measurement(const CsvTable& t, const
   return f;
 }
 
-LoadedData read_measurements(const std::vector<std::string>& paths, const DataMapping& map) {
-  LoadedData d;
-  if (paths.empty()) throw InputError("", "no data: give --data FILE.csv (repeatable) or data.files in the config");
+void refuse_repeated_files(const std::vector<std::string>& paths) {
   std::map<std::pair<dev_t, ino_t>, std::string> seen;  // a file's identity -> the name it was first given as
   for (const auto& p : paths) {
     // The same record twice (by any name: a link, "./a.csv") would count its rows twice and make
     // every standard deviation sqrt(2) too small.
     struct stat st {};
-    if (::stat(p.c_str(), &st) == 0) {
-      const auto first = seen.emplace(std::make_pair(st.st_dev, st.st_ino), p);
-      if (!first.second)
-        throw InputError(p, "the same file as '" + first.first->second + "', given twice: each record counts once "
-                            "(fitting it twice would count its rows twice and make the standard deviations too "
-                            "small); give it once");
-    }
+    if (::stat(p.c_str(), &st) != 0) continue;  // the reader says what is wrong with it
+    const auto first = seen.emplace(std::make_pair(st.st_dev, st.st_ino), p);
+    if (!first.second)
+      throw InputError(p, "the same file as '" + first.first->second + "', given twice: each record counts once "
+                          "(fitting it twice would count its rows twice and make the standard deviations too "
+                          "small); give it once");
+  }
+}
+
+LoadedData read_measurements(const std::vector<std::string>& paths, const DataMapping& map) {
+  LoadedData d;
+  if (paths.empty()) throw InputError("", "no data: give --data FILE.csv (repeatable) or data.files in the config");
+  refuse_repeated_files(paths);
+  for (const auto& p : paths) {
     // Read once: binary garbage names the line of the first NUL byte (parse_csv only names the file).
     const std::string text = read_text_file(p);
     const auto nul = text.find('\0');

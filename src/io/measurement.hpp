@@ -45,6 +45,10 @@ struct LoadedData {
   std::vector<identify::FrequencyMeasurement> frequency;
 };
 
+//! InputError naming the second name of a file given twice (by any name: a link, "./a.csv"): a
+//! record fitted twice counts its rows twice and makes every standard deviation sqrt(2) too small.
+void refuse_repeated_files(const std::vector<std::string>& paths);
+
 //! Read one time-domain CSV (text already parsed as a table; by value: read_measurements moves
 //! its table in, and the columns move on into the measurement instead of being copied).
 identify::Measurement to_measurement(CsvTable t, const DataMapping& map);

@@ -8,6 +8,8 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "io/measurement.hpp"
+#include "io/text.hpp"
 #include "io/arm_log_mapping.hpp"
 #include "io/csv_table.hpp"
 
@@ -158,6 +160,7 @@ ArmLog read_arm_log(const std::string& path, const io::ArmConfig& cfg) {
 
 ArmFitRun fit_arm_config(const ArmFitRequest& request) {
   if (request.data.empty()) throw InputError("--data", "give the arm's log: --data LOG.csv (repeatable)");
+  io::refuse_repeated_files(request.data);
   ArmFitRun run;
   run.request = request;
   run.cfg = io::load_arm_config(request.config);
@@ -370,6 +373,11 @@ ArmExciteRun excite_arm(const ArmExciteRequest& request) {
     throw InputError("--duration", std::to_string(request.duration_s) + " s is not a whole number of periods of " +
                                        std::to_string(f) + " Hz (the trajectory starts and ends at rest only then)");
   if (!(request.rate_Hz > 0.0)) throw InputError("--rate", "should be > 0 Hz");
+  // The CSV it writes has duration * rate rows: at most the 5e7 a record may have (as simulate's).
+  if (!(request.duration_s * request.rate_Hz <= 5e7))
+    throw InputError("--duration", io::format_number(request.duration_s, 6) + " s at " + io::format_number(request.rate_Hz, 6) +
+                                       " Hz gives " + io::format_number(request.duration_s * request.rate_Hz, 3) +
+                                       " rows: at most 5e7 (the rows a record may have); shorten it or lower --rate");
   run.request.options.base_frequency_Hz = f;
   std::string err;
   if (!run.request.options.IsValid(&err)) throw InputError("excite", err);

@@ -2,6 +2,7 @@
 // figures, and the JSON / text / CSV / plot of `jointdyn arm --simulate`.
 #include "pipeline/arm_simulation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -38,6 +39,8 @@ std::pair<long, double> joint_value(const std::vector<std::string>& names, const
   return {static_cast<long>(joint_index_in(names, io::trim(text.substr(0, eq)), arg)), v};
 }
 
+constexpr double kStepsPerSecond = 200000;  //!< the coupled run's step budget per simulated second
+
 analysis::ArmSimulationOptions options_of(const ArmSimulateRequest& r) {
   analysis::ArmSimulationOptions o;
   o.duration_s = r.duration_s;
@@ -45,6 +48,11 @@ analysis::ArmSimulationOptions options_of(const ArmSimulateRequest& r) {
   const bool dt_given = !std::isnan(r.dt_s);
   o.output_dt_s = dt_given ? r.dt_s : 1e-3;
   o.gravity = r.gravity;
+  // The integrator's budget: kStepsPerSecond steps per simulated second (at least one second's).
+  // The stiffest runs here (the RE 40 trial's 0.28 ms electrical time constant at a 1 kHz loop) take
+  // about 15 000 per second, so a run this budget stops is far stiffer than an arm should be (a huge
+  // --loop-gain): it stops within seconds, where 10 million steps took minutes (issue 26).
+  o.ode.max_steps = static_cast<long>(kStepsPerSecond * std::max(1.0, std::min(r.duration_s, 1e6)));
   if (!analysis::parse_feedforward(r.feedforward, &o.feedforward))
     throw InputError("", "--feedforward " + r.feedforward + ": expected one of none, gravity, gravity+task");
   std::string e;
@@ -97,7 +105,7 @@ std::string overshoot_cell(const analysis::StepFigures& f) {
 std::string status_text(analysis::OdeStatus s) {
   switch (s) {
     case analysis::OdeStatus::Ok: return "";
-    case analysis::OdeStatus::TooManySteps: return "the integrator spent its step budget (a stiff arm: friction smoothing or tiny inertia?)";
+    case analysis::OdeStatus::TooManySteps: return "the integrator spent its step budget (200 000 steps per simulated second): a loop or arm this stiff (a huge --loop-gain, friction smoothing, a tiny inertia) needs a gentler loop or --sample-rate";
     case analysis::OdeStatus::NotFinite: return "the state became NaN or infinite (an unstable loop?)";
     case analysis::OdeStatus::StepTooSmall: return "the integrator's step shrank to nothing (a singular mass matrix?)";
   }

@@ -17,7 +17,7 @@ namespace jointdyn::python {
 py::object arm(const std::string& config, const py::kwargs& kw) {
   const Options o("arm", kw, {"q", "qd", "qdd", "workspace", "simulate", "gear_range", "grid", "evaluations", "budget",
                               "step", "move", "profile", "trajectory", "duration", "gravity", "sample_rate", "dt",
-                              "loop_gain", "holding", "voltage_headroom"});
+                              "loop_gain", "holding", "voltage_headroom", "controller", "feedforward"});
   bool workspace = false, simulate = false, gear_range = false, gravity = true;
   o.get("workspace", &workspace);
   o.get("simulate", &simulate);
@@ -33,7 +33,8 @@ py::object arm(const std::string& config, const py::kwargs& kw) {
     for (const auto& n : names)
       if (o.has(n)) throw InputError("--" + n, "belongs to " + where);
   };
-  const std::vector<std::string> task{"step", "move", "profile", "trajectory", "duration", "sample_rate", "dt", "loop_gain"};
+  const std::vector<std::string> task{"step",        "move",     "profile",    "trajectory", "duration",
+                                      "sample_rate", "dt",       "loop_gain",  "controller", "feedforward"};
   const io::ArmConfig cfg = io::load_arm_config(config);
   io::Json j;
   if (simulate || gear_range) {
@@ -51,6 +52,8 @@ py::object arm(const std::string& config, const py::kwargs& kw) {
       o.get("duration", &r.duration_s);
       o.get("sample_rate", &r.sample_rate_hz);
       o.get("dt", &r.dt_s);
+      o.get("controller", &r.controller);    // as --controller / --feedforward
+      o.get("feedforward", &r.feedforward);
       if (o.has("loop_gain"))
         r.loop_gains = py::isinstance<py::str>(o.raw("loop_gain")) || py::isinstance<py::list>(o.raw("loop_gain"))
                            ? texts(o.raw("loop_gain"))
@@ -62,7 +65,7 @@ py::object arm(const std::string& config, const py::kwargs& kw) {
       }
       j = pipeline::simulation_json_with_held(cfg, res);
     } else {
-      refuse_others({"step", "duration", "sample_rate", "dt", "loop_gain"}, "--simulate");
+      refuse_others({"step", "duration", "sample_rate", "dt", "loop_gain", "controller", "feedforward"}, "--simulate");
       pipeline::DriveDesignRequest g;
       g.task.moves = r.moves;
       g.task.profile = r.profile;
@@ -82,8 +85,11 @@ py::object arm(const std::string& config, const py::kwargs& kw) {
       pipeline::WorkspaceRequest w;
       if (o.has("grid") && o.has("evaluations"))
         throw InputError("--grid", "give either --grid N (a full grid) or --evaluations N (the search's budget)");
-      if (o.get("grid", &w.options.grid)) w.flag = "--grid";
-      if (o.get("evaluations", &w.options.evaluations)) w.flag = "--evaluations";
+      // As the CLI: a given grid is a grid (refused when it cannot finish in the budget), a given
+      // evaluation count the sampled search.
+      if (o.get("grid", &w.options.grid)) w.options.method = analysis::WorkspaceMethod::Grid, w.flag = "--grid";
+      if (o.get("evaluations", &w.options.evaluations))
+        w.options.method = analysis::WorkspaceMethod::Search, w.flag = "--evaluations";
       o.get("budget", &w.budget_s);
       pipeline::WorkspaceRun run;
       {

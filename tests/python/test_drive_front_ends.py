@@ -110,3 +110,14 @@ def run_cli_code(*args):
     import subprocess
     from conftest import BIN
     return subprocess.run([BIN, *args], capture_output=True, text=True).returncode
+
+
+def test_arm_grid_refused_alike():
+    # A grid that cannot finish in the budget is refused by Python as by the CLI (Python ran the
+    # sampled search instead).
+    code, _, msg = cli("arm", "configs/ur5.yaml", "--workspace", "--grid", "73")
+    assert code == 2 and "over the budget" in msg
+    with pytest.raises(ValueError) as e:
+        jointdyn.arm("configs/ur5.yaml", workspace=True, grid=73)
+    # The same refusal; its time estimate is measured on the machine, so compared up to it.
+    assert "over the budget" in str(e.value) and str(e.value).split(" at ")[0] == msg.split(" at ")[0]
