@@ -11,6 +11,7 @@
 #include "io/csv_table.hpp"
 #include "io/fit_result_info.hpp"
 #include "io/model_config.hpp"
+#include "io/suite_results.hpp"
 #include "io/text.hpp"
 
 namespace {
@@ -69,3 +70,27 @@ TEST(IoFuzzRegressions, ArmWithoutLinksIsAMissingKeyAtTheArmLine) {
   EXPECT_NE(msg.find("arm_no_links.yaml:3:"), std::string::npos) << msg;
   EXPECT_NE(msg.find("missing key 'arm.links'"), std::string::npos) << msg;
 }
+
+namespace jointdyn::io {
+namespace {
+// Found by fuzz_results (10-minute run): a results file whose samples cell is 2.00133e+28 was cast
+// to long (undefined behaviour); a count outside an int's range is now an error at its line.
+TEST(IoFuzzRegressions, AHugeCountInAResultsFileIsAnErrorAtItsLine) {
+  const std::string dir = ::testing::TempDir();
+  const std::string path = dir + "/results_huge_count.csv";
+  std::string header, row;
+  for (const auto& name : suite_columns()) header += (header.empty() ? "" : ",") + name;
+  {
+    std::ofstream f(path);
+    f << header << "\nd1,a.csv,2.00133e+28,ok" << std::string(suite_columns().size() - 4, ',') << "\n";
+  }
+  try {
+    (void)read_results_csv(path);
+    FAIL() << "a samples cell of 2e28 was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(":2: column 'samples'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("at most 2147483647"), std::string::npos) << e.what();
+  }
+}
+}  // namespace
+}  // namespace jointdyn::io

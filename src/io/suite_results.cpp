@@ -321,8 +321,11 @@ std::vector<SuiteRow> parse_results_csv(const std::string& text, const std::stri
       if (c.kind == Kind::Number && (std::isnan(v) ? !cell.empty() : std::isinf(v) && is_finite_column(c.name)))
         throw InputError(location(path, line_no), "column '" + c.name + "': \"" + cell +
                                                       "\" is not a finite number (a value not computed is an empty cell)");
-      if (c.kind == Kind::Integer && (cell.empty() || !std::isfinite(v) || v != std::floor(v)))
-        throw InputError(location(path, line_no), "column '" + c.name + "': \"" + cell + "\" should be an integer");
+      // Integers (samples, iterations, starts) are counts: whole, and within an int's range (a larger
+      // one is no count a run writes, and would not fit the field it is read into).
+      if (c.kind == Kind::Integer && (cell.empty() || !std::isfinite(v) || v != std::floor(v) || std::fabs(v) > 2147483647.0))
+        throw InputError(location(path, line_no), "column '" + c.name + "': \"" + cell +
+                                                      "\" should be an integer (a count, at most 2147483647)");
       c.set(&r, v, cell);
     }
     if (r.id.empty()) throw InputError(location(path, line_no), "column 'id' is empty");
