@@ -100,8 +100,14 @@ TEST(CliArmDrive, DesignChecksTheDesignedRatiosAgainstTheDrive) {
 TEST(CliArmDrive, ReportShowsTheSpeedTorquePlaneOfEachJoint) {
   const std::string html = write_temp("drive_report.html", "");
   const RunResult r = run_jointdyn("report configs/puma560_re40.yaml --move joint2=1:1 --out " + html + " --format json -q");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // The P loop sags 1.48 % of the move under gravity: not certified, as `design --move` says, and the
+  // page and the JSON say so (exit 1: the page is written).
+  ASSERT_EQ(r.exit_code, 1) << r.err;
   const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["certified"], false);
+  ASSERT_GE(j["warnings"].size(), 2u);
+  EXPECT_NE(j["warnings"][0].get<std::string>().find("NOT certified"), std::string::npos);
+  EXPECT_NE(j["warnings"][1].get<std::string>().find("1.48 % of the move"), std::string::npos) << j["warnings"][1];
   const auto& d = j["joints"][1]["drive"];
   EXPECT_EQ(d["gear_ratio"], 300.0);
   EXPECT_LE(d["simulated"]["peak_current_A"].get<double>(), 10.0 + 1e-9);
@@ -110,6 +116,7 @@ TEST(CliArmDrive, ReportShowsTheSpeedTorquePlaneOfEachJoint) {
   for (const char* id : {"speed-torque-joint1", "speed-torque-joint2", "task-current-joint2"})
     EXPECT_NE(page.find(std::string("id=\"") + id + "\""), std::string::npos) << id;
   EXPECT_NE(page.find("supply +48 V"), std::string::npos);
+  EXPECT_NE(page.find("NOT certified"), std::string::npos);
   EXPECT_EQ(run_jointdyn("report configs/paper_joint1.yaml --move joint=1:1 --out " + html).exit_code, 2);
 }
 

@@ -126,14 +126,15 @@ void add_report_command(CLI::App& app, int* exit_code) {
       "`jointdyn fit ARM_CONFIG` runs it (identifiable? predicts the log? physically consistent?), per joint the\n"
       "measured and predicted torque and the residual, the base parameters with sigma and identifiability, the\n"
       "combinations a poor log determines, the consistent set; exit 1 when some base parameter is not identifiable.\n"
-      "Exit 0 when the page is written (verdicts are on the page), 1 when the fit failed or did not converge\n"
-      "(the page is still written and says so), 2 on bad input.\n"
+      "Exit 0 when the page is written (verdicts are on the page), 1 when the fit failed or did not converge,\n"
+      "or a task's design (--move/--trajectory) is not certified (the page is still written and says so, with\n"
+      "each joint's speed-torque plane), 2 on bad input.\n"
       "Examples:\n"
       "  jointdyn report --data datasets/paper_joint1_step.csv --out report.html\n"
       "  jointdyn report --data datasets/paper_joint1_prbs.csv --vary B=1e-5:10 --vary n=1:100 --out report.html\n"
       "  jointdyn report configs/design_arm.yaml --out arm_report.html\n"
       "  jointdyn report configs/puma560.yaml --out puma_report.html --format json   # a rigid-body arm config\n"
-      "  jointdyn report configs/puma560_re40.yaml --move joint2=1:1 --out drive.html   # + speed-torque planes\n"
+      "  jointdyn report configs/puma560_re40.yaml --move joint2=1:1 --out drive.html   # exit 1: the P loop's 1.5 % sag is not certified\n"
       "  jointdyn arm configs/puma560.yaml --simulate --step joint2=0.5 --step joint3=-0.5 --duration 4 --loop-gain 250 --sample-rate 1000 --out sim.csv\n"
       "  jointdyn report configs/puma560.yaml --data sim.csv --out arm_fit.html  # exit 1");
   sub->add_option("config,--config", a->config,

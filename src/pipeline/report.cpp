@@ -83,6 +83,8 @@ void run_drive(const io::ArmConfig& arm, const DriveDesignRequest& drive, Report
   std::string text;
   const DesignDriveCertificate c = design_drive_certificate(arm, drive, 1.0, run->model.analysis.sample_rate_hz, d, &joints, &text);
   for (const auto& e : c.errors) say(note, "design: " + e);
+  run->certified = c.certified;
+  run->drive_errors = c.errors;
   const std::vector<DriveTaskData> data = drive_task_data(c.run);
   for (size_t i = 0; i < d.joints.size(); ++i) {
     ReportJoint& r = run->joints[d.joints[i].joint_index];
@@ -97,6 +99,7 @@ void run_drive(const io::ArmConfig& arm, const DriveDesignRequest& drive, Report
 }  // namespace
 
 int ReportRun::exit_code() const {
+  if (certified && !*certified) return 1;
   if (!fitted) return 0;
   return fit.outcome == identify::FitOutcome::Solved ? 0 : 1;
 }
@@ -176,6 +179,11 @@ std::vector<std::string> report_warnings(const ReportRun& run) {
   }
   for (const auto& m : run.model.warnings)  // a rigid-body arm's joints without motors (rigid_arm_model_config)
     if (m.find(io::kHeldJointsNote) != std::string::npos) w.push_back(m);
+  if (run.certified && !*run.certified)
+    w.push_back("The design is NOT certified for the task: a rating is exceeded, a gear ratio is outside its "
+                "drive's range or the simulated task does not track within 1 % of the move (the drive sections "
+                "below say which).");
+  for (const auto& e : run.drive_errors) w.push_back("Drive: " + e);
   for (const auto& j : run.joints) {
     const auto& s = j.design.summary;
     if (!j.margins.margins.closed_loop_stable) w.push_back("Joint " + j.name + ": the closed loop is UNSTABLE.");
@@ -201,7 +209,10 @@ io::Json report_json(const ReportRun& run, const std::string& out) {
                       {"design", d},
                       {"drive", j.drive}});
   }
-  return {{"out", out}, {"exit_code", run.exit_code()}, {"fitted", run.fitted}, {"verdicts", verdicts},
+  io::Json certified = nullptr;  // null: no task, nothing to certify
+  if (run.certified) certified = *run.certified;
+  return {{"out", out}, {"exit_code", run.exit_code()}, {"fitted", run.fitted}, {"certified", certified},
+          {"verdicts", verdicts},
           {"warnings", report_warnings(run)}, {"joints", joints}, {"units", "SI"}};
 }
 

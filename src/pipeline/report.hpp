@@ -6,6 +6,7 @@
 // joint or arm config gives the joints: the page then holds margins and design per joint only.
 #pragma once
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -62,8 +63,13 @@ struct ReportRun {
   std::vector<ReportJoint> joints;
   io::HtmlReport page;
   std::string html;
-  //! 0: page written and the fit converged (or no fit); 1: the fit failed or did not converge
-  //! (the page says so). Verdicts (margins, design) do not change it: they are on the page.
+  //! With a task (--move / --trajectory): every joint inside its drive and tracking (the design's
+  //! certificate, as `jointdyn design --move`); nullopt without a task.
+  std::optional<bool> certified;
+  std::vector<std::string> drive_errors;  //!< why not certified, one line each (also in the warnings)
+  //! 0: page written and the fit converged (or no fit) and, with a task, the design certified; 1: the
+  //! fit failed or did not converge, or the task's design is not certified (the page says so).
+  //! The margins and design verdicts do not change it: they are on the page.
   int exit_code() const;
 };
 
