@@ -242,3 +242,22 @@ TEST(Margins, DeadTimeIsStableUpToTheDelayMargin) {
   const TransferFunction late{{0.1}, {4e-6, 0.002504, 0.0125, 0.0}, 1.1 * delay_margin};
   EXPECT_FALSE(stability_margins(late).closed_loop_stable);
 }
+
+// A delay far longer than the loop's time constants (T = 1e4 s on the paper's joint I): the phase
+// crossings are endless (every 2 pi / T) and the list stops at its cap, but the crossings beside
+// the gain crossover are scanned too, so the reported GM is the one where |G| passes 1: about
+// 0 dB (it was -15.8 dB, the last of the capped low-frequency list; issue 26).
+TEST(Margins, LongDelayGainMarginIsTheOneAtTheGainCrossover) {
+  const TransferFunction g{{0.1}, {4e-6, 0.002504, 0.0125, 0.0}, 1e4};
+  jointdyn::analysis::MarginOptions o;
+  const auto m = stability_margins(g, o);
+  EXPECT_GT(static_cast<int>(m.phase_crossings.size()), o.max_delay_crossings);
+  ASSERT_FALSE(m.gain_crossings.empty());
+  const double wc = m.gain_crossings.front().w_rad_s;
+  EXPECT_NEAR(m.gm_dB, 0.0, 0.01);                        // |G| within 0.1 % of 1 there
+  EXPECT_NEAR(m.wg_rad_s, wc, 2.0 * 2.0 * M_PI / g.delay_s);  // within two phase periods of wp
+  // The crossing is exact: G(j wg) e^(-j wg T) is real and negative there.
+  const std::complex<double> G = jointdyn::analysis::evaluate_at(g, m.wg_rad_s);
+  EXPECT_LT(G.real(), 0.0);
+  EXPECT_LE(std::abs(G.imag()), 1e-6 * std::abs(G));
+}

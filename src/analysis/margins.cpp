@@ -35,18 +35,15 @@ void char_freqs(const model::TransferFunction& g, double* lo, double* hi) {
   *hi = s.empty() ? 1.0 : s.hi_rad_s;
 }
 
-// Phase crossings with a delay: zeros of Im G(jw) e^(-jwT) with Re < 0, bracketed on a grid
-// fine enough that the phase moves by at most ~20 deg between samples.
-void delay_phase_crossings(const model::TransferFunction& g, const MarginOptions& o, double extra_hi,
-                           std::vector<GainMarginCrossing>* out) {
-  double clo, chi;
-  char_freqs(g, &clo, &chi);
-  const double w_start = std::max(o.band_lo_rad_s, 1e-4 * clo);
-  const double w_end = std::min(o.band_hi_rad_s, 100.0 * std::max(chi, extra_hi));
+// Phase crossings with a delay in [w_start, w_end]: zeros of Im G(jw) e^(-jwT) with Re < 0,
+// bracketed on a grid fine enough that the phase moves by at most ~20 deg between samples; at most
+// `limit` of them (the list of a long delay is endless).
+void scan_delay_phase_crossings(const model::TransferFunction& g, double w_start, double w_end, int limit,
+                                std::vector<GainMarginCrossing>* out) {
   if (!(w_end > w_start)) return;
   auto f = [&](double w) { return evaluate_at(g, w).imag(); };
   double w0 = w_start, f0 = f(w0);
-  while (w0 < w_end && static_cast<int>(out->size()) < o.max_delay_crossings) {
+  while (w0 < w_end && static_cast<int>(out->size()) < limit) {
     const double step = std::min(0.02 * w0, 0.35 / g.delay_s);
     const double w1 = std::min(w0 + step, w_end);
     const double f1 = f(w1);
@@ -72,6 +69,30 @@ void delay_phase_crossings(const model::TransferFunction& g, const MarginOptions
     }
     w0 = w1;
     f0 = f1;
+  }
+}
+
+// The phase crossings with a delay, from 1e-4 x the lowest to 100 x the highest characteristic
+// frequency (or the highest gain crossing), at most o.max_delay_crossings. When that cap stops the
+// scan, the crossings next to each gain crossing are added as well (a window of two phase periods,
+// 2 x 2 pi / T, on either side): |G| falls through 1 there, so the gain margin closest to 0 dB is
+// among them, and the reported GM is right although the list is not complete (it says so).
+void delay_phase_crossings(const model::TransferFunction& g, const MarginOptions& o,
+                           const std::vector<PhaseMarginCrossing>& gain_crossings,
+                           std::vector<GainMarginCrossing>* out) {
+  double clo, chi, extra_hi = 0.0;
+  char_freqs(g, &clo, &chi);
+  for (const auto& c : gain_crossings) extra_hi = std::max(extra_hi, c.w_rad_s);
+  const double w_start = std::max(o.band_lo_rad_s, 1e-4 * clo);
+  const double w_end = std::min(o.band_hi_rad_s, 100.0 * std::max(chi, extra_hi));
+  scan_delay_phase_crossings(g, w_start, w_end, o.max_delay_crossings, out);
+  if (static_cast<int>(out->size()) < o.max_delay_crossings) return;
+  const double reach = 4.0 * M_PI / g.delay_s;
+  const double scanned_to = out->empty() ? w_start : out->back().w_rad_s;
+  for (const auto& c : gain_crossings) {
+    const double lo = std::max({w_start, c.w_rad_s - reach, scanned_to * (1.0 + 1e-12)});
+    const double hi = std::min(w_end, c.w_rad_s + reach);
+    scan_delay_phase_crossings(g, lo, hi, static_cast<int>(out->size()) + 16, out);
   }
 }
 }  // namespace
@@ -264,10 +285,8 @@ Margins stability_margins(const model::TransferFunction& g, const MarginOptions&
       for (const auto& c : m.gain_crossings) add_phase_crossing(c.w_rad_s, evaluate_at(g, c.w_rad_s));
     }
   } else {
-    double extra = 0.0;
-    for (const auto& c : m.gain_crossings) extra = std::max(extra, c.w_rad_s);
     std::vector<GainMarginCrossing> found;
-    delay_phase_crossings(g, o, extra, &found);
+    delay_phase_crossings(g, o, m.gain_crossings, &found);
     for (const auto& c : found)
       if (c.w_rad_s > 0.0) m.phase_crossings.push_back(c);
   }

@@ -53,9 +53,10 @@ std::string loop_text(const System& s, const analysis::LoopReport& r, const io::
        ") at phase crossover wg = " + freq(m.wg_rad_s, 5) + "\n";
   t += "  phase margin  PM = " + format_number(m.pm_deg, 5) + " deg at gain crossover wp = " + freq(m.wp_rad_s, 5) + "\n";
   if (s.tf.delay_s > 0 && static_cast<int>(m.phase_crossings.size()) >= a.margins.max_delay_crossings)
-    t += "  note          the phase crossings of the delay are endless: the list stopped at " +
-         std::to_string(m.phase_crossings.size()) + " (up to " + freq(m.phase_crossings.back().w_rad_s, 4) +
-         "); GM is the one closest to 0 dB among them, a higher crossover may be closer\n";
+    t += "  note          the phase crossings of the delay are endless: the list holds the first " +
+         std::to_string(a.margins.max_delay_crossings) + " and those beside each gain crossover (" +
+         std::to_string(m.phase_crossings.size()) + " in all): |G| passes 1 there, so the GM closest to 0 dB is "
+         "among them\n";
   if (m.phase_crossings.size() + m.gain_crossings.size() > 2) {
     t += "  all crossings [" + std::string(shown.label(fq)) + "]:";
     for (const auto& c : m.phase_crossings)
