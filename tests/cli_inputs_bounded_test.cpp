@@ -178,12 +178,14 @@ TEST(CliInputsBounded, AHugeInertiaIsStableWhenEveryRootIsInTheLeftHalfPlane) {
 TEST(CliInputsBounded, ADelaysCappedCrossingListIsSaid) {
   auto r = run_jointdyn("margins configs/paper_joint1.yaml --delay 1e4");
   EXPECT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_TRUE(has(r.out, "note          the phase crossings of the delay are endless: the list stopped at 2000")) << r.out;
+  EXPECT_TRUE(has(r.out, "note          the phase crossings of the delay are endless: the list holds the first 2000 "
+                         "and those beside each gain crossover")) << r.out;
   r = run_jointdyn("margins configs/paper_joint1.yaml --delay 1e4 --format json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   const auto& joint = j.contains("joints") ? j["joints"][0] : j;
   EXPECT_EQ(joint["crossings_capped"], true);
+  EXPECT_NEAR(joint["gm_db"].get<double>(), 0.0, 0.01);  // the crossing where |G| passes 1, not the list's last
   r = run_jointdyn("margins configs/paper_joint1.yaml --delay 0.001 --format json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto k = nlohmann::json::parse(r.out);
