@@ -7,6 +7,7 @@
 #include <cstdio>
 
 #include "analysis/closed_loop.hpp"
+#include "core/format.hpp"
 #include "core/polynomial.hpp"
 #include "model/joint_fields.hpp"
 
@@ -211,9 +212,7 @@ model::JointParams apply(const DesignProblem& p, const std::vector<double>& x) {
 std::string to_string(const Scenario& s) {
   std::string t;
   for (const auto& [name, v] : s.values) {
-    char b[64];
-    std::snprintf(b, sizeof b, "%.6g", v);
-    t += (t.empty() ? "" : ", ") + name + " = " + b;
+    t += (t.empty() ? "" : ", ") + name + " = " + core::format_g(v, 6);
   }
   return t;
 }

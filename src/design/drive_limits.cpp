@@ -6,16 +6,14 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/format.hpp"
+
 namespace jointdyn::design {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::string g4(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.4g", v);
-  return b;
-}
+std::string g4(double v) { return core::format_g(v, 4); }
 
 // The task's samples in the form i(n) = (a / n + n b + c) / Kt, di/dt(n) = (a' / n + n b') / Kt.
 struct Prepared {

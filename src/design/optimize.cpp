@@ -8,19 +8,14 @@
 #include <cstdio>
 #include <deque>
 
+#include "core/format.hpp"
 #include "design/nlopt_backend.hpp"
 
 namespace jointdyn::design {
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::string fmt(double v, int sig = 6) {
-  if (std::isnan(v)) return "-";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*g", sig, v);
-  return b;
-}
+std::string fmt(double v, int sig = 6) { return std::isnan(v) ? "-" : core::format_g(v, sig); }
 
 bool is_frequency(const std::string& name) { return name.find("rad_s") != std::string::npos; }
 

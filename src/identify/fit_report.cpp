@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "identify/fit.hpp"
+#include "core/format.hpp"
 #include "model/joint_fields.hpp"
 
 namespace jointdyn::identify {
@@ -72,12 +73,7 @@ const char* to_string(FrfOutput o) {
 }
 
 namespace {
-std::string num(double v, int sig = 6) {
-  if (std::isnan(v)) return "-";
-  char b[40];
-  std::snprintf(b, sizeof b, "%.*g", sig, v);
-  return b;
-}
+std::string num(double v, int sig = 6) { return std::isnan(v) ? "-" : core::format_g(v, sig); }
 }  // namespace
 
 std::string FitSummary::BriefReport() const {

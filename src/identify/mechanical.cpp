@@ -6,16 +6,14 @@
 #include <cstdio>
 #include <limits>
 
+#include "core/format.hpp"
+
 namespace jointdyn::identify {
 namespace {
 
 double sgn(double v) { return v > 0.0 ? 1.0 : v < 0.0 ? -1.0 : 0.0; }
 
-std::string fmt(double v, int sig = 6) {
-  char b[48];
-  std::snprintf(b, sizeof b, "%.*g", sig, v);
-  return b;
-}
+std::string fmt(double v, int sig = 6) { return core::format_g(v, sig); }
 
 // Regressor columns for one sample, in mechanical_param_names order.
 void regressor_row(const MechanicalTerms& t, double qd, double qdd, std::vector<double>* row) {

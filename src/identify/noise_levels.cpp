@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/format.hpp"
+
 namespace jointdyn::identify {
 
 const char* to_string(NoiseSource s) {
@@ -76,11 +78,7 @@ double median_of(std::vector<double> v) {
   return 0.5 * (hi + *std::max_element(v.begin(), v.begin() + static_cast<long>(h)));
 }
 
-std::string g4(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.4g", v);
-  return b;
-}
+std::string g4(double v) { return core::format_g(v, 4); }
 
 //! A tiny positive level for a channel whose residuals vanish (noise-free data), as estimate_noise.
 double least_level(const std::vector<double>& y) {

@@ -5,14 +5,12 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/format.hpp"
+
 namespace jointdyn::identify {
 namespace {
 
-std::string g4(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.4g", v);
-  return b;
-}
+std::string g4(double v) { return core::format_g(v, 4); }
 
 struct Channel {
   const char* name;

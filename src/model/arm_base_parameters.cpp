@@ -58,7 +58,10 @@ ColumnBasis column_basis(const Eigen::MatrixXd& X, double tol, double coef_tol) 
   Eigen::MatrixXd XI(X.rows(), b.rank), XD(X.rows(), static_cast<Eigen::Index>(b.dependent.size()));
   for (int i = 0; i < b.rank; ++i) XI.col(i) = X.col(b.independent[static_cast<size_t>(i)]);
   for (size_t i = 0; i < b.dependent.size(); ++i) XD.col(static_cast<Eigen::Index>(i)) = X.col(b.dependent[i]);
-  b.beta = b.rank > 0 ? Eigen::MatrixXd(XI.colPivHouseholderQr().solve(XD)) : Eigen::MatrixXd(0, XD.cols());
+  // (no dependent column: nothing to solve for; Eigen's solve of an empty right-hand side binds a
+  // reference to its null data, which UBSan reports)
+  b.beta = b.rank > 0 && XD.cols() > 0 ? Eigen::MatrixXd(XI.colPivHouseholderQr().solve(XD))
+                                       : Eigen::MatrixXd(b.rank, XD.cols());
   // Structural zeros: a coefficient below tolerance relative to the ratio of column scales.
   for (Eigen::Index i = 0; i < b.beta.rows(); ++i)
     for (Eigen::Index j = 0; j < b.beta.cols(); ++j) {

@@ -3,15 +3,12 @@
 
 #include <cstdio>
 
+#include "core/format.hpp"
 #include "core/units.hpp"
 
 namespace jointdyn::model {
 namespace {
-std::string g4(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
+std::string g4(double v) { return core::format_g(v, 6); }
 }  // namespace
 
 const std::vector<DriveField>& drive_fields() {
