@@ -193,6 +193,15 @@ std::vector<std::string> report_warnings(const ReportRun& run) {
   return w;
 }
 
+io::ReportSection warnings_section(const std::vector<std::string>& warnings) {
+  io::ReportSection sec;
+  sec.id = "warnings";
+  sec.heading = "Warnings";
+  sec.paragraphs = warnings;
+  sec.warning = true;
+  return sec;
+}
+
 io::Json report_json(const ReportRun& run, const std::string& out) {
   io::Json verdicts = io::Json::array();
   for (const auto& v : run.page.verdicts)
@@ -253,14 +262,7 @@ io::HtmlReport report_page(const ReportRun& run, const ReportRequest& q) {
     p.sections.insert(p.sections.end(), fs.begin(), fs.end());
   }
   const auto w = report_warnings(run);
-  if (!w.empty()) {
-    io::ReportSection sec;
-    sec.id = "warnings";
-    sec.heading = "Warnings";
-    sec.paragraphs = w;
-    sec.warning = true;
-    p.sections.insert(p.sections.begin(), sec);  // right under the verdicts
-  }
+  if (!w.empty()) p.sections.insert(p.sections.begin(), warnings_section(w));  // right under the verdicts
   for (const auto& j : run.joints) {
     auto js = joint_sections(run, j);
     p.sections.insert(p.sections.end(), js.begin(), js.end());

@@ -93,6 +93,9 @@ io::ReportVerdict design_verdict(const ReportRun& run);
 //! Warnings of the run: what `jointdyn fit` warns of (record screen, outliers, units), then fit
 //! advice, undetermined parameters, bounds, unstable loops and infeasible designs.
 std::vector<std::string> report_warnings(const ReportRun& run);
+//! The page's "Warnings" section (marked as a warning) of these lines; every report page puts it
+//! right under its verdicts when there are any.
+io::ReportSection warnings_section(const std::vector<std::string>& warnings);
 //! The run in short, as `jointdyn report --format json` prints it and Python's report() returns it:
 //! {"out", "exit_code", "verdicts": [{"id", "title", "answer", "detail"}], "warnings": [...],
 //!  "joints": [{"name", "gm_db", "pm_deg", "design": {...}}]}.

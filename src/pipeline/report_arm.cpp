@@ -7,6 +7,7 @@
 #include "core/error.hpp"
 #include "io/arm_config.hpp"
 #include "pipeline/figures.hpp"
+#include "pipeline/report.hpp"
 
 namespace jointdyn::pipeline {
 namespace {
@@ -276,14 +277,7 @@ ArmReportRun run_arm_report(const ReportRequest& q) {
                         "and differentiated, the base regressor decimated, each joint weighed by its residual sigma; "
                         "the consistent set by log-Cholesky pseudo-inertias"}};
   const auto w = arm_report_warnings(r);
-  if (!w.empty()) {
-    io::ReportSection sec;
-    sec.id = "warnings";
-    sec.heading = "Warnings";
-    sec.paragraphs = w;
-    sec.warning = true;
-    p.sections.push_back(sec);
-  }
+  if (!w.empty()) p.sections.push_back(warnings_section(w));
   p.sections.push_back(residual_section(r));
   if (estimated(run)) {
     p.sections.push_back(base_section(run));
