@@ -10,10 +10,14 @@
 #include <cmath>
 
 #include "analysis/arm_simulation.hpp"
+#include "one_link_servo.hpp"
 #include "analysis/reference.hpp"
 
 namespace jointdyn::analysis {
 namespace {
+// The shared shoulder drive and start (tests/one_link_servo.hpp), by this file's names.
+const auto& shoulder = jointdyn::test::puma_like_shoulder;
+const auto& rest = jointdyn::test::at_rest;
 
 // One link: inertia I about the joint, gravity m g lc cos q (or none).
 class Link : public model::RigidBodyDynamics {
@@ -30,30 +34,7 @@ class Link : public model::RigidBodyDynamics {
   double I_, mglc_;
 };
 
-// The PUMA-like shoulder motor of analysis_arm_controller_test at n = 50.
-JointServo shoulder(model::ControllerKind k, double Kp, double Kd, double Ki, double Tf) {
-  JointServo d;
-  d.motor.name = "shoulder";
-  d.motor.motor_inertia_kg_m2 = 200e-6;
-  d.motor.motor_damping_Nms_per_rad = 1.48e-3;
-  d.motor.resistance_ohm = 2.1;
-  d.motor.inductance_H = 2e-3;
-  d.motor.torque_constant_Nm_per_A = 0.228;
-  d.motor.back_emf_V_s_per_rad = 0.228;
-  d.motor.gear_ratio = 50.0;
-  d.motor.controller = k;
-  d.motor.derivative_gain_V_s_per_rad = Kd;
-  d.motor.integral_gain_V_per_rad_s = Ki;
-  d.motor.derivative_filter_s = Tf;
-  d.loop_gain_V_per_rad = Kp;
-  return d;
-}
 
-ArmStart rest(double q) {
-  ArmStart s;
-  s.q_rad = Eigen::VectorXd::Constant(1, q);
-  return s;
-}
 
 ArmReference one(const JointProfile& p) {
   ArmReference r;

@@ -9,11 +9,15 @@
 #include <vector>
 
 #include "analysis/arm_simulation.hpp"
+#include "one_link_servo.hpp"
 #include "analysis/loop_spec.hpp"
 #include "model/joint_fields.hpp"
 
 namespace jointdyn::analysis {
 namespace {
+// The shared shoulder drive and start (tests/one_link_servo.hpp), by this file's names.
+const auto& drive = jointdyn::test::puma_like_shoulder;
+const auto& at = jointdyn::test::at_rest;
 
 // One link of mass m, centre of mass lc from the joint, inertia I about it; gravity
 // g(q) = m g lc cos q (horizontal at q = 0, where the load is largest) or none.
@@ -33,30 +37,7 @@ class Pendulum : public model::RigidBodyDynamics {
   bool on_;
 };
 
-// A PUMA-like motor at n = 50 (nKt = 11.4 N m/A, R = 2.1 ohm).
-JointServo drive(model::ControllerKind k, double Kp, double Kd, double Ki, double Tf) {
-  JointServo d;
-  d.motor.name = "shoulder";
-  d.motor.motor_inertia_kg_m2 = 200e-6;
-  d.motor.motor_damping_Nms_per_rad = 1.48e-3;
-  d.motor.resistance_ohm = 2.1;
-  d.motor.inductance_H = 2e-3;
-  d.motor.torque_constant_Nm_per_A = 0.228;
-  d.motor.back_emf_V_s_per_rad = 0.228;
-  d.motor.gear_ratio = 50.0;
-  d.motor.controller = k;
-  d.motor.derivative_gain_V_s_per_rad = Kd;
-  d.motor.integral_gain_V_per_rad_s = Ki;
-  d.motor.derivative_filter_s = Tf;
-  d.loop_gain_V_per_rad = Kp;
-  return d;
-}
 
-ArmStart at(double q) {
-  ArmStart s;
-  s.q_rad = Eigen::VectorXd::Constant(1, q);
-  return s;
-}
 
 double end_error(const ArmTrajectory& tr, double q_ref) {
   return q_ref - tr.q_rad(tr.q_rad.rows() - 1, 0);

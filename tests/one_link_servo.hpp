@@ -1,0 +1,36 @@
+// tests/one_link_servo.hpp: the PUMA-like shoulder drive (Jm = 200e-6 kg m^2, Kt = Ke = 0.228, R = 2.1
+// ohm, L = 2 mH, n = 50: n Kt = 11.4 N m/A) under a P, PD or PID controller, and a start at rest,
+// shared by the one-link controller tests (analysis_arm_controller*_test.cpp).
+#pragma once
+#include <Eigen/Core>
+
+#include "analysis/arm_simulation.hpp"
+
+namespace jointdyn::test {
+
+inline analysis::JointServo puma_like_shoulder(model::ControllerKind k, double Kp, double Kd, double Ki, double Tf) {
+  analysis::JointServo d;
+  d.motor.name = "shoulder";
+  d.motor.motor_inertia_kg_m2 = 200e-6;
+  d.motor.motor_damping_Nms_per_rad = 1.48e-3;
+  d.motor.resistance_ohm = 2.1;
+  d.motor.inductance_H = 2e-3;
+  d.motor.torque_constant_Nm_per_A = 0.228;
+  d.motor.back_emf_V_s_per_rad = 0.228;
+  d.motor.gear_ratio = 50.0;
+  d.motor.controller = k;
+  d.motor.derivative_gain_V_s_per_rad = Kd;
+  d.motor.integral_gain_V_per_rad_s = Ki;
+  d.motor.derivative_filter_s = Tf;
+  d.loop_gain_V_per_rad = Kp;
+  return d;
+}
+
+//! One joint at rest at q [rad].
+inline analysis::ArmStart at_rest(double q) {
+  analysis::ArmStart s;
+  s.q_rad = Eigen::VectorXd::Constant(1, q);
+  return s;
+}
+
+}  // namespace jointdyn::test
