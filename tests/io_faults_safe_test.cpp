@@ -24,6 +24,7 @@
 #include "io/suite_results.hpp"
 #include "io/text.hpp"
 #include "io/xml_text.hpp"
+#include "input_error_util.hpp"
 #include "plot_util.hpp"
 #include "suite_util.hpp"
 
@@ -35,15 +36,7 @@ using test::ScopedEnv;
 using test::temp_dir;
 using test::write_temp;
 
-template <typename F>
-std::string error_of(F f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::error_of;
 
 TEST(Utf8Escape, InvalidBytesBecomeVisibleEscapesValidTextStays) {
   EXPECT_EQ(escape_invalid_utf8("caf\xe9"), "caf\\xe9");                 // Latin-1 e-acute

@@ -17,6 +17,7 @@
 #include "io/suite_results.hpp"
 #include "io/urdf_reader.hpp"
 #include "io/yaml_reader.hpp"
+#include "input_error_util.hpp"
 #include "plot_util.hpp"
 
 namespace jointdyn::io {
@@ -27,16 +28,7 @@ using test::ScopedEnv;
 using test::temp_dir;
 using test::write_temp;
 
-//! The message of the InputError `f` throws ("" when it throws none).
-template <typename F>
-std::string error_of(F f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::error_of;
 
 TEST(InputFile, EachKindOfNonRegularFileIsNamed) {
   const std::string d = temp_dir();

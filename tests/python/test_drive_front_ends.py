@@ -6,7 +6,7 @@ import pytest
 
 import jointdyn
 from conftest import run_cli, without
-from test_front_ends import cli
+from test_front_ends import assert_refused_alike, cli
 
 TRIAL = "configs/puma560_re40.yaml"
 MOVES = ["joint1=1:1", "joint2=1:1", "joint3=1:1"]
@@ -31,13 +31,7 @@ REFUSED = [
 
 @pytest.mark.parametrize("args,call,part", REFUSED, ids=[" ".join(c[0][:5]) for c in REFUSED])
 def test_refused_alike(args, call, part):
-    code, _, msg = cli(*args)
-    assert code == 2, (args, msg)
-    assert part in msg
-    fn, pargs, kwargs = call
-    with pytest.raises(ValueError) as e:
-        getattr(jointdyn, fn)(*pargs, **kwargs)
-    assert str(e.value) == msg
+    assert_refused_alike(args, call, part)
 
 
 def test_design_with_a_task_alike():
@@ -102,14 +96,8 @@ def test_trial_with_pid_and_feedforward_is_certified_alike():
         assert sim["rms_current_A"] <= 3.0 and sim["peak_motor_speed_rad_s"] <= 1256.6
         assert sim["exceeded"] == []
     # The same task without feed-forward and with the P loop's sag under gravity: not certified.
-    q = run_cli_code("design", "configs/puma560_re40.yaml", "--rate", "1000", *sum((["--move", m] for m in moves), []))
-    assert q == 1
-
-
-def run_cli_code(*args):
-    import subprocess
-    from conftest import BIN
-    return subprocess.run([BIN, *args], capture_output=True, text=True).returncode
+    code, _, _ = cli("design", "configs/puma560_re40.yaml", "--rate", "1000", *sum((["--move", m] for m in moves), []))
+    assert code == 1
 
 
 def test_arm_grid_refused_alike():

@@ -49,8 +49,8 @@ REFUSED = [
 ]
 
 
-@pytest.mark.parametrize("args,call,part", REFUSED, ids=[" ".join(c[0][:4]) for c in REFUSED])
-def test_refused_alike(args, call, part):
+def assert_refused_alike(args, call, part):
+    """The CLI exits 2 with a message holding `part`; Python's call raises ValueError with that message."""
     code, _, msg = cli(*args)
     assert code == 2, (args, msg)
     assert part in msg
@@ -58,6 +58,11 @@ def test_refused_alike(args, call, part):
     with pytest.raises(ValueError) as e:
         getattr(jointdyn, fn)(*pargs, **kwargs)
     assert str(e.value) == msg
+
+
+@pytest.mark.parametrize("args,call,part", REFUSED, ids=[" ".join(c[0][:4]) for c in REFUSED])
+def test_refused_alike(args, call, part):
+    assert_refused_alike(args, call, part)
 
 
 def test_design_on_a_fit_without_jm_refused_alike(fit_yaml):
