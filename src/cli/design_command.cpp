@@ -127,11 +127,12 @@ int run_design(const DesignArgs& args) {
   const units::DisplayUnits shown = units::DisplayUnits::parse(args.units);
   const pipeline::DesignOutcome o =
       pipeline::run_design(in, [](const std::string& note) { std::cerr << "design: " << note << "\n"; });
-  std::string text = "jointdyn design: " + in.source + "\n" + (in.gear ? in.gear->text() : "") + o.search_text;
+  std::string text = "jointdyn design: " + in.source + "\n" + o.variables_text + (in.gear ? in.gear->text() : "") +
+                     o.search_text;
   if (ds.is_robust())
-    for (const auto& r : o.robust) text += robust_text(r, ds, shown);
+    for (const auto& r : o.robust) text += robust_text(r, ds, shown, o.ends_of(r.problem.name));
   else
-    for (const auto& r : o.run.joints) text += summary_text(r, ds, shown);
+    for (const auto& r : o.run.joints) text += summary_text(r, ds, shown, o.ends_of(r.problem.name));
   text += o.drive_text;
   const std::string json_text = io::dump_json(o.json) + "\n";
   const Format format = args.common.format;
@@ -164,9 +165,12 @@ void add_design_command(CLI::App& app, int* exit_code) {
       "Constraints are NLopt inequality constraints, never penalties; margins are exact (polynomial roots).\n"
       "Presets: classic (default): GM >= 6 dB, PM >= 45 deg, closed loop stable. paper: both margins exist and\n"
       "PM in degrees > GM in dB, peak gain >= 20 dB - the paper's rule, which compares degrees with decibels and\n"
-      "is not sound practice. Defaults: vary B in [1e-5, 10] N m s/rad, n fixed at the config's value, objective\n"
+      "is not sound practice. Free: exactly the variables named by --vary and the config's design: section\n"
+      "(design.vary, design.gear_ratios; a --vary box replaces the section's for that name), every other parameter\n"
+      "at its config value; none named: B in [1e-5, 10] N m s/rad. The table's first lines say what is free (its box,\n"
+      "from where) and what is fixed (its value, from where); JSON \"free\" and \"fixed\". Default objective\n"
       "peak:<analysis.peak_definition>; a design: section in the config sets all of these (keys: the header of\n"
-      "src/io/design_config.hpp; every key is used in tests/data/design_gear_list.yaml). --vary B=V:V fixes B.\n"
+      "src/io/design_config.hpp; every key is used in tests/data/design_gear_list.yaml).\n"
       "Objectives: peak:paper | peak:kv | peak:band (dB), crossover (gain crossover) | bandwidth (closed loop).\n"
       "Exit 0 with a feasible design for every joint; 1 when a box is infeasible (the constraint that cannot be\n"
       "met and the best value reached are named), the solver fails or --plot cannot be drawn; 2 on bad input.\n"
@@ -209,7 +213,9 @@ void add_design_command(CLI::App& app, int* exit_code) {
   sub->add_option("--preset", args->d.preset, "Constraint preset: classic (default) or paper");
   sub->add_option("--vary", args->d.vary,
                   "Decision variable NAME=LO:HI (log box) or NAME=V1,V2,... (available values), repeatable; "
-                  "NAME: " + model::joint_field_names_text() + ". Replaces the config's bounds for NAME");
+                  "NAME: " + model::joint_field_names_text() + ". The named variables (with the config's design.vary) are the "
+                  "free set, the rest stay at their config values; replaces the config's bounds for NAME, e.g. --vary "
+                  "n=1:500 --vary Kp=10:1000");
   sub->add_option("--objective", args->d.objective, "peak:paper, peak:kv, peak:band, crossover or bandwidth");
   sub->add_option("--min-peak", args->d.min_peak_dB, "Constraint: peak gain >= this [dB] (paper preset: 20)");
   sub->add_option("--crossover-band", args->d.crossover_band, "Constraint: gain crossover in LO:HI [rad/s]");

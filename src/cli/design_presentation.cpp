@@ -46,7 +46,14 @@ std::string constraint_unit(const std::string& name, bool crossover, const std::
 
 // What the optimum is made of: variables at a bound (with a hint), the active constraints, and
 // the inertia-matching gear ratio beside the designed n.
-std::string optimum_notes(const pipeline::JointDesign& r, const units::DisplayUnits& shown) {
+// " N m s/rad" ("" for the dimensionless n).
+std::string unit_suffix(const std::string& var) {
+  const std::string u = unit_of(var);
+  return u.empty() ? "" : " " + u;
+}
+
+std::string optimum_notes(const pipeline::JointDesign& r, const units::DisplayUnits& shown,
+                          const pipeline::GearBoxEnds* n_ends) {
   const auto& s = r.summary;
   const auto& p = r.problem;
   std::string t;
@@ -55,10 +62,17 @@ std::string optimum_notes(const pipeline::JointDesign& r, const units::DisplayUn
     if (s.at_bound[i] == 0) continue;
     const auto& v = p.variables[i];
     const bool lower = s.at_bound[i] < 0;
-    t += "  at bound    " + v.name + " = " + short_num(s.x[i]) + " " + unit_of(v.name) + " is at its " +
-         (lower ? "lower" : "upper") + " bound: the objective wants it " + (lower ? "smaller" : "larger") +
-         " and no constraint stops it there; the box decides this value (widen --vary " + v.name +
-         "=LO:HI if a value beyond it is buildable)\n";
+    const std::string side = lower ? "lower" : "upper";
+    const std::string limit = v.name != "n" || !n_ends ? "" : lower ? n_ends->lower : n_ends->upper;
+    t += "  at bound    " + v.name + " = " + short_num(s.x[i]) + unit_suffix(v.name);
+    if (!limit.empty())  // the drive's gear interval, not the --vary box, ends here
+      t += " is at the " + side + " end of its drive's gear range for the task, which the drive's " + limit +
+           " limit sets (not the --vary n box): the objective wants n " + (lower ? "smaller" : "larger") +
+           " and the drive cannot execute the task beyond it (jointdyn arm --gear-range shows the range)\n";
+    else
+      t += " is at its " + side + " bound: the objective wants it " + (lower ? "smaller" : "larger") +
+           " and no constraint stops it there; the box decides this value (widen --vary " + v.name +
+           "=LO:HI if a value beyond it is buildable)\n";
   }
   std::string act;
   for (const auto& c : s.constraints)
@@ -147,7 +161,8 @@ static std::string verify_text(const design::DesignSummary& s, const std::functi
   return t;
 }
 
-std::string summary_text(const pipeline::JointDesign& r, const io::DesignSettings& ds, const units::DisplayUnits& shown) {
+std::string summary_text(const pipeline::JointDesign& r, const io::DesignSettings& ds, const units::DisplayUnits& shown,
+                         const pipeline::GearBoxEnds* n_ends) {
   const auto& s = r.summary;
   const auto& p = r.problem;
   const units::Quantity fq = units::Quantity::Frequency;
@@ -174,14 +189,18 @@ std::string summary_text(const pipeline::JointDesign& r, const io::DesignSetting
     unit = "1/s (Kv)";
     objective_line = s.objective_name + ", which ranks as the velocity constant: Kv = " +
                      short_num(objective_shown(s.objective)) + " 1/s";
+    if (std::isinf(pipeline::design_ranking(r).velocity_constant_per_s))  // an integrator: |G| ~ 1/w^2 at low w
+      objective_line += " (a type-2 loop: the PID's integrator makes |G(jw)| w grow without bound as w -> 0, so "
+                        "the true Kv is infinite at every point and this objective cannot rank designs; use "
+                        "--objective crossover)";
   }
   t += "  objective   maximise " + objective_line + "\n";
   std::string dv;
   for (size_t i = 0; i < p.variables.size(); ++i) {
     const auto& v = p.variables[i];
-    dv += (dv.empty() ? "" : ", ") + v.name + " = " + (s.x.empty() ? "-" : short_num(s.x[i])) + " " + unit_of(v.name) +
+    dv += (dv.empty() ? "" : ", ") + v.name + " = " + (s.x.empty() ? "-" : short_num(s.x[i])) + unit_suffix(v.name) +
           (v.discrete() ? " (from " + std::to_string(v.choices.size()) + " available values)"
-                        : " (in [" + num(v.lo) + ", " + num(v.hi) + "])");
+                        : " (in [" + short_num(v.lo) + ", " + short_num(v.hi) + "])");
   }
   for (const auto& f : fixed_text(p)) dv += ", " + f;
   t += "  design      " + dv + "\n";
@@ -214,15 +233,15 @@ std::string summary_text(const pipeline::JointDesign& r, const io::DesignSetting
        num(ds.options.xtol_log10) + "; " + std::to_string(s.evaluations) + " model evaluations, " +
        format_number(s.wall_time_s * 1e3, 3) + " ms\n";
   t += "  status      " + std::string(design::to_string(s.status)) + ": " + s.message + "\n";
-  t += optimum_notes(r, shown);
+  t += optimum_notes(r, shown, n_ends);
   if (s.grid) t += verify_text(s, objective_shown, unit);
   return t;
 }
 
 std::string robust_text(const pipeline::RobustJointDesign& r, const io::DesignSettings& ds,
-                        const units::DisplayUnits& shown) {
+                        const units::DisplayUnits& shown, const pipeline::GearBoxEnds* n_ends) {
   const design::RobustSummary& s = r.summary;
-  std::string t = summary_text(pipeline::JointDesign{r.joint_index, r.problem, s.design}, ds, shown);
+  std::string t = summary_text(pipeline::JointDesign{r.joint_index, r.problem, s.design}, ds, shown, n_ends);
   t += "  robust      " + s.set.kind + ": " + s.set.coverage + "; " + std::to_string(s.rounds) + " round(s), " +
        std::to_string(s.scenarios.size()) + " scenarios in the last; the objective above is its worst over them\n";
   const design::Certificate& c = s.certificate;

@@ -67,6 +67,20 @@ void upsert(DesignSettings* s, const design::Variable& v, const std::string& whe
   }
 }
 
+// The one rule for what is free (header): the first variable the user names replaces the default
+// set, later ones join it (a name given again replaces its box).
+void name_variable(DesignSettings* s, const design::Variable& v, const std::string& where, ConfigSources* sources) {
+  if (!s->variables_named) {
+    for (const auto& d : s->variables)
+      if (d.name != v.name && sources->find("design.vary." + d.name))
+        sources->set("design.vary." + d.name, "fixed (not named)", where + ": the named variables are the free set");
+    s->variables.clear();
+    s->variable_where.clear();
+    s->variables_named = true;
+  }
+  upsert(s, v, where);
+}
+
 int read_bool(MapReader& r, const std::string& key) {
   if (!r.has(key)) {
     r.accept(key);
@@ -100,8 +114,6 @@ DesignSettings load_design_settings(const std::string& path, ModelConfig* cfg) {
   if (r.has("vary")) {
     const YAML::Node vn = r.map("vary");
     MapReader vr(vn, path, "design.vary", src);
-    s.variables.clear();
-    s.variable_where.clear();
     for (const auto& kv : vn) {
       const std::string name = kv.first.Scalar();
       check_variable_name(name, where_of(path, kv.first));
@@ -111,10 +123,10 @@ DesignSettings load_design_settings(const std::string& path, ModelConfig* cfg) {
                                              std::to_string(b.size()) + " numbers; list available values under "
                                              "design.gear_ratios");
       check_bounds(name, b[0], b[1], vr.where(name), "design.vary." + name);
-      upsert(&s, {name, b[0], b[1], {}}, vr.where(name));
+      name_variable(&s, {name, b[0], b[1], {}}, vr.where(name), src);
     }
     vr.finish();
-    if (s.variables.empty()) throw InputError(r.where("vary"), "'design.vary' is empty: vary at least B or n");
+    if (!s.variables_named) throw InputError(r.where("vary"), "'design.vary' is empty: vary at least B or n");
   } else {
     r.accept("vary");
     src->set("design.vary.B", "[1e-05, 10]", "default");
@@ -123,7 +135,7 @@ DesignSettings load_design_settings(const std::string& path, ModelConfig* cfg) {
     const auto c = r.numbers("gear_ratios", 1);
     check_choices(c, r.where("gear_ratios"), "design.gear_ratios");
     design::Variable v{"n", *std::min_element(c.begin(), c.end()), *std::max_element(c.begin(), c.end()), c};
-    upsert(&s, v, r.where("gear_ratios"));
+    name_variable(&s, v, r.where("gear_ratios"), src);
   } else {
     r.accept("gear_ratios");
   }
@@ -214,7 +226,7 @@ void apply_vary(const std::string& text, DesignSettings* s, ConfigSources* sourc
     v.lo = *std::min_element(v.choices.begin(), v.choices.end());
     v.hi = *std::max_element(v.choices.begin(), v.choices.end());
   }
-  upsert(s, v, "cli (--vary)");
+  name_variable(s, v, "cli (--vary)", sources);
   sources->set("design.vary." + name, rhs, "cli (--vary)");
 }
 

@@ -16,6 +16,12 @@
 //
 // Without a design: section: vary B in [1e-5, 10] with n fixed at the config's value, objective
 // peak:<analysis.peak_definition>, preset classic.
+//
+// What is free, one rule for every front end (the CLI's --vary, the design: section, Python's
+// vary=): when any variable is named (design.vary, design.gear_ratios or --vary, all of them
+// together), exactly the named ones are free and every other joint parameter stays at its config
+// value; a --vary box replaces the section's box of the same name. With none named, the default
+// set (B in [1e-5, 10]) is free.
 #pragma once
 #include <cmath>
 #include <limits>
@@ -32,6 +38,7 @@ namespace jointdyn::io {
 struct DesignSettings {
   std::vector<design::Variable> variables;  //!< B first when varied, then n, then the others
   std::vector<std::string> variable_where;  //!< file:line of each variable (or "default" / "cli (--vary)")
+  bool variables_named = false;             //!< the user named the free set (else: the default set)
   std::string objective;                    //!< a design::objective_names() entry
   design::ConstraintSettings constraints;
   design::DesignOptions options;
@@ -52,7 +59,8 @@ DesignSettings load_design_settings(const std::string& path, ModelConfig* cfg);
 DesignSettings default_design_settings(const ModelConfig& cfg);
 
 //! Parse a --vary value: "B=1e-5:10" (log box) or "n=5,10,20" (available values). Replaces the
-//! variable of that name or adds it. Throws InputError naming the flag.
+//! variable of that name or adds it; the first variable named replaces the default set (the rule
+//! above). Throws InputError naming the flag.
 void apply_vary(const std::string& text, DesignSettings* s, ConfigSources* sources);
 
 //! Parse a --range value "J=LO:HI" (a joint parameter's short name, 0 <= LO <= HI < inf, LO > 0

@@ -11,6 +11,7 @@
 #include "io/text.hpp"
 #include "model/joint_fields.hpp"
 #include "pipeline/design_json.hpp"
+#include "pipeline/design_prep_variables.hpp"
 #include "pipeline/design_task_run.hpp"
 
 namespace jointdyn::pipeline {
@@ -168,6 +169,7 @@ bool has_task(const DesignInputs& in) { return !in.drive.task.moves.empty() || !
 // One joint's n search inside its drive's gear interval for the task (issue 22 item 5).
 struct GearSearch {
   std::string joint;      // the joint's name
+  GearBoxEnds ends;       // the drive's limits at the narrowed box's ends
   io::DesignSettings ds;  // the settings with n narrowed to the interval (or fixed at the closest n)
   io::Json json;          // the drive block's "n_searched"
   std::string line;       // the table's line
@@ -231,6 +233,8 @@ std::vector<GearSearch> gear_searches(const DesignInputs& in, const std::vector<
     } else if (g.feasible) {
       v.lo = g.n_min;
       v.hi = g.n_max;
+      const auto limit = [](const std::string& b) { return b == "search range" ? std::string() : b; };
+      s.ends = {s.joint, limit(g.binding_min), limit(g.binding_max)};
     } else {
       why = "no gear ratio in " + box_text + " meets every limit of its drive for the task: " + g.message;
     }
@@ -279,7 +283,41 @@ void design_with(const DesignInputs& in, const io::DesignSettings& ds, const std
   }
 }
 
+bool is_peak_objective(const std::string& o) { return o == "peak:paper" || o == "peak:kv"; }
+
+// What the design cannot see, as warnings (check_design_inputs).
+void add_design_warnings(DesignInputs* in) {
+  io::ModelConfig& cfg = in->cfg;
+  const io::DesignSettings& ds = in->ds;
+  bool ki_free = false;
+  for (const auto& v : ds.variables) ki_free = ki_free || v.name == "Ki";
+  std::string pid;
+  for (const auto& j : cfg.joints)
+    if ((in->joint.empty() || j.name == in->joint) && j.controller == model::ControllerKind::PID &&
+        (ki_free || j.integral_gain_V_per_rad_s > 0.0))
+      pid += (pid.empty() ? "" : ", ") + j.name;
+  if (!pid.empty() && is_peak_objective(ds.objective))
+    cfg.warnings.push_back("the objective " + ds.objective + " ranks by the velocity constant Kv, but the PID's "
+                           "integrator (joint " + pid + ") makes the loop type 2: Kv = inf at every design point, so "
+                           "the objective cannot rank them and the optimum is arbitrary; use --objective crossover "
+                           "(or bandwidth)");
+  if (!in->arm || in->arm->arm.gravity_m_s2.norm() == 0.0) return;
+  bool any_drive = false;
+  for (const auto& d : in->arm->drives) any_drive = any_drive || d.any();
+  if (!any_drive)
+    cfg.warnings.push_back(in->arm->path + ": no joint has drive data (" + model::missing_drive_fields({}) +
+                           "): the design is each joint's linear loop at the pose only; holding the links against "
+                           "gravity and the drive's limits are unchecked (give the drive keys in arm.joints and a "
+                           "task, --move or --trajectory, to check them)");
+}
+
 }  // namespace
+
+const GearBoxEnds* DesignOutcome::ends_of(const std::string& joint) const {
+  for (const auto& e : n_ends)
+    if (e.joint == joint) return &e;
+  return nullptr;
+}
 
 void apply_design_args(const DesignSettingsArgs& a, DesignInputs* in) {
   io::ModelConfig& cfg = in->cfg;
@@ -349,6 +387,7 @@ void check_design_inputs(DesignInputs* in) {
       t += (t.empty() ? "" : ", ") + std::string(design::to_string(c.kind)) + " " + num(c.bound);
     return t;
   }(), "preset " + ds.constraints.preset + " + overrides");
+  add_design_warnings(in);
 }
 
 DesignInputs design_inputs(const DesignSettingsArgs& a) {
@@ -417,6 +456,7 @@ DesignOutcome run_design(const DesignInputs& in, const DesignNoteFn& note) {
   if (searches.empty()) design_with(in, in.ds, in.joint, note, &o, &joints);
   for (const GearSearch& s : searches) {
     o.search_text += s.line;
+    if (!s.ends.lower.empty() || !s.ends.upper.empty()) o.n_ends.push_back(s.ends);
     design_with(in, s.ds, s.joint, note, &o, &joints);
     if (!s.error.empty()) {
       o.all_ok = false;
@@ -440,7 +480,11 @@ DesignOutcome run_design(const DesignInputs& in, const DesignNoteFn& note) {
     if (note)
       for (const auto& e : c.errors) note(e);
   }
-  o.json = io::Json{{"source", in.source}, {"units", "SI"}, {"joints", joints}};
+  const DesignFreeSet free_set = design_free_set(in);
+  o.variables_text = free_set.text();
+  o.json = io::Json{{"source", in.source},           {"units", "SI"},
+                    {"free", free_set.free_json()}, {"fixed", free_set.fixed_json()},
+                    {"warnings", cfg.warnings},     {"joints", joints}};
   if (o.certified) o.json["certified"] = *o.certified;
   if (in.gear) o.json["gear_from_fit"] = in.gear->json();
   return o;

@@ -84,8 +84,16 @@ DesignInputs design_inputs(const DesignSettingsArgs& a);
 void apply_design_args(const DesignSettingsArgs& a, DesignInputs* in);
 //! The checks design_inputs ends with: no variable or range that the config's totals shadow, valid
 //! options, and the design problem buildable (it is built once as a probe; the constraints it states
-//! are recorded in the sources). InputError otherwise.
+//! are recorded in the sources). InputError otherwise. Appends to in->cfg.warnings what the design
+//! cannot see: a PID's integrator under a peak objective (Kv = inf at every point: a type-2 loop),
+//! and a rigid-body arm under gravity whose joints have no drive data (holding and limits unchecked).
 void check_design_inputs(DesignInputs* in);
+
+//! Why a joint's varied n is searched in a box narrower than --vary n (a task with drive data):
+//! per end the drive's limit that sets it ("holding_current"), "" where the --vary n box's end stays.
+struct GearBoxEnds {
+  std::string joint, lower, upper;
+};
 
 //! A run: the nominal designs, or the robust ones (each with its certificate).
 struct DesignOutcome {
@@ -98,8 +106,15 @@ struct DesignOutcome {
   //! With drive data, a task and n varied: per joint the n searched (the drive's gear interval for
   //! the task within the --vary n box), the table's first lines.
   std::string search_text;
+  std::vector<GearBoxEnds> n_ends;  //!< per joint whose n box the drive narrowed
+  //! The table's first lines: what is free (with its box and origin) and what is fixed, at which
+  //! value and from where (pipeline/design_prep_variables.hpp); JSON "free" and "fixed".
+  std::string variables_text;
+  //! The joint's n_ends entry, nullptr when its n box is the --vary box.
+  const GearBoxEnds* ends_of(const std::string& joint) const;
   std::optional<ArmSimulateResult> task_run;  //!< with a task: the certificate's run at the design
-  io::Json json;                          //!< the report `--format json` prints
+  io::Json json;                          //!< the report `--format json` prints (with the config's
+                                          //!< and the inputs' "warnings", "free" and "fixed")
 };
 
 //! Design every joint (or in.joint) of in; note (may be empty) gets progress and refusals. With a
