@@ -86,7 +86,11 @@ TEST(CliArmDrive, DesignChecksTheDesignedRatiosAgainstTheDrive) {
   for (const auto& jj : fj["joints"]) EXPECT_EQ(jj["drive"]["inside"], true) << jj["name"];
   EXPECT_EQ(free.err.find("is below the drive's range"), std::string::npos) << free.err;
   const RunResult table = run_jointdyn("design configs/puma560_re40.yaml --vary n=1:500 --rate 1000 --move joint2=1:1");
-  EXPECT_EQ(table.out.find("jointdyn design: configs/puma560_re40.yaml\n  n of joint1 searched in ["), 0u) << table.out;
+  // After the free and fixed lines (n free; B, Kp fixed per joint).
+  EXPECT_EQ(table.out.find("jointdyn design: configs/puma560_re40.yaml\n  free        n in [1, 500] (cli (--vary))\n"
+                           "  fixed       joint1: B = "), 0u) << table.out;
+  EXPECT_NE(table.out.find("V/rad (configs/puma560_re40.yaml:28:35)\n  n of joint1 searched in ["), std::string::npos)
+      << table.out;
   const RunResult low = run_jointdyn("design configs/puma560_re40.yaml --vary n=1:20 --joint joint2" + task);
   EXPECT_EQ(low.exit_code, 1) << low.err;
   EXPECT_NE(low.err.find("design: joint joint2: no gear ratio in the --vary n box [1, 20] meets every limit"), std::string::npos)

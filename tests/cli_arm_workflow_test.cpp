@@ -20,7 +20,10 @@ TEST(CliArmWorkflow, DesignOutWritesAnArmConfigThatIsReadBack) {
   const std::string dir = temp_dir();
   const std::string d = dir + "/sub/D.yaml";
   ASSERT_EQ(std::system(("mkdir -p '" + dir + "/sub'").c_str()), 0);
-  const json des = run_json("design configs/puma560_urdf.yaml --robust workspace --vary n=10:200 --out '" + d + "'");
+  // B named too: only the named variables are free (B would stay at the config's n Bm + Bl/n), and the
+  // read-back design below frees B by default.
+  const json des = run_json("design configs/puma560_urdf.yaml --robust workspace --vary B=1e-5:10 --vary n=10:200 --out '" +
+                            d + "'");
   ASSERT_EQ(des["joints"].size(), 3u);
   const std::string text = slurp(d);
   EXPECT_NE(text.find("# Designed by `jointdyn design` from configs/puma560_urdf.yaml"), std::string::npos) << text;

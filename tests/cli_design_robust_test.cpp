@@ -143,7 +143,8 @@ TEST(CliDesignRobust, GearRatioOnAFitNeedsTheMotorInertia) {
 
 TEST(CliDesignRobust, GearRatioOnAFitWithJmMatchesTheSameJointGivenByComponents) {
   const std::string fit = joint1_fit();
-  const auto r = run_jointdyn("design --model " + fit + " --set Jm=0.0002 --vary n=1:50 --format json");
+  // B named beside n in both runs: only the named variables are free.
+  const auto r = run_jointdyn("design --model " + fit + " --set Jm=0.0002 --vary B=1e-5:10 --vary n=1:50 --format json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Json j = parse(r);
   const Json& g = j["gear_from_fit"];
@@ -155,7 +156,7 @@ TEST(CliDesignRobust, GearRatioOnAFitWithJmMatchesTheSameJointGivenByComponents)
                                      "joint:\n  motor_inertia_kg_m2: 0.0002\n  link_inertia_kg_m2: 0.0008\n"
                                      "  damping_Nms_per_rad: 0.001\n  resistance_ohm: 2.5\n  inductance_H: 0.004\n"
                                      "  torque_constant_Nm_per_A: 0.1\n  back_emf_V_s_per_rad: 0.1\n  gear_ratio: 1\n");
-  const auto c = run_jointdyn("design " + cfg + " --vary n=1:50 --format json");
+  const auto c = run_jointdyn("design " + cfg + " --vary B=1e-5:10 --vary n=1:50 --format json");
   ASSERT_EQ(c.exit_code, 0) << c.err;
   const double n_fit = j["joints"][0]["design"]["n"].get<double>();
   const double n_truth = parse(c)["joints"][0]["design"]["n"].get<double>();
@@ -163,6 +164,7 @@ TEST(CliDesignRobust, GearRatioOnAFitWithJmMatchesTheSameJointGivenByComponents)
   EXPECT_GT(std::abs(n_truth - 1.0), 0.1);  // the gear ratio matters here
   const auto t = run_jointdyn("design --model " + fit + " --set Jm=0.0002 --vary n=1:50");
   EXPECT_NE(t.out.find("Jl = n (J - n Jm) = "), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("B kept as the fitted link-side total"), std::string::npos) << t.out;  // B not named: fixed
 }
 
 TEST(CliDesignRobust, UndeterminedFitIsRefusedByDesignButNotByMargins) {
