@@ -11,6 +11,7 @@
 #include "core/error.hpp"
 #include "io/output.hpp"
 #include "io/output_lock.hpp"
+#include "io/text.hpp"
 #include "pipeline/report.hpp"
 #include "pipeline/report_arm.hpp"
 
@@ -33,6 +34,8 @@ struct ReportArgs {
   std::vector<std::string> vary;
   std::vector<std::string> moves;
   std::string trajectory;
+  std::string objective, feedforward;
+  pipeline::RateArgs rate;
   bool quiet = false;
   Format format = Format::Table;
 };
@@ -47,8 +50,12 @@ std::string command_line(const ReportArgs& a) {
   for (const auto& d : a.data) t += " --data " + q(d);
   if (!a.preset.empty()) t += " --preset " + a.preset;
   for (const auto& v : a.vary) t += " --vary " + q(v);
+  if (!a.objective.empty()) t += " --objective " + a.objective;
+  if (a.rate.rate_hz >= 0.0) t += " --rate " + io::format_double(a.rate.rate_hz);
+  if (a.rate.computation_delay) t += " --computation-delay";
   for (const auto& m : a.moves) t += " --move " + q(m);
   if (!a.trajectory.empty()) t += " --trajectory " + q(a.trajectory);
+  if (!a.feedforward.empty()) t += " --feedforward " + a.feedforward;
   return t + " --out " + q(a.out);
 }
 
@@ -75,11 +82,19 @@ int run_report(const ReportArgs& a) {
   q.vary = a.vary;
   q.moves = a.moves;
   q.trajectory = a.trajectory;
+  q.objective = a.objective;
+  q.feedforward = a.feedforward;
+  q.rate = a.rate;
   q.command_line = command_line(a);
   q.date_utc = date_utc();
   q.version = std::string("jointdyn ") + JOINTDYN_STR(JOINTDYN_VERSION);
   io::check_output_path(a.out);  // before the fit and the design, not after them
   if (pipeline::is_arm_report_request(q)) {  // a rigid-body arm config with logs: its identification
+    for (const auto& [flag, given] : {std::pair<const char*, bool>{"--objective", !q.objective.empty()},
+                                      {"--feedforward", !q.feedforward.empty()},
+                                      {"--rate", q.rate.rate_hz >= 0.0 || q.rate.computation_delay}})
+      if (given)
+        throw InputError(flag, "an arm identification page has no design (run `jointdyn design` on the identified arm)");
     const pipeline::ArmReportRun run = pipeline::run_arm_report(q);
     io::OutputSet outputs;
     outputs.stage(a.out, run.html);
@@ -126,6 +141,8 @@ void add_report_command(CLI::App& app, int* exit_code) {
       "`jointdyn fit ARM_CONFIG` runs it (identifiable? predicts the log? physically consistent?), per joint the\n"
       "measured and predicted torque and the residual, the base parameters with sigma and identifiability, the\n"
       "combinations a poor log determines, the consistent set; exit 1 when some base parameter is not identifiable.\n"
+      "With a task and drive data, a varied n is searched inside each joint's gear range for the task, as `jointdyn\n"
+      "design` does (same settings: --objective, --rate, --computation-delay, --feedforward).\n"
       "Exit 0 when the page is written (verdicts are on the page), 1 when the fit failed or did not converge,\n"
       "or a task's design (--move/--trajectory) is not certified (the page is still written and says so, with\n"
       "each joint's speed-torque plane), 2 on bad input.\n"
@@ -134,7 +151,7 @@ void add_report_command(CLI::App& app, int* exit_code) {
       "  jointdyn report --data datasets/paper_joint1_prbs.csv --vary B=1e-5:10 --vary n=1:100 --out report.html\n"
       "  jointdyn report configs/design_arm.yaml --out arm_report.html\n"
       "  jointdyn report configs/puma560.yaml --out puma_report.html --format json   # a rigid-body arm config\n"
-      "  jointdyn report configs/puma560_re40.yaml --move joint2=1:1 --out drive.html   # exit 1: the P loop's 1.5 % sag is not certified\n"
+      "  jointdyn report configs/puma560_re40.yaml --move joint2=1:1 --out drive.html   # exit 1: the P loop's 1.5 % sag is not certified\n"      "  jointdyn report configs/puma560_re40_pid.yaml --vary n=1:500 --vary Kp=10:1000 --vary Kd=0.01:10 --vary Ki=1:1000 --objective crossover --rate 1000 --move joint2=1:1 --feedforward gravity+task --out pid.html\n"
       "  jointdyn arm configs/puma560.yaml --simulate --step joint2=0.5 --step joint3=-0.5 --duration 4 --loop-gain 250 --sample-rate 1000 --out sim.csv\n"
       "  jointdyn report configs/puma560.yaml --data sim.csv --out arm_fit.html  # exit 1");
   sub->add_option("config,--config", a->config,
@@ -151,6 +168,12 @@ void add_report_command(CLI::App& app, int* exit_code) {
                   "e.g. --move joint2=1:1");
   sub->add_option("--trajectory", a->trajectory, "Rigid-body arm: the task as a CSV (time_s, <joint>_position_rad)")
       ->check(kExistingFile);
+  sub->add_option("--objective", a->objective,
+                  "Design objective, as `jointdyn design`: peak:paper, peak:kv, peak:band, crossover or bandwidth");
+  add_rate_options(sub, &a->rate);
+  sub->add_option("--feedforward", a->feedforward,
+                  "With --move/--trajectory: the feed-forward of the task's run, none (default), gravity or "
+                  "gravity+task, as `jointdyn design --feedforward`");
   sub->add_flag("-q,--quiet", a->quiet, "No progress on stderr");
   const std::map<std::string, Format> fmts{{"table", Format::Table}, {"json", Format::Json}};
   sub->add_option("--format", a->format,

@@ -49,9 +49,10 @@ void run_fit_step(const ReportRequest& q, ReportRun* run, const ReportNoteFn& no
   run->design_settings = io::default_design_settings(run->model);
 }
 
-//! Margins, Bode data and design of every joint of run->model.
-void run_loops(const ReportRequest& q, ReportRun* run, const ReportNoteFn& note) {
-  const io::DesignSettings& ds = run->design_settings;
+//! Margins, Bode data and design of every joint of run->model, the design as `jointdyn design` runs
+//! it (pipeline::run_design over in: with a task on a rigid-body arm with drive data, each varied n
+//! searched inside its drive's gear interval, and the certificate's run with its figures).
+void run_loops(const ReportRequest& q, const DesignInputs& in, ReportRun* run, const ReportNoteFn& note) {
   const auto& a = run->model.analysis;
   for (const auto& j : run->model.joints) {
     ReportJoint r;
@@ -64,35 +65,25 @@ void run_loops(const ReportRequest& q, ReportRun* run, const ReportNoteFn& note)
     r.bode = analysis::frequency_response(r.loop, analysis::log_grid(lo, hi, std::max(2, q.bode_points)));
     run->joints.push_back(std::move(r));
   }
-  const DesignRun d = design_joints(ds, run->model, "", [&](const std::string& n) { say(note, "design: " + n); });
-  for (const auto& jd : d.joints) {
+  const DesignOutcome o = run_design(in, [&](const std::string& n) { say(note, "design: " + n); });
+  const std::vector<DriveTaskData> data = o.task_run ? drive_task_data(*o.task_run) : std::vector<DriveTaskData>{};
+  for (size_t i = 0; i < o.run.joints.size(); ++i) {
+    const JointDesign& jd = o.run.joints[i];
     ReportJoint& r = run->joints[jd.joint_index];
     r.design = jd;
     r.map = design_map(jd.problem, jd.summary);
     say(note, "design: " + jd.summary.BriefReport());
-  }
-}
-
-// A task on a rigid-body arm: the design's certificate run (as `jointdyn design --move`), its figures.
-void run_drive(const io::ArmConfig& arm, const DriveDesignRequest& drive, ReportRun* run, const ReportNoteFn& note) {
-  DesignRun d;
-  for (const auto& j : run->joints)
-    if (j.design.summary.status != design::DesignStatus::NotRun) d.joints.push_back(j.design);
-  io::Json joints = io::Json::array();
-  for (size_t i = 0; i < d.joints.size(); ++i) joints.push_back(io::Json::object());
-  std::string text;
-  const DesignDriveCertificate c = design_drive_certificate(arm, drive, 1.0, run->model.analysis.sample_rate_hz, d, &joints, &text);
-  for (const auto& e : c.errors) say(note, "design: " + e);
-  run->certified = c.certified;
-  run->drive_errors = c.errors;
-  const std::vector<DriveTaskData> data = drive_task_data(c.run);
-  for (size_t i = 0; i < d.joints.size(); ++i) {
-    ReportJoint& r = run->joints[d.joints[i].joint_index];
-    r.drive = joints[i]["drive"];
-    r.drive["certified"] = joints[i]["certified"];
-    r.drive_text = "Drive of " + r.name + ": " + joints[i]["drive"]["message"].get<std::string>() + ".";
+    const io::Json& j = o.json["joints"][i];
+    if (!o.certified || !j.contains("drive")) continue;  // no task: no drive block
+    r.drive = j["drive"];
+    r.drive["certified"] = j["certified"];
+    r.drive_text = "Drive of " + r.name + ": " + j["drive"]["message"].get<std::string>() + ".";
     for (const auto& dd : data)
       if (dd.name == r.name) r.drive_charts = drive_task_charts(dd);
+  }
+  if (o.certified) {
+    run->certified = o.certified;
+    run->drive_errors = o.drive_errors;
   }
 }
 
@@ -122,10 +113,20 @@ ReportRun run_report(const ReportRequest& q, const ReportNoteFn& note) {
   DesignSettingsArgs args;
   args.preset = q.preset;
   args.vary = q.vary;
+  args.objective = q.objective;
+  args.rate = q.rate;
+  args.drive.task.moves = q.moves;
+  args.drive.task.trajectory = q.trajectory;
+  if (!q.feedforward.empty()) args.drive.feedforward = q.feedforward;
+  const bool task = !q.moves.empty() || !q.trajectory.empty();
+  if (!task && !q.feedforward.empty())
+    throw InputError("--feedforward", "the feed-forward of the task's run needs a task (--move or --trajectory)");
   DesignInputs in;
   if (has_data) {
+    if (task) throw InputError("--move", "the drive's figures need a rigid-body arm config (arm.urdf or arm.dh)");
     run_fit_step(q, &run, note);
     in.cfg = run.model;
+    apply_rate_args(q.rate, &in.cfg);  // the digital loop: the fitted joint's margins and design
     in.ds = run.design_settings;
     in.source = run.model.path;
     if (run.fit.outcome != identify::FitOutcome::Failed) {  // a failed fit's page has no design
@@ -134,23 +135,17 @@ ReportRun run_report(const ReportRequest& q, const ReportNoteFn& note) {
     }
   } else if (!q.config.empty()) {
     args.config = q.config;
-    in = design_inputs(args);
+    if (task && !io::is_rigid_body_arm_config(q.config))
+      throw InputError("--move", "the drive's figures need a rigid-body arm config (arm.urdf or arm.dh)");
+    in = design_inputs(args);  // as `jointdyn design` (the task's drive check and feed-forward included)
     for (size_t j = 0; j < in.cfg.joints.size() && !in.workspaces; ++j) io::validate_joint(in.cfg, j);
   } else {
     throw InputError("command line", "no data: give --data FILE.csv (repeatable), a fit config with data.files, or "
                                      "a joint/arm config (margins and design only)");
   }
-  if (!q.moves.empty() || !q.trajectory.empty()) {
-    if (!in.arm) throw InputError("--move", "the drive's figures need a rigid-body arm config (arm.urdf or arm.dh)");
-    in.drive.task.moves = q.moves;
-    in.drive.task.trajectory = q.trajectory;
-  }
-  const std::optional<io::ArmConfig> arm = in.arm;
-  const DriveDesignRequest drive = in.drive;
-  run.model = std::move(in.cfg);
-  run.design_settings = std::move(in.ds);
-  if (!run.fitted || run.fit.outcome != identify::FitOutcome::Failed) run_loops(q, &run, note);
-  if (arm && (!drive.task.moves.empty() || !drive.task.trajectory.empty())) run_drive(*arm, drive, &run, note);
+  run.model = in.cfg;
+  run.design_settings = in.ds;
+  if (!run.fitted || run.fit.outcome != identify::FitOutcome::Failed) run_loops(q, in, &run, note);
   run.page = report_page(run, q);
   run.html = io::html_report(run.page);
   return run;

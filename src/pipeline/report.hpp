@@ -2,7 +2,7 @@
 // one-page HTML report of all three (io/html_report.hpp renders it). With data (--data or a fit
 // config's data.files) the joint is fitted (identify::run_fit, voltage-driven, as `jointdyn fit`
 // does) and the fitted joint's loop is analysed and designed with the defaults of `jointdyn design`
-// (vary B in [1e-5, 10], n fixed, classic preset) and the request's overrides. Without data, a
+// (vary B in [1e-5, 10], n fixed, classic preset) and the request's overrides, by pipeline::run_design. Without data, a
 // joint or arm config gives the joints: the page then holds margins and design per joint only.
 #pragma once
 #include <functional>
@@ -18,6 +18,7 @@
 #include "io/html_report.hpp"
 #include "io/model_config.hpp"
 #include "io/values.hpp"
+#include "pipeline/config_overrides.hpp"
 #include "pipeline/design_joints.hpp"
 #include "pipeline/design_map.hpp"
 
@@ -32,6 +33,12 @@ struct ReportRequest {
   //! (the certificate of `jointdyn design`), and per joint its speed-torque plane and current.
   std::vector<std::string> moves;
   std::string trajectory;
+  //! As `jointdyn design`: --objective, --feedforward (of the task's run), --rate / --computation-delay
+  //! (the digital loop, for the margins and the design). With a task and drive data a varied n is
+  //! searched inside each joint's gear interval (pipeline::run_design, as design does).
+  std::string objective;
+  std::string feedforward;
+  RateArgs rate;
   std::string command_line;       //!< the command as run, shown in the header
   std::string date_utc;           //!< when, shown in the header (the caller reads the clock)
   std::string version;            //!< "jointdyn 0.1.0"
