@@ -56,6 +56,10 @@ TEST(CliDesignFreeSet, NAtTheDrivesIntervalEndNamesTheLimitAndShortDigits) {
   EXPECT_TRUE(std::regex_search(design, std::regex(R"(n = 194\.87\d* \(in \[194\.87\d*, 369\.\d*\]\))"))) << design;
   EXPECT_FALSE(std::regex_search(design, std::regex(R"(\d\.\d{7,})"))) << design;  // no 17-digit numbers
   EXPECT_EQ(line_with(r.out, "  free        "), "  free        n in [1, 500] (cli (--vary))") << r.out;
+  // One joint of an arm designed (--joint): its fixed line still names it.
+  EXPECT_EQ(line_with(r.out, "  fixed       ").rfind("  fixed       joint2: B = 0.0015 N m s/rad (n Bm + Bl/n with Bm = ", 0),
+            0u)
+      << r.out;
 }
 
 TEST(CliDesignFreeSet, PidUnderAPeakObjectiveWarnsOfTheInfiniteKv) {

@@ -61,6 +61,7 @@ DesignFreeSet design_free_set(const DesignInputs& in) {
     s.free.push_back({v.name, f ? f->unit : "", v.lo, v.hi, v.choices,
                       i < ds.variable_where.size() ? ds.variable_where[i] : std::string("default")});
   }
+  s.name_joints = in.cfg.joints.size() > 1;
   for (size_t j = 0; j < in.cfg.joints.size(); ++j)
     if (in.joint.empty() || in.cfg.joints[j].name == in.joint) add_fixed(in.cfg, ds, j, &s.fixed);
   return s;
@@ -79,8 +80,7 @@ std::string DesignFreeSet::text() const {
     t += (t.empty() ? "" : ", ") + v.name + " " + box + " (" + v.from + ")";
   }
   t = "  free        " + t + "\n";
-  bool several = false;
-  for (const FixedVariable& f : fixed) several = several || f.joint != fixed.front().joint;
+  const bool several = name_joints;
   std::string line, joint;
   for (const FixedVariable& f : fixed) {
     if (several && f.joint != joint && !line.empty()) {

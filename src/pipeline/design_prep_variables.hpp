@@ -28,8 +28,9 @@ struct FixedVariable {
 struct DesignFreeSet {
   std::vector<FreeVariable> free;
   std::vector<FixedVariable> fixed;  //!< per designed joint, in the config's order
+  bool name_joints = false;          //!< a config of several joints: each fixed line names its joint
   //! "  free        n in [1, 500] (cli (--vary)), ...\n  fixed       B = ... (origin), ...\n"; one fixed
-  //! line per joint when there are several.
+  //! line per joint, named, in a config of several joints.
   std::string text() const;
   io::Json free_json() const;
   io::Json fixed_json() const;
