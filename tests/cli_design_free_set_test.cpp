@@ -40,6 +40,10 @@ TEST(CliDesignFreeSet, TheTableStartsWithTheFreeAndFixedLines) {
   ASSERT_EQ(jf["free"].size(), 2u);
   EXPECT_EQ(jf["free"][1]["name"], "Kp");
   EXPECT_EQ(jf["fixed"][0]["name"], "B");
+  // --print-config: the default B's entry says it is no longer free, and why.
+  const auto p = run_jointdyn("design tests/data/design_geared.yaml --vary n=1:100 --print-config");
+  EXPECT_NE(p.out.find("design.vary.B = fixed (not named)"), std::string::npos) << p.out;
+  EXPECT_NE(p.out.find("# cli (--vary): the named variables are the free set"), std::string::npos) << p.out;
 }
 
 // The trial: the shoulder's n lands on the lower end of its drive's gear interval for the task, set by
