@@ -33,7 +33,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 # Boost.Odeint (header-only; used by analysis/ode_integrator.cpp alone).
 find_package(Boost 1.74 REQUIRED)
-# Rigid-body dynamics of the arm (model/kdl_backend.cpp) and its URDF reader (io/urdf_reader.cpp).
+# Rigid-body dynamics of the arm (model/kdl_backend.cpp) and its URDF reader (io/config/urdf_reader.cpp).
 # Debian's orocos_kdl config gives a plain library name (orocos_kdl_LIBRARIES = orocos-kdl, headers
 # in /usr/include), which the installed package passes on as -lorocos-kdl; urdfdom gives imported
 # targets (urdfdom::urdfdom_model), so cmake/jointdynConfig.cmake.in finds it again.

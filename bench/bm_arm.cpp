@@ -28,7 +28,7 @@
 #include "analysis/arm_workspace.hpp"
 #include "arm_log_util.hpp"
 #include "identify/arm_fit.hpp"
-#include "io/arm_config.hpp"
+#include "io/config/arm_config.hpp"
 #include "model/arm_dynamics.hpp"
 
 #ifdef JOINTDYN_HAVE_MUJOCO

@@ -8,7 +8,7 @@
 #include "arm_log_util.hpp"
 #include "design/arm_excitation.hpp"
 #include "identify/arm_fit.hpp"
-#include "io/urdf_reader.hpp"
+#include "io/config/urdf_reader.hpp"
 #include "model/arm_base_parameters.hpp"
 
 namespace {

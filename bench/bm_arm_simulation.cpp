@@ -8,7 +8,7 @@
 #include <cmath>
 
 #include "analysis/arm_simulation.hpp"
-#include "io/arm_config.hpp"
+#include "io/config/arm_config.hpp"
 #include "model/arm_dynamics.hpp"
 #include "pipeline/arm_simulation.hpp"
 #include "two_link_closed_form.hpp"

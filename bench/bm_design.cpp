@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "design/optimize.hpp"
-#include "io/design_config.hpp"
-#include "io/model_config.hpp"
+#include "io/config/design_config.hpp"
+#include "io/config/model_config.hpp"
 
 namespace {
 using namespace jointdyn;

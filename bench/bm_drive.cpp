@@ -10,7 +10,7 @@
 
 #include "analysis/arm_simulation.hpp"
 #include "design/drive_limits.hpp"
-#include "io/arm_config.hpp"
+#include "io/config/arm_config.hpp"
 #include "model/arm_dynamics.hpp"
 #include "pipeline/arm_simulation.hpp"
 #include "pipeline/design_prep.hpp"

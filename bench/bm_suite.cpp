@@ -12,9 +12,9 @@
 #include <string>
 
 #include "analysis/simulate.hpp"
-#include "io/joint_writer.hpp"
-#include "io/suite.hpp"
-#include "io/text.hpp"
+#include "io/writers/joint_writer.hpp"
+#include "io/data/suite.hpp"
+#include "io/text/text.hpp"
 #include "model/joint.hpp"
 #include "pipeline/suite.hpp"
 

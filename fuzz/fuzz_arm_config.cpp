@@ -1,5 +1,5 @@
 // fuzz/fuzz_arm_config.cpp: libFuzzer target for the rigid-body arm readers: io::load_arm_config
-// (arm.dh or arm.urdf) and the URDF chain reader under it (io/urdf_reader.hpp, urdfdom). The input
+// (arm.dh or arm.urdf) and the URDF chain reader under it (io/config/urdf_reader.hpp, urdfdom). The input
 // is the YAML config, optionally followed by "--- arm.urdf" and the URDF it names (fuzz_files.hpp).
 // Invariants of an accepted config: one motor per moving joint, finite masses.
 #include <cmath>
@@ -8,8 +8,8 @@
 #include <cstdlib>
 
 #include "fuzz_files.hpp"
-#include "io/arm_config.hpp"
-#include "io/urdf_reader.hpp"
+#include "io/config/arm_config.hpp"
+#include "io/config/urdf_reader.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size > 64 * 1024) return 0;

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "core/error.hpp"
-#include "io/text.hpp"
+#include "io/text/text.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

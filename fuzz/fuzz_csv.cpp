@@ -1,5 +1,5 @@
 // fuzz/fuzz_csv.cpp: libFuzzer target for the measurement CSV reader (io::parse_csv) and, when
-// present, the measurement mapping on top of it (io/measurement.hpp: to_measurement,
+// present, the measurement mapping on top of it (io/data/measurement.hpp: to_measurement,
 // to_frequency_measurement with the default column names).
 // Any input may be rejected with InputError; any other exception, crash or sanitizer report is a bug.
 #include <cmath>
@@ -9,9 +9,9 @@
 #include <string>
 
 #include "core/error.hpp"
-#include "io/csv_table.hpp"
-#if __has_include("io/measurement.hpp")
-#include "io/measurement.hpp"
+#include "io/data/csv_table.hpp"
+#if __has_include("io/data/measurement.hpp")
+#include "io/data/measurement.hpp"
 #define JOINTDYN_FUZZ_MEASUREMENT 1
 #endif
 

@@ -8,8 +8,8 @@
 #include <cstdlib>
 
 #include "fuzz_files.hpp"
-#include "io/fit_result_info.hpp"
-#include "io/model_config.hpp"
+#include "io/config/fit_result_info.hpp"
+#include "io/config/model_config.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size > 64 * 1024) return 0;

@@ -7,8 +7,8 @@
 #include <cstdlib>
 
 #include "fuzz_files.hpp"
-#include "io/results_journal.hpp"
-#include "io/suite_results.hpp"
+#include "io/writers/results_journal.hpp"
+#include "io/data/suite_results.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size > 64 * 1024) return 0;

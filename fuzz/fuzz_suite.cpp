@@ -7,7 +7,7 @@
 #include <cstdlib>
 
 #include "fuzz_files.hpp"
-#include "io/suite.hpp"
+#include "io/data/suite.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size > 64 * 1024) return 0;

@@ -1,6 +1,6 @@
 // fuzz/fuzz_yaml_config.cpp: libFuzzer target for the YAML config loaders: io::load_model_config,
-// the experiment/mechanical-fit reader (io/experiment_config.hpp) and, when present, the
-// voltage-driven fit config (io/fit_config.hpp). They take a path, so each input is written to
+// the experiment/mechanical-fit reader (io/config/experiment_config.hpp) and, when present, the
+// voltage-driven fit config (io/config/fit_config.hpp). They take a path, so each input is written to
 // one temp file per process (under /tmp).
 // InputError is the expected outcome for bad input; anything else escaping is a bug.
 #include <unistd.h>
@@ -12,10 +12,10 @@
 #include <string>
 
 #include "core/error.hpp"
-#include "io/experiment_config.hpp"
-#include "io/model_config.hpp"
-#if __has_include("io/fit_config.hpp")
-#include "io/fit_config.hpp"
+#include "io/config/experiment_config.hpp"
+#include "io/config/model_config.hpp"
+#if __has_include("io/config/fit_config.hpp")
+#include "io/config/fit_config.hpp"
 #define JOINTDYN_FUZZ_FIT_CONFIG 1
 #endif
 

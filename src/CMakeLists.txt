@@ -29,9 +29,16 @@ function(jointdyn_include_root name out_var)
 endfunction()
 
 function(jointdyn_module name)
-  cmake_parse_arguments(M "" "" "DEPS;PRIVATE_DEPS" ${ARGN})
+  # SUBFOLDERS: the module keeps its files in sub-folders (io/: config/, data/, writers/, render/,
+  # text/); without it only the module's own folder is globbed (identify/ceres_plugin/ is a plugin
+  # of its own, below).
+  cmake_parse_arguments(M "SUBFOLDERS" "" "DEPS;PRIVATE_DEPS" ${ARGN})
+  set(pattern ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
+  if(M_SUBFOLDERS)
+    list(APPEND pattern ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*/*.cpp)
+  endif()
   jointdyn_include_root(${name} root)
-  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
+  file(GLOB srcs CONFIGURE_DEPENDS ${pattern})
   if(srcs)
     add_library(jointdyn_${name} STATIC ${srcs})
     target_include_directories(jointdyn_${name} PUBLIC $<BUILD_INTERFACE:${root}>)
@@ -64,15 +71,16 @@ function(jointdyn_install_module name)
   # A header whose first line says "INTERNAL to <module>" is the module's own business (it includes
   # a third-party library's headers, or internals nothing outside may rely on): not installed. No
   # public header includes one (tests/checks/includes.cmake checks it).
-  file(GLOB headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.hpp)
-  set(public "")
+  # Sub-folders are kept: src/io/config/x.hpp installs as include/jointdyn/io/config/x.hpp.
+  file(GLOB headers RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/${name} CONFIGURE_DEPENDS
+       ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.hpp ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*/*.hpp)
   foreach(h ${headers})
-    file(STRINGS ${h} first LIMIT_COUNT 1)
+    file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/${h} first LIMIT_COUNT 1)
     if(NOT first MATCHES "INTERNAL")
-      list(APPEND public ${h})
+      get_filename_component(sub ${h} DIRECTORY)
+      install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/${name}/${h} DESTINATION ${JOINTDYN_INSTALL_INCLUDEDIR}/${name}/${sub})
     endif()
   endforeach()
-  install(FILES ${public} DESTINATION ${JOINTDYN_INSTALL_INCLUDEDIR}/${name})
 endfunction()
 
 jointdyn_module(core     DEPS Eigen3::Eigen)
@@ -100,7 +108,7 @@ set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/identify/solver_plugin.c
   "JOINTDYN_PLUGIN_INSTALL_DIR=\"${CMAKE_INSTALL_FULL_LIBDIR}/jointdyn\";JOINTDYN_PLUGIN_LIBDIR=\"${CMAKE_INSTALL_LIBDIR}\"")
 install(TARGETS jointdyn_ceres LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/jointdyn)
 jointdyn_module(design   DEPS jointdyn::analysis PRIVATE_DEPS NLopt::nlopt)
-jointdyn_module(io       DEPS jointdyn::identify jointdyn::design yaml-cpp::yaml-cpp nlohmann_json::nlohmann_json
+jointdyn_module(io       SUBFOLDERS DEPS jointdyn::identify jointdyn::design yaml-cpp::yaml-cpp nlohmann_json::nlohmann_json
                          PRIVATE_DEPS urdfdom::urdfdom_model)
 jointdyn_module(pipeline DEPS jointdyn::io)
 

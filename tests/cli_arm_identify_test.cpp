@@ -10,7 +10,7 @@
 
 #include "arm_log_util.hpp"
 #include "cli_util.hpp"
-#include "io/arm_config.hpp"
+#include "io/config/arm_config.hpp"
 
 using namespace jointdyn;
 

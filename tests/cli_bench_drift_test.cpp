@@ -10,8 +10,8 @@
 
 #include "cli_util.hpp"
 #include "fleet_util.hpp"
-#include "io/suite_results.hpp"
-#include "io/text.hpp"
+#include "io/data/suite_results.hpp"
+#include "io/text/text.hpp"
 
 namespace jointdyn::test {
 namespace {

@@ -16,7 +16,7 @@
 #include <thread>
 
 #include "cli_util.hpp"
-#include "io/suite_results.hpp"
+#include "io/data/suite_results.hpp"
 #include "suite_util.hpp"
 
 namespace jointdyn::test {

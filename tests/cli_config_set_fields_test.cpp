@@ -6,8 +6,8 @@
 #include <cmath>
 
 #include "cli_util.hpp"
-#include "io/model_config.hpp"
-#include "io/text.hpp"
+#include "io/config/model_config.hpp"
+#include "io/text/text.hpp"
 #include "model/joint_fields.hpp"
 
 namespace jointdyn::test {

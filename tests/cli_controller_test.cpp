@@ -12,7 +12,7 @@
 
 #include "analysis/loop_spec.hpp"
 #include "cli_util.hpp"
-#include "io/model_config.hpp"
+#include "io/config/model_config.hpp"
 
 namespace jointdyn::test {
 namespace {

@@ -14,7 +14,7 @@
 #include <fstream>
 
 #include "cli_util.hpp"
-#include "io/suite_results.hpp"
+#include "io/data/suite_results.hpp"
 #include "suite_util.hpp"
 
 namespace jointdyn::test {

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "identify/excitation.hpp"
-#include "io/text.hpp"
+#include "io/text/text.hpp"
 #include "model/joint.hpp"
 
 namespace jointdyn::test {

@@ -1,4 +1,4 @@
-// Rigid-body arm configs (io/arm_config.hpp): the URDF and DH descriptions of one arm give the
+// Rigid-body arm configs (io/config/arm_config.hpp): the URDF and DH descriptions of one arm give the
 // same dynamics; the rigid paper arm is the rod model of configs/paper_arm.yaml; published but
 // inconsistent inertias warn; bad URDFs and configs name the file and the element.
 #include <gtest/gtest.h>
@@ -8,8 +8,8 @@
 
 #include "cli_util.hpp"
 #include "core/error.hpp"
-#include "io/arm_config.hpp"
-#include "io/model_config.hpp"
+#include "io/config/arm_config.hpp"
+#include "io/config/model_config.hpp"
 #include "model/arm_dynamics.hpp"
 
 using namespace jointdyn;

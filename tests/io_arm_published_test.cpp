@@ -10,7 +10,7 @@
 #include <fstream>
 #include <random>
 
-#include "io/arm_config.hpp"
+#include "io/config/arm_config.hpp"
 #include "model/arm_dynamics.hpp"
 
 namespace jointdyn {

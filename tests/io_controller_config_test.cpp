@@ -8,8 +8,8 @@
 
 #include "cli_util.hpp"
 #include "core/error.hpp"
-#include "io/arm_config.hpp"
-#include "io/model_config.hpp"
+#include "io/config/arm_config.hpp"
+#include "io/config/model_config.hpp"
 
 namespace jointdyn::test {
 namespace {

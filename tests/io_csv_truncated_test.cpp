@@ -1,9 +1,9 @@
-// tests/io_csv_truncated_test.cpp: the truncated-line rule of io/csv_table.cpp (issue 16): every
+// tests/io_csv_truncated_test.cpp: the truncated-line rule of io/data/csv_table.cpp (issue 16): every
 // data row ends with a line break, and a short last row is called truncated.
 #include <gtest/gtest.h>
 
 #include "core/error.hpp"
-#include "io/csv_table.hpp"
+#include "io/data/csv_table.hpp"
 
 namespace jointdyn {
 namespace {

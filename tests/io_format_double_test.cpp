@@ -10,8 +10,8 @@
 #include <random>
 #include <string>
 
-#include "io/text.hpp"
-#include "io/values.hpp"
+#include "io/text/text.hpp"
+#include "io/text/values.hpp"
 
 namespace {
 std::string reference(double v) {

@@ -8,11 +8,11 @@
 #include <string>
 
 #include "core/error.hpp"
-#include "io/csv_table.hpp"
-#include "io/fit_result_info.hpp"
-#include "io/model_config.hpp"
-#include "io/suite_results.hpp"
-#include "io/text.hpp"
+#include "io/data/csv_table.hpp"
+#include "io/config/fit_result_info.hpp"
+#include "io/config/model_config.hpp"
+#include "io/data/suite_results.hpp"
+#include "io/text/text.hpp"
 
 namespace {
 

@@ -1,10 +1,10 @@
-// io/gnuplot_chart: the gnuplot renderer of the chart data the report's SVG writer draws.
+// io/render/gnuplot_chart: the gnuplot renderer of the chart data the report's SVG writer draws.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <sstream>
 
-#include "io/gnuplot_chart.hpp"
+#include "io/render/gnuplot_chart.hpp"
 
 namespace jointdyn::io {
 namespace {

@@ -11,12 +11,12 @@
 
 #include "cli_util.hpp"
 #include "core/error.hpp"
-#include "io/arm_config.hpp"
-#include "io/csv_table.hpp"
-#include "io/input_file.hpp"
-#include "io/suite_results.hpp"
-#include "io/urdf_reader.hpp"
-#include "io/yaml_reader.hpp"
+#include "io/config/arm_config.hpp"
+#include "io/data/csv_table.hpp"
+#include "io/data/input_file.hpp"
+#include "io/data/suite_results.hpp"
+#include "io/config/urdf_reader.hpp"
+#include "io/config/yaml_reader.hpp"
 #include "input_error_util.hpp"
 #include "plot_util.hpp"
 

@@ -10,9 +10,9 @@
 #include "cli_util.hpp"
 #include "core/error.hpp"
 #include "design/design_problem.hpp"
-#include "io/joint_writer.hpp"
-#include "io/model_config.hpp"
-#include "io/text.hpp"
+#include "io/writers/joint_writer.hpp"
+#include "io/config/model_config.hpp"
+#include "io/text/text.hpp"
 #include "model/joint_fields.hpp"
 
 using namespace jointdyn;

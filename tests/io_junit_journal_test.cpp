@@ -12,8 +12,8 @@
 
 #include "cli_util.hpp"
 #include "core/error.hpp"
-#include "io/junit_writer.hpp"
-#include "io/results_journal.hpp"
+#include "io/writers/junit_writer.hpp"
+#include "io/writers/results_journal.hpp"
 #include "suite_util.hpp"
 
 namespace jointdyn::test {

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
-#include "io/measurement.hpp"
+#include "io/data/measurement.hpp"
 
 namespace jointdyn::io {
 namespace {

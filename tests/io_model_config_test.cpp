@@ -3,9 +3,9 @@
 
 #include "cli_util.hpp"
 #include "core/error.hpp"
-#include "io/csv_table.hpp"
-#include "io/model_config.hpp"
-#include "io/text.hpp"
+#include "io/data/csv_table.hpp"
+#include "io/config/model_config.hpp"
+#include "io/text/text.hpp"
 #include "model/joint.hpp"
 
 using namespace jointdyn;

@@ -10,7 +10,7 @@
 
 #include "cli_util.hpp"
 #include "core/error.hpp"
-#include "io/output.hpp"
+#include "io/writers/output.hpp"
 
 namespace jointdyn::io {
 namespace {
@@ -47,7 +47,7 @@ TEST(IoOutput, WithoutCommitNothingIsWrittenAndTheTemporariesAreGone) {
     OutputSet out;
     out.stage(d + "/a.yaml", "a: 1\n");
     out.stage(d + "/b.svg", "<svg/>");
-    // The temporaries live beside their destinations, each with its lock (io/output_lock.hpp).
+    // The temporaries live beside their destinations, each with its lock (io/writers/output_lock.hpp).
     EXPECT_EQ(entries(d).size(), 4u);
     EXPECT_TRUE(fs::exists(d + "/a.yaml.lock"));
     EXPECT_TRUE(fs::exists(d + "/b.svg.lock"));

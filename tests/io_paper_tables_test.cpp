@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "analysis/loop_report.hpp"
-#include "io/model_config.hpp"
+#include "io/config/model_config.hpp"
 
 using namespace jointdyn;
 

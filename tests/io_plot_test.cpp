@@ -9,8 +9,8 @@
 
 #include "cli_util.hpp"
 #include "core/error.hpp"
-#include "io/output.hpp"
-#include "io/plot.hpp"
+#include "io/writers/output.hpp"
+#include "io/render/plot.hpp"
 #include "plot_util.hpp"
 
 namespace jointdyn::io {

@@ -7,8 +7,8 @@
 
 #include "cli_util.hpp"
 #include "core/error.hpp"
-#include "io/suite.hpp"
-#include "io/suite_results.hpp"
+#include "io/data/suite.hpp"
+#include "io/data/suite_results.hpp"
 #include "suite_util.hpp"
 
 namespace jointdyn::io {

@@ -7,8 +7,8 @@
 #include <string>
 
 #include "core/error.hpp"
-#include "io/model_config.hpp"
-#include "io/yaml_reader.hpp"
+#include "io/config/model_config.hpp"
+#include "io/config/yaml_reader.hpp"
 #include "cli_util.hpp"
 
 namespace jointdyn::io {

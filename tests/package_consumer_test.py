@@ -70,7 +70,7 @@ def main():
             text = open(f).read()
             for tree in (os.path.realpath(a.build), os.path.realpath(a.source), stage):
                 check(tree not in text, f"{os.path.basename(f)} names no path of {tree}")
-        for h in ("core/error.hpp", "analysis/loop_report.hpp", "io/model_config.hpp", "pipeline/suite.hpp"):
+        for h in ("core/error.hpp", "analysis/loop_report.hpp", "io/config/model_config.hpp", "pipeline/suite.hpp"):
             check(os.path.isfile(os.path.join(prefix, "include", "jointdyn", h)), f"include/jointdyn/{h} installed")
         libs = sorted(os.path.basename(f) for f in glob.glob(os.path.join(prefix, "lib*", "libjointdyn_*.a")))
         check(len(libs) == 7, f"7 module libraries installed: {' '.join(libs)}")

@@ -11,7 +11,7 @@
 
 #include "arm_log_util.hpp"
 #include "core/error.hpp"
-#include "io/arm_config.hpp"
+#include "io/config/arm_config.hpp"
 #include "pipeline/arm_identify.hpp"
 
 using namespace jointdyn;

@@ -8,7 +8,7 @@
 #include <fstream>
 
 #include "core/error.hpp"
-#include "io/arm_config.hpp"
+#include "io/config/arm_config.hpp"
 #include "pipeline/arm_simulation.hpp"
 #include "pipeline/design_task_run.hpp"
 #include "pipeline/drive_design.hpp"

@@ -11,7 +11,7 @@
 
 #include "analysis/margins.hpp"
 #include "core/error.hpp"
-#include "io/arm_config.hpp"
+#include "io/config/arm_config.hpp"
 #include "model/arm_dynamics.hpp"
 #include "pipeline/arm_held.hpp"
 #include "pipeline/arm_simulation.hpp"

@@ -1,5 +1,5 @@
 // An arm log as a real logger writes it (issue 25 item 1, "the usual data: mapping/units"): the arm
-// config's data: section names the columns and their units (io/arm_log_mapping.hpp). A PUMA log
+// config's data: section names the columns and their units (io/config/arm_log_mapping.hpp). A PUMA log
 // with the time in ms and the positions in degrees under the logger's own names reads back as the
 // SI log and identifies the same base parameters; bad mappings are errors at their config line.
 #include <gtest/gtest.h>
@@ -13,7 +13,7 @@
 
 #include "arm_log_util.hpp"
 #include "core/error.hpp"
-#include "io/arm_config.hpp"
+#include "io/config/arm_config.hpp"
 #include "pipeline/arm_identify.hpp"
 
 using namespace jointdyn;

@@ -8,9 +8,9 @@
 #include <cstdio>
 
 #include "core/error.hpp"
-#include "io/suite.hpp"
-#include "io/suite_results.hpp"
-#include "io/text.hpp"
+#include "io/data/suite.hpp"
+#include "io/data/suite_results.hpp"
+#include "io/text/text.hpp"
 #include "pipeline/suite_scoring.hpp"
 #include "suite_util.hpp"
 

@@ -11,8 +11,8 @@
 
 #include "cli_util.hpp"
 #include "fleet_util.hpp"
-#include "io/suite.hpp"
-#include "io/suite_results.hpp"
+#include "io/data/suite.hpp"
+#include "io/data/suite_results.hpp"
 #include "pipeline/suite.hpp"
 #include "pipeline/suite_scoring.hpp"
 

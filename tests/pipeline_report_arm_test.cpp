@@ -10,7 +10,7 @@
 
 #include "arm_log_util.hpp"
 #include "core/error.hpp"
-#include "io/arm_config.hpp"
+#include "io/config/arm_config.hpp"
 #include "pipeline/report_arm.hpp"
 
 using namespace jointdyn;

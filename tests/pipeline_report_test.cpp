@@ -9,9 +9,9 @@
 #include <set>
 
 #include "core/error.hpp"
-#include "io/fit_writer.hpp"
-#include "io/svg_chart.hpp"
-#include "io/text.hpp"
+#include "io/writers/fit_writer.hpp"
+#include "io/render/svg_chart.hpp"
+#include "io/text/text.hpp"
 #include "pipeline/report.hpp"
 
 namespace jointdyn {

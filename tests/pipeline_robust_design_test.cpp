@@ -10,7 +10,7 @@
 #include <random>
 
 #include "analysis/margins.hpp"
-#include "io/arm_config.hpp"
+#include "io/config/arm_config.hpp"
 #include "model/arm_dynamics.hpp"
 #include "pipeline/robust_design.hpp"
 

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "core/error.hpp"
-#include "io/simulation_files.hpp"
+#include "io/data/simulation_files.hpp"
 #include "model/joint.hpp"
 #include "pipeline/simulate.hpp"
 

@@ -7,9 +7,9 @@
 #include <string>
 
 #include "analysis/simulate.hpp"
-#include "io/joint_writer.hpp"
-#include "io/suite_results.hpp"
-#include "io/text.hpp"
+#include "io/writers/joint_writer.hpp"
+#include "io/data/suite_results.hpp"
+#include "io/text/text.hpp"
 #include "model/joint.hpp"
 
 namespace jointdyn::test {

@@ -11,10 +11,10 @@
 #include "core/error.hpp"
 #include "cli/units_option.hpp"
 #include "core/display_units.hpp"
-#include "io/output.hpp"
-#include "io/plot.hpp"
-#include "io/text.hpp"
-#include "io/values.hpp"
+#include "io/writers/output.hpp"
+#include "io/render/plot.hpp"
+#include "io/text/text.hpp"
+#include "io/text/values.hpp"
 
 namespace jointdyn::cli {
 namespace {

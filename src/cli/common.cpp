@@ -11,9 +11,9 @@
 #include <map>
 
 #include "core/error.hpp"
-#include "io/input_file.hpp"
-#include "io/output.hpp"
-#include "io/text.hpp"
+#include "io/data/input_file.hpp"
+#include "io/writers/output.hpp"
+#include "io/text/text.hpp"
 #include "model/joint_fields.hpp"
 
 namespace jointdyn::cli {

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "io/model_config.hpp"
-#include "io/output.hpp"
+#include "io/config/model_config.hpp"
+#include "io/writers/output.hpp"
 #include "pipeline/config_overrides.hpp"
 
 namespace jointdyn::cli {
@@ -107,8 +107,8 @@ std::string format_tf(const model::TransferFunction& g);
 io::Json poly_json(const Poly& p);
 
 //! Help text of a --plot option: "Draw <what> to this SVG (gnuplot) ..." with what happens when
-//! it cannot be drawn: the run fails with exit 1 and writes none of its output files (io/plot.hpp
-//! draws, io/output.hpp's OutputSet commits; JOINTDYN_GNUPLOT names another gnuplot program).
+//! it cannot be drawn: the run fails with exit 1 and writes none of its output files (io/render/plot.hpp
+//! draws, io/writers/output.hpp's OutputSet commits; JOINTDYN_GNUPLOT names another gnuplot program).
 std::string plot_option_help(const std::string& what);
 
 }  // namespace jointdyn::cli

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <functional>
 
-#include "io/text.hpp"
+#include "io/text/text.hpp"
 #include "model/joint_fields.hpp"
 #include "pipeline/design_json.hpp"
 

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "core/display_units.hpp"
-#include "io/design_config.hpp"
+#include "io/config/design_config.hpp"
 #include "pipeline/design_joints.hpp"
 #include "pipeline/robust_design.hpp"
 

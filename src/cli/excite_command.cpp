@@ -5,7 +5,7 @@
 
 #include "cli/command_registry.hpp"
 #include "cli/common.hpp"
-#include "io/output.hpp"
+#include "io/writers/output.hpp"
 #include "pipeline/arm_identify.hpp"
 
 namespace jointdyn::cli {

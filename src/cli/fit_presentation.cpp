@@ -3,7 +3,7 @@
 
 #include <iostream>
 
-#include "io/plot.hpp"
+#include "io/render/plot.hpp"
 #include "pipeline/figures.hpp"
 
 namespace jointdyn::cli {

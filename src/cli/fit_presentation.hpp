@@ -1,14 +1,14 @@
 // jointdyn/cli/fit_presentation.hpp: a fit's --plot, and drawing a mechanical (IDIM-LS) model's force
 // against the logged one, shared by `jointdyn fit` and `jointdyn validate` (text and JSON of a mechanical fit
-// are io/fit_writer.hpp's). Plots go through io::draw_plot (io/plot.hpp).
+// are io/writers/fit_writer.hpp's). Plots go through io::draw_plot (io/render/plot.hpp).
 #pragma once
 #include <string>
 #include <vector>
 
 #include "core/display_units.hpp"
 #include "identify/fit_request.hpp"
-#include "io/fit_writer.hpp"
-#include "io/output.hpp"
+#include "io/writers/fit_writer.hpp"
+#include "io/writers/output.hpp"
 
 namespace jointdyn::cli {
 

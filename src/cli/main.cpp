@@ -6,7 +6,7 @@
 #include "cli/command_registry.hpp"
 #include "core/error.hpp"
 #include "core/memory.hpp"
-#include "io/text.hpp"
+#include "io/text/text.hpp"
 
 namespace jointdyn::cli {
 std::vector<CommandEntry>& command_registry() {

@@ -7,8 +7,8 @@
 #include "cli/report.hpp"
 #include "cli/units_option.hpp"
 #include "core/display_units.hpp"
-#include "io/output.hpp"
-#include "io/text.hpp"
+#include "io/writers/output.hpp"
+#include "io/text/text.hpp"
 
 namespace jointdyn::cli {
 namespace {

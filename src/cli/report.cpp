@@ -1,8 +1,8 @@
 // jointdyn/cli/report.cpp
 #include "cli/report.hpp"
 
-#include "io/loop_json.hpp"
-#include "io/output.hpp"
+#include "io/writers/loop_json.hpp"
+#include "io/writers/output.hpp"
 #include "model/joint_fields.hpp"
 
 namespace jointdyn::cli {

@@ -1,4 +1,4 @@
-// jointdyn/cli/report.hpp: how a LoopReport is printed (table) and serialised (io/loop_json.hpp; keys are
+// jointdyn/cli/report.hpp: how a LoopReport is printed (table) and serialised (io/writers/loop_json.hpp; keys are
 // documented in README.md, "JSON output").
 #pragma once
 #include <nlohmann/json.hpp>
@@ -7,7 +7,7 @@
 #include "analysis/loop_report.hpp"
 #include "cli/common.hpp"
 #include "core/display_units.hpp"
-#include "io/output.hpp"
+#include "io/writers/output.hpp"
 
 namespace jointdyn::cli {
 

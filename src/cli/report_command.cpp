@@ -1,5 +1,5 @@
 // jointdyn/cli/report_command.cpp: `jointdyn report` - fit, margins and design of one joint in one
-// self-contained HTML page (pipeline/report.hpp runs it, io/html_report.hpp renders it).
+// self-contained HTML page (pipeline/report.hpp runs it, io/render/html_report.hpp renders it).
 // Not to be confused with cli/report.hpp (the margins command's table/JSON helpers).
 #include <cstdlib>
 #include <ctime>
@@ -9,8 +9,8 @@
 #include "cli/command_registry.hpp"
 #include "cli/common.hpp"
 #include "core/error.hpp"
-#include "io/output.hpp"
-#include "io/output_lock.hpp"
+#include "io/writers/output.hpp"
+#include "io/writers/output_lock.hpp"
 #include "pipeline/report.hpp"
 #include "pipeline/report_arm.hpp"
 

@@ -6,8 +6,8 @@
 #include "cli/command_registry.hpp"
 #include "cli/common.hpp"
 #include "core/error.hpp"
-#include "io/output.hpp"
-#include "io/simulation_files.hpp"
+#include "io/writers/output.hpp"
+#include "io/data/simulation_files.hpp"
 #include "pipeline/simulate.hpp"
 
 namespace jointdyn::cli {

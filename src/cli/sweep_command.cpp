@@ -9,9 +9,9 @@
 #include "core/error.hpp"
 #include "cli/units_option.hpp"
 #include "core/display_units.hpp"
-#include "io/output.hpp"
-#include "io/text.hpp"
-#include "io/values.hpp"
+#include "io/writers/output.hpp"
+#include "io/text/text.hpp"
+#include "io/text/values.hpp"
 #include "model/joint_fields.hpp"
 
 namespace jointdyn::cli {

@@ -1,5 +1,5 @@
 // jointdyn/identify/measurement.hpp: recorded data as the fit sees it, in SI units. Plain structs
-// (no I/O): io/measurement.cpp fills them from CSV files, tests and benchmarks build them directly.
+// (no I/O): io/data/measurement.cpp fills them from CSV files, tests and benchmarks build them directly.
 #pragma once
 #include <limits>
 #include <string>

@@ -1,6 +1,6 @@
 // jointdyn/model/arm_model.hpp: an open chain of revolute joints as plain data (pinocchio's
 // immutable Model): kinematics and link inertials in URDF form, per-joint motor data, gravity.
-// Both descriptions arrive here: a URDF (io/urdf_reader.cpp) maps one to one, a DH table
+// Both descriptions arrive here: a URDF (io/config/urdf_reader.cpp) maps one to one, a DH table
 // (standard or modified, dh_segments() below) is converted. model/arm_dynamics.hpp computes
 // M(q), C(q, q')q', g(q) from it (Orocos KDL underneath).
 //

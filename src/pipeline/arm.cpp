@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
-#include "io/text.hpp"
+#include "io/text/text.hpp"
 #include "model/arm_dynamics.hpp"
 
 namespace jointdyn::pipeline {

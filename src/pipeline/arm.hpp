@@ -1,4 +1,4 @@
-// jointdyn/pipeline/arm.hpp: the work of `jointdyn arm`: an arm config loaded (io/arm_config.hpp),
+// jointdyn/pipeline/arm.hpp: the work of `jointdyn arm`: an arm config loaded (io/config/arm_config.hpp),
 // then either its dynamics at one state (M, M_link, C q', g, torque) or its workspace table
 // (analysis/arm_workspace.hpp) with optional maps of M_ii. Results as JSON and as text.
 #pragma once
@@ -6,9 +6,9 @@
 #include <vector>
 
 #include "analysis/arm_workspace.hpp"
-#include "io/arm_config.hpp"
-#include "io/output.hpp"
-#include "io/plot.hpp"
+#include "io/config/arm_config.hpp"
+#include "io/writers/output.hpp"
+#include "io/render/plot.hpp"
 
 namespace jointdyn::pipeline {
 

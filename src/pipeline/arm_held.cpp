@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
-#include "io/text.hpp"
+#include "io/text/text.hpp"
 #include "model/arm_dynamics.hpp"
 
 namespace jointdyn::pipeline {

@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "analysis/arm_workspace.hpp"
-#include "io/arm_config.hpp"
-#include "io/output.hpp"
+#include "io/config/arm_config.hpp"
+#include "io/writers/output.hpp"
 
 namespace jointdyn::pipeline {
 

@@ -8,10 +8,10 @@
 #include <sstream>
 
 #include "core/error.hpp"
-#include "io/measurement.hpp"
-#include "io/text.hpp"
-#include "io/arm_log_mapping.hpp"
-#include "io/csv_table.hpp"
+#include "io/data/measurement.hpp"
+#include "io/text/text.hpp"
+#include "io/config/arm_log_mapping.hpp"
+#include "io/data/csv_table.hpp"
 
 namespace jointdyn::pipeline {
 namespace {

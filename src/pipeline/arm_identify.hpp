@@ -14,9 +14,9 @@
 #include "design/arm_excitation.hpp"
 #include "identify/arm_consistent.hpp"
 #include "identify/arm_fit.hpp"
-#include "io/arm_config.hpp"
-#include "io/arm_identify_options.hpp"
-#include "io/output.hpp"
+#include "io/config/arm_config.hpp"
+#include "io/config/arm_identify_options.hpp"
+#include "io/writers/output.hpp"
 #include "model/arm_base_parameters.hpp"
 #include "model/arm_regressor.hpp"
 

@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <sstream>
 
-#include "io/arm_log_mapping.hpp"
-#include "io/joint_writer.hpp"
+#include "io/config/arm_log_mapping.hpp"
+#include "io/writers/joint_writer.hpp"
 #include "model/drive.hpp"
 #include "pipeline/arm_identify.hpp"
 

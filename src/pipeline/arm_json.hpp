@@ -3,8 +3,8 @@
 #pragma once
 #include <vector>
 
-#include "io/arm_config.hpp"
-#include "io/output.hpp"
+#include "io/config/arm_config.hpp"
+#include "io/writers/output.hpp"
 #include "pipeline/arm.hpp"
 #include "pipeline/arm_held.hpp"
 #include "pipeline/arm_simulation.hpp"

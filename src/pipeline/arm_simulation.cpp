@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
-#include "io/text.hpp"
+#include "io/text/text.hpp"
 #include "model/arm_dynamics.hpp"
 #include "model/drive.hpp"
 #include "model/joint_fields.hpp"

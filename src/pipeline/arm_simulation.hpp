@@ -10,9 +10,9 @@
 
 #include "analysis/arm_simulation.hpp"
 #include "core/display_units.hpp"
-#include "io/arm_config.hpp"
-#include "io/output.hpp"
-#include "io/plot.hpp"
+#include "io/config/arm_config.hpp"
+#include "io/writers/output.hpp"
+#include "io/render/plot.hpp"
 #include "pipeline/arm_held.hpp"
 
 namespace jointdyn::pipeline {

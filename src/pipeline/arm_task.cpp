@@ -4,9 +4,9 @@
 #include <cmath>
 
 #include "core/error.hpp"
-#include "io/csv_table.hpp"
-#include "io/output.hpp"
-#include "io/text.hpp"
+#include "io/data/csv_table.hpp"
+#include "io/writers/output.hpp"
+#include "io/text/text.hpp"
 
 namespace jointdyn::pipeline {
 namespace {

@@ -8,8 +8,8 @@
 #include <set>
 
 #include "core/error.hpp"
-#include "io/output.hpp"
-#include "io/results_journal.hpp"
+#include "io/writers/output.hpp"
+#include "io/writers/results_journal.hpp"
 
 namespace jointdyn::pipeline {
 namespace {

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "io/suite.hpp"
-#include "io/suite_results.hpp"
+#include "io/data/suite.hpp"
+#include "io/data/suite_results.hpp"
 #include "pipeline/suite.hpp"
 #include "pipeline/suite_scoring.hpp"
 
@@ -22,7 +22,7 @@ struct BenchRequest {
   int jobs = 0;                    //!< worker threads (0: all cores)
   std::string baseline;            //!< results CSV of an earlier run to compare with ("": none)
   //! Results CSV to write ("": none). With a suite it is a journal: rows are appended as
-  //! datasets finish, and the complete sorted file replaces it at the end (io/results_journal.hpp).
+  //! datasets finish, and the complete sorted file replaces it at the end (io/writers/results_journal.hpp).
   std::string out;
   //! Results CSV (or journal) of an interrupted run of the same suite and shard: its datasets are
   //! not run again and its rows are kept. out defaults to it.

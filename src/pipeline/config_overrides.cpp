@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
-#include "io/text.hpp"
+#include "io/text/text.hpp"
 #include "model/joint_fields.hpp"
 
 namespace jointdyn::pipeline {

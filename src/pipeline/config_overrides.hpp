@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "io/model_config.hpp"
+#include "io/config/model_config.hpp"
 
 namespace jointdyn::pipeline {
 

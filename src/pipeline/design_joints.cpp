@@ -4,8 +4,8 @@
 #include <cmath>
 
 #include "core/error.hpp"
-#include "io/output.hpp"
-#include "io/text.hpp"
+#include "io/writers/output.hpp"
+#include "io/text/text.hpp"
 
 namespace jointdyn::pipeline {
 

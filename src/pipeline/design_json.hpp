@@ -3,8 +3,8 @@
 #pragma once
 #include <string>
 
-#include "io/design_config.hpp"
-#include "io/output.hpp"
+#include "io/config/design_config.hpp"
+#include "io/writers/output.hpp"
 #include "pipeline/design_joints.hpp"
 
 namespace jointdyn::pipeline {

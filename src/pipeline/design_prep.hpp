@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
-#include "io/design_config.hpp"
-#include "io/fit_result_info.hpp"
-#include "io/model_config.hpp"
-#include "io/values.hpp"
+#include "io/config/design_config.hpp"
+#include "io/config/fit_result_info.hpp"
+#include "io/config/model_config.hpp"
+#include "io/text/values.hpp"
 #include "pipeline/config_overrides.hpp"
 #include "pipeline/arm_simulation.hpp"
 #include "pipeline/design_joints.hpp"

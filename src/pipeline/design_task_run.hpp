@@ -10,10 +10,10 @@
 #include <utility>
 #include <vector>
 
-#include "io/arm_config.hpp"
+#include "io/config/arm_config.hpp"
 #include "pipeline/design_joints.hpp"
 #include "pipeline/drive_design.hpp"
-#include "io/output.hpp"
+#include "io/writers/output.hpp"
 #include "pipeline/arm_simulation.hpp"
 #include "pipeline/arm_task.hpp"
 

@@ -5,7 +5,7 @@
 
 #include "analysis/arm_workspace.hpp"
 #include "core/error.hpp"
-#include "io/text.hpp"
+#include "io/text/text.hpp"
 #include "model/arm_dynamics.hpp"
 
 namespace jointdyn::pipeline {

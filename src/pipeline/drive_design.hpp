@@ -9,8 +9,8 @@
 
 #include "core/display_units.hpp"
 #include "design/drive_limits.hpp"
-#include "io/arm_config.hpp"
-#include "io/output.hpp"
+#include "io/config/arm_config.hpp"
+#include "io/writers/output.hpp"
 #include "pipeline/arm_task.hpp"
 
 namespace jointdyn::pipeline {

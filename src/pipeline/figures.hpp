@@ -1,6 +1,6 @@
 // jointdyn/pipeline/figures.hpp: the figures of a fit, a loop and a design, built once as data
-// (io/svg_chart.hpp's chart types) and drawn by either renderer: the report's inline SVG
-// (io/svg_chart.hpp) or gnuplot for --plot (io/gnuplot_chart.hpp). Nothing here draws.
+// (io/render/svg_chart.hpp's chart types) and drawn by either renderer: the report's inline SVG
+// (io/render/svg_chart.hpp) or gnuplot for --plot (io/render/gnuplot_chart.hpp). Nothing here draws.
 #pragma once
 #include <string>
 #include <vector>
@@ -10,8 +10,8 @@
 #include "core/display_units.hpp"
 #include "identify/arm_fit.hpp"
 #include "identify/fit.hpp"
-#include "io/gnuplot_chart.hpp"
-#include "io/svg_chart.hpp"
+#include "io/render/gnuplot_chart.hpp"
+#include "io/render/svg_chart.hpp"
 #include "model/drive.hpp"
 #include "model/transfer_function.hpp"
 #include "pipeline/arm_simulation.hpp"

@@ -6,10 +6,10 @@
 #include "core/error.hpp"
 #include "identify/fit.hpp"
 #include "identify/record_checks.hpp"
-#include "io/experiment_config.hpp"
-#include "io/fit_units.hpp"
-#include "io/measurement.hpp"
-#include "io/text.hpp"
+#include "io/config/experiment_config.hpp"
+#include "io/writers/fit_units.hpp"
+#include "io/data/measurement.hpp"
+#include "io/text/text.hpp"
 
 namespace jointdyn::pipeline {
 namespace {

@@ -9,9 +9,9 @@
 
 #include "identify/fit_request.hpp"
 #include "identify/fit.hpp"
-#include "io/config_sources.hpp"
-#include "io/fit_config.hpp"
-#include "io/fit_writer.hpp"
+#include "io/config/config_sources.hpp"
+#include "io/config/fit_config.hpp"
+#include "io/writers/fit_writer.hpp"
 
 namespace jointdyn::pipeline {
 

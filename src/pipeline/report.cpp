@@ -5,11 +5,11 @@
 #include <cmath>
 
 #include "core/error.hpp"
-#include "io/arm_config.hpp"
-#include "io/experiment_config.hpp"
-#include "io/fit_config.hpp"
-#include "io/measurement.hpp"
-#include "io/text.hpp"
+#include "io/config/arm_config.hpp"
+#include "io/config/experiment_config.hpp"
+#include "io/config/fit_config.hpp"
+#include "io/data/measurement.hpp"
+#include "io/text/text.hpp"
 #include "model/joint_fields.hpp"
 #include "pipeline/design_json.hpp"
 #include "pipeline/design_prep.hpp"

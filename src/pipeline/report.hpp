@@ -1,5 +1,5 @@
 // jointdyn/pipeline/report.hpp: `jointdyn report`: fit -> margins -> design of one joint, and the
-// one-page HTML report of all three (io/html_report.hpp renders it). With data (--data or a fit
+// one-page HTML report of all three (io/render/html_report.hpp renders it). With data (--data or a fit
 // config's data.files) the joint is fitted (identify::run_fit, voltage-driven, as `jointdyn fit`
 // does) and the fitted joint's loop is analysed and designed with the defaults of `jointdyn design`
 // (vary B in [1e-5, 10], n fixed, classic preset) and the request's overrides. Without data, a
@@ -13,11 +13,11 @@
 #include "analysis/frequency_response.hpp"
 #include "analysis/loop_report.hpp"
 #include "identify/fit_request.hpp"
-#include "io/design_config.hpp"
-#include "io/fit_writer.hpp"
-#include "io/html_report.hpp"
-#include "io/model_config.hpp"
-#include "io/values.hpp"
+#include "io/config/design_config.hpp"
+#include "io/writers/fit_writer.hpp"
+#include "io/render/html_report.hpp"
+#include "io/config/model_config.hpp"
+#include "io/text/values.hpp"
 #include "pipeline/design_joints.hpp"
 #include "pipeline/design_map.hpp"
 

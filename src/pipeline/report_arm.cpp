@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
-#include "io/arm_config.hpp"
+#include "io/config/arm_config.hpp"
 #include "pipeline/figures.hpp"
 #include "pipeline/report.hpp"
 

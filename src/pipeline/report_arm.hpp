@@ -1,6 +1,6 @@
 // jointdyn/pipeline/report_arm.hpp: `jointdyn report ARM_CONFIG --data LOG.csv`: an arm
 // identification (pipeline/arm_identify.hpp, as `jointdyn fit ARM_CONFIG` runs it) on the one-page
-// report (io/html_report.hpp). Verdicts: identifiable? (base parameters determined of all, the
+// report (io/render/html_report.hpp). Verdicts: identifiable? (base parameters determined of all, the
 // condition number), predicts the log? (fit % per joint), physically consistent set? (its torque
 // difference to the base solution). Sections: per joint the measured and predicted torque and the
 // residual on the rows the fit uses (pipeline/figures.hpp), the joints' sigma / fit % / rms / max,
@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "io/html_report.hpp"
-#include "io/output.hpp"
+#include "io/render/html_report.hpp"
+#include "io/writers/output.hpp"
 #include "pipeline/arm_identify.hpp"
 #include "pipeline/report.hpp"
 

@@ -1,10 +1,10 @@
 // jointdyn/pipeline/report_fit_page.cpp: the fit's part of the report page: data vs model and
 // residuals per channel, parameters with sigma, the correlation matrix, the identifiability verdict.
-// data-keys are the JSON paths of `jointdyn fit --format json` under "fit." (io/fit_writer.hpp).
+// data-keys are the JSON paths of `jointdyn fit --format json` under "fit." (io/writers/fit_writer.hpp).
 #include <cmath>
 #include <cstdio>
 
-#include "io/output.hpp"
+#include "io/writers/output.hpp"
 #include "pipeline/figures.hpp"
 #include "pipeline/report.hpp"
 

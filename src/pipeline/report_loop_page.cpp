@@ -7,7 +7,7 @@
 #include <cmath>
 
 #include "design/design_problem.hpp"
-#include "io/output.hpp"
+#include "io/writers/output.hpp"
 #include "model/joint_fields.hpp"
 #include "pipeline/design_json.hpp"
 #include "pipeline/figures.hpp"

@@ -8,9 +8,9 @@
 
 #include "core/error.hpp"
 #include "analysis/arm_workspace.hpp"
-#include "io/output.hpp"
+#include "io/writers/output.hpp"
 #include "model/arm_dynamics.hpp"
-#include "io/text.hpp"
+#include "io/text/text.hpp"
 #include "pipeline/design_json.hpp"
 
 namespace jointdyn::pipeline {

@@ -18,11 +18,11 @@
 #include <vector>
 
 #include "design/robust.hpp"
-#include "io/arm_config.hpp"
-#include "io/design_config.hpp"
-#include "io/fit_result_info.hpp"
-#include "io/model_config.hpp"
-#include "io/output.hpp"
+#include "io/config/arm_config.hpp"
+#include "io/config/design_config.hpp"
+#include "io/config/fit_result_info.hpp"
+#include "io/config/model_config.hpp"
+#include "io/writers/output.hpp"
 
 namespace jointdyn::pipeline {
 

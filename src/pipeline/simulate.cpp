@@ -9,7 +9,7 @@
 #include "core/error.hpp"
 #include "core/units.hpp"
 #include "identify/excitation.hpp"
-#include "io/text.hpp"
+#include "io/text/text.hpp"
 #include "model/transfer_function.hpp"
 
 namespace jointdyn::pipeline {

@@ -3,13 +3,13 @@
 // (io::read_voltage_input), simulated from rest with the exact zero-order-hold model, then seeded
 // white sensor noise and encoder quantisation (identify::synthesize); or the joint's frequency
 // response on a log grid with seeded magnitude/phase noise. Returns the table and what its truth
-// file states; writes nothing (io/simulation_files.hpp formats both files).
+// file states; writes nothing (io/data/simulation_files.hpp formats both files).
 #pragma once
 #include <cstddef>
 #include <string>
 #include <vector>
 
-#include "io/simulation_files.hpp"
+#include "io/data/simulation_files.hpp"
 #include "model/joint.hpp"
 
 namespace jointdyn::pipeline {

@@ -1,8 +1,8 @@
 // jointdyn/pipeline/suite.hpp: running a benchmark suite (`jointdyn bench`, issue 6): selects a
 // shard, fits each dataset (and runs its design when its config asks) over a pool of threads, and
 // scores the fit against the dataset's truth (pipeline/suite_scoring.hpp). The suite's files - the
-// folder or MANIFEST.yaml, the truth files, the results CSV - are read and written by io/suite.hpp
-// and io/suite_results.hpp.
+// folder or MANIFEST.yaml, the truth files, the results CSV - are read and written by io/data/suite.hpp
+// and io/data/suite_results.hpp.
 //
 // Results do not depend on --jobs or on the order datasets finish in: each fit is single-threaded
 // and seeded, and rows are sorted by id.
@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "io/suite.hpp"
-#include "io/suite_results.hpp"
+#include "io/data/suite.hpp"
+#include "io/data/suite_results.hpp"
 
 namespace jointdyn::pipeline {
 

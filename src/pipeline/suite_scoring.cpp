@@ -7,8 +7,8 @@
 #include <limits>
 
 #include "core/error.hpp"
-#include "io/output.hpp"
-#include "io/text.hpp"
+#include "io/writers/output.hpp"
+#include "io/text/text.hpp"
 #include "model/combinations.hpp"
 
 namespace jointdyn::pipeline {

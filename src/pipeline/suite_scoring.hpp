@@ -1,14 +1,14 @@
 // jointdyn/pipeline/suite_scoring.hpp: judging suite results (`jointdyn bench`, issue 6): a fit
 // against its dataset's truth, the summary over the rows, the accuracy-regression check against a
-// stored baseline, and the join of shard results. The rows and their files are io/suite_results.hpp.
+// stored baseline, and the join of shard results. The rows and their files are io/data/suite_results.hpp.
 #pragma once
 #include <map>
 #include <string>
 #include <vector>
 
 #include "identify/fit.hpp"
-#include "io/suite.hpp"
-#include "io/suite_results.hpp"
+#include "io/data/suite.hpp"
+#include "io/data/suite_results.hpp"
 
 namespace jointdyn::pipeline {
 

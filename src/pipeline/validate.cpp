@@ -6,7 +6,7 @@
 #include "analysis/simulate.hpp"
 #include "core/error.hpp"
 #include "identify/idim.hpp"
-#include "io/fit_config.hpp"
+#include "io/config/fit_config.hpp"
 
 namespace jointdyn::pipeline {
 namespace {

@@ -14,10 +14,10 @@
 #include <vector>
 
 #include "identify/mechanical.hpp"
-#include "io/config_sources.hpp"
-#include "io/experiment_config.hpp"
-#include "io/measurement.hpp"
-#include "io/model_config.hpp"
+#include "io/config/config_sources.hpp"
+#include "io/config/experiment_config.hpp"
+#include "io/data/measurement.hpp"
+#include "io/config/model_config.hpp"
 
 namespace jointdyn::pipeline {
 

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <limits>
 
-#include "io/fit_writer.hpp"
-#include "io/text.hpp"
+#include "io/writers/fit_writer.hpp"
+#include "io/text/text.hpp"
 
 namespace jointdyn::pipeline {
 namespace {

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "core/display_units.hpp"
-#include "io/output.hpp"
+#include "io/writers/output.hpp"
 #include "pipeline/validate.hpp"
 
 namespace jointdyn::pipeline {

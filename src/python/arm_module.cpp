@@ -2,7 +2,7 @@
 // through the CLI's pipeline functions (pipeline/arm.hpp, pipeline/arm_simulation.hpp,
 // pipeline/drive_design.hpp), with the CLI's refusals of misplaced options.
 #include "core/error.hpp"
-#include "io/arm_config.hpp"
+#include "io/config/arm_config.hpp"
 #include "pipeline/arm.hpp"
 #include "pipeline/arm_held.hpp"
 #include "pipeline/arm_json.hpp"

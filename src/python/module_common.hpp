@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "io/output.hpp"
-#include "io/text.hpp"
+#include "io/writers/output.hpp"
+#include "io/text/text.hpp"
 
 namespace py = pybind11;
 

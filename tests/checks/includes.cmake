@@ -3,11 +3,11 @@
 # - <ceres/...> only in src/identify/*.cpp, <nlopt...> only in src/design/*.cpp, never in a header;
 # - <boost/numeric/odeint...> only in src/analysis/ode_integrator.cpp (issue 12: one boundary file);
 # - <kdl/...> (Orocos KDL) only in src/model/kdl_backend.cpp, <urdf*> / <console_bridge/...>
-#   (urdfdom) only in src/io/urdf_reader.cpp (issue 12);
+#   (urdfdom) only in src/io/config/urdf_reader.cpp (issue 12);
 # - <yaml-cpp/...> only in src/io/, <CLI/...> (CLI11) only in src/cli/ (the README's layout);
 # - project includes are "module/file.hpp", never "../x.hpp" (a relative path would walk around
 #   the per-module include roots that tests/checks/layering.cmake checks);
-# - YAML::Load* only in io/yaml_reader.cpp, so every YAML file goes through load_yaml_file and
+# - YAML::Load* only in io/config/yaml_reader.cpp, so every YAML file goes through load_yaml_file and
 #   its duplicate-key check (issue 10 item 6);
 # - a header marked INTERNAL on its first line (not installed: src/CMakeLists.txt) is included
 #   by no public header, so the installed headers compile on their own (issue 23 item 5).
@@ -31,7 +31,7 @@ foreach(f ${files})
 endforeach()
 foreach(f ${files})
   math(EXPR count "${count} + 1")
-  if(NOT f STREQUAL "io/yaml_reader.cpp")
+  if(NOT f STREQUAL "io/config/yaml_reader.cpp")
     file(STRINGS ${SRC}/${f} loads REGEX "YAML::Load")
     foreach(l ${loads})
       string(REPLACE ";" "" l "${l}")  # a list separator to CMake
@@ -59,8 +59,8 @@ foreach(f ${files})
         list(APPEND offenders "src/${f}: ${l}  (Orocos KDL belongs in model/kdl_backend.cpp only)")
       endif()
     elseif(l MATCHES "<(urdf[^>]*|console_bridge/[^>]*)>")
-      if(NOT f STREQUAL "io/urdf_reader.cpp")
-        list(APPEND offenders "src/${f}: ${l}  (urdfdom belongs in io/urdf_reader.cpp only)")
+      if(NOT f STREQUAL "io/config/urdf_reader.cpp")
+        list(APPEND offenders "src/${f}: ${l}  (urdfdom belongs in io/config/urdf_reader.cpp only)")
       endif()
     elseif(l MATCHES "<(yaml-cpp/[^>]*)>")
       if(NOT f MATCHES "^io/")
@@ -90,6 +90,6 @@ if(n GREATER 0)
   message(FATAL_ERROR "check_includes: ${n} offending include(s)")
 endif()
 message("check_includes: Ceres only in identify/*.cpp, NLopt only in design/*.cpp, KDL only in model/kdl_backend.cpp, "
-        "urdfdom only in io/urdf_reader.cpp, Odeint only in analysis/ode_integrator.cpp, yaml-cpp only in io/, "
+        "urdfdom only in io/config/urdf_reader.cpp, Odeint only in analysis/ode_integrator.cpp, yaml-cpp only in io/, "
         "CLI11 only in cli/, every include module/file.hpp, YAML parsed only by load_yaml_file, no INTERNAL header "
         "in a public one")

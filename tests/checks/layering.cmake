@@ -26,7 +26,7 @@ set(probe_model model/joint.hpp)
 set(probe_analysis analysis/margins.hpp)
 set(probe_identify identify/fit.hpp)
 set(probe_design design/optimize.hpp)
-set(probe_io io/text.hpp)
+set(probe_io io/text/text.hpp)
 set(probe_pipeline "")
 set(probe_cli cli/common.hpp)
 

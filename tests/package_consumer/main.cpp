@@ -7,7 +7,7 @@
 
 #include "analysis/loop_report.hpp"
 #include "core/error.hpp"
-#include "io/model_config.hpp"
+#include "io/config/model_config.hpp"
 #include "model/joint.hpp"
 #include "model/transfer_function.hpp"
 
