@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "io/text.hpp"
+#include "io/text/text.hpp"
 #include "model/joint_fields.hpp"
 
 namespace jointdyn::pipeline {

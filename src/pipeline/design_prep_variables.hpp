@@ -2,12 +2,12 @@
 // item 8), the first lines of `jointdyn design`'s table and its JSON `free` / `fixed` arrays: each
 // free variable with its box and where the box came from, and per joint each usual design variable
 // (B, n, Kp and the controller's Kd, Ki) that is not free, with its value and origin (the config's
-// file:line:col, --set, a fit, or the default). The rule deciding the free set is io/design_config.hpp's.
+// file:line:col, --set, a fit, or the default). The rule deciding the free set is io/config/design_config.hpp's.
 #pragma once
 #include <string>
 #include <vector>
 
-#include "io/output.hpp"
+#include "io/writers/output.hpp"
 #include "pipeline/design_prep.hpp"
 
 namespace jointdyn::pipeline {
