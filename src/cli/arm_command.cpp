@@ -247,8 +247,8 @@ void add_simulate_options(CLI::App* sub, ArmArgs* a, std::vector<CLI::Option*>* 
   sim->push_back(sub->add_option("--gravity", a->gravity, "With --simulate: on (default) or off")
                     ->check(CLI::IsMember({"on", "off"})));
   sim->push_back(sub->add_option("--sample-rate", a->sim.sample_rate_hz,
-                                "With --simulate: position-loop rate [Hz], voltage held per period; 0 (default) = "
-                                "continuous loop, e.g. --sample-rate 1000"));
+                                "With --simulate: position-loop rate [Hz], voltage held per period; 0 = continuous loop; "
+                                "default: the config's analysis.sample_rate_hz (a designed arm's), else 0; e.g. --sample-rate 1000"));
   sim->push_back(sub->add_option("--dt", a->sim.dt_s,
                                 "With --simulate and a continuous loop: record interval [s] (default 1e-3)"));
   sim->push_back(sub->add_option("--loop-gain", a->sim.loop_gains,
@@ -260,7 +260,7 @@ void add_simulate_options(CLI::App* sub, ArmArgs* a, std::vector<CLI::Option*>* 
                                 "integral_gain_V_per_rad_s, derivative_filter_s, e.g. --controller pid")
                      ->check(CLI::IsMember(model::controller_names())));
   sim->push_back(sub->add_option("--feedforward", a->sim.feedforward,
-                                "With --simulate: none (default), gravity (adds R g(q_ref) / (n Kt) volts, the voltage "
+                                "With --simulate: none (default, unless the config's arm.feedforward says otherwise), gravity (adds R g(q_ref) / (n Kt) volts, the voltage "
                                 "that holds the arm at the reference) or gravity+task (and the reference's velocity "
                                 "and acceleration through each joint's model, for a --move or --trajectory), e.g. --feedforward gravity")
                      ->check(CLI::IsMember(analysis::feedforward_names())));

@@ -64,8 +64,25 @@ bool draw_map(const std::vector<JointRun>& runs, const pipeline::DesignOutcome& 
 
 //! --out: the designed model as a config (loadable by margins; a rigid-body arm config that `arm
 //! --simulate` reads) or, for *.json, the JSON report.
-void write_design(const std::string& o, const pipeline::DesignInputs& in, const pipeline::DesignRun& run,
+//! The `arm --simulate` flags that rerun the certificate's task on the written arm (its rate and
+//! feed-forward are in the file): the task, from the same start, over the run's duration.
+std::string task_flags(const pipeline::DesignInputs& in, const pipeline::DesignOutcome& out) {
+  const pipeline::ArmTaskRequest& t = in.drive.task;
+  std::string f;
+  if (!t.q0_rad.empty()) {
+    f += " --q ";
+    for (size_t i = 0; i < t.q0_rad.size(); ++i) f += (i ? "," : "") + io::format_double(t.q0_rad[i]);
+  }
+  for (const auto& m : t.moves) f += " --move " + m;
+  if (!t.profile.empty()) f += " --profile " + t.profile;
+  if (!t.trajectory.empty()) f += " --trajectory " + t.trajectory;
+  if (out.task_run) f += " --duration " + io::format_double(out.task_run->options.duration_s);
+  return f;
+}
+
+void write_design(const std::string& o, const pipeline::DesignInputs& in, const pipeline::DesignOutcome& outcome,
                   const std::string& json_text, io::OutputSet* outputs) {
+  const pipeline::DesignRun& run = outcome.run;
   if (o.size() >= 5 && o.substr(o.size() - 5) == ".json") {
     outputs->stage(o, json_text);
     return;
@@ -75,8 +92,13 @@ void write_design(const std::string& o, const pipeline::DesignInputs& in, const 
   std::vector<model::JointParams> designed = cfg.joints;
   std::vector<std::string> header{"Designed by `jointdyn design` from " + in.source + " (preset " +
                                   ds.constraints.preset + ", objective " + ds.objective + ").",
-                                  in.workspaces ? "Check it with: jointdyn arm " + o + " --simulate --step JOINT=0.1"
-                                                : "Check it with: jointdyn margins " + o};
+                                  !in.workspaces ? "Check it with: jointdyn margins " + o
+                                  : outcome.task_run
+                                      ? "Rerun the certificate's task with: jointdyn arm " + o + " --simulate" +
+                                            task_flags(in, outcome)
+                                      : "Check it with: jointdyn margins " + o +
+                                            " (the worst margins over the workspace) and jointdyn arm " + o +
+                                            " --simulate --move JOINT=DELTA_RAD:T_S"};
   for (const auto& r : run.joints) {
     designed[r.joint_index] = r.summary.joint;
     header.push_back(r.summary.BriefReport());
@@ -86,7 +108,11 @@ void write_design(const std::string& o, const pipeline::DesignInputs& in, const 
     for (const auto& v : ds.variables) fields.push_back(v.name);
     std::vector<model::JointParams> done;
     for (const auto& r : run.joints) done.push_back(designed[r.joint_index]);
-    outputs->stage(o, io::designed_arm_config_yaml(cfg.path, o, done, fields, header));
+    io::DesignedLoop loop;
+    loop.sample_rate_hz = cfg.analysis.sample_rate_hz;
+    loop.computation_delay_samples = cfg.analysis.computation_delay_samples;
+    loop.feedforward = in.drive.feedforward;
+    outputs->stage(o, io::designed_arm_config_yaml(cfg.path, o, done, fields, header, loop));
     return;
   }
   outputs->stage(o, io::designed_config_yaml(cfg, designed, header));
@@ -141,9 +167,16 @@ int run_design(const DesignArgs& args) {
   // --out and --plot are committed together: a failed plot (exit 1) writes neither.
   io::OutputSet outputs;
   const std::string& out = args.common.out;
-  if (!out.empty() && o.all_ok) write_design(out, in, o.run, json_text, &outputs);
-  else if (!out.empty())
-    std::cerr << "design: " << out << " not written (no feasible design for every joint)\n";
+  if (!out.empty() && o.all_ok) write_design(out, in, o, json_text, &outputs);
+  else if (!out.empty()) {
+    bool feasible = true;
+    for (const auto& r : o.run.joints) feasible = feasible && r.summary.ok();
+    std::cerr << "design: " << out << " not written ("
+              << (feasible ? "the designs meet their margins, but they are not certified for the task: "
+                             "see the drive and tracking lines above; --format json has every joint's design"
+                           : "no feasible design for every joint")
+              << ")\n";
+  }
   if (!args.plot.empty() && o.all_ok) {
     std::string err;
     if (!draw_map(o.run.joints, o, !ds.is_robust(), args.plot, shown, &outputs, &err)) {

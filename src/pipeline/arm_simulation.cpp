@@ -41,7 +41,9 @@ std::pair<long, double> joint_value(const std::vector<std::string>& names, const
 
 constexpr double kStepsPerSecond = 200000;  //!< the coupled run's step budget per simulated second
 
-analysis::ArmSimulationOptions options_of(const ArmSimulateRequest& r) {
+analysis::ArmSimulationOptions options_of(ArmSimulateRequest r) {
+  if (std::isnan(r.sample_rate_hz)) r.sample_rate_hz = 0.0;  // not given, no config: continuous
+  if (r.feedforward.empty()) r.feedforward = "none";
   analysis::ArmSimulationOptions o;
   o.duration_s = r.duration_s;
   o.sample_rate_hz = r.sample_rate_hz;
@@ -63,7 +65,8 @@ analysis::ArmSimulationOptions options_of(const ArmSimulateRequest& r) {
   if (dt_given && !(r.dt_s > 0.0 && std::isfinite(r.dt_s)))
     throw InputError("", "--dt " + io::format_double(r.dt_s) + ": need a record interval > 0 (s)");
   if (dt_given && r.sample_rate_hz > 0.0)
-    throw InputError("", "--dt with --sample-rate: a sampled loop records once per period (1/rate); give one of them");
+    throw InputError("", "--dt with a sampled loop (--sample-rate, or the config's analysis.sample_rate_hz): it records "
+                         "once per period (1/rate); give one of them (--sample-rate 0 for a continuous loop)");
   if (!o.IsValid(&e)) throw InputError("", "--duration/--sample-rate/--dt: " + e);
   return o;
 }
@@ -273,7 +276,10 @@ ArmSimulateResult simulate_arm(const model::RigidBodyDynamics& arm, std::vector<
   return r;
 }
 
-ArmSimulateResult simulate_arm(const io::ArmConfig& cfg, const ArmSimulateRequest& request) {
+ArmSimulateResult simulate_arm(const io::ArmConfig& cfg, const ArmSimulateRequest& given) {
+  ArmSimulateRequest request = given;  // what the flags leave open, from the config (a designed arm's)
+  if (std::isnan(request.sample_rate_hz)) request.sample_rate_hz = cfg.analysis.sample_rate_hz;
+  if (request.feedforward.empty()) request.feedforward = cfg.feedforward;
   refuse_held_specs(cfg, request.steps, "--step");
   refuse_held_specs(cfg, request.moves, "--move");
   refuse_held_specs(cfg, request.loop_gains, "--loop-gain");

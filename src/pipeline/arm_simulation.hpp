@@ -23,14 +23,18 @@ struct ArmSimulateRequest {
   std::vector<double> q0_rad;      //!< --q: start configuration [rad], one per joint; empty = all 0
   double duration_s = 1.0;         //!< --duration [s], > 0
   bool gravity = true;             //!< --gravity on|off
-  double sample_rate_hz = 0.0;     //!< --sample-rate [Hz]: held-voltage loop; 0 = continuous
+  //! --sample-rate [Hz]: held-voltage loop; 0 = continuous; NaN (not given) = the arm config's
+  //! analysis.sample_rate_hz (simulate_arm(cfg, ...)), else continuous.
+  double sample_rate_hz = std::numeric_limits<double>::quiet_NaN();
   double dt_s = std::numeric_limits<double>::quiet_NaN();  //!< --dt: record interval of a continuous loop [s]; NaN: 1e-3
   std::vector<std::string> loop_gains;  //!< --loop-gain [JOINT=]V_PER_RAD: Kp of all joints or one
   std::vector<std::string> moves;  //!< --move JOINT=DELTA_RAD:DURATION_S (repeatable): a rest-to-rest move from t = 0
   std::string profile;             //!< --profile minimum-jerk|trapezoid ("" = minimum-jerk)
   std::string trajectory;          //!< --trajectory FILE.csv (time_s, <joint>_position_rad)
   std::string controller;   //!< --controller p|pd|pid: every joint's; "" = each joint's controller key
-  std::string feedforward = "none";  //!< --feedforward none|gravity|gravity+task (analysis::Feedforward)
+  //! --feedforward none|gravity|gravity+task (analysis::Feedforward); "" = the arm config's
+  //! arm.feedforward (simulate_arm(cfg, ...)), else none.
+  std::string feedforward;
 };
 
 //! Per joint: step figures of both runs and how far apart they are.

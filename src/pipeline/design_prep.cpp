@@ -411,13 +411,16 @@ DesignInputs design_inputs(const DesignSettingsArgs& a) {
     if (!(tol > 0.0 && std::isfinite(tol)))
       throw InputError("--tracking-tolerance", "expected a number > 0 (% of the move), got " + num(tol));
     analysis::Feedforward ff;
-    if (!analysis::parse_feedforward(a.drive.feedforward, &ff))
+    if (!a.drive.feedforward.empty() && !analysis::parse_feedforward(a.drive.feedforward, &ff))
       refuse_unknown(a.drive.feedforward, analysis::feedforward_names(), "--feedforward", "feed-forward");
   }
   in.source = a.model.empty() ? a.config : (a.config.empty() ? a.model : a.config + " + " + a.model);
   const bool rigid = a.model.empty() && !a.config.empty() && io::is_rigid_body_arm_config(a.config);
   in.cfg = rigid ? load_rigid_arm(a.config, set, a.controller, &in.workspaces, &in.arm)
                  : load_with_overrides(joints_from, set, a.controller);
+  if (in.drive.feedforward.empty()) {  // the arm's own arm.feedforward (a designed arm's, design --out)
+    in.drive.feedforward = in.arm ? in.arm->feedforward : "none";
+  }
   if (!a.model.empty()) in.fit = io::load_fit_result_info(a.model);
   io::ModelConfig& cfg = in.cfg;
   const std::string settings_file = a.config.empty() ? a.model : a.config;

@@ -27,8 +27,8 @@ struct DriveDesignRequest {
   //! The gear ratio per joint the task's demand is reported at (a design's n); empty = the config's.
   std::vector<double> gear_ratios;
   //! The feed-forward of the design's simulated task run (design --feedforward none|gravity|gravity+task);
-  //! the gear range itself assumes ideal tracking.
-  std::string feedforward = "none";
+  //! the gear range itself assumes ideal tracking. Empty: the arm config's arm.feedforward (else none).
+  std::string feedforward;
 };
 
 struct JointDriveDesign {

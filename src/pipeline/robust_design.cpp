@@ -129,6 +129,7 @@ io::ModelConfig rigid_arm_model_config(const io::ArmConfig& a, const std::vector
     cfg.joints.push_back(j);
   }
   cfg.drives = a.drives;
+  cfg.analysis = a.analysis;  // the arm's analysis: section (its loop rate), as a joint config's
   // A joint without motor data is no joint to design: say so wherever the config's notes go.
   if (!a.held_joints.empty()) cfg.warnings.push_back(a.path + ": " + io::held_joints_line(a) + "; designing the motorised joints only");
   return cfg;

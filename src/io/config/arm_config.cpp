@@ -7,6 +7,7 @@
 #include <map>
 #include <filesystem>
 
+#include "analysis/arm_simulation.hpp"
 #include "core/error.hpp"
 #include "io/config/joint_section.hpp"
 #include "io/config/model_config.hpp"
@@ -307,7 +308,9 @@ ArmConfig load_arm_config(const std::string& path) {
   top.finish();
   if (!top.has("arm"))
     throw InputError(top.where(), "config has no 'arm:' section (an arm: with urdf: or dh:, see configs/README.md)");
+  cfg.analysis = read_analysis(root, path, &cfg.sources);
   MapReader ar(top.map("arm"), path, "arm", &cfg.sources);
+  cfg.feedforward = ar.choice_or("feedforward", "none", analysis::feedforward_names());
   if (ar.has("links") && !ar.has("dh") && !ar.has("urdf"))
     throw InputError(ar.where("links"),
                      "'arm.links' is the rod form read by margins/design; `jointdyn arm` needs the links as "

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "io/config/config_sources.hpp"
+#include "io/config/model_config.hpp"
 #include "model/arm_model.hpp"
 #include "model/drive.hpp"
 
@@ -18,6 +19,13 @@ struct ArmConfig {
   model::ArmModel arm;
   //! Per moving joint (parallel to arm.motors): the drive's limits, NaN where not given.
   std::vector<model::DriveLimits> drives;
+  //! The `analysis:` section (as a joint config's): its sample_rate_hz and computation delay are
+  //! the loop every command analyses, designs and (`arm --simulate` without --sample-rate) runs.
+  AnalysisSettings analysis;
+  //! arm.feedforward (none, gravity, gravity+task; default none): the feed-forward of `arm
+  //! --simulate` and of the design's task run when no --feedforward is given. `design --out`
+  //! writes it, with analysis.sample_rate_hz, so the written arm reruns the certificate's task.
+  std::string feedforward = "none";
   std::string description;            //!< "urdf <file>" or "dh standard" / "dh modified"
   std::vector<std::string> warnings;  //!< "file:line: link 'link1': ...": loaded, but not physical
   ConfigSources sources;

@@ -306,7 +306,8 @@ design::DesignProblem make_design_problem(const DesignSettings& s, const ModelCo
 
 std::string designed_arm_config_yaml(const std::string& source_path, const std::string& out_path,
                                      const std::vector<model::JointParams>& joints,
-                                     const std::vector<std::string>& fields, const std::vector<std::string>& header) {
+                                     const std::vector<std::string>& fields, const std::vector<std::string>& header,
+                                     const DesignedLoop& loop) {
   YAML::Node root = load_yaml_file(source_path);
   YAML::Node arm = root["arm"];
   YAML::Node motors = arm["joints"];
@@ -320,6 +321,20 @@ std::string designed_arm_config_yaml(const std::string& source_path, const std::
       if (f->member == &model::JointParams::total_damping_Nms_per_rad)
         for (const char* c : {"motor_damping_Nms_per_rad", "link_damping_Nms_per_rad"}) entry.remove(c);
     }
+  {  // the loop the design holds for (its rate and the task run's feed-forward)
+    YAML::Node an = root["analysis"];
+    if (loop.sample_rate_hz > 0.0) {
+      an["sample_rate_hz"] = format_double(loop.sample_rate_hz);
+      if (loop.computation_delay_samples > 0) an["computation_delay_samples"] = loop.computation_delay_samples;
+      else if (an["computation_delay_samples"].IsDefined()) an.remove("computation_delay_samples");
+    } else if (an.IsDefined() && an.IsMap()) {
+      for (const char* k : {"sample_rate_hz", "computation_delay_samples"})
+        if (an[k].IsDefined()) an.remove(k);
+      if (an.size() == 0) root.remove("analysis");
+    }
+    if (loop.feedforward != "none") arm["feedforward"] = loop.feedforward;
+    else if (arm["feedforward"].IsDefined()) arm.remove("feedforward");
+  }
   if (arm["urdf"].IsDefined()) {
     namespace fs = std::filesystem;
     fs::path urdf = arm["urdf"].as<std::string>();

@@ -79,10 +79,19 @@ design::DesignProblem make_design_problem(const DesignSettings& s, const ModelCo
 //! the source file's YAML with each designed joint's `fields` (short names, model::joint_fields())
 //! set in its arm.joints entry, and a relative arm.urdf path rewritten relative to out_path, so that
 //! `jointdyn arm OUT --simulate`, `arm OUT --workspace` and `design OUT` read the designed arm back.
-//! header: comment lines without '#'.
+//! header: comment lines without '#'. The loop the design was made for goes with it: loop.sample_rate_hz
+//! and loop.computation_delay_samples as analysis.sample_rate_hz / computation_delay_samples (0: the
+//! keys removed, a continuous loop), and loop.feedforward as arm.feedforward (the task run's), so
+//! `arm OUT --simulate` with the design's task reruns the certificate's run without further flags.
+struct DesignedLoop {
+  double sample_rate_hz = 0.0;
+  int computation_delay_samples = 0;
+  std::string feedforward = "none";
+};
 std::string designed_arm_config_yaml(const std::string& source_path, const std::string& out_path,
                                      const std::vector<model::JointParams>& joints,
-                                     const std::vector<std::string>& fields, const std::vector<std::string>& header);
+                                     const std::vector<std::string>& fields, const std::vector<std::string>& header,
+                                     const DesignedLoop& loop = {});
 
 //! The config with the designed joints, as YAML that load_model_config reads back (so
 //! `jointdyn margins DESIGN.yaml` checks the design). header: comment lines without '#'.

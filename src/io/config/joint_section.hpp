@@ -1,11 +1,13 @@
 // jointdyn/io/config/joint_section.hpp: INTERNAL to io (MapReader, yaml-cpp). The motor, gear and
 // electrical keys of one joint map (model::joint_fields()), shared by the joint and rod-arm
-// configs (model_config.cpp) and the rigid-body arm config (arm_config.cpp).
+// configs (model_config.cpp) and the rigid-body arm config (arm_config.cpp), and the `analysis:`
+// section both read.
 #pragma once
 #include <map>
 #include <string>
 #include <vector>
 
+#include "io/config/model_config.hpp"
 #include "io/config/yaml_reader.hpp"
 #include "model/drive.hpp"
 #include "model/joint.hpp"
@@ -32,5 +34,13 @@ namespace jointdyn::io {
 //! number > 0 is an InputError at its line. Plausibility notes (model::drive_plausibility_warnings)
 //! go to *warnings as "file:line: 'PREFIX.key' = ...", when warnings is not null.
 model::DriveLimits read_drive(MapReader& r, const model::JointParams& motor, std::vector<std::string>* warnings);
+
+}  // namespace jointdyn::io
+
+namespace jointdyn::io {
+
+//! The config's `analysis:` section (absent = the defaults: a continuous loop, the paper's peak,
+//! GM >= 6 dB, PM >= 45 deg), every key recorded in *src; an unknown key is an InputError.
+AnalysisSettings read_analysis(const YAML::Node& root, const std::string& file, ConfigSources* src);
 
 }  // namespace jointdyn::io

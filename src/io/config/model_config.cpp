@@ -116,6 +116,8 @@ model::ArmLink read_link(MapReader& r, const std::string& name) {
   return l;
 }
 
+}  // namespace
+
 AnalysisSettings read_analysis(const YAML::Node& root, const std::string& file, ConfigSources* src) {
   AnalysisSettings a;
   const YAML::Node given = root["analysis"];
@@ -160,8 +162,6 @@ AnalysisSettings read_analysis(const YAML::Node& root, const std::string& file, 
   r.finish();
   return a;
 }
-
-}  // namespace
 
 const std::vector<std::string>& known_sections() {
   // Sections read by other parts of jointdyn are accepted here and parsed where they are used.
