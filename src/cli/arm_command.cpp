@@ -47,6 +47,7 @@ struct ArmArgs {
   double voltage_headroom = 0.1;   //!< --voltage-headroom (with --gear-range)
   std::string holding = "workspace";  //!< --holding workspace|task (with --gear-range)
   std::vector<std::string> gear_flags_given;  //!< --voltage-headroom / --holding seen
+  std::vector<std::string> set;    //!< --set KEY=VALUE / JOINT.KEY=VALUE on the motors (every mode)
 };
 
 // Flags of the simulation that also shape a --gear-range task.
@@ -212,7 +213,7 @@ int run_gear_range(const ArmArgs& a, const io::ArmConfig& cfg) {
 
 int run_arm(const ArmArgs& args) {
   check_combination(args);
-  io::ArmConfig cfg = io::load_arm_config(args.config);
+  io::ArmConfig cfg = pipeline::load_arm_with_overrides(args.config, args.set);
   ArmArgs a = args;  // a --q of every joint holds the held ones there and keeps the motorised ones'
   a.q = io::split_full_pose(&cfg, a.q, "--q");
   // A simulation's warnings (r.warnings) include the config's: printed once, after the run.
@@ -337,6 +338,7 @@ void add_arm_command(CLI::App& app, int* exit_code) {
       "  jointdyn arm configs/panda_shoulder_elbow.yaml --q 0,0,0,-1.2,0,1.57,0.78 --format json\n"
       "  jointdyn arm configs/paper_arm_dh.yaml --q 0,0.3,0.5 --qdd 1,1,1 --format json\n"
       "  jointdyn arm configs/puma560.yaml --workspace --grid 37 --format json\n"
+      "  jointdyn arm configs/puma560.yaml --workspace --set joint2.gear_ratio=80   # a motor key changed for this run\n"
       "  jointdyn arm configs/puma560.yaml --workspace --evaluations 20000 --budget 5\n"
       "  jointdyn arm configs/paper_arm_urdf.yaml --workspace --plot inertia.svg\n"
       "  jointdyn arm configs/puma560.yaml --simulate --step joint2=0.5 --step joint3=-0.5 --duration 1 --loop-gain 250 --sample-rate 1000 --out sim.csv\n"
@@ -352,7 +354,10 @@ void add_arm_command(CLI::App& app, int* exit_code) {
       ->transform(choice_of(fmts));
   sub->add_option("--out", args->out, "Also write the report to this file; with --simulate: the CSV (e.g. --out sim.csv)");
   sub->add_flag("--print-config", args->print_config,
-                "Print the effective settings with where each came from (default, file:line) and exit");
+                "Print the effective settings with where each came from (default, file:line, cli) and exit");
+  sub->add_option("--set", args->set,
+                  "Set a motor key of every joint (KEY=VALUE) or of one (JOINT.KEY=VALUE), in every mode, before "
+                  "anything is computed, e.g. --set joint2.gear_ratio=80 (repeatable; keys as configs/README.md)");
   sub->add_option("--q", args->q, "Joint angles [rad], one per joint base to tip, e.g. --q 0,0.5,-1")->delimiter(',');
   sub->add_option("--qd", args->qd, "Joint speeds [rad/s] (default 0), e.g. --qd 1,0,0")->delimiter(',');
   sub->add_option("--qdd", args->qdd, "Joint accelerations [rad/s^2] (default 0), e.g. --qdd 0,2,0")->delimiter(',');

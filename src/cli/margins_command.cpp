@@ -7,8 +7,11 @@
 #include "cli/report.hpp"
 #include "cli/units_option.hpp"
 #include "core/display_units.hpp"
+#include "core/error.hpp"
+#include "io/arm_config.hpp"
 #include "io/output.hpp"
 #include "io/text.hpp"
+#include "pipeline/arm_margins.hpp"
 
 namespace jointdyn::cli {
 namespace {
@@ -22,7 +25,39 @@ struct MarginsArgs {
   std::string units;  //!< --units (table only)
 };
 
+// A rigid-body arm config (arm.dh / arm.urdf): the worst margins over the workspace (pipeline/arm_margins.hpp).
+int run_arm_margins(const MarginsArgs& a) {
+  if (a.coeffs.given()) throw InputError("", "give either CONFIG or --num/--den, not both");
+  if (a.coeffs.dt_s > 0.0)
+    throw InputError("--dt", "--dt goes with --num/--den (z-domain coefficients); an arm config is sampled with --rate HZ");
+  pipeline::ArmMarginsRequest q;
+  q.config = a.common.config;
+  q.set = a.common.set;
+  q.controller = a.common.controller;
+  q.analysis = a.analysis;
+  q.rate = a.coeffs.rate;
+  q.delay_s = a.coeffs.delay_s;
+  q.joint = a.joint;
+  const units::DisplayUnits shown = units::DisplayUnits::parse(a.units);
+  if (a.common.print_config) {
+    io::ArmConfig arm = pipeline::load_arm_with_overrides(q.config, q.set, q.controller);
+    std::cout << arm.sources.to_text();
+    return 0;
+  }
+  const pipeline::ArmMarginsRun run = pipeline::run_arm_margins(q);
+  for (const auto& w : run.cfg.warnings) std::cerr << "warning: " << w << "\n";
+  std::string out;
+  switch (a.common.format) {
+    case Format::Json: out = io::dump_json(pipeline::arm_margins_json(run)) + "\n"; break;
+    case Format::Csv: out = io::format_csv(pipeline::arm_margins_rows(run)); break;
+    case Format::Table: out = pipeline::arm_margins_text(run, shown); break;
+  }
+  emit(a.common, out);
+  return (a.check && !run.all_met()) ? 1 : 0;
+}
+
 int run_margins(const MarginsArgs& a) {
+  if (!a.common.config.empty() && io::is_rigid_body_arm_config(a.common.config)) return run_arm_margins(a);
   io::ModelConfig cfg;
   auto systems = systems_from(a.common, a.coeffs, a.joint, &cfg);
   apply_analysis_args(a.analysis, &cfg);
@@ -73,6 +108,12 @@ void add_margins_command(CLI::App& app, int* exit_code) {
       "Crossings come from polynomial roots, never a grid: |N(jw)|^2 = |D(jw)|^2 (gain), Im N conj D = 0 (phase).\n"
       "GM is reported as a ratio and in dB at the phase crossover wg; PM in [-180, 180) deg at the gain\n"
       "crossover wp; the GM closest to 0 dB and the PM with the smallest |PM| are reported, all are listed.\n"
+      "A rigid-body arm config (arm.dh / arm.urdf): per joint the worst GM and the worst PM over the workspace\n"
+      "(the box of joint limits), each with the pose q where it is worst, beside the nominal pose's margins. A\n"
+      "joint's loop depends on q only through its link inertia Jl = M_ii(q) (J = n Jm + Jl / n), so the worst\n"
+      "is taken over [min Jl, max Jl] from the workspace search of `jointdyn arm --workspace` (65 inertias, then\n"
+      "golden-section refinement), and the pose found by bisection between the lightest and heaviest poses.\n"
+      "--set JOINT.KEY=VALUE sets one joint's key (e.g. --set joint2.gear_ratio=80), KEY=VALUE every joint's.\n"
       "No crossing: margin inf, frequency null (JSON) or '-' (table). |G(j0)| = 1 is a touch, not a crossing\n"
       "(1/(s+1): PM inf, as python-control). The loop gain Kp [V/rad] (joint key loop_gain_V_per_rad,\n"
       "default 1 = unity feedback) scales G: GM drops by 20 log10 Kp dB, PM moves to the new crossover.\n"
@@ -91,16 +132,19 @@ void add_margins_command(CLI::App& app, int* exit_code) {
       "  jointdyn margins configs/paper_arm.yaml --joint shoulder --format json\n"
       "  jointdyn margins --num \"0.1\" --den \"4e-6 0.002504 0.0125 0\" --delay 0.01\n"
       "  jointdyn margins configs/paper_joint1.yaml --units Hz     # crossovers and bandwidth in Hz\n"
+      "  jointdyn margins configs/puma560.yaml                     # per joint the worst GM and PM over the workspace\n"
+      "  jointdyn margins configs/puma560.yaml --set joint2.gear_ratio=80 --rate 1000 --format json\n"
       "  jointdyn margins --num \"1\" --den \"1 1 0\" --rate 10        # 1/(s(s+1)) sampled at 10 Hz (ZOH)\n"
       "  jointdyn margins --num \"0.0048374 0.0046788\" --den \"1 -1.9048374 0.9048374\" --dt 0.1");
   add_common_options(sub, &args->common, "Also write the report to this file");
   add_controller_option(sub, &args->common);
   add_coefficient_options(sub, &args->coeffs);
   add_analysis_options(sub, &args->analysis);
-  sub->add_option("--joint", args->joint, "Only this joint of an arm config (base, shoulder, elbow)");
+  sub->add_option("--joint", args->joint, "Only this joint of an arm config (base, shoulder, elbow; joint2 on configs/puma560.yaml)");
   add_units_option(sub, &args->units);
   sub->add_flag("--check", args->check,
-                "Exit 1 unless every joint passes the engineering verdict (stable, GM >= --min-gm, PM >= --min-pm)");
+                "Exit 1 unless every joint passes the engineering verdict (stable, GM >= --min-gm, PM >= --min-pm; on a "
+                "rigid-body arm at its worst poses)");
   sub->callback([args, exit_code]() { *exit_code = run_margins(*args); });
 }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "io/arm_config.hpp"
 #include "io/text.hpp"
 #include "model/joint_fields.hpp"
 
@@ -147,16 +148,35 @@ void apply_set(const std::string& kv, io::ModelConfig* cfg) {
   apply_set(kv, &cfg->joints, &cfg->sources, cfg->arm ? "arm.joints." : "", cfg);
 }
 
-void apply_controller(const std::string& controller, io::ModelConfig* cfg) {
+void apply_controller(const std::string& controller, std::vector<model::JointParams>* joints, io::ConfigSources* sources,
+                      const std::string& prefix) {
   if (controller.empty()) return;
   model::ControllerKind k = model::ControllerKind::P;
   if (!model::parse_controller(controller, &k))
     throw InputError("--controller " + controller, "expected one of p, pd, pid");
-  for (model::JointParams& p : cfg->joints) {
+  for (model::JointParams& p : *joints) {
     p.controller = k;
-    cfg->sources.set((cfg->arm ? "arm.joints." + p.name : std::string("joint")) + "." + model::kControllerKey,
-                     controller, "cli (--controller)");
+    sources->set((prefix.empty() ? std::string("joint") : prefix + p.name) + "." + model::kControllerKey, controller,
+                 "cli (--controller)");
   }
+}
+
+void apply_controller(const std::string& controller, io::ModelConfig* cfg) {
+  apply_controller(controller, &cfg->joints, &cfg->sources, cfg->arm ? "arm.joints." : "");
+}
+
+void apply_arm_overrides(const std::vector<std::string>& set, const std::string& controller, io::ArmConfig* arm) {
+  apply_controller(controller, &arm->arm.motors, &arm->sources, "arm.joints.");
+  for (const auto& kv : set) apply_set(kv, &arm->arm.motors, &arm->sources, "arm.joints.", nullptr);
+  for (size_t k = 0, m = 0; k < arm->motorised.size() && k < arm->full.motors.size(); ++k)
+    if (arm->motorised[k] && m < arm->arm.motors.size()) arm->full.motors[k] = arm->arm.motors[m++];
+}
+
+io::ArmConfig load_arm_with_overrides(const std::string& config, const std::vector<std::string>& set,
+                                      const std::string& controller) {
+  io::ArmConfig arm = io::load_arm_config(config);
+  apply_arm_overrides(set, controller, &arm);
+  return arm;
 }
 
 io::ModelConfig load_with_overrides(const std::string& config, const std::vector<std::string>& set,

@@ -8,6 +8,10 @@
 
 #include "io/model_config.hpp"
 
+namespace jointdyn::io {
+struct ArmConfig;  // io/arm_config.hpp
+}
+
 namespace jointdyn::pipeline {
 
 //! Overrides of the config's analysis: section (--band, --peak, --peak-w-lo/hi, --min-gm/-pm).
@@ -54,6 +58,18 @@ void apply_set(const std::string& kv, std::vector<model::JointParams>* joints, i
 //! --controller p|pd|pid: every joint's controller (the joint key controller), recorded as
 //! "cli (--controller)"; InputError for another word. "" changes nothing.
 void apply_controller(const std::string& controller, io::ModelConfig* cfg);
+
+//! The same on a list of joints, sources keys prefix + joint name + ".controller" ("" = "joint.").
+void apply_controller(const std::string& controller, std::vector<model::JointParams>* joints, io::ConfigSources* sources,
+                      const std::string& prefix);
+
+//! A rigid-body arm config's overrides: --controller (when not "") then each --set KEY=VALUE or
+//! JOINT.KEY=VALUE on its motors (sources "arm.joints.JOINT.KEY"), mirrored into the full chain's
+//! motors (ArmConfig::full), so holding the held joints at other angles keeps them.
+void apply_arm_overrides(const std::vector<std::string>& set, const std::string& controller, io::ArmConfig* arm);
+//! io::load_arm_config, then apply_arm_overrides: what `arm`, `margins`, `design` and `report` read.
+io::ArmConfig load_arm_with_overrides(const std::string& config, const std::vector<std::string>& set,
+                                      const std::string& controller = "");
 
 //! Load a joint or arm config, apply --controller (when not "") and then each --set KEY=VALUE
 //! (so --set can give the gains of the controller chosen).

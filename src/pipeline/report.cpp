@@ -16,6 +16,7 @@
 #include "pipeline/design_task_run.hpp"
 #include "pipeline/figures.hpp"
 #include "pipeline/fit_prep.hpp"
+#include "pipeline/report_arm.hpp"
 
 namespace jointdyn::pipeline {
 namespace {
@@ -150,6 +151,7 @@ ReportRun run_report(const ReportRequest& q, const ReportNoteFn& note) {
   run.model = std::move(in.cfg);
   run.design_settings = std::move(in.ds);
   if (!run.fitted || run.fit.outcome != identify::FitOutcome::Failed) run_loops(q, &run, note);
+  if (arm && in.workspaces) run.workspace_margins = workspace_margins(run.model, *in.workspaces);
   if (arm && (!drive.task.moves.empty() || !drive.task.trajectory.empty())) run_drive(*arm, drive, &run, note);
   run.page = report_page(run, q);
   run.html = io::html_report(run.page);
@@ -218,6 +220,9 @@ io::Json report_json(const ReportRun& run, const std::string& out) {
                       {"design", d},
                       {"drive", j.drive}});
   }
+  for (const auto& m : run.workspace_margins)
+    for (size_t i = 0; i < run.joints.size(); ++i)
+      if (run.joints[i].name == m.name) joints[i]["workspace_margins"] = joint_workspace_margins_json(m, run.model.analysis);
   io::Json certified = nullptr;  // null: no task, nothing to certify
   if (run.certified) certified = *run.certified;
   return {{"out", out}, {"exit_code", run.exit_code()}, {"fitted", run.fitted}, {"certified", certified},
@@ -235,8 +240,9 @@ io::HtmlReport report_page(const ReportRun& run, const ReportRequest& q) {
     p.title = "jointdyn report: " + q.config;
     p.subtitle = run.joints.size() > 1
                      ? "Margins and design per joint of an arm config (" + std::to_string(run.joints.size()) +
-                           " joints); no fit: the config gives the joints, and the arm's workspace maps are not part "
-                           "of this page."
+                           " joints); no fit: the config gives the joints" +
+                           (run.workspace_margins.empty() ? std::string(", and the arm's workspace maps are not part of this page.")
+                                                          : std::string("; the margins also at each joint's worst pose over the workspace."))
                      : "Margins and design of a joint config; no fit: the config gives the joint.";
   }
   if (run.fitted) p.verdicts.push_back(identifiability_verdict(run));
@@ -263,6 +269,7 @@ io::HtmlReport report_page(const ReportRun& run, const ReportRequest& q) {
   }
   const auto w = report_warnings(run);
   if (!w.empty()) p.sections.insert(p.sections.begin(), warnings_section(w));  // right under the verdicts
+  if (!run.workspace_margins.empty()) p.sections.push_back(workspace_margins_section(run));
   for (const auto& j : run.joints) {
     auto js = joint_sections(run, j);
     p.sections.insert(p.sections.end(), js.begin(), js.end());

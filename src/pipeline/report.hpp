@@ -18,6 +18,7 @@
 #include "io/html_report.hpp"
 #include "io/model_config.hpp"
 #include "io/values.hpp"
+#include "pipeline/arm_margins.hpp"
 #include "pipeline/design_joints.hpp"
 #include "pipeline/design_map.hpp"
 
@@ -61,6 +62,9 @@ struct ReportRun {
   io::ModelConfig model;            //!< the fitted joint (or the config's joints) and analysis settings
   io::DesignSettings design_settings;
   std::vector<ReportJoint> joints;
+  //! A rigid-body arm config: per joint the worst margins over the workspace with the poses, as
+  //! `jointdyn margins ARM_CONFIG` finds them (pipeline/arm_margins.hpp); empty otherwise.
+  std::vector<JointWorkspaceMargins> workspace_margins;
   io::HtmlReport page;
   std::string html;
   //! With a task (--move / --trajectory): every joint inside its drive and tracking (the design's
@@ -98,7 +102,8 @@ std::vector<std::string> report_warnings(const ReportRun& run);
 io::ReportSection warnings_section(const std::vector<std::string>& warnings);
 //! The run in short, as `jointdyn report --format json` prints it and Python's report() returns it:
 //! {"out", "exit_code", "verdicts": [{"id", "title", "answer", "detail"}], "warnings": [...],
-//!  "joints": [{"name", "gm_db", "pm_deg", "design": {...}}]}.
+//!  "joints": [{"name", "gm_db", "pm_deg", "design": {...}, on a rigid-body arm "workspace_margins":
+//!  pipeline::joint_workspace_margins_json}]}.
 io::Json report_json(const ReportRun& run, const std::string& out);
 
 }  // namespace jointdyn::pipeline

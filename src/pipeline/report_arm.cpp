@@ -217,6 +217,43 @@ io::ReportSection signals_section(const ArmFitRun& run) {
 
 }  // namespace
 
+io::ReportSection workspace_margins_section(const ReportRun& run) {
+  io::ReportSection sec;
+  sec.id = "workspace-margins";
+  sec.heading = "Margins over the workspace";
+  sec.paragraphs.push_back(
+      "A joint's loop depends on the pose q only through its link inertia Jl = M_ii(q) (J = n Jm + Jl / n), so "
+      "its worst margin over the workspace (the box of joint limits) is the worst over Jl's range, found as "
+      "`jointdyn margins ARM_CONFIG` finds it; the pose is where it is worst (angles of the motorised joints, "
+      "base to tip, rad).");
+  io::ReportTable t;
+  t.id = "workspace-margins-table";
+  t.caption = "Per joint: the nominal pose's margins and the worst GM and worst PM over the workspace, each at its pose.";
+  t.header = {"joint", "case", "GM", "PM", "gain crossover", "Jl", "pose q [rad]", "stable"};
+  for (size_t i = 0; i < run.workspace_margins.size(); ++i) {
+    const JointWorkspaceMargins& m = run.workspace_margins[i];
+    size_t ji = 0;
+    while (ji < run.joints.size() && run.joints[ji].name != m.name) ++ji;
+    const std::string k = "joints." + std::to_string(ji) + ".workspace_margins.";
+    const std::pair<const char*, const PoseMargins*> cases[] = {
+        {"nominal", &m.nominal}, {"worst GM", &m.worst_gm}, {"worst PM", &m.worst_pm}};
+    for (const auto& [which, p] : cases) {
+      const auto& g = p->report.margins;
+      const bool gm = p == &m.worst_gm, pm = p == &m.worst_pm;
+      std::string q;
+      for (double v : p->q_rad) q += (q.empty() ? "" : ", ") + io::format_number(v, 4);
+      t.rows.push_back({io::text_cell(p == &m.nominal ? m.name : ""), io::text_cell(which),
+                        io::figure_cell({gm ? k + "gain_margin_dB" : "", g.gm_dB, "dB", 5}),
+                        io::figure_cell({pm ? k + "phase_margin_deg" : "", g.pm_deg, "deg", 5}),
+                        io::figure_cell({"", g.wp_rad_s, "rad/s", 4}),
+                        io::figure_cell({"", p->link_inertia_kg_m2, "kg m^2", 5}), io::text_cell("[" + q + "]"),
+                        g.closed_loop_stable ? io::text_cell("yes", "good") : io::text_cell("NO", "bad")});
+    }
+  }
+  sec.tables.push_back(t);
+  return sec;
+}
+
 bool is_arm_report_request(const ReportRequest& q) {
   return !q.data.empty() && !q.config.empty() && io::is_rigid_body_arm_config(q.config);
 }

@@ -37,6 +37,11 @@ ArmReportRun run_arm_report(const ReportRequest& request);
 //! scaled condition number above 100, joints predicted below 90 % fit, a failed consistent set, rows dropped.
 std::vector<std::string> arm_report_warnings(const ArmReportRun& run);
 
+//! The section of a rigid-body arm config's margins-and-design page (no --data): per joint the
+//! worst GM and PM over the workspace with the poses, beside the nominal pose's (run.workspace_margins,
+//! the figures of `jointdyn margins ARM_CONFIG`; data-keys joints.I.workspace_margins.KEY).
+io::ReportSection workspace_margins_section(const ReportRun& run);
+
 //! {"out", "exit_code", "fitted": true, "kind": "arm_identification", "verdicts": [{"id", "title",
 //! "answer", "detail"}], "warnings": [...], "base_parameter_count", "identifiable_count",
 //! "condition_number", "joints": [{"name", "sigma_Nm", "fit_pct", "rms_error_Nm", "max_error_Nm"}]}.

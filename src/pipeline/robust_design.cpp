@@ -134,6 +134,22 @@ io::ModelConfig rigid_arm_model_config(const io::ArmConfig& a, const std::vector
   return cfg;
 }
 
+std::vector<double> pose_with_link_inertia(const JointWorkspace& w, const std::vector<double>& q_lo,
+                                          const std::vector<double>& q_hi, double J) {
+  // Bisection on the segment from the lightest to the heaviest configuration: Jl(a) < J <= Jl(b).
+  double a = 0.0, b = 1.0;
+  auto at = [&](double t) {
+    std::vector<double> q(q_lo.size());
+    for (size_t d = 0; d < q.size(); ++d) q[d] = q_lo[d] + t * (q_hi[d] - q_lo[d]);
+    return q;
+  };
+  for (int it = 0; it < 60; ++it) {
+    const double m = 0.5 * (a + b);
+    (w.link_inertia_kg_m2(at(m)) < J ? a : b) = m;
+  }
+  return at(0.5 * (a + b));
+}
+
 design::UncertaintySet workspace_set(const JointWorkspace& w) {
   design::UncertaintySet u;
   u.kind = "workspace";
@@ -143,18 +159,7 @@ design::UncertaintySet workspace_set(const JointWorkspace& w) {
   if (hi.J > lo.J) u.ranges.push_back({"Jl", lo.J, hi.J});
   u.locate = [w, lo, hi](const design::Scenario& s) {
     const double J = value_of(s, "Jl", lo.J);
-    // Bisection on the segment from the lightest to the heaviest configuration.
-    double a = 0.0, b = 1.0;
-    auto at = [&](double t) {
-      std::vector<double> q(lo.q.size());
-      for (size_t d = 0; d < q.size(); ++d) q[d] = lo.q[d] + t * (hi.q[d] - lo.q[d]);
-      return q;
-    };
-    for (int it = 0; it < 60; ++it) {
-      const double m = 0.5 * (a + b);
-      (w.link_inertia_kg_m2(at(m)) < J ? a : b) = m;
-    }
-    return "Jl = " + format_number(J, 5) + " kg m^2 at " + config_text(w, at(0.5 * (a + b)));
+    return "Jl = " + format_number(J, 5) + " kg m^2 at " + config_text(w, pose_with_link_inertia(w, lo.q, hi.q, J));
   };
   u.sample = [w](std::mt19937_64& rng, std::string* where) {
     std::vector<double> q(w.lo.size());

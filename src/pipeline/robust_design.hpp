@@ -50,6 +50,11 @@ std::vector<JointWorkspace> rigid_arm_workspaces(const model::ArmModel& arm);
 //! ws: rigid_arm_workspaces(arm.arm).
 io::ModelConfig rigid_arm_model_config(const io::ArmConfig& arm, const std::vector<JointWorkspace>& ws);
 
+//! A configuration where w's link inertia is J (in [Jl(q_lo), Jl(q_hi)]): bisection on the segment
+//! from q_lo to q_hi (Jl is continuous, so it takes J there), to 2^-60 of the segment.
+std::vector<double> pose_with_link_inertia(const JointWorkspace& w, const std::vector<double>& q_lo,
+                                          const std::vector<double>& q_hi, double J);
+
 //! The uncertainty set of workspace w for a joint ("Jl" over [min, max] Jl(q)).
 design::UncertaintySet workspace_set(const JointWorkspace& w);
 //! The fit's K-sigma box over the parameters the design does not vary (J as Jl = n0 (J - n0 Jm)
