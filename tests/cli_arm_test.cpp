@@ -89,7 +89,7 @@ TEST(CliArm, BadInputExits2NamingFileAndElement) {
   r = run_jointdyn("arm configs/puma560.yaml --q 0,0,0 --grid 5");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--grid"), std::string::npos) << r.err;
-  r = run_jointdyn("margins configs/puma560.yaml");
+  r = run_jointdyn("bode configs/puma560.yaml");  // margins takes it (worst over the workspace); bode does not
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("jointdyn arm"), std::string::npos) << r.err;
   const std::string bad = write_temp("arm.yaml", slurp(source_dir() + "/configs/puma560.yaml") + "    joint4: {}\n");

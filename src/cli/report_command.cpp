@@ -31,6 +31,7 @@ struct ReportArgs {
   std::string out;
   std::string preset;
   std::vector<std::string> vary;
+  std::vector<std::string> set;
   std::vector<std::string> moves;
   std::string trajectory;
   bool quiet = false;
@@ -47,6 +48,7 @@ std::string command_line(const ReportArgs& a) {
   for (const auto& d : a.data) t += " --data " + q(d);
   if (!a.preset.empty()) t += " --preset " + a.preset;
   for (const auto& v : a.vary) t += " --vary " + q(v);
+  for (const auto& s : a.set) t += " --set " + q(s);
   for (const auto& m : a.moves) t += " --move " + q(m);
   if (!a.trajectory.empty()) t += " --trajectory " + q(a.trajectory);
   return t + " --out " + q(a.out);
@@ -73,6 +75,7 @@ int run_report(const ReportArgs& a) {
   }
   q.preset = a.preset;
   q.vary = a.vary;
+  q.set = a.set;
   q.moves = a.moves;
   q.trajectory = a.trajectory;
   q.command_line = command_line(a);
@@ -134,6 +137,7 @@ void add_report_command(CLI::App& app, int* exit_code) {
       "  jointdyn report --data datasets/paper_joint1_prbs.csv --vary B=1e-5:10 --vary n=1:100 --out report.html\n"
       "  jointdyn report configs/design_arm.yaml --out arm_report.html\n"
       "  jointdyn report configs/puma560.yaml --out puma_report.html --format json   # a rigid-body arm config\n"
+      "  jointdyn report configs/puma560.yaml --set joint2.gear_ratio=80 --out puma_n80.html   # per joint the worst margins over the workspace too\n"
       "  jointdyn report configs/puma560_re40.yaml --move joint2=1:1 --out drive.html   # exit 1: the P loop's 1.5 % sag is not certified\n"
       "  jointdyn arm configs/puma560.yaml --simulate --step joint2=0.5 --step joint3=-0.5 --duration 4 --loop-gain 250 --sample-rate 1000 --out sim.csv\n"
       "  jointdyn report configs/puma560.yaml --data sim.csv --out arm_fit.html  # exit 1");
@@ -145,6 +149,9 @@ void add_report_command(CLI::App& app, int* exit_code) {
   sub->add_option("--out", a->out, "The HTML page to write (written whole or not at all)")->required();
   sub->add_option("--preset", a->preset, "Design constraint preset: classic (default) or paper");
   sub->add_option("--vary", a->vary, "Design variable NAME=LO:HI or NAME=V1,V2,... (repeatable), as `jointdyn design`");
+  sub->add_option("--set", a->set,
+                  "A joint or arm config (no --data): set a joint key, KEY=VALUE on every joint or JOINT.KEY=VALUE on "
+                  "one, as `jointdyn design --set` (repeatable), e.g. --set joint2.gear_ratio=80");
   sub->add_option("--move", a->moves,
                   "Rigid-body arm with drive data: a task move JOINT=DELTA_RAD:DURATION_S (repeatable, as `jointdyn "
                   "design --move`): the design simulated over it, per joint its speed-torque plane and current, "

@@ -123,6 +123,10 @@ ReportRun run_report(const ReportRequest& q, const ReportNoteFn& note) {
   DesignSettingsArgs args;
   args.preset = q.preset;
   args.vary = q.vary;
+  args.set = q.set;
+  if (has_data && !q.set.empty())
+    throw InputError("--set " + q.set.front(), "applies to a joint or arm config (margins and design only); a fitted "
+                                               "joint's parameters come from the fit");
   DesignInputs in;
   if (has_data) {
     run_fit_step(q, &run, note);

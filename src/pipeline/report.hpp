@@ -29,6 +29,7 @@ struct ReportRequest {
   std::vector<std::string> data;  //!< measurement CSVs (replace the config's data.files)
   std::string preset;             //!< design preset: "" (config's, else classic), classic, paper
   std::vector<std::string> vary;  //!< --vary NAME=LO:HI or NAME=V1,V2 (io::apply_vary)
+  std::vector<std::string> set;   //!< --set KEY=VALUE / JOINT.KEY=VALUE on a joint or arm config (not with data)
   //! --move / --trajectory on a rigid-body arm with drive data: the design simulated over this task
   //! (the certificate of `jointdyn design`), and per joint its speed-torque plane and current.
   std::vector<std::string> moves;

@@ -290,6 +290,9 @@ std::vector<std::string> arm_report_warnings(const ArmReportRun& r) {
 ArmReportRun run_arm_report(const ReportRequest& q) {
   if (!q.preset.empty()) throw InputError("--preset", "an arm identification page has no design (run `jointdyn design` on the identified arm)");
   if (!q.vary.empty()) throw InputError("--vary", "an arm identification page has no design (run `jointdyn design` on the identified arm)");
+  if (!q.set.empty())
+    throw InputError("--set " + q.set.front(), "an arm identification page fits the arm's parameters from the logs "
+                                               "(give --set to `jointdyn report ARM_CONFIG` without --data)");
   ArmReportRun r;
   ArmFitRequest fr;
   fr.config = q.config;

@@ -7,6 +7,7 @@
 #include "pipeline/arm_held.hpp"
 #include "pipeline/arm_json.hpp"
 #include "pipeline/arm_simulation.hpp"
+#include "pipeline/config_overrides.hpp"
 #include "pipeline/drive_design.hpp"
 #include "python/module_common.hpp"
 
@@ -17,7 +18,7 @@ namespace jointdyn::python {
 py::object arm(const std::string& config, const py::kwargs& kw) {
   const Options o("arm", kw, {"q", "qd", "qdd", "workspace", "simulate", "gear_range", "grid", "evaluations", "budget",
                               "step", "move", "profile", "trajectory", "duration", "gravity", "sample_rate", "dt",
-                              "loop_gain", "holding", "voltage_headroom", "controller", "feedforward"});
+                              "loop_gain", "holding", "voltage_headroom", "controller", "feedforward", "set"});
   bool workspace = false, simulate = false, gear_range = false, gravity = true;
   o.get("workspace", &workspace);
   o.get("simulate", &simulate);
@@ -35,7 +36,8 @@ py::object arm(const std::string& config, const py::kwargs& kw) {
   };
   const std::vector<std::string> task{"step",        "move",     "profile",    "trajectory", "duration",
                                       "sample_rate", "dt",       "loop_gain",  "controller", "feedforward"};
-  const io::ArmConfig cfg = io::load_arm_config(config);
+  // --set on the motors before anything is computed, as the CLI (pipeline::load_arm_with_overrides).
+  const io::ArmConfig cfg = pipeline::load_arm_with_overrides(config, o.has("set") ? set_texts(o.raw("set")) : std::vector<std::string>{});
   io::Json j;
   if (simulate || gear_range) {
     refuse_others({"grid", "evaluations", "budget"}, "--workspace");

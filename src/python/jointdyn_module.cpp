@@ -23,6 +23,7 @@
 #include "design/optimize.hpp"
 #include "identify/excitation.hpp"
 #include "identify/fit_request.hpp"
+#include "io/arm_config.hpp"
 #include "io/design_config.hpp"
 #include "io/fit_config.hpp"
 #include "io/fit_writer.hpp"
@@ -30,6 +31,7 @@
 #include "io/model_config.hpp"
 #include "io/output.hpp"
 #include "io/text.hpp"
+#include "pipeline/arm_margins.hpp"
 #include "pipeline/design_joints.hpp"
 #include "pipeline/design_prep.hpp"
 #include "pipeline/fit_prep.hpp"
@@ -86,10 +88,36 @@ void apply_analysis(const Options& o, io::AnalysisSettings* an) {
   if (!an->peak.IsValid(&err)) throw InputError("peak_w_lo/peak_w_hi", err);
 }
 
+// A rigid-body arm config: `jointdyn margins ARM_CONFIG` (pipeline/arm_margins.hpp), the keywords as its flags.
+py::object arm_margins(const std::string& config, double delay_s, double dt_s, const Options& o) {
+  pipeline::ArmMarginsRequest q;
+  q.config = config;
+  q.delay_s = delay_s;
+  if (dt_s > 0.0) q.rate.rate_hz = 1.0 / dt_s;  // as `--rate 1/dt`
+  o.get("computation_delay", &q.rate.computation_delay);
+  o.get("joint", &q.joint);
+  if (o.has("set")) q.set = set_texts(o.raw("set"));
+  o.get("controller", &q.controller);
+  std::pair<double, double> band;
+  if (o.get("band", &band)) q.analysis.band = num_text(band.first) + ":" + num_text(band.second);
+  o.get("peak", &q.analysis.peak);
+  o.get("peak_w_lo", &q.analysis.peak_w_lo);
+  o.get("peak_w_hi", &q.analysis.peak_w_hi);
+  o.get("min_gm", &q.analysis.min_gm_dB);
+  o.get("min_pm", &q.analysis.min_pm_deg);
+  pipeline::ArmMarginsRun run;
+  {
+    py::gil_scoped_release unlocked;
+    run = pipeline::run_arm_margins(q);
+  }
+  return to_python(pipeline::arm_margins_json(run));
+}
+
 py::object margins(const py::object& num, const py::object& den, double delay_s, const py::object& dt,
                    const py::kwargs& kw) {
   const Options o("margins", kw,
-                  {"joint", "band", "peak", "peak_w_lo", "peak_w_hi", "min_gm", "min_pm", "computation_delay"});
+                  {"joint", "band", "peak", "peak_w_lo", "peak_w_hi", "min_gm", "min_pm", "computation_delay", "set",
+                   "controller"});
   if (!(delay_s >= 0.0) || !std::isfinite(delay_s)) throw InputError("delay", "the dead time should be >= 0 s");
   double dt_s = 0.0;  // dt=None: continuous
   if (!dt.is_none()) {
@@ -105,7 +133,11 @@ py::object margins(const py::object& num, const py::object& den, double delay_s,
   std::string source = "--num/--den";
   if (py::isinstance<py::str>(num) && den.is_none()) {  // a config, as `jointdyn margins CONFIG`
     source = py::cast<std::string>(num);
-    cfg = io::load_model_config(source);
+    if (io::is_rigid_body_arm_config(source)) return arm_margins(source, delay_s, dt_s, o);
+    std::string controller;
+    o.get("controller", &controller);
+    cfg = pipeline::load_with_overrides(source, o.has("set") ? set_texts(o.raw("set")) : std::vector<std::string>{},
+                                        controller);
     if (delay_s > 0.0) cfg.analysis.delay_s = delay_s;
     if (dt_s > 0.0) cfg.analysis.sample_rate_hz = 1.0 / dt_s;  // as `--rate 1/dt`
     if (computation_delay) cfg.analysis.computation_delay_samples = 1;
@@ -117,7 +149,8 @@ py::object margins(const py::object& num, const py::object& den, double delay_s,
       if (!one || j == cfg.joint_index(joint)) systems.emplace_back(cfg.joints[j].name, analysis::open_loop({cfg.joints[j], cfg.analysis}));
   } else {
     if (den.is_none()) throw InputError("den", "num and den go together (descending powers of s)");
-    if (o.has("joint")) throw InputError("joint", "applies to a config, not to num/den");
+    for (const char* k : {"joint", "set", "controller"})
+      if (o.has(k)) throw InputError(k, "applies to a config, not to num/den");
     model::TransferFunction g;
     g.num = coefficients("num", num);
     g.den = coefficients("den", den);
@@ -278,18 +311,6 @@ std::vector<std::string> vary_texts(const py::object& vary) {
   return py::cast<std::vector<std::string>>(vary);  // ["B=1e-5:10", "n=1:100"], as --vary
 }
 
-//! set={"Jm": 2e-4} or ["Jm=2e-4"], as --set KEY=VALUE.
-std::vector<std::string> set_texts(const py::object& set) {
-  if (py::isinstance<py::dict>(set)) {
-    std::vector<std::string> out;
-    for (auto item : py::cast<py::dict>(set))
-      out.push_back(py::cast<std::string>(item.first) + "=" + num_text(py::cast<double>(item.second)));
-    return out;
-  }
-  if (py::isinstance<py::str>(set)) return {py::cast<std::string>(set)};
-  return py::cast<std::vector<std::string>>(set);
-}
-
 py::object design(const std::string& config, const py::kwargs& kw) {
   const Options o("design", kw, {"model", "joint", "preset", "vary", "objective", "min_gm", "min_pm", "min_peak",
                                  "global_algorithm", "local_algorithm", "seed", "global_evals", "local_evals",
@@ -345,7 +366,7 @@ py::object design(const std::string& config, const py::kwargs& kw) {
 // --- report -------------------------------------------------------------------------------------
 
 py::object report(const std::string& config, const py::kwargs& kw) {
-  const Options o("report", kw, {"data", "out", "preset", "vary"});
+  const Options o("report", kw, {"data", "out", "preset", "vary", "set"});
   pipeline::ReportRequest q;
   q.config = config;
   if (o.has("data")) {
@@ -355,6 +376,7 @@ py::object report(const std::string& config, const py::kwargs& kw) {
   }
   o.get("preset", &q.preset);
   if (o.has("vary")) q.vary = vary_texts(o.raw("vary"));
+  if (o.has("set")) q.set = set_texts(o.raw("set"));
   std::string out;
   o.get("out", &out);
   q.command_line = "jointdyn.report(" + config + ")";
@@ -470,8 +492,10 @@ PYBIND11_MODULE(_jointdyn, m) {
         "margins(num, den, delay=0.0, dt=None, **options) -> dict: `jointdyn margins --num --den --delay "
         "--format json`; with dt, num/den are z-domain coefficients (descending powers of z) of a loop sampled "
         "every dt s, as `--dt` and python-control's TransferFunction(num, den, dt). margins(CONFIG, joint=..., "
-        "dt=...) as `jointdyn margins CONFIG --rate 1/dt` (the joint's loop Kp G through a ZOH). Options: joint, "
-        "band=(lo, hi), peak, peak_w_lo, peak_w_hi, min_gm, min_pm, computation_delay (bool, needs dt).");
+        "dt=...) as `jointdyn margins CONFIG --rate 1/dt` (the joint's loop Kp G through a ZOH); on a rigid-body arm "
+        "config (arm.dh / arm.urdf) per joint the worst GM and PM over the workspace with their poses, as `jointdyn "
+        "margins ARM_CONFIG`. Options: joint, band=(lo, hi), peak, peak_w_lo, peak_w_hi, min_gm, min_pm, "
+        "computation_delay (bool, needs dt), set ({\"Kp\": 250} or [\"joint2.gear_ratio=80\"]), controller (p|pd|pid).");
   m.def("fit", &fit, py::arg("t"), py::arg("voltage"), py::arg("position") = py::none(),
         py::arg("velocity") = py::none(), py::arg("current") = py::none(),
         "fit(t, voltage, position=None, velocity=None, current=None, **options) -> dict: `jointdyn fit --format "
@@ -489,11 +513,12 @@ PYBIND11_MODULE(_jointdyn, m) {
   m.def("arm", &arm, py::arg("config"),
         "arm(config, **options) -> dict: `jointdyn arm CONFIG --format json`. Options: q, qd, qdd (the dynamics at a "
         "state); workspace=True (grid, evaluations, budget); simulate=True (step, move, profile, trajectory, duration, "
-        "gravity, sample_rate, dt, loop_gain); gear_range=True (move, profile, trajectory, holding, voltage_headroom).");
+        "gravity, sample_rate, dt, loop_gain); gear_range=True (move, profile, trajectory, holding, voltage_headroom); "
+        "set ([\"joint2.gear_ratio=80\"] or {\"joint2.gear_ratio\": 80}) in every mode, as --set.");
   m.def("report", &report, py::arg("config") = "",
         "report(config='', **options) -> dict: `jointdyn report CONFIG --format json` (verdicts, warnings, per joint "
         "margins and design), the HTML page written to out= when given. Options: data (a CSV or a list), out, preset, "
-        "vary. The same fit preparation, screen and design settings as `jointdyn fit` and `jointdyn design`.");
+        "vary, set (as design's; a joint or arm config only). The same fit preparation, screen and design settings as `jointdyn fit` and `jointdyn design`.");
   m.def("simulate", &simulate, py::arg("config"), py::arg("input") = "step",
         "simulate(config, input='step', **options) -> dict of numpy arrays: the columns of `jointdyn simulate` "
         "(time_s, voltage_V, position_rad, current_A, ...; frf: frequency_hz, magnitude_db, phase_deg) at full "

@@ -92,6 +92,18 @@ inline std::vector<std::string> texts(const py::object& v) {
   return py::cast<std::vector<std::string>>(v);
 }
 
+//! set={"Jm": 2e-4} or ["Jm=2e-4"], as --set KEY=VALUE.
+inline std::vector<std::string> set_texts(const py::object& set) {
+  if (py::isinstance<py::dict>(set)) {
+    std::vector<std::string> out;
+    for (auto item : py::cast<py::dict>(set))
+      out.push_back(py::cast<std::string>(item.first) + "=" + num_text(py::cast<double>(item.second)));
+    return out;
+  }
+  if (py::isinstance<py::str>(set)) return {py::cast<std::string>(set)};
+  return py::cast<std::vector<std::string>>(set);
+}
+
 //! `jointdyn arm CONFIG --format json` (arm_module.cpp).
 py::object arm(const std::string& config, const py::kwargs& kw);
 

@@ -30,6 +30,8 @@ def fit_yaml(tmp_path_factory):
 
 # --- refusals: exit 2 from the CLI, ValueError with the same message from Python -------------------
 
+BAD_KEY = "--set joint2.gear_ration=80: unknown joint parameter 'gear_ration' (did you mean 'gear_ratio'?)"
+
 REFUSED = [
     # (CLI arguments, the Python call as (function, args, kwargs), a part of the message)
     (["design", "configs/paper_joint1.yaml", "--preset", "papr"],
@@ -46,6 +48,17 @@ REFUSED = [
      ("design", ["configs/paper_joint1.yaml"], {"computation_delay": True}), "a computation delay needs a digital loop"),
     (["report", "configs/paper_joint1.yaml", "--preset", "papr", "--out", "/dev/null"],
      ("report", ["configs/paper_joint1.yaml"], {"preset": "papr"}), "unknown preset 'papr'"),
+    # A bad --set key on a rigid-body arm config: one message from every command that takes --set.
+    (["margins", "configs/puma560.yaml", "--set", "joint2.gear_ration=80"],
+     ("margins", ["configs/puma560.yaml"], {"set": ["joint2.gear_ration=80"]}), BAD_KEY),
+    (["arm", "configs/puma560.yaml", "--workspace", "--set", "joint2.gear_ration=80"],
+     ("arm", ["configs/puma560.yaml"], {"workspace": True, "set": ["joint2.gear_ration=80"]}), BAD_KEY),
+    (["design", "configs/puma560.yaml", "--set", "joint2.gear_ration=80"],
+     ("design", ["configs/puma560.yaml"], {"set": ["joint2.gear_ration=80"]}), BAD_KEY),
+    (["report", "configs/puma560.yaml", "--set", "joint2.gear_ration=80", "--out", "/dev/null"],
+     ("report", ["configs/puma560.yaml"], {"set": ["joint2.gear_ration=80"]}), BAD_KEY),
+    (["margins", "configs/puma560.yaml", "--joint", "joint9"],
+     ("margins", ["configs/puma560.yaml"], {"joint": "joint9"}), "joint9"),
 ]
 
 
@@ -175,3 +188,53 @@ def test_report_takes_a_rigid_body_arm_config(tmp_path):
     drop = ("joints.design.wall_time_s", "out")
     assert without(p, *drop) == without(c, *drop)
     assert all(j["closed_loop_stable"] for j in c["joints"])
+
+
+# --- an arm's margins over its workspace: the CLI, Python and the report agree ------------------------
+
+ARM_MARGINS = [
+    (["configs/puma560.yaml"], {}),
+    (["configs/puma560.yaml", "--set", "Kp=250", "--set", "joint2.gear_ratio=80"], {"set": ["Kp=250", "joint2.gear_ratio=80"]}),
+    (["configs/puma560.yaml", "--joint", "joint1", "--set", "Kp=250", "--rate", "1000", "--computation-delay"],
+     {"joint": "joint1", "set": {"Kp": 250}, "dt": 0.001, "computation_delay": True}),
+]
+
+
+@pytest.mark.parametrize("args,kwargs", ARM_MARGINS, ids=[" ".join(a) for a, _ in ARM_MARGINS])
+def test_arm_margins_alike(args, kwargs):
+    c = run_cli("margins", *args, "--format", "json")
+    p = jointdyn.margins(args[0], **kwargs)
+    assert p == c
+    assert c["kind"] == "arm_workspace_margins"
+    for j in c["joints"]:
+        assert len(j["gain_margin_pose_rad"]) == len(j["phase_margin_pose_rad"]) == 3
+        assert j["phase_margin_deg"] <= j["nominal"]["loop"]["pm_deg"]
+
+
+def test_report_on_an_arm_has_the_margins_over_the_workspace(tmp_path):
+    s = ["Kp=250", "joint2.gear_ratio=80"]
+    m = run_cli("margins", "configs/puma560.yaml", *sum((["--set", x] for x in s), []), "--format", "json")
+    code, out, msg = cli("report", "configs/puma560.yaml", *sum((["--set", x] for x in s), []),
+                         "--out", str(tmp_path / "r.html"), "--format", "json", "-q")
+    assert code == 0, msg
+    r = json.loads(out)
+    p = jointdyn.report("configs/puma560.yaml", set=s)
+    for i, j in enumerate(m["joints"]):
+        assert r["joints"][i]["workspace_margins"] == j
+        assert p["joints"][i]["workspace_margins"] == j
+        # The report's nominal margins are the nominal pose's.
+        assert r["joints"][i]["pm_deg"] == j["nominal"]["loop"]["pm_deg"]
+    assert "Margins over the workspace" in (tmp_path / "r.html").read_text()
+
+
+def test_arm_set_alike():
+    for mode, kw in ((["--workspace", "--grid", "25"], {"workspace": True, "grid": 25}),
+                     (["--q", "0,0.5,-1"], {"q": [0, 0.5, -1]}),
+                     (["--simulate", "--step", "joint2=0.5", "--duration", "0.05", "--loop-gain", "250"],
+                      {"simulate": True, "step": "joint2=0.5", "duration": 0.05, "loop_gain": 250})):
+        c = run_cli("arm", "configs/puma560.yaml", *mode, "--set", "joint2.gear_ratio=80", "--format", "json")
+        p = jointdyn.arm("configs/puma560.yaml", set=["joint2.gear_ratio=80"], **kw)
+        plain = jointdyn.arm("configs/puma560.yaml", **kw)
+        drop = ("time_s", "estimate_s")
+        assert without(p, *drop) == without(c, *drop), mode
+        assert without(p, *drop) != without(plain, *drop), mode
