@@ -5,6 +5,7 @@
 // on the arm config carries the same worst margins; a bad key is refused with exit 2 naming it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
 #include "cli_util.hpp"
@@ -98,6 +99,23 @@ TEST(CliArmMargins, ReportOnTheArmCarriesTheSameWorstMargins) {
   const std::string html = slurp(out);
   EXPECT_NE(html.find("Margins over the workspace"), std::string::npos);
   EXPECT_NE(html.find("joints.1.workspace_margins.gain_margin_dB"), std::string::npos);
+}
+
+TEST(CliArmMargins, CheckJudgesTheWorstPosesAndCsvHasEveryCase) {
+  EXPECT_EQ(run_jointdyn("margins configs/puma560.yaml --set Kp=250 --check").exit_code, 0);
+  // Joint 1's PM is 62.06 deg at the nominal pose but 60.18 deg at its worst: --min-pm 61 fails it alone.
+  const auto f = run_jointdyn("margins configs/puma560.yaml --set Kp=250 --min-pm 61 --check --format json");
+  EXPECT_EQ(f.exit_code, 1) << f.err;
+  const json j = json::parse(f.out);
+  EXPECT_FALSE(j["all_met"].get<bool>());
+  EXPECT_FALSE(j["joints"][0]["margins_met"].get<bool>());
+  EXPECT_TRUE(j["joints"][1]["margins_met"].get<bool>());
+  EXPECT_TRUE(j["joints"][0]["nominal"]["loop"]["verdict"]["engineering"].get<bool>());
+  const auto c = run_jointdyn("margins configs/puma560.yaml --format csv");
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  EXPECT_EQ(c.out.rfind("joint,case,gm_db,wg_rad_s,pm_deg,wp_rad_s,stable,link_inertia_kg_m2,q_rad\n", 0), 0u) << c.out;
+  EXPECT_EQ(std::count(c.out.begin(), c.out.end(), '\n'), 10);  // the header and 3 cases of 3 joints
+  EXPECT_NE(c.out.find("joint2,worst_pm,"), std::string::npos) << c.out;
 }
 
 TEST(CliArmMargins, HelpHasTheArmExample) {

@@ -155,8 +155,7 @@ io::ModelConfig load_rigid_arm(const std::string& config, const std::vector<std:
   if (!controller.empty())
     throw InputError("--controller " + controller, "--controller is not applied to a rigid-body arm config (" +
                                                        config + "); give its arm.controller key instead");
-  io::ArmConfig arm = io::load_arm_config(config);
-  for (const auto& kv : set) apply_set(kv, &arm.arm.motors, &arm.sources, "arm.joints.", nullptr);
+  io::ArmConfig arm = load_arm_with_overrides(config, set);  // as margins, arm and report read it
   *ws = rigid_arm_workspaces(arm.arm);
   io::ModelConfig cfg = rigid_arm_model_config(arm, **ws);
   *arm_out = std::move(arm);
