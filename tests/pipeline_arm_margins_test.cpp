@@ -1,6 +1,7 @@
 // The worst margins of a rigid-body arm over its workspace (pipeline/arm_margins.hpp) on the PUMA 560
-// at Kp = 250 V/rad: each worst GM and PM is no better than the smallest over a brute-force grid of
-// poses over the joint limits and within a small tolerance of it; the margins at the reported pose
+// at Kp = 250 V/rad (P, and PD where the worst GM and PM sit at opposite ends of the inertia range):
+// each worst GM and PM is no better than the smallest over a brute-force grid of poses over the
+// joint limits and within a small tolerance of it; the margins at the reported pose
 // equal those of the joint model written as a joint config at that pose's M_ii and read back (the
 // `jointdyn margins JOINT.yaml` path); the nominal pose's are the report's joint margins; --set
 // JOINT.KEY changes only that joint; an unknown --joint is refused.
@@ -37,8 +38,8 @@ analysis::LoopReport margins_at(const pipeline::ArmMarginsRun& run, size_t i, do
   return analysis::analyze(analysis::open_loop({j, a}), a.margins, a.peak);
 }
 
-TEST(PipelineArmMargins, WorstOverTheWorkspaceMatchesABruteForceGrid) {
-  const auto run = puma();
+// Every joint's worst GM and PM against the smallest over a grid of poses over the joint limits.
+void expect_worst_matches_grid(const pipeline::ArmMarginsRun& run) {
   ASSERT_EQ(run.joints.size(), 3u);
   const model::ArmDynamics dyn(run.arm.arm);
   const auto moving = run.arm.arm.moving();
@@ -46,7 +47,7 @@ TEST(PipelineArmMargins, WorstOverTheWorkspaceMatchesABruteForceGrid) {
   Eigen::VectorXd q(3);
   Eigen::MatrixXd M;
   for (size_t i = 0; i < 3; ++i) {
-    double gm = INFINITY, pm = INFINITY;
+    double gm = INFINITY, pm = INFINITY, gm_hi = -INFINITY, pm_hi = -INFINITY;
     for (double q1 : {0.0, 1.3})  // the base axis is vertical: M does not depend on q1
       for (int a = 0; a < n; ++a)
         for (int b = 0; b < n; ++b) {
@@ -54,20 +55,42 @@ TEST(PipelineArmMargins, WorstOverTheWorkspaceMatchesABruteForceGrid) {
               moving[2]->min_rad + (moving[2]->max_rad - moving[2]->min_rad) * b / (n - 1);
           dyn.mass_matrix(q, M);
           const auto r = margins_at(run, i, M(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i)));
-          gm = std::min(gm, r.margins.gm_dB);
-          pm = std::min(pm, r.margins.pm_deg);
+          gm = std::min(gm, r.margins.gm_dB), gm_hi = std::max(gm_hi, r.margins.gm_dB);
+          pm = std::min(pm, r.margins.pm_deg), pm_hi = std::max(pm_hi, r.margins.pm_deg);
         }
     const auto& m = run.joints[i];
     SCOPED_TRACE(m.name);
     const double wgm = m.worst_gm.report.margins.gm_dB, wpm = m.worst_pm.report.margins.pm_deg;
     EXPECT_LE(wgm, gm + 1e-9);
     EXPECT_LE(wpm, pm + 1e-9);
-    EXPECT_NEAR(wgm, gm, 2e-3);  // dB: the grid's spacing misses the extreme pose by a little
-    EXPECT_NEAR(wpm, pm, 0.05);  // deg
+    // The grid's spacing misses the extreme pose by a little: within 2 % of the margin's spread over
+    // the grid (the smallest is reached at a pose between grid points, quadratically close).
+    EXPECT_NEAR(wgm, gm, 0.02 * (gm_hi - gm) + 1e-9) << "GM over the grid " << gm << " .. " << gm_hi;
+    EXPECT_NEAR(wpm, pm, 0.02 * (pm_hi - pm) + 1e-9) << "PM over the grid " << pm << " .. " << pm_hi;
     EXPECT_TRUE(m.stable_everywhere);
   }
+}
+
+TEST(PipelineArmMargins, WorstOverTheWorkspaceMatchesABruteForceGrid) {
+  const auto run = puma();
+  expect_worst_matches_grid(run);
   // The heaviest base inertia (stretched arm) costs joint1 almost 2 deg of PM against the nominal pose.
   EXPECT_NEAR(run.joints[0].nominal.report.margins.pm_deg - run.joints[0].worst_pm.report.margins.pm_deg, 1.885, 0.01);
+}
+
+TEST(PipelineArmMargins, PdLoopsWorstGmAndPmAtOppositeEndsOfTheInertiaRange) {
+  pipeline::ArmMarginsRequest q;
+  q.config = kPuma;
+  q.controller = "pd";
+  q.set = {"Kp=250", "Kd=2", "Tf=0.001"};
+  const auto run = pipeline::run_arm_margins(q);
+  expect_worst_matches_grid(run);
+  // Joint 2 under PD: the lightest pose has the smallest GM, the heaviest the smallest PM.
+  const auto& s = run.joints[1];
+  EXPECT_NEAR(s.worst_gm.link_inertia_kg_m2, s.link_inertia_min_kg_m2, 1e-9);
+  EXPECT_NEAR(s.worst_pm.link_inertia_kg_m2, s.link_inertia_max_kg_m2, 1e-9);
+  EXPECT_LT(s.worst_gm.report.margins.gm_dB, s.nominal.report.margins.gm_dB - 0.5);
+  EXPECT_LT(s.worst_pm.report.margins.pm_deg, s.nominal.report.margins.pm_deg - 0.5);
 }
 
 TEST(PipelineArmMargins, MarginsAtTheReportedPoseAreTheJointConfigsAtItsInertia) {
