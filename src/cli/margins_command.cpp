@@ -39,12 +39,11 @@ int run_arm_margins(const MarginsArgs& a) {
   q.delay_s = a.coeffs.delay_s;
   q.joint = a.joint;
   const units::DisplayUnits shown = units::DisplayUnits::parse(a.units);
-  if (a.common.print_config) {
-    io::ArmConfig arm = pipeline::load_arm_with_overrides(q.config, q.set, q.controller);
-    std::cout << arm.sources.to_text();
+  const pipeline::ArmMarginsRun run = pipeline::run_arm_margins(q);
+  if (a.common.print_config) {  // the arm's keys and the analysis settings, each with its origin
+    std::cout << run.cfg.sources.to_text();
     return 0;
   }
-  const pipeline::ArmMarginsRun run = pipeline::run_arm_margins(q);
   for (const auto& w : run.cfg.warnings) std::cerr << "warning: " << w << "\n";
   std::string out;
   switch (a.common.format) {
