@@ -41,7 +41,7 @@ double score(double v) { return std::isnan(v) ? std::numeric_limits<double>::inf
 
 // The link inertia in [lo, hi] where f (a margin) is smallest: `n` evenly spaced points, ends
 // included, then golden-section search between the best point's neighbours (kept only when it
-// improves on the scan). *evals counts the calls of f; *stable_all ANDs the loops' stability.
+// improves on the scan). *evals counts the calls of f.
 template <class F>
 double worst_inertia(const F& f, double lo, double hi, int n, int* evals) {
   if (!(hi > lo)) {
