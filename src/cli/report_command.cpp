@@ -32,6 +32,7 @@ struct ReportArgs {
   std::string out;
   std::string preset;
   std::vector<std::string> vary;
+  std::vector<std::string> set;
   std::vector<std::string> moves;
   std::string trajectory;
   std::string objective, feedforward;
@@ -53,6 +54,7 @@ std::string command_line(const ReportArgs& a) {
   if (!a.objective.empty()) t += " --objective " + a.objective;
   if (a.rate.rate_hz >= 0.0) t += " --rate " + io::format_double(a.rate.rate_hz);
   if (a.rate.computation_delay) t += " --computation-delay";
+  for (const auto& s : a.set) t += " --set " + q(s);
   for (const auto& m : a.moves) t += " --move " + q(m);
   if (!a.trajectory.empty()) t += " --trajectory " + q(a.trajectory);
   if (!a.feedforward.empty()) t += " --feedforward " + a.feedforward;
@@ -80,6 +82,7 @@ int run_report(const ReportArgs& a) {
   }
   q.preset = a.preset;
   q.vary = a.vary;
+  q.set = a.set;
   q.moves = a.moves;
   q.trajectory = a.trajectory;
   q.objective = a.objective;
@@ -152,6 +155,8 @@ void add_report_command(CLI::App& app, int* exit_code) {
       "  jointdyn report configs/design_arm.yaml --out arm_report.html\n"
       "  jointdyn report configs/puma560.yaml --out puma_report.html --format json   # a rigid-body arm config\n"
       "  jointdyn report configs/puma560_re40.yaml --move joint2=1:1 --out drive.html   # exit 1: the P loop's 1.5 % sag is not certified\n"      "  jointdyn report configs/puma560_re40_pid.yaml --vary n=1:500 --vary Kp=10:1000 --vary Kd=0.01:10 --vary Ki=1:1000 --objective crossover --rate 1000 --move joint2=1:1 --feedforward gravity+task --out pid.html\n"
+      "  jointdyn report configs/puma560.yaml --set joint2.gear_ratio=80 --out puma_n80.html   # per joint the worst margins over the workspace too\n"
+      "  jointdyn report configs/puma560_re40.yaml --move joint2=1:1 --out drive.html   # exit 1: the P loop's 1.5 % sag is not certified\n"
       "  jointdyn arm configs/puma560.yaml --simulate --step joint2=0.5 --step joint3=-0.5 --duration 4 --loop-gain 250 --sample-rate 1000 --out sim.csv\n"
       "  jointdyn report configs/puma560.yaml --data sim.csv --out arm_fit.html  # exit 1");
   sub->add_option("config,--config", a->config,
@@ -162,6 +167,9 @@ void add_report_command(CLI::App& app, int* exit_code) {
   sub->add_option("--out", a->out, "The HTML page to write (written whole or not at all)")->required();
   sub->add_option("--preset", a->preset, "Design constraint preset: classic (default) or paper");
   sub->add_option("--vary", a->vary, "Design variable NAME=LO:HI or NAME=V1,V2,... (repeatable), as `jointdyn design`");
+  sub->add_option("--set", a->set,
+                  "A joint or arm config (no --data): set a joint key, KEY=VALUE on every joint or JOINT.KEY=VALUE on "
+                  "one, as `jointdyn design --set` (repeatable), e.g. --set joint2.gear_ratio=80");
   sub->add_option("--move", a->moves,
                   "Rigid-body arm with drive data: a task move JOINT=DELTA_RAD:DURATION_S (repeatable, as `jointdyn "
                   "design --move`): the design simulated over it, per joint its speed-torque plane and current, "

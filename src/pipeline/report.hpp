@@ -19,6 +19,7 @@
 #include "io/config/model_config.hpp"
 #include "io/text/values.hpp"
 #include "pipeline/config_overrides.hpp"
+#include "pipeline/arm_margins.hpp"
 #include "pipeline/design_joints.hpp"
 #include "pipeline/design_map.hpp"
 
@@ -29,6 +30,7 @@ struct ReportRequest {
   std::vector<std::string> data;  //!< measurement CSVs (replace the config's data.files)
   std::string preset;             //!< design preset: "" (config's, else classic), classic, paper
   std::vector<std::string> vary;  //!< --vary NAME=LO:HI or NAME=V1,V2 (io::apply_vary)
+  std::vector<std::string> set;   //!< --set KEY=VALUE / JOINT.KEY=VALUE on a joint or arm config (not with data)
   //! --move / --trajectory on a rigid-body arm with drive data: the design simulated over this task
   //! (the certificate of `jointdyn design`), and per joint its speed-torque plane and current.
   std::vector<std::string> moves;
@@ -68,6 +70,9 @@ struct ReportRun {
   io::ModelConfig model;            //!< the fitted joint (or the config's joints) and analysis settings
   io::DesignSettings design_settings;
   std::vector<ReportJoint> joints;
+  //! A rigid-body arm config: per joint the worst margins over the workspace with the poses, as
+  //! `jointdyn margins ARM_CONFIG` finds them (pipeline/arm_margins.hpp); empty otherwise.
+  std::vector<JointWorkspaceMargins> workspace_margins;
   io::HtmlReport page;
   std::string html;
   //! With a task (--move / --trajectory): every joint inside its drive and tracking (the design's
@@ -105,7 +110,8 @@ std::vector<std::string> report_warnings(const ReportRun& run);
 io::ReportSection warnings_section(const std::vector<std::string>& warnings);
 //! The run in short, as `jointdyn report --format json` prints it and Python's report() returns it:
 //! {"out", "exit_code", "verdicts": [{"id", "title", "answer", "detail"}], "warnings": [...],
-//!  "joints": [{"name", "gm_db", "pm_deg", "design": {...}}]}.
+//!  "joints": [{"name", "gm_db", "pm_deg", "design": {...}, on a rigid-body arm "workspace_margins":
+//!  pipeline::joint_workspace_margins_json}]}.
 io::Json report_json(const ReportRun& run, const std::string& out);
 
 }  // namespace jointdyn::pipeline
