@@ -5,9 +5,12 @@
 
 #include <cmath>
 #include <limits>
+#include <variant>
 
 #include "core/error.hpp"
+#include "io/gnuplot_chart.hpp"
 #include "pipeline/arm_simulation.hpp"
+#include "pipeline/figures.hpp"
 #include "two_link_closed_form.hpp"
 
 namespace jointdyn::pipeline {
@@ -105,9 +108,29 @@ TEST(PipelineArmSimulation, StepsGainsAndOutputs) {
             "shoulder_independent_position_rad,elbow_independent_position_rad,"
             "shoulder_reference_rad,shoulder_command_V,elbow_reference_rad,elbow_command_V");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 502);
-  const io::PlotJob p = arm_simulation_plot(s);
-  EXPECT_NE(p.script.find("using 1:2 "), std::string::npos);
-  EXPECT_NE(p.script.find("using 1:10 "), std::string::npos) << "shoulder's independent column";
+  // The step plot (pipeline/figures.hpp, drawn by io/gnuplot_chart): per joint the coupled and
+  // independent positions and the reference against time.
+  const Figure f = arm_step_figure(s);
+  ASSERT_EQ(f.panels.size(), 2u);
+  const auto& p = std::get<io::LineChart>(f.panels[0]);
+  EXPECT_EQ(p.title, "shoulder");
+  ASSERT_EQ(p.series.size(), 3u);
+  EXPECT_EQ(p.series[0].label, "coupled");
+  EXPECT_EQ(p.series[1].label, "independent");
+  EXPECT_TRUE(p.series[1].dashed);
+  EXPECT_EQ(p.series[2].label, "reference");
+  ASSERT_EQ(p.series[0].x.size(), 501u);
+  EXPECT_DOUBLE_EQ(p.series[0].y[0], 0.2) << "the shoulder starts 0.4 rad below its 0.6 rad reference";
+  EXPECT_DOUBLE_EQ(p.series[1].y[250], s.independent.q_rad(250, 0));
+  EXPECT_DOUBLE_EQ(p.series[2].y.back(), 0.6);
+  EXPECT_DOUBLE_EQ(std::get<io::LineChart>(f.panels[1]).series[0].y[300], s.coupled.q_rad(300, 1)) << "elbow";
+  const io::PlotJob job = io::gnuplot_job(f.panels, f.title);
+  EXPECT_NE(job.script.find("set title 'elbow'"), std::string::npos) << job.script;
+  EXPECT_NE(job.script.find("set ylabel 'position [rad]'"), std::string::npos);
+  EXPECT_NE(job.script.find("'panel0.dat' index 1 using 1:2 with lines lw 2 lc rgb '#ff0000' dt 2 title 'independent'"),
+            std::string::npos) << job.script;
+  ASSERT_EQ(job.data.size(), 2u);
+  EXPECT_EQ(job.data[0].second.substr(0, job.data[0].second.find('\n')), "0 0.2");
 }
 
 // A coupled run that stopped early (the integrator gave up at 0.02 s of 0.5 s) did not run to

@@ -130,9 +130,9 @@ int run_workspace(const ArmArgs& a, const io::ArmConfig& cfg) {
   io::OutputSet outputs;
   if (!a.out.empty()) outputs.stage(a.out, text);
   if (!a.plot.empty()) {
-    io::PlotJob job;
-    if (!pipeline::workspace_plot_job(cfg, std::min(a.grid, 121), &job, &err) ||
-        !io::draw_plot(job, a.plot, &outputs, &err)) {
+    const pipeline::Figure f = pipeline::workspace_inertia_figure(cfg, std::min(a.grid, 121));
+    if (f.panels.empty()) err = "no joint's link inertia changes over the workspace: nothing to map";
+    if (f.panels.empty() || !io::draw_plot(io::gnuplot_job(f.panels, f.title), a.plot, &outputs, &err)) {
       std::cout << text;
       std::cerr << "error: " << err << "\narm: no output file written\n";
       return 1;
@@ -166,9 +166,11 @@ int run_simulate(const ArmArgs& a, const io::ArmConfig& cfg) {
   const std::vector<io::LineChart> task_charts =
       req.moves.empty() && req.trajectory.empty() ? std::vector<io::LineChart>{} : pipeline::arm_task_charts(r, shown);
   const bool png = a.plot.size() >= 4 && a.plot.substr(a.plot.size() - 4) == ".png";
-  const io::PlotJob job = task_charts.empty() ? pipeline::arm_simulation_plot(r)
-                                              : io::gnuplot_job(std::vector<io::ChartPanel>(task_charts.begin(), task_charts.end()),
-                                                                "jointdyn arm --simulate: the task and each drive", png);
+  const pipeline::Figure fig =
+      task_charts.empty() ? pipeline::arm_step_figure(r)
+                          : pipeline::Figure{"jointdyn arm --simulate: the task and each drive",
+                                             std::vector<io::ChartPanel>(task_charts.begin(), task_charts.end())};
+  const io::PlotJob job = io::gnuplot_job(fig.panels, fig.title, png);
   if (!a.plot.empty() && !io::draw_plot(job, a.plot, &outputs, &err)) {
     std::cout << text;
     std::cerr << "error: " << err << "\narm: no output file written\n";

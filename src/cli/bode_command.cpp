@@ -12,9 +12,11 @@
 #include "cli/units_option.hpp"
 #include "core/display_units.hpp"
 #include "io/output.hpp"
+#include "io/gnuplot_chart.hpp"
 #include "io/plot.hpp"
 #include "io/text.hpp"
 #include "io/values.hpp"
+#include "pipeline/figures.hpp"
 
 namespace jointdyn::cli {
 namespace {
@@ -50,6 +52,7 @@ int run_bode(const BodeArgs& a) {
       {"joint", std::string(shown.show(hz, 1.0) == 1.0 ? "w " : "f ") + shown.label(hz), "magnitude dB", "phase deg",
        "re", "im"}};  // w rad/s or f Hz: the grid flags stay rad/s either way
   io::Json jj = io::Json::array();
+  std::vector<std::vector<analysis::FrequencyPoint>> responses;  // per system, for the plot
   for (const auto& s : systems) {
     std::vector<double> w;
     if (!a.frequencies.empty()) {
@@ -71,7 +74,8 @@ int run_bode(const BodeArgs& a) {
                                         io::format_double(analysis::nyquist_rad_s(s.tf.dt_s)) + " rad/s");
       w = analysis::log_grid(lo, hi, a.points);
     }
-    const auto fr = analysis::frequency_response(s.tf, w);
+    responses.push_back(analysis::frequency_response(s.tf, w));
+    const auto& fr = responses.back();
     csv.reserve(csv.size() + fr.size() * (s.name.size() + 5 * 24));
     points += fr.size();
     io::Json pts = io::Json::array();
@@ -109,40 +113,16 @@ int run_bode(const BodeArgs& a) {
     }
   }
   if (!a.plot.empty()) {
-    // gnuplot reads the data from bode.csv in its private temporary folder.
-    const std::string data = "bode.csv";
-    // Mark each system's crossovers: wp (|G| = 1, where PM is read) and wg (phase -180, GM).
-    std::string marks;
-    const double k = shown.show(hz, 1.0);  // plotted frequency = w_rad_s * k
-    const std::string wunit = shown.label(hz);
-    for (const auto& s : systems) {
-      const auto m = analysis::stability_margins(s.tf);
-      if (std::isfinite(m.wp_rad_s))
-        marks += "set arrow from " + io::format_double(k * m.wp_rad_s) + ", graph 0 to " +
-                 io::format_double(k * m.wp_rad_s) + ", graph 1 nohead dt 2 lc rgb 'gray40'\nset label 'wp " + s.name +
-                 ": PM " + io::format_number(m.pm_deg, 3) + " deg' at " + io::format_double(k * m.wp_rad_s) +
-                 ", graph 0.92 rotate by 90 right font ',9'\n";
-      if (std::isfinite(m.wg_rad_s) && m.wg_rad_s > 0)
-        marks += "set arrow from " + io::format_double(k * m.wg_rad_s) + ", graph 0 to " +
-                 io::format_double(k * m.wg_rad_s) + ", graph 1 nohead dt 3 lc rgb 'gray40'\nset label 'wg " + s.name +
-                 ": GM " + io::format_number(m.gm_dB, 3) + " dB' at " + io::format_double(k * m.wg_rad_s) +
-                 ", graph 0.92 rotate by 90 right font ',9'\n";
-    }
-    std::string body = "set datafile separator ','\nset multiplot layout 2,1 title 'Bode: " +
-                       (a.common.config.empty() ? std::string("G(s)") : a.common.config) +
-                       "'\nset logscale x\nset grid\n" + marks +
-                       "set ylabel 'magnitude [dB]'\nplot 0 with lines dt 2 lc rgb 'black' notitle, ";
+    // The report's Bode figure (pipeline/figures.hpp), two panels per system, drawn by gnuplot.
+    std::vector<io::ChartPanel> panels;
     for (size_t i = 0; i < systems.size(); ++i)
-      body += (i ? ", " : "") + std::string("'") + data + "' using (strcol(1) eq '" + systems[i].name +
-              "' ? $2 * " + io::format_double(k) + " : NaN):3 with lines lw 2 title '" + systems[i].name + "'";
-    body += "\nunset label\nset ylabel 'phase [deg]'\nset xlabel '" + std::string(k == 1.0 ? "w" : "f") + " [" +
-            wunit + "]'\nplot -180 with lines dt 2 lc rgb 'black' notitle, ";
-    for (size_t i = 0; i < systems.size(); ++i)
-      body += (i ? ", " : "") + std::string("'") + data + "' using (strcol(1) eq '" + systems[i].name +
-              "' ? $2 * " + io::format_double(k) + " : NaN):4 with lines lw 2 title '" + systems[i].name + "'";
-    body += "\nunset multiplot\n";
+      for (auto& c : pipeline::bode_charts(systems[i].name, systems[i].tf, analysis::stability_margins(systems[i].tf),
+                                           responses[i], shown))
+        panels.push_back(std::move(c));
+    const io::PlotJob job =
+        io::gnuplot_job(panels, "Bode: " + (a.common.config.empty() ? std::string("G(s)") : a.common.config));
     std::string err;
-    if (!io::draw_plot({body, {{data, csv}}}, a.plot, &outputs, &err)) {
+    if (!io::draw_plot(job, a.plot, &outputs, &err)) {
       std::cout << report;
       std::cerr << "error: " << err << "\nbode: no output file written\n";
       return 1;

@@ -70,35 +70,43 @@ std::string line_panel(const LineChart& c, const std::string& file, std::string*
   return s + "\n" + kReset;
 }
 
-// A heat map over the log-log box: log10 coordinates with `with image` (gnuplot's image needs a
-// regular grid, which a log-spaced one is in log10), excluded cells as NaN (drawn blank).
+// A heat map: on a log-spaced grid (x.log, y.log: the design maps) in log10 coordinates, as
+// gnuplot's `with image` needs a regular grid, which a log-spaced one is in log10; on a linear grid
+// as given. Excluded cells are NaN (drawn blank); the boundary and the marker when there are any.
 std::string map_panel(const HeatMap& h, const std::string& file, std::string* data) {
   const size_t nx = h.xs.size(), ny = h.ys.size();
+  const auto cx = [&h](double v) { return h.x.log ? std::log10(v) : v; };
+  const auto cy = [&h](double v) { return h.y.log ? std::log10(v) : v; };
   for (size_t j = 0; j < ny; ++j) {
     for (size_t i = 0; i < nx; ++i) {
       const size_t k = j * nx + i;
       const bool shown = k < h.values.size() && std::isfinite(h.values[k]) && (k >= h.mask.size() || h.mask[k]);
-      *data += num(std::log10(h.xs[i])) + " " + num(std::log10(h.ys[j])) + " " + (shown ? num(h.values[k]) : "NaN") + "\n";
+      *data += num(cx(h.xs[i])) + " " + num(cy(h.ys[j])) + " " + (shown ? num(h.values[k]) : "NaN") + "\n";
     }
     *data += "\n";
   }
   *data += "\n";
-  for (const auto& b : h.boundary) *data += num(std::log10(b[0])) + " " + num(std::log10(b[1])) + "\n";
+  for (const auto& b : h.boundary) *data += num(cx(b[0])) + " " + num(cy(b[1])) + "\n";
   *data += "\n\n";
   ChartAxis x = h.x, y = h.y;
-  x.label = "log10 " + x.label, y.label = "log10 " + y.label;
+  if (x.log) x.label = "log10 " + x.label;
+  if (y.log) y.label = "log10 " + y.label;
   x.log = y.log = false;
-  std::string s = "set title " + gnuplot_quote(h.title + " (white: " + h.excluded_label + ")") + "\n" + axes(x, y);
+  std::string s = "set title " + gnuplot_quote(h.excluded_label.empty() ? h.title
+                                                                         : h.title + " (white: " + h.excluded_label + ")") +
+                  "\n" + axes(x, y);
   if (nx > 0 && ny > 0)
-    s += "set xrange [" + num(std::log10(h.xs.front())) + ":" + num(std::log10(h.xs.back())) + "]\nset yrange [" +
-         num(std::log10(h.ys.front())) + ":" + num(std::log10(h.ys.back())) + "]\n";
+    s += "set xrange [" + num(cx(h.xs.front())) + ":" + num(cx(h.xs.back())) + "]\nset yrange [" + num(cy(h.ys.front())) +
+         ":" + num(cy(h.ys.back())) + "]\n";
   s += "set cblabel " + gnuplot_quote(h.value_label) + "\nset palette rgb 33,13,10\nset key below\n";
-  s += "plot " + gnuplot_quote(file) + " index 0 using 1:2:3 with image notitle, \\\n     " + gnuplot_quote(file) +
-       " index 1 using 1:2 with points pt 7 ps 0.25 lc rgb 'black' title " + gnuplot_quote(h.boundary_label);
+  s += "plot " + gnuplot_quote(file) + " index 0 using 1:2:3 with image notitle";
+  if (!h.boundary.empty())
+    s += ", \\\n     " + gnuplot_quote(file) + " index 1 using 1:2 with points pt 7 ps 0.25 lc rgb 'black' title " +
+         gnuplot_quote(h.boundary_label);
   if (h.has_marker)
     s += ", \\\n     '-' using 1:2 with points pt 8 ps 2.5 lw 3 lc rgb 'black' title " +
-         gnuplot_quote(h.marker.label.empty() ? "optimum" : h.marker.label) + "\n" + num(std::log10(h.marker.x)) + " " +
-         num(std::log10(h.marker.y)) + "\ne";
+         gnuplot_quote(h.marker.label.empty() ? "optimum" : h.marker.label) + "\n" + num(cx(h.marker.x)) + " " +
+         num(cy(h.marker.y)) + "\ne";
   return s + "\nunset cblabel\nset key default\n" + kReset;
 }
 

@@ -17,8 +17,9 @@ using ChartPanel = std::variant<LineChart, HeatMap>;
 
 //! The panels stacked top to bottom in one picture (gnuplot's multiplot), each panel's data in its own
 //! file beside the script (panel<K>.dat; gnuplot `index` blocks per series). Non-finite values break a
-//! line. png: a pngcairo terminal instead of SVG. The canvas grows with the panels (220 px per line
-//! chart of the SVG writer's default height, 420 px per heat map).
+//! line. A heat map on log axes is drawn in log10 coordinates, on linear ones as given. png: a
+//! pngcairo terminal instead of SVG. The canvas grows with the panels (220 px per line chart of the
+//! SVG writer's default height, 420 px per heat map).
 PlotJob gnuplot_job(const std::vector<ChartPanel>& panels, const std::string& title, bool png = false);
 
 //! A text as a gnuplot single-quoted string ('' for a quote; no other escape exists there).

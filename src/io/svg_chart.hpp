@@ -68,7 +68,7 @@ struct LineChart {
 struct HeatMap {
   std::string title;
   std::string id;
-  ChartAxis x, y;       //!< log is assumed on both (the grids are log-spaced)
+  ChartAxis x, y;       //!< log: a log-spaced grid (the design maps; the SVG writer draws only these); else linear (gnuplot)
   std::string value_label;  //!< colour bar label, with its unit: "peak:paper [dB]"
   std::vector<double> xs, ys, values;
   std::vector<char> mask;  //!< 1: shown; 0: excluded (e.g. infeasible)

@@ -1,4 +1,4 @@
-// jointdyn/pipeline/arm.cpp: `jointdyn arm` state and workspace reports, and the maps' gnuplot job.
+// jointdyn/pipeline/arm.cpp: `jointdyn arm` state and workspace reports (the maps' figure: pipeline/figures.hpp).
 #include "pipeline/arm.hpp"
 
 #include <algorithm>
@@ -311,61 +311,6 @@ std::string workspace_text(const io::ArmConfig& cfg, const WorkspaceRun& run) {
     << "\nJl: link inertia M_ii (links only); J: the joint model's reflected inertia n Jm + Jl/n (eq. 19);\n"
        "coupling: max |M_ij| / M_ii with rotor inertia in M; |g|_max: largest gravity torque (link side).\n";
   return o.str();
-}
-
-bool workspace_plot_job(const io::ArmConfig& cfg, int grid, io::PlotJob* job, std::string* why) {
-  const model::ArmDynamics dyn(cfg.arm);
-  const auto limits = analysis::joint_limits(cfg.arm);
-  const auto names = joint_names(cfg);
-  const int n = dyn.dof();
-  Eigen::VectorXd rest(n);
-  for (int k = 0; k < n; ++k) {
-    const auto& l = limits[static_cast<size_t>(k)];
-    rest[k] = (l.min_rad <= 0.0 && l.max_rad >= 0.0) ? 0.0 : 0.5 * (l.min_rad + l.max_rad);
-  }
-  std::string panels;
-  int count = 0;
-  for (int i = 0; i < n; ++i) {
-    std::vector<int> axes;
-    for (int k = i + 1; k < n && axes.size() < 2; ++k)
-      if (limits[static_cast<size_t>(k)].max_rad > limits[static_cast<size_t>(k)].min_rad) axes.push_back(k);
-    if (axes.empty()) continue;
-    const auto m = analysis::inertia_map(dyn, limits, i, axes, rest, grid);
-    if (m.values_kg_m2.maxCoeff() - m.values_kg_m2.minCoeff() <= 1e-12 * std::abs(m.values_kg_m2.maxCoeff())) continue;
-    const std::string file = "m" + std::to_string(i) + ".dat";
-    std::ostringstream d;
-    d.precision(10);
-    const std::string title = "M_" + std::to_string(i + 1) + std::to_string(i + 1) + " (" + names[static_cast<size_t>(i)] +
-                              ") [kg m^2]";
-    if (axes.size() == 2) {  // gnuplot's nonuniform matrix: first row the column coordinates
-      d << grid;
-      for (double x : m.q1_rad) d << ' ' << x;
-      d << '\n';
-      for (int r = 0; r < grid; ++r) {
-        d << m.q0_rad[static_cast<size_t>(r)];
-        for (int c = 0; c < grid; ++c) d << ' ' << m.values_kg_m2(r, c);
-        d << '\n';
-      }
-      panels += "set title '" + title + "'\nset xlabel 'q " + names[static_cast<size_t>(axes[1])] +
-                " [rad]'\nset ylabel 'q " + names[static_cast<size_t>(axes[0])] +
-                " [rad]'\nplot '" + file + "' nonuniform matrix with image notitle\n";
-    } else {
-      for (int r = 0; r < grid; ++r) d << m.q0_rad[static_cast<size_t>(r)] << ' ' << m.values_kg_m2(r, 0) << '\n';
-      panels += "set title '" + title + "'\nset xlabel 'q " + names[static_cast<size_t>(axes[0])] +
-                " [rad]'\nset ylabel 'kg m^2'\nplot '" + file + "' using 1:2 with lines lw 2 notitle\n";
-    }
-    job->data.emplace_back(file, d.str());
-    ++count;
-  }
-  if (count == 0) {
-    *why = "no joint's link inertia changes over the workspace: nothing to map";
-    return false;
-  }
-  job->script = "set multiplot layout " + std::to_string(count) + ",1 title 'Link inertia over the workspace: " +
-                cfg.arm.name + " (other joints at 0)'\nset grid\nset palette rgbformulae 33,13,10\n" + panels +
-                "unset multiplot\n";
-  job->terminal = "svg size 900," + std::to_string(420 * count) + " dynamic noenhanced font 'Helvetica,12'";
-  return true;
 }
 
 }  // namespace jointdyn::pipeline

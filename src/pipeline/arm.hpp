@@ -8,7 +8,6 @@
 #include "analysis/arm_workspace.hpp"
 #include "io/arm_config.hpp"
 #include "io/output.hpp"
-#include "io/plot.hpp"
 
 namespace jointdyn::pipeline {
 
@@ -64,10 +63,5 @@ WorkspaceRun run_workspace(const io::ArmConfig& cfg, const WorkspaceRequest& req
 //! "q_at_coupling_max", "checks" (search only: per extreme {"refinements", "agreeing", "gain"})}]}.
 io::Json workspace_json(const io::ArmConfig& cfg, const WorkspaceRun& run);
 std::string workspace_text(const io::ArmConfig& cfg, const WorkspaceRun& run);
-
-//! gnuplot job with a map of each M_ii over the (up to two) joints after it that change it:
-//! a heat map over two joints, a curve over one; a joint whose M_ii is constant gets no panel.
-//! `grid` points per axis. Returns false (and says why) when no M_ii changes at all.
-bool workspace_plot_job(const io::ArmConfig& cfg, int grid, io::PlotJob* job, std::string* why);
 
 }  // namespace jointdyn::pipeline

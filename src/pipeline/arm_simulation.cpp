@@ -1,5 +1,5 @@
 // jointdyn/pipeline/arm_simulation.cpp: the request checked against the arm, both runs, their
-// figures, and the JSON / text / CSV / plot of `jointdyn arm --simulate`.
+// figures, and the JSON / text / CSV of `jointdyn arm --simulate` (its plot: pipeline/figures.hpp).
 #include "pipeline/arm_simulation.hpp"
 
 #include <algorithm>
@@ -435,27 +435,6 @@ std::string arm_simulation_csv(const ArmSimulateResult& r) {
     o << "\n";
   }
   return o.str();
-}
-
-io::PlotJob arm_simulation_plot(const ArmSimulateResult& r) {
-  io::PlotJob job;
-  const size_t n = r.joints.size();
-  job.data.push_back({"sim.csv", arm_simulation_csv(r)});
-  std::ostringstream s;
-  job.terminal = "svg size 900," + std::to_string(std::max<size_t>(640, 260 * n)) + " dynamic noenhanced font 'Helvetica,12'";
-  s << "set datafile separator ','\nset multiplot layout " << n << ",1 title 'jointdyn arm --simulate: coupled vs independent joints'\n"
-    << "set grid\nset key bottom right\nset ylabel 'position [rad]'\n";
-  for (size_t j = 0; j < n; ++j) {
-    const ArmJointSummary& js = r.joints[j];
-    if (j + 1 == n) s << "set xlabel 'time [s]'\n";
-    s << "set title '" << js.name << "'\n"
-      << "plot 'sim.csv' every ::1 using 1:" << 2 + 4 * j << " with lines lw 2 lc rgb 'blue' title 'coupled', "
-      << "'sim.csv' every ::1 using 1:" << 2 + 4 * n + j << " with lines lw 2 dt 2 lc rgb 'red' title 'independent', "
-      << "'sim.csv' every ::1 using 1:" << 2 + 5 * n + 2 * j << " with lines lc rgb 'gray' title 'reference'\n";
-  }
-  s << "unset multiplot\n";
-  job.script = s.str();
-  return job;
 }
 
 }  // namespace jointdyn::pipeline

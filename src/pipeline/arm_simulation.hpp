@@ -1,8 +1,8 @@
 // jointdyn/pipeline/arm_simulation.hpp: `jointdyn arm CONFIG --simulate` (issue 12 item 4): the
 // coupled arm under its position loops beside the independent-joint prediction of the same steps
 // (analysis/arm_simulation.hpp states both models), per-joint step figures, and the run's JSON,
-// CSV and plot. Works on any model::RigidBodyDynamics (the KDL arm, or a closed form in tests);
-// writes nothing itself (the command stages the files in an io::OutputSet).
+// text and CSV (its plot: pipeline/figures.hpp). Works on any model::RigidBodyDynamics (the KDL
+// arm, or a closed form in tests); writes nothing itself (the command stages the files in an io::OutputSet).
 #pragma once
 #include <limits>
 #include <string>
@@ -12,7 +12,6 @@
 #include "core/display_units.hpp"
 #include "io/arm_config.hpp"
 #include "io/output.hpp"
-#include "io/plot.hpp"
 #include "pipeline/arm_held.hpp"
 
 namespace jointdyn::pipeline {
@@ -99,8 +98,5 @@ std::string arm_simulation_text(const ArmSimulateResult& r, const units::Display
 //! <name>_voltage_V (the coupled run, applied), then per joint <name>_independent_position_rad,
 //! then per joint <name>_reference_rad and <name>_command_V (before the amplifier).
 std::string arm_simulation_csv(const ArmSimulateResult& r);
-
-//! One panel per joint: coupled and independent position against time, and the reference.
-io::PlotJob arm_simulation_plot(const ArmSimulateResult& r);
 
 }  // namespace jointdyn::pipeline

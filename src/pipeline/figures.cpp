@@ -7,6 +7,8 @@
 
 #include <tuple>
 
+#include "analysis/arm_workspace.hpp"
+#include "model/arm_dynamics.hpp"
 #include "model/joint.hpp"
 #include "model/joint_fields.hpp"
 #include "pipeline/design_json.hpp"
@@ -94,19 +96,23 @@ std::vector<io::LineChart> fit_trace_charts(const identify::FitSummary& s, const
 //! Magnitude and phase charts with the margins marked.
 std::vector<io::LineChart> bode_charts(const std::string& name, const model::TransferFunction& loop,
                                      const analysis::Margins& m,
-                                     const std::vector<analysis::FrequencyPoint>& bode) {
+                                     const std::vector<analysis::FrequencyPoint>& bode,
+                                     const units::DisplayUnits& shown) {
+  const units::Quantity hz = units::Quantity::Frequency;
+  const double k = shown.show(hz, 1.0);  // shown frequency = k * w_rad_s
+  const std::string wu = std::string(" ") + shown.label(hz);
   io::LineChart mag, ph;
   mag.id = "bode-magnitude-" + figure_slug(name);
   ph.id = "bode-phase-" + figure_slug(name);
   mag.title = "Bode magnitude of joint " + name + "'s open loop";
   ph.title = "Bode phase of joint " + name + "'s open loop";
-  mag.x = ph.x = {"frequency", "rad/s", true};
+  mag.x = ph.x = {"frequency", shown.label(hz), true};
   mag.y = {"magnitude", "dB"};
   ph.y = {"phase", "deg"};
   io::ChartSeries sm{"|G(jw)|", {}, {}, "#1f4e99", 2.0, false}, sp{"arg G(jw)", {}, {}, "#1f4e99", 2.0, false};
   for (const auto& p : bode) {
-    sm.x.push_back(p.w_rad_s), sm.y.push_back(p.magnitude_dB);
-    sp.x.push_back(p.w_rad_s), sp.y.push_back(p.phase_deg);
+    sm.x.push_back(k * p.w_rad_s), sm.y.push_back(p.magnitude_dB);
+    sp.x.push_back(k * p.w_rad_s), sp.y.push_back(p.phase_deg);
   }
   mag.series.push_back(sm);
   ph.series.push_back(sp);
@@ -114,22 +120,102 @@ std::vector<io::LineChart> bode_charts(const std::string& name, const model::Tra
   const bool has_gm = std::isfinite(m.gm_dB) && std::isfinite(m.wg_rad_s);
   const bool has_pm = std::isfinite(m.pm_deg) && std::isfinite(m.wp_rad_s);
   if (has_gm) {
-    mag.segments.push_back({m.wg_rad_s, -m.gm_dB, m.wg_rad_s, 0.0, "GM = " + format_number(m.gm_dB, 4) + " dB", "#c0392b"});
-    mag.rules.push_back({true, m.wg_rad_s, "wg = " + format_number(m.wg_rad_s, 4) + " rad/s", "#c0392b"});
-    ph.rules.push_back({true, m.wg_rad_s, "phase crossover wg", "#c0392b"});
+    const double wg = k * m.wg_rad_s;
+    mag.segments.push_back({wg, -m.gm_dB, wg, 0.0, "GM = " + format_number(m.gm_dB, 4) + " dB", "#c0392b"});
+    mag.rules.push_back({true, wg, "wg = " + format_number(wg, 4) + wu, "#c0392b"});
+    ph.rules.push_back({true, wg, "phase crossover wg", "#c0392b"});
     const auto at = analysis::frequency_response(loop, {m.wg_rad_s});
-    ph.points.push_back({m.wg_rad_s, at[0].phase_deg, "", "#c0392b"});
+    ph.points.push_back({wg, at[0].phase_deg, "", "#c0392b"});
   }
   if (has_pm) {
+    const double wp = k * m.wp_rad_s;
     const auto at = analysis::frequency_response(loop, {m.wp_rad_s});
     const double phase = at[0].phase_deg, ref = phase - m.pm_deg;
     ph.rules.push_back({false, ref, format_number(ref, 4) + " deg", "#555555"});
-    ph.segments.push_back({m.wp_rad_s, ref, m.wp_rad_s, phase, "PM = " + format_number(m.pm_deg, 4) + " deg", "#1a7f37"});
-    ph.rules.push_back({true, m.wp_rad_s, "wp = " + format_number(m.wp_rad_s, 4) + " rad/s", "#1a7f37"});
-    mag.rules.push_back({true, m.wp_rad_s, "gain crossover wp", "#1a7f37"});
-    mag.points.push_back({m.wp_rad_s, 0.0, "", "#1a7f37"});
+    ph.segments.push_back({wp, ref, wp, phase, "PM = " + format_number(m.pm_deg, 4) + " deg", "#1a7f37"});
+    ph.rules.push_back({true, wp, "wp = " + format_number(wp, 4) + wu, "#1a7f37"});
+    mag.rules.push_back({true, wp, "gain crossover wp", "#1a7f37"});
+    mag.points.push_back({wp, 0.0, "", "#1a7f37"});
   }
   return {mag, ph};
+}
+
+Figure arm_step_figure(const ArmSimulateResult& r) {
+  Figure f;
+  f.title = "jointdyn arm --simulate: coupled vs independent joints";
+  const analysis::ArmTrajectory& c = r.coupled;
+  for (size_t j = 0; j < r.joints.size(); ++j) {
+    io::LineChart p;
+    p.id = "arm-step-" + figure_slug(r.joints[j].name);
+    p.title = r.joints[j].name;
+    p.x = {"time", "s"};
+    p.y = {"position", "rad"};
+    const Eigen::Index col = static_cast<Eigen::Index>(j);
+    const Eigen::Index n = std::min<Eigen::Index>(static_cast<Eigen::Index>(c.samples()), c.q_rad.rows());
+    std::vector<double> t, q, qi, ref;
+    for (Eigen::Index k = 0; k < n; ++k) {
+      t.push_back(c.t_s[static_cast<size_t>(k)]);
+      q.push_back(c.q_rad(k, col));
+      qi.push_back(k < r.independent.q_rad.rows() ? r.independent.q_rad(k, col) : std::nan(""));
+      ref.push_back(k < c.q_ref_rad.rows() ? c.q_ref_rad(k, col) : std::nan(""));
+    }
+    p.series.push_back({"coupled", t, q, "#0000ff", 3.0, false});
+    p.series.push_back({"independent", t, qi, "#ff0000", 3.0, true});
+    p.series.push_back({"reference", t, ref, "#808080", 1.5, false});
+    f.panels.push_back(std::move(p));
+  }
+  return f;
+}
+
+Figure workspace_inertia_figure(const io::ArmConfig& cfg, int grid) {
+  const model::ArmDynamics dyn(cfg.arm);
+  const auto limits = analysis::joint_limits(cfg.arm);
+  std::vector<std::string> names;
+  for (const auto* s : cfg.arm.moving()) names.push_back(s->joint_name);
+  const int n = dyn.dof();
+  Eigen::VectorXd rest(n);
+  for (int k = 0; k < n; ++k) {
+    const auto& l = limits[static_cast<size_t>(k)];
+    rest[k] = (l.min_rad <= 0.0 && l.max_rad >= 0.0) ? 0.0 : 0.5 * (l.min_rad + l.max_rad);
+  }
+  Figure f;
+  f.title = "Link inertia over the workspace: " + cfg.arm.name + " (other joints at 0)";
+  const auto q_axis = [&](int k) { return io::ChartAxis{"q " + names[static_cast<size_t>(k)], "rad"}; };
+  for (int i = 0; i < n; ++i) {
+    std::vector<int> axes;
+    for (int k = i + 1; k < n && axes.size() < 2; ++k)
+      if (limits[static_cast<size_t>(k)].max_rad > limits[static_cast<size_t>(k)].min_rad) axes.push_back(k);
+    if (axes.empty()) continue;
+    const auto m = analysis::inertia_map(dyn, limits, i, axes, rest, grid);
+    if (m.values_kg_m2.maxCoeff() - m.values_kg_m2.minCoeff() <= 1e-12 * std::abs(m.values_kg_m2.maxCoeff())) continue;
+    const std::string ii = std::to_string(i + 1) + std::to_string(i + 1);
+    const std::string title = "M_" + ii + " (" + names[static_cast<size_t>(i)] + ") [kg m^2]";
+    if (axes.size() == 2) {  // values(r, c) at q[axes[0]] = q0[r], q[axes[1]] = q1[c]: rows along y
+      io::HeatMap h;
+      h.id = "workspace-M" + ii;
+      h.title = title;
+      h.x = q_axis(axes[1]);
+      h.y = q_axis(axes[0]);
+      h.value_label = "M_" + ii + " [kg m^2]";
+      h.excluded_label = "";
+      h.boundary_label = "";
+      h.xs = m.q1_rad, h.ys = m.q0_rad;
+      for (Eigen::Index r = 0; r < m.values_kg_m2.rows(); ++r)
+        for (Eigen::Index c = 0; c < m.values_kg_m2.cols(); ++c) h.values.push_back(m.values_kg_m2(r, c));
+      f.panels.push_back(std::move(h));
+    } else {
+      io::LineChart c;
+      c.id = "workspace-M" + ii;
+      c.title = title;
+      c.x = q_axis(axes[0]);
+      c.y = {"M_" + ii, "kg m^2"};
+      std::vector<double> v;
+      for (Eigen::Index r = 0; r < m.values_kg_m2.rows(); ++r) v.push_back(m.values_kg_m2(r, 0));
+      c.series.push_back({"", m.q0_rad, v, "#1f77b4", 3.0, false});
+      f.panels.push_back(std::move(c));
+    }
+  }
+  return f;
 }
 
 //! The design map: a heat map over two variables, or the objective along one.

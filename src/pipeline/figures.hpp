@@ -26,10 +26,30 @@ std::vector<io::LineChart> fit_trace_charts(const identify::FitSummary& s, const
                                             const units::DisplayUnits& shown = {});
 
 //! Bode magnitude and phase of an open loop with GM marked at the phase crossover and PM at the gain
-//! crossover (m: the loop's margins; bode: its response on a grid).
+//! crossover (m: the loop's margins; bode: its response on a grid). Frequencies (the axis, the
+//! marks and their labels) in shown's unit: rad/s, or Hz with `--units Hz`. Used by the report and
+//! `jointdyn bode --plot` (two panels per loop). Ids "bode-magnitude-<name>", "bode-phase-<name>".
 std::vector<io::LineChart> bode_charts(const std::string& name, const model::TransferFunction& loop,
                                        const analysis::Margins& m,
-                                       const std::vector<analysis::FrequencyPoint>& bode);
+                                       const std::vector<analysis::FrequencyPoint>& bode,
+                                       const units::DisplayUnits& shown = {});
+
+//! A picture for --plot: its title and its panels, top to bottom (io::gnuplot_job draws it).
+struct Figure {
+  std::string title;
+  std::vector<io::ChartPanel> panels;
+};
+
+//! `arm --simulate --plot` of steps: per joint (id "arm-step-<joint>", title the joint's name) its
+//! position [rad] against time [s]: series "coupled", "independent" (dashed) and "reference".
+Figure arm_step_figure(const ArmSimulateResult& r);
+
+//! `arm --workspace --plot`: per joint i whose link inertia M_ii changes, a map of M_ii (links
+//! only) over the (up to two) moving joints after it, the others at 0 (or mid-range when 0 is
+//! outside their limits), `grid` points per axis: a heat map on linear q axes [rad] over two
+//! joints (x the second, y the first), a curve over one. Ids "workspace-M<i+1><i+1>"; titles
+//! "M_ii (<joint>) [kg m^2]". No panel (empty panels) when no M_ii changes at all.
+Figure workspace_inertia_figure(const io::ArmConfig& cfg, int grid);
 
 //! The design map: a heat map over two variables (feasible region, boundary, optimum), or the
 //! objective along one variable (feasible part thick, optimum marked).
