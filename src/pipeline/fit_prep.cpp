@@ -24,139 +24,180 @@ identify::LossKind loss_of(const std::string& name, const std::string& flag) {
   return k;
 }
 
-// The flags of the voltage-driven path that mean nothing to IDIM-LS: refused, with the reason.
-void refuse_inapplicable(const FitSettings& a, const io::ExperimentConfig& cfg) {
-  struct Flag {
-    const char* name;
-    bool given;
-    const char* why;
-  };
-  const Flag flags[] = {
-      {"--initial", !a.initial.empty(),
-       "IDIM-LS is linear least squares, solved in one step: it has no start value (hold a parameter at a value "
-       "with --fix NAME=VALUE)"},
-      {"--bound", !a.bound.empty(),
-       "IDIM-LS is unconstrained linear least squares (hold a parameter at a value with --fix NAME=VALUE)"},
-      {"--untie-ke", a.untie_ke,
-       "the record carries no back-EMF: R, L and Ke never enter a current-, torque- or force-driven record"},
-      {"--estimate-x0", a.estimate_x0,
-       "IDIM-LS differentiates the measured position; it does not simulate from an initial state"},
-      {"--estimate-offsets", a.estimate_offsets,
-       "a constant force or torque is the model's offset term (experiment.friction.offset); a position offset "
-       "does not enter the derivatives"},
-      {"--remove-mean", a.remove_mean,
-       "the record is used as logged: removing the mean would change the Coulomb friction and offset terms"},
-      {"--starts", a.starts > 0, "linear least squares has one solution: there are no restarts"},
-      {"--seed", a.seed >= 0, "linear least squares has no random restarts to seed"},
-      {"--coulomb", a.coulomb,
-       "Coulomb friction is a term of the IDIM-LS model already: experiment.friction.coulomb (true by default)"},
-      {"--voltage-offset", a.voltage_offset,
-       "the input is a current, torque or force command: its offset is the model's offset term "
-       "(experiment.friction.offset)"},
-      {"--dead-zone", a.dead_zone, "a dead zone acts on a voltage; the logged input here drives the force directly"},
-      {"--input-delay", a.input_delay >= 0,
-       "IDIM-LS differentiates the measured position and filters it with zero phase: a whole-sample delay of the "
-       "input is not part of its model (the voltage-driven simulation has it)"},
-      {"--estimate-delay", a.estimate_delay >= 0,
-       "IDIM-LS differentiates the measured position and filters it with zero phase: a whole-sample delay of the "
-       "input is not part of its model (the voltage-driven simulation has it)"},
-      {"--gear-ratio", a.gear_ratio > 0,
-       "the transmission is in experiment.drive_gain (force or torque per unit of the logged input), and J, B, Fc "
-       "are those the input sees"},
-  };
-  for (const auto& f : flags)
-    if (f.given)
-      throw InputError("", std::string(f.name) + " does not apply to a " + io::to_string(cfg.input) +
-                               "-driven (IDIM-LS) fit: " + f.why);
+constexpr const char* kLossScaleNeedsRobustLoss =
+    "--loss-scale applies to a robust loss: add --loss huber or --loss cauchy (the squared loss has no scale)";
+
+// What a given setting records in the config's sources, in order: (key, value text), each with the
+// origin "cli (FLAG)".
+using Recorded = std::vector<std::pair<std::string, std::string>>;
+
+// One row per command-line fit setting: its flag, whether it was given, what it does to the config
+// (sets its options, returns what to record), whether it is a joint-model setting (an arm fit
+// refuses it), and why a current-, torque- or force-driven (IDIM-LS) fit refuses it (nullptr: that
+// path takes it, in prepare_mechanical). The rows run in order (a later row may check an earlier
+// one: --loss-scale the loss, --coulomb the --fix of Fc); adding a fit setting is one row.
+struct SettingRow {
+  const char* flag;
+  bool (*given)(const FitSettings&);
+  Recorded (*apply)(const FitSettings&, io::FitConfig*);
+  bool joint_setting;
+  const char* idim_refusal;
+};
+
+constexpr const char* kNoDelay =
+    "IDIM-LS differentiates the measured position and filters it with zero phase: a whole-sample delay of the "
+    "input is not part of its model (the voltage-driven simulation has it)";
+
+// --coulomb, --voltage-offset, --dead-zone: estimate the motor term t (refused when --fix holds it).
+Recorded estimate_motor_term(int t, const char* key, const char* flag, identify::FitOptions* o) {
+  const size_t i = static_cast<size_t>(t);
+  if (o->motor_terms_given[i] != 0.0 && !o->estimate_motor_terms[i])
+    throw InputError(flag, std::string("estimates ") + identify::motor_term_name(t) +
+                               ", which --fix holds at a value: give one of the two");
+  o->estimate_motor_terms[i] = true;
+  return {{key, "true"}};
 }
 
-// --coulomb, --voltage-offset, --dead-zone, --input-delay, --estimate-delay over the config.
-void apply_motor_flags(const FitSettings& a, identify::FitOptions* o, io::ConfigSources* src) {
-  const std::pair<bool, int> terms[] = {{a.coulomb, identify::kFc}, {a.voltage_offset, identify::kOffset},
-                                        {a.dead_zone, identify::kDeadzone}};
-  const char* keys[] = {"coulomb", "voltage_offset", "dead_zone"};
-  const char* flags[] = {"--coulomb", "--voltage-offset", "--dead-zone"};
-  for (const auto& [on, t] : terms) {
-    if (!on) continue;
-    if (o->motor_terms_given[static_cast<size_t>(t)] != 0.0 && !o->estimate_motor_terms[static_cast<size_t>(t)])
-      throw InputError(std::string(flags[t]), std::string("estimates ") + identify::motor_term_name(t) +
-                                                  ", which --fix holds at a value: give one of the two");
-    o->estimate_motor_terms[static_cast<size_t>(t)] = true;
-    src->set(std::string("identify.") + keys[t], "true", std::string("cli (") + flags[t] + ")");
-  }
-  if (a.input_delay >= 0 && a.estimate_delay >= 0)
-    throw InputError("--input-delay", "gives the delay and --estimate-delay estimates it: give one of the two");
-  if (a.input_delay >= 0) {
-    o->input_delay_samples = a.input_delay;
-    o->max_input_delay_samples = -1;
-    src->set("identify.input_delay_samples", std::to_string(a.input_delay), "cli (--input-delay)");
-  }
-  if (a.estimate_delay >= 0) {
-    o->max_input_delay_samples = a.estimate_delay;
-    o->input_delay_samples = 0;
-    src->set("identify.max_input_delay_samples", std::to_string(a.estimate_delay), "cli (--estimate-delay)");
-  }
+const SettingRow kSettings[] = {
+    {"--fix", [](const FitSettings& a) { return !a.fix.empty(); },
+     [](const FitSettings& a, io::FitConfig* c) {
+       Recorded r;
+       for (const auto& f : a.fix) {
+         int t = -1;
+         double tv = 0;
+         if (io::parse_motor_term_assignment(f, "--fix", &t, &tv)) {
+           c->options.motor_terms_given[static_cast<size_t>(t)] = tv;
+           c->options.estimate_motor_terms[static_cast<size_t>(t)] = false;
+           r.emplace_back(std::string("identify.fix.") + identify::motor_term_name(t), io::format_double(tv));
+           continue;
+         }
+         const auto [i, v] = io::parse_param_assignment(f, "--fix");
+         c->options.fixed[static_cast<size_t>(i)] = v;
+         r.emplace_back(std::string("identify.fix.") + identify::param_name(i), io::format_double(v));
+       }
+       return r;
+     },
+     true, nullptr},
+    {"--initial", [](const FitSettings& a) { return !a.initial.empty(); },
+     [](const FitSettings& a, io::FitConfig* c) {
+       Recorded r;
+       for (const auto& f : a.initial) {
+         const auto [i, v] = io::parse_param_assignment(f, "--initial");
+         c->options.initial[static_cast<size_t>(i)] = v;
+         r.emplace_back(std::string("identify.initial.") + identify::param_name(i), io::format_double(v));
+       }
+       return r;
+     },
+     true,
+     "IDIM-LS is linear least squares, solved in one step: it has no start value (hold a parameter at a value "
+     "with --fix NAME=VALUE)"},
+    {"--bound", [](const FitSettings& a) { return !a.bound.empty(); },
+     [](const FitSettings& a, io::FitConfig* c) {
+       Recorded r;
+       for (const auto& b : a.bound) io::parse_param_bound(b, "--bound", &c->options), r.emplace_back("identify.bounds", b);
+       return r;
+     },
+     true, "IDIM-LS is unconstrained linear least squares (hold a parameter at a value with --fix NAME=VALUE)"},
+    {"--untie-ke", [](const FitSettings& a) { return a.untie_ke; },
+     [](const FitSettings&, io::FitConfig* c) { return c->options.tie_ke_to_kt = false, Recorded{{"identify.untie_ke", "true"}}; },
+     true, "the record carries no back-EMF: R, L and Ke never enter a current-, torque- or force-driven record"},
+    {"--estimate-x0", [](const FitSettings& a) { return a.estimate_x0; },
+     [](const FitSettings&, io::FitConfig* c) { return c->options.estimate_x0 = true, Recorded{{"identify.estimate_x0", "true"}}; },
+     true, "IDIM-LS differentiates the measured position; it does not simulate from an initial state"},
+    {"--estimate-offsets", [](const FitSettings& a) { return a.estimate_offsets; },
+     [](const FitSettings&, io::FitConfig* c) {
+       return c->options.estimate_offsets = true, Recorded{{"identify.estimate_offsets", "true"}};
+     },
+     true,
+     "a constant force or torque is the model's offset term (experiment.friction.offset); a position offset "
+     "does not enter the derivatives"},
+    {"--remove-mean", [](const FitSettings& a) { return a.remove_mean; },
+     [](const FitSettings&, io::FitConfig* c) { return c->data.remove_mean = true, Recorded{{"data.remove_mean", "true"}}; },
+     true, "the record is used as logged: removing the mean would change the Coulomb friction and offset terms"},
+    {"--loss", [](const FitSettings& a) { return !a.loss.empty(); },
+     [](const FitSettings& a, io::FitConfig* c) {
+       return c->options.loss = loss_of(a.loss, "--loss"), Recorded{{"identify.loss", a.loss}};
+     },
+     true, nullptr},
+    {"--loss-scale", [](const FitSettings& a) { return a.loss_scale > 0; },
+     [](const FitSettings& a, io::FitConfig* c) {
+       if (c->options.loss == identify::LossKind::Squared) throw InputError("", kLossScaleNeedsRobustLoss);
+       return c->options.loss_scale = a.loss_scale, Recorded{{"identify.loss_scale", io::format_double(a.loss_scale)}};
+     },
+     true, nullptr},
+    {"--coulomb", [](const FitSettings& a) { return a.coulomb; },
+     [](const FitSettings&, io::FitConfig* c) {
+       return estimate_motor_term(identify::kFc, "identify.coulomb", "--coulomb", &c->options);
+     },
+     true, "Coulomb friction is a term of the IDIM-LS model already: experiment.friction.coulomb (true by default)"},
+    {"--voltage-offset", [](const FitSettings& a) { return a.voltage_offset; },
+     [](const FitSettings&, io::FitConfig* c) {
+       return estimate_motor_term(identify::kOffset, "identify.voltage_offset", "--voltage-offset", &c->options);
+     },
+     true,
+     "the input is a current, torque or force command: its offset is the model's offset term "
+     "(experiment.friction.offset)"},
+    {"--dead-zone", [](const FitSettings& a) { return a.dead_zone; },
+     [](const FitSettings&, io::FitConfig* c) {
+       return estimate_motor_term(identify::kDeadzone, "identify.dead_zone", "--dead-zone", &c->options);
+     },
+     true, "a dead zone acts on a voltage; the logged input here drives the force directly"},
+    {"--input-delay", [](const FitSettings& a) { return a.input_delay >= 0; },
+     [](const FitSettings& a, io::FitConfig* c) {
+       if (a.estimate_delay >= 0)
+         throw InputError("--input-delay", "gives the delay and --estimate-delay estimates it: give one of the two");
+       c->options.input_delay_samples = a.input_delay;
+       c->options.max_input_delay_samples = -1;
+       return Recorded{{"identify.input_delay_samples", std::to_string(a.input_delay)}};
+     },
+     true, kNoDelay},
+    {"--estimate-delay", [](const FitSettings& a) { return a.estimate_delay >= 0; },
+     [](const FitSettings& a, io::FitConfig* c) {
+       c->options.max_input_delay_samples = a.estimate_delay;
+       c->options.input_delay_samples = 0;
+       return Recorded{{"identify.max_input_delay_samples", std::to_string(a.estimate_delay)}};
+     },
+     true, kNoDelay},
+    {"--starts", [](const FitSettings& a) { return a.starts > 0; },
+     [](const FitSettings& a, io::FitConfig* c) {
+       return c->options.max_starts = a.starts, Recorded{{"identify.starts", std::to_string(a.starts)}};
+     },
+     true, "linear least squares has one solution: there are no restarts"},
+    {"--seed", [](const FitSettings& a) { return a.seed >= 0; },
+     [](const FitSettings& a, io::FitConfig* c) {
+       return c->options.seed = static_cast<unsigned>(a.seed), Recorded{{"identify.seed", std::to_string(a.seed)}};
+     },
+     true, "linear least squares has no random restarts to seed"},
+    {"--gear-ratio", [](const FitSettings& a) { return a.gear_ratio > 0; },
+     [](const FitSettings& a, io::FitConfig* c) {
+       return c->options.gear_ratio = a.gear_ratio, Recorded{{"identify.gear_ratio", io::format_double(a.gear_ratio)}};
+     },
+     true,
+     "the transmission is in experiment.drive_gain (force or torque per unit of the logged input), and J, B, Fc "
+     "are those the input sees"},
+    {"--data", [](const FitSettings& a) { return !a.data.empty(); },
+     [](const FitSettings& a, io::FitConfig*) {
+       std::string t;
+       for (const auto& f : a.data) t += (t.empty() ? "" : ", ") + f;
+       return Recorded{{"data.files", "[" + t + "]"}};
+     },
+     false, nullptr},
+};
+
+// The settings of the voltage-driven path that mean nothing to IDIM-LS: refused, with the reason.
+void refuse_inapplicable(const FitSettings& a, const io::ExperimentConfig& cfg) {
+  for (const SettingRow& row : kSettings)
+    if (row.idim_refusal && row.given(a))
+      throw InputError("", std::string(row.flag) + " does not apply to a " + io::to_string(cfg.input) +
+                               "-driven (IDIM-LS) fit: " + row.idim_refusal);
 }
 
 }  // namespace
 
-
 void apply_fit_settings(const FitSettings& a, io::FitConfig* c) {
-  io::FitConfig& cfg = *c;
-  auto& o = cfg.options;
-  for (const auto& f : a.fix) {
-    int t = -1;
-    double tv = 0;
-    if (io::parse_motor_term_assignment(f, "--fix", &t, &tv)) {
-      o.motor_terms_given[static_cast<size_t>(t)] = tv;
-      o.estimate_motor_terms[static_cast<size_t>(t)] = false;
-      cfg.sources.set(std::string("identify.fix.") + identify::motor_term_name(t), io::format_double(tv), "cli (--fix)");
-      continue;
-    }
-    const auto [i, v] = io::parse_param_assignment(f, "--fix");
-    o.fixed[static_cast<size_t>(i)] = v;
-    cfg.sources.set(std::string("identify.fix.") + identify::param_name(i), io::format_double(v), "cli (--fix)");
-  }
-  for (const auto& f : a.initial) {
-    const auto [i, v] = io::parse_param_assignment(f, "--initial");
-    o.initial[static_cast<size_t>(i)] = v;
-    cfg.sources.set(std::string("identify.initial.") + identify::param_name(i), io::format_double(v), "cli (--initial)");
-  }
-  for (const auto& b : a.bound) {
-    io::parse_param_bound(b, "--bound", &o);
-    cfg.sources.set("identify.bounds", b, "cli (--bound)");
-  }
-  // The switches: each given one sets its option and records its origin.
-  struct Switch {
-    bool given;
-    bool* target;
-    bool value;
-    const char* key;
-    const char* flag;
-  };
-  const Switch switches[] = {{a.untie_ke, &o.tie_ke_to_kt, false, "identify.untie_ke", "--untie-ke"},
-                             {a.estimate_x0, &o.estimate_x0, true, "identify.estimate_x0", "--estimate-x0"},
-                             {a.estimate_offsets, &o.estimate_offsets, true, "identify.estimate_offsets",
-                              "--estimate-offsets"},
-                             {a.remove_mean, &cfg.data.remove_mean, true, "data.remove_mean", "--remove-mean"}};
-  for (const Switch& sw : switches)
-    if (sw.given) *sw.target = sw.value, cfg.sources.set(sw.key, "true", std::string("cli (") + sw.flag + ")");
-  if (!a.loss.empty()) o.loss = loss_of(a.loss, "--loss"), cfg.sources.set("identify.loss", a.loss, "cli (--loss)");
-  if (a.loss_scale > 0) {
-    if (o.loss == identify::LossKind::Squared)
-      throw InputError("", "--loss-scale applies to a robust loss: add --loss huber or --loss cauchy (the squared "
-                           "loss has no scale)");
-    o.loss_scale = a.loss_scale, cfg.sources.set("identify.loss_scale", io::format_double(a.loss_scale), "cli (--loss-scale)");
-  }
-  apply_motor_flags(a, &o, &cfg.sources);
-  if (a.starts > 0) o.max_starts = a.starts, cfg.sources.set("identify.starts", std::to_string(a.starts), "cli (--starts)");
-  if (a.seed >= 0) o.seed = static_cast<unsigned>(a.seed), cfg.sources.set("identify.seed", std::to_string(a.seed), "cli (--seed)");
-  if (a.gear_ratio > 0) o.gear_ratio = a.gear_ratio, cfg.sources.set("identify.gear_ratio", io::format_double(a.gear_ratio), "cli (--gear-ratio)");
-  if (!a.data.empty()) {
-    std::string t;
-    for (const auto& f : a.data) t += (t.empty() ? "" : ", ") + f;
-    cfg.sources.set("data.files", "[" + t + "]", "cli (--data)");
-  }
+  for (const SettingRow& row : kSettings)
+    if (row.given(a))
+      for (const auto& [key, value] : row.apply(a, c)) c->sources.set(key, value, std::string("cli (") + row.flag + ")");
 }
 
 PreparedFit prepare_fit_records(const io::FitConfig& cfg, std::vector<identify::Measurement> records,
@@ -223,9 +264,7 @@ PreparedFit prepare_mechanical(const FitSettings& a, bool settings_only, const F
   }
   if (!a.loss.empty()) cfg.idim.loss = loss_of(a.loss, "--loss"), cfg.sources.set("loss", a.loss, "cli (--loss)");
   if (a.loss_scale > 0) {
-    if (cfg.idim.loss == identify::LossKind::Squared)
-      throw InputError("", "--loss-scale applies to a robust loss: add --loss huber or --loss cauchy (the squared "
-                           "loss has no scale)");
+    if (cfg.idim.loss == identify::LossKind::Squared) throw InputError("", kLossScaleNeedsRobustLoss);
     cfg.idim.loss_scale = a.loss_scale;
     cfg.sources.set("loss_scale", io::format_double(a.loss_scale), "cli (--loss-scale)");
   }
@@ -265,16 +304,9 @@ PreparedFit prepare_fit(const FitSettings& s, bool settings_only, const FitNoteF
 }
 
 std::vector<std::string> given_joint_settings(const FitSettings& a) {
-  const std::pair<const char*, bool> flags[] = {
-      {"--fix", !a.fix.empty()}, {"--initial", !a.initial.empty()}, {"--bound", !a.bound.empty()},
-      {"--untie-ke", a.untie_ke}, {"--estimate-x0", a.estimate_x0}, {"--estimate-offsets", a.estimate_offsets},
-      {"--remove-mean", a.remove_mean}, {"--coulomb", a.coulomb}, {"--voltage-offset", a.voltage_offset},
-      {"--dead-zone", a.dead_zone}, {"--input-delay", a.input_delay >= 0}, {"--estimate-delay", a.estimate_delay >= 0},
-      {"--loss", !a.loss.empty()}, {"--loss-scale", a.loss_scale > 0}, {"--starts", a.starts > 0},
-      {"--seed", a.seed >= 0}, {"--gear-ratio", a.gear_ratio > 0}};
   std::vector<std::string> given;
-  for (const auto& [name, on] : flags)
-    if (on) given.push_back(name);
+  for (const SettingRow& row : kSettings)
+    if (row.joint_setting && row.given(a)) given.push_back(row.flag);
   return given;
 }
 
