@@ -54,6 +54,11 @@ const char* to_string(ProfileShape s) {
   }
   return "?";
 }
+bool parse_profile_shape(const std::string& word, ProfileShape* out) {
+  for (ProfileShape s : {ProfileShape::Step, ProfileShape::MinimumJerk, ProfileShape::Trapezoid, ProfileShape::Table})
+    if (word == to_string(s)) return *out = s, true;
+  return false;
+}
 
 ReferencePoint JointProfile::at(double t) const {
   switch (shape) {

@@ -16,7 +16,9 @@
 namespace jointdyn::analysis {
 
 enum class ProfileShape { Step, MinimumJerk, Trapezoid, Table };
-const char* to_string(ProfileShape s);
+const char* to_string(ProfileShape s);  //!< "step", "minimum-jerk", "trapezoid", "table"
+//! The inverse of to_string; false when the word is none of them.
+bool parse_profile_shape(const std::string& word, ProfileShape* out);
 
 //! The reference of one joint at one instant.
 struct ReferencePoint {

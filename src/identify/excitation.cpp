@@ -10,6 +10,20 @@
 
 namespace jointdyn::identify {
 
+const char* to_string(InputKind k) {
+  switch (k) {
+    case InputKind::Step: return "step";
+    case InputKind::Prbs: return "prbs";
+    case InputKind::Chirp: return "chirp";
+  }
+  return "?";
+}
+bool parse_input_kind(const std::string& word, InputKind* out) {
+  for (InputKind k : {InputKind::Step, InputKind::Prbs, InputKind::Chirp})
+    if (word == to_string(k)) return *out = k, true;
+  return false;
+}
+
 bool ExcitationOptions::IsValid(std::string* error) const {
   auto fail = [&](const std::string& m) {
     if (error) *error = m;

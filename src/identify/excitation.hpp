@@ -12,6 +12,9 @@
 namespace jointdyn::identify {
 
 enum class InputKind { Step, Prbs, Chirp };
+const char* to_string(InputKind k);  //!< "step", "prbs", "chirp"
+//! The inverse of to_string; false when the word is none of them.
+bool parse_input_kind(const std::string& word, InputKind* out);
 
 struct ExcitationOptions {
   InputKind kind = InputKind::Step;

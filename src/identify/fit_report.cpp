@@ -71,6 +71,16 @@ const char* to_string(FrfOutput o) {
   }
   return "?";
 }
+bool parse_frf_output(const std::string& word, FrfOutput* out) {
+  for (FrfOutput o : {FrfOutput::Position, FrfOutput::Velocity, FrfOutput::Current})
+    if (word == to_string(o)) return *out = o, true;
+  return false;
+}
+const std::vector<std::string>& frf_output_names() {
+  static const std::vector<std::string> k{to_string(FrfOutput::Position), to_string(FrfOutput::Velocity),
+                                          to_string(FrfOutput::Current)};
+  return k;
+}
 
 namespace {
 std::string num(double v, int sig = 6) { return std::isnan(v) ? "-" : core::format_g(v, sig); }

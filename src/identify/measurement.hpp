@@ -31,6 +31,10 @@ struct Measurement {
 //! Which output a frequency response measures (input is always the voltage).
 enum class FrfOutput { Position, Velocity, Current };
 const char* to_string(FrfOutput o);
+//! The inverse of to_string ("position", "velocity", "current"); false when the word is none of them.
+bool parse_frf_output(const std::string& word, FrfOutput* out);
+//! The words parse_frf_output takes, in enum order.
+const std::vector<std::string>& frf_output_names();
 
 //! One frequency-response record: G(j w) = output / voltage at each frequency.
 struct FrequencyMeasurement {

@@ -62,11 +62,8 @@ ExperimentConfig read_experiment(const YAML::Node& root, const std::string& path
   top.finish();
   MapReader r(top.map("experiment"), path, "experiment", &c.sources);
   c.name = r.string_or("name", "experiment");
-  const std::string in = r.choice_or("input", "force", {"current", "torque", "force"});
-  c.input = in == "current" ? InputKind::Current
-            : in == "torque" ? InputKind::Torque
-            : in == "force"  ? InputKind::Force
-                             : InputKind::Voltage;
+  // An experiment: section is IDIM-LS: every input kind but the voltage (choice_or refuses it).
+  parse_input_kind(r.choice_or("input", "force", {"current", "torque", "force"}), &c.input);
   const std::string jt = r.choice_or("joint_type", c.input == InputKind::Force ? "prismatic" : "revolute",
                                      {"prismatic", "revolute"});
   c.prismatic = jt == "prismatic";
@@ -176,6 +173,11 @@ const char* to_string(InputKind k) {
     case InputKind::Voltage: return "voltage";
   }
   return "?";
+}
+bool parse_input_kind(const std::string& word, InputKind* out) {
+  for (InputKind k : {InputKind::Current, InputKind::Torque, InputKind::Force, InputKind::Voltage})
+    if (word == to_string(k)) return *out = k, true;
+  return false;
 }
 
 std::string ExperimentConfig::where_key(const std::string& dotted) const {

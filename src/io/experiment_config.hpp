@@ -23,6 +23,8 @@ enum class InputKind {
   Voltage,  //!< armature voltage: the voltage-driven path (`fit` with a joint model), not IDIM-LS
 };
 const char* to_string(InputKind k);
+//! The inverse of to_string ("current", "torque", "force", "voltage"); false when the word is none of them.
+bool parse_input_kind(const std::string& word, InputKind* out);
 
 //! A position-feedback loop around the drive, as in EMPS: u = kp kv (q_ref - q) - kv q'
 //! saturated at +-saturation (used to simulate the closed loop in `validate`).

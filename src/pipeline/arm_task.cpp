@@ -86,7 +86,8 @@ void read_trajectory(const std::vector<std::string>& names, const ArmTaskRequest
 }  // namespace
 
 const std::vector<std::string>& move_profile_names() {
-  static const std::vector<std::string> k = {"minimum-jerk", "trapezoid"};
+  static const std::vector<std::string> k = {analysis::to_string(analysis::ProfileShape::MinimumJerk),
+                                             analysis::to_string(analysis::ProfileShape::Trapezoid)};
   return k;
 }
 
@@ -108,8 +109,10 @@ ArmTask arm_task(const std::vector<std::string>& names, const ArmTaskRequest& re
                                " joints (" + listed(names) + ")");
     for (int j = 0; j < n; ++j) task.q0_rad[j] = req.q0_rad[static_cast<size_t>(j)];
   }
-  const bool trapezoid = req.profile == "trapezoid";
-  if (!trapezoid && req.profile != "minimum-jerk" && !req.profile.empty())
+  // --profile shapes a move: minimum-jerk (the default) or trapezoid, not a step or a table.
+  analysis::ProfileShape shape = analysis::ProfileShape::MinimumJerk;
+  if (!req.profile.empty() && (!analysis::parse_profile_shape(req.profile, &shape) ||
+                               (shape != analysis::ProfileShape::MinimumJerk && shape != analysis::ProfileShape::Trapezoid)))
     throw InputError("--profile " + req.profile, "expected minimum-jerk (quintic, the default) or trapezoid");
   if (!req.profile.empty() && req.moves.empty())
     throw InputError("--profile " + req.profile, "shapes the --move references: give it with --move");
@@ -148,7 +151,7 @@ ArmTask arm_task(const std::vector<std::string>& names, const ArmTaskRequest& re
     if (!(T > 0.0)) throw InputError("", arg + ": the duration " + io::format_double(T) + " s should be > 0");
     claim(j, arg);
     const double q0 = task.q0_rad[static_cast<Eigen::Index>(j)];
-    task.reference.joints[j] = trapezoid ? analysis::trapezoid_profile(q0, D, T) : analysis::minimum_jerk_profile(q0, D, T);
+    task.reference.joints[j] = shape == analysis::ProfileShape::Trapezoid ? analysis::trapezoid_profile(q0, D, T) : analysis::minimum_jerk_profile(q0, D, T);
     task.duration_s = std::max(task.duration_s, T);
   }
   return task;

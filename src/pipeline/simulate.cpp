@@ -15,13 +15,14 @@
 namespace jointdyn::pipeline {
 namespace {
 
-bool is_test_input(const std::string& input) { return input == "step" || input == "prbs" || input == "chirp"; }
+bool is_test_input(const std::string& input) {
+  identify::InputKind k;
+  return identify::parse_input_kind(input, &k);
+}
 
 identify::ExcitationOptions excitation_options(const SimulateRequest& r) {
   identify::ExcitationOptions e;
-  e.kind = r.input == "step" ? identify::InputKind::Step
-           : r.input == "prbs" ? identify::InputKind::Prbs
-                               : identify::InputKind::Chirp;
+  if (!identify::parse_input_kind(r.input, &e.kind)) e.kind = identify::InputKind::Chirp;
   e.duration_s = r.duration_s;
   e.dt_s = r.dt_s;
   e.amplitude_V = r.amplitude_V;

@@ -414,10 +414,7 @@ py::dict simulate(const std::string& config, const std::string& input, const py:
   o.get("seed", &seed);
   if (input == "frf") return simulate_frf(p, o, static_cast<unsigned>(seed));
   identify::ExcitationOptions e;
-  if (input == "step") e.kind = identify::InputKind::Step;
-  else if (input == "prbs") e.kind = identify::InputKind::Prbs;
-  else if (input == "chirp") e.kind = identify::InputKind::Chirp;
-  else throw InputError("input", "unknown input '" + input + "'; use step, prbs, chirp or frf");
+  if (!identify::parse_input_kind(input, &e.kind)) throw InputError("input", "unknown input '" + input + "'; use step, prbs, chirp or frf");
   e.duration_s = 1.0, e.dt_s = 1e-4, e.amplitude_V = 1.0, e.offset_V = 0.0, e.step_time_s = 0.0;  // the CLI's defaults
   e.prbs_bit_s = 0.01, e.prbs_order = 10, e.chirp_f0_hz = 0.1, e.chirp_f1_hz = 50.0;
   o.get("duration", &e.duration_s), o.get("dt", &e.dt_s), o.get("amplitude", &e.amplitude_V);
