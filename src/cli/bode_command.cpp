@@ -32,6 +32,44 @@ struct BodeArgs {
   std::string units;  //!< --units: the table's and the plot's frequency unit (rad/s or Hz)
 };
 
+// The frequencies of system s: --frequencies (each > 0, and within Nyquist for a digital loop), or
+// the default log grid between --w-min and --w-max (the system's default range where not given).
+std::vector<double> frequency_grid(const BodeArgs& a, const System& s) {
+  std::vector<double> w;
+  if (!a.frequencies.empty()) {
+    w = io::parse_values(a.frequencies, "--frequencies");
+    for (double x : w) {
+      if (!(x > 0)) throw InputError("--frequencies", "frequencies must be > 0 rad/s, got " + io::format_double(x));
+      if (s.tf.discrete() && x > analysis::nyquist_rad_s(s.tf.dt_s) * (1 + 1e-9))
+        throw InputError("--frequencies", io::format_double(x) + " rad/s is above the Nyquist frequency pi/dt = " +
+                                              io::format_double(analysis::nyquist_rad_s(s.tf.dt_s)) + " rad/s");
+    }
+  } else {
+    const analysis::FrequencySpan range = analysis::default_frequency_range(s.tf);
+    double lo = range.lo_rad_s, hi = range.hi_rad_s;
+    if (a.w_min > 0) lo = a.w_min;
+    if (a.w_max > 0) hi = a.w_max;
+    if (!(hi > lo)) throw InputError("--w-min/--w-max", "need w_min < w_max");
+    if (s.tf.discrete() && hi > analysis::nyquist_rad_s(s.tf.dt_s) * (1 + 1e-9))
+      throw InputError("--w-max", io::format_double(hi) + " rad/s is above the Nyquist frequency pi/dt = " +
+                                      io::format_double(analysis::nyquist_rad_s(s.tf.dt_s)) + " rad/s");
+    w = analysis::log_grid(lo, hi, a.points);
+  }
+  return w;
+}
+
+// The report's Bode figure (pipeline/figures.hpp), two panels per system, for gnuplot.
+io::PlotJob bode_plot_job(const BodeArgs& a, const std::vector<System>& systems,
+                          const std::vector<std::vector<analysis::FrequencyPoint>>& responses,
+                          const units::DisplayUnits& shown) {
+  std::vector<io::ChartPanel> panels;
+  for (size_t i = 0; i < systems.size(); ++i)
+    for (auto& c : pipeline::bode_charts(systems[i].name, systems[i].tf, analysis::stability_margins(systems[i].tf),
+                                         responses[i], shown))
+      panels.push_back(std::move(c));
+  return io::gnuplot_job(panels, "Bode: " + (a.common.config.empty() ? std::string("G(s)") : a.common.config));
+}
+
 int run_bode(const BodeArgs& a) {
   io::ModelConfig cfg;
   auto systems = systems_from(a.common, a.coeffs, a.joint, &cfg);
@@ -54,26 +92,7 @@ int run_bode(const BodeArgs& a) {
   io::Json jj = io::Json::array();
   std::vector<std::vector<analysis::FrequencyPoint>> responses;  // per system, for the plot
   for (const auto& s : systems) {
-    std::vector<double> w;
-    if (!a.frequencies.empty()) {
-      w = io::parse_values(a.frequencies, "--frequencies");
-      for (double x : w) {
-        if (!(x > 0)) throw InputError("--frequencies", "frequencies must be > 0 rad/s, got " + io::format_double(x));
-        if (s.tf.discrete() && x > analysis::nyquist_rad_s(s.tf.dt_s) * (1 + 1e-9))
-          throw InputError("--frequencies", io::format_double(x) + " rad/s is above the Nyquist frequency pi/dt = " +
-                                                io::format_double(analysis::nyquist_rad_s(s.tf.dt_s)) + " rad/s");
-      }
-    } else {
-      const analysis::FrequencySpan range = analysis::default_frequency_range(s.tf);
-      double lo = range.lo_rad_s, hi = range.hi_rad_s;
-      if (a.w_min > 0) lo = a.w_min;
-      if (a.w_max > 0) hi = a.w_max;
-      if (!(hi > lo)) throw InputError("--w-min/--w-max", "need w_min < w_max");
-      if (s.tf.discrete() && hi > analysis::nyquist_rad_s(s.tf.dt_s) * (1 + 1e-9))
-        throw InputError("--w-max", io::format_double(hi) + " rad/s is above the Nyquist frequency pi/dt = " +
-                                        io::format_double(analysis::nyquist_rad_s(s.tf.dt_s)) + " rad/s");
-      w = analysis::log_grid(lo, hi, a.points);
-    }
+    const std::vector<double> w = frequency_grid(a, s);
     responses.push_back(analysis::frequency_response(s.tf, w));
     const auto& fr = responses.back();
     csv.reserve(csv.size() + fr.size() * (s.name.size() + 5 * 24));
@@ -113,16 +132,8 @@ int run_bode(const BodeArgs& a) {
     }
   }
   if (!a.plot.empty()) {
-    // The report's Bode figure (pipeline/figures.hpp), two panels per system, drawn by gnuplot.
-    std::vector<io::ChartPanel> panels;
-    for (size_t i = 0; i < systems.size(); ++i)
-      for (auto& c : pipeline::bode_charts(systems[i].name, systems[i].tf, analysis::stability_margins(systems[i].tf),
-                                           responses[i], shown))
-        panels.push_back(std::move(c));
-    const io::PlotJob job =
-        io::gnuplot_job(panels, "Bode: " + (a.common.config.empty() ? std::string("G(s)") : a.common.config));
     std::string err;
-    if (!io::draw_plot(job, a.plot, &outputs, &err)) {
+    if (!io::draw_plot(bode_plot_job(a, systems, responses, shown), a.plot, &outputs, &err)) {
       std::cout << report;
       std::cerr << "error: " << err << "\nbode: no output file written\n";
       return 1;
