@@ -68,25 +68,78 @@ void check_param(const SweepArgs& a, const io::ModelConfig& cfg, const std::stri
                                                "print identical rows; add --controller pid");
 }
 
+// The swept parameter and its values: the config's sweep: section, then --param and --values over
+// it (recorded in cfg->sources); InputError when there is nothing to sweep or the parameter is bad.
+void sweep_setting(const SweepArgs& a, io::ModelConfig* c, std::string* param, std::vector<double>* values) {
+  io::ModelConfig& cfg = *c;
+  *param = cfg.sweep ? cfg.sweep->param : "B";
+  *values = cfg.sweep ? cfg.sweep->values : std::vector<double>{};
+  if (!a.param.empty()) {
+    *param = a.param;
+    cfg.sources.set("sweep.param", *param, "cli (--param)");
+  }
+  if (!a.values.empty()) {
+    *values = io::parse_values(a.values, "--values");
+    cfg.sources.set("sweep.values", io::is_grid_spec(a.values) ? a.values : "[" + a.values + "]", "cli (--values)");
+  }
+  if (values->empty())
+    throw InputError(a.common.config, "nothing to sweep: give --values (e.g. --values 10,0.1,0.01) or a "
+                                      "'sweep:' section with 'values:'");
+  check_param(a, cfg, *param);
+}
+
+// The table's lines under one joint's rows: the peak definition, the two rules, the band, the note.
+std::string table_footer(const io::ModelConfig& cfg, const std::string& peak_desc, const std::string& note) {
+  std::string out = "peak gain: " + peak_desc + "\n" +
+                    "paper rule: peak gain >> 0 (> 20 dB), GM and PM both exist, PM [deg] > GM [dB]  (the paper's "
+                    "rule; it compares degrees with decibels)\n"
+                    "'-': no crossing (infinite margin)\n"
+                    "engineering: closed loop stable, GM >= " + io::format_number(cfg.analysis.min_gm_dB, 3) +
+                    " dB, PM >= " + io::format_number(cfg.analysis.min_pm_deg, 3) + " deg\n";
+  if (cfg.analysis.margins.band_lo_rad_s > 0 || std::isfinite(cfg.analysis.margins.band_hi_rad_s))
+    out += "band: crossings outside [" + io::format_number(cfg.analysis.margins.band_lo_rad_s, 3) + ", " +
+           io::format_number(cfg.analysis.margins.band_hi_rad_s, 3) + "] rad/s are not reported ('-')\n";
+  if (!note.empty()) out += "note: " + note + "\n";
+  return out + "\n";
+}
+
+// One CSV row (joint, value, gm, gm_db, pm_deg, peak_db, wg_rad_s, wp_rad_s, stable, paper_rule,
+// engineering), written number by number.
+void append_csv_row(const std::string& joint, double v, const analysis::LoopReport& r, bool paper, bool eng,
+                    std::string* out) {
+  const auto& m = r.margins;
+  char buf[40];
+  auto num = [&](double x) {
+    out->append(buf, io::format_double_to(x, buf));
+    *out += ',';
+  };
+  *out += joint;
+  *out += ',';
+  for (double x : {v, m.gm, m.gm_dB, m.pm_deg, r.peak.value_dB, m.wg_rad_s, m.wp_rad_s}) num(x);
+  *out += m.closed_loop_stable ? "true," : "false,";
+  *out += paper ? "true," : "false,";
+  *out += eng ? "true\n" : "false\n";
+}
+
+// One table row: the value, the margins ('-' for none), the peak, the crossovers in shown's unit, the verdicts.
+std::vector<std::string> table_row(double v, const analysis::LoopReport& r, bool paper, bool eng,
+                                   const units::DisplayUnits& shown) {
+  const auto& m = r.margins;
+  auto margin = [](double x) { return std::isinf(x) ? std::string("-") : io::format_number(x, 4); };
+  const auto hz = units::Quantity::Frequency;
+  return {io::format_number(v, 4), margin(m.gm_dB), margin(m.pm_deg), io::format_number(r.peak.value_dB, 4),
+          io::format_number(shown.show(hz, m.wg_rad_s), 4), io::format_number(shown.show(hz, m.wp_rad_s), 4),
+          m.closed_loop_stable ? "yes" : "NO", paper ? "pass" : "fail", eng ? "pass" : "fail"};
+}
+
 int run_sweep(const SweepArgs& a) {
   if (a.common.config.empty()) throw InputError("", "sweep needs a CONFIG (e.g. configs/paper_joint1.yaml)");
   io::ModelConfig cfg = load_with_overrides(a.common);
   apply_analysis_args(a.analysis, &cfg);
   apply_rate_args(a.rate, &cfg);
-  std::string param = cfg.sweep ? cfg.sweep->param : "B";
-  std::vector<double> values = cfg.sweep ? cfg.sweep->values : std::vector<double>{};
-  if (!a.param.empty()) {
-    param = a.param;
-    cfg.sources.set("sweep.param", param, "cli (--param)");
-  }
-  if (!a.values.empty()) {
-    values = io::parse_values(a.values, "--values");
-    cfg.sources.set("sweep.values", io::is_grid_spec(a.values) ? a.values : "[" + a.values + "]", "cli (--values)");
-  }
-  if (values.empty())
-    throw InputError(a.common.config, "nothing to sweep: give --values (e.g. --values 10,0.1,0.01) or a "
-                                      "'sweep:' section with 'values:'");
-  check_param(a, cfg, param);
+  std::string param;
+  std::vector<double> values;
+  sweep_setting(a, &cfg, &param, &values);
   if (a.common.print_config) {
     std::cout << cfg.sources.to_text();
     return 0;
@@ -111,8 +164,7 @@ int run_sweep(const SweepArgs& a) {
   }
   for (size_t j : idx) {
     const std::string frequency = shown.label(units::Quantity::Frequency);
-    const model::JointField* field = model::find_joint_field(param);
-    const std::string param_head = param + (field && *field->unit ? std::string(" [") + field->unit + "]" : "");
+    const std::string param_head = param + (*swept->unit ? std::string(" [") + swept->unit + "]" : "");
     std::vector<std::vector<std::string>> rows;
     if (a.common.format == Format::Table) {
       rows.reserve(values.size() + 1);
@@ -141,32 +193,14 @@ int run_sweep(const SweepArgs& a) {
       const auto r = analysis::analyze(tf, cfg.analysis.margins, cfg.analysis.peak, parts);
       const bool paper = analysis::paper_rule(r);
       const bool eng = analysis::engineering_rule(r, cfg.analysis.min_gm_dB, cfg.analysis.min_pm_deg);
-      const auto& m = r.margins;
       switch (a.common.format) {
-        case Format::Csv: {
-          char buf[40];
-          auto num = [&](double x) {
-            out.append(buf, io::format_double_to(x, buf));
-            out += ',';
-          };
-          out += p.name;
-          out += ',';
-          for (double x : {v, m.gm, m.gm_dB, m.pm_deg, r.peak.value_dB, m.wg_rad_s, m.wp_rad_s}) num(x);
-          out += m.closed_loop_stable ? "true," : "false,";
-          out += paper ? "true," : "false,";
-          out += eng ? "true\n" : "false\n";
+        case Format::Csv:
+          append_csv_row(p.name, v, r, paper, eng, &out);
           break;
-        }
-        case Format::Table: {
+        case Format::Table:
           peak_desc = r.peak.description;
-          auto margin = [](double x) { return std::isinf(x) ? std::string("-") : io::format_number(x, 4); };
-          const auto hz = units::Quantity::Frequency;
-          rows.push_back({io::format_number(v, 4), margin(m.gm_dB), margin(m.pm_deg),
-                          io::format_number(r.peak.value_dB, 4), io::format_number(shown.show(hz, m.wg_rad_s), 4),
-                          io::format_number(shown.show(hz, m.wp_rad_s), 4), m.closed_loop_stable ? "yes" : "NO",
-                          paper ? "pass" : "fail", eng ? "pass" : "fail"});
+          rows.push_back(table_row(v, r, paper, eng, shown));
           break;
-        }
         case Format::Json: {
           io::Json row = loop_json(System{p.name, tf, p}, r, cfg.analysis);
           row[param] = v;
@@ -180,17 +214,7 @@ int run_sweep(const SweepArgs& a) {
     if (a.common.format == Format::Table) {
       out += "joint " + cfg.joints[j].name + ": sweep of " + param + " (" + a.common.config + ")\n";
       out += io::format_table(rows);
-      out += "peak gain: " + peak_desc + "\n" +
-             "paper rule: peak gain >> 0 (> 20 dB), GM and PM both exist, PM [deg] > GM [dB]  (the paper's rule; "
-             "it compares degrees with decibels)\n"
-             "'-': no crossing (infinite margin)\n"
-             "engineering: closed loop stable, GM >= " + io::format_number(cfg.analysis.min_gm_dB, 3) +
-             " dB, PM >= " + io::format_number(cfg.analysis.min_pm_deg, 3) + " deg\n";
-      if (cfg.analysis.margins.band_lo_rad_s > 0 || std::isfinite(cfg.analysis.margins.band_hi_rad_s))
-        out += "band: crossings outside [" + io::format_number(cfg.analysis.margins.band_lo_rad_s, 3) + ", " +
-               io::format_number(cfg.analysis.margins.band_hi_rad_s, 3) + "] rad/s are not reported ('-')\n";
-      if (!note.empty()) out += "note: " + note + "\n";
-      out += "\n";
+      out += table_footer(cfg, peak_desc, note);
     }
     if (a.common.format == Format::Json)
       joints.push_back({{"name", cfg.joints[j].name}, {"rows", std::move(jrows)}});
