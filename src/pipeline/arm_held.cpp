@@ -145,6 +145,10 @@ io::Json simulation_json_with_held(const io::ArmConfig& cfg, const ArmSimulateRe
 
 io::Json gear_range_json_with_held(const io::ArmConfig& cfg, const DriveDesignResult& r, const std::vector<double>& q) {
   io::Json j = drive_design_json(r);
+  // As on stderr: the config's load notes (printed by the command before the run) first.
+  std::vector<std::string> warnings = cfg.warnings;
+  warnings.insert(warnings.end(), r.warnings.begin(), r.warnings.end());
+  j["warnings"] = warnings;
   add_held_json(cfg, held_joints(cfg, motorised_pose(cfg, q)), &j);
   return j;
 }

@@ -1,9 +1,11 @@
 // jointdyn/pipeline/arm_task.cpp: --step / --move / --trajectory -> analysis::ArmReference.
 #include "pipeline/arm_task.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.hpp"
+#include "io/arm_config.hpp"
 #include "io/csv_table.hpp"
 #include "io/output.hpp"
 #include "io/text.hpp"
@@ -24,32 +26,48 @@ double finite_number(const std::string& text, const std::string& arg, const char
   return v;
 }
 
-// The joint columns of a trajectory file: table column -> joint index.
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() > suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// The joint columns of a trajectory file: table column -> joint index. Every other column is
+// refused (a misspelled one would otherwise drop that joint's reference silently), except time_s
+// and the <joint>_velocity_rad_s / <joint>_acceleration_rad_s2 columns `jointdyn excite --out`
+// writes beside the positions (the spline through the positions gives the reference's q' and q'').
 std::vector<std::pair<int, size_t>> joint_columns(const io::CsvTable& t, const std::vector<std::string>& names) {
   const std::string suffix = "_position_rad";
+  const std::vector<std::string> excite_suffixes = {"_velocity_rad_s", "_acceleration_rad_s2"};
+  std::vector<std::string> known = {"time_s"};  // every column the reader takes
+  for (const auto& n : names) {
+    known.push_back(n + suffix);
+    for (const auto& x : excite_suffixes) known.push_back(n + x);
+  }
+  const std::string head = t.path + ":" + std::to_string(t.header_line);
   std::vector<std::pair<int, size_t>> cols;
   for (size_t c = 0; c < t.header.size(); ++c) {
     const std::string& h = t.header[c];
-    if (h.size() <= suffix.size() || h.compare(h.size() - suffix.size(), suffix.size(), suffix) != 0) continue;
-    const std::string stem = h.substr(0, h.size() - suffix.size());
-    size_t j = 0;
-    while (j < names.size() && names[j] != stem) ++j;
-    if (j < names.size()) {
-      cols.push_back({static_cast<int>(c), j});
+    if (std::find(known.begin(), known.end(), h) != known.end()) {
+      if (ends_with(h, suffix)) {
+        const auto j = static_cast<size_t>(std::find(names.begin(), names.end(), h.substr(0, h.size() - suffix.size())) - names.begin());
+        cols.push_back({static_cast<int>(c), j});
+      }
       continue;
     }
-    // `arm --simulate --out` writes <joint>_independent_position_rad beside it: not a reference.
-    const std::string ind = "_independent";
-    if (stem.size() > ind.size() && stem.compare(stem.size() - ind.size(), ind.size(), ind) == 0) continue;
-    const std::string hint = io::closest_match(stem, names);
-    throw InputError(t.path + ":" + std::to_string(t.header_line), "column '" + h + "': no joint '" + stem + "' in the arm" +
-                                                                      (hint.empty() ? "" : " (did you mean '" + hint + suffix + "'?)") +
-                                                                      "; the arm's joints: " + listed(names));
+    if (ends_with(h, suffix)) {  // a position column of a joint the arm does not have
+      const std::string stem = h.substr(0, h.size() - suffix.size());
+      const std::string hint = io::closest_match(stem, names);
+      throw InputError(head, "column '" + h + "': no joint '" + stem + "' in the arm" +
+                                 (hint.empty() ? "" : " (did you mean '" + hint + suffix + "'?)") +
+                                 "; the arm's joints: " + listed(names));
+    }
+    const std::string hint = io::closest_match(h, known);
+    throw InputError(head, "column '" + h + "': not a trajectory column" + (hint.empty() ? "" : " (did you mean '" + hint + "'?)") +
+                               "; a trajectory has time_s and <joint>_position_rad (optionally excite's <joint>_velocity_rad_s, "
+                               "<joint>_acceleration_rad_s2) for the joints " + listed(names));
   }
   if (cols.empty())
-    throw InputError(t.path + ":" + std::to_string(t.header_line),
-                     "no <joint>_position_rad column (expected e.g. time_s," + names.front() + "_position_rad; joints: " +
-                         listed(names) + ")");
+    throw InputError(head, "no <joint>_position_rad column (expected e.g. time_s," + names.front() + "_position_rad; joints: " +
+                               listed(names) + ")");
   return cols;
 }
 
@@ -84,6 +102,37 @@ void read_trajectory(const std::vector<std::string>& names, const ArmTaskRequest
 }
 
 }  // namespace
+
+std::vector<std::string> reference_out_of_range(const io::ArmConfig& cfg, const analysis::ArmReference& reference) {
+  std::vector<std::string> out;
+  const auto moving = cfg.arm.moving();
+  for (size_t j = 0; j < moving.size() && j < reference.joints.size(); ++j) {
+    if (!moving[j]->limited) continue;  // a continuous joint, or no range given
+    const double lo = moving[j]->min_rad, hi = moving[j]->max_rad;
+    const analysis::JointProfile& p = reference.joints[j];
+    const std::string range = "outside its range [" + io::format_number(lo, 6) + ", " + io::format_number(hi, 6) + "] rad";
+    const std::string who = "joint '" + moving[j]->joint_name + "': the reference ";
+    const double end = p.final_rad();
+    if (end < lo || end > hi) {
+      out.push_back(who + "q_ref = " + io::format_number(end, 6) + " rad is " + range);
+      continue;
+    }
+    // Steps and rest-to-rest moves are monotone: their end is their extreme. A table's knots.
+    for (size_t k = 0; k < p.q_rad.size() && k < p.t_s.size(); ++k)
+      if (p.q_rad[k] < lo || p.q_rad[k] > hi) {
+        out.push_back(who + "reaches q = " + io::format_number(p.q_rad[k], 6) + " rad at t = " + io::format_number(p.t_s[k], 6) +
+                      " s, " + range);
+        break;
+      }
+  }
+  return out;
+}
+
+std::vector<std::string> task_out_of_range(const io::ArmConfig& cfg, const ArmTaskRequest& request) {
+  std::vector<std::string> names;
+  for (const auto& m : cfg.arm.motors) names.push_back(m.name);
+  return reference_out_of_range(cfg, arm_task(names, request).reference);
+}
 
 const std::vector<std::string>& move_profile_names() {
   static const std::vector<std::string> k = {"minimum-jerk", "trapezoid"};

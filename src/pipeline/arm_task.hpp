@@ -10,6 +10,10 @@
 
 #include "analysis/reference.hpp"
 
+namespace jointdyn::io {
+struct ArmConfig;
+}
+
 namespace jointdyn::pipeline {
 
 //! The flags that make a task. Fields mirror the flags (named in the InputErrors).
@@ -32,12 +36,23 @@ struct ArmTask {
 //! length, an unknown joint (with the joint list and "did you mean"), a malformed or repeated
 //! step/move, a joint both stepped and moved, a duration <= 0, an unknown --profile, a trajectory
 //! with steps or moves; for the file: no time_s or joint column, a time not increasing or < 0,
-//! fewer than 2 rows (file:line). Joints a trajectory does not name are held at --q.
+//! fewer than 2 rows (file:line), a column other than time_s, <joint>_position_rad and excite's
+//! <joint>_velocity_rad_s / <joint>_acceleration_rad_s2 (file:1 with "did you mean"). Joints a
+//! trajectory does not name are held at --q.
 ArmTask arm_task(const std::vector<std::string>& names, const ArmTaskRequest& request);
 
 //! The index of joint `name` in a "--flag NAME=VALUE" argument `arg`, or an InputError naming
 //! the argument, the known joints and the closest one.
 size_t joint_index_in(const std::vector<std::string>& names, const std::string& name, const std::string& arg);
+
+//! The task's warnings about the joint ranges, one per moving joint of cfg with a range (not
+//! continuous) whose reference leaves it: "joint 'joint2': the reference q_ref = 5 rad is outside its
+//! range [-1.92, 1.92] rad" (the end of the move), or for a trajectory that leaves and comes back,
+//! "... the reference reaches q = 2.1 rad at t = 0.5 s, outside its range ...". The one check of
+//! `arm --simulate`, `arm --gear-range` and `design` with a task. reference.dof() joints, base to tip.
+std::vector<std::string> reference_out_of_range(const io::ArmConfig& cfg, const analysis::ArmReference& reference);
+//! reference_out_of_range of the task `request` makes for cfg's motorised joints.
+std::vector<std::string> task_out_of_range(const io::ArmConfig& cfg, const ArmTaskRequest& request);
 
 //! The move profiles --profile accepts: "minimum-jerk, trapezoid".
 const std::vector<std::string>& move_profile_names();

@@ -426,7 +426,9 @@ DesignOutcome run_design(const DesignInputs& in, const DesignNoteFn& note) {
   }
   // With a task: each joint's drive check and the task simulated at the design (issue 22 items 5-6).
   if (in.workspaces && has_task(in)) {
-    const auto c = design_drive_certificate(in.arm ? *in.arm : io::load_arm_config(cfg.path), in.drive,
+    const io::ArmConfig arm = in.arm ? *in.arm : io::load_arm_config(cfg.path);
+    o.warnings = task_out_of_range(arm, in.drive.task);
+    const auto c = design_drive_certificate(arm, in.drive,
                                             in.tracking_tolerance_pct, cfg.analysis.sample_rate_hz, o.run, &joints,
                                             &o.drive_text);
     for (size_t i = 0; i < searches.size() && i < joints.size(); ++i) {
@@ -441,6 +443,10 @@ DesignOutcome run_design(const DesignInputs& in, const DesignNoteFn& note) {
       for (const auto& e : c.errors) note(e);
   }
   o.json = io::Json{{"source", in.source}, {"units", "SI"}, {"joints", joints}};
+  std::vector<std::string> warnings = cfg.warnings;  // what the command prints: the config's, the task's, the drive's
+  warnings.insert(warnings.end(), o.warnings.begin(), o.warnings.end());
+  warnings.insert(warnings.end(), o.drive_errors.begin(), o.drive_errors.end());
+  o.json["warnings"] = warnings;
   if (o.certified) o.json["certified"] = *o.certified;
   if (in.gear) o.json["gear_from_fit"] = in.gear->json();
   return o;

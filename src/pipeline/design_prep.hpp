@@ -100,6 +100,9 @@ struct DesignOutcome {
   std::string search_text;
   std::optional<ArmSimulateResult> task_run;  //!< with a task: the certificate's run at the design
   io::Json json;                          //!< the report `--format json` prints
+  //! With a task: a reference outside a joint range (pipeline::task_out_of_range), for stderr; the
+  //! JSON's "warnings" holds the config's, these and drive_errors.
+  std::vector<std::string> warnings;
 };
 
 //! Design every joint (or in.joint) of in; note (may be empty) gets progress and refusals. With a

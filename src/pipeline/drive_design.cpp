@@ -50,6 +50,7 @@ DriveDesignResult drive_gear_intervals(const io::ArmConfig& cfg, const DriveDesi
   r.holding = req.holding;
   r.voltage_headroom = req.search.voltage_headroom;
   r.warnings = task.warnings;
+  for (auto& w : reference_out_of_range(cfg, task.reference)) r.warnings.push_back(std::move(w));  // as --simulate
   if (r.duration_s / r.dt_s > 1e7) throw InputError("--dt", "more than 1e7 task samples: a coarser --dt");
   const model::ArmDynamics dyn(cfg.arm);
   std::vector<double> holding;
