@@ -67,9 +67,10 @@ ReferencePoint JointProfile::at(double t) const {
 
 double JointProfile::move_size_rad() const {
   if (shape != ProfileShape::Table) return std::abs(delta_rad);
-  double m = 0.0;
-  for (double q : q_rad) m = std::max(m, std::abs(q - q0_rad));
-  return m;
+  // Peak to peak, the start included: a periodic trajectory back at its start still has a size.
+  double lo = q0_rad, hi = q0_rad;
+  for (double q : q_rad) lo = std::min(lo, q), hi = std::max(hi, q);
+  return hi - lo;
 }
 
 JointProfile step_profile(double q0, double delta) {

@@ -34,7 +34,9 @@ struct JointProfile {
   ReferencePoint at(double t_s) const;
   //! The final value (t -> inf).
   double final_rad() const { return shape == ProfileShape::Table && !q_rad.empty() ? q_rad.back() : q0_rad + delta_rad; }
-  //! max_t |q(t) - q0|: the size of the move, what tracking errors are a percentage of.
+  //! The size of the move, what tracking errors are a percentage of: |D| for a step or a move; a
+  //! table's peak-to-peak range max q - min q over its knots and q0 (a periodic trajectory ends
+  //! where it starts, so its end minus start is no size).
   double move_size_rad() const;
 };
 

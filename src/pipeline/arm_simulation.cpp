@@ -167,13 +167,15 @@ io::Json tracking_json(const analysis::TrackingFigures& t) {
           {"max_error_pct", io::json_number(t.max_error_pct)}, {"end_error_pct", io::json_number(t.end_error_pct)}};
 }
 
-// "held" for a joint with no reference of its own (a step of 0), else the profile's shape.
+// "still" for a joint with no reference of its own (a step of 0: its loop keeps it at its start;
+// not a held joint, which has no motor and is locked by its gearbox), else the profile's shape.
 std::string profile_name(const analysis::JointProfile& p) {
-  return p.shape == analysis::ProfileShape::Step && p.delta_rad == 0.0 ? "held" : analysis::to_string(p.shape);
+  return p.shape == analysis::ProfileShape::Step && p.delta_rad == 0.0 ? "still" : analysis::to_string(p.shape);
 }
 
 io::Json reference_json(const analysis::JointProfile& p) {
-  return {{"profile", profile_name(p)}, {"move_rad", p.final_rad() - p.q0_rad}, {"duration_s", p.duration_s}};
+  return {{"profile", profile_name(p)}, {"move_rad", p.final_rad() - p.q0_rad}, {"size_rad", p.move_size_rad()},
+          {"duration_s", p.duration_s}};
 }
 
 // The drive table: per joint what the run asked and the ratings, speeds and currents in `u`.
@@ -201,13 +203,18 @@ std::string drive_text(const ArmSimulateResult& r, const units::DisplayUnits& u)
 
 std::string tracking_text(const ArmSimulateResult& r) {
   std::vector<std::vector<std::string>> rows = {{"joint", "profile", "move_rad", "T_s", "max_err_rad", "max_err_%", "end_err_rad", "end_err_%"}};
+  bool table = false;
   for (size_t j = 0; j < r.joints.size(); ++j) {
     const auto& p = r.reference.joints[j];
     const auto& t = r.joints[j].tracking;
-    rows.push_back({r.joints[j].name, profile_name(p), g4(p.final_rad() - p.q0_rad), g4(p.duration_s),
-                    g4(t.max_error_rad), g4(t.max_error_pct), g4(t.end_error_rad), g4(t.end_error_pct)});
+    const bool tab = p.shape == analysis::ProfileShape::Table;
+    table = table || tab;
+    // A trajectory's size is its peak-to-peak range (what its % are of), not end minus start.
+    rows.push_back({r.joints[j].name, profile_name(p), tab ? g4(p.move_size_rad()) + " p-p" : g4(p.final_rad() - p.q0_rad),
+                    g4(p.duration_s), g4(t.max_error_rad), g4(t.max_error_pct), g4(t.end_error_rad), g4(t.end_error_pct)});
   }
-  return "tracking (error against the reference at each instant, % of the move):\n" + io::format_table(rows);
+  return std::string("tracking (error against the reference at each instant, % of the move") +
+         (table ? "; a trajectory's: of its peak-to-peak range, 'p-p'" : "") + "):\n" + io::format_table(rows);
 }
 
 }  // namespace
@@ -264,7 +271,12 @@ ArmSimulateResult simulate_arm(const model::RigidBodyDynamics& arm, std::vector<
     s.coupling_torque_ratio_max = analysis::coupling_torque_ratio_max(r.coupled, j);
     s.prediction_error_rad = max_abs_difference(r.independent.q_rad, r.coupled.q_rad, j);
     const analysis::JointServo& dj = drives[static_cast<size_t>(j)];
-    s.tracking = analysis::tracking_figures(r.coupled, j, r.reference.joints[static_cast<size_t>(j)]);
+    const analysis::JointProfile& pj = r.reference.joints[static_cast<size_t>(j)];
+    s.tracking = analysis::tracking_figures(r.coupled, j, pj);
+    // The error against the reference at each instant: for a step what step_figures gives, for a
+    // move or a trajectory the tracking error (not the distance to where the move ends).
+    s.coupled.max_error_rad = s.tracking.max_error_rad;
+    s.independent.max_error_rad = analysis::tracking_figures(r.independent, j, pj).max_error_rad;
     s.drive = analysis::drive_figures(r.coupled, j, dj.motor.gear_ratio, dj.drive);
     for (auto& w : drive_warnings(s, dj.drive, r.coupled.t_s.empty() ? 0.0 : r.coupled.t_s.back())) r.warnings.push_back(w);
     r.joints.push_back(s);
@@ -293,14 +305,10 @@ ArmSimulateResult simulate_arm(const io::ArmConfig& cfg, const ArmSimulateReques
   const auto& c = r.coupled;
   if (c.qdd_rad_s2.rows() == c.q_rad.rows() && c.qd_rad_s.rows() == c.q_rad.rows())
     r.held = held_joints_over(cfg, c.q_rad, c.qd_rad_s, c.qdd_rad_s2);
+  for (auto& w : reference_out_of_range(cfg, r.reference)) r.warnings.push_back(std::move(w));
   for (size_t j = 0; j < moving.size() && static_cast<Eigen::Index>(j) < c.q_rad.cols(); ++j) {
     if (!moving[j]->limited) continue;  // a continuous joint, or no range given: no stops to leave for
     const double lo = moving[j]->min_rad, hi = moving[j]->max_rad;
-    const double ref = r.joints[j].q_ref_rad;
-    if (ref < lo || ref > hi)
-      r.warnings.push_back("joint '" + moving[j]->joint_name + "': the reference q_ref = " + io::format_number(ref, 6) +
-                           " rad is outside its range [" + io::format_number(lo, 6) + ", " + io::format_number(hi, 6) +
-                           "] rad");
     const double q0 = r.joints[j].q0_rad;
     for (Eigen::Index k = 0; q0 >= lo && q0 <= hi && k < static_cast<Eigen::Index>(c.samples()); ++k) {
       const double q = c.q_rad(k, static_cast<Eigen::Index>(j));
@@ -369,7 +377,10 @@ io::Json arm_simulation_json(const ArmSimulateResult& r) {
 }
 
 std::string arm_simulation_text(const ArmSimulateResult& r, const units::DisplayUnits& units) {
-  std::vector<std::vector<std::string>> rows = {{"joint", "step_rad", "max_err_rad", "overshoot_%", "settling_s",
+  // A task (moves, a trajectory): each joint's profile in place of its step; the errors are against
+  // the reference at each instant either way, overshoot and settling against where it ends.
+  const bool steps = r.reference.steps_only();
+  std::vector<std::vector<std::string>> rows = {{"joint", steps ? "step_rad" : "profile", "max_err_rad", "overshoot_%", "settling_s",
                                                  "ind_max_err_rad", "ind_overshoot_%", "ind_settling_s",
                                                  "coupling_ratio", "pred_err_rad"}};
   const auto f = [](double v) { return io::format_number(v, 4); };
@@ -382,12 +393,13 @@ std::string arm_simulation_text(const ArmSimulateResult& r, const units::Display
     const double step = std::abs(s.q_ref_rad - s.q0_rad);
     // An error past the step without an overshoot past the reference: the joint went back beyond
     // its start, away from the reference.
-    if (std::isinf(s.coupled.settling_s) && step > 0 && s.coupled.max_error_rad > 1.01 * step &&
+    if (steps && std::isinf(s.coupled.settling_s) && step > 0 && s.coupled.max_error_rad > 1.01 * step &&
         !(s.coupled.overshoot_pct > 100.0))
       away += "joint " + s.name + ": its error grew to " + f(s.coupled.max_error_rad) + " rad, past the " + f(step) +
               " rad step: it moved away from its reference, back past its start (gravity beats the loop gain, or "
               "the loop is unstable); a longer --duration may not help: raise --loop-gain or check the margins\n";
-    rows.push_back({s.name, f(s.q_ref_rad - s.q0_rad), f(s.coupled.max_error_rad), overshoot_cell(s.coupled),
+    const std::string what = steps ? f(s.q_ref_rad - s.q0_rad) : profile_name(r.reference.joints[rows.size() - 1]);
+    rows.push_back({s.name, what, f(s.coupled.max_error_rad), overshoot_cell(s.coupled),
                     settling_cell(s.coupled.settling_s, dc), f(s.independent.max_error_rad),
                     overshoot_cell(s.independent), settling_cell(s.independent.settling_s, d),
                     f(s.coupling_torque_ratio_max), f(s.prediction_error_rad)});
@@ -397,6 +409,7 @@ std::string arm_simulation_text(const ArmSimulateResult& r, const units::Display
   o << "coupled arm (dopri5, " << r.coupled.steps << " steps) vs independent joints, " << r.options.duration_s << " s, "
     << (r.options.sample_rate_hz > 0 ? io::format_number(r.options.sample_rate_hz) + " Hz loop" : std::string("continuous loop"))
     << ", gravity " << (r.options.gravity ? "on" : "off") << "\n"
+    << (steps ? "" : "max_err: against the reference at each instant; overshoot and settling: against the end of the move\n")
     << io::format_table(rows);
   if (unsettled && r.ok())
     o << "not settled within " << io::format_number(d, 4) << " s: still outside the 2 % band at the end of the run "

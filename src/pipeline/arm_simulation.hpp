@@ -37,7 +37,7 @@ struct ArmSimulateRequest {
 struct ArmJointSummary {
   std::string name;
   double q0_rad = 0.0, q_ref_rad = 0.0;
-  analysis::StepFigures coupled, independent;
+  analysis::StepFigures coupled, independent;  //!< max_error_rad: against the reference at each instant
   double coupling_torque_ratio_max = 0.0;  //!< analysis::coupling_torque_ratio_max
   double prediction_error_rad = 0.0;       //!< max_t |q_independent(t) - q_coupled(t)|
   analysis::TrackingFigures tracking;      //!< the coupled run against its reference at each instant
@@ -81,14 +81,17 @@ ArmSimulateResult simulate_arm(const io::ArmConfig& cfg, const ArmSimulateReques
 //! {"units": "SI", "warnings": [...], "duration_s", "sample_rate_hz", "gravity", "integrator": {...}, "joints":
 //! [{"name", "q0_rad", "q_ref_rad", "coupled": {"max_error_rad", "overshoot_pct", "settling_s", "settled"},
 //! "independent": {...}, "coupling_torque_ratio_max", "prediction_error_rad",
-//! "reference": {"profile" (step, minimum-jerk, trapezoid, table; held: no reference of its own),
-//! "move_rad", "duration_s"}, "tracking": {"max_error_rad", "end_error_rad",
+//! "reference": {"profile" (step, minimum-jerk, trapezoid, table; still: no reference of its own, the
+//! loop keeps the joint at q0), "move_rad" (end - start), "size_rad" (what the % are of: |move|, a
+//! table's peak-to-peak range), "duration_s"}, "tracking": {"max_error_rad", "end_error_rad",
 //! "max_error_pct", "end_error_pct"}, "drive": {"limits": {supply_voltage_V, peak_current_A,
 //! continuous_current_A, max_motor_speed_rad_s: number or null}, "unchecked": [keys not given],
 //! "exceeded": [keys of the ratings the run passed], "peak_voltage_V", "peak_command_V",
 //! "peak_current_A", "rms_current_A", "peak_motor_speed_rad_s", "saturated_fraction"}}]}. "settled": false
 //! with "settling_s": null when the step had not settled by the end of the run; both null for a
 //! joint not stepped; "settled" null in the coupled run when it stopped early (unknown).
+//! "max_error_rad" (coupled, independent) is against the reference at each instant (a move's or a
+//! trajectory's, not where it ends); overshoot and settling are against the final reference.
 io::Json arm_simulation_json(const ArmSimulateResult& r);
 
 //! The per-joint tables for a terminal: the step figures, then (moves and trajectories) the
