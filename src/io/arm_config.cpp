@@ -143,7 +143,12 @@ void read_motors(MapReader& ar, ArmConfig* cfg) {
   for (const auto& kv : ar.map("joints")) {
     const std::string key = kv.first.Scalar();
     if (cfg->arm.joint_index(key) >= 0) continue;
-    const std::string hint = closest_match(key, names);
+    // A misspelled section most likely names a joint that has none (joint4: in place of joint3:).
+    std::vector<std::string> without;
+    for (const auto& n : names)
+      if (!jr.has(n)) without.push_back(n);
+    std::string hint = closest_match(key, without);
+    if (hint.empty()) hint = closest_match(key, names);
     bool is_fixed = false;
     for (const auto& s : cfg->arm.segments) is_fixed = is_fixed || (s.fixed && s.joint_name == key);
     throw InputError(where_of(cfg->path, kv.first),

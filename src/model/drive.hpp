@@ -41,8 +41,9 @@ std::string missing_drive_fields(const DriveLimits& d);
 //! A given value that is not finite and > 0: (key, value) of the first; key "" when all are fine.
 std::pair<std::string, double> invalid_drive_field(const DriveLimits& d);
 
-//! Plausibility notes, never errors (the fit's checks do the same for R, Kt and currents): a
-//! supply outside 1-1000 V, a current outside 1e-3-1000 A, a speed outside 10-10 000 rad/s
+//! Plausibility notes, never errors (the fit's checks do the same for R, Kt and currents): the
+//! motor's resistance_ohm outside 0.01-1000 ohm or torque_constant_Nm_per_A outside 1e-4-50 N m/A
+//! (every joint of a joint, rod-arm or rigid-body arm config), a supply outside 1-1000 V, a current outside 1e-3-1000 A, a speed outside 10-10 000 rad/s
 //! (95 000 rpm; a value above it is likely rpm), a continuous rating above the amplifier's peak
 //! (the motor can never reach it), and a supply whose no-load speed V / Ke is below the motor's
 //! maximum speed by more than 10x (the speed limit then never binds: a unit slip?).

@@ -124,6 +124,14 @@ ArmLog read_arm_log(const std::string& path, const io::ArmConfig& cfg) {
   const double kt = map.factor("", "time");
   log.record.t_s = t.columns[static_cast<size_t>(need("", "time"))];
   for (double& x : log.record.t_s) x *= kt;
+  // As the joint fit's reader (io/measurement.cpp): a time going backwards is a broken log, refused
+  // at its line. Equal times stay the cleaning's (a logger repeating its last row).
+  for (size_t k = 1; k < log.record.t_s.size(); ++k)
+    if (log.record.t_s[k] < log.record.t_s[k - 1])
+      throw InputError(t.where(k), "column '" + map.column("", "time") + "': time goes backwards: " +
+                                       io::format_double(t.columns[static_cast<size_t>(need("", "time"))][k]) + " after " +
+                                       io::format_double(t.columns[static_cast<size_t>(need("", "time"))][k - 1]) + " (line " +
+                                       std::to_string(t.line_of_row[k - 1]) + "); time must increase");
   log.record.q_rad.resize(N, n);
   log.record.tau_Nm.resize(N, n);
   bool any_velocity = false, all_velocity = true, currents = false, torques = false;
