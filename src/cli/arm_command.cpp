@@ -1,6 +1,8 @@
 // jointdyn/cli/arm_command.cpp: `jointdyn arm` - the rigid-body dynamics of an arm (URDF or DH,
 // Orocos KDL) at one state, or its workspace table: the inertia range each joint must tolerate,
 // or (--simulate) the coupled arm under its position loops beside the independent-joint prediction.
+#include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <memory>
 
@@ -13,6 +15,7 @@
 #include "io/output.hpp"
 #include "io/gnuplot_chart.hpp"
 #include "io/plot.hpp"
+#include "io/text.hpp"
 #include "pipeline/figures.hpp"
 #include "pipeline/arm.hpp"
 #include "pipeline/arm_held.hpp"
@@ -210,6 +213,51 @@ int run_gear_range(const ArmArgs& a, const io::ArmConfig& cfg) {
   return 1;
 }
 
+// --print-config: the run's settings beside the config's keys, each with its source (cli or default).
+void add_run_sources(const ArmArgs& a, io::ConfigSources* src) {
+  const auto given = [&](const std::string& flag) {
+    for (const auto* v : {&a.sim_flags_given, &a.gear_flags_given})
+      if (std::find(v->begin(), v->end(), flag) != v->end()) return true;
+    return false;
+  };
+  const auto from = [&](const std::string& flag) { return given(flag) ? "cli (" + flag + ")" : std::string("default"); };
+  const auto list = [](const std::vector<std::string>& v) {
+    std::string t;
+    for (const auto& x : v) t += (t.empty() ? "" : ", ") + x;
+    return "[" + t + "]";
+  };
+  std::vector<std::string> q;
+  for (double x : a.q) q.push_back(io::format_double(x));
+  const std::string m = a.simulate ? "simulate." : a.gear_range ? "gear_range." : a.workspace ? "workspace." : "state.";
+  if (!a.q.empty()) src->set(m + "q_rad", list(q), "cli (--q)");
+  if (a.workspace) {
+    src->set(m + "grid", std::to_string(a.grid), a.grid_given ? "cli (--grid)" : "default");
+    src->set(m + "evaluations", std::to_string(a.evaluations), a.evaluations_given ? "cli (--evaluations)" : "default");
+    src->set(m + "budget_s", io::format_double(a.budget_s), a.budget_given ? "cli (--budget)" : "default");
+  }
+  if (!a.simulate && !a.gear_range) return;
+  if (!a.sim.steps.empty()) src->set(m + "step", list(a.sim.steps), "cli (--step)");
+  if (!a.sim.moves.empty()) {
+    src->set(m + "move", list(a.sim.moves), "cli (--move)");
+    src->set(m + "profile", a.sim.profile.empty() ? "minimum-jerk" : a.sim.profile, from("--profile"));
+  }
+  if (!a.sim.trajectory.empty()) src->set(m + "trajectory", a.sim.trajectory, "cli (--trajectory)");
+  src->set(m + "gravity", a.gravity, from("--gravity"));
+  if (a.gear_range) {
+    src->set(m + "voltage_headroom", io::format_double(a.voltage_headroom), from("--voltage-headroom"));
+    src->set(m + "holding", a.holding, from("--holding"));
+    return;
+  }
+  src->set(m + "duration_s", io::format_double(a.sim.duration_s), from("--duration"));
+  src->set(m + "sample_rate_hz", io::format_double(a.sim.sample_rate_hz) + (a.sim.sample_rate_hz > 0 ? "" : " (continuous loop)"),
+           from("--sample-rate"));
+  if (!(a.sim.sample_rate_hz > 0)) src->set(m + "dt_s", std::isnan(a.sim.dt_s) ? "0.001" : io::format_double(a.sim.dt_s), from("--dt"));
+  src->set(m + "loop_gain_V_per_rad", a.sim.loop_gains.empty() ? "each joint's loop_gain_V_per_rad" : list(a.sim.loop_gains),
+           from("--loop-gain"));
+  src->set(m + "controller", a.sim.controller.empty() ? "each joint's controller" : a.sim.controller, from("--controller"));
+  src->set(m + "feedforward", a.sim.feedforward, from("--feedforward"));
+}
+
 int run_arm(const ArmArgs& args) {
   check_combination(args);
   io::ArmConfig cfg = io::load_arm_config(args.config);
@@ -219,6 +267,7 @@ int run_arm(const ArmArgs& args) {
   if (!a.simulate || a.print_config)
     for (const auto& w : cfg.warnings) std::cerr << "warning: " << w << "\n";
   if (a.print_config) {
+    add_run_sources(a, &cfg.sources);
     std::cout << cfg.sources.to_text();
     return 0;
   }
@@ -278,7 +327,7 @@ void add_simulate_options(CLI::App* sub, ArmArgs* a, std::vector<CLI::Option*>* 
 
 void add_arm_command(CLI::App& app, int* exit_code) {
   auto args = std::make_shared<ArmArgs>();
-  CLI::App* sub = app.add_subcommand("arm", "Rigid-body dynamics of an arm (URDF or DH): M, C q', g, workspace");
+  CLI::App* sub = app.add_subcommand("arm", "Rigid-body arm (URDF or DH): M, C q', g at a state, --workspace, --simulate (coupled loops), --gear-range");
   sub->footer(
       "The arm's rigid-body dynamics, tau = M(q) q'' + C(q, q') q' + g(q), link side, SI, computed with\n"
       "Orocos KDL from a URDF (arm.urdf) or a DH table (arm.dh) plus motor data per joint (configs/README.md,\n"

@@ -96,7 +96,7 @@ int run_bode(const BodeArgs& a) {
   io::OutputSet outputs;
   std::string report, wrote;  // stdout; the "wrote" lines only once the files are in place
   if (a.common.format == Format::Json) {
-    const std::string text = io::dump_json(io::Json{{"source", a.common.config}, {"units", "SI"}, {"joints", jj}}) + "\n";
+    const std::string text = io::dump_json(io::Json{{"source", a.common.config}, {"units", "SI"}, {"warnings", cfg.warnings}, {"joints", jj}}) + "\n";
     if (!a.common.out.empty()) outputs.stage(a.common.out, text);
     else report = text;
   } else {

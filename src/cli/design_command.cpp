@@ -127,6 +127,7 @@ int run_design(const DesignArgs& args) {
   const units::DisplayUnits shown = units::DisplayUnits::parse(args.units);
   const pipeline::DesignOutcome o =
       pipeline::run_design(in, [](const std::string& note) { std::cerr << "design: " << note << "\n"; });
+  for (const auto& w : o.warnings) std::cerr << "warning: " << w << "\n";
   std::string text = "jointdyn design: " + in.source + "\n" + (in.gear ? in.gear->text() : "") + o.search_text;
   if (ds.is_robust())
     for (const auto& r : o.robust) text += robust_text(r, ds, shown);
@@ -165,8 +166,8 @@ void add_design_command(CLI::App& app, int* exit_code) {
       "Presets: classic (default): GM >= 6 dB, PM >= 45 deg, closed loop stable. paper: both margins exist and\n"
       "PM in degrees > GM in dB, peak gain >= 20 dB - the paper's rule, which compares degrees with decibels and\n"
       "is not sound practice. Defaults: vary B in [1e-5, 10] N m s/rad, n fixed at the config's value, objective\n"
-      "peak:<analysis.peak_definition>; a design: section in the config sets all of these (keys: the header of\n"
-      "src/io/design_config.hpp; every key is used in tests/data/design_gear_list.yaml). --vary B=V:V fixes B.\n"
+      "peak:<analysis.peak_definition>; a design: section in the config sets all of these (its keys: configs/\n"
+      "README.md, \"design:\"; tests/data/design_gear_list.yaml uses every one). --vary B=V:V fixes B.\n"
       "Objectives: peak:paper | peak:kv | peak:band (dB), crossover (gain crossover) | bandwidth (closed loop).\n"
       "Exit 0 with a feasible design for every joint; 1 when a box is infeasible (the constraint that cannot be\n"
       "met and the best value reached are named), the solver fails or --plot cannot be drawn; 2 on bad input.\n"
@@ -209,7 +210,9 @@ void add_design_command(CLI::App& app, int* exit_code) {
   sub->add_option("--preset", args->d.preset, "Constraint preset: classic (default) or paper");
   sub->add_option("--vary", args->d.vary,
                   "Decision variable NAME=LO:HI (log box) or NAME=V1,V2,... (available values), repeatable; "
-                  "NAME: " + model::joint_field_names_text() + ". Replaces the config's bounds for NAME");
+                  "NAME: " + model::joint_field_names_text() + ", values in the field's SI unit (B N m s/rad, n "
+                  "dimensionless, Kp V/rad, J Jm Jl kg m^2, R ohm, L H, Kt N m/A, Ke V s/rad; configs/README.md). "
+                  "Replaces the config's bounds for NAME, e.g. --vary B=1e-5:10 --vary n=1:100, --vary n=5,10,20,50");
   sub->add_option("--objective", args->d.objective, "peak:paper, peak:kv, peak:band, crossover or bandwidth");
   sub->add_option("--min-peak", args->d.min_peak_dB, "Constraint: peak gain >= this [dB] (paper preset: 20)");
   sub->add_option("--crossover-band", args->d.crossover_band, "Constraint: gain crossover in LO:HI [rad/s]");

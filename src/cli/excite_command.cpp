@@ -19,11 +19,14 @@ struct ExciteArgs {
 
 int run_excite(const ExciteArgs& a) {
   const pipeline::ArmExciteRun run = pipeline::excite_arm(a.request);
+  for (const auto& w : run.cfg.warnings) std::cerr << "warning: " << w << "\n";  // the arm config's (URDF inertias)
   io::OutputSet outputs;
   if (!a.out.empty()) outputs.stage(a.out, pipeline::arm_excite_csv(run));
   const design::ExcitationResult& r = run.result;
   if (a.format == Format::Json) {
-    std::cout << io::dump_json(pipeline::arm_excite_json(run)) << "\n";
+    io::Json j = pipeline::arm_excite_json(run);
+    j["warnings"] = run.cfg.warnings;  // what stderr got
+    std::cout << io::dump_json(j) << "\n";
   } else {
     std::cout << "excite " << run.cfg.arm.name << ": " << (r.ok ? "solved" : "failed") << " (" << r.message
               << "), condition number " << io::format_number(r.condition_number) << " (random start "

@@ -73,7 +73,8 @@ int run_arm_fit(const FitArgs& a) {
   req.data = a.fit.data;
   if (a.cutoff_hz > 0) req.cutoff_Hz = a.cutoff_hz;
   const pipeline::ArmFitRun run = pipeline::fit_arm_config(req);
-  const io::Json json = pipeline::arm_fit_json(run);
+  io::Json json = pipeline::arm_fit_json(run);
+  if (!json.contains("warnings")) json["warnings"] = io::Json::array();  // every command's JSON has them; this prints none
   io::OutputSet outputs;
   if (!a.out.empty()) outputs.stage(a.out, io::dump_json(json) + "\n");
   if (!a.arm_config.empty() && run.consistent.ok) {
@@ -152,7 +153,7 @@ int run_fit(FitArgs a) {
 
 void add_fit_command(CLI::App& app, int* exit_code) {
   auto a = std::make_shared<FitArgs>();
-  CLI::App* sub = app.add_subcommand("fit", "Identify J, B, R, L, Kt, Ke from step/PRBS/chirp or frequency-response data");
+  CLI::App* sub = app.add_subcommand("fit", "Identify a joint (J, B, R, L, Kt, Ke) from step/PRBS/chirp or frequency data, or an arm's base parameters from logs");
   sub->footer(
       "Identify a voltage-driven joint (J, B, R, L, Kt, Ke) from recorded data, with standard deviations\n"
       "and an identifiability verdict. Output error with the exact zero-order-hold model (the input is held\n"
@@ -202,10 +203,14 @@ void add_fit_command(CLI::App& app, int* exit_code) {
       "  jointdyn fit configs/emps.yaml --data ../shared/data/real/emps/emps_train.csv --out emps_fit.yaml\n"
       "  jointdyn margins FIT.yaml\n"
       "  jointdyn arm configs/puma560.yaml --simulate --step joint2=0.5 --step joint3=-0.5 --duration 4 --loop-gain 250 --sample-rate 1000 --out sim.csv\n"
-      "  jointdyn fit configs/puma560.yaml --data sim.csv --cutoff-hz 20 --out arm_fit.json --format json  # exit 1\n"
+      "  jointdyn fit configs/puma560.yaml --data sim.csv --cutoff-hz 20 --out arm_fit.json --format json  # exit 1: two steps excite too little\n"
       "  jointdyn validate arm_fit.json --data sim.csv\n"
       "  jointdyn fit configs/puma560.yaml --data sim.csv --cutoff-hz 20 --arm-config puma_identified.yaml  # exit 1\n"
-      "  jointdyn arm puma_identified.yaml --q 0,0.5,-1");
+      "  jointdyn arm puma_identified.yaml --q 0,0.5,-1\n"
+      "  # an arm log that excites every base parameter: an exciting trajectory, played by the coupled simulation\n"
+      "  jointdyn excite configs/puma560_re40.yaml --duration 10 --harmonics 5 --base-frequency 0.1 --out excite.csv\n"
+      "  jointdyn arm configs/puma560_re40.yaml --simulate --trajectory excite.csv --duration 10 --sample-rate 1000 --out log.csv\n"
+      "  jointdyn fit configs/puma560_re40.yaml --data log.csv --out re40_fit.json --arm-config re40_identified.yaml  # exit 0");
   sub->add_option("config,--config", a->fit.config,
                   "Fit config (YAML with data:/identify: sections; optional), or a record CSV as --data takes it "
                   "(jointdyn fit RECORD.csv)")
@@ -241,7 +246,9 @@ void add_fit_command(CLI::App& app, int* exit_code) {
   const std::map<std::string, Format> fmts{{"table", Format::Table}, {"json", Format::Json}, {"csv", Format::Csv}};
   sub->add_option("--format", a->format, "Report format on stdout: table (default), json or csv")
       ->transform(choice_of(fmts));
-  sub->add_option("--out", a->out, "Write the fitted model as FIT.yaml (a joint config margins/bode/sweep/design/simulate accept)");
+  sub->add_option("--out", a->out, "Write the fit: for a joint FIT.yaml (a joint config margins/bode/sweep/design/simulate accept); for a "
+                  "rigid-body arm JSON (the --format json report; --arm-config writes the identified arm config), e.g. "
+                  "--out FIT.yaml, --out arm_fit.json");
   sub->add_option("--report", a->report, "Also write the report (in --format) to this file");
   add_units_option(sub, &a->units);
   sub->add_option("--plot", a->plot, plot_option_help("measured and fitted traces with residuals"));

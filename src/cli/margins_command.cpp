@@ -53,6 +53,7 @@ int run_margins(const MarginsArgs& a) {
       io::Json j = arr.size() == 1 ? arr[0] : io::Json{{"joints", arr}};
       j["source"] = a.common.config.empty() ? "--num/--den" : a.common.config;
       j["units"] = "SI";  // rad/s, dB, deg as the keys say; --units changes tables, never JSON
+      j["warnings"] = cfg.warnings;  // as printed on stderr when the config was loaded
       out = io::dump_json(j) + "\n";
       break;
     }

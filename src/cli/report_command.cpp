@@ -111,7 +111,7 @@ int run_report(const ReportArgs& a) {
 
 void add_report_command(CLI::App& app, int* exit_code) {
   auto a = std::make_shared<ReportArgs>();
-  CLI::App* sub = app.add_subcommand("report", "Fit, margins and design of one joint in one self-contained HTML page");
+  CLI::App* sub = app.add_subcommand("report", "One self-contained HTML page: a joint's fit, margins and design, or an arm's identification");
   sub->footer(
       "Fit a voltage-driven joint to recorded data (as `jointdyn fit`), compute the fitted loop's exact margins\n"
       "(as `jointdyn margins`) and search its design (as `jointdyn design`: vary B in [1e-5, 10] with n fixed,\n"
@@ -144,7 +144,8 @@ void add_report_command(CLI::App& app, int* exit_code) {
   sub->add_option("--data", a->data, "Measurement CSV (repeatable: records are fitted jointly)")->check(kExistingFile);
   sub->add_option("--out", a->out, "The HTML page to write (written whole or not at all)")->required();
   sub->add_option("--preset", a->preset, "Design constraint preset: classic (default) or paper");
-  sub->add_option("--vary", a->vary, "Design variable NAME=LO:HI or NAME=V1,V2,... (repeatable), as `jointdyn design`");
+  sub->add_option("--vary", a->vary, "Design variable NAME=LO:HI or NAME=V1,V2,... (repeatable) in the field's SI unit, as `jointdyn design "
+                  "--vary`, e.g. --vary B=1e-5:10 --vary n=1:100");
   sub->add_option("--move", a->moves,
                   "Rigid-body arm with drive data: a task move JOINT=DELTA_RAD:DURATION_S (repeatable, as `jointdyn "
                   "design --move`): the design simulated over it, per joint its speed-torque plane and current, "

@@ -90,7 +90,12 @@ int run_arm_validate(const ValidateArgs& a) {
   for (const auto& f : joint_only)
     if (f.second) throw InputError(f.first, "does not apply to an arm identification (" + a.fit + "); it takes --data, --format table|json, --out");
   const pipeline::ArmValidateRun run = pipeline::validate_arm_identification(a.fit, a.data);
-  const std::string out = a.format == Format::Json ? io::dump_json(pipeline::arm_validate_json(run)) + "\n" : pipeline::arm_validate_text(run);
+  io::Json json;
+  if (a.format == Format::Json) {
+    json = pipeline::arm_validate_json(run);
+    if (!json.contains("warnings")) json["warnings"] = io::Json::array();  // it prints none
+  }
+  const std::string out = a.format == Format::Json ? io::dump_json(json) + "\n" : pipeline::arm_validate_text(run);
   io::OutputSet outputs;
   if (!a.out.empty()) outputs.stage(a.out, out);
   std::cout << out;
@@ -121,7 +126,12 @@ int run_validate(const ValidateArgs& a) {
   }
   std::string out;
   switch (a.format) {
-    case Format::Json: out = io::dump_json(pipeline::validate_json(model, s)) + "\n"; break;
+    case Format::Json: {
+      io::Json j = pipeline::validate_json(model, s);
+      if (!j.contains("warnings")) j["warnings"] = io::Json::array();  // it prints none
+      out = io::dump_json(j) + "\n";
+      break;
+    }
     case Format::Csv: out = pipeline::validate_csv(model, s); break;
     case Format::Table: out = pipeline::validate_text(model, s, shown); break;
   }
