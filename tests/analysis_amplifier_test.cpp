@@ -144,7 +144,7 @@ TEST(Reference, TableSplineInterpolatesAndIsExactOnLines) {
   EXPECT_NEAR(p.at(1.0).q_rad, -0.2, 1e-15);
   EXPECT_EQ(p.at(3.0).q_rad, 0.3);   // held after the end
   EXPECT_EQ(p.at(3.0).qd_rad_s, 0.0);
-  EXPECT_NEAR(p.move_size_rad(), 0.4, 1e-15);
+  EXPECT_NEAR(p.move_size_rad(), 0.6, 1e-15);  // peak to peak, 0.4 - (-0.2): what tracking % are of
   // q' continuous at a knot.
   EXPECT_NEAR(p.at(1.0 - 1e-9).qd_rad_s, p.at(1.0 + 1e-9).qd_rad_s, 1e-6);
 }

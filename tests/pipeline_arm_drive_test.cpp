@@ -4,6 +4,7 @@
 // through the gear-ratio check (pipeline/drive_design.hpp), plus the drive keys' config errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 
@@ -139,6 +140,30 @@ TEST(ArmDrive, TrajectoryFileIsTheReferenceAndItsErrorsNameTheLine) {
   } catch (const InputError& ex) {
     EXPECT_NE(std::string(ex.what()).find("without --step/--move"), std::string::npos) << ex.what();
   }
+}
+
+// A task outside joint2's range [-1.91986, 1.91986] rad: one warning, the same text in --simulate,
+// --gear-range and design (pipeline::reference_out_of_range); a trajectory that leaves the range
+// and comes back is named at the knot where it is outside.
+TEST(ArmDrive, TaskOutsideARangeIsOneWarningForEveryCommand) {
+  const io::ArmConfig cfg = io::load_arm_config(kTrial);
+  ArmTaskRequest task;
+  task.moves = {"joint2=5:1"};
+  const std::vector<std::string> w = task_out_of_range(cfg, task);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_EQ(w[0], "joint 'joint2': the reference q_ref = 5 rad is outside its range [-1.91986, 1.91986] rad");
+  DriveDesignRequest req;
+  req.task = task;
+  req.holding = "task";
+  const DriveDesignResult g = drive_gear_intervals(cfg, req);
+  EXPECT_NE(std::find(g.warnings.begin(), g.warnings.end(), w[0]), g.warnings.end());
+  ArmTaskRequest out_and_back;
+  out_and_back.trajectory = write_file("traj_out.csv", "time_s,joint2_position_rad\n0,0\n0.5,2.5\n1,0\n");
+  const std::vector<std::string> t = task_out_of_range(cfg, out_and_back);
+  ASSERT_EQ(t.size(), 1u);
+  EXPECT_EQ(t[0], "joint 'joint2': the reference reaches q = 2.5 rad at t = 0.5 s, outside its range [-1.91986, 1.91986] rad");
+  task.moves = {"joint2=1:1"};
+  EXPECT_TRUE(task_out_of_range(cfg, task).empty());
 }
 
 // The task no ratio can do: 1 rad in 0.1 s on the shoulder with the RE 40 and 48 V / 10 A.
