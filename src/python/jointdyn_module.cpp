@@ -142,6 +142,7 @@ py::object margins(const py::object& num, const py::object& den, double delay_s,
   Json j = arr.size() == 1 ? arr[0] : Json{{"joints", arr}};
   j["source"] = source;
   j["units"] = "SI";  // as `jointdyn margins --format json` says: JSON is SI whatever --units is
+  j["warnings"] = cfg.warnings;  // as the CLI's: the config's notes
   return to_python(j);
 }
 
