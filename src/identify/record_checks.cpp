@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "core/format.hpp"
+#include "model/motor_ranges.hpp"
 
 namespace jointdyn::identify {
 namespace {
@@ -184,13 +185,13 @@ void time_warnings(const std::vector<Measurement>& records, const FitSummary& s,
 
 void parameter_warnings(const std::vector<Measurement>& records, const FitSummary& s, std::vector<std::string>* w) {
   const std::string mA = " (is the current in mA? say so in a config: `data: {units: {current: mA}}`)";
-  if (s.identifiable[kR] && s.params[kR] < 0.01)
+  if (s.identifiable[kR] && s.params[kR] < model::kMinResistanceOhm)
     w->push_back("R = " + g4(s.params[kR]) + " ohm is below any DC motor winding (about 0.01-1000 ohm)" + mA);
-  if (s.identifiable[kR] && s.params[kR] > 1000)
+  if (s.identifiable[kR] && s.params[kR] > model::kMaxResistanceOhm)
     w->push_back("R = " + g4(s.params[kR]) + " ohm is above any DC motor winding (about 0.01-1000 ohm): are the "
                  "currents 1000x too small (a column in A declared as mA, `data: {units: {current: mA}}`), "
                  "or the voltage in mV?");
-  if (s.identifiable[kKt] && (s.params[kKt] < 1e-4 || s.params[kKt] > 50))
+  if (s.identifiable[kKt] && (s.params[kKt] < model::kMinTorqueConstantNmPerA || s.params[kKt] > model::kMaxTorqueConstantNmPerA))
     w->push_back("Kt = " + g4(s.params[kKt]) + " N m/A is outside any DC motor (about 1e-4-50 N m/A): check the "
                  "units of time, current, voltage and position");
   for (const auto& m : records) {

@@ -6,6 +6,7 @@
 
 #include "core/format.hpp"
 #include "core/units.hpp"
+#include "model/motor_ranges.hpp"
 
 namespace jointdyn::model {
 namespace {
@@ -50,12 +51,12 @@ std::vector<std::string> drive_plausibility_warnings(const DriveLimits& d, const
   std::vector<std::string> w;
   const auto given = DriveLimits::given;
   const double V = d.supply_voltage_V, Ip = d.peak_current_A, Ic = d.continuous_current_A, w_max = d.max_motor_speed_rad_s;
-  // The motor's own constants, with the fit's plausibility ranges (identify/record_checks.cpp).
+  // The motor's own constants, with the fit's plausibility ranges (model/motor_ranges.hpp).
   const double R = motor.resistance_ohm, Kt = motor.torque_constant_Nm_per_A;
-  if (std::isfinite(R) && R > 0.0 && (R < 0.01 || R > 1000.0))
-    w.push_back("resistance_ohm = " + g4(R) + " ohm is " + (R > 1000.0 ? "above" : "below") +
+  if (std::isfinite(R) && R > 0.0 && (R < kMinResistanceOhm || R > kMaxResistanceOhm))
+    w.push_back("resistance_ohm = " + g4(R) + " ohm is " + (R > kMaxResistanceOhm ? "above" : "below") +
                 " any DC motor winding (about 0.01-1000 ohm): is it in mohm or kohm?");
-  if (std::isfinite(Kt) && Kt > 0.0 && (Kt < 1e-4 || Kt > 50.0))
+  if (std::isfinite(Kt) && Kt > 0.0 && (Kt < kMinTorqueConstantNmPerA || Kt > kMaxTorqueConstantNmPerA))
     w.push_back("torque_constant_Nm_per_A = " + g4(Kt) + " N m/A is outside any DC motor (about 1e-4-50 N m/A): is it in "
                 "mN m/A, or the link side (n Kt)?");
   if (given(V) && (V < 1.0 || V > 1000.0))
