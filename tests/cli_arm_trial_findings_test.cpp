@@ -46,6 +46,11 @@ TEST(ArmTrialFindings, TrajectoryColumnNotReadIsRefusedWithItsLineAndAHint) {
   r = run_jointdyn(std::string("arm ") + kTrial + " --gear-range --trajectory " + extra);
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("task_cur.csv:1: column 'joint2_current_A'"), std::string::npos) << r.err;
+  const std::string ms = write_temp("task_ms.csv", "time_ms,joint2_position_rad\n0,0\n1000,0.2\n");
+  r = run_jointdyn(std::string("arm ") + kTrial + " --simulate --trajectory " + ms + " --duration 0.2");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("task_ms.csv:1: no 'time_s' column"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("column 'time_ms' is not read (did you mean 'time_s'?)"), std::string::npos) << r.err;
   // What `jointdyn excite --out` writes beside the positions is read as before.
   const std::string excite =
       write_temp("task_excite.csv", "time_s,joint2_position_rad,joint2_velocity_rad_s,joint2_acceleration_rad_s2\n0,0,0,0\n1,0.2,0,0\n");

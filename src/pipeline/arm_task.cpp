@@ -75,7 +75,11 @@ void read_trajectory(const std::vector<std::string>& names, const ArmTaskRequest
   const io::CsvTable t = io::read_csv(req.trajectory);
   const int tc = t.find("time_s");
   const std::string head = t.path + ":" + std::to_string(t.header_line);
-  if (tc < 0) throw InputError(head, "no 'time_s' column (the trajectory's time [s], from 0, increasing)");
+  if (tc < 0) {
+    const std::string near = io::closest_match("time_s", t.header);  // time_ms: in s, from 0
+    throw InputError(head, "no 'time_s' column (the trajectory's time [s], from 0, increasing)" +
+                               (near.empty() ? std::string() : "; column '" + near + "' is not read (did you mean 'time_s'?)"));
+  }
   const auto cols = joint_columns(t, names);
   if (t.rows() < 2) throw InputError(head, "a trajectory needs at least 2 rows (time_s, positions)");
   const std::vector<double>& time = t.columns[static_cast<size_t>(tc)];
