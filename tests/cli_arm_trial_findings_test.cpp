@@ -71,6 +71,10 @@ TEST(ArmTrialFindings, GearRangeWarnsOfAReferenceOutsideTheRange) {
   // Every warning printed is in the JSON (the URDF's inertia notes were missing: "warnings": []).
   EXPECT_EQ(j["warnings"].size(), count_of(r.err, "warning: ")) << r.err;
   EXPECT_GE(j["warnings"].size(), 2u);
+  // A start outside a range too, as --simulate says it.
+  const RunResult q = run_jointdyn(std::string("arm ") + kTrial + " --gear-range --q 0,2.5,0 --move joint2=-1:1 --format json");
+  EXPECT_NE(q.err.find("q[2] = 2.5 rad is outside the range [-1.91986, 1.91986] of joint 'joint2'"), std::string::npos) << q.err;
+  EXPECT_EQ(json::parse(q.out)["warnings"].size(), count_of(q.err, "warning: ")) << q.err;
 }
 
 // design with a task: the same range warning, and its JSON's warnings hold what stderr got (the

@@ -7,6 +7,7 @@
 #include "core/error.hpp"
 #include "io/text.hpp"
 #include "model/arm_dynamics.hpp"
+#include "pipeline/arm.hpp"
 
 namespace jointdyn::pipeline {
 namespace {
@@ -50,7 +51,9 @@ DriveDesignResult drive_gear_intervals(const io::ArmConfig& cfg, const DriveDesi
   r.holding = req.holding;
   r.voltage_headroom = req.search.voltage_headroom;
   r.warnings = task.warnings;
-  for (auto& w : reference_out_of_range(cfg, task.reference)) r.warnings.push_back(std::move(w));  // as --simulate
+  if (!req.task.q0_rad.empty())  // a start outside a range, then the task's reference: as --simulate
+    for (auto& w : out_of_range(cfg, task.q0_rad)) r.warnings.push_back(std::move(w));
+  for (auto& w : reference_out_of_range(cfg, task.reference)) r.warnings.push_back(std::move(w));
   if (r.duration_s / r.dt_s > 1e7) throw InputError("--dt", "more than 1e7 task samples: a coarser --dt");
   const model::ArmDynamics dyn(cfg.arm);
   std::vector<double> holding;
