@@ -183,5 +183,22 @@ TEST(ArmTrialFindings, JointCommandsJsonHasWarnings) {
   }
 }
 
+// --help as a new user reads it: where the design keys are, what --vary's values are in, what fit
+// --out writes for an arm with a log that works, and one-liners that name the arm's modes.
+TEST(ArmTrialFindings, HelpPointsAtTheDocsAndTheWorkingArmExample) {
+  const RunResult d = run_jointdyn("design --help");
+  EXPECT_EQ(d.out.find("design_config.hpp"), std::string::npos) << "a source header is no documentation";
+  EXPECT_NE(d.out.find("configs/\nREADME.md, \"design:\""), std::string::npos) << d.out;
+  EXPECT_NE(d.out.find("B [N m s/rad]"), std::string::npos) << d.out;
+  EXPECT_NE(d.out.find("--vary n=5,10,20,50"), std::string::npos) << d.out;
+  const RunResult f = run_jointdyn("fit --help");
+  EXPECT_NE(f.out.find("for a rigid-body arm JSON"), std::string::npos) << f.out;
+  EXPECT_NE(f.out.find("jointdyn fit configs/puma560_re40.yaml --data log.csv --out re40_fit.json --arm-config "
+                       "re40_identified.yaml  # exit 0"), std::string::npos) << f.out;
+  const RunResult top = run_jointdyn("--help");
+  for (const char* w : {"--simulate", "--gear-range", "an arm's base parameters", "an arm's identification"})
+    EXPECT_NE(top.out.find(w), std::string::npos) << w << "\n" << top.out;
+}
+
 }  // namespace
 }  // namespace jointdyn::test

@@ -210,9 +210,12 @@ void add_design_command(CLI::App& app, int* exit_code) {
   sub->add_option("--preset", args->d.preset, "Constraint preset: classic (default) or paper");
   sub->add_option("--vary", args->d.vary,
                   "Decision variable NAME=LO:HI (log box) or NAME=V1,V2,... (available values), repeatable; "
-                  "NAME: " + model::joint_field_names_text() + ", values in the field's SI unit (B N m s/rad, n "
-                  "dimensionless, Kp V/rad, J Jm Jl kg m^2, R ohm, L H, Kt N m/A, Ke V s/rad; configs/README.md). "
-                  "Replaces the config's bounds for NAME, e.g. --vary B=1e-5:10 --vary n=1:100, --vary n=5,10,20,50");
+                  "NAME [unit]: " + [] {
+                    std::string t;  // from the one field table (model/joint_fields.hpp)
+                    for (const model::JointField& f : model::joint_fields())
+                      t += (t.empty() ? "" : ", ") + std::string(f.name) + " [" + (*f.unit ? f.unit : "-") + "]";
+                    return t;
+                  }() + ". Replaces the config's bounds for NAME, e.g. --vary B=1e-5:10 --vary n=1:100, --vary n=5,10,20,50");
   sub->add_option("--objective", args->d.objective, "peak:paper, peak:kv, peak:band, crossover or bandwidth");
   sub->add_option("--min-peak", args->d.min_peak_dB, "Constraint: peak gain >= this [dB] (paper preset: 20)");
   sub->add_option("--crossover-band", args->d.crossover_band, "Constraint: gain crossover in LO:HI [rad/s]");
