@@ -1,6 +1,8 @@
 // jointdyn/cli/arm_command.cpp: `jointdyn arm` - the rigid-body dynamics of an arm (URDF or DH,
 // Orocos KDL) at one state, or its workspace table: the inertia range each joint must tolerate,
 // or (--simulate) the coupled arm under its position loops beside the independent-joint prediction.
+#include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <memory>
 
@@ -13,6 +15,7 @@
 #include "io/writers/output.hpp"
 #include "io/render/gnuplot_chart.hpp"
 #include "io/render/plot.hpp"
+#include "io/text/text.hpp"
 #include "pipeline/figures.hpp"
 #include "pipeline/arm.hpp"
 #include "pipeline/arm_held.hpp"
@@ -213,6 +216,51 @@ int run_gear_range(const ArmArgs& a, const io::ArmConfig& cfg) {
   return 1;
 }
 
+// --print-config: the run's settings beside the config's keys, each with its source (cli or default).
+void add_run_sources(const ArmArgs& a, io::ConfigSources* src) {
+  const auto given = [&](const std::string& flag) {
+    for (const auto* v : {&a.sim_flags_given, &a.gear_flags_given})
+      if (std::find(v->begin(), v->end(), flag) != v->end()) return true;
+    return false;
+  };
+  const auto from = [&](const std::string& flag) { return given(flag) ? "cli (" + flag + ")" : std::string("default"); };
+  const auto list = [](const std::vector<std::string>& v) {
+    std::string t;
+    for (const auto& x : v) t += (t.empty() ? "" : ", ") + x;
+    return "[" + t + "]";
+  };
+  std::vector<std::string> q;
+  for (double x : a.q) q.push_back(io::format_double(x));
+  const std::string m = a.simulate ? "simulate." : a.gear_range ? "gear_range." : a.workspace ? "workspace." : "state.";
+  if (!a.q.empty()) src->set(m + "q_rad", list(q), "cli (--q)");
+  if (a.workspace) {
+    src->set(m + "grid", std::to_string(a.grid), a.grid_given ? "cli (--grid)" : "default");
+    src->set(m + "evaluations", std::to_string(a.evaluations), a.evaluations_given ? "cli (--evaluations)" : "default");
+    src->set(m + "budget_s", io::format_double(a.budget_s), a.budget_given ? "cli (--budget)" : "default");
+  }
+  if (!a.simulate && !a.gear_range) return;
+  if (!a.sim.steps.empty()) src->set(m + "step", list(a.sim.steps), "cli (--step)");
+  if (!a.sim.moves.empty()) {
+    src->set(m + "move", list(a.sim.moves), "cli (--move)");
+    src->set(m + "profile", a.sim.profile.empty() ? "minimum-jerk" : a.sim.profile, from("--profile"));
+  }
+  if (!a.sim.trajectory.empty()) src->set(m + "trajectory", a.sim.trajectory, "cli (--trajectory)");
+  src->set(m + "gravity", a.gravity, from("--gravity"));
+  if (a.gear_range) {
+    src->set(m + "voltage_headroom", io::format_double(a.voltage_headroom), from("--voltage-headroom"));
+    src->set(m + "holding", a.holding, from("--holding"));
+    return;
+  }
+  src->set(m + "duration_s", io::format_double(a.sim.duration_s), from("--duration"));
+  src->set(m + "sample_rate_hz", io::format_double(a.sim.sample_rate_hz) + (a.sim.sample_rate_hz > 0 ? "" : " (continuous loop)"),
+           from("--sample-rate"));
+  if (!(a.sim.sample_rate_hz > 0)) src->set(m + "dt_s", std::isnan(a.sim.dt_s) ? "0.001" : io::format_double(a.sim.dt_s), from("--dt"));
+  src->set(m + "loop_gain_V_per_rad", a.sim.loop_gains.empty() ? "each joint's loop_gain_V_per_rad" : list(a.sim.loop_gains),
+           from("--loop-gain"));
+  src->set(m + "controller", a.sim.controller.empty() ? "each joint's controller" : a.sim.controller, from("--controller"));
+  src->set(m + "feedforward", a.sim.feedforward, from("--feedforward"));
+}
+
 int run_arm(const ArmArgs& args) {
   check_combination(args);
   io::ArmConfig cfg = pipeline::load_arm_with_overrides(args.config, args.set);
@@ -222,6 +270,7 @@ int run_arm(const ArmArgs& args) {
   if (!a.simulate || a.print_config)
     for (const auto& w : cfg.warnings) std::cerr << "warning: " << w << "\n";
   if (a.print_config) {
+    add_run_sources(a, &cfg.sources);
     std::cout << cfg.sources.to_text();
     return 0;
   }
@@ -281,7 +330,7 @@ void add_simulate_options(CLI::App* sub, ArmArgs* a, std::vector<CLI::Option*>* 
 
 void add_arm_command(CLI::App& app, int* exit_code) {
   auto args = std::make_shared<ArmArgs>();
-  CLI::App* sub = app.add_subcommand("arm", "Rigid-body dynamics of an arm (URDF or DH): M, C q', g, workspace");
+  CLI::App* sub = app.add_subcommand("arm", "Rigid-body arm (URDF or DH): M, C q', g at a state, --workspace, --simulate (coupled loops), --gear-range");
   sub->footer(
       "The arm's rigid-body dynamics, tau = M(q) q'' + C(q, q') q' + g(q), link side, SI, computed with\n"
       "Orocos KDL from a URDF (arm.urdf) or a DH table (arm.dh) plus motor data per joint (configs/README.md,\n"
@@ -303,17 +352,20 @@ void add_arm_command(CLI::App& app, int* exit_code) {
       "unless the joint sets loop_gain_V_per_rad or --loop-gain does), from rest at --q (default 0) with the --step references applied at t = 0,\n"
       "or --move JOINT=DELTA_RAD:DURATION_S rest-to-rest moves from t = 0 (--profile minimum-jerk, the quintic\n"
       "q0 + D (10 s^3 - 15 s^4 + 6 s^5), s = t/T, or trapezoid: accelerate T/3, cruise, decelerate T/3), or a\n"
-      "--trajectory FILE.csv (time_s, <joint>_position_rad; a natural cubic spline; joints not named held at --q);\n"
+      "--trajectory FILE.csv (time_s, <joint>_position_rad, a natural cubic spline; excite's _velocity_rad_s and\n"
+      "_acceleration_rad_s2 columns allowed, any other column refused; joints not named stay at --q: 'still');\n"
       "the amplifier of each joint with drive keys (supply_voltage_V, peak_current_A; configs/README.md): the\n"
       "voltage clamped to +-supply and an ideal current limiter at +-peak; per joint the peak applied and\n"
       "commanded voltage, peak and rms current, peak motor speed n |q'| and the fraction of loop instants at a\n"
       "limit, with a warning for each rating exceeded (rms over continuous_current_A, speed over\n"
-      "max_motor_speed_rad_s); moves also get max and end tracking errors (% of the move);\n"
+      "max_motor_speed_rad_s); moves and trajectories also get max and end tracking errors (% of the move; a\n"
+      "trajectory's: of its peak-to-peak range);\n"
 
       "dopri5 (Boost.Odeint, error control 1e-8), one integration per loop period (--sample-rate: the voltage\n"
       "is held over the period) or per --dt record interval (continuous loop). Beside it the independent-joint\n"
       "prediction: each joint alone, its linear third-order model at J = n Jm + M_ii(q0) / n, no coupling, no\n"
-      "gravity. Per joint: max_error_rad = max |q_ref - q|, overshoot_pct, settling_s (2 % band) of both\n"
+      "gravity. Per joint: max_error_rad = max_t |q_ref(t) - q(t)| (a move's or trajectory's reference at each\n"
+      "instant), overshoot_pct, settling_s (2 % band, against the final reference) of both\n"
       "('not settled within D s' when still outside the band at --duration D; JSON: settling_s null,\n"
       "settled false; settled null when the coupled run stopped early);\n"
       "overshoot, like settling, is over --duration only: for a step not settled it is the overshoot so far\n"

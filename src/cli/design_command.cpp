@@ -153,6 +153,7 @@ int run_design(const DesignArgs& args) {
   const units::DisplayUnits shown = units::DisplayUnits::parse(args.units);
   const pipeline::DesignOutcome o =
       pipeline::run_design(in, [](const std::string& note) { std::cerr << "design: " << note << "\n"; });
+  for (const auto& w : o.warnings) std::cerr << "warning: " << w << "\n";
   std::string text = "jointdyn design: " + in.source + "\n" + o.variables_text + (in.gear ? in.gear->text() : "") +
                      o.search_text;
   if (ds.is_robust())
@@ -202,8 +203,8 @@ void add_design_command(CLI::App& app, int* exit_code) {
       "(design.vary, design.gear_ratios; a --vary box replaces the section's for that name), every other parameter\n"
       "at its config value; none named: B in [1e-5, 10] N m s/rad. The table's first lines say what is free (its box,\n"
       "from where) and what is fixed (its value, from where); JSON \"free\" and \"fixed\". Default objective\n"
-      "peak:<analysis.peak_definition>; a design: section in the config sets all of these (keys: the header of\n"
-      "src/io/config/design_config.hpp; every key is used in tests/data/design_gear_list.yaml).\n"
+      "peak:<analysis.peak_definition>; a design: section in the config sets all of these (its keys: configs/\n"
+      "README.md, \"design:\"; tests/data/design_gear_list.yaml uses every one).\n"
       "Objectives: peak:paper | peak:kv | peak:band (dB), crossover (gain crossover) | bandwidth (closed loop).\n"
       "Exit 0 with a feasible design for every joint; 1 when a box is infeasible (the constraint that cannot be\n"
       "met and the best value reached are named), the solver fails or --plot cannot be drawn; 2 on bad input.\n"
@@ -246,9 +247,13 @@ void add_design_command(CLI::App& app, int* exit_code) {
   sub->add_option("--preset", args->d.preset, "Constraint preset: classic (default) or paper");
   sub->add_option("--vary", args->d.vary,
                   "Decision variable NAME=LO:HI (log box) or NAME=V1,V2,... (available values), repeatable; "
-                  "NAME: " + model::joint_field_names_text() + ". The named variables (with the config's design.vary) are the "
-                  "free set, the rest stay at their config values; replaces the config's bounds for NAME, e.g. --vary "
-                  "n=1:500 --vary Kp=10:1000");
+                  "NAME [unit]: " + [] {
+                    std::string t;  // from the one field table (model/joint_fields.hpp)
+                    for (const model::JointField& f : model::joint_fields())
+                      t += (t.empty() ? "" : ", ") + std::string(f.name) + " [" + (*f.unit ? f.unit : "-") + "]";
+                    return t;
+                  }() + ". The named variables (with the config's design.vary) are the free set, the rest stay at their "
+                  "config values; replaces the config's bounds for NAME, e.g. --vary n=1:500 --vary Kp=10:1000, --vary n=5,10,20,50");
   sub->add_option("--objective", args->d.objective, "peak:paper, peak:kv, peak:band, crossover or bandwidth");
   sub->add_option("--min-peak", args->d.min_peak_dB, "Constraint: peak gain >= this [dB] (paper preset: 20)");
   sub->add_option("--crossover-band", args->d.crossover_band, "Constraint: gain crossover in LO:HI [rad/s]");

@@ -113,8 +113,11 @@ struct DesignOutcome {
   //! The joint's n_ends entry, nullptr when its n box is the --vary box.
   const GearBoxEnds* ends_of(const std::string& joint) const;
   std::optional<ArmSimulateResult> task_run;  //!< with a task: the certificate's run at the design
-  io::Json json;                          //!< the report `--format json` prints (with the config's
-                                          //!< and the inputs' "warnings", "free" and "fixed")
+  io::Json json;                          //!< the report `--format json` prints (with "warnings", "free"
+                                          //!< and "fixed")
+  //! With a task: a reference outside a joint range (pipeline::task_out_of_range), for stderr; the
+  //! JSON's "warnings" holds the config's, these and drive_errors.
+  std::vector<std::string> warnings;
 };
 
 //! Design every joint (or in.joint) of in; note (may be empty) gets progress and refusals. With a
