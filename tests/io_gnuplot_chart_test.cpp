@@ -2,9 +2,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include "io/render/gnuplot_chart.hpp"
+#include "io/render/plot.hpp"
 
 namespace jointdyn::io {
 namespace {
@@ -55,6 +59,39 @@ TEST(GnuplotChart, HeatMapInLog10WithTheExcludedCellsBlank) {
   EXPECT_NE(job.script.find("with image notitle"), std::string::npos);
   EXPECT_NE(job.script.find("title 'optimum'\n-1 2\ne"), std::string::npos) << job.script;
   EXPECT_NE(job.terminal.find("pngcairo size 900,840"), std::string::npos) << job.terminal;
+}
+
+// A *.txt destination is a text plot (gnuplot's dumb terminal): drawn by the real gnuplot, plain
+// text of at most 100 columns, 26 lines per panel, with the titles and the axis labels in it.
+TEST(GnuplotChart, TxtDestinationIsATextPlot) {
+  LineChart c;
+  c.title = "joint2 speed-torque";
+  c.x = {"torque", "N m"};
+  c.y = {"speed", "rad/s"};
+  c.series.push_back({"task", {0, 1, 2, 3}, {0, 100, 150, 120}, "#000000", 1.5, false});
+  PlotJob job = gnuplot_job({c, c}, "text plot");
+  EXPECT_EQ(job.panels, 2);
+  EXPECT_EQ(terminal_for(job, "a/b.txt"), "dumb size 100,52 noenhanced");
+  EXPECT_EQ(terminal_for(job, "a/b.svg"), job.terminal);
+  char tmpl[] = "/tmp/jointdyn_txtplot_XXXXXX";
+  const std::string dir = mkdtemp(tmpl);
+  OutputSet out;
+  std::string err;
+  ASSERT_TRUE(draw_plot(job, dir + "/plot.txt", &out, &err)) << err;
+  out.commit();
+  std::ifstream f(dir + "/plot.txt");
+  std::string line, all;
+  int lines = 0;
+  while (std::getline(f, line)) {
+    ++lines;
+    EXPECT_LE(line.size(), 100u) << line;
+    for (unsigned char ch : line) EXPECT_TRUE(ch == '\f' || (ch >= 32 && ch < 127)) << int(ch);
+    all += line + "\n";
+  }
+  EXPECT_GE(lines, 52);
+  EXPECT_NE(all.find("joint2 speed-torque"), std::string::npos) << all;
+  EXPECT_NE(all.find("torque [N m]"), std::string::npos) << all;
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -206,8 +206,9 @@ io::Json poly_json(const Poly& p) {
 }
 
 std::string plot_option_help(const std::string& what) {
-  return "Draw " + what + " to this SVG (gnuplot, or the program in $JOINTDYN_GNUPLOT). When it cannot be "
-         "drawn (gnuplot missing or failing) the run fails with exit 1 and writes none of its output files";
+  return "Draw " + what + " to this SVG (gnuplot, or the program in $JOINTDYN_GNUPLOT; *.txt: a text plot for a "
+         "terminal or a CI log). When it cannot be drawn (gnuplot missing or failing) the run fails with exit 1 and "
+         "writes none of its output files";
 }
 
 }  // namespace jointdyn::cli

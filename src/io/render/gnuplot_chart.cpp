@@ -138,6 +138,7 @@ PlotJob gnuplot_job(const std::vector<ChartPanel>& panels, const std::string& ti
     job.data.emplace_back(file, data);
   }
   job.script = s + "unset multiplot\n";
+  job.panels = static_cast<int>(std::max<size_t>(1, panels.size()));
   return job;
 }
 

@@ -174,6 +174,11 @@ std::string picture_extension(const std::string& dest) {
 
 }  // namespace
 
+std::string terminal_for(const PlotJob& job, const std::string& dest) {
+  if (picture_extension(dest) != ".txt") return job.terminal;
+  return "dumb size 100," + std::to_string(26 * std::max(1, job.panels)) + " noenhanced";
+}
+
 bool draw_plot(const PlotJob& job, const std::string& dest, OutputSet* outputs, std::string* error) {
   assert(outputs && error);
   const std::string program = gnuplot_program();
@@ -188,7 +193,7 @@ bool draw_plot(const PlotJob& job, const std::string& dest, OutputSet* outputs, 
       }
       dir->track("gnuplot.log");
       dir->track(picture);
-      write_text(dir->track("plot.gp"), "set terminal " + job.terminal + "\nset output '" + picture + "'\n" +
+      write_text(dir->track("plot.gp"), "set terminal " + terminal_for(job, dest) + "\nset output '" + picture + "'\n" +
                                            job.script + "\nunset output\n");
     } catch (const InputError& e) {
       *error = std::string("cannot prepare the drawing of ") + dest + ": " + e.what();

@@ -49,7 +49,13 @@ struct PlotJob {
   std::string script;  //!< gnuplot commands (no `set output`)
   std::vector<std::pair<std::string, std::string>> data;  //!< (bare file name, content) written first
   std::string terminal = kSvgTerminal;  //!< gnuplot terminal line, e.g. "pngcairo size 900,420"
+  int panels = 1;  //!< stacked panels (the height of a text plot, *.txt)
 };
+
+//! The terminal a picture at dest is drawn with: a *.txt destination is a text plot (gnuplot's dumb
+//! terminal, 100 columns, 26 lines per panel: for a terminal, a CI log or a README), anything else
+//! job.terminal (SVG, or PNG when the job asks for it).
+std::string terminal_for(const PlotJob& job, const std::string& dest);
 
 //! The time limit of one drawing: $JOINTDYN_GNUPLOT_TIMEOUT seconds when a number > 0, else 30.
 double gnuplot_timeout_s();
