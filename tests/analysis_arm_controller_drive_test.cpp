@@ -111,15 +111,20 @@ TEST(ArmControllerDrive, ContinuousPidStaysWithinTheAmplifiersLimits) {
   EXPECT_GT(t.i_A.cwiseAbs().maxCoeff(), 3.0 * (1.0 - 1e-6));  // it reaches the limit
   const DriveFigures f = drive_figures(t, 0, 50.0, d.drive);
   EXPECT_GT(f.saturated_fraction, 0.0);
-  // The step is taken. The integral winds up while the amplifier limits (the header: no
-  // anti-windup), so the limited run overshoots more than the same PID without limits (7.0 % against
-  // 4.9 % of the step here).
+  // The step is taken. With the default anti-windup (conditional integration) the limited run
+  // overshoots less than the same PID without limits (2.3 % against 4.9 % of the step here: the
+  // held integral and the slower, limited rise); without it the integral winds up while the
+  // amplifier limits and the limited run overshoots more (7.0 %).
   JointServo unlimited = d;
   unlimited.drive = model::DriveLimits();
   const ArmTrajectory u = simulate_coupled(arm, {unlimited}, rest(0.0), Eigen::VectorXd::Constant(1, 0.5), o);
   ASSERT_EQ(u.status, OdeStatus::Ok);
   EXPECT_NEAR(t.q_rad(t.q_rad.rows() - 1, 0), 0.5, 0.05);
-  EXPECT_GT(t.q_rad.maxCoeff(), u.q_rad.maxCoeff() + 0.005);
+  EXPECT_LT(t.q_rad.maxCoeff(), u.q_rad.maxCoeff() - 0.005);
+  o.anti_windup = false;
+  const ArmTrajectory w = simulate_coupled(arm, {d}, rest(0.0), Eigen::VectorXd::Constant(1, 0.5), o);
+  ASSERT_EQ(w.status, OdeStatus::Ok);
+  EXPECT_GT(w.q_rad.maxCoeff(), u.q_rad.maxCoeff() + 0.005);
 }
 
 TEST(ArmControllerDrive, SampledPidOnAMoveEqualsTheExactPrediction) {

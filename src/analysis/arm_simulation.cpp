@@ -7,6 +7,7 @@
 #include <cassert>
 #include <cmath>
 
+#include "analysis/arm_simulation_modes.hpp"
 #include "model/joint_fields.hpp"
 #include "model/state_space.hpp"
 
@@ -68,11 +69,10 @@ class CoupledRhs {
  public:
   CoupledRhs(const model::RigidBodyDynamics& arm, const LinkSideDrive& d, const ArmReference& ref,
              const ArmSimulationOptions& o)
-      : arm_(arm), d_(d), ref_(ref), o_(o), n_(arm.dof()), q_(n_), qd_(n_), c_(n_), g_(n_), tau_(n_),
+      : arm_(arm), d_(d), ref_(ref), o_(o), n_(arm.dof()), q_(n_), qd_(n_), c_(n_), tau_(n_),
         qdd_(n_), V_(n_), V_cmd_(n_), friction_(n_), i_(n_), M_(n_, n_), llt_(n_), I_(Eigen::VectorXd::Zero(n_)),
         r_(Eigen::VectorXd::Zero(n_)), q_prev_(n_), ff_(Eigen::VectorXd::Zero(n_)), g_ref_(n_), M_ref_(n_, n_),
         ref_constant_(ref.steps_only()) {
-    g_.setZero();
     V_.setZero();
     V_cmd_.setZero();
   }
@@ -89,8 +89,12 @@ class CoupledRhs {
     if (k == 0) q_prev_ = x.head(n_);  // at rest before the start: no rate
     for (int j = 0; j < n_; ++j) {
       const double e = q_ref_[j] - x[j];
-      I_[j] += dt * e;  // backward Euler, loop_spec.hpp's C(z)
       r_[j] = (d_.Tf[j] * r_[j] + (x[j] - q_prev_[j])) / (d_.Tf[j] + dt);
+      if (winding_up(j, control_voltage(*d_.servo[j], {e, I_[j], r_[j], ff_[j]}), e, x)) {
+        V_cmd_[j] = control_voltage(*d_.servo[j], {e, I_[j], r_[j], ff_[j]});  // I_k = I_(k-1)
+        continue;
+      }
+      I_[j] += dt * e;  // backward Euler, loop_spec.hpp's C(z)
       V_cmd_[j] = control_voltage(*d_.servo[j], {e, I_[j], r_[j], ff_[j]});
     }
     q_prev_ = x.head(n_);
@@ -108,12 +112,14 @@ class CoupledRhs {
     }
     if (x.size() > 3 * n_) {  // I' = e; r' = (q' - r)/Tf (r = q' when Tf = 0: no state)
       dxdt.segment(3 * n_, n_) = q_ref_ - q_;
-      for (int j = 0; j < n_; ++j)
+      for (int j = 0; j < n_; ++j) {
         dxdt[4 * n_ + j] = d_.Tf[j] > 0.0 ? (qd_[j] - x[4 * n_ + j]) / d_.Tf[j] : 0.0;
+        if (anti_windup(j) && V_[j] != V_cmd_[j] && dxdt[3 * n_ + j] * (V_cmd_[j] - V_[j]) > 0.0) dxdt[3 * n_ + j] = 0.0;
+      }
     }
   }
 
-  //! q'' at x (and V when continuous); leaves M_ (links only + D), c_, g_ for record().
+  //! q'' at x (and V when continuous); leaves M_ (links only + D), c_ (C q' + g) for record().
   void accelerations(const Eigen::VectorXd& x) {
     q_ = x.head(n_);
     qd_ = x.segment(n_, n_);
@@ -127,11 +133,14 @@ class CoupledRhs {
     const auto i = x.segment(2 * n_, n_);  // the current (x may carry the controller states after it)
     i_ = i.cwiseMax(-d_.i_max).cwiseMin(d_.i_max);  // the limiter's current (see the header)
     for (int j = 0; j < n_; ++j) V_[j] = applied_voltage(V_cmd_[j], i[j], qd_[j], d_.R[j], d_.Kb[j], d_.limits[j]);
-    arm_.mass_matrix(q_, M_);
-    arm_.coriolis(q_, qd_, c_);
-    if (o_.gravity) arm_.gravity(q_, g_);
+    if (o_.gravity) {
+      arm_.mass_matrix_and_bias(q_, qd_, M_, c_);  // c_ = C q' + g: one pass (KDL's kinematics once)
+    } else {
+      arm_.mass_matrix(q_, M_);
+      arm_.coriolis(q_, qd_, c_);
+    }
     friction_ = d_.Fc.cwiseProduct(qd_.cwiseQuotient(d_.wc).array().tanh().matrix());
-    tau_ = -d_.Bv.cwiseProduct(qd_) - friction_ - c_ - g_;
+    tau_ = -d_.Bv.cwiseProduct(qd_) - friction_ - c_;
     if (!o_.open_circuit) tau_ += d_.nKt.cwiseProduct(i_);
     model::solve_forward_dynamics(M_, d_.D, tau_, llt_, qdd_);  // M_ becomes M + D
   }
@@ -150,8 +159,25 @@ class CoupledRhs {
     for (int j = 0; j < n_; ++j) {
       const double own = M_(j, j) * qdd_[j];  // M_ holds M + D here
       tr->own_inertia_Nm(k, j) = own;
-      tr->coupling_Nm(k, j) = M_.row(j).dot(qdd_) - own + c_[j] + g_[j];
+      tr->coupling_Nm(k, j) = M_.row(j).dot(qdd_) - own + c_[j];
     }
+  }
+
+  //! A period whose current comes within this fraction of the peak (at t_k or in the transient's
+  //! target (V - Kb q'_k) / R) integrates x itself: the limiter's kink would break the modes' law.
+  static constexpr double kLimiterNear = 0.9;
+  //! The held period's fast modes at x_k (call after record(x_k): M_ and llt_ are x_k's), f =
+  //! dxdt = F(x_k). False (integrate x itself) for an open circuit, a continuous loop, or a joint
+  //! whose current limiter may act in the period (its i' = 0 there, not the linear law the modes assume).
+  bool start_modes(const Eigen::VectorXd& x, const Eigen::VectorXd& dxdt, ElectricalModes* modes) {
+    if (o_.open_circuit || o_.sample_rate_hz <= 0.0 || !o_.electrical_modes) return false;
+    for (int j = 0; j < n_; ++j) {  // the limiter near: at i_k or where the transient heads
+      const double Vs = model::DriveLimits::given(d_.limits[j].supply_voltage_V) ? d_.limits[j].supply_voltage_V : INFINITY;
+      const double i_inf = (std::clamp(V_cmd_[j], -Vs, Vs) - d_.Kb[j] * x[n_ + j]) / d_.R[j];
+      if (std::max(std::abs(x[2 * n_ + j]), std::abs(i_inf)) >= kLimiterNear * d_.i_max[j]) return false;
+    }
+    B_ = llt_.solve(Eigen::MatrixXd(d_.nKt.asDiagonal()));
+    return modes->start(B_, dxdt.segment(n_, 2 * n_));
   }
 
  private:
@@ -162,8 +188,8 @@ class CoupledRhs {
   int n_;
   //! The reference at the held instant (sampled) or at t; q', q'' for a feed-forward.
   Eigen::VectorXd q_ref_, qd_ref_, qdd_ref_;
-  Eigen::VectorXd q_, qd_, c_, g_, tau_, qdd_, V_, V_cmd_, friction_, i_;
-  Eigen::MatrixXd M_;
+  Eigen::VectorXd q_, qd_, c_, tau_, qdd_, V_, V_cmd_, friction_, i_;
+  Eigen::MatrixXd M_, B_;
   Eigen::LLT<Eigen::MatrixXd> llt_;
   Eigen::VectorXd I_, r_, q_prev_;  //!< sampled loop: the controller's states between periods
   Eigen::VectorXd ff_;              //!< V_ff [V] per joint, at the reference of q_ref_
@@ -171,6 +197,17 @@ class CoupledRhs {
   Eigen::VectorXd g_ref_;           //!< g(q_ref) for the feed-forward
   Eigen::MatrixXd M_ref_;           //!< M(q_ref) for the task feed-forward
   bool ref_constant_;               //!< steps only: q_ref constant from t = 0, q'_ref = q''_ref = 0
+
+  bool anti_windup(int j) const {
+    return o_.anti_windup && d_.servo[j]->motor.controller == model::ControllerKind::PID;
+  }
+  //! Sampled anti-windup: at state x the amplifier limits V_hold (the command of the unchanged
+  //! integral) and the error e pushes further into that limit.
+  bool winding_up(int j, double V_hold, double e, const Eigen::VectorXd& x) const {
+    if (!anti_windup(j) || o_.open_circuit) return false;
+    const double Va = applied_voltage(V_hold, x[2 * n_ + j], x[n_ + j], d_.R[j], d_.Kb[j], d_.limits[j]);
+    return Va != V_hold && e * (V_hold - Va) > 0.0;
+  }
 
   //! q_ref_, qd_ref_, qdd_ref_ at t, and the feed-forward V_ff at that reference (the header's).
   void reference_at(double t) {
@@ -403,14 +440,32 @@ ArmTrajectory simulate_coupled(const model::RigidBodyDynamics& arm, const std::v
   if (start.qd_rad_s.size() == n) x.segment(n, n) = start.qd_rad_s;
   if (x.size() > 3 * n) x.tail(n) = x.segment(n, n);  // the filtered rate starts at the rate
   OdeIntegrator ode(options.ode);
-  Eigen::VectorXd dxdt(x.size());
+  Eigen::VectorXd dxdt(x.size()), x_f, x_f_dot, xs_work;
   const OdeRhs f = [&rhs](const Eigen::VectorXd& xs, Eigen::VectorXd& dxdt, double t) { rhs(xs, dxdt, t); };
+  // The sampled loop's periods in y = x - x_f(t - t_k) (arm_simulation_modes.hpp).
+  ElectricalModes modes(d.Kb.cwiseQuotient(d.L), d.R.cwiseQuotient(d.L));
+  double t_k = 0.0;
+  const OdeRhs f_modes = [&](const Eigen::VectorXd& y, Eigen::VectorXd& dydt, double t) {
+    modes.at(t - t_k, &x_f, &x_f_dot);
+    xs_work = y + x_f;
+    rhs(xs_work, dydt, t);
+    dydt -= x_f_dot;
+  };
   for (int k = 0; k < rows; ++k) {
     x.segment(2 * n, n) = x.segment(2 * n, n).cwiseMax(-d.i_max).cwiseMin(d.i_max);  // the ideal limiter (see the header)
     rhs.hold(x, k, tr.t_s[k]);
     rhs.record(x, k, &tr, &dxdt);
     if (k + 1 == rows) break;
-    tr.status = ode.integrate(f, x, tr.t_s[k], tr.t_s[k + 1], &dxdt);
+    t_k = tr.t_s[k];
+    if (rhs.start_modes(x, dxdt, &modes)) {
+      modes.at(0.0, nullptr, &x_f_dot);
+      dxdt -= x_f_dot;
+      tr.status = ode.integrate(f_modes, x, t_k, tr.t_s[k + 1], &dxdt);
+      modes.at(tr.t_s[k + 1] - t_k, &x_f, nullptr);
+      x += x_f;
+    } else {
+      tr.status = ode.integrate(f, x, tr.t_s[k], tr.t_s[k + 1], &dxdt);
+    }
     if (tr.status != OdeStatus::Ok) {
       truncate_rows(&tr, k + 1);
       break;

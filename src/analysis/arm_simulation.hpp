@@ -23,8 +23,14 @@
 //       integration per period, so the held command is exact), I and r by backward Euler as
 //       loop_spec.hpp's C(z): I_k = I_(k-1) + dt e_k, r_k = (Tf r_(k-1) + q_k - q_(k-1)) / (Tf + dt);
 //       0: continuous V_c(t), I and r integrated with the arm (two more states per joint, only
-//       when a joint has them: x = [q, q', i] or [q, q', i, I, r]). No anti-windup: I integrates e
-//       also while the amplifier limits.
+//       when a joint has them: x = [q, q', i] or [q, q', i, I, r]).
+//   Anti-windup (ArmSimulationOptions::anti_windup, on by default): conditional integration. I
+//       stops integrating while the amplifier limits (applied V != V_c, the supply clamp or the
+//       current limiter) and e has the sign that would drive V_c further into the limit; it
+//       integrates again as soon as e turns or the amplifier releases. Sampled: judged at t_k
+//       with I_(k-1) (V_c of the unchanged integral against applied_voltage() at i(t_k), q'(t_k));
+//       if limited that way, I_k = I_(k-1). Continuous: I' = 0 under the same test at every t.
+//       Off: I integrates e also while the amplifier limits (the windup of a saturated step).
 //   V_ff (ArmSimulationOptions::feedforward): gravity: the voltage that holds g(q_ref(t)) at rest,
 //       R g_j(q_ref) / (n Kt) (0 when the run has no gravity); gravity+task adds the reference's
 //       velocity and acceleration through the joint's model,
@@ -105,6 +111,12 @@ struct ArmSimulationOptions {
   bool gravity = true;          //!< include g(q)
   bool open_circuit = false;    //!< motor leads open: i = 0 throughout, no motor torque (the unpowered arm)
   Feedforward feedforward = Feedforward::None;  //!< V_ff of every joint (the header's)
+  bool anti_windup = true;      //!< PID: conditional integration while the amplifier limits (the header's)
+  //! Sampled loop: dopri5 follows the state less the held period's electrical fast modes
+  //! (analysis/arm_simulation_modes.hpp: an exact change of variables, the transient of each new
+  //! voltage taken in closed form); false: dopri5 on the state itself (the reference, several
+  //! times the steps: it resolves every L/R transient).
+  bool electrical_modes = true;
   OdeOptions ode;               //!< dopri5 tolerances
   bool IsValid(std::string* error) const;
   //! The record interval [s]: 1 / sample_rate_hz, or output_dt_s when continuous.

@@ -1,0 +1,80 @@
+// jointdyn/analysis/arm_simulation_modes.cpp: the held period's electrical fast modes
+// (arm_simulation_modes.hpp), by an eigen-decomposition of the 2n x 2n linearisation.
+#include "analysis/arm_simulation_modes.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <cmath>
+#include <vector>
+
+namespace jointdyn::analysis {
+
+ElectricalModes::ElectricalModes(const Eigen::VectorXd& kb_over_L, const Eigen::VectorXd& r_over_L)
+    : n_(static_cast<int>(kb_over_L.size())), kb_over_L_(kb_over_L), r_over_L_(r_over_L) {}
+
+bool ElectricalModes::basis(const Eigen::MatrixXd& B) {
+  const int N = 2 * n_;
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(N, N);
+  A.topRightCorner(n_, n_) = B;
+  A.bottomLeftCorner(n_, n_) = (-kb_over_L_).asDiagonal();
+  A.bottomRightCorner(n_, n_) = (-r_over_L_).asDiagonal();
+  ++bases_;
+  B_used_ = B;
+  const Eigen::EigenSolver<Eigen::MatrixXd> es(A, true);
+  if (es.info() != Eigen::Success) return false;
+  const Eigen::MatrixXcd V = es.eigenvectors();
+  const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(V);
+  // A defective (or nearly) A has no usable basis: check V V^-1 = I before trusting it.
+  const Eigen::MatrixXcd W = lu.inverse();
+  if (!W.allFinite() || ((V * W) - Eigen::MatrixXcd::Identity(N, N)).cwiseAbs().maxCoeff() > 1e-8) return false;
+  const double cut = -kFastFraction * r_over_L_.minCoeff();
+  std::vector<int> fast;
+  for (int m = 0; m < N; ++m)
+    if (es.eigenvalues()[m].real() < cut) fast.push_back(m);
+  const int f = static_cast<int>(fast.size());
+  Vf_.resize(N, f);
+  Wf_.resize(f, N);
+  mu_.resize(f);
+  for (int c = 0; c < f; ++c) {
+    Vf_.col(c) = V.col(fast[static_cast<size_t>(c)]);
+    Wf_.row(c) = W.row(fast[static_cast<size_t>(c)]);
+    mu_[c] = es.eigenvalues()[fast[static_cast<size_t>(c)]];
+  }
+  return f > 0;
+}
+
+bool ElectricalModes::start(const Eigen::MatrixXd& B, const Eigen::VectorXd& f) {
+  const bool stale = B_used_.size() != B.size() || mu_.size() == 0 ||
+                     (B - B_used_).cwiseAbs().maxCoeff() > kRefreshRelative * B_used_.cwiseAbs().maxCoeff();
+  if (stale && !basis(B)) {
+    mu_.resize(0);
+    return false;
+  }
+  if (mu_.size() == 0) return false;
+  d_ = (Wf_ * f.cast<std::complex<double>>()).cwiseQuotient(mu_);
+  return true;
+}
+
+void ElectricalModes::at(double s, Eigen::VectorXd* x_f, Eigen::VectorXd* x_f_dot) const {
+  const Eigen::Index m = mu_.size();
+  e_.resize(m);
+  w_.resize(m);
+  for (Eigen::Index c = 0; c < m; ++c) e_[c] = std::exp(mu_[c] * s);
+  // [q', i] part: sum v_m d_m (e_m - 1); its derivative sum v_m d_m mu_m e_m.
+  if (x_f) {
+    x_f->resize(3 * n_);
+    for (Eigen::Index c = 0; c < m; ++c) w_[c] = d_[c] * (e_[c] - 1.0);
+    x_f->tail(2 * n_) = (Vf_ * w_).real();
+    for (Eigen::Index c = 0; c < m; ++c) w_[c] = d_[c] * ((e_[c] - 1.0) / mu_[c] - s);
+    x_f->head(n_) = (Vf_.topRows(n_) * w_).real();
+  }
+  if (x_f_dot) {
+    x_f_dot->resize(3 * n_);
+    for (Eigen::Index c = 0; c < m; ++c) w_[c] = d_[c] * (e_[c] - 1.0);
+    x_f_dot->head(n_) = (Vf_.topRows(n_) * w_).real();
+    for (Eigen::Index c = 0; c < m; ++c) w_[c] = d_[c] * mu_[c] * e_[c];
+    x_f_dot->tail(2 * n_) = (Vf_ * w_).real();
+  }
+}
+
+}  // namespace jointdyn::analysis
