@@ -3,7 +3,8 @@
 // three 1 rad / 1 s minimum-jerk moves at 1 ms plus the coupled simulation of the same task with
 // the amplifiers, target <= 50 ms), the gear interval of the three joints (design::gear_interval
 // on the sampled task), the whole --gear-range pipeline (with the workspace's gravity search), and a
-// design with the task (n searched inside the intervals, then the certificate's run).
+// design with the task (n searched inside the intervals, then the certificate's run), and the
+// README's PID design of configs/puma560_re40_pid.yaml.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -20,6 +21,7 @@ namespace {
 using namespace jointdyn;
 
 const std::string kTrial = std::string(JOINTDYN_SOURCE_DIR) + "/configs/puma560_re40.yaml";
+const std::string kPidTrial = std::string(JOINTDYN_SOURCE_DIR) + "/configs/puma560_re40_pid.yaml";
 
 analysis::ArmReference trial_moves() {
   analysis::ArmReference r;
@@ -27,8 +29,12 @@ analysis::ArmReference trial_moves() {
   return r;
 }
 
+// Arguments: the integrator's tolerance 10^-arg0 (0: the default 1e-8); arg1 = 1: the held
+// periods less their electrical fast modes (the default), 0: dopri5 on the state itself (the
+// reference); arg2 = 1: the PID trial (configs/puma560_re40_pid.yaml) as the design's certificate
+// runs it (1.5 s, gravity+task feed-forward).
 void BM_DriveTaskCheck(benchmark::State& state) {
-  const io::ArmConfig cfg = io::load_arm_config(kTrial);
+  const io::ArmConfig cfg = io::load_arm_config(state.range(2) ? kPidTrial : kTrial);
   const model::ArmDynamics arm(cfg.arm);
   std::vector<analysis::JointServo> drives(3);
   for (size_t j = 0; j < 3; ++j) {
@@ -40,8 +46,10 @@ void BM_DriveTaskCheck(benchmark::State& state) {
   analysis::ArmStart s;
   s.q_rad = Eigen::VectorXd::Zero(3);
   analysis::ArmSimulationOptions o;
-  o.duration_s = 1.0;
+  o.duration_s = state.range(2) ? 1.5 : 1.0;
   o.sample_rate_hz = 1000.0;
+  if (state.range(2)) o.feedforward = analysis::Feedforward::GravityTask;
+  o.electrical_modes = state.range(1) != 0;
   if (state.range(0) > 0) o.ode.abs_tol = o.ode.rel_tol = std::pow(10.0, -static_cast<double>(state.range(0)));
   long steps = 0, rejected = 0;
   for (auto _ : state) {
@@ -55,8 +63,14 @@ void BM_DriveTaskCheck(benchmark::State& state) {
   state.counters["dopri5_steps"] = static_cast<double>(steps);
   state.counters["rejected"] = static_cast<double>(rejected);
 }
-// Argument: the integrator's tolerance 10^-arg (0: the default 1e-8).
-BENCHMARK(BM_DriveTaskCheck)->Arg(0)->Arg(6)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DriveTaskCheck)
+    ->Args({0, 1, 0})
+    ->Args({0, 0, 0})
+    ->Args({6, 1, 0})
+    ->Args({6, 0, 0})
+    ->Args({0, 1, 1})
+    ->Args({0, 0, 1})
+    ->Unit(benchmark::kMillisecond);
 
 // The inverse-dynamics half of the task check alone (1001 samples x M, C q', g of KDL).
 void BM_DriveTaskTorques(benchmark::State& state) {
@@ -109,6 +123,24 @@ void BM_DesignWithTask(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_DesignWithTask)->Unit(benchmark::kMillisecond);
+
+// The README's PID design (configs/puma560_re40_pid.yaml): n, Kp, Kd, Ki varied, crossover
+// objective, 1 kHz, the three moves and gravity+task feed-forward in the certificate's run.
+void BM_DesignPidWithTask(benchmark::State& state) {
+  jointdyn::pipeline::DesignSettingsArgs a;
+  a.config = kPidTrial;
+  a.vary = {"n=1:500", "Kp=10:1000", "Kd=0.01:10", "Ki=1:1000"};
+  a.objective = "crossover";
+  a.rate.rate_hz = 1000.0;
+  a.drive.task.moves = {"joint1=1:1", "joint2=1:1", "joint3=1:1"};
+  a.drive.feedforward = "gravity+task";
+  const auto in = jointdyn::pipeline::design_inputs(a);
+  for (auto _ : state) {
+    const auto o = jointdyn::pipeline::run_design(in);
+    benchmark::DoNotOptimize(o.all_ok);
+  }
+}
+BENCHMARK(BM_DesignPidWithTask)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 BENCHMARK_MAIN();

@@ -3,7 +3,8 @@
 // dopri5 on the state itself (ArmSimulationOptions::electrical_modes = false), on the issue-22
 // trial (PUMA 560 links 1-3, RE 40 motors, 48 V / 10 A amplifiers, 1 kHz): the PID task of the
 // README with gravity+task feed-forward, and 1 rad steps under P loops that saturate the supply and
-// the current limiter. Both runs at the default tolerance (1e-8).
+// the current limiter. Both runs at the default tolerance (1e-8); the figures agree to 1e-6 relative
+// (measured: about 4e-9 on the PID task).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -74,7 +75,7 @@ TEST(ArmElectricalModes, PidTaskWithFeedForwardAgreesWithTheReference) {
   o.duration_s = 1.5;
   o.sample_rate_hz = 1000.0;
   o.feedforward = Feedforward::GravityTask;
-  expect_same_figures(t, ref, o, 1e-4);
+  expect_same_figures(t, ref, o, 1e-6);
 }
 
 TEST(ArmElectricalModes, SaturatedStepsAgreeWithTheReference) {
@@ -84,7 +85,7 @@ TEST(ArmElectricalModes, SaturatedStepsAgreeWithTheReference) {
   ArmSimulationOptions o;
   o.duration_s = 0.5;
   o.sample_rate_hz = 1000.0;
-  expect_same_figures(t, ref, o, 1e-4);
+  expect_same_figures(t, ref, o, 1e-6);
 }
 
 }  // namespace

@@ -40,6 +40,14 @@ bool ElectricalModes::basis(const Eigen::MatrixXd& B) {
     Wf_.row(c) = W.row(fast[static_cast<size_t>(c)]);
     mu_[c] = es.eigenvalues()[fast[static_cast<size_t>(c)]];
   }
+  real_ = f > 0 && mu_.imag().cwiseAbs().maxCoeff() == 0.0 && Vf_.imag().cwiseAbs().maxCoeff() == 0.0 &&
+          Wf_.imag().cwiseAbs().maxCoeff() == 0.0;
+  if (real_) {
+    Vr_ = Vf_.real();
+    Wr_ = Wf_.real();
+    mur_ = mu_.real();
+    inv_mur_ = mur_.cwiseInverse();
+  }
   return f > 0;
 }
 
@@ -51,11 +59,16 @@ bool ElectricalModes::start(const Eigen::MatrixXd& B, const Eigen::VectorXd& f) 
     return false;
   }
   if (mu_.size() == 0) return false;
-  d_ = (Wf_ * f.cast<std::complex<double>>()).cwiseQuotient(mu_);
+  if (real_) dr_ = (Wr_ * f).cwiseProduct(inv_mur_);
+  else d_ = (Wf_ * f.cast<std::complex<double>>()).cwiseQuotient(mu_);
   return true;
 }
 
 void ElectricalModes::at(double s, Eigen::VectorXd* x_f, Eigen::VectorXd* x_f_dot) const {
+  if (real_) {
+    at_real(s, x_f, x_f_dot);
+    return;
+  }
   const Eigen::Index m = mu_.size();
   e_.resize(m);
   w_.resize(m);
@@ -74,6 +87,27 @@ void ElectricalModes::at(double s, Eigen::VectorXd* x_f, Eigen::VectorXd* x_f_do
     x_f_dot->head(n_) = (Vf_.topRows(n_) * w_).real();
     for (Eigen::Index c = 0; c < m; ++c) w_[c] = d_[c] * mu_[c] * e_[c];
     x_f_dot->tail(2 * n_) = (Vf_ * w_).real();
+  }
+}
+
+void ElectricalModes::at_real(double s, Eigen::VectorXd* x_f, Eigen::VectorXd* x_f_dot) const {
+  const Eigen::Index m = mur_.size();
+  er_.resize(m);
+  wr_.resize(m);
+  for (Eigen::Index c = 0; c < m; ++c) er_[c] = std::expm1(mur_[c] * s);  // exp(mu s) - 1
+  if (x_f) {
+    x_f->resize(3 * n_);
+    for (Eigen::Index c = 0; c < m; ++c) wr_[c] = dr_[c] * er_[c];
+    x_f->tail(2 * n_).noalias() = Vr_ * wr_;
+    for (Eigen::Index c = 0; c < m; ++c) wr_[c] = dr_[c] * (er_[c] * inv_mur_[c] - s);
+    x_f->head(n_).noalias() = Vr_.topRows(n_) * wr_;
+  }
+  if (x_f_dot) {
+    x_f_dot->resize(3 * n_);
+    for (Eigen::Index c = 0; c < m; ++c) wr_[c] = dr_[c] * er_[c];
+    x_f_dot->head(n_).noalias() = Vr_.topRows(n_) * wr_;
+    for (Eigen::Index c = 0; c < m; ++c) wr_[c] = dr_[c] * mur_[c] * (er_[c] + 1.0);
+    x_f_dot->tail(2 * n_).noalias() = Vr_ * wr_;
   }
 }
 

@@ -48,9 +48,16 @@ class ElectricalModes {
   Eigen::MatrixXcd Vf_;          //!< 2n x m: the fast right eigenvectors
   Eigen::MatrixXcd Wf_;          //!< m x 2n: the matching rows of V^-1
   Eigen::VectorXcd mu_, d_;      //!< the fast eigenvalues [1/s] and this period's amplitudes
+  //! All fast modes real (the usual case: R/L well above the back-EMF coupling): the same in
+  //! real arithmetic, 1/mu kept.
+  bool real_ = false;
+  Eigen::MatrixXd Vr_, Wr_;
+  Eigen::VectorXd mur_, inv_mur_, dr_;
   mutable Eigen::VectorXcd e_, w_;  //!< work
+  mutable Eigen::VectorXd er_, wr_;
   long bases_ = 0;
   bool basis(const Eigen::MatrixXd& B);
+  void at_real(double s, Eigen::VectorXd* x_f, Eigen::VectorXd* x_f_dot) const;
 };
 
 }  // namespace jointdyn::analysis

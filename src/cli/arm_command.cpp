@@ -257,7 +257,9 @@ void add_simulate_options(CLI::App* sub, ArmArgs* a, std::vector<CLI::Option*>* 
   sim->push_back(sub->add_option("--controller", a->sim.controller,
                                 "With --simulate: every joint's controller p, pd or pid (default: each joint's controller "
                                 "key, else p); gains from the joint keys derivative_gain_V_s_per_rad, "
-                                "integral_gain_V_per_rad_s, derivative_filter_s, e.g. --controller pid")
+                                "integral_gain_V_per_rad_s, derivative_filter_s; the PID's integral has anti-windup (conditional "
+                                "integration: held while the amplifier limits and the error pushes further into the limit), "
+                                "e.g. --controller pid")
                      ->check(CLI::IsMember(model::controller_names())));
   sim->push_back(sub->add_option("--feedforward", a->sim.feedforward,
                                 "With --simulate: none (default), gravity (adds R g(q_ref) / (n Kt) volts, the voltage "

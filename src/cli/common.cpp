@@ -62,7 +62,9 @@ void add_controller_option(CLI::App* sub, CommonArgs* a) {
                   "Every joint's position controller (the joint key controller): p (Kp, the default), pd "
                   "(Kp + Kd s/(Tf s + 1)) or pid (Kp + Ki/s + Kd s/(Tf s + 1)); the gains are the keys "
                   "loop_gain_V_per_rad, derivative_gain_V_s_per_rad, integral_gain_V_per_rad_s, derivative_filter_s "
-                  "(--set Kp=, Kd=, Ki=, Tf=). E.g. --controller pd --set Kd=0.05 --set Tf=1e-3")
+                  "(--set Kp=, Kd=, Ki=, Tf=). Where the loop is simulated with its amplifier (a design's task check), the "
+                  "PID's integral has anti-windup: conditional integration, held while the amplifier limits and the "
+                  "error pushes further into the limit. E.g. --controller pd --set Kd=0.05 --set Tf=1e-3")
       ->check(CLI::IsMember(model::controller_names()));
 }
 
