@@ -51,7 +51,7 @@ bool ElectricalModes::basis(const Eigen::MatrixXd& B) {
   return f > 0;
 }
 
-bool ElectricalModes::start(const Eigen::MatrixXd& B, const Eigen::VectorXd& f) {
+bool ElectricalModes::start(const Eigen::MatrixXd& B, const Eigen::VectorXd& f, double negligible) {
   const bool stale = B_used_.size() != B.size() || mu_.size() == 0 ||
                      (B - B_used_).cwiseAbs().maxCoeff() > kRefreshRelative * B_used_.cwiseAbs().maxCoeff();
   if (stale && !basis(B)) {
@@ -59,9 +59,15 @@ bool ElectricalModes::start(const Eigen::MatrixXd& B, const Eigen::VectorXd& f) 
     return false;
   }
   if (mu_.size() == 0) return false;
-  if (real_) dr_ = (Wr_ * f).cwiseProduct(inv_mur_);
-  else d_ = (Wf_ * f.cast<std::complex<double>>()).cwiseQuotient(mu_);
-  return true;
+  double size = 0.0;  // max |x_f(inf)| of the [q', i] part: the transient's size
+  if (real_) {
+    dr_ = (Wr_ * f).cwiseProduct(inv_mur_);
+    size = (Vr_ * dr_).cwiseAbs().maxCoeff();
+  } else {
+    d_ = (Wf_ * f.cast<std::complex<double>>()).cwiseQuotient(mu_);
+    size = (Vf_ * d_).cwiseAbs().maxCoeff();
+  }
+  return size > negligible;
 }
 
 void ElectricalModes::at(double s, Eigen::VectorXd* x_f, Eigen::VectorXd* x_f_dot) const {
@@ -95,17 +101,17 @@ void ElectricalModes::at_real(double s, Eigen::VectorXd* x_f, Eigen::VectorXd* x
   er_.resize(m);
   wr_.resize(m);
   for (Eigen::Index c = 0; c < m; ++c) er_[c] = std::expm1(mur_[c] * s);  // exp(mu s) - 1
+  for (Eigen::Index c = 0; c < m; ++c) wr_[c] = dr_[c] * er_[c];
+  zr_.noalias() = Vr_ * wr_;  // the [q', i] part of x_f, and the q part of x_f'
   if (x_f) {
     x_f->resize(3 * n_);
-    for (Eigen::Index c = 0; c < m; ++c) wr_[c] = dr_[c] * er_[c];
-    x_f->tail(2 * n_).noalias() = Vr_ * wr_;
+    x_f->tail(2 * n_) = zr_;
     for (Eigen::Index c = 0; c < m; ++c) wr_[c] = dr_[c] * (er_[c] * inv_mur_[c] - s);
     x_f->head(n_).noalias() = Vr_.topRows(n_) * wr_;
   }
   if (x_f_dot) {
     x_f_dot->resize(3 * n_);
-    for (Eigen::Index c = 0; c < m; ++c) wr_[c] = dr_[c] * er_[c];
-    x_f_dot->head(n_).noalias() = Vr_.topRows(n_) * wr_;
+    x_f_dot->head(n_) = zr_.head(n_);
     for (Eigen::Index c = 0; c < m; ++c) wr_[c] = dr_[c] * mur_[c] * (er_[c] + 1.0);
     x_f_dot->tail(2 * n_).noalias() = Vr_ * wr_;
   }

@@ -33,8 +33,9 @@ class ElectricalModes {
   ElectricalModes(const Eigen::VectorXd& kb_over_L, const Eigen::VectorXd& r_over_L);
 
   //! A period starts: B [rad/s^2 per A] at x_k and f = [q''_k, i'_k] (2n). False when no fast mode
-  //! was found (the caller integrates x itself).
-  bool start(const Eigen::MatrixXd& B, const Eigen::VectorXd& f);
+  //! was found or the fast modes' total excursion (max |x_f(inf)| over q', i) is at most
+  //! `negligible` (a settled loop: the caller integrates x itself, without the transform's cost).
+  bool start(const Eigen::MatrixXd& B, const Eigen::VectorXd& f, double negligible);
 
   //! x_f(s) and x_f'(s), each 3n ([q, q', i]); either may be null.
   void at(double s, Eigen::VectorXd* x_f, Eigen::VectorXd* x_f_dot) const;
@@ -54,7 +55,7 @@ class ElectricalModes {
   Eigen::MatrixXd Vr_, Wr_;
   Eigen::VectorXd mur_, inv_mur_, dr_;
   mutable Eigen::VectorXcd e_, w_;  //!< work
-  mutable Eigen::VectorXd er_, wr_;
+  mutable Eigen::VectorXd er_, wr_, zr_;
   long bases_ = 0;
   bool basis(const Eigen::MatrixXd& B);
   void at_real(double s, Eigen::VectorXd* x_f, Eigen::VectorXd* x_f_dot) const;
