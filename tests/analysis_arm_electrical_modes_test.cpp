@@ -72,7 +72,7 @@ void expect_closed_form(const Eigen::MatrixXd& B, const Eigen::VectorXd& kb_L, c
                         const Eigen::VectorXd& f) {
   const int n = static_cast<int>(B.rows());
   ElectricalModes m(kb_L, r_L);
-  ASSERT_TRUE(m.start(B, f, 0.0));
+  ASSERT_TRUE(m.start(B, f, 0.0, std::vector<bool>(static_cast<size_t>(n), false)));
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * n, 2 * n);
   A.topRightCorner(n, n) = B;
   A.bottomLeftCorner(n, n) = (-kb_L).asDiagonal();

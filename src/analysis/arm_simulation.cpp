@@ -170,16 +170,25 @@ class CoupledRhs {
   static constexpr double kNegligibleTransient = 100.0;
   //! The held period's fast modes at x_k (call after record(x_k): M_ and llt_ are x_k's), f =
   //! dxdt = F(x_k). False (integrate x itself) for an open circuit, a continuous loop, or a joint
-  //! whose current limiter may act in the period (its i' = 0 there, not the linear law the modes assume).
+  //! whose current limiter may start or stop acting in the period (a kink the modes do not
+  //! follow); a joint the limiter holds at t_k (i' = 0) is left out of the modes.
   bool start_modes(const Eigen::VectorXd& x, const Eigen::VectorXd& dxdt, ElectricalModes* modes) {
     if (o_.open_circuit || o_.sample_rate_hz <= 0.0 || !o_.electrical_modes) return false;
-    for (int j = 0; j < n_; ++j) {  // the limiter near: at i_k or where the transient heads
+    int free = 0;
+    for (int j = 0; j < n_; ++j) {
+      const double i = x[2 * n_ + j], qd = x[n_ + j];
+      // Held at the limit (V = R i + Kb q' within the supply: i' = 0): no electrical mode.
+      held_[j] = std::abs(i) >= d_.i_max[j] && V_[j] != V_cmd_[j] && V_[j] == d_.R[j] * i + d_.Kb[j] * qd;
+      if (held_[j]) continue;
+      ++free;
+      // The limiter near: at i_k or where the transient heads.
       const double Vs = model::DriveLimits::given(d_.limits[j].supply_voltage_V) ? d_.limits[j].supply_voltage_V : INFINITY;
-      const double i_inf = (std::clamp(V_cmd_[j], -Vs, Vs) - d_.Kb[j] * x[n_ + j]) / d_.R[j];
-      if (std::max(std::abs(x[2 * n_ + j]), std::abs(i_inf)) >= kLimiterNear * d_.i_max[j]) return false;
+      const double i_inf = (std::clamp(V_cmd_[j], -Vs, Vs) - d_.Kb[j] * qd) / d_.R[j];
+      if (std::max(std::abs(i), std::abs(i_inf)) >= kLimiterNear * d_.i_max[j]) return false;
     }
+    if (free == 0) return false;
     B_ = llt_.solve(Eigen::MatrixXd(d_.nKt.asDiagonal()));
-    return modes->start(B_, dxdt.segment(n_, 2 * n_), kNegligibleTransient * o_.ode.abs_tol);
+    return modes->start(B_, dxdt.segment(n_, 2 * n_), kNegligibleTransient * o_.ode.abs_tol, held_);
   }
 
  private:
@@ -192,6 +201,7 @@ class CoupledRhs {
   Eigen::VectorXd q_ref_, qd_ref_, qdd_ref_;
   Eigen::VectorXd q_, qd_, c_, tau_, qdd_, V_, V_cmd_, friction_, i_;
   Eigen::MatrixXd M_, B_;
+  std::vector<bool> held_ = std::vector<bool>(static_cast<size_t>(n_), false);  //!< start_modes(): at the limit
   Eigen::LLT<Eigen::MatrixXd> llt_;
   Eigen::VectorXd I_, r_, q_prev_;  //!< sampled loop: the controller's states between periods
   Eigen::VectorXd ff_;              //!< V_ff [V] per joint, at the reference of q_ref_

@@ -12,14 +12,18 @@ namespace jointdyn::analysis {
 ElectricalModes::ElectricalModes(const Eigen::VectorXd& kb_over_L, const Eigen::VectorXd& r_over_L)
     : n_(static_cast<int>(kb_over_L.size())), kb_over_L_(kb_over_L), r_over_L_(r_over_L) {}
 
-bool ElectricalModes::basis(const Eigen::MatrixXd& B) {
+bool ElectricalModes::basis(const Eigen::MatrixXd& B, const std::vector<bool>& held) {
   const int N = 2 * n_;
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(N, N);
   A.topRightCorner(n_, n_) = B;
-  A.bottomLeftCorner(n_, n_) = (-kb_over_L_).asDiagonal();
-  A.bottomRightCorner(n_, n_) = (-r_over_L_).asDiagonal();
+  for (int j = 0; j < n_; ++j)
+    if (!held[static_cast<size_t>(j)]) {
+      A(n_ + j, j) = -kb_over_L_[j];
+      A(n_ + j, n_ + j) = -r_over_L_[j];
+    }
   ++bases_;
   B_used_ = B;
+  held_used_ = held;
   const Eigen::EigenSolver<Eigen::MatrixXd> es(A, true);
   if (es.info() != Eigen::Success) return false;
   const Eigen::MatrixXcd V = es.eigenvectors();
@@ -51,10 +55,11 @@ bool ElectricalModes::basis(const Eigen::MatrixXd& B) {
   return f > 0;
 }
 
-bool ElectricalModes::start(const Eigen::MatrixXd& B, const Eigen::VectorXd& f, double negligible) {
-  const bool stale = B_used_.size() != B.size() || mu_.size() == 0 ||
+bool ElectricalModes::start(const Eigen::MatrixXd& B, const Eigen::VectorXd& f, double negligible,
+                            const std::vector<bool>& held) {
+  const bool stale = B_used_.size() != B.size() || mu_.size() == 0 || held != held_used_ ||
                      (B - B_used_).cwiseAbs().maxCoeff() > kRefreshRelative * B_used_.cwiseAbs().maxCoeff();
-  if (stale && !basis(B)) {
+  if (stale && !basis(B, held)) {
     mu_.resize(0);
     return false;
   }

@@ -7,7 +7,8 @@
 // its steps resolving that transient after each new voltage. The period's linearisation in
 // z = [q' - q'_k, i - i_k] (t_k the period's start):
 //   z' = A z + f,  A = [[0, B], [-diag(Kb/L), -diag(R/L)]],  f = [q''_k, i'_k],
-//   B = (M(q_k) + D)^-1 diag(n Kt)   (the torque of a current on every link's acceleration),
+//   B = (M(q_k) + D)^-1 diag(n Kt)   (the torque of a current on every link's acceleration;
+//   a joint whose current limiter holds it at t_k has i' = 0: its row of the lower blocks is 0),
 // has, with A = V diag(mu) V^-1, the solution z(s) = sum_m v_m d_m (exp(mu_m s) - 1), d_m =
 // (V^-1 f)_m / mu_m. Its fast modes (Re mu_m < -kFastFraction min_j R_j/L_j: the electrical
 // ones, shifted by the back-EMF coupling) give
@@ -21,6 +22,7 @@
 #pragma once
 #include <Eigen/Core>
 #include <complex>
+#include <vector>
 
 namespace jointdyn::analysis {
 
@@ -35,7 +37,8 @@ class ElectricalModes {
   //! A period starts: B [rad/s^2 per A] at x_k and f = [q''_k, i'_k] (2n). False when no fast mode
   //! was found or the fast modes' total excursion (max |x_f(inf)| over q', i) is at most
   //! `negligible` (a settled loop: the caller integrates x itself, without the transform's cost).
-  bool start(const Eigen::MatrixXd& B, const Eigen::VectorXd& f, double negligible);
+  //! held[j]: joint j's current limiter holds its i (i' = 0): its electrical row of A is zero.
+  bool start(const Eigen::MatrixXd& B, const Eigen::VectorXd& f, double negligible, const std::vector<bool>& held);
 
   //! x_f(s) and x_f'(s), each 3n ([q, q', i]); either may be null.
   void at(double s, Eigen::VectorXd* x_f, Eigen::VectorXd* x_f_dot) const;
@@ -46,6 +49,7 @@ class ElectricalModes {
   int n_;
   Eigen::VectorXd kb_over_L_, r_over_L_;
   Eigen::MatrixXd B_used_;       //!< the B of the current basis
+  std::vector<bool> held_used_;  //!< and its held joints
   Eigen::MatrixXcd Vf_;          //!< 2n x m: the fast right eigenvectors
   Eigen::MatrixXcd Wf_;          //!< m x 2n: the matching rows of V^-1
   Eigen::VectorXcd mu_, d_;      //!< the fast eigenvalues [1/s] and this period's amplitudes
@@ -57,7 +61,7 @@ class ElectricalModes {
   mutable Eigen::VectorXcd e_, w_;  //!< work
   mutable Eigen::VectorXd er_, wr_, zr_;
   long bases_ = 0;
-  bool basis(const Eigen::MatrixXd& B);
+  bool basis(const Eigen::MatrixXd& B, const std::vector<bool>& held);
   void at_real(double s, Eigen::VectorXd* x_f, Eigen::VectorXd* x_f_dot) const;
 };
 
