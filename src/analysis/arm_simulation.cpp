@@ -1,5 +1,6 @@
 // jointdyn/analysis/arm_simulation.cpp: the coupled arm (dopri5 through ode_integrator.hpp, one
-// integration per record interval) and the independent-joint prediction (exact ZOH, model/state_space.hpp).
+// integration per record interval) and the independent-joint prediction (exact ZOH, model/state_space.hpp);
+// the figures of a run are in arm_simulation_figures.cpp.
 #include "analysis/arm_simulation.hpp"
 
 #include <Eigen/Cholesky>
@@ -7,13 +8,13 @@
 #include <cassert>
 #include <cmath>
 
+#include "analysis/arm_simulation_modes.hpp"
 #include "model/joint_fields.hpp"
 #include "model/state_space.hpp"
 
 namespace jointdyn::analysis {
 namespace {
 
-double sign(double v) { return (v > 0.0) - (v < 0.0); }
 
 // Per-joint constants of the coupled model, link side (the header's equations).
 struct LinkSideDrive {
@@ -68,11 +69,10 @@ class CoupledRhs {
  public:
   CoupledRhs(const model::RigidBodyDynamics& arm, const LinkSideDrive& d, const ArmReference& ref,
              const ArmSimulationOptions& o)
-      : arm_(arm), d_(d), ref_(ref), o_(o), n_(arm.dof()), q_(n_), qd_(n_), c_(n_), g_(n_), tau_(n_),
+      : arm_(arm), d_(d), ref_(ref), o_(o), n_(arm.dof()), q_(n_), qd_(n_), c_(n_), tau_(n_),
         qdd_(n_), V_(n_), V_cmd_(n_), friction_(n_), i_(n_), M_(n_, n_), llt_(n_), I_(Eigen::VectorXd::Zero(n_)),
         r_(Eigen::VectorXd::Zero(n_)), q_prev_(n_), ff_(Eigen::VectorXd::Zero(n_)), g_ref_(n_), M_ref_(n_, n_),
         ref_constant_(ref.steps_only()) {
-    g_.setZero();
     V_.setZero();
     V_cmd_.setZero();
   }
@@ -89,8 +89,12 @@ class CoupledRhs {
     if (k == 0) q_prev_ = x.head(n_);  // at rest before the start: no rate
     for (int j = 0; j < n_; ++j) {
       const double e = q_ref_[j] - x[j];
-      I_[j] += dt * e;  // backward Euler, loop_spec.hpp's C(z)
       r_[j] = (d_.Tf[j] * r_[j] + (x[j] - q_prev_[j])) / (d_.Tf[j] + dt);
+      if (winding_up(j, control_voltage(*d_.servo[j], {e, I_[j], r_[j], ff_[j]}), e, x)) {
+        V_cmd_[j] = control_voltage(*d_.servo[j], {e, I_[j], r_[j], ff_[j]});  // I_k = I_(k-1)
+        continue;
+      }
+      I_[j] += dt * e;  // backward Euler, loop_spec.hpp's C(z)
       V_cmd_[j] = control_voltage(*d_.servo[j], {e, I_[j], r_[j], ff_[j]});
     }
     q_prev_ = x.head(n_);
@@ -108,12 +112,14 @@ class CoupledRhs {
     }
     if (x.size() > 3 * n_) {  // I' = e; r' = (q' - r)/Tf (r = q' when Tf = 0: no state)
       dxdt.segment(3 * n_, n_) = q_ref_ - q_;
-      for (int j = 0; j < n_; ++j)
+      for (int j = 0; j < n_; ++j) {
         dxdt[4 * n_ + j] = d_.Tf[j] > 0.0 ? (qd_[j] - x[4 * n_ + j]) / d_.Tf[j] : 0.0;
+        if (anti_windup(j) && V_[j] != V_cmd_[j] && dxdt[3 * n_ + j] * (V_cmd_[j] - V_[j]) > 0.0) dxdt[3 * n_ + j] = 0.0;
+      }
     }
   }
 
-  //! q'' at x (and V when continuous); leaves M_ (links only + D), c_, g_ for record().
+  //! q'' at x (and V when continuous); leaves M_ (links only + D), c_ (C q' + g) for record().
   void accelerations(const Eigen::VectorXd& x) {
     q_ = x.head(n_);
     qd_ = x.segment(n_, n_);
@@ -127,11 +133,14 @@ class CoupledRhs {
     const auto i = x.segment(2 * n_, n_);  // the current (x may carry the controller states after it)
     i_ = i.cwiseMax(-d_.i_max).cwiseMin(d_.i_max);  // the limiter's current (see the header)
     for (int j = 0; j < n_; ++j) V_[j] = applied_voltage(V_cmd_[j], i[j], qd_[j], d_.R[j], d_.Kb[j], d_.limits[j]);
-    arm_.mass_matrix(q_, M_);
-    arm_.coriolis(q_, qd_, c_);
-    if (o_.gravity) arm_.gravity(q_, g_);
+    if (o_.gravity) {
+      arm_.mass_matrix_and_bias(q_, qd_, M_, c_);  // c_ = C q' + g: one pass (KDL's kinematics once)
+    } else {
+      arm_.mass_matrix(q_, M_);
+      arm_.coriolis(q_, qd_, c_);
+    }
     friction_ = d_.Fc.cwiseProduct(qd_.cwiseQuotient(d_.wc).array().tanh().matrix());
-    tau_ = -d_.Bv.cwiseProduct(qd_) - friction_ - c_ - g_;
+    tau_ = -d_.Bv.cwiseProduct(qd_) - friction_ - c_;
     if (!o_.open_circuit) tau_ += d_.nKt.cwiseProduct(i_);
     model::solve_forward_dynamics(M_, d_.D, tau_, llt_, qdd_);  // M_ becomes M + D
   }
@@ -150,8 +159,36 @@ class CoupledRhs {
     for (int j = 0; j < n_; ++j) {
       const double own = M_(j, j) * qdd_[j];  // M_ holds M + D here
       tr->own_inertia_Nm(k, j) = own;
-      tr->coupling_Nm(k, j) = M_.row(j).dot(qdd_) - own + c_[j] + g_[j];
+      tr->coupling_Nm(k, j) = M_.row(j).dot(qdd_) - own + c_[j];
     }
+  }
+
+  //! A period whose current comes within this fraction of the peak (at t_k or in the transient's
+  //! target (V - Kb q'_k) / R) integrates x itself: the limiter's kink would break the modes' law.
+  static constexpr double kLimiterNear = 0.9;
+  //! A transient below this many absolute tolerances is left to dopri5 (it takes the period in a step).
+  static constexpr double kNegligibleTransient = 100.0;
+  //! The held period's fast modes at x_k (call after record(x_k): M_ and llt_ are x_k's), f =
+  //! dxdt = F(x_k). False (integrate x itself) for an open circuit, a continuous loop, or a joint
+  //! whose current limiter may start or stop acting in the period (a kink the modes do not
+  //! follow); a joint the limiter holds at t_k (i' = 0) is left out of the modes.
+  bool start_modes(const Eigen::VectorXd& x, const Eigen::VectorXd& dxdt, ElectricalModes* modes) {
+    if (o_.open_circuit || o_.sample_rate_hz <= 0.0 || !o_.electrical_modes) return false;
+    int free = 0;
+    for (int j = 0; j < n_; ++j) {
+      const double i = x[2 * n_ + j], qd = x[n_ + j];
+      // Held at the limit (V = R i + Kb q' within the supply: i' = 0): no electrical mode.
+      held_[j] = std::abs(i) >= d_.i_max[j] && V_[j] != V_cmd_[j] && V_[j] == d_.R[j] * i + d_.Kb[j] * qd;
+      if (held_[j]) continue;
+      ++free;
+      // The limiter near: at i_k or where the transient heads.
+      const double Vs = model::DriveLimits::given(d_.limits[j].supply_voltage_V) ? d_.limits[j].supply_voltage_V : INFINITY;
+      const double i_inf = (std::clamp(V_cmd_[j], -Vs, Vs) - d_.Kb[j] * qd) / d_.R[j];
+      if (std::max(std::abs(i), std::abs(i_inf)) >= kLimiterNear * d_.i_max[j]) return false;
+    }
+    if (free == 0) return false;
+    B_ = llt_.solve(Eigen::MatrixXd(d_.nKt.asDiagonal()));
+    return modes->start(B_, dxdt.segment(n_, 2 * n_), kNegligibleTransient * o_.ode.abs_tol, held_);
   }
 
  private:
@@ -162,8 +199,9 @@ class CoupledRhs {
   int n_;
   //! The reference at the held instant (sampled) or at t; q', q'' for a feed-forward.
   Eigen::VectorXd q_ref_, qd_ref_, qdd_ref_;
-  Eigen::VectorXd q_, qd_, c_, g_, tau_, qdd_, V_, V_cmd_, friction_, i_;
-  Eigen::MatrixXd M_;
+  Eigen::VectorXd q_, qd_, c_, tau_, qdd_, V_, V_cmd_, friction_, i_;
+  Eigen::MatrixXd M_, B_;
+  std::vector<bool> held_ = std::vector<bool>(static_cast<size_t>(n_), false);  //!< start_modes(): at the limit
   Eigen::LLT<Eigen::MatrixXd> llt_;
   Eigen::VectorXd I_, r_, q_prev_;  //!< sampled loop: the controller's states between periods
   Eigen::VectorXd ff_;              //!< V_ff [V] per joint, at the reference of q_ref_
@@ -171,6 +209,17 @@ class CoupledRhs {
   Eigen::VectorXd g_ref_;           //!< g(q_ref) for the feed-forward
   Eigen::MatrixXd M_ref_;           //!< M(q_ref) for the task feed-forward
   bool ref_constant_;               //!< steps only: q_ref constant from t = 0, q'_ref = q''_ref = 0
+
+  bool anti_windup(int j) const {
+    return o_.anti_windup && d_.servo[j]->motor.controller == model::ControllerKind::PID;
+  }
+  //! Sampled anti-windup: at state x the amplifier limits V_hold (the command of the unchanged
+  //! integral) and the error e pushes further into that limit.
+  bool winding_up(int j, double V_hold, double e, const Eigen::VectorXd& x) const {
+    if (!anti_windup(j) || o_.open_circuit) return false;
+    const double Va = applied_voltage(V_hold, x[2 * n_ + j], x[n_ + j], d_.R[j], d_.Kb[j], d_.limits[j]);
+    return Va != V_hold && e * (V_hold - Va) > 0.0;
+  }
 
   //! q_ref_, qd_ref_, qdd_ref_ at t, and the feed-forward V_ff at that reference (the header's).
   void reference_at(double t) {
@@ -403,14 +452,32 @@ ArmTrajectory simulate_coupled(const model::RigidBodyDynamics& arm, const std::v
   if (start.qd_rad_s.size() == n) x.segment(n, n) = start.qd_rad_s;
   if (x.size() > 3 * n) x.tail(n) = x.segment(n, n);  // the filtered rate starts at the rate
   OdeIntegrator ode(options.ode);
-  Eigen::VectorXd dxdt(x.size());
+  Eigen::VectorXd dxdt(x.size()), x_f, x_f_dot, xs_work;
   const OdeRhs f = [&rhs](const Eigen::VectorXd& xs, Eigen::VectorXd& dxdt, double t) { rhs(xs, dxdt, t); };
+  // The sampled loop's periods in y = x - x_f(t - t_k) (arm_simulation_modes.hpp).
+  ElectricalModes modes(d.Kb.cwiseQuotient(d.L), d.R.cwiseQuotient(d.L));
+  double t_k = 0.0;
+  const OdeRhs f_modes = [&](const Eigen::VectorXd& y, Eigen::VectorXd& dydt, double t) {
+    modes.at(t - t_k, &x_f, &x_f_dot);
+    xs_work = y + x_f;
+    rhs(xs_work, dydt, t);
+    dydt -= x_f_dot;
+  };
   for (int k = 0; k < rows; ++k) {
     x.segment(2 * n, n) = x.segment(2 * n, n).cwiseMax(-d.i_max).cwiseMin(d.i_max);  // the ideal limiter (see the header)
     rhs.hold(x, k, tr.t_s[k]);
     rhs.record(x, k, &tr, &dxdt);
     if (k + 1 == rows) break;
-    tr.status = ode.integrate(f, x, tr.t_s[k], tr.t_s[k + 1], &dxdt);
+    t_k = tr.t_s[k];
+    if (rhs.start_modes(x, dxdt, &modes)) {
+      modes.at(0.0, nullptr, &x_f_dot);
+      dxdt -= x_f_dot;
+      tr.status = ode.integrate(f_modes, x, t_k, tr.t_s[k + 1], &dxdt);
+      modes.at(tr.t_s[k + 1] - t_k, &x_f, nullptr);
+      x += x_f;
+    } else {
+      tr.status = ode.integrate(f, x, tr.t_s[k], tr.t_s[k + 1], &dxdt);
+    }
     if (tr.status != OdeStatus::Ok) {
       truncate_rows(&tr, k + 1);
       break;
@@ -468,82 +535,6 @@ ArmTrajectory predict_independent(const model::RigidBodyDynamics& arm, const std
     }
   }
   return tr;
-}
-
-StepFigures step_figures(const std::vector<double>& t_s, const Eigen::VectorXd& q, double q0, double q_ref) {
-  StepFigures f;
-  const Eigen::Index N = q.size();
-  if (N == 0) return f;
-  f.max_error_rad = (q.array() - q_ref).abs().maxCoeff();
-  const double step = q_ref - q0;
-  if (step == 0.0) return f;
-  const double over = ((q.array() - q_ref) * sign(step)).maxCoeff();
-  f.overshoot_pct = 100.0 * std::max(0.0, over) / std::abs(step);
-  const double band = 0.02 * std::abs(step);
-  Eigen::Index last_out = -1;
-  for (Eigen::Index k = N - 1; k >= 0; --k)
-    if (std::abs(q[k] - q_ref) > band) {
-      last_out = k;
-      break;
-    }
-  if (last_out == N - 1) f.settling_s = std::numeric_limits<double>::infinity();
-  else f.settling_s = last_out < 0 ? t_s.front() : t_s[static_cast<size_t>(last_out + 1)];
-  return f;
-}
-
-TrackingFigures tracking_figures(const ArmTrajectory& tr, int j, const JointProfile& profile) {
-  TrackingFigures f;
-  f.move_rad = profile.move_size_rad();
-  if (tr.samples() == 0) return f;
-  const Eigen::VectorXd e = (tr.q_ref_rad.col(j) - tr.q_rad.col(j)).cwiseAbs();
-  f.max_error_rad = e.maxCoeff();
-  f.end_error_rad = e[e.size() - 1];
-  if (f.move_rad > 0.0) {
-    f.max_error_pct = 100.0 * f.max_error_rad / f.move_rad;
-    f.end_error_pct = 100.0 * f.end_error_rad / f.move_rad;
-  }
-  return f;
-}
-
-DriveFigures drive_figures(const ArmTrajectory& tr, int j, double gear, const model::DriveLimits& lim) {
-  DriveFigures f;
-  const size_t N = tr.samples();
-  if (N == 0) return f;
-  f.peak_voltage_V = tr.V_V.col(j).cwiseAbs().maxCoeff();
-  f.peak_command_V = tr.V_command_V.col(j).cwiseAbs().maxCoeff();
-  f.peak_current_A = tr.i_A.col(j).cwiseAbs().maxCoeff();
-  f.peak_motor_speed_rad_s = std::abs(gear) * tr.qd_rad_s.col(j).cwiseAbs().maxCoeff();
-  const double T = tr.t_s.back() - tr.t_s.front();
-  std::vector<double> i2dt(N, 0.0);  // int_0^t_k i^2 dt, trapezoidal
-  for (size_t k = 1; k < N; ++k) {
-    const double a = tr.i_A(static_cast<Eigen::Index>(k - 1), j), b = tr.i_A(static_cast<Eigen::Index>(k), j);
-    i2dt[k] = i2dt[k - 1] + 0.5 * (a * a + b * b) * (tr.t_s[k] - tr.t_s[k - 1]);
-  }
-  f.rms_current_A = T > 0.0 ? std::sqrt(i2dt.back() / T) : f.peak_current_A;
-  long saturated = 0;
-  for (size_t k = 0; k < N; ++k) {
-    const auto r = static_cast<Eigen::Index>(k);
-    const double Vc = tr.V_command_V(r, j);
-    if (std::abs(tr.V_V(r, j) - Vc) > 1e-9 * (1.0 + std::abs(Vc))) {
-      if (saturated++ == 0) f.first_saturated_s = tr.t_s[k];
-    }
-    const double Ic = lim.continuous_current_A;
-    if (std::isnan(f.rms_budget_spent_s) && model::DriveLimits::given(Ic) && i2dt[k] > Ic * Ic * T && T > 0.0)
-      f.rms_budget_spent_s = tr.t_s[k];
-    const double w = std::abs(gear * tr.qd_rad_s(r, j));
-    if (std::isnan(f.speed_exceeded_s) && model::DriveLimits::given(lim.max_motor_speed_rad_s) && w > lim.max_motor_speed_rad_s)
-      f.speed_exceeded_s = tr.t_s[k];
-  }
-  f.saturated_fraction = static_cast<double>(saturated) / static_cast<double>(N);
-  return f;
-}
-
-double coupling_torque_ratio_max(const ArmTrajectory& tr, int j) {
-  if (tr.coupling_Nm.rows() == 0) return std::numeric_limits<double>::quiet_NaN();
-  const double num = tr.coupling_Nm.col(j).cwiseAbs().maxCoeff();
-  const double den = tr.own_inertia_Nm.col(j).cwiseAbs().maxCoeff();
-  if (den > 0.0) return num / den;
-  return num > 0.0 ? std::numeric_limits<double>::infinity() : std::numeric_limits<double>::quiet_NaN();
 }
 
 }  // namespace jointdyn::analysis
