@@ -12,7 +12,7 @@
 #include <iostream>
 
 #include "analysis/arm_simulation.hpp"
-#include "io/arm_config.hpp"
+#include "io/config/arm_config.hpp"
 #include "model/arm_dynamics.hpp"
 
 namespace jointdyn::analysis {
