@@ -209,7 +209,7 @@ TEST(CliInputsBounded, UnusedSimulateOptionsAndHugeExcitationsAreRefused) {
   EXPECT_NE(p.err.find("--points: applies to --input frf only"), std::string::npos) << p.err;
   const RunResult e = run_jointdyn("excite configs/puma560.yaml --duration 1e9 --harmonics 5 --base-frequency 0.1 --out /dev/null");
   EXPECT_EQ(e.exit_code, 2);
-  EXPECT_NE(e.err.find("gives 1.00e+12 rows: at most 5e7"), std::string::npos) << e.err;
+  EXPECT_NE(e.err.find("gives 1e+12 rows: at most 5e7"), std::string::npos) << e.err;
 }
 
 }  // namespace

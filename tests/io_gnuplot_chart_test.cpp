@@ -84,6 +84,7 @@ TEST(GnuplotChart, TxtDestinationIsATextPlot) {
   int lines = 0;
   while (std::getline(f, line)) {
     ++lines;
+    if (!line.empty() && line[0] == '\f') line.erase(0, 1);  // the form feed that starts a page
     EXPECT_LE(line.size(), 100u) << line;
     for (unsigned char ch : line) EXPECT_TRUE(ch == '\f' || (ch >= 32 && ch < 127)) << int(ch);
     all += line + "\n";

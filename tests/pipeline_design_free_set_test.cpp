@@ -81,7 +81,7 @@ TEST(DesignFreeSet, NothingNamedFreesTheDefaultSetAndFixesNAndKpWithTheirOrigins
   EXPECT_EQ(s.fixed[1].value, 7.0);
   EXPECT_NE(s.fixed[1].from.find("--set"), std::string::npos) << s.fixed[1].from;
   const std::string t = s.text();
-  EXPECT_EQ(t.rfind("  free        B in [1.00000e-05, 10] N m s/rad (default)\n", 0), 0u) << t;
+  EXPECT_EQ(t.rfind("  free        B in [1e-05, 10] N m s/rad (default)\n", 0), 0u) << t;
   EXPECT_NE(t.find("  fixed       n = 10 (tests/data/design_geared.yaml:12:"), std::string::npos) << t;
   EXPECT_NE(t.find("Kp = 7 V/rad ("), std::string::npos) << t;
 }
@@ -113,7 +113,7 @@ TEST(DesignFreeSet, AnArmsReflectedDampingIsFixedWithItsParts) {
   ASSERT_EQ(s.fixed.size(), 1u);
   EXPECT_EQ(s.fixed[0].joint, "joint2");
   EXPECT_NEAR(s.fixed[0].value, 300 * 5e-6, 1e-15);  // n Bm at the config's n = 300
-  EXPECT_NE(s.fixed[0].from.find("Bm = 5.00000e-06 (configs/puma560_re40.yaml:22:"), std::string::npos) << s.fixed[0].from;
+  EXPECT_NE(s.fixed[0].from.find("Bm = 5e-06 (configs/puma560_re40.yaml:22:"), std::string::npos) << s.fixed[0].from;
   EXPECT_NE(s.fixed[0].from.find("moves with n"), std::string::npos) << s.fixed[0].from;
 }
 

@@ -215,7 +215,15 @@ std::string format_number(double v, int sig) {
   const bool sci = a != 0.0 && (a < 1e-3 || a >= 1e6);
   const auto r = sci ? std::to_chars(buf, buf + sizeof buf, v, std::chars_format::scientific, sig - 1)
                      : std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, sig);
-  return std::string(buf, r.ptr);
+  std::string t(buf, r.ptr);
+  if (sci) {  // as %g: no trailing zeros in the mantissa ("1e-05", not "1.00000e-05")
+    const size_t e = t.find('e');
+    size_t m = e;
+    while (m > 0 && t[m - 1] == '0') --m;
+    if (m > 0 && t[m - 1] == '.') --m;
+    t.erase(m, e - m);
+  }
+  return t;
 }
 
 }  // namespace jointdyn::io
