@@ -35,7 +35,7 @@ set(JOINTDYN_PYTHON_DIR ${PROJECT_BINARY_DIR}/python CACHE INTERNAL "Folder to p
 set(JOINTDYN_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} CACHE INTERNAL "python3 the module is built for (tests/python runs under it)")
 # NO_EXTRAS: no LTO (a link of minutes on this machine for no measurable gain) and no strip.
 pybind11_add_module(jointdyn_python MODULE NO_EXTRAS ${CMAKE_CURRENT_SOURCE_DIR}/jointdyn_module.cpp
-                    ${CMAKE_CURRENT_SOURCE_DIR}/arm_module.cpp)
+                    ${CMAKE_CURRENT_SOURCE_DIR}/arm_module.cpp ${CMAKE_CURRENT_SOURCE_DIR}/arm_identify_module.cpp)
 # Its own headers as "python/file.hpp", as every module's: an include root holding python -> src/python.
 set(python_root ${JOINTDYN_INCLUDE_ROOTS}/python)
 file(MAKE_DIRECTORY ${python_root})

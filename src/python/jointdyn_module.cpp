@@ -513,6 +513,17 @@ PYBIND11_MODULE(_jointdyn, m) {
         "state); workspace=True (grid, evaluations, budget); simulate=True (step, move, profile, trajectory, duration, "
         "gravity, sample_rate, dt, loop_gain); gear_range=True (move, profile, trajectory, holding, voltage_headroom); "
         "set ([\"joint2.gear_ratio=80\"] or {\"joint2.gear_ratio\": 80}) in every mode, as --set.");
+  m.def("fit_arm", &fit_arm, py::arg("config"), py::arg("data"),
+        "fit_arm(config, data, cutoff_hz=None, out=None) -> dict: `jointdyn fit ARM_CONFIG --data LOG.csv --format "
+        "json` (a rigid-body arm config; data: one log or a list, fitted together): the base parameters with sigma "
+        "and verdicts, the consistent set, per joint the residuals; out= writes the JSON validate_arm reads.");
+  m.def("validate_arm", &validate_arm, py::arg("identified"), py::arg("data"),
+        "validate_arm(identified, data) -> dict: `jointdyn validate IDENTIFIED.json --data OTHER.csv --format json`: "
+        "per record and joint fit_pct, rms_error_Nm, max_error_Nm on logs not used to fit.");
+  m.def("excite", &excite, py::arg("config"),
+        "excite(config, **options) -> dict: `jointdyn excite ARM_CONFIG --format json`, the exciting Fourier-series "
+        "trajectory of least condition number. Options: duration [s], harmonics, base_frequency [Hz], max_velocity "
+        "[rad/s], max_acceleration [rad/s^2], rate [rows/s], evals, seed, out (the CSV a controller plays).");
   m.def("report", &report, py::arg("config") = "",
         "report(config='', **options) -> dict: `jointdyn report CONFIG --format json` (verdicts, warnings, per joint "
         "margins and design), the HTML page written to out= when given. Options: data (a CSV or a list), out, preset, "

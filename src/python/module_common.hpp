@@ -106,5 +106,9 @@ inline std::vector<std::string> set_texts(const py::object& set) {
 
 //! `jointdyn arm CONFIG --format json` (arm_module.cpp).
 py::object arm(const std::string& config, const py::kwargs& kw);
+//! fit_arm / validate_arm / excite: `jointdyn fit ARM_CONFIG`, `validate IDENTIFIED`, `excite` (arm_identify_module.cpp).
+py::object fit_arm(const std::string& config, const py::object& data, const py::kwargs& kw);
+py::object validate_arm(const std::string& identified, const py::object& data);
+py::object excite(const std::string& config, const py::kwargs& kw);
 
 }  // namespace jointdyn::python
