@@ -202,3 +202,18 @@ TEST(ArmTrialFindings, HelpPointsAtTheDocsAndTheWorkingArmExample) {
 
 }  // namespace
 }  // namespace jointdyn::test
+
+namespace jointdyn::test {
+namespace {
+
+// A non-finite --q value names the joint and what it got, with a --q of the arm's length.
+TEST(CliArmTrialFindings, NonFiniteQNamesTheJointAndGivesAnExample) {
+  const RunResult r = run_jointdyn("arm configs/puma560.yaml --q 0,nan,0");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--q: value 2 (joint 2 from the base) is nan; expected a finite number, e.g. --q 0,0.3,-0.5"),
+            std::string::npos)
+      << r.err;
+}
+
+}  // namespace
+}  // namespace jointdyn::test

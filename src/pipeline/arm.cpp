@@ -20,8 +20,13 @@ Eigen::VectorXd vector_of(const std::vector<double>& v, int n, const char* flag)
                                " joints (give one per joint, base to tip, comma-separated)");
   Eigen::VectorXd out(n);
   for (int k = 0; k < n; ++k) {
-    if (!std::isfinite(v[static_cast<size_t>(k)]))
-      throw InputError(flag, "value " + std::to_string(k + 1) + " should be a finite number");
+    if (!std::isfinite(v[static_cast<size_t>(k)])) {
+      std::string example;  // one value per joint
+      for (int e = 0; e < n; ++e) example += std::string(e ? "," : "") + (e == 1 ? "0.3" : e == 2 ? "-0.5" : "0");
+      throw InputError(flag, "value " + std::to_string(k + 1) + " (joint " + std::to_string(k + 1) + " from the base) is " +
+                                 io::format_double(v[static_cast<size_t>(k)]) + "; expected a finite number, e.g. " + flag +
+                                 " " + example);
+    }
     out[k] = v[static_cast<size_t>(k)];
   }
   return out;
