@@ -5,6 +5,7 @@
 #include "io/render/gnuplot_chart.hpp"
 #include "io/render/plot.hpp"
 #include "io/text/text.hpp"
+#include "pipeline/design_json.hpp"
 #include "pipeline/design_map.hpp"
 #include "pipeline/figures.hpp"
 
@@ -68,7 +69,10 @@ void write_design(const std::string& o, const pipeline::DesignInputs& in, const 
                                             " --simulate --move JOINT=DELTA_RAD:T_S"};
   for (const auto& r : run.joints) {
     designed[r.joint_index] = r.summary.joint;
-    header.push_back(r.summary.BriefReport());
+    const analysis::RankingFigures f = pipeline::design_ranking(r);  // what to rank designs by (issue 22 item 7)
+    header.push_back(r.summary.BriefReport() + "; Kv = " + io::format_number(f.velocity_constant_per_s, 6) +
+                     " 1/s, bandwidth = " + io::format_number(f.bandwidth_rad_s, 6) + " rad/s, crossover = " +
+                     io::format_number(f.crossover_rad_s, 6) + " rad/s");
   }
   if (in.workspaces) {  // a rigid-body arm: its own file with the designed motor keys
     std::vector<std::string> fields;
