@@ -6,22 +6,11 @@
 #include <cmath>
 
 #include "analysis/arm_simulation.hpp"
+#include "one_link_servo.hpp"
 #include "analysis/reference.hpp"
 
 namespace jointdyn::analysis {
 namespace {
-
-class OneLink : public model::RigidBodyDynamics {
- public:
-  explicit OneLink(double inertia_kg_m2, double gravity_Nm = 0.0) : I_(inertia_kg_m2), g_(gravity_Nm) {}
-  int dof() const override { return 1; }
-  void mass_matrix(const Eigen::VectorXd&, Eigen::MatrixXd& M) const override { M = Eigen::MatrixXd::Constant(1, 1, I_); }
-  void coriolis(const Eigen::VectorXd&, const Eigen::VectorXd&, Eigen::VectorXd& c) const override { c = Eigen::VectorXd::Zero(1); }
-  void gravity(const Eigen::VectorXd&, Eigen::VectorXd& g) const override { g = Eigen::VectorXd::Constant(1, g_); }
-
- private:
-  double I_, g_;
-};
 
 // The maxon RE 40 class motor with a 48 V / 10 A amplifier at gear ratio n.
 JointServo re40(double n, double Kp, bool limited) {
@@ -65,7 +54,7 @@ TEST(Amplifier, AppliedVoltageClampsAndLimits) {
 // and within the 10 A limit, which it reaches and holds; without the amplifier it takes 125 V and
 // far more current (the test can fail).
 TEST(Amplifier, StepAskingFor125VStaysWithinSupplyAndCurrentLimit) {
-  const OneLink arm(2.0, 0.0);
+  const test::OneLink arm(2.0, 0.0);
   ArmStart s;
   s.q_rad = Eigen::VectorXd::Zero(1);
   for (const double rate : {0.0, 1000.0}) {
@@ -152,7 +141,7 @@ TEST(Reference, TableSplineInterpolatesAndIsExactOnLines) {
 // Tracking a move with a stiff loop on one link: the coupled run follows the quintic; its end
 // error is small and the figures are in % of the move.
 TEST(Reference, CoupledRunTracksAMinimumJerkMove) {
-  const OneLink arm(0.5);
+  const test::OneLink arm(0.5);
   ArmStart s;
   s.q_rad = Eigen::VectorXd::Zero(1);
   ArmReference ref;

@@ -14,18 +14,6 @@
 namespace jointdyn::analysis {
 namespace {
 
-class Link : public model::RigidBodyDynamics {
- public:
-  explicit Link(double I) : I_(I) {}
-  int dof() const override { return 1; }
-  void mass_matrix(const Eigen::VectorXd&, Eigen::MatrixXd& M) const override { M = Eigen::MatrixXd::Constant(1, 1, I_); }
-  void coriolis(const Eigen::VectorXd&, const Eigen::VectorXd&, Eigen::VectorXd& c) const override { c = Eigen::VectorXd::Zero(1); }
-  void gravity(const Eigen::VectorXd&, Eigen::VectorXd& g) const override { g = Eigen::VectorXd::Zero(1); }
-
- private:
-  double I_;
-};
-
 constexpr double kLink = 0.05, kSupply = 24.0, kRate = 1000.0, kStep = 1.0;
 
 JointServo saturating_pid() {
@@ -64,7 +52,7 @@ double overshoot_pct(const std::vector<double>& q) {
 }
 
 TEST(ArmAntiWindup, SaturatedStepOvershootsAsTheExactLoopWithAndWithout) {
-  const Link arm(kLink);
+  const test::OneLink arm(kLink);
   ArmSimulationOptions o;
   o.duration_s = 1.0;
   o.sample_rate_hz = kRate;

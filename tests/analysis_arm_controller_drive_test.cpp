@@ -19,21 +19,6 @@ namespace {
 const auto& shoulder = jointdyn::test::puma_like_shoulder;
 const auto& rest = jointdyn::test::at_rest;
 
-// One link: inertia I about the joint, gravity m g lc cos q (or none).
-class Link : public model::RigidBodyDynamics {
- public:
-  Link(double I, double mglc) : I_(I), mglc_(mglc) {}
-  int dof() const override { return 1; }
-  void mass_matrix(const Eigen::VectorXd&, Eigen::MatrixXd& M) const override { M = Eigen::MatrixXd::Constant(1, 1, I_); }
-  void coriolis(const Eigen::VectorXd&, const Eigen::VectorXd&, Eigen::VectorXd& c) const override { c = Eigen::VectorXd::Zero(1); }
-  void gravity(const Eigen::VectorXd& q, Eigen::VectorXd& g) const override {
-    g = Eigen::VectorXd::Constant(1, mglc_ * std::cos(q[0]));
-  }
-
- private:
-  double I_, mglc_;
-};
-
 
 
 ArmReference one(const JointProfile& p) {
@@ -46,7 +31,7 @@ double max_tracking_error(const ArmTrajectory& t) { return (t.q_ref_rad - t.q_ra
 
 TEST(ArmControllerDrive, SampledCommandIsKpErrorPlusTheTaskFeedForwardOfTheReference) {
   const double I = 0.18, mglc = 2.0 * 9.81 * 0.3;
-  const Link arm(I, mglc);
+  const test::OneLink arm(I, mglc, true);
   const JointServo p = shoulder(model::ControllerKind::P, 100.0, 0.0, 0.0, 0.0);
   const JointProfile move = minimum_jerk_profile(0.0, 1.0, 1.0);
   ArmSimulationOptions o;
@@ -71,7 +56,7 @@ TEST(ArmControllerDrive, SampledCommandIsKpErrorPlusTheTaskFeedForwardOfTheRefer
 }
 
 TEST(ArmControllerDrive, TaskFeedForwardShrinksTheTrackingErrorOfAMove) {
-  const Link arm(0.18, 2.0 * 9.81 * 0.3);
+  const test::OneLink arm(0.18, 2.0 * 9.81 * 0.3, true);
   const JointServo p = shoulder(model::ControllerKind::P, 100.0, 0.0, 0.0, 0.0);
   const ArmReference ref = one(minimum_jerk_profile(0.0, 1.0, 1.0));
   ArmSimulationOptions o;
@@ -94,7 +79,7 @@ TEST(ArmControllerDrive, TaskFeedForwardShrinksTheTrackingErrorOfAMove) {
 }
 
 TEST(ArmControllerDrive, ContinuousPidStaysWithinTheAmplifiersLimits) {
-  const Link arm(0.18, 0.0);
+  const test::OneLink arm(0.18, 0.0, true);
   // A PID with a filtered derivative: the continuous state is [q, q', i, I, r] (5 per joint).
   JointServo d = shoulder(model::ControllerKind::PID, 100.0, 0.5, 50.0, 2e-3);
   d.drive.supply_voltage_V = 24.0;
@@ -128,7 +113,7 @@ TEST(ArmControllerDrive, ContinuousPidStaysWithinTheAmplifiersLimits) {
 }
 
 TEST(ArmControllerDrive, SampledPidOnAMoveEqualsTheExactPrediction) {
-  const Link arm(0.18, 0.0);  // no gravity: the loop is linear
+  const test::OneLink arm(0.18, 0.0, true);  // no gravity: the loop is linear
   const JointServo d = shoulder(model::ControllerKind::PID, 100.0, 0.5, 500.0, 2e-3);
   const ArmReference ref = one(trapezoid_profile(0.0, 0.5, 0.4));
   ArmSimulationOptions o;

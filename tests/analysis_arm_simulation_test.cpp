@@ -9,24 +9,11 @@
 
 #include "analysis/arm_simulation.hpp"
 #include "analysis/simulate.hpp"
+#include "one_link_servo.hpp"
 #include "two_link_closed_form.hpp"
 
 namespace jointdyn::analysis {
 namespace {
-
-// One rigid link of constant inertia about its joint: no Coriolis, gravity optional (a pendulum
-// would not be linear, so none).
-class OneLink : public model::RigidBodyDynamics {
- public:
-  explicit OneLink(double inertia_kg_m2) : I_(inertia_kg_m2) {}
-  int dof() const override { return 1; }
-  void mass_matrix(const Eigen::VectorXd&, Eigen::MatrixXd& M) const override { M = Eigen::MatrixXd::Constant(1, 1, I_); }
-  void coriolis(const Eigen::VectorXd&, const Eigen::VectorXd&, Eigen::VectorXd& c) const override { c = Eigen::VectorXd::Zero(1); }
-  void gravity(const Eigen::VectorXd&, Eigen::VectorXd& g) const override { g = Eigen::VectorXd::Zero(1); }
-
- private:
-  double I_;
-};
 
 // A PUMA-like motor (Jm = 200e-6 kg m^2, the electrical data) at gear ratio n.
 JointServo puma_like_drive(const std::string& name, double n, double Kp) {
@@ -92,7 +79,7 @@ TEST(ArmSimulation, UnpoweredFrictionlessTwoLinkConservesEnergy) {
 // simulation of the lumped third-order joint (analysis::simulate, eq. 19-20).
 TEST(ArmSimulation, OneLinkSampledLoopEqualsExactZohSimulation) {
   const double Jl = 0.05;
-  const OneLink arm(Jl);
+  const test::OneLink arm(Jl);
   const std::vector<JointServo> drives = {puma_like_drive("j", 20.0, 40.0)};
   ArmSimulationOptions o;
   o.duration_s = 0.5;
@@ -126,7 +113,7 @@ TEST(ArmSimulation, OneLinkSampledLoopEqualsExactZohSimulation) {
 }
 
 TEST(ArmSimulation, OneLinkContinuousLoopEqualsIndependentPrediction) {
-  const OneLink arm(0.02);
+  const test::OneLink arm(0.02);
   const std::vector<JointServo> drives = {puma_like_drive("j", 10.0, 15.0)};
   ArmSimulationOptions o;
   o.duration_s = 0.5;
@@ -145,7 +132,7 @@ TEST(ArmSimulation, OneLinkContinuousLoopEqualsIndependentPrediction) {
 // J w0^2 / (2 Fc); the tanh smoothing adds a creep of order w_c * J w_c / Fc.
 TEST(ArmSimulation, CoulombFrictionStopsAtTheClosedFormDistance) {
   const double Jl = 0.1, Fc = 0.5, w0 = 2.0;
-  const OneLink arm(Jl);
+  const test::OneLink arm(Jl);
   std::vector<JointServo> drives = {puma_like_drive("j", 1.0, 0.0)};
   drives[0].motor.motor_damping_Nms_per_rad = 0.0;
   drives[0].coulomb_friction_Nm = Fc;

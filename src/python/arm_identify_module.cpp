@@ -7,6 +7,17 @@
 #include "python/module_common.hpp"
 
 namespace jointdyn::python {
+namespace {
+
+//! out= (when given): text written whole or not at all, as the CLI's --out.
+void write_out(const std::string& path, const std::string& text) {
+  if (path.empty()) return;
+  io::OutputSet outputs;
+  outputs.stage(path, text);
+  outputs.commit();
+}
+
+}  // namespace
 
 py::object fit_arm(const std::string& config, const py::object& data, const py::kwargs& kw) {
   const Options o("fit_arm", kw, {"cutoff_hz", "out"});
@@ -29,11 +40,7 @@ py::object fit_arm(const std::string& config, const py::object& data, const py::
   }
   io::Json j = pipeline::arm_fit_json(run);
   if (!j.contains("warnings")) j["warnings"] = io::Json::array();
-  if (!out.empty()) {  // the file `validate_arm` (and `jointdyn validate`) reads
-    io::OutputSet outputs;
-    outputs.stage(out, io::dump_json(j) + "\n");
-    outputs.commit();
-  }
+  write_out(out, io::dump_json(j) + "\n");  // the file `validate_arm` (and `jointdyn validate`) reads
   return to_python(j);
 }
 
@@ -65,11 +72,7 @@ py::object excite(const std::string& config, const py::kwargs& kw) {
     py::gil_scoped_release unlocked;
     run = pipeline::excite_arm(req);
   }
-  if (!out.empty()) {
-    io::OutputSet outputs;
-    outputs.stage(out, pipeline::arm_excite_csv(run));
-    outputs.commit();
-  }
+  if (!out.empty()) write_out(out, pipeline::arm_excite_csv(run));
   io::Json j = pipeline::arm_excite_json(run);
   j["warnings"] = run.cfg.warnings;  // the arm config's (URDF inertias), as the CLI's JSON
   return to_python(j);
