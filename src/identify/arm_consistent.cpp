@@ -195,14 +195,21 @@ ArmConsistentResult consistent_parameters(const model::ArmRegressor& reg, const 
         mu *= 4.0;
       }
     }
-    if (!improved) break;
+    if (!improved) {  // mu grew 4^20 fold without a lower cost: a minimum to rounding
+      converged = true;
+      break;
+    }
   }
   out.pi = map.pi(u);
   out.base = base.base_of(out.pi);
   const Eigen::VectorXd tau_base = X * fit.theta;
   out.torque_difference_pct = 100.0 * (X * out.base - tau_base).norm() / tau_base.norm();
   out.ok = std::isfinite(out.torque_difference_pct);
-  out.message = out.ok ? "solved" : "the search failed (not finite)";
+  out.converged = converged;
+  out.message = !out.ok     ? "the search failed (not finite)"
+                : converged ? "solved"
+                            : "stopped at the iteration limit (" + std::to_string(o.max_iterations) +
+                                  ") with the cost still falling: physical, but not the nearest set";
   return out;
 }
 

@@ -35,7 +35,9 @@ struct ArmConsistentOptions {
   //! Per link (regressor order), or empty: none. A prior outside its box starts at the nearest point
   //! inside (1e-6 of the width in).
   std::vector<CenterOfMassBox> com_boxes;
-  int max_iterations = 200;     //!< Levenberg-Marquardt steps
+  //! Levenberg-Marquardt steps. A centre-of-mass box that moves a link's mass far from the prior
+  //! takes several hundred (the PUMA test with link 3's c_y capped: about 1000; 200 stopped 7 % short).
+  int max_iterations = 1000;
   double tolerance = 1e-10;     //!< stop when the cost falls by less than this fraction
   bool IsValid(std::string* error) const;
 };
@@ -48,6 +50,7 @@ struct ArmConsistentResult {
   //! 100 ||X (K pi - theta)|| / ||X theta||: how far its torque prediction is from the base solution's.
   double torque_difference_pct = std::numeric_limits<double>::quiet_NaN();
   int iterations = 0;
+  bool converged = false;        //!< the cost stopped falling (false: max_iterations spent; message says so)
 };
 
 //! prior: a full set (e.g. the config's, regressor.parameters(arm)); need not be physical.

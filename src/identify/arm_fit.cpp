@@ -118,38 +118,37 @@ std::string ArmFitSummary::BriefReport() const {
 
 void arm_decimated_regressor(const model::ArmRegressor& reg, const model::BaseParameters& base, const ArmSignals& s,
                              Eigen::MatrixXd* Yb, Eigen::VectorXd* tau) {
-  const Eigen::Index M = static_cast<Eigen::Index>(s.t_s.size());
   const int n = reg.dof(), pb = base.count();
   const Eigen::Index R = static_cast<Eigen::Index>(s.used.size());
+  // The samples inside the edges (arm_signals.hpp step 4): the regressor there, then decimated.
+  const Eigen::Index E = s.edge_samples;
+  const Eigen::Index L = static_cast<Eigen::Index>(s.t_s.size()) - 2 * E;
+  Yb->setZero(static_cast<Eigen::Index>(n) * R, pb);
+  tau->resize(static_cast<Eigen::Index>(n) * R);
+  if (L <= 0 || R == 0) return;
   // Full-rate base regressor, one column per (joint, base parameter).
-  Eigen::MatrixXd F(M, static_cast<Eigen::Index>(n) * pb);
+  Eigen::MatrixXd F(L, static_cast<Eigen::Index>(n) * pb);
   Eigen::MatrixXd Y(n, reg.num_parameters());
   Eigen::VectorXd q(n), qd(n), qdd(n);
-  for (Eigen::Index k = 0; k < M; ++k) {
-    q = s.q.row(k).transpose(), qd = s.qd.row(k).transpose(), qdd = s.qdd.row(k).transpose();
+  for (Eigen::Index k = 0; k < L; ++k) {
+    q = s.q.row(E + k).transpose(), qd = s.qd.row(E + k).transpose(), qdd = s.qdd.row(E + k).transpose();
     reg.compute(q, qd, qdd, Y);
     for (int j = 0; j < n; ++j)
       for (int b = 0; b < pb; ++b) F(k, j * pb + b) = Y(j, base.basis.independent[static_cast<size_t>(b)]);
   }
-  // Positions of the used rows among decimate()'s outputs.
-  const std::vector<size_t> idx = decimation_indices(static_cast<size_t>(M), s.decimation);
-  std::vector<size_t> pos;
-  for (size_t u : s.used) pos.push_back((u - idx.front()) / static_cast<size_t>(s.decimation));
-  auto decimated = [&](const double* x, Eigen::Index c, Eigen::Index col_stride, auto&& put) {
-    std::vector<double> v(static_cast<size_t>(M));
-    for (Eigen::Index k = 0; k < M; ++k) v[static_cast<size_t>(k)] = x[k + c * col_stride];
+  // decimate() keeps decimation_indices(L) of its input: the used rows, shifted by E.
+  auto decimated = [&](const Eigen::Ref<const Eigen::VectorXd>& x, auto&& put) {
+    std::vector<double> v(x.data(), x.data() + x.size());
     const std::vector<double> d = decimate(v, s.decimation);
-    for (Eigen::Index r = 0; r < R; ++r) put(r, s.decimation == 1 ? v[s.used[static_cast<size_t>(r)]] : d[pos[static_cast<size_t>(r)]]);
+    for (Eigen::Index r = 0; r < R && r < static_cast<Eigen::Index>(d.size()); ++r) put(r, d[static_cast<size_t>(r)]);
   };
-  Yb->setZero(static_cast<Eigen::Index>(n) * R, pb);
-  tau->resize(static_cast<Eigen::Index>(n) * R);
   for (int j = 0; j < n; ++j) {
     for (int b = 0; b < pb; ++b) {
       const Eigen::Index c = j * pb + b;
       if (F.col(c).cwiseAbs().maxCoeff() == 0.0) continue;  // structurally zero on this joint
-      decimated(F.data(), c, M, [&](Eigen::Index r, double v) { (*Yb)(j * R + r, b) = v; });
+      decimated(F.col(c), [&](Eigen::Index r, double v) { (*Yb)(j * R + r, b) = v; });
     }
-    decimated(s.tau.data(), j, M, [&](Eigen::Index r, double v) { (*tau)(j * R + r) = v; });
+    decimated(s.tau.col(j).segment(E, L), [&](Eigen::Index r, double v) { (*tau)(j * R + r) = v; });
   }
 }
 

@@ -1,8 +1,8 @@
 // jointdyn/identify/arm_fit.hpp: IDIM-WLS of an arm's base parameters from one log (Gautier
 // 1997; Janot, Vandanjon & Gautier 2014): tau = Y_b(q, q', q'') theta + e, with
 //   - the signals of identify/arm_signals.hpp (filtered q, q', q'' on a uniform grid);
-//   - parallel decimation: every base-regressor column of every joint and the torque through the
-//     same decimate() (identify/idim.hpp), then the rows inside the edges;
+//   - parallel decimation: the samples inside the edges (arm_signals.hpp step 4), then every
+//     base-regressor column of every joint and the torque through the same decimate() (identify/idim.hpp);
 //   - ordinary least squares first, then each joint's rows weighed by 1 / sigma_j with
 //     sigma_j^2 = ||r_j||^2 / (N_j - p_j) (N_j rows, p_j base columns not zero on joint j), and
 //     weighted least squares: cov(theta) = s^2 (X'X)^-1 of the weighted X (s^2 its residual variance);

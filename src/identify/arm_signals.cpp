@@ -163,8 +163,10 @@ bool arm_signals(const ArmRecord& r, const ArmSignalOptions& o, ArmSignals* s, s
     set_column(&s->qd, j, v);
     set_column(&s->qdd, j, central_difference(v, dt));
   }
-  for (size_t k : decimation_indices(M, s->decimation))
-    if (k >= static_cast<size_t>(s->edge_samples) && k + static_cast<size_t>(s->edge_samples) < M) s->used.push_back(k);
+  // The edges go before the decimation (as identify/mechanical.cpp does): decimate()'s filter,
+  // far longer than the edges, would otherwise carry the differentiator's edge errors into the rows kept.
+  const size_t E = static_cast<size_t>(s->edge_samples);
+  for (size_t k : decimation_indices(M - 2 * E, s->decimation)) s->used.push_back(E + k);
   return true;
 }
 

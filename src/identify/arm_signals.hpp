@@ -9,7 +9,11 @@
 //   3. cut-off: given, or cutoff_factor times the motion bandwidth: the frequency below which
 //      energy_fraction of the positions' (detrended, Hann-windowed) power lies, all joints pooled;
 //   4. the decimation factor r = floor(0.4 fs / fc) (decimate()'s edge 0.8 (fs/2) / r >= fc),
-//      and edge_samples = ceil(2 fs / fc) dropped at each end after the filters.
+//      and edge_samples = ceil(2 fs / fc) dropped at each end after the filters and BEFORE the
+//      decimation (identify/arm_fit.hpp decimates what is left). Decimating the whole grid and then
+//      dropping the edges is wrong: decimate()'s Chebyshev filter rings for seconds and carries the
+//      filtfilt's edge errors on q'' into the kept rows (0.12 N m rms on a noise-free PUMA log whose
+//      model error inside the edges is 1e-3 N m).
 // Pure math: no files, no stdout.
 #pragma once
 #include <Eigen/Core>
@@ -56,7 +60,8 @@ struct ArmSignals {
   size_t out_of_order_rows = 0;   //!< dropped: time not increasing
   size_t gaps = 0;                //!< spacings above 3 dt bridged by the interpolation
   double max_gap_s = 0.0;
-  //! Indices (into the grid) of the rows the least squares uses: decimation_indices() inside the edges.
+  //! Indices (into the grid) of the rows the least squares uses: edge_samples + decimation_indices()
+  //! of the M - 2 edge_samples samples inside the edges.
   std::vector<size_t> used;
 };
 

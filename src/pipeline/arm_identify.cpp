@@ -83,6 +83,8 @@ io::Json consistent_json(const ArmFitRun& run) {
     joints.push_back(jt);
   }
   return io::Json{{"method", "log-Cholesky pseudo-inertia, nearest to the base solution in weighted torque"},
+                  {"converged", c.converged},
+                  {"message", c.message},
                   {"torque_difference_pct", io::json_number(c.torque_difference_pct)},
                   {"links", links},
                   {"joints", joints}};
@@ -275,7 +277,8 @@ std::string arm_fit_text(const ArmFitRun& run) {
   o << io::format_table(jr);
   if (run.consistent.ok)
     o << "physically consistent full set (JSON consistent_parameters): its torques within "
-      << io::format_number(run.consistent.torque_difference_pct) << " % of the base solution's\n";
+      << io::format_number(run.consistent.torque_difference_pct) << " % of the base solution's"
+      << (run.consistent.converged ? "" : " (" + run.consistent.message + ")") << "\n";
   return o.str();
 }
 

@@ -58,7 +58,7 @@ ArmFitRun fit_arm_config(const ArmFitRequest& request);
 //! 0 solved, 1 otherwise (not identifiable, bad record).
 int exit_code(const ArmFitRun& run);
 //! The report; also the file `validate` reads (key "arm_identification"). "consistent_parameters":
-//! {"torque_difference_pct", "links": [{"link", "mass_kg", "com_m", "inertia_kg_m2" (about the CoM,
+//! {"converged", "message", "torque_difference_pct", "links": [{"link", "mass_kg", "com_m", "inertia_kg_m2" (about the CoM,
 //! [Ixx, Iyy, Izz, Ixy, Ixz, Iyz]), "physical", "com_box_m": {"min", "max"} when arm.identify gives one}], "joints": [{"name", "armature_kg_m2",
 //! "viscous_Nms_per_rad", "coulomb_Nm", "offset_Nm"}]}, CoM and inertia in the link (segment) frame
 //! of model/arm_model.hpp (for a URDF: the child link frame; for standard DH: frame i-1 turned by q).
