@@ -156,10 +156,14 @@ bool arm_signals(const ArmRecord& r, const ArmSignalOptions& o, ArmSignals* s, s
   s->q.resize(static_cast<Eigen::Index>(M), n);
   s->qd.resize(static_cast<Eigen::Index>(M), n);
   s->qdd.resize(static_cast<Eigen::Index>(M), n);
+  // filtfilt's reflection over the edge length (its default, 3 x order samples, leaves a transient
+  // that the edges do not absorb when the log starts in motion: 1 % of q'' at the cut on the PUMA);
+  // those samples are dropped anyway.
+  const int pad = s->edge_samples;
   for (int j = 0; j < n; ++j) {
-    const std::vector<double> qf = filtfilt(bw, column(q, j));
+    const std::vector<double> qf = filtfilt(bw, column(q, j), pad);
     set_column(&s->q, j, qf);
-    const std::vector<double> v = qd.size() ? filtfilt(bw, column(qd, j)) : central_difference(qf, dt);
+    const std::vector<double> v = qd.size() ? filtfilt(bw, column(qd, j), pad) : central_difference(qf, dt);
     set_column(&s->qd, j, v);
     set_column(&s->qdd, j, central_difference(v, dt));
   }

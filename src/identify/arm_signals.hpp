@@ -1,7 +1,8 @@
 // jointdyn/identify/arm_signals.hpp: a multi-joint log made ready for IDIM-LS of an arm. What a
 // real logger writes (time stamps that jitter, rows repeated unchanged while the time goes on,
 // skipped periods) is cleaned and brought onto a uniform grid; then, per joint, as IDIM-LS does
-// for one joint (identify/idim.hpp, the same filters): q low-passed by a zero-phase Butterworth,
+// for one joint (identify/idim.hpp, the same filters): q low-passed by a zero-phase Butterworth
+// (filtfilt reflecting edge_samples at each end),
 // q' and q'' by central differences (or given q' low-passed and differentiated once).
 //   1. rows whose every channel equals the previous row's are dropped (a repeated sample: its
 //      time stamp is not when its values were measured); rows whose time does not increase too;
