@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "arm_log_util.hpp"
@@ -156,8 +157,8 @@ struct PumaCase {
 // 50 logs of 10 s with a logger's faults (jitter 0.7-2.1 ms, 5 % repeated rows, 8.5 ms skipped
 // every 5 s), 2e-5 rad encoder steps and 1 N m torque noise: the share of base parameters within
 // 2 sigma of the truth's combinations should be about 95 % (Gaussian), inside 90-97 %. The
-// decimated noise fills 80 % of the new band (decimate()'s edge), so the least-squares sigma is
-// about sqrt(0.8) of the truth's spread: expect 92-94 %.
+// decimated noise fills 80 % of the new band (decimate()'s edge), which the covariance allows for
+// (ArmFitSummary::band_fill; without it: 90.2 %). Measured: 93.4 %.
 TEST(ArmFit, PumaBaseParametersWithinTwoSigma) {
   const PumaCase c;
   int inside = 0, total = 0;
@@ -188,6 +189,7 @@ TEST(ArmFit, PumaBaseParametersWithinTwoSigma) {
   EXPECT_GE(share, 0.90) << inside << " of " << total;
   EXPECT_LE(share, 0.97) << inside << " of " << total;
   RecordProperty("share_within_2_sigma", std::to_string(share));
+  std::printf("PUMA: %d of %d base parameters within 2 sigma (%.1f %%)\n", inside, total, 100.0 * share);
 }
 
 // Only the base joint moves: gravity and the outer links' inertia are seen at one pose, so most
@@ -262,6 +264,42 @@ TEST(ArmFit, PandaIdentifiedOnSeventyValidatedOnThirtyPercent) {
   const identify::ArmConsistentResult pc = identify::consistent_parameters(reg, base, f, reg.parameters(arm));
   ASSERT_TRUE(pc.ok) << pc.message;
   EXPECT_LT(pc.torque_difference_pct, 1.0);
+}
+
+// The Panda (69 base parameters) over 50 seeds, as the PUMA above: logs of 10 s with the logger's
+// faults, encoder steps, 0.5 N m noise, friction and offsets on every joint; the share of base
+// parameters within 2 sigma of the truth's combinations inside 90-97 %. 10 s logs (the README's
+// one-off run used 20 s: 93 %) keep 50 fits near 4 s in Release.
+TEST(ArmFit, PandaBaseParametersWithinTwoSigma) {
+  const model::ArmModel arm = panda();
+  const model::ArmRegressor reg(arm);
+  const model::BaseParameters base = model::base_parameters(reg, arm);
+  const model::ArmDynamics dyn(arm);
+  test::ArmFriction fr;
+  fr.fv = Eigen::VectorXd::Constant(7, 0.5), fr.fc = Eigen::VectorXd::Constant(7, 0.8);
+  fr.offset = Eigen::VectorXd::LinSpaced(7, 0.1, 0.4);
+  Eigen::VectorXd pi = reg.parameters(arm);
+  for (int k = 0; k < 7; ++k) {
+    const int c = reg.joint_terms_begin() + 4 * k;
+    pi[c + 1] = fr.fv[k], pi[c + 2] = fr.fc[k], pi[c + 3] = fr.offset[k];
+  }
+  const Eigen::VectorXd truth = base.base_of(pi);
+  int inside = 0, total = 0;
+  for (unsigned seed = 1; seed <= 50; ++seed) {
+    test::ArmLogOptions lo;
+    lo.seed = seed;
+    lo.duration_s = 10.0;
+    lo.noise_Nm = 0.5;
+    lo.amplitude_rad = 0.6;
+    const identify::ArmFitSummary f = identify::fit_arm(reg, base, test::synthetic_arm_log(dyn, fr, lo), {});
+    ASSERT_EQ(f.status, identify::ArmFitStatus::Solved) << "seed " << seed << ": " << f.message;
+    for (int i = 0; i < base.count(); ++i, ++total) inside += std::abs(f.theta[i] - truth[i]) <= 2.0 * f.stddev[i];
+  }
+  const double share = static_cast<double>(inside) / total;
+  EXPECT_GE(share, 0.90) << inside << " of " << total;
+  EXPECT_LE(share, 0.97) << inside << " of " << total;
+  RecordProperty("share_within_2_sigma", std::to_string(share));
+  std::printf("Panda: %d of %d base parameters within 2 sigma (%.1f %%)\n", inside, total, 100.0 * share);
 }
 
 // The PUMA's published set is not physical (link 1 semi-definite, link 3 breaking the triangle

@@ -88,6 +88,23 @@ void collect_estimates(const model::ArmRegressor& reg, const model::BaseParamete
   }
 }
 
+// Noise through decimate() (filtfilt: |H|^2 twice, so |H|^4 on the power) fills about 0.8 of the
+// decimated band. Least squares takes the residual as white over the whole band, so its variance
+// per unit band is band_fill = r (2/fs) int_0^fs/2 |H|^4 df of the white noise's at the low
+// frequencies where the motion's regressors are: the covariance is divided by it (1 for r = 1).
+double band_fill(int r) {
+  if (r <= 1) return 1.0;
+  const Sos cheb = chebyshev1_lowpass(8, 0.05, 0.8 / r, 2.0);
+  const double g = 1.0 / std::abs(frequency_response(cheb, 0.0, 2.0));  // decimate()'s unit DC gain
+  const int K = 200 * r;
+  double sum = 0.0;
+  for (int k = 0; k < K; ++k) {  // midpoints over [0, 1] (fs = 2)
+    const double h = g * std::abs(frequency_response(cheb, (k + 0.5) / K, 2.0));
+    sum += h * h * h * h;
+  }
+  return r * sum / K;
+}
+
 }  // namespace
 
 const char* to_string(ArmFitStatus s) {
@@ -231,7 +248,13 @@ ArmFitSummary fit_arm(const model::ArmRegressor& reg, const model::BaseParameter
     return out;
   }
   out.sigma = wls.sigma;
-  collect_estimates(reg, base, bd, wls, &out);
+  // The covariance for band-limited residuals (band_fill above), rows weighted by record.
+  double fill = 0.0;
+  for (const auto& s : out.signals_per_record) fill += band_fill(s.decimation) * static_cast<double>(s.used.size());
+  out.band_fill = fill / static_cast<double>(R);
+  LeastSquaresResult honest = wls;
+  honest.stddev /= std::sqrt(out.band_fill);
+  collect_estimates(reg, base, bd, honest, &out);
   out.joints = [&] {
     std::vector<ArmJointResidual> r = joint_residuals(y, X * out.theta, n, R);
     for (int j = 0; j < n; ++j) r[static_cast<size_t>(j)].sigma_Nm = out.joints[static_cast<size_t>(j)].sigma_Nm;
