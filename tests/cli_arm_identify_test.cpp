@@ -131,6 +131,22 @@ TEST(CliArmIdentify, ExciteWritesATrajectoryAtRestAtBothEnds) {
   EXPECT_NE(bad.err.find("whole number of periods"), std::string::npos) << bad.err;
 }
 
+// --evals spent before COBYLA's tolerance: not "solved" but stopped at the evaluation limit (the
+// design command's max_evaluations), the best trajectory found kept, exit 0.
+TEST(CliArmIdentify, ExciteSaysWhenItStoppedAtTheEvaluationLimit) {
+  const std::string cmd = "excite configs/puma560.yaml --duration 10 --harmonics 4 --base-frequency 0.1 --evals 20";
+  const test::RunResult t = test::run_jointdyn(cmd);
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  EXPECT_NE(t.out.find("stopped at the evaluation limit (--evals 20)"), std::string::npos) << t.out;
+  EXPECT_EQ(t.out.find("solved"), std::string::npos) << t.out;
+  const test::RunResult j = test::run_jointdyn(cmd + " --format json");
+  ASSERT_EQ(j.exit_code, 0) << j.err;
+  const auto o = nlohmann::json::parse(j.out);
+  EXPECT_EQ(o["status"], "max_evaluations");
+  EXPECT_EQ(o["evaluations"].get<int>(), 20);
+  EXPECT_NE(o["message"].get<std::string>().find("NLOPT_MAXEVAL_REACHED"), std::string::npos);
+}
+
 // The consistent set written as an arm config and its URDF: it loads without a warning (physical)
 // and `jointdyn arm` reads it.
 TEST(CliArmIdentify, ConsistentSetWrittenAsArmConfig) {

@@ -25,8 +25,10 @@ int run_excite(const ExciteArgs& a) {
   if (a.format == Format::Json) {
     std::cout << io::dump_json(pipeline::arm_excite_json(run)) << "\n";
   } else {
-    std::cout << "excite " << run.cfg.arm.name << ": " << (r.ok ? "solved" : "failed") << " (" << r.message
-              << "), condition number " << io::format_number(r.condition_number) << " (random start "
+    const std::string status = r.evaluation_limit ? "stopped at the evaluation limit (--evals " +
+                                                        std::to_string(a.request.options.max_evals) + ")"
+                                                  : r.ok ? "solved (" + r.message + ")" : "failed (" + r.message + ")";
+    std::cout << "excite " << run.cfg.arm.name << ": " << status << ", condition number " << io::format_number(r.condition_number) << " (random start "
               << io::format_number(r.initial_condition_number) << "), " << r.evaluations << " evaluations\n";
   }
   outputs.commit();
@@ -43,7 +45,8 @@ void add_excite_command(CLI::App& app, int* exit_code) {
       "acceleration limits, minimising the condition number of the arm's base regressor (NLopt COBYLA from a\n"
       "seeded random start). The CSV (--out) has time_s and per joint <joint>_position_rad,\n"
       "<joint>_velocity_rad_s, <joint>_acceleration_rad_s2: a controller can play it; log the arm along it and\n"
-      "identify with `jointdyn fit ARM_CONFIG --data LOG.csv`.\n"
+      "identify with `jointdyn fit ARM_CONFIG --data LOG.csv`. When --evals runs out before COBYLA's tolerance\n"
+      "it says \"stopped at the evaluation limit\" (JSON status max_evaluations, exit 0) and keeps the best found.\n"
       "Examples:\n"
       "  jointdyn excite configs/puma560.yaml --duration 10 --harmonics 5 --base-frequency 0.1 --out excite.csv\n"
       "  jointdyn excite configs/puma560.yaml --duration 20 --harmonics 4 --base-frequency 0.1 --max-velocity 1.5 --format json");

@@ -128,7 +128,9 @@ ExcitationResult optimize_excitation(const model::ArmRegressor& reg, const model
   } else {
     r = trajectory(best, n, K, o.base_frequency_Hz, limits, o);
     r.ok = true;
-    r.message = out.result_name;
+    r.evaluation_limit = out.result == 5;  // NLOPT_MAXEVAL_REACHED
+    r.message = r.evaluation_limit ? "stopped at the evaluation limit (NLOPT_MAXEVAL_REACHED); the best trajectory found"
+                                   : out.result_name;
   }
   r.condition_number = condition(reg, base, r, o.points);
   r.initial_condition_number = cond0;

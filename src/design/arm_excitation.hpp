@@ -31,6 +31,9 @@ struct ExcitationOptions {
 
 struct ExcitationResult {
   bool ok = false;
+  //! ok, but NLopt stopped at max_evals (NLOPT_MAXEVAL_REACHED) rather than on its tolerance: the
+  //! best trajectory found is kept (design's DesignStatus::MaxEvaluations, "max_evaluations").
+  bool evaluation_limit = false;
   std::string message = "optimize_excitation() was not called";
   Eigen::MatrixXd a, b;        //!< dof x K, scaled (feasible)
   Eigen::VectorXd c;           //!< [rad] per joint

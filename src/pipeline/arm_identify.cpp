@@ -393,6 +393,10 @@ ArmExciteRun excite_arm(const ArmExciteRequest& request) {
   return run;
 }
 
+const char* excite_status(const design::ExcitationResult& r) {
+  return !r.ok ? "failed" : r.evaluation_limit ? "max_evaluations" : "solved";
+}
+
 io::Json arm_excite_json(const ArmExciteRun& run) {
   const design::ExcitationResult& r = run.result;
   io::Json joints = io::Json::array();
@@ -403,7 +407,7 @@ io::Json arm_excite_json(const ArmExciteRun& run) {
     joints.push_back(io::Json{{"name", names[j]}, {"center_rad", r.c[static_cast<Eigen::Index>(j)]}, {"a", a}, {"b", b}});
   }
   return io::Json{{"arm", run.cfg.arm.name},
-                  {"status", r.ok ? "solved" : "failed"},
+                  {"status", excite_status(r)},
                   {"message", r.message},
                   {"condition_number", io::json_number(r.condition_number)},
                   {"initial_condition_number", io::json_number(r.initial_condition_number)},

@@ -106,7 +106,10 @@ struct ArmExciteRun {
 };
 //! InputError for a duration that is not a whole number of periods or invalid options.
 ArmExciteRun excite_arm(const ArmExciteRequest& request);
-//! {"arm", "status", "message", "condition_number", "initial_condition_number", "evaluations", "duration_s",
+//! "solved"; "max_evaluations" (NLopt stopped at --evals, NLOPT_MAXEVAL_REACHED: the best trajectory
+//! found, as design's status of that name); "failed".
+const char* excite_status(const design::ExcitationResult& r);
+//! {"arm", "status" (excite_status), "message", "condition_number", "initial_condition_number", "evaluations", "duration_s",
 //! "base_frequency_Hz", "harmonics", "joints": [{"name", "center_rad", "a", "b"}]}
 io::Json arm_excite_json(const ArmExciteRun& run);
 //! time_s, then per joint <joint>_position_rad, <joint>_velocity_rad_s, <joint>_acceleration_rad_s2.
