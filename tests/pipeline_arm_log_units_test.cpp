@@ -126,3 +126,40 @@ TEST(ArmLogUnits, BadMappingsAreErrorsAtTheirLine) {
   EXPECT_NE(e.find("'q2'"), std::string::npos) << e;
   EXPECT_NE(e.find(log), std::string::npos) << e;
 }
+
+// A log whose time is in ms under the SI name (0, 1, 2, ... labelled time_s): refused at the log's
+// header naming the column, the step and the data: units that fix it; with `units: {time: ms}` it
+// reads. A log spanning more than 1e4 s at a finer step (ms at 10 kHz) reads with a warning.
+TEST(ArmLogUnits, TimeInMillisecondsLabelledSecondsIsRefused) {
+  const identify::ArmRecord truth = puma_record();
+  const std::vector<std::string> si{"time_s", "joint1_position_rad", "joint1_torque_Nm", "joint2_position_rad",
+                                    "joint2_torque_Nm", "joint3_position_rad", "joint3_torque_Nm"};
+  const std::string ms = write("puma_ms_as_s.csv", test::arm_log_csv(truth, si, 1e3));
+  const io::ArmConfig cfg = io::load_arm_config(kPuma);
+  const std::string e = what_of([&] { pipeline::read_arm_log(ms, cfg); });
+  EXPECT_NE(e.find(ms + ":1"), std::string::npos) << e;
+  EXPECT_NE(e.find("column 'time_s'"), std::string::npos) << e;
+  EXPECT_NE(e.find("median time step is 1.4"), std::string::npos) << e;  // the jitter's 1.4 ms
+  EXPECT_NE(e.find("`data: {units: {time: ms}}`"), std::string::npos) << e;
+  const pipeline::ArmLog ok = pipeline::read_arm_log(ms, io::load_arm_config(puma_with("puma_ms.yaml", "data:\n  units: {time: ms}\n")));
+  EXPECT_NEAR(ok.record.t_s.back(), truth.t_s.back(), 1e-9);
+  EXPECT_TRUE(ok.warnings.empty());
+  // ms at 2.5 kHz: 0.4 "s" steps, 12000 "s" in all.
+  std::string text = "time_s,joint1_position_rad,joint1_torque_Nm,joint2_position_rad,joint2_torque_Nm,joint3_position_rad,joint3_torque_Nm\n";
+  for (int k = 0; k <= 30000; ++k) {
+    text += std::to_string(0.4 * k);
+    for (int j = 1; j <= 3; ++j) text += "," + std::to_string(0.5 * std::sin(j * k * 1e-3)) + "," + std::to_string(j * std::cos(k * 1e-3));
+    text += "\n";
+  }
+  const std::string fine = write("puma_ms_fine.csv", text);
+  const pipeline::ArmLog w = pipeline::read_arm_log(fine, cfg);
+  ASSERT_EQ(w.warnings.size(), 1u);
+  EXPECT_NE(w.warnings[0].find("more than 1e4 s: is the time in ms?"), std::string::npos) << w.warnings[0];
+  pipeline::ArmFitRequest r;
+  r.config = kPuma, r.data = {fine};
+  const pipeline::ArmFitRun run = pipeline::fit_arm_config(r);
+  ASSERT_EQ(run.warnings.size(), 1u);
+  EXPECT_EQ(run.warnings[0].rfind(fine + ": column 'time_s'", 0), 0u) << run.warnings[0];
+  EXPECT_EQ(pipeline::arm_fit_json(run)["warnings"].size(), 1u);
+  EXPECT_EQ(pipeline::arm_fit_text(run).rfind("warning: " + fine, 0), 0u);
+}

@@ -1,6 +1,7 @@
 // jointdyn/pipeline/arm_identify.cpp: the arm identification workflow (pipeline/arm_identify.hpp).
 #include "pipeline/arm_identify.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -90,6 +91,29 @@ io::Json consistent_json(const ArmFitRun& run) {
                   {"joints", joints}};
 }
 
+// The time column's plausibility (after data.units): a median spacing of 0.5 s or more (2 Hz: no
+// arm's accelerations resolved, and what a log in ms labelled s looks like, 1 ms read as 1 s) is
+// refused; a log spanning more than 1e4 s (2.8 h) gets a warning (ms at a high rate).
+void check_time_column(const std::vector<double>& t, const std::string& where, const std::string& column, bool scaled,
+                       std::vector<std::string>* warnings) {
+  std::vector<double> dt;
+  for (size_t k = 1; k < t.size(); ++k)
+    if (t[k] > t[k - 1]) dt.push_back(t[k] - t[k - 1]);
+  if (dt.empty()) return;
+  std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
+  const double median = dt[dt.size() / 2], span = t.back() - t.front();
+  const std::string hint = scaled ? " (after the config's data.units for time)"
+                                  : "; if the column is in ms, say so in the arm config: `data: {units: {time: ms}}`";
+  const std::string figures = io::format_number(median, 4) + " s between rows over " + std::to_string(t.size()) +
+                              " rows (" + io::format_number(span, 6) + " s in all)";
+  if (median >= 0.5)
+    throw InputError(where, "column '" + column + "': the median time step is " + figures +
+                                ": an arm log sampled at 2 Hz or slower cannot resolve its accelerations" + hint);
+  if (span > 1e4)
+    warnings->push_back("column '" + column + "' spans " + io::format_number(span, 6) + " s (" + figures +
+                        "), more than 1e4 s: is the time in ms?" + hint);
+}
+
 }  // namespace
 
 ArmLog read_arm_log(const std::string& path, const io::ArmConfig& cfg) {
@@ -157,6 +181,7 @@ ArmLog read_arm_log(const std::string& path, const io::ArmConfig& cfg) {
   if (any_velocity && !all_velocity)
     throw InputError(where, "velocity columns for some joints only: give <joint>_velocity_rad_s for every joint or none");
   log.input = currents && torques ? "mixed" : currents ? "current" : "torque";
+  check_time_column(log.record.t_s, where, map.column("", "time"), kt != 1.0, &log.warnings);
   return log;
 }
 
@@ -174,6 +199,7 @@ ArmFitRun fit_arm_config(const ArmFitRequest& request) {
   for (const auto& d : request.data) {
     const ArmLog log = read_arm_log(d, run.cfg);
     run.input = records.empty() || run.input == log.input ? log.input : "mixed";
+    for (const auto& w : log.warnings) run.warnings.push_back(d + ": " + w);
     records.push_back(log.record);
   }
   const identify::ArmFitOptions o = fit_options(request);
@@ -203,6 +229,7 @@ io::Json arm_fit_json(const ArmFitRun& run) {
              {"input", run.input},
              {"status", identify::to_string(f.status)},
              {"message", f.message},
+             {"warnings", run.warnings},
              {"units", "SI"},
              {"parameter_convention", kConvention},
              {"terms", terms_json(run.request.terms)},
@@ -251,6 +278,7 @@ io::Json arm_fit_json(const ArmFitRun& run) {
 std::string arm_fit_text(const ArmFitRun& run) {
   const identify::ArmFitSummary& f = run.fit;
   std::ostringstream o;
+  for (const auto& w : run.warnings) o << "warning: " << w << "\n";
   o << "arm " << run.cfg.arm.name << ": " << f.BriefReport() << "\n";
   if (f.theta.size() != run.base.count())  // nothing estimated
     return f.status == identify::ArmFitStatus::BadRecord ? o.str() : o.str() + f.message + "\n";

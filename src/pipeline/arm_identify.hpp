@@ -33,9 +33,11 @@ struct ArmFitRequest {
 struct ArmLog {
   identify::ArmRecord record;
   std::string input = "torque";
+  std::vector<std::string> warnings;  //!< a time column spanning more than 1e4 s (ms?)
 };
 
-//! Read LOG.csv for this arm. InputError (file:line: column ...) for a missing column.
+//! Read LOG.csv for this arm. InputError (file:line: column ...) for a missing column, and for a
+//! time column whose median step is 0.5 s or more (after data.units: a log in ms labelled s).
 ArmLog read_arm_log(const std::string& path, const io::ArmConfig& cfg);
 
 struct ArmFitRun {
@@ -47,6 +49,7 @@ struct ArmFitRun {
   model::BaseParameters base;
   Eigen::VectorXd prior;    //!< the config's base parameters (K pi of its links and motors)
   identify::ArmFitSummary fit;
+  std::vector<std::string> warnings;  //!< "LOG.csv: ..." from read_arm_log, in JSON "warnings" and the text's first lines
   //! arm.identify of the config (the centre-of-mass boxes of the consistent set).
   io::ArmIdentifyOptions identify_options;
   //! The physically consistent full set nearest to the fit (prior: the config's set), when it has one.
