@@ -57,6 +57,9 @@ TEST(CliArmIdentify, FitsThenValidatesOnAnotherLog) {
   ASSERT_EQ(j["base_parameters"].size(), 25u);
   for (const auto& b : j["base_parameters"]) {
     EXPECT_TRUE(b["identifiable"].get<bool>()) << b["combination"];
+    EXPECT_TRUE(b["poorly_determined"].is_boolean()) << b["combination"];
+    EXPECT_EQ(b["verdict"], b["poorly_determined"].get<bool>() ? "poorly determined" : "identifiable") << b["combination"];
+    EXPECT_EQ(b["poorly_determined"].get<bool>(), b["relative_std_pct"].get<double>() > 10.0) << b["combination"];
     EXPECT_GT(b["std"].get<double>(), 0.0);
   }
   // joint1.Fc: the truth, 2 N m, within 4 sigma.

@@ -215,6 +215,42 @@ TEST(ArmFit, LogThatExcitesTooLittleIsReported) {
     EXPECT_LE(std::abs(comb.value - comb.base_coefficients.dot(c.truth)), 4.0 * comb.stddev + 1e-9) << comb.base_text;
 }
 
+// Every joint moves, but by 0.05 rad: the collinearity test passes most base parameters (21 of 25),
+// while many of them have a relative std far above 10 % (link2.Ixx - link2.Iyy: -139 +- 235 against
+// -1.37): those are "poorly determined" (13), and the ones left "identifiable" are the ones the log
+// pins (within 4 sigma of the truth, so within 40 % of their value). The log moving 0.8 rad has 10
+// (the parameters whose truth is 0 among them).
+TEST(ArmFit, PoorlyExcitingLogMarksPoorlyDeterminedParameters) {
+  const PumaCase c;
+  test::ArmLogOptions lo;
+  lo.duration_s = 10.0;
+  lo.noise_Nm = 1.0;
+  lo.amplitude_rad = 0.05;
+  const identify::ArmFitSummary f = identify::fit_arm(c.reg, c.base, test::synthetic_arm_log(c.dyn, c.fr, lo), {});
+  ASSERT_NE(f.status, identify::ArmFitStatus::BadRecord) << f.message;
+  int poor = 0, well = 0;
+  for (int i = 0; i < c.base.count(); ++i) {
+    const std::string v = f.verdict(i), name = c.base.combinations[static_cast<size_t>(i)];
+    if (v == "poorly determined") {
+      ++poor;
+      EXPECT_GT(f.relative_std_pct[i], 10.0) << name;
+    } else if (v == "identifiable") {
+      ++well;
+      EXPECT_LE(f.relative_std_pct[i], 10.0) << name;
+      EXPECT_LE(std::abs(f.theta[i] - c.truth[i]), 4.0 * f.stddev[i]) << name;
+    }
+  }
+  EXPECT_GT(poor, 5);
+  EXPECT_GT(well, 0);
+  EXPECT_NE(f.message.find("poorly determined (relative std above 10 %)"), std::string::npos) << f.message;
+  lo.amplitude_rad = 0.8;
+  const identify::ArmFitSummary g = identify::fit_arm(c.reg, c.base, test::synthetic_arm_log(c.dyn, c.fr, lo), {});
+  ASSERT_EQ(g.status, identify::ArmFitStatus::Solved) << g.message;
+  const auto poor_g = std::count(g.poorly_determined.begin(), g.poorly_determined.end(), true);
+  EXPECT_LT(poor_g, poor) << "0.8 rad: " << poor_g << ", 0.05 rad: " << poor;
+  std::printf("poorly determined: %d of %d at 0.05 rad, %d at 0.8 rad\n", poor, c.base.count(), static_cast<int>(poor_g));
+}
+
 namespace {
 identify::ArmRecord slice(const identify::ArmRecord& r, double from, double to) {
   const size_t n = r.t_s.size(), a = static_cast<size_t>(from * n), b = static_cast<size_t>(to * n);

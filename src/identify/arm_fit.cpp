@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/format.hpp"
 #include "identify/idim.hpp"
 
 namespace jointdyn::identify {
@@ -117,8 +118,18 @@ const char* to_string(ArmFitStatus s) {
   return "?";
 }
 
+const char* ArmFitSummary::verdict(int i) const {
+  const size_t k = static_cast<size_t>(i);
+  if (k >= identifiable.size() || !identifiable[k]) return "not identifiable";
+  return k < poorly_determined.size() && poorly_determined[k] ? "poorly determined" : "identifiable";
+}
+
 bool ArmFitOptions::IsValid(std::string* error) const {
   if (!signals.IsValid(error)) return false;
+  if (!(poorly_determined_pct > 0.0)) {
+    if (error) *error = "poorly_determined_pct should be > 0";
+    return false;
+  }
   if (!(identifiability_tolerance > 0.0 && identifiability_tolerance < 1.0)) {
     if (error) *error = "identifiability_tolerance should be in (0, 1)";
     return false;
@@ -260,12 +271,25 @@ ArmFitSummary fit_arm(const model::ArmRegressor& reg, const model::BaseParameter
     for (int j = 0; j < n; ++j) r[static_cast<size_t>(j)].sigma_Nm = out.joints[static_cast<size_t>(j)].sigma_Nm;
     return r;
   }();
+  out.poorly_determined_pct = o.poorly_determined_pct;
+  out.relative_std_pct = Eigen::VectorXd::Constant(pb, kNaN);
+  out.poorly_determined.assign(static_cast<size_t>(pb), false);
+  int poor = 0;
+  for (int i = 0; i < pb; ++i) {
+    if (!out.identifiable[static_cast<size_t>(i)]) continue;
+    const double a = std::abs(out.theta[i]);
+    out.relative_std_pct[i] = a > 0.0 ? 100.0 * out.stddev[i] / a : INFINITY;
+    if (out.relative_std_pct[i] > o.poorly_determined_pct) out.poorly_determined[static_cast<size_t>(i)] = true, ++poor;
+  }
   const int missing = pb - static_cast<int>(std::count(out.identifiable.begin(), out.identifiable.end(), true));
   out.status = missing == 0 ? ArmFitStatus::Solved : ArmFitStatus::NotIdentifiable;
   out.message = missing == 0 ? "solved"
                              : std::to_string(missing) + " of " + std::to_string(pb) +
                                    " base parameters are not identifiable from this log (it excites too little); " +
                                    std::to_string(out.combinations.size()) + " combinations of them are";
+  if (poor > 0)
+    out.message += "; " + std::to_string(poor) + " identifiable ones poorly determined (relative std above " +
+                   core::format_g(o.poorly_determined_pct, 3) + " %)";
   return out;
 }
 

@@ -15,9 +15,13 @@
 //     orthogonal to the columns before it is below that fraction of its norm (the data cannot tell
 //     it from them: its sigma would be inflated beyond 1 / tolerance) is not identifiable, and the
 //     combinations the data do determine are reported; the fit then keeps the identifiable columns.
-//     The test is on collinearity only: without a scale for each parameter, a column the log barely
+//     That test is on collinearity only: without a scale for each parameter, a column the log barely
 //     moves and a parameter that is truly 0 look alike, so such a parameter passes with a large
-//     stddev / |theta| (read both).
+//     stddev / |theta|. Hence the second verdict: an identifiable parameter whose relative standard
+//     deviation 100 stddev / |theta| is above poorly_determined_pct (10 %, the usual threshold of
+//     IDIM papers, e.g. Gautier's and Khalil & Dombre's: 10-20 %) is "poorly determined": its value
+//     is not told from 0 and not to be read as a property of the arm (a parameter that is truly 0
+//     is poorly determined by any log).
 // Pure math: no files, no stdout.
 #pragma once
 #include <Eigen/Core>
@@ -36,6 +40,7 @@ struct ArmFitOptions {
   ArmSignalOptions signals;
   bool weighted = true;                     //!< false: ordinary least squares only
   double identifiability_tolerance = 1e-3;  //!< see above
+  double poorly_determined_pct = 10.0;      //!< relative std [%] above which an identifiable parameter is poorly determined
   bool IsValid(std::string* error) const;
 };
 
@@ -69,6 +74,11 @@ struct ArmFitSummary {
   Eigen::VectorXd theta;         //!< base parameters (0 where not identifiable: the predicting solution)
   Eigen::VectorXd stddev;        //!< NaN where not identifiable
   std::vector<bool> identifiable;
+  Eigen::VectorXd relative_std_pct;      //!< 100 stddev / |theta| (NaN where not identifiable; inf at theta = 0)
+  std::vector<bool> poorly_determined;   //!< identifiable, relative_std_pct > poorly_determined_pct
+  double poorly_determined_pct = 10.0;   //!< the threshold used
+  //! "identifiable", "poorly determined" or "not identifiable" for base parameter i.
+  const char* verdict(int i) const;
   std::vector<ArmDataCombination> combinations;  //!< when not identifiable
   double condition_number = std::numeric_limits<double>::quiet_NaN();         //!< weighted Y_b as is
   double scaled_condition_number = std::numeric_limits<double>::quiet_NaN();  //!< columns at unit norm

@@ -237,7 +237,9 @@ io::Json arm_fit_json(const ArmFitRun& run) {
              {"base_parameter_count", run.base.count()},
              {"condition_number", io::json_number(f.condition_number)},
              {"scaled_condition_number", io::json_number(f.scaled_condition_number)},
-             {"weighted_sigma", io::json_number(f.sigma)}};
+             {"weighted_sigma", io::json_number(f.sigma)},
+             {"poorly_determined_pct", f.poorly_determined_pct},
+             {"poorly_determined_count", std::count(f.poorly_determined.begin(), f.poorly_determined.end(), true)}};
   io::Json bp = io::Json::array();
   for (int i = 0; i < run.base.count(); ++i) {
     const bool fitted = f.theta.size() == run.base.count();
@@ -247,8 +249,10 @@ io::Json arm_fit_json(const ArmFitRun& run) {
                           {"unit", run.base.units[static_cast<size_t>(i)]},
                           {"value", id ? io::json_number(f.theta[i]) : io::Json(nullptr)},
                           {"std", id ? io::json_number(f.stddev[i]) : io::Json(nullptr)},
-                          {"relative_std_pct", id ? io::json_number(100.0 * f.stddev[i] / std::abs(f.theta[i])) : io::Json(nullptr)},
+                          {"relative_std_pct", id ? io::json_number(f.relative_std_pct[i]) : io::Json(nullptr)},
                           {"identifiable", id},
+                          {"poorly_determined", id ? io::Json(bool(f.poorly_determined[static_cast<size_t>(i)])) : io::Json(nullptr)},
+                          {"verdict", fitted ? f.verdict(i) : "not identifiable"},
                           {"estimate", fitted ? io::json_number(f.theta[i]) : io::Json(nullptr)},
                           {"config_value", io::json_number(run.prior[i])}});
   }
@@ -285,13 +289,17 @@ std::string arm_fit_text(const ArmFitRun& run) {
   o << run.base.count() << " base parameters of " << run.regressor.num_parameters() << " (" << run.base.inertial_count
     << " inertial, " << run.base.joint_term_count << " joint terms); cut-off " << io::format_number(f.signals.cutoff_Hz)
     << " Hz" << (f.signals.cutoff_from_data ? " (from the data)" : "") << ", decimation " << f.signals.decimation << "\n";
-  std::vector<std::vector<std::string>> rows{{"base parameter", "value", "std", "identifiable", "config"}};
+  std::vector<std::vector<std::string>> rows{{"base parameter", "value", "std", "rel std %", "verdict", "config"}};
   for (int i = 0; i < run.base.count(); ++i) {
     const bool id = f.identifiable[static_cast<size_t>(i)];
     rows.push_back({run.base.combinations[static_cast<size_t>(i)], id ? io::format_number(f.theta[i]) : "-",
-                    id ? io::format_number(f.stddev[i]) : "-", id ? "yes" : "no", io::format_number(run.prior[i])});
+                    id ? io::format_number(f.stddev[i]) : "-", id ? io::format_number(f.relative_std_pct[i], 3) : "-",
+                    f.verdict(i), io::format_number(run.prior[i])});
   }
   o << io::format_table(rows);
+  if (std::count(f.poorly_determined.begin(), f.poorly_determined.end(), true) > 0)
+    o << "poorly determined: identifiable, but its std is above " << io::format_number(f.poorly_determined_pct)
+      << " % of |value| (not told from 0 by this log; a parameter whose truth is 0 is always so)\n";
   if (!f.combinations.empty()) {
     o << "identifiable combinations:\n";
     for (const auto& c : f.combinations)

@@ -60,7 +60,10 @@ struct ArmFitRun {
 ArmFitRun fit_arm_config(const ArmFitRequest& request);
 //! 0 solved, 1 otherwise (not identifiable, bad record).
 int exit_code(const ArmFitRun& run);
-//! The report; also the file `validate` reads (key "arm_identification"). "consistent_parameters":
+//! The report; also the file `validate` reads (key "arm_identification"). Per base parameter
+//! "identifiable" (collinearity, identify/arm_fit.hpp), "relative_std_pct", "poorly_determined"
+//! (identifiable with relative_std_pct above "poorly_determined_pct", 10; null when not identifiable)
+//! and "verdict" ("identifiable", "poorly determined", "not identifiable"). "consistent_parameters":
 //! {"converged", "message", "torque_difference_pct", "links": [{"link", "mass_kg", "com_m", "inertia_kg_m2" (about the CoM,
 //! [Ixx, Iyy, Izz, Ixy, Ixz, Iyz]), "physical", "com_box_m": {"min", "max"} when arm.identify gives one}], "joints": [{"name", "armature_kg_m2",
 //! "viscous_Nms_per_rad", "coulomb_Nm", "offset_Nm"}]}, CoM and inertia in the link (segment) frame
