@@ -157,8 +157,8 @@ struct PumaCase {
 // 50 logs of 10 s with a logger's faults (jitter 0.7-2.1 ms, 5 % repeated rows, 8.5 ms skipped
 // every 5 s), 2e-5 rad encoder steps and 1 N m torque noise: the share of base parameters within
 // 2 sigma of the truth's combinations should be about 95 % (Gaussian), inside 90-97 %. The
-// decimated noise fills 80 % of the new band (decimate()'s edge), which the covariance allows for
-// (ArmFitSummary::band_fill; without it: 90.2 %). Measured: 93.4 %.
+// decimated noise fills 85 % of the new band (decimate()'s edge at 80 %, and its transition),
+// which the covariance allows for (ArmFitSummary::band_fill; without it: 90.2 %). Measured: 93.4 %.
 TEST(ArmFit, PumaBaseParametersWithinTwoSigma) {
   const PumaCase c;
   int inside = 0, total = 0;

@@ -89,7 +89,7 @@ void collect_estimates(const model::ArmRegressor& reg, const model::BaseParamete
   }
 }
 
-// Noise through decimate() (filtfilt: |H|^2 twice, so |H|^4 on the power) fills about 0.8 of the
+// Noise through decimate() (filtfilt: |H|^2 twice, so |H|^4 on the power) fills 0.85 of the
 // decimated band. Least squares takes the residual as white over the whole band, so its variance
 // per unit band is band_fill = r (2/fs) int_0^fs/2 |H|^4 df of the white noise's at the low
 // frequencies where the motion's regressors are: the covariance is divided by it (1 for r = 1).

@@ -6,10 +6,11 @@
 //   - ordinary least squares first, then each joint's rows weighed by 1 / sigma_j with
 //     sigma_j^2 = ||r_j||^2 / (N_j - p_j) (N_j rows, p_j base columns not zero on joint j), and
 //     weighted least squares: cov(theta) = s^2 (X'X)^-1 / band_fill of the weighted X (s^2 its
-//     residual variance; band_fill, about 0.8, the share of the decimated band the decimated noise
-//     fills: least squares takes it as white over the whole band, and so its level at the motion's
-//     frequencies 1 / 0.8 too low; without it 2 sigma held 90.2 % of 50 PUMA seeds' base
-//     parameters, with it 93.4 %, the Panda's 89.8 % and 91.9 %);
+//     residual variance; band_fill = 0.85, the share of the decimated band the decimated noise
+//     fills: 0.8 to decimate()'s passband edge plus its transition): least squares takes that noise
+//     as white over the whole band, and so its level at the motion's frequencies 1 / 0.85 too low;
+//     without it 2 sigma held 90.2 % of 50 PUMA seeds' base parameters, with it 93.4 % (the
+//     Panda's: 89.8 % and 91.9 %);
 //   - identifiability from the data: the weighted columns scaled to unit norm and put through
 //     model::column_basis() with identifiability_tolerance: a base parameter whose column's part
 //     orthogonal to the columns before it is below that fraction of its norm (the data cannot tell
