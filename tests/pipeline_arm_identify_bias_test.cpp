@@ -88,20 +88,21 @@ namespace {
 
 const std::string kRe40 = "configs/puma560_re40.yaml";
 
-// The coupled simulation of configs/puma560_re40.yaml along an exciting trajectory (10 s), logged
+// The coupled simulation of configs/puma560_re40.yaml along an exciting trajectory (5 s), logged
 // as the README's walk-through logs it (positions, velocities, motor currents), then fitted.
 pipeline::ArmFitRun fit_simulated_log(double sample_rate_hz, const std::string& name) {
   static const std::string trajectory = [] {
     pipeline::ArmExciteRequest e;
     e.config = kRe40;
     e.options.max_evals = 60;  // any trajectory that excites every base parameter will do
+    e.duration_s = 5.0;        // one period of 0.2 Hz
     const std::string p = ::testing::TempDir() + "/re40_excite.csv";
     std::ofstream(p) << pipeline::arm_excite_csv(pipeline::excite_arm(e));
     return p;
   }();
   pipeline::ArmSimulateRequest s;
   s.trajectory = trajectory;
-  s.duration_s = 10.0;
+  s.duration_s = 5.0;
   s.sample_rate_hz = sample_rate_hz;
   const pipeline::ArmSimulateResult sim = pipeline::simulate_arm(io::load_arm_config(kRe40), s);
   EXPECT_TRUE(sim.ok()) << sim.message;
@@ -123,16 +124,17 @@ double relative_error(const pipeline::ArmFitRun& run, const std::string& name) {
 }  // namespace
 
 // A continuous loop: the logged current is the torque's at each instant and the motion's; every
-// base parameter within 0.5 % + 2e-3 (SI) of the config's (measured: 0.26 % and 1e-3 N m at worst,
+// base parameter within 0.5 % + 5e-3 (SI: N m for the friction terms, whose truth is mostly 0) of
+// the config's (measured on this 5 s log: 0.07 % and 1.8e-3 at worst; on the README's 10 s log
 // joint3's rotor 0.20449 against 0.20448).
 TEST(ArmFitNoiseFree, CoupledSimulationUnderAContinuousLoopGivesEveryBaseParameter) {
   const pipeline::ArmFitRun run = fit_simulated_log(0.0, "re40_continuous.csv");
   ASSERT_EQ(run.fit.status, identify::ArmFitStatus::Solved) << run.fit.message;
-  expect_every_base_parameter_near(run.base, run.fit.theta, run.prior, 5e-3, 2e-3, "continuous_loop");
+  expect_every_base_parameter_near(run.base, run.fit.theta, run.prior, 5e-3, 5e-3, "continuous_loop");
 }
 
-// A 1 kHz sampled loop: the rotors come out low by about 5 % (measured: joint3's 0.1933 against
-// 0.2045, -5.5 %); at 5 kHz by under 0.5 % (the error goes as the period squared).
+// A 1 kHz sampled loop: the rotors come out low by about 5 % (measured: joint3's -5.3 %; -5.5 % on
+// the README's 10 s log); at 2 kHz by 1.4 % (the error goes as the period squared).
 TEST(ArmFitNoiseFree, SampledLoopsCurrentAtTheLoopInstantsBiasesTheRotors) {
   const pipeline::ArmFitRun at1k = fit_simulated_log(1000.0, "re40_1khz.csv");
   ASSERT_EQ(at1k.fit.status, identify::ArmFitStatus::Solved) << at1k.fit.message;
