@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/format.hpp"
 #include "identify/idim.hpp"
 
 namespace jointdyn::identify {
@@ -88,6 +89,23 @@ void collect_estimates(const model::ArmRegressor& reg, const model::BaseParamete
   }
 }
 
+// Noise through decimate() (filtfilt: |H|^2 twice, so |H|^4 on the power) fills 0.85 of the
+// decimated band. Least squares takes the residual as white over the whole band, so its variance
+// per unit band is band_fill = r (2/fs) int_0^fs/2 |H|^4 df of the white noise's at the low
+// frequencies where the motion's regressors are: the covariance is divided by it (1 for r = 1).
+double band_fill(int r) {
+  if (r <= 1) return 1.0;
+  const Sos cheb = chebyshev1_lowpass(8, 0.05, 0.8 / r, 2.0);
+  const double g = 1.0 / std::abs(frequency_response(cheb, 0.0, 2.0));  // decimate()'s unit DC gain
+  const int K = 200 * r;
+  double sum = 0.0;
+  for (int k = 0; k < K; ++k) {  // midpoints over [0, 1] (fs = 2)
+    const double h = g * std::abs(frequency_response(cheb, (k + 0.5) / K, 2.0));
+    sum += h * h * h * h;
+  }
+  return r * sum / K;
+}
+
 }  // namespace
 
 const char* to_string(ArmFitStatus s) {
@@ -100,8 +118,18 @@ const char* to_string(ArmFitStatus s) {
   return "?";
 }
 
+const char* ArmFitSummary::verdict(int i) const {
+  const size_t k = static_cast<size_t>(i);
+  if (k >= identifiable.size() || !identifiable[k]) return "not identifiable";
+  return k < poorly_determined.size() && poorly_determined[k] ? "poorly determined" : "identifiable";
+}
+
 bool ArmFitOptions::IsValid(std::string* error) const {
   if (!signals.IsValid(error)) return false;
+  if (!(poorly_determined_pct > 0.0)) {
+    if (error) *error = "poorly_determined_pct should be > 0";
+    return false;
+  }
   if (!(identifiability_tolerance > 0.0 && identifiability_tolerance < 1.0)) {
     if (error) *error = "identifiability_tolerance should be in (0, 1)";
     return false;
@@ -118,38 +146,37 @@ std::string ArmFitSummary::BriefReport() const {
 
 void arm_decimated_regressor(const model::ArmRegressor& reg, const model::BaseParameters& base, const ArmSignals& s,
                              Eigen::MatrixXd* Yb, Eigen::VectorXd* tau) {
-  const Eigen::Index M = static_cast<Eigen::Index>(s.t_s.size());
   const int n = reg.dof(), pb = base.count();
   const Eigen::Index R = static_cast<Eigen::Index>(s.used.size());
+  // The samples inside the edges (arm_signals.hpp step 4): the regressor there, then decimated.
+  const Eigen::Index E = s.edge_samples;
+  const Eigen::Index L = static_cast<Eigen::Index>(s.t_s.size()) - 2 * E;
+  Yb->setZero(static_cast<Eigen::Index>(n) * R, pb);
+  tau->resize(static_cast<Eigen::Index>(n) * R);
+  if (L <= 0 || R == 0) return;
   // Full-rate base regressor, one column per (joint, base parameter).
-  Eigen::MatrixXd F(M, static_cast<Eigen::Index>(n) * pb);
+  Eigen::MatrixXd F(L, static_cast<Eigen::Index>(n) * pb);
   Eigen::MatrixXd Y(n, reg.num_parameters());
   Eigen::VectorXd q(n), qd(n), qdd(n);
-  for (Eigen::Index k = 0; k < M; ++k) {
-    q = s.q.row(k).transpose(), qd = s.qd.row(k).transpose(), qdd = s.qdd.row(k).transpose();
+  for (Eigen::Index k = 0; k < L; ++k) {
+    q = s.q.row(E + k).transpose(), qd = s.qd.row(E + k).transpose(), qdd = s.qdd.row(E + k).transpose();
     reg.compute(q, qd, qdd, Y);
     for (int j = 0; j < n; ++j)
       for (int b = 0; b < pb; ++b) F(k, j * pb + b) = Y(j, base.basis.independent[static_cast<size_t>(b)]);
   }
-  // Positions of the used rows among decimate()'s outputs.
-  const std::vector<size_t> idx = decimation_indices(static_cast<size_t>(M), s.decimation);
-  std::vector<size_t> pos;
-  for (size_t u : s.used) pos.push_back((u - idx.front()) / static_cast<size_t>(s.decimation));
-  auto decimated = [&](const double* x, Eigen::Index c, Eigen::Index col_stride, auto&& put) {
-    std::vector<double> v(static_cast<size_t>(M));
-    for (Eigen::Index k = 0; k < M; ++k) v[static_cast<size_t>(k)] = x[k + c * col_stride];
+  // decimate() keeps decimation_indices(L) of its input: the used rows, shifted by E.
+  auto decimated = [&](const Eigen::Ref<const Eigen::VectorXd>& x, auto&& put) {
+    std::vector<double> v(x.data(), x.data() + x.size());
     const std::vector<double> d = decimate(v, s.decimation);
-    for (Eigen::Index r = 0; r < R; ++r) put(r, s.decimation == 1 ? v[s.used[static_cast<size_t>(r)]] : d[pos[static_cast<size_t>(r)]]);
+    for (Eigen::Index r = 0; r < R && r < static_cast<Eigen::Index>(d.size()); ++r) put(r, d[static_cast<size_t>(r)]);
   };
-  Yb->setZero(static_cast<Eigen::Index>(n) * R, pb);
-  tau->resize(static_cast<Eigen::Index>(n) * R);
   for (int j = 0; j < n; ++j) {
     for (int b = 0; b < pb; ++b) {
       const Eigen::Index c = j * pb + b;
       if (F.col(c).cwiseAbs().maxCoeff() == 0.0) continue;  // structurally zero on this joint
-      decimated(F.data(), c, M, [&](Eigen::Index r, double v) { (*Yb)(j * R + r, b) = v; });
+      decimated(F.col(c), [&](Eigen::Index r, double v) { (*Yb)(j * R + r, b) = v; });
     }
-    decimated(s.tau.data(), j, M, [&](Eigen::Index r, double v) { (*tau)(j * R + r) = v; });
+    decimated(s.tau.col(j).segment(E, L), [&](Eigen::Index r, double v) { (*tau)(j * R + r) = v; });
   }
 }
 
@@ -232,18 +259,37 @@ ArmFitSummary fit_arm(const model::ArmRegressor& reg, const model::BaseParameter
     return out;
   }
   out.sigma = wls.sigma;
-  collect_estimates(reg, base, bd, wls, &out);
+  // The covariance for band-limited residuals (band_fill above), rows weighted by record.
+  double fill = 0.0;
+  for (const auto& s : out.signals_per_record) fill += band_fill(s.decimation) * static_cast<double>(s.used.size());
+  out.band_fill = fill / static_cast<double>(R);
+  LeastSquaresResult honest = wls;
+  honest.stddev /= std::sqrt(out.band_fill);
+  collect_estimates(reg, base, bd, honest, &out);
   out.joints = [&] {
     std::vector<ArmJointResidual> r = joint_residuals(y, X * out.theta, n, R);
     for (int j = 0; j < n; ++j) r[static_cast<size_t>(j)].sigma_Nm = out.joints[static_cast<size_t>(j)].sigma_Nm;
     return r;
   }();
+  out.poorly_determined_pct = o.poorly_determined_pct;
+  out.relative_std_pct = Eigen::VectorXd::Constant(pb, kNaN);
+  out.poorly_determined.assign(static_cast<size_t>(pb), false);
+  int poor = 0;
+  for (int i = 0; i < pb; ++i) {
+    if (!out.identifiable[static_cast<size_t>(i)]) continue;
+    const double a = std::abs(out.theta[i]);
+    out.relative_std_pct[i] = a > 0.0 ? 100.0 * out.stddev[i] / a : INFINITY;
+    if (out.relative_std_pct[i] > o.poorly_determined_pct) out.poorly_determined[static_cast<size_t>(i)] = true, ++poor;
+  }
   const int missing = pb - static_cast<int>(std::count(out.identifiable.begin(), out.identifiable.end(), true));
   out.status = missing == 0 ? ArmFitStatus::Solved : ArmFitStatus::NotIdentifiable;
   out.message = missing == 0 ? "solved"
                              : std::to_string(missing) + " of " + std::to_string(pb) +
                                    " base parameters are not identifiable from this log (it excites too little); " +
                                    std::to_string(out.combinations.size()) + " combinations of them are";
+  if (poor > 0)
+    out.message += "; " + std::to_string(poor) + " identifiable ones poorly determined (relative std above " +
+                   core::format_g(o.poorly_determined_pct, 3) + " %)";
   return out;
 }
 

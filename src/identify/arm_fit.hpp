@@ -1,19 +1,28 @@
 // jointdyn/identify/arm_fit.hpp: IDIM-WLS of an arm's base parameters from one log (Gautier
 // 1997; Janot, Vandanjon & Gautier 2014): tau = Y_b(q, q', q'') theta + e, with
 //   - the signals of identify/arm_signals.hpp (filtered q, q', q'' on a uniform grid);
-//   - parallel decimation: every base-regressor column of every joint and the torque through the
-//     same decimate() (identify/idim.hpp), then the rows inside the edges;
+//   - parallel decimation: the samples inside the edges (arm_signals.hpp step 4), then every
+//     base-regressor column of every joint and the torque through the same decimate() (identify/idim.hpp);
 //   - ordinary least squares first, then each joint's rows weighed by 1 / sigma_j with
 //     sigma_j^2 = ||r_j||^2 / (N_j - p_j) (N_j rows, p_j base columns not zero on joint j), and
-//     weighted least squares: cov(theta) = s^2 (X'X)^-1 of the weighted X (s^2 its residual variance);
+//     weighted least squares: cov(theta) = s^2 (X'X)^-1 / band_fill of the weighted X (s^2 its
+//     residual variance; band_fill = 0.85, the share of the decimated band the decimated noise
+//     fills: 0.8 to decimate()'s passband edge plus its transition): least squares takes that noise
+//     as white over the whole band, and so its level at the motion's frequencies 1 / 0.85 too low;
+//     without it 2 sigma held 90.2 % of 50 PUMA seeds' base parameters, with it 93.4 % (the
+//     Panda's: 89.8 % and 91.9 %);
 //   - identifiability from the data: the weighted columns scaled to unit norm and put through
 //     model::column_basis() with identifiability_tolerance: a base parameter whose column's part
 //     orthogonal to the columns before it is below that fraction of its norm (the data cannot tell
 //     it from them: its sigma would be inflated beyond 1 / tolerance) is not identifiable, and the
 //     combinations the data do determine are reported; the fit then keeps the identifiable columns.
-//     The test is on collinearity only: without a scale for each parameter, a column the log barely
+//     That test is on collinearity only: without a scale for each parameter, a column the log barely
 //     moves and a parameter that is truly 0 look alike, so such a parameter passes with a large
-//     stddev / |theta| (read both).
+//     stddev / |theta|. Hence the second verdict: an identifiable parameter whose relative standard
+//     deviation 100 stddev / |theta| is above poorly_determined_pct (10 %, the usual threshold of
+//     IDIM papers, e.g. Gautier's and Khalil & Dombre's: 10-20 %) is "poorly determined": its value
+//     is not told from 0 and not to be read as a property of the arm (a parameter that is truly 0
+//     is poorly determined by any log).
 // Pure math: no files, no stdout.
 #pragma once
 #include <Eigen/Core>
@@ -32,6 +41,7 @@ struct ArmFitOptions {
   ArmSignalOptions signals;
   bool weighted = true;                     //!< false: ordinary least squares only
   double identifiability_tolerance = 1e-3;  //!< see above
+  double poorly_determined_pct = 10.0;      //!< relative std [%] above which an identifiable parameter is poorly determined
   bool IsValid(std::string* error) const;
 };
 
@@ -65,10 +75,16 @@ struct ArmFitSummary {
   Eigen::VectorXd theta;         //!< base parameters (0 where not identifiable: the predicting solution)
   Eigen::VectorXd stddev;        //!< NaN where not identifiable
   std::vector<bool> identifiable;
+  Eigen::VectorXd relative_std_pct;      //!< 100 stddev / |theta| (NaN where not identifiable; inf at theta = 0)
+  std::vector<bool> poorly_determined;   //!< identifiable, relative_std_pct > poorly_determined_pct
+  double poorly_determined_pct = 10.0;   //!< the threshold used
+  //! "identifiable", "poorly determined" or "not identifiable" for base parameter i.
+  const char* verdict(int i) const;
   std::vector<ArmDataCombination> combinations;  //!< when not identifiable
   double condition_number = std::numeric_limits<double>::quiet_NaN();         //!< weighted Y_b as is
   double scaled_condition_number = std::numeric_limits<double>::quiet_NaN();  //!< columns at unit norm
   double sigma = std::numeric_limits<double>::quiet_NaN();  //!< weighted residual std (about 1 when the weights are right)
+  double band_fill = 1.0;  //!< the covariance's divisor (header); 1 without decimation
   std::vector<ArmJointResidual> joints;
   size_t rows_used = 0;          //!< per joint (decimated samples, all records)
   ArmSignals signals;            //!< of the first record

@@ -156,15 +156,21 @@ bool arm_signals(const ArmRecord& r, const ArmSignalOptions& o, ArmSignals* s, s
   s->q.resize(static_cast<Eigen::Index>(M), n);
   s->qd.resize(static_cast<Eigen::Index>(M), n);
   s->qdd.resize(static_cast<Eigen::Index>(M), n);
+  // filtfilt's reflection over the edge length (its default, 3 x order samples, leaves a transient
+  // that the edges do not absorb when the log starts in motion: 1 % of q'' at the cut on the PUMA);
+  // those samples are dropped anyway.
+  const int pad = s->edge_samples;
   for (int j = 0; j < n; ++j) {
-    const std::vector<double> qf = filtfilt(bw, column(q, j));
+    const std::vector<double> qf = filtfilt(bw, column(q, j), pad);
     set_column(&s->q, j, qf);
-    const std::vector<double> v = qd.size() ? filtfilt(bw, column(qd, j)) : central_difference(qf, dt);
+    const std::vector<double> v = qd.size() ? filtfilt(bw, column(qd, j), pad) : central_difference(qf, dt);
     set_column(&s->qd, j, v);
     set_column(&s->qdd, j, central_difference(v, dt));
   }
-  for (size_t k : decimation_indices(M, s->decimation))
-    if (k >= static_cast<size_t>(s->edge_samples) && k + static_cast<size_t>(s->edge_samples) < M) s->used.push_back(k);
+  // The edges go before the decimation (as identify/mechanical.cpp does): decimate()'s filter,
+  // far longer than the edges, would otherwise carry the differentiator's edge errors into the rows kept.
+  const size_t E = static_cast<size_t>(s->edge_samples);
+  for (size_t k : decimation_indices(M - 2 * E, s->decimation)) s->used.push_back(E + k);
   return true;
 }
 

@@ -1,7 +1,8 @@
 // jointdyn/identify/arm_signals.hpp: a multi-joint log made ready for IDIM-LS of an arm. What a
 // real logger writes (time stamps that jitter, rows repeated unchanged while the time goes on,
 // skipped periods) is cleaned and brought onto a uniform grid; then, per joint, as IDIM-LS does
-// for one joint (identify/idim.hpp, the same filters): q low-passed by a zero-phase Butterworth,
+// for one joint (identify/idim.hpp, the same filters): q low-passed by a zero-phase Butterworth
+// (filtfilt reflecting edge_samples at each end),
 // q' and q'' by central differences (or given q' low-passed and differentiated once).
 //   1. rows whose every channel equals the previous row's are dropped (a repeated sample: its
 //      time stamp is not when its values were measured); rows whose time does not increase too;
@@ -9,7 +10,11 @@
 //   3. cut-off: given, or cutoff_factor times the motion bandwidth: the frequency below which
 //      energy_fraction of the positions' (detrended, Hann-windowed) power lies, all joints pooled;
 //   4. the decimation factor r = floor(0.4 fs / fc) (decimate()'s edge 0.8 (fs/2) / r >= fc),
-//      and edge_samples = ceil(2 fs / fc) dropped at each end after the filters.
+//      and edge_samples = ceil(2 fs / fc) dropped at each end after the filters and BEFORE the
+//      decimation (identify/arm_fit.hpp decimates what is left). Decimating the whole grid and then
+//      dropping the edges is wrong: decimate()'s Chebyshev filter rings for seconds and carries the
+//      filtfilt's edge errors on q'' into the kept rows (0.12 N m rms on a noise-free PUMA log whose
+//      model error inside the edges is 1e-3 N m).
 // Pure math: no files, no stdout.
 #pragma once
 #include <Eigen/Core>
@@ -56,7 +61,8 @@ struct ArmSignals {
   size_t out_of_order_rows = 0;   //!< dropped: time not increasing
   size_t gaps = 0;                //!< spacings above 3 dt bridged by the interpolation
   double max_gap_s = 0.0;
-  //! Indices (into the grid) of the rows the least squares uses: decimation_indices() inside the edges.
+  //! Indices (into the grid) of the rows the least squares uses: edge_samples + decimation_indices()
+  //! of the M - 2 edge_samples samples inside the edges.
   std::vector<size_t> used;
 };
 

@@ -1,6 +1,7 @@
 // jointdyn/pipeline/arm_identify.cpp: the arm identification workflow (pipeline/arm_identify.hpp).
 #include "pipeline/arm_identify.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -83,9 +84,34 @@ io::Json consistent_json(const ArmFitRun& run) {
     joints.push_back(jt);
   }
   return io::Json{{"method", "log-Cholesky pseudo-inertia, nearest to the base solution in weighted torque"},
+                  {"converged", c.converged},
+                  {"message", c.message},
                   {"torque_difference_pct", io::json_number(c.torque_difference_pct)},
                   {"links", links},
                   {"joints", joints}};
+}
+
+// The time column's plausibility (after data.units): a median spacing of 0.5 s or more (2 Hz: no
+// arm's accelerations resolved, and what a log in ms labelled s looks like, 1 ms read as 1 s) is
+// refused; a log spanning more than 1e4 s (2.8 h) gets a warning (ms at a high rate).
+void check_time_column(const std::vector<double>& t, const std::string& where, const std::string& column, bool scaled,
+                       std::vector<std::string>* warnings) {
+  std::vector<double> dt;
+  for (size_t k = 1; k < t.size(); ++k)
+    if (t[k] > t[k - 1]) dt.push_back(t[k] - t[k - 1]);
+  if (dt.empty()) return;
+  std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
+  const double median = dt[dt.size() / 2], span = t.back() - t.front();
+  const std::string hint = scaled ? " (after the config's data.units for time)"
+                                  : "; if the column is in ms, say so in the arm config: `data: {units: {time: ms}}`";
+  const std::string figures = io::format_number(median, 4) + " s between rows over " + std::to_string(t.size()) +
+                              " rows (" + io::format_number(span, 6) + " s in all)";
+  if (median >= 0.5)
+    throw InputError(where, "column '" + column + "': the median time step is " + figures +
+                                ": an arm log sampled at 2 Hz or slower cannot resolve its accelerations" + hint);
+  if (span > 1e4)
+    warnings->push_back("column '" + column + "' spans " + io::format_number(span, 6) + " s (" + figures +
+                        "), more than 1e4 s: is the time in ms?" + hint);
 }
 
 }  // namespace
@@ -163,6 +189,7 @@ ArmLog read_arm_log(const std::string& path, const io::ArmConfig& cfg) {
   if (any_velocity && !all_velocity)
     throw InputError(where, "velocity columns for some joints only: give <joint>_velocity_rad_s for every joint or none");
   log.input = currents && torques ? "mixed" : currents ? "current" : "torque";
+  check_time_column(log.record.t_s, where, map.column("", "time"), kt != 1.0, &log.warnings);
   return log;
 }
 
@@ -180,6 +207,7 @@ ArmFitRun fit_arm_config(const ArmFitRequest& request) {
   for (const auto& d : request.data) {
     const ArmLog log = read_arm_log(d, run.cfg);
     run.input = records.empty() || run.input == log.input ? log.input : "mixed";
+    for (const auto& w : log.warnings) run.warnings.push_back(d + ": " + w);
     records.push_back(log.record);
   }
   const identify::ArmFitOptions o = fit_options(request);
@@ -209,6 +237,7 @@ io::Json arm_fit_json(const ArmFitRun& run) {
              {"input", run.input},
              {"status", identify::to_string(f.status)},
              {"message", f.message},
+             {"warnings", run.warnings},
              {"units", "SI"},
              {"parameter_convention", kConvention},
              {"terms", terms_json(run.request.terms)},
@@ -216,7 +245,9 @@ io::Json arm_fit_json(const ArmFitRun& run) {
              {"base_parameter_count", run.base.count()},
              {"condition_number", io::json_number(f.condition_number)},
              {"scaled_condition_number", io::json_number(f.scaled_condition_number)},
-             {"weighted_sigma", io::json_number(f.sigma)}};
+             {"weighted_sigma", io::json_number(f.sigma)},
+             {"poorly_determined_pct", f.poorly_determined_pct},
+             {"poorly_determined_count", std::count(f.poorly_determined.begin(), f.poorly_determined.end(), true)}};
   io::Json bp = io::Json::array();
   for (int i = 0; i < run.base.count(); ++i) {
     const bool fitted = f.theta.size() == run.base.count();
@@ -226,8 +257,10 @@ io::Json arm_fit_json(const ArmFitRun& run) {
                           {"unit", run.base.units[static_cast<size_t>(i)]},
                           {"value", id ? io::json_number(f.theta[i]) : io::Json(nullptr)},
                           {"std", id ? io::json_number(f.stddev[i]) : io::Json(nullptr)},
-                          {"relative_std_pct", id ? io::json_number(100.0 * f.stddev[i] / std::abs(f.theta[i])) : io::Json(nullptr)},
+                          {"relative_std_pct", id ? io::json_number(f.relative_std_pct[i]) : io::Json(nullptr)},
                           {"identifiable", id},
+                          {"poorly_determined", id ? io::Json(bool(f.poorly_determined[static_cast<size_t>(i)])) : io::Json(nullptr)},
+                          {"verdict", fitted ? f.verdict(i) : "not identifiable"},
                           {"estimate", fitted ? io::json_number(f.theta[i]) : io::Json(nullptr)},
                           {"config_value", io::json_number(run.prior[i])}});
   }
@@ -257,19 +290,24 @@ io::Json arm_fit_json(const ArmFitRun& run) {
 std::string arm_fit_text(const ArmFitRun& run) {
   const identify::ArmFitSummary& f = run.fit;
   std::ostringstream o;
+  for (const auto& w : run.warnings) o << "warning: " << w << "\n";
   o << "arm " << run.cfg.arm.name << ": " << f.BriefReport() << "\n";
   if (f.theta.size() != run.base.count())  // nothing estimated
     return f.status == identify::ArmFitStatus::BadRecord ? o.str() : o.str() + f.message + "\n";
   o << run.base.count() << " base parameters of " << run.regressor.num_parameters() << " (" << run.base.inertial_count
     << " inertial, " << run.base.joint_term_count << " joint terms); cut-off " << io::format_number(f.signals.cutoff_Hz)
     << " Hz" << (f.signals.cutoff_from_data ? " (from the data)" : "") << ", decimation " << f.signals.decimation << "\n";
-  std::vector<std::vector<std::string>> rows{{"base parameter", "value", "std", "identifiable", "config"}};
+  std::vector<std::vector<std::string>> rows{{"base parameter", "value", "std", "rel std %", "verdict", "config"}};
   for (int i = 0; i < run.base.count(); ++i) {
     const bool id = f.identifiable[static_cast<size_t>(i)];
     rows.push_back({run.base.combinations[static_cast<size_t>(i)], id ? io::format_number(f.theta[i]) : "-",
-                    id ? io::format_number(f.stddev[i]) : "-", id ? "yes" : "no", io::format_number(run.prior[i])});
+                    id ? io::format_number(f.stddev[i]) : "-", id ? io::format_number(f.relative_std_pct[i], 3) : "-",
+                    f.verdict(i), io::format_number(run.prior[i])});
   }
   o << io::format_table(rows);
+  if (std::count(f.poorly_determined.begin(), f.poorly_determined.end(), true) > 0)
+    o << "poorly determined: identifiable, but its std is above " << io::format_number(f.poorly_determined_pct)
+      << " % of |value| (not told from 0 by this log; a parameter whose truth is 0 is always so)\n";
   if (!f.combinations.empty()) {
     o << "identifiable combinations:\n";
     for (const auto& c : f.combinations)
@@ -283,7 +321,8 @@ std::string arm_fit_text(const ArmFitRun& run) {
   o << io::format_table(jr);
   if (run.consistent.ok)
     o << "physically consistent full set (JSON consistent_parameters): its torques within "
-      << io::format_number(run.consistent.torque_difference_pct) << " % of the base solution's\n";
+      << io::format_number(run.consistent.torque_difference_pct) << " % of the base solution's"
+      << (run.consistent.converged ? "" : " (" + run.consistent.message + ")") << "\n";
   return o.str();
 }
 
@@ -398,6 +437,10 @@ ArmExciteRun excite_arm(const ArmExciteRequest& request) {
   return run;
 }
 
+const char* excite_status(const design::ExcitationResult& r) {
+  return !r.ok ? "failed" : r.evaluation_limit ? "max_evaluations" : "solved";
+}
+
 io::Json arm_excite_json(const ArmExciteRun& run) {
   const design::ExcitationResult& r = run.result;
   io::Json joints = io::Json::array();
@@ -408,7 +451,7 @@ io::Json arm_excite_json(const ArmExciteRun& run) {
     joints.push_back(io::Json{{"name", names[j]}, {"center_rad", r.c[static_cast<Eigen::Index>(j)]}, {"a", a}, {"b", b}});
   }
   return io::Json{{"arm", run.cfg.arm.name},
-                  {"status", r.ok ? "solved" : "failed"},
+                  {"status", excite_status(r)},
                   {"message", r.message},
                   {"condition_number", io::json_number(r.condition_number)},
                   {"initial_condition_number", io::json_number(r.initial_condition_number)},

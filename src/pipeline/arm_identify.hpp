@@ -33,9 +33,11 @@ struct ArmFitRequest {
 struct ArmLog {
   identify::ArmRecord record;
   std::string input = "torque";
+  std::vector<std::string> warnings;  //!< a time column spanning more than 1e4 s (ms?)
 };
 
-//! Read LOG.csv for this arm. InputError (file:line: column ...) for a missing column.
+//! Read LOG.csv for this arm. InputError (file:line: column ...) for a missing column, and for a
+//! time column whose median step is 0.5 s or more (after data.units: a log in ms labelled s).
 ArmLog read_arm_log(const std::string& path, const io::ArmConfig& cfg);
 
 struct ArmFitRun {
@@ -47,6 +49,7 @@ struct ArmFitRun {
   model::BaseParameters base;
   Eigen::VectorXd prior;    //!< the config's base parameters (K pi of its links and motors)
   identify::ArmFitSummary fit;
+  std::vector<std::string> warnings;  //!< "LOG.csv: ..." from read_arm_log, in JSON "warnings" and the text's first lines
   //! arm.identify of the config (the centre-of-mass boxes of the consistent set).
   io::ArmIdentifyOptions identify_options;
   //! The physically consistent full set nearest to the fit (prior: the config's set), when it has one.
@@ -57,8 +60,11 @@ struct ArmFitRun {
 ArmFitRun fit_arm_config(const ArmFitRequest& request);
 //! 0 solved, 1 otherwise (not identifiable, bad record).
 int exit_code(const ArmFitRun& run);
-//! The report; also the file `validate` reads (key "arm_identification"). "consistent_parameters":
-//! {"torque_difference_pct", "links": [{"link", "mass_kg", "com_m", "inertia_kg_m2" (about the CoM,
+//! The report; also the file `validate` reads (key "arm_identification"). Per base parameter
+//! "identifiable" (collinearity, identify/arm_fit.hpp), "relative_std_pct", "poorly_determined"
+//! (identifiable with relative_std_pct above "poorly_determined_pct", 10; null when not identifiable)
+//! and "verdict" ("identifiable", "poorly determined", "not identifiable"). "consistent_parameters":
+//! {"converged", "message", "torque_difference_pct", "links": [{"link", "mass_kg", "com_m", "inertia_kg_m2" (about the CoM,
 //! [Ixx, Iyy, Izz, Ixy, Ixz, Iyz]), "physical", "com_box_m": {"min", "max"} when arm.identify gives one}], "joints": [{"name", "armature_kg_m2",
 //! "viscous_Nms_per_rad", "coulomb_Nm", "offset_Nm"}]}, CoM and inertia in the link (segment) frame
 //! of model/arm_model.hpp (for a URDF: the child link frame; for standard DH: frame i-1 turned by q).
@@ -106,7 +112,10 @@ struct ArmExciteRun {
 };
 //! InputError for a duration that is not a whole number of periods or invalid options.
 ArmExciteRun excite_arm(const ArmExciteRequest& request);
-//! {"arm", "status", "message", "condition_number", "initial_condition_number", "evaluations", "duration_s",
+//! "solved"; "max_evaluations" (NLopt stopped at --evals, NLOPT_MAXEVAL_REACHED: the best trajectory
+//! found, as design's status of that name); "failed".
+const char* excite_status(const design::ExcitationResult& r);
+//! {"arm", "status" (excite_status), "message", "condition_number", "initial_condition_number", "evaluations", "duration_s",
 //! "base_frequency_Hz", "harmonics", "joints": [{"name", "center_rad", "a", "b"}]}
 io::Json arm_excite_json(const ArmExciteRun& run);
 //! time_s, then per joint <joint>_position_rad, <joint>_velocity_rad_s, <joint>_acceleration_rad_s2.
