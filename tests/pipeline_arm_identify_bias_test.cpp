@@ -13,7 +13,7 @@
 
 #include "arm_log_util.hpp"
 #include "identify/arm_fit.hpp"
-#include "io/arm_config.hpp"
+#include "io/config/arm_config.hpp"
 #include "model/arm_base_parameters.hpp"
 #include "model/arm_dynamics.hpp"
 #include "model/arm_regressor.hpp"
