@@ -86,7 +86,7 @@ TEST(ArmTrialFindings, DesignWarnsOfTheRangeAndItsJsonHasWarnings) {
   EXPECT_NE(r.err.find("warning: " + w), std::string::npos) << r.err;
   const json j = json::parse(r.out);
   ASSERT_TRUE(j.contains("warnings"));
-  EXPECT_EQ(j["warnings"][0], w);
+  EXPECT_NE(j["warnings"].dump().find(w), std::string::npos) << j["warnings"].dump();  // after the URDF's notes
   EXPECT_NE(j["warnings"].dump().find("the simulated task ends"), std::string::npos) << j["warnings"].dump();
   EXPECT_EQ(j["warnings"].size(), count_of(r.err, "warning: ") + count_of(r.err, "design: joint ")) << r.err;
 }

@@ -81,9 +81,16 @@ TEST(CliDesignFreeSet, PidUnderAPeakObjectiveWarnsOfTheInfiniteKv) {
                               "--format json");
   ASSERT_EQ(c.exit_code, 0) << c.err;
   EXPECT_EQ(c.err.find("type 2"), std::string::npos) << c.err;
-  EXPECT_TRUE(Json::parse(c.out)["warnings"].empty()) << c.out;
+  // (the URDF's two notes on its non-physical links come first, as `margins` and `arm` print them)
+  const auto not_urdf = [](const Json& all) {
+    Json w = Json::array();
+    for (const auto& x : all)
+      if (x.get<std::string>().find("puma560.urdf") == std::string::npos) w.push_back(x);
+    return w;
+  };
+  EXPECT_TRUE(not_urdf(Json::parse(c.out)["warnings"]).empty()) << c.out;
   const auto j = run_jointdyn("design configs/puma560_re40_pid.yaml --vary Kp=10:1000 --joint joint1 --format json");
-  const Json w = Json::parse(j.out)["warnings"];
+  const Json w = not_urdf(Json::parse(j.out)["warnings"]);
   ASSERT_EQ(w.size(), 1u) << j.out;
   EXPECT_NE(w[0].get<std::string>().find("type 2"), std::string::npos) << w[0];
 }

@@ -69,6 +69,12 @@ int run_design(const DesignArgs& args) {
   else
     for (const auto& r : o.run.joints) text += summary_text(r, ds, shown, o.ends_of(r.problem.name));
   text += o.drive_text;
+  if (o.certified)  // with a task: the verdict the exit code carries, in words
+    text += *o.certified
+                ? "certified   yes: the margins hold over the workspace, every joint inside its drive's ratings and "
+                  "gear range, the simulated task tracks within " + io::format_number(in.tracking_tolerance_pct, 3) + " %\n"
+                : "certified   NO: " + std::to_string(o.drive_errors.size()) + " reason" + (o.drive_errors.size() == 1 ? "" : "s") +
+                      " (the design: lines on stderr; JSON warnings)\n";
   const std::string json_text = io::dump_json(o.json) + "\n";
   const Format format = args.common.format;
   std::cout << (format == Format::Json ? json_text : format == Format::Csv ? csv_text(o.run) : text);
@@ -129,7 +135,7 @@ void add_design_command(CLI::App& app, int* exit_code) {
       "  jointdyn design configs/paper_joint1.yaml --controller pd --set Tf=1e-3 --vary Kp=1:100 --vary Kd=1e-3:1\n"
       "  jointdyn design configs/design_arm.yaml --plot map.svg --format json\n"
       "  jointdyn design configs/paper_arm.yaml --vary B=1e-5:10 --vary n=1:100\n"
-      "  jointdyn design configs/puma560_re40.yaml --vary n=1:500 --rate 1000 --move joint2=1:1 --tracking-tolerance 2 --plot drive.svg\n"
+      "  jointdyn design configs/puma560_re40.yaml --vary n=1:500 --rate 1000 --move joint2=1:1 --tracking-tolerance 2 --robust workspace --plot drive.svg\n"
       "  jointdyn design configs/paper_joint1.yaml --vary Kp=0.1:100 --objective crossover   # loop gain [V/rad]\n"
       "  jointdyn design configs/paper_joint1.yaml --vary Kp=0.1:100 --objective crossover --rate 1000\n"
       "  jointdyn fit --data datasets/paper_joint1_step.csv --out fit.yaml\n"

@@ -122,8 +122,9 @@ std::string constraints_text(const design::DesignProblem& p) {
   return t.empty() ? "no constraint" : t;
 }
 
-//! The design parameters B, n and Kp when they are not varied: "n = 1 (fixed)".
-static std::vector<std::string> fixed_text(const design::DesignProblem& p) {
+//! The design parameters B, n and Kp when they are not varied: "n = 1 (fixed)", at the design (a B
+//! from the motor's Bm, NaN total, is n Bm + Bl/n and moves with a varied n: given at the designed n).
+static std::vector<std::string> fixed_text(const design::DesignProblem& p, const design::DesignSummary& s) {
   bool n_varied = false, b_varied = false, kp_varied = false;
   for (const auto& v : p.variables) {
     n_varied = n_varied || v.name == "n";
@@ -132,7 +133,11 @@ static std::vector<std::string> fixed_text(const design::DesignProblem& p) {
   }
   std::vector<std::string> fixed;
   if (!n_varied) fixed.push_back("n = " + short_num(p.joint.gear_ratio) + " (fixed)");
-  if (!b_varied) fixed.push_back("B = " + short_num(design::get_design_param(p.joint, "B")) + " N m s/rad (fixed)");
+  const model::JointParams& at = s.x.empty() ? p.joint : s.joint;
+  if (!b_varied)
+    fixed.push_back("B = " + short_num(design::get_design_param(at, "B")) + " N m s/rad" +
+                    (std::isnan(at.total_damping_Nms_per_rad) && n_varied ? " (not varied: n Bm + Bl/n at the designed n)"
+                                                                          : " (fixed)"));
   if (!kp_varied) fixed.push_back("Kp = " + short_num(p.joint.loop_gain_V_per_rad) + " V/rad (fixed)");
   return fixed;
 }
@@ -202,7 +207,7 @@ std::string summary_text(const pipeline::JointDesign& r, const io::DesignSetting
           (v.discrete() ? " (from " + std::to_string(v.choices.size()) + " available values)"
                         : " (in [" + short_num(v.lo) + ", " + short_num(v.hi) + "])");
   }
-  for (const auto& f : fixed_text(p)) dv += ", " + f;
+  for (const auto& f : fixed_text(p, s)) dv += ", " + f;
   t += "  design      " + dv + "\n";
   std::string st;
   for (size_t i = 0; i < s.start_x.size(); ++i) st += (st.empty() ? "" : ", ") + s.variable_names[i] + " = " + short_num(s.start_x[i]);

@@ -277,8 +277,13 @@ GearInterval gear_interval(const DriveMotor& motor, const model::DriveLimits& li
       g.n_max = s.edge(n[widest.second], n[widest.second + 1], -1, &outside);
       g.binding_max = s.worst(outside);
     }
-    g.message = "n in [" + g4(g.n_min) + ", " + g4(g.n_max) + "]: " + g.binding_min + " sets the lower end, " +
-                g.binding_max + " the upper" + (g.runs > 1 ? " (the widest of " + std::to_string(g.runs) + " feasible runs)" : "");
+    // An end no limit sets is the search's own bound: say so, not as if it were a limit of the drive.
+    const bool free_lo = g.binding_min == "search range", free_hi = g.binding_max == "search range";
+    g.message = "n in [" + g4(g.n_min) + ", " + g4(g.n_max) + "]: " +
+                (free_lo ? "no drive limit sets the lower end (searched from n = " + g4(g.n_min) + ")"
+                         : g.binding_min + " sets the lower end") +
+                (free_hi ? ", no drive limit the upper (searched to n = " + g4(g.n_max) + ")" : ", " + g.binding_max + " the upper") +
+                (g.runs > 1 ? " (the widest of " + std::to_string(g.runs) + " feasible runs)" : "");
     return g;
   }
   const size_t k = static_cast<size_t>(std::min_element(all.begin(), all.end()) - all.begin());

@@ -10,6 +10,7 @@
 #include "io/config/arm_config.hpp"
 #include "io/text/text.hpp"
 #include "model/joint_fields.hpp"
+#include "pipeline/arm_margins.hpp"
 #include "pipeline/design_json.hpp"
 #include "pipeline/design_prep_variables.hpp"
 #include "pipeline/design_task_run.hpp"
@@ -159,6 +160,7 @@ io::ModelConfig load_rigid_arm(const std::string& config, const std::vector<std:
   io::ArmConfig arm = load_arm_with_overrides(config, set);  // as margins, arm and report read it
   *ws = rigid_arm_workspaces(arm.arm);
   io::ModelConfig cfg = rigid_arm_model_config(arm, **ws);
+  cfg.warnings.insert(cfg.warnings.begin(), arm.warnings.begin(), arm.warnings.end());  // the URDF's, as margins says
   *arm_out = std::move(arm);
   return cfg;
 }
@@ -440,6 +442,49 @@ DesignInputs design_inputs(const DesignSettingsArgs& a) {
   return in;
 }
 
+namespace {
+
+// Certified means the margins hold over the workspace, not at the nominal pose only (issue 22 item
+// 6): each designed joint's worst GM and PM over its link-inertia range (pipeline/arm_margins, the
+// figures of `jointdyn margins`), in the joint's JSON "workspace_margins"; a joint whose worst pose
+// misses them is not certified, with the pose and the way out.
+void check_workspace_margins(const DesignInputs& in, DesignOutcome* o, io::Json* joints, const DesignNoteFn& note) {
+  io::ModelConfig designed = in.cfg;
+  for (const auto& r : o->run.joints)
+    if (!r.summary.x.empty()) designed.joints[r.joint_index] = r.summary.joint;
+  for (const auto& r : o->run.joints) {
+    if (r.summary.x.empty()) continue;  // no design: not certified already
+    const std::string& name = designed.joints[r.joint_index].name;
+    const auto m = workspace_margins(designed, *in.workspaces, name);
+    if (m.empty()) continue;
+    for (auto& j : *joints)
+      if (j.value("name", "") == name) {
+        j["workspace_margins"] = joint_workspace_margins_json(m[0], designed.analysis);
+        if (!m[0].margins_met) j["certified"] = false;
+      }
+    if (m[0].margins_met) continue;
+    const auto& a = designed.analysis;
+    const PoseMargins& gm = m[0].worst_gm;
+    const PoseMargins& pm = m[0].worst_pm;
+    const bool gm_bad = !(gm.report.margins.gm_dB >= a.min_gm_dB) || !gm.report.margins.closed_loop_stable;
+    const PoseMargins& at = gm_bad ? gm : pm;
+    std::string q;
+    for (size_t k = 0; k < at.q_rad.size(); ++k) q += (k ? ", " : "") + io::format_number(at.q_rad[k], 4);
+    const std::string e = "joint " + name + ": the margins hold at the nominal pose but not over the workspace: " +
+                          (gm_bad ? "worst GM " + io::format_number(gm.report.margins.gm_dB, 4) + " dB (min " +
+                                        io::format_number(a.min_gm_dB, 4) + ")"
+                                  : "worst PM " + io::format_number(pm.report.margins.pm_deg, 4) + " deg (min " +
+                                        io::format_number(a.min_pm_deg, 4) + ")") +
+                          " at q = [" + q + "] rad; design --robust workspace designs for every pose";
+    o->drive_errors.push_back(e);
+    o->certified = false;
+    o->all_ok = false;
+    if (note) note(e);
+  }
+}
+
+}  // namespace
+
 DesignOutcome run_design(const DesignInputs& in, const DesignNoteFn& note) {
   const io::ModelConfig& cfg = in.cfg;
   DesignOutcome o;
@@ -483,6 +528,7 @@ DesignOutcome run_design(const DesignInputs& in, const DesignNoteFn& note) {
     o.all_ok = o.all_ok && c.certified;
     if (note)
       for (const auto& e : c.errors) note(e);
+    if (!in.ds.is_robust()) check_workspace_margins(in, &o, &joints, note);  // a robust design holds there already
   }
   const DesignFreeSet free_set = design_free_set(in);
   o.variables_text = free_set.text();

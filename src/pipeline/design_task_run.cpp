@@ -73,7 +73,11 @@ DesignTaskRun simulate_design_task(const io::ArmConfig& cfg, const DesignTaskReq
         if (w.find("joint '" + s.name + "'") == 0 && w.find("exceeds") != std::string::npos) out.errors.push_back(w);
     if (!tracks)
       out.errors.push_back(who + "the simulated task ends " + io::format_number(s.tracking.end_error_rad, 4) + " rad (" +
-                           io::format_number(end_pct, 4) + " % of the move) from its reference at t = " +
+                           (std::isnan(end_pct) ? io::format_number(100.0 * s.tracking.end_error_rad / largest, 4) +
+                                                      " % of the task's largest move: this joint does not move, its loop "
+                                                      "holds it against the others"
+                                                : io::format_number(end_pct, 4) + " % of the move") +
+                           ") from its reference at t = " +
                            io::format_number(sim.duration_s, 4) + " s, over the " + io::format_number(tol, 4) +
                            " % tolerance (--tracking-tolerance)");
   }

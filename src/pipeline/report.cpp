@@ -73,12 +73,22 @@ void run_loops(const ReportRequest& q, const DesignInputs& in, ReportRun* run, c
     ReportJoint& r = run->joints[jd.joint_index];
     r.design = jd;
     r.map = design_map(jd.problem, jd.summary);
-    say(note, "design: " + jd.summary.BriefReport());
+    say(note, jd.summary.BriefReport());  // "design JOINT: ..." 
     const io::Json& j = o.json["joints"][i];
     if (!o.certified || !j.contains("drive")) continue;  // no task: no drive block
     r.drive = j["drive"];
     r.drive["certified"] = j["certified"];
     r.drive_text = "Drive of " + r.name + ": " + j["drive"]["message"].get<std::string>() + ".";
+    if (j["drive"].contains("simulated")) {  // the certificate's run, in numbers beside its figures
+      const io::Json& sim = j["drive"]["simulated"];
+      const auto f = [&](const char* k, int sig) {
+        return sim.contains(k) && sim[k].is_number() ? io::format_number(sim[k].get<double>(), sig) : std::string("-");
+      };
+      r.drive_text += " Simulated task: peak current " + f("peak_current_A", 4) + " A, rms " + f("rms_current_A", 4) +
+                      " A, peak voltage " + f("peak_voltage_V", 4) + " V, peak motor speed " +
+                      f("peak_motor_speed_rad_s", 4) + " rad/s, end error " + f("end_error_pct", 3) + " % of the move" +
+                      (j.value("certified", false) ? "; certified." : "; NOT certified.");
+    }
     for (const auto& dd : data)
       if (dd.name == r.name) r.drive_charts = drive_task_charts(dd);
   }
@@ -151,7 +161,13 @@ ReportRun run_report(const ReportRequest& q, const ReportNoteFn& note) {
   run.model = in.cfg;
   run.design_settings = in.ds;
   if (!run.fitted || run.fit.outcome != identify::FitOutcome::Failed) run_loops(q, in, &run, note);
-  if (in.arm && in.workspaces) run.workspace_margins = workspace_margins(run.model, *in.workspaces);
+  if (in.arm && in.workspaces) {
+    run.workspace_margins = workspace_margins(run.model, *in.workspaces);
+    // "met" on an arm means at every pose: the worst over the workspace decides (as margins --check).
+    for (const auto& m : run.workspace_margins)
+      for (auto& j : run.joints)
+        if (j.name == m.name) j.margins_met = j.margins_met && m.margins_met;
+  }
   run.page = report_page(run, q);
   run.html = io::html_report(run.page);
   return run;
@@ -248,6 +264,7 @@ io::HtmlReport report_page(const ReportRun& run, const ReportRequest& q) {
   if (!run.joints.empty()) {
     p.verdicts.push_back(margins_verdict(run));
     p.verdicts.push_back(design_verdict(run));
+    if (run.certified) p.verdicts.push_back(certified_verdict(run));
   }
   const auto& a = run.model.analysis;
   p.run_info.push_back({"command", q.command_line});

@@ -102,6 +102,8 @@ std::vector<io::ReportSection> joint_sections(const ReportRun& run, const Report
 //! The margins and design verdicts (of the first joint; an arm: over all joints).
 io::ReportVerdict margins_verdict(const ReportRun& run);
 io::ReportVerdict design_verdict(const ReportRun& run);
+//! With a task (run.certified): "Certified for the task?", certified or NOT certified with the reasons.
+io::ReportVerdict certified_verdict(const ReportRun& run);
 //! Warnings of the run: what `jointdyn fit` warns of (record screen, outliers, units), then fit
 //! advice, undetermined parameters, bounds, unstable loops and infeasible designs.
 std::vector<std::string> report_warnings(const ReportRun& run);

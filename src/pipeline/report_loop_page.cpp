@@ -156,7 +156,8 @@ io::ReportVerdict margins_verdict(const ReportRun& run) {
   v.answer = all ? "met" : "NOT met";
   v.tone = all ? io::ReportVerdict::Tone::Good : io::ReportVerdict::Tone::Bad;
   v.detail = "Criteria: GM >= " + format_number(a.min_gm_dB, 3) + " dB, PM >= " + format_number(a.min_pm_deg, 3) +
-             " deg, closed loop stable" + (all ? "." : "; failing: joint " + failing + ".");
+             " deg, closed loop stable" + (run.workspace_margins.empty() ? "" : ", at every pose of the workspace") +
+             (all ? "." : "; failing: joint " + failing + ".");
   if (run.joints.size() > 1) v.detail += " Figures of joint " + run.joints[0].name + "; the others below.";
   const ReportJoint& j = run.joints[0];
   const auto& m = j.margins.margins;
@@ -164,6 +165,25 @@ io::ReportVerdict margins_verdict(const ReportRun& run) {
   v.figures = {{k + "gm_db", m.gm_dB, "dB", 4}, {k + "wg_rad_s", m.wg_rad_s, "rad/s", 4},
                {k + "pm_deg", m.pm_deg, "deg", 4}, {k + "wp_rad_s", m.wp_rad_s, "rad/s", 4}};
   v.figure_labels = {"gain margin GM", "at phase crossover wg", "phase margin PM", "at gain crossover wp"};
+  return v;
+}
+
+io::ReportVerdict certified_verdict(const ReportRun& run) {
+  io::ReportVerdict v;
+  v.id = "certified";
+  v.title = "Certified for the task?";
+  const bool ok = run.certified && *run.certified;
+  v.answer = ok ? "certified" : "NOT certified";
+  v.tone = ok ? io::ReportVerdict::Tone::Good : io::ReportVerdict::Tone::Bad;
+  if (ok) {
+    v.detail = "The margins hold over the workspace, every joint's n lies in its drive's gear range, and the task "
+               "simulated on the coupled arm with the amplifiers stays inside every rating and tracks within the "
+               "tolerance (the drive sections below).";
+  } else {
+    v.detail = "Why:";
+    for (const auto& e : run.drive_errors) v.detail += " " + e + ".";
+    if (run.drive_errors.empty()) v.detail += " see the drive sections below.";
+  }
   return v;
 }
 

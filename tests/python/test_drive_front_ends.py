@@ -35,12 +35,14 @@ def test_refused_alike(args, call, part):
 
 
 def test_design_with_a_task_alike():
-    args = [TRIAL, "--vary", "n=1:500", "--rate", "1000", "--tracking-tolerance", "2"]
+    # --robust workspace: certified means the margins hold at every pose (a nominal design of this
+    # arm misses PM 45 deg at joint1's worst pose), every rating and the tracking.
+    args = [TRIAL, "--vary", "n=1:500", "--rate", "1000", "--tracking-tolerance", "2", "--robust", "workspace"]
     for m in MOVES:
         args += ["--move", m]
     c = run_cli("design", *args, "--format", "json")
-    p = jointdyn.design(TRIAL, vary="n=1:500", rate=1000, move=MOVES, tracking_tolerance=2.0)
-    drop = ("joints.wall_time_s",)
+    p = jointdyn.design(TRIAL, vary="n=1:500", rate=1000, move=MOVES, tracking_tolerance=2.0, robust="workspace")
+    drop = ("joints.wall_time_s", "joints.robust.wall_time_s")
     assert without(p, *drop) == without(c, *drop)
     assert c["certified"] is True
     for j in c["joints"]:  # each n inside the interval it was searched in
