@@ -92,6 +92,9 @@ TEST(GnuplotChart, TxtDestinationIsATextPlot) {
   EXPECT_GE(lines, 52);
   EXPECT_NE(all.find("joint2 speed-torque"), std::string::npos) << all;
   EXPECT_NE(all.find("torque [N m]"), std::string::npos) << all;
+  EXPECT_NE(all.find("speed [rad/s]"), std::string::npos) << all;  // the y label, over the panel
+  EXPECT_EQ(text_plot_script("set key top left\nset ylabel 'a [b]'\nplot x\n"),
+            "set key below\nset label 9 'a [b]' at graph 0, graph 1.13 left\nplot x\n");
   std::filesystem::remove_all(dir);
 }
 

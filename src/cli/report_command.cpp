@@ -154,9 +154,9 @@ void add_report_command(CLI::App& app, int* exit_code) {
       "  jointdyn report --data datasets/paper_joint1_prbs.csv --vary B=1e-5:10 --vary n=1:100 --out report.html\n"
       "  jointdyn report configs/design_arm.yaml --out arm_report.html\n"
       "  jointdyn report configs/puma560.yaml --out puma_report.html --format json   # a rigid-body arm config\n"
-      "  jointdyn report configs/puma560_re40.yaml --move joint2=1:1 --out drive.html   # exit 1: the P loop's 1.5 % sag is not certified\n"      "  jointdyn report configs/puma560_re40_pid.yaml --vary n=1:500 --vary Kp=10:1000 --vary Kd=0.01:10 --vary Ki=1:1000 --objective crossover --rate 1000 --move joint2=1:1 --feedforward gravity+task --out pid.html\n"
-      "  jointdyn report configs/puma560.yaml --set joint2.gear_ratio=80 --out puma_n80.html   # per joint the worst margins over the workspace too\n"
       "  jointdyn report configs/puma560_re40.yaml --move joint2=1:1 --out drive.html   # exit 1: the P loop's 1.5 % sag is not certified\n"
+      "  jointdyn report configs/puma560_re40_pid.yaml --vary n=1:500 --vary Kp=10:1000 --vary Kd=0.01:10 --vary Ki=1:1000 --objective crossover --rate 1000 --move joint2=1:1 --feedforward gravity+task --out pid.html\n"
+      "  jointdyn report configs/puma560.yaml --set joint2.gear_ratio=80 --out puma_n80.html   # per joint the worst margins over the workspace too\n"
       "  jointdyn arm configs/puma560.yaml --simulate --step joint2=0.5 --step joint3=-0.5 --duration 4 --loop-gain 250 --sample-rate 1000 --out sim.csv\n"
       "  jointdyn report configs/puma560.yaml --data sim.csv --out arm_fit.html  # exit 1");
   sub->add_option("config,--config", a->config,

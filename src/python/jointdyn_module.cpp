@@ -93,7 +93,9 @@ py::object arm_margins(const std::string& config, double delay_s, double dt_s, c
   pipeline::ArmMarginsRequest q;
   q.config = config;
   q.delay_s = delay_s;
-  if (dt_s > 0.0) q.rate.rate_hz = 1.0 / dt_s;  // as `--rate 1/dt`
+  double rate_hz = 0.0;
+  if (o.get("rate", &rate_hz)) q.rate.rate_hz = rate_hz;  // as --rate, to the last digit
+  else if (dt_s > 0.0) q.rate.rate_hz = 1.0 / dt_s;       // as `--rate 1/dt`
   o.get("computation_delay", &q.rate.computation_delay);
   o.get("joint", &q.joint);
   if (o.has("set")) q.set = set_texts(o.raw("set"));
@@ -117,12 +119,18 @@ py::object margins(const py::object& num, const py::object& den, double delay_s,
                    const py::kwargs& kw) {
   const Options o("margins", kw,
                   {"joint", "band", "peak", "peak_w_lo", "peak_w_hi", "min_gm", "min_pm", "computation_delay", "set",
-                   "controller"});
+                   "controller", "rate"});
   if (!(delay_s >= 0.0) || !std::isfinite(delay_s)) throw InputError("delay", "the dead time should be >= 0 s");
   double dt_s = 0.0;  // dt=None: continuous
   if (!dt.is_none()) {
     dt_s = py::cast<double>(dt);
     if (!(dt_s > 0.0) || !std::isfinite(dt_s)) throw InputError("dt", "the sample time should be > 0 s (or None)");
+  }
+  double rate_hz = 0.0;  // rate= [Hz], as design's and the CLI's --rate: the same loop as dt = 1 / rate
+  if (o.get("rate", &rate_hz)) {
+    if (!(rate_hz > 0.0) || !std::isfinite(rate_hz)) throw InputError("--rate", "the loop rate should be > 0 Hz");
+    if (dt_s > 0.0) throw InputError("--rate", "give rate= or dt=, not both");
+    dt_s = 1.0 / rate_hz;
   }
   bool computation_delay = false;
   o.get("computation_delay", &computation_delay);
@@ -139,7 +147,7 @@ py::object margins(const py::object& num, const py::object& den, double delay_s,
     cfg = pipeline::load_with_overrides(source, o.has("set") ? set_texts(o.raw("set")) : std::vector<std::string>{},
                                         controller);
     if (delay_s > 0.0) cfg.analysis.delay_s = delay_s;
-    if (dt_s > 0.0) cfg.analysis.sample_rate_hz = 1.0 / dt_s;  // as `--rate 1/dt`
+    if (dt_s > 0.0) cfg.analysis.sample_rate_hz = rate_hz > 0.0 ? rate_hz : 1.0 / dt_s;  // as `--rate 1/dt`
     if (computation_delay) cfg.analysis.computation_delay_samples = 1;
     analysis::check_sampling(cfg.analysis, "delay");
     from_joint = true;

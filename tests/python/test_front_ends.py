@@ -238,3 +238,15 @@ def test_arm_set_alike():
         drop = ("time_s", "estimate_s")
         assert without(p, *drop) == without(c, *drop), mode
         assert without(p, *drop) != without(plain, *drop), mode
+
+
+def test_margins_rate_as_the_cli():
+    """rate= is the CLI's --rate (design's keyword too), equal to the last digit; dt= and rate= together refused."""
+    c = run_cli("margins", "configs/puma560.yaml", "--rate", "1000", "--format", "json")
+    p = jointdyn.margins("configs/puma560.yaml", rate=1000)
+    drop = ("joints.wall_time_s", "wall_time_s")
+    assert without(p, *drop) == without(c, *drop)
+    j = run_cli("margins", "configs/paper_joint1.yaml", "--rate", "500", "--format", "json")
+    assert without(jointdyn.margins("configs/paper_joint1.yaml", rate=500), *drop) == without(j, *drop)
+    with pytest.raises(ValueError, match="not both"):
+        jointdyn.margins("configs/paper_joint1.yaml", rate=500, dt=0.002)

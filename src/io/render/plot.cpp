@@ -174,6 +174,24 @@ std::string picture_extension(const std::string& dest) {
 
 }  // namespace
 
+//! A text plot's script: the key below the panel (over the lines it hides the curves on a character
+//! grid) and each y-axis label as a label over the panel's top left corner (the dumb terminal draws
+//! no y label).
+std::string text_plot_script(const std::string& script) {
+  std::string out;
+  size_t pos = 0;
+  while (pos < script.size()) {
+    size_t e = script.find('\n', pos);
+    if (e == std::string::npos) e = script.size();
+    std::string line = script.substr(pos, e - pos);
+    if (line == "set key top left") line = "set key below";
+    else if (line.rfind("set ylabel ", 0) == 0) line = "set label 9 " + line.substr(11) + " at graph 0, graph 1.13 left";
+    out += line + "\n";
+    pos = e + 1;
+  }
+  return out;
+}
+
 std::string terminal_for(const PlotJob& job, const std::string& dest) {
   if (picture_extension(dest) != ".txt") return job.terminal;
   return "dumb size 100," + std::to_string(26 * std::max(1, job.panels)) + " noenhanced";
@@ -193,8 +211,9 @@ bool draw_plot(const PlotJob& job, const std::string& dest, OutputSet* outputs, 
       }
       dir->track("gnuplot.log");
       dir->track(picture);
+      const bool text = picture_extension(dest) == ".txt";
       write_text(dir->track("plot.gp"), "set terminal " + terminal_for(job, dest) + "\nset output '" + picture + "'\n" +
-                                           job.script + "\nunset output\n");
+                                           (text ? text_plot_script(job.script) : job.script) + "\nunset output\n");
     } catch (const InputError& e) {
       *error = std::string("cannot prepare the drawing of ") + dest + ": " + e.what();
       return false;

@@ -56,6 +56,9 @@ struct PlotJob {
 //! terminal, 100 columns, 26 lines per panel: for a terminal, a CI log or a README), anything else
 //! job.terminal (SVG, or PNG when the job asks for it).
 std::string terminal_for(const PlotJob& job, const std::string& dest);
+//! The script a text plot runs: the key below each panel, each y-axis label over its panel's top
+//! left corner (the dumb terminal draws no y label).
+std::string text_plot_script(const std::string& script);
 
 //! The time limit of one drawing: $JOINTDYN_GNUPLOT_TIMEOUT seconds when a number > 0, else 30.
 double gnuplot_timeout_s();
