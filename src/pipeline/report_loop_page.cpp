@@ -87,6 +87,12 @@ io::ReportSection design_section(const ReportRun& run, const ReportJoint& j) {
   v.rows.push_back({io::text_cell(s.objective_name + " (objective)"), io::figure_cell({"", s.start_objective, ou, 5}),
                     io::figure_cell({k + "objective.value", s.objective, ou, 6}), io::text_cell("maximise"),
                     io::text_cell(ou)});
+  if (s.objective_name == "peak:paper" && !s.x.empty()) {  // the paper's 400-dB figure ranks as Kv: show that
+    const analysis::RankingFigures f = design_ranking(j.design);
+    v.rows.push_back({io::text_cell("velocity constant Kv (what peak:paper ranks by)"), io::text_cell(""),
+                      io::figure_cell({k + "figures.Kv_per_s", f.velocity_constant_per_s, "1/s", 6}),
+                      io::text_cell("maximised with the objective"), io::text_cell("1/s")});
+  }
   sec.tables.push_back(v);
   io::ReportTable c;
   c.id = "constraints-" + figure_slug(j.name);
