@@ -10,6 +10,7 @@
 
 #include "cli/command_registry.hpp"
 #include "cli/common.hpp"
+#include "cli/fit_arm.hpp"
 #include "cli/fit_presentation.hpp"
 #include "cli/units_option.hpp"
 #include "core/display_units.hpp"
@@ -54,8 +55,8 @@ struct FitArgs {
   std::string arm_config;  //!< --arm-config FILE.yaml (rigid-body arm configs only)
 };
 
-// A rigid-body arm config (arm.urdf or arm.dh): IDIM-WLS of its base parameters, the workflow
-// in pipeline/arm_identify.hpp; the joint-model flags do not apply and are refused.
+// A rigid-body arm config (arm.urdf or arm.dh): IDIM-WLS of its base parameters (cli/fit_arm.cpp);
+// the joint-model flags and the CLI-only ones that do not apply are named for its refusal.
 int run_arm_fit(const FitArgs& a) {
   std::vector<std::string> given = pipeline::given_joint_settings(a.fit);
   const std::pair<const char*, bool> cli_only[] = {{"--plot", !a.plot.empty()}, {"--report", !a.report.empty()},
@@ -63,32 +64,15 @@ int run_arm_fit(const FitArgs& a) {
                                                    {"--format csv", a.format == Format::Csv}};
   for (const auto& [name, on] : cli_only)
     if (on) given.push_back(name);
-  if (!given.empty())
-    throw InputError(given.front(), "does not apply to a rigid-body arm config (" + a.fit.config +
-                                        "); an arm fit takes --data, --cutoff-hz, --format table|json, --out, --arm-config");
-  for (const std::string* o : {&a.out, &a.arm_config})
-    if (!o->empty()) io::check_output_path(*o);
-  pipeline::ArmFitRequest req;
-  req.config = a.fit.config;
-  req.data = a.fit.data;
-  if (a.cutoff_hz > 0) req.cutoff_Hz = a.cutoff_hz;
-  const pipeline::ArmFitRun run = pipeline::fit_arm_config(req);
-  io::Json json = pipeline::arm_fit_json(run);
-  if (!json.contains("warnings")) json["warnings"] = io::Json::array();  // every command's JSON has them; this prints none
-  io::OutputSet outputs;
-  if (!a.out.empty()) outputs.stage(a.out, io::dump_json(json) + "\n");
-  if (!a.arm_config.empty() && run.consistent.ok) {
-    const pipeline::ArmConfigFiles files = pipeline::consistent_arm_config(run, a.arm_config);
-    outputs.stage(files.urdf_path, files.urdf);
-    outputs.stage(a.arm_config, files.yaml);
-  }
-  std::cout << (a.format == Format::Json ? io::dump_json(json) + "\n" : pipeline::arm_fit_text(run));
-  outputs.commit();
-  if (!a.out.empty() && !a.quiet)
-    std::cerr << "jointdyn fit: wrote " << a.out << " (validate it with `jointdyn validate " << a.out << " --data OTHER.csv`)\n";
-  if (!a.arm_config.empty() && !run.consistent.ok) std::cerr << "jointdyn fit: no consistent set, " << a.arm_config << " not written\n";
-  else if (!a.arm_config.empty() && !a.quiet) std::cerr << "jointdyn fit: wrote " << a.arm_config << " and its URDF\n";
-  return pipeline::exit_code(run);
+  ArmFitArgs f;
+  f.config = a.fit.config;
+  f.data = a.fit.data;
+  f.out = a.out;
+  f.arm_config = a.arm_config;
+  f.json = a.format == Format::Json;
+  f.quiet = a.quiet;
+  f.cutoff_hz = a.cutoff_hz;
+  return run_arm_fit(f, given);
 }
 
 int run_fit(FitArgs a) {
