@@ -154,6 +154,16 @@ struct PumaCase {
 
 }  // namespace
 
+// The share of base parameters within 2 sigma of the truth's combinations over the seeds: about
+// 95 % for Gaussian estimates, inside the 90-97 %; printed and kept as a test property.
+void expect_nominal_share(int inside, int total, const char* arm) {
+  const double share = static_cast<double>(inside) / total;
+  EXPECT_GE(share, 0.90) << arm << ": " << inside << " of " << total;
+  EXPECT_LE(share, 0.97) << arm << ": " << inside << " of " << total;
+  ::testing::Test::RecordProperty("share_within_2_sigma", std::to_string(share));
+  std::printf("%s: %d of %d base parameters within 2 sigma (%.1f %%)\n", arm, inside, total, 100.0 * share);
+}
+
 // 50 logs of 10 s with a logger's faults (jitter 0.7-2.1 ms, 5 % repeated rows, 8.5 ms skipped
 // every 5 s), 2e-5 rad encoder steps and 1 N m torque noise: the share of base parameters within
 // 2 sigma of the truth's combinations should be about 95 % (Gaussian), inside 90-97 %. The
@@ -185,11 +195,7 @@ TEST(ArmFit, PumaBaseParametersWithinTwoSigma) {
       }
     }
   }
-  const double share = static_cast<double>(inside) / total;
-  EXPECT_GE(share, 0.90) << inside << " of " << total;
-  EXPECT_LE(share, 0.97) << inside << " of " << total;
-  RecordProperty("share_within_2_sigma", std::to_string(share));
-  std::printf("PUMA: %d of %d base parameters within 2 sigma (%.1f %%)\n", inside, total, 100.0 * share);
+  expect_nominal_share(inside, total, "PUMA");
 }
 
 // Only the base joint moves: gravity and the outer links' inertia are seen at one pose, so most
@@ -331,11 +337,7 @@ TEST(ArmFit, PandaBaseParametersWithinTwoSigma) {
     ASSERT_EQ(f.status, identify::ArmFitStatus::Solved) << "seed " << seed << ": " << f.message;
     for (int i = 0; i < base.count(); ++i, ++total) inside += std::abs(f.theta[i] - truth[i]) <= 2.0 * f.stddev[i];
   }
-  const double share = static_cast<double>(inside) / total;
-  EXPECT_GE(share, 0.90) << inside << " of " << total;
-  EXPECT_LE(share, 0.97) << inside << " of " << total;
-  RecordProperty("share_within_2_sigma", std::to_string(share));
-  std::printf("Panda: %d of %d base parameters within 2 sigma (%.1f %%)\n", inside, total, 100.0 * share);
+  expect_nominal_share(inside, total, "Panda");
 }
 
 // The PUMA's published set is not physical (link 1 semi-definite, link 3 breaking the triangle
