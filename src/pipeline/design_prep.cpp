@@ -528,7 +528,7 @@ DesignOutcome run_design(const DesignInputs& in, const DesignNoteFn& note) {
     o.all_ok = o.all_ok && c.certified;
     if (note)
       for (const auto& e : c.errors) note(e);
-    if (!in.ds.is_robust()) check_workspace_margins(in, &o, &joints, note);  // a robust design holds there already
+    if (!in.ds.robust_workspace) check_workspace_margins(in, &o, &joints, note);  // --robust workspace holds there already
   }
   const DesignFreeSet free_set = design_free_set(in);
   o.variables_text = free_set.text();
