@@ -83,5 +83,33 @@ TEST(CliArmDesignRerun, ArmConfigAnalysisSectionSetsTheDesignRate) {
   std::filesystem::remove_all(dir);
 }
 
+// Certified means the margins hold over the workspace (issue 22 item 6), not at the nominal pose
+// only: Kp = 135 on the trial's joint1 keeps PM 46.9 deg at the nominal pose but 44.7 at its worst
+// (a new-user trial got "certified" there). --robust workspace designs for every pose and is.
+TEST(CliArmDesignRerun, CertifiedOnlyWhenTheWorstPoseKeepsTheMargins) {
+  const std::string args = "design configs/puma560_re40.yaml --set joint1.Kp=135 --joint joint1 --vary n=120,121 "
+                           "--move joint1=1:1 --tracking-tolerance 50";
+  const RunResult r = run_jointdyn(args + " --format json");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["certified"], false);
+  EXPECT_EQ(j["joints"][0]["certified"], false);
+  const auto& w = j["joints"][0]["workspace_margins"];
+  EXPECT_EQ(w["margins_met"], false);
+  EXPECT_GT(j["joints"][0]["margins"]["pm_deg"].get<double>(), 45.0);  // the nominal pose's
+  EXPECT_NE(r.err.find("joint joint1: the margins hold at the nominal pose but not over the workspace: worst PM 44.68 "
+                       "deg (min 45) at q = [0, -0.004689, -1.566] rad; design --robust workspace designs for every pose"),
+            std::string::npos)
+      << r.err;
+  const RunResult t = run_jointdyn(args);
+  EXPECT_NE(t.out.find("\ncertified   NO: 1 reason"), std::string::npos) << t.out;
+  const RunResult robust = run_jointdyn(args + " --robust workspace");
+  EXPECT_EQ(robust.exit_code, 0) << robust.err;
+  EXPECT_NE(robust.out.find("\ncertified   yes: the margins hold over the workspace"), std::string::npos) << robust.out;
+  // The report on the same joint: its margins verdict is the worst pose's.
+  const RunResult rep = run_jointdyn("report configs/puma560_re40.yaml --set joint1.Kp=135 --out " + temp_dir() + "/r.html");
+  EXPECT_NE((rep.out + rep.err).find("Stability margins met? NOT met"), std::string::npos) << rep.out << rep.err;
+}
+
 }  // namespace
 }  // namespace jointdyn::test
