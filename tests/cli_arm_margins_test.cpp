@@ -125,5 +125,20 @@ TEST(CliArmMargins, HelpHasTheArmExample) {
   EXPECT_NE(a.out.find("--set joint2.gear_ratio=80"), std::string::npos);
 }
 
+// The PUMA's joint3 sees the same link inertia at every pose (M_33 = 0.10952 kg m^2): its worst
+// rows name no pose, where a search would name an arbitrary one.
+TEST(CliArmMargins, AConstantInertiaJointNamesNoWorstPose) {
+  const RunResult r = run_jointdyn("margins configs/puma560.yaml");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto at = r.out.find("\njoint3  nominal");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  const std::string rows = r.out.substr(at, r.out.find("\n\n", at) - at);
+  EXPECT_EQ(std::count(rows.begin(), rows.end(), '\n'), 3) << rows;  // nominal, worst GM, worst PM
+  size_t n = 0;
+  for (size_t p = rows.find("any pose (Jl constant)"); p != std::string::npos; p = rows.find("any pose (Jl constant)", p + 1)) ++n;
+  EXPECT_EQ(n, 2u) << rows;
+  EXPECT_EQ(r.out.find("any pose", 0) , r.out.find("any pose", at)) << "only joint3's rows: " << r.out;
+}
+
 }  // namespace
 }  // namespace jointdyn::test

@@ -225,7 +225,11 @@ std::string arm_margins_text(const ArmMarginsRun& run, const units::DisplayUnits
       rows.push_back({p == &m.nominal ? m.name : "", which, io::format_number(g.gm_dB, 5), f(g.wg_rad_s),
                       io::format_number(g.pm_deg, 5), f(g.wp_rad_s),
                       io::format_number(analysis::velocity_constant(p->loop), 5), f(p->report.closed_loop.bandwidth_rad_s),
-                      g.closed_loop_stable ? "yes" : "NO", io::format_number(p->link_inertia_kg_m2, 5), vector_text(p->q_rad)});
+                      g.closed_loop_stable ? "yes" : "NO", io::format_number(p->link_inertia_kg_m2, 5),
+                      // Jl constant over the workspace: every pose is the worst, none to name
+                      p != &m.nominal && !(m.link_inertia_max_kg_m2 > m.link_inertia_min_kg_m2 * (1.0 + 1e-9))
+                          ? std::string("any pose (Jl constant)")
+                          : vector_text(p->q_rad)});
     }
   o << io::format_table(rows) << "\n";
   for (const auto& m : run.joints)
