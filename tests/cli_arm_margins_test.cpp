@@ -113,7 +113,7 @@ TEST(CliArmMargins, CheckJudgesTheWorstPosesAndCsvHasEveryCase) {
   EXPECT_TRUE(j["joints"][0]["nominal"]["loop"]["verdict"]["engineering"].get<bool>());
   const auto c = run_jointdyn("margins configs/puma560.yaml --format csv");
   ASSERT_EQ(c.exit_code, 0) << c.err;
-  EXPECT_EQ(c.out.rfind("joint,case,gm_db,wg_rad_s,pm_deg,wp_rad_s,stable,link_inertia_kg_m2,q_rad\n", 0), 0u) << c.out;
+  EXPECT_EQ(c.out.rfind("joint,case,gm_db,wg_rad_s,pm_deg,wp_rad_s,Kv_per_s,bandwidth_rad_s,stable,link_inertia_kg_m2,q_rad\n", 0), 0u) << c.out;
   EXPECT_EQ(std::count(c.out.begin(), c.out.end(), '\n'), 10);  // the header and 3 cases of 3 joints
   EXPECT_NE(c.out.find("joint2,worst_pm,"), std::string::npos) << c.out;
 }

@@ -189,7 +189,8 @@ io::Json arm_margins_json(const ArmMarginsRun& run) {
 
 std::vector<std::vector<std::string>> arm_margins_rows(const ArmMarginsRun& run) {
   std::vector<std::vector<std::string>> rows{
-      {"joint", "case", "gm_db", "wg_rad_s", "pm_deg", "wp_rad_s", "stable", "link_inertia_kg_m2", "q_rad"}};
+      {"joint", "case", "gm_db", "wg_rad_s", "pm_deg", "wp_rad_s", "Kv_per_s", "bandwidth_rad_s", "stable",
+       "link_inertia_kg_m2", "q_rad"}};
   for (const auto& m : run.joints)
     for (const auto& [which, p] : {std::pair<const char*, const PoseMargins*>{"nominal", &m.nominal},
                                    {"worst_gm", &m.worst_gm}, {"worst_pm", &m.worst_pm}}) {
@@ -197,7 +198,8 @@ std::vector<std::vector<std::string>> arm_margins_rows(const ArmMarginsRun& run)
       std::string q;
       for (double v : p->q_rad) q += (q.empty() ? "" : " ") + io::format_double(v);
       rows.push_back({m.name, which, io::format_double(g.gm_dB), io::format_double(g.wg_rad_s), io::format_double(g.pm_deg),
-                      io::format_double(g.wp_rad_s), g.closed_loop_stable ? "true" : "false",
+                      io::format_double(g.wp_rad_s), io::format_double(analysis::velocity_constant(p->loop)),
+                      io::format_double(p->report.closed_loop.bandwidth_rad_s), g.closed_loop_stable ? "true" : "false",
                       io::format_double(p->link_inertia_kg_m2), q});
     }
   return rows;
