@@ -266,18 +266,38 @@ identify::ArmRecord slice(const identify::ArmRecord& r, double from, double to) 
   s.tau_Nm = r.tau_Nm.middleRows(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b - a));
   return s;
 }
+
+// The Panda as the two Panda fits simulate it: viscous 0.5 and Coulomb 0.8 on every joint (the
+// wrists' torque mostly friction), offsets 0.1-0.4 N m, and the truth's base parameters.
+struct PandaCase {
+  model::ArmModel arm = panda();
+  model::ArmRegressor reg{arm};
+  model::BaseParameters base = model::base_parameters(reg, arm);
+  model::ArmDynamics dyn{arm};
+  test::ArmFriction fr;
+  Eigen::VectorXd truth;
+  PandaCase() {
+    fr.fv = Eigen::VectorXd::Constant(7, 0.5), fr.fc = Eigen::VectorXd::Constant(7, 0.8);
+    fr.offset = Eigen::VectorXd::LinSpaced(7, 0.1, 0.4);
+    Eigen::VectorXd pi = reg.parameters(arm);
+    for (int k = 0; k < 7; ++k) {
+      const int t = reg.joint_terms_begin() + 4 * k;
+      pi[t + 1] = fr.fv[k], pi[t + 2] = fr.fc[k], pi[t + 3] = fr.offset[k];
+    }
+    truth = base.base_of(pi);
+  }
+};
 }  // namespace
 
 // The Panda from a 20 s log with a logger's faults, wrist joints whose torque is mostly friction
 // and an offset on every joint: identified on the first 70 %, validated on the last 30 %.
 TEST(ArmFit, PandaIdentifiedOnSeventyValidatedOnThirtyPercent) {
-  const model::ArmModel arm = panda();
-  const model::ArmRegressor reg(arm);
-  const model::BaseParameters base = model::base_parameters(reg, arm);
-  const model::ArmDynamics dyn(arm);
-  test::ArmFriction fr;
-  fr.fv = Eigen::VectorXd::Constant(7, 0.5), fr.fc = Eigen::VectorXd::Constant(7, 0.8);
-  fr.offset = Eigen::VectorXd::LinSpaced(7, 0.1, 0.4);
+  const PandaCase c;
+  const model::ArmModel& arm = c.arm;
+  const model::ArmRegressor& reg = c.reg;
+  const model::BaseParameters& base = c.base;
+  const model::ArmDynamics& dyn = c.dyn;
+  const test::ArmFriction& fr = c.fr;
   test::ArmLogOptions lo;
   lo.noise_Nm = 0.1;
   lo.amplitude_rad = 0.6;
@@ -293,12 +313,7 @@ TEST(ArmFit, PandaIdentifiedOnSeventyValidatedOnThirtyPercent) {
   // the 69 estimates from 87 rows per joint.
   for (int j = 0; j < 7; ++j) EXPECT_GT(p.joints[static_cast<size_t>(j)].fit_pct, 97.0) << "joint " << j + 1;
   // The truth's combinations within 2 sigma: about 95 % of them (one seed: at least 85 %).
-  Eigen::VectorXd pi = reg.parameters(arm);
-  for (int k = 0; k < 7; ++k) {
-    const int c = reg.joint_terms_begin() + 4 * k;
-    pi[c + 1] = fr.fv[k], pi[c + 2] = fr.fc[k], pi[c + 3] = fr.offset[k];
-  }
-  const Eigen::VectorXd truth = base.base_of(pi);
+  const Eigen::VectorXd& truth = c.truth;
   int inside = 0;
   for (int i = 0; i < base.count(); ++i) inside += std::abs(f.theta[i] - truth[i]) <= 2.0 * f.stddev[i];
   EXPECT_GE(inside, static_cast<int>(0.85 * base.count())) << inside << " of " << base.count();
@@ -313,19 +328,13 @@ TEST(ArmFit, PandaIdentifiedOnSeventyValidatedOnThirtyPercent) {
 // parameters within 2 sigma of the truth's combinations inside 90-97 %. 10 s logs (the README's
 // one-off run used 20 s: 93 %) keep 50 fits near 4 s in Release.
 TEST(ArmFit, PandaBaseParametersWithinTwoSigma) {
-  const model::ArmModel arm = panda();
-  const model::ArmRegressor reg(arm);
-  const model::BaseParameters base = model::base_parameters(reg, arm);
-  const model::ArmDynamics dyn(arm);
-  test::ArmFriction fr;
-  fr.fv = Eigen::VectorXd::Constant(7, 0.5), fr.fc = Eigen::VectorXd::Constant(7, 0.8);
-  fr.offset = Eigen::VectorXd::LinSpaced(7, 0.1, 0.4);
-  Eigen::VectorXd pi = reg.parameters(arm);
-  for (int k = 0; k < 7; ++k) {
-    const int c = reg.joint_terms_begin() + 4 * k;
-    pi[c + 1] = fr.fv[k], pi[c + 2] = fr.fc[k], pi[c + 3] = fr.offset[k];
-  }
-  const Eigen::VectorXd truth = base.base_of(pi);
+  const PandaCase c;
+  const model::ArmModel& arm = c.arm;
+  const model::ArmRegressor& reg = c.reg;
+  const model::BaseParameters& base = c.base;
+  const model::ArmDynamics& dyn = c.dyn;
+  const test::ArmFriction& fr = c.fr;
+  const Eigen::VectorXd& truth = c.truth;
   int inside = 0, total = 0;
   for (unsigned seed = 1; seed <= 50; ++seed) {
     test::ArmLogOptions lo;
