@@ -8,18 +8,12 @@
 #include <algorithm>
 #include <nlohmann/json.hpp>
 
-#include "cli_util.hpp"
+#include "cli_json_util.hpp"
 
 namespace jointdyn::test {
 namespace {
 
 using nlohmann::json;
-
-json run_json(const std::string& args) {
-  const auto r = run_jointdyn(args + " --format json");
-  EXPECT_EQ(r.exit_code, 0) << args << "\n" << r.err;
-  return r.exit_code == 0 ? json::parse(r.out) : json::object();
-}
 
 // The PUMA with joint 2's gear ratio 80 written in the file (beside the original, so its includes resolve).
 std::string puma_geared_file() {

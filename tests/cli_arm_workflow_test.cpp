@@ -4,17 +4,11 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "cli_util.hpp"
+#include "cli_json_util.hpp"
 
 namespace jointdyn::test {
 namespace {
 using nlohmann::json;
-
-json run_json(const std::string& args) {
-  const RunResult r = run_jointdyn(args + " --format json");
-  EXPECT_EQ(r.exit_code, 0) << args << "\n" << r.err;
-  return json::parse(r.out);
-}
 
 TEST(CliArmWorkflow, DesignOutWritesAnArmConfigThatIsReadBack) {
   const std::string dir = temp_dir();
